@@ -1,0 +1,208 @@
+"""Bit-rock interaction: weight on bit and torque-on-bit laws (REFERENCE §5).
+
+The laws are evaluated inside the numba-compiled time integrator, so each one is selected by an
+integer id and reads its constants from a float64 array whose layout is fixed per law:
+
+=========  ===  =====================================================================
+law        id   params (index order)
+=========  ===  =====================================================================
+paper      0    mu_k, alpha1, alpha2
+karnopp    1    mu_static, mu_kinetic, stribeck_speed, stick_band
+detournay  2    bit_radius, intrinsic_energy, friction_coefficient, contact_factor,
+                bit_constant, rate_of_penetration, max_depth_of_cut, regularization_speed
+=========  ===  =====================================================================
+
+Build the pair with :func:`pack_law`; it fills defaults and validates ranges. Units are SI:
+speeds in rad/s, torques in N m, forces in N, lengths in m, energies in Pa (J/m^3).
+
+Sign convention: ``omega`` is the absolute bit speed (table speed plus torsional rate of the
+bit), positive in the drilling direction; a positive TOB opposes a positive ``omega``.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+LAW_PAPER = 0
+LAW_KARNOPP = 1
+LAW_DETOURNAY = 2
+
+# name -> (id, ((param, default, lower bound, lower bound allowed), ...)) in array order.
+_LAWS = {
+    "paper": (LAW_PAPER, (
+        ("mu_k", 0.04, 0.0, False),
+        ("alpha1", 2.0, 0.0, True),
+        ("alpha2", 1.0, 0.0, True),
+    )),
+    "karnopp": (LAW_KARNOPP, (
+        ("mu_static", 0.06, 0.0, False),
+        ("mu_kinetic", 0.04, 0.0, False),
+        ("stribeck_speed", 1.0, 0.0, False),
+        ("stick_band", 1e-3, 0.0, False),
+    )),
+    "detournay": (LAW_DETOURNAY, (
+        ("bit_radius", 0.108, 0.0, False),
+        ("intrinsic_energy", 60e6, 0.0, False),
+        ("friction_coefficient", 0.6, 0.0, False),
+        ("contact_factor", 1.0, 0.0, False),
+        ("bit_constant", 0.6, 0.0, False),
+        ("rate_of_penetration", 0.01, 0.0, False),
+        ("max_depth_of_cut", 0.005, 0.0, False),
+        ("regularization_speed", 0.1, 0.0, False),
+    )),
+}
+_LAW_NAMES = {law_id: name for name, (law_id, _) in _LAWS.items()}
+
+
+def param_names(law):
+    """Parameter names of ``law`` (name or id) in array order."""
+    name = _LAW_NAMES.get(law, law) if isinstance(law, (int, np.integer)) else str(law).lower()
+    if name not in _LAWS:
+        raise ValueError(f"unknown bit law {law!r}; allowed: {', '.join(_LAWS)}")
+    return tuple(p[0] for p in _LAWS[name][1])
+
+
+def pack_law(law: str, params: dict | None = None) -> tuple[int, np.ndarray]:
+    """Return ``(law_id, params_array)`` for the integrator; missing names take the defaults.
+
+    Raises ValueError for an unknown law or parameter name, a non-finite value, a value out of
+    its range (all must be > 0, except the paper's alpha1, alpha2 >= 0), and for Karnopp a
+    kinetic coefficient above the static one (the Stribeck curve must decay).
+    """
+    name = str(law).strip().lower()
+    if name not in _LAWS:
+        raise ValueError(f"unknown bit law {law!r}; allowed: {', '.join(_LAWS)}")
+    law_id, spec = _LAWS[name]
+    given = dict(params or {})
+    allowed = [p[0] for p in spec]
+    unknown = sorted(set(given) - set(allowed))
+    if unknown:
+        raise ValueError(f"unknown parameter(s) {unknown} for bit law {name!r}; allowed: {allowed}")
+    values = []
+    for pname, default, low, low_ok in spec:
+        value = float(given.get(pname, default))
+        bound = f">= {low:g}" if low_ok else f"> {low:g}"
+        if not math.isfinite(value) or value < low or (value == low and not low_ok):
+            raise ValueError(f"bit law {name!r}: {pname} = {value!r} out of range; must be finite and {bound}")
+        values.append(value)
+    if law_id == LAW_KARNOPP and values[1] > values[0]:
+        raise ValueError(
+            f"bit law 'karnopp': mu_kinetic = {values[1]!r} out of range; must be in (0, mu_static = {values[0]!r}]"
+        )
+    return law_id, np.array(values, dtype=np.float64)
+
+
+def describe_law(law_id, params) -> dict:
+    """Names and values of a packed law, e.g. ``{"law": "paper", "law_id": 0, "params": {...}}``."""
+    law_id = int(law_id)
+    if law_id not in _LAW_NAMES:
+        raise ValueError(f"unknown bit law id {law_id}; allowed: {sorted(_LAW_NAMES)}")
+    names = param_names(law_id)
+    values = np.asarray(params, dtype=np.float64).ravel()
+    if values.size != len(names):
+        raise ValueError(f"params: bit law {_LAW_NAMES[law_id]!r} expects {len(names)} values {names}, got {values.size}")
+    return {"law": _LAW_NAMES[law_id], "law_id": law_id,
+            "params": {n: float(v) for n, v in zip(names, values)}}
+
+
+@njit(cache=True)
+def weight_on_bit(w0, kf, x0, phi_bit_abs):
+    """WOB = W0 + kf*x0*sin(phi_b), phi_b the absolute bit angle in rad (REFERENCE §5)."""
+    return w0 + kf * x0 * math.sin(phi_bit_abs)
+
+
+@njit(cache=True)
+def _paper(params, wob, omega):
+    # TOB = mu_k*WOB*f(omega), f = tanh(omega) + alpha1*omega/(1 + alpha2*omega^2)
+    mu_k, alpha1, alpha2 = params[0], params[1], params[2]
+    th = math.tanh(omega)
+    den = 1.0 + alpha2 * omega * omega
+    f = th + alpha1 * omega / den
+    df = (1.0 - th * th) + alpha1 * (1.0 - alpha2 * omega * omega) / (den * den)
+    return mu_k * wob * f, mu_k * wob * df
+
+
+@njit(cache=True)
+def _karnopp(params, wob, omega, hold_torque):
+    mu_s, mu_c, v_s, band = params[0], params[1], params[2], params[3]
+    contact = max(wob, 0.0)  # a lifted bit (WOB < 0) carries no friction
+    speed = abs(omega)
+    if speed <= band:  # stuck: friction supplies whatever holds the bit, up to breakaway
+        limit = mu_s * contact
+        if abs(hold_torque) <= limit:
+            return hold_torque, 0.0
+        return math.copysign(limit, hold_torque), 0.0
+    decay = math.exp(-speed / v_s)
+    sgn = 1.0 if omega > 0.0 else -1.0
+    tob = contact * sgn * (mu_c + (mu_s - mu_c) * decay)
+    return tob, -contact * (mu_s - mu_c) * decay / v_s
+
+
+@njit(cache=True)
+def _detournay(params, wob, omega):
+    a, eps, mu, gamma, zeta = params[0], params[1], params[2], params[3], params[4]
+    rop, d_max, v_reg = params[5], params[6], params[7]
+    speed = abs(omega)
+    # depth of cut per revolution d = 2*pi*V/|omega|, capped at d_max (also at omega = 0)
+    if speed > 0.0 and 2.0 * math.pi * rop < d_max * speed:
+        d = 2.0 * math.pi * rop / speed
+        dd = -d / omega  # d(2 pi V/|omega|)/d omega = -2 pi V sign(omega)/omega^2
+    else:
+        d, dd = d_max, 0.0
+    t_cut = 0.5 * a * a * eps * d
+    w_cut = a * zeta * eps * d
+    w_fric = wob - w_cut
+    dw_fric = -a * zeta * eps * dd
+    if w_fric <= 0.0:
+        w_fric, dw_fric = 0.0, 0.0
+    k_fric = 0.5 * a * mu * gamma
+    mag = t_cut + k_fric * w_fric
+    dmag = 0.5 * a * a * eps * dd + k_fric * dw_fric
+    s = math.tanh(omega / v_reg)
+    return mag * s, dmag * s + mag * (1.0 - s * s) / v_reg
+
+
+@njit(cache=True)
+def torque_on_bit(law, params, wob, omega, hold_torque):
+    """Torque on bit (N m) and its partial derivative d TOB / d omega.
+
+    law, params : from :func:`pack_law`. wob : weight on bit, N. omega : absolute bit speed,
+    rad/s. hold_torque : the TOB (same sign convention) that would keep the bit's angular
+    acceleration zero; only the Karnopp law uses it.
+
+    paper (Khulief et al. 2007):
+        TOB = mu_k*WOB*f(omega),  f = tanh(omega) + alpha1*omega/(1 + alpha2*omega^2),
+        dTOB/domega = mu_k*WOB*(sech^2(omega) + alpha1*(1 - alpha2*omega^2)/(1 + alpha2*omega^2)^2).
+    karnopp with Stribeck decay (WOB < 0 is taken as 0, no contact):
+        |omega| > stick_band: TOB = WOB*sign(omega)*(mu_kinetic + (mu_static - mu_kinetic)*exp(-|omega|/stribeck_speed)),
+            slope -WOB*(mu_static - mu_kinetic)/stribeck_speed*exp(-|omega|/stribeck_speed);
+        |omega| <= stick_band (stuck): TOB = hold_torque if |hold_torque| <= mu_static*WOB, else
+            mu_static*WOB*sign(hold_torque) (breakaway); slope 0.
+    detournay (Detournay & Defourny 1992; Richard, Germay & Detournay 2007), a = bit_radius,
+    eps = intrinsic_energy, mu = friction_coefficient, gamma = contact_factor, zeta = bit_constant,
+    V = rate_of_penetration:
+        d  = min(2*pi*V/|omega|, max_depth_of_cut)      depth of cut per revolution
+        Tc = a^2*eps*d/2,   Wc = a*zeta*eps*d            cutting torque and weight
+        Wf = max(WOB - Wc, 0),   Tf = a*mu*gamma*Wf/2    frictional weight and torque
+        TOB = (Tc + Tf)*tanh(omega/regularization_speed)
+        slope analytic, piecewise: dd/domega = -2*pi*V*sign(omega)/omega^2 where d is not capped,
+        0 where it is; dWf/domega = 0 where Wf is clipped.
+    """
+    if law == LAW_PAPER:
+        return _paper(params, wob, omega)
+    if law == LAW_KARNOPP:
+        return _karnopp(params, wob, omega, hold_torque)
+    if law == LAW_DETOURNAY:
+        return _detournay(params, wob, omega)
+    raise ValueError("torque_on_bit: unknown bit law id")
+
+
+@njit(cache=True)
+def friction_slope(law, params, wob, omega):
+    """d TOB / d omega in steady sliding at bit speed omega (the bit damping of REFERENCE §8).
+
+    For the paper law this is mu_k*W0*f'(omega), negative where f falls (velocity weakening).
+    The Karnopp law returns 0 inside its stick band.
+    """
+    return torque_on_bit(law, params, wob, omega, 0.0)[1]

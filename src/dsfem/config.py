@@ -1,0 +1,499 @@
+"""Run configuration: a TOML file parsed and validated into frozen dataclasses.
+
+Units are SI throughout; the one exception is ``top.rpm`` (rev/min), exposed in rad/s as
+``Top.omega``. The schema lives in the ``_F`` tables below: each field states its kind,
+default, allowed range and unit, and one checker turns a violation into a one-line
+``ConfigError`` naming the field path, the allowed range and the offending value.
+Validation finishes before any object is returned. Physics behind the keys: REFERENCE.md
+sections 5-8. This module imports only the standard library and numpy.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import numbers
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "ConfigError", "Material", "Environment", "Section", "Controller", "Top", "Friction",
+    "Bit", "Damping", "Config", "load_config", "config_from_dict",
+]
+
+
+class ConfigError(ValueError):
+    """An invalid configuration. The message is always a single line."""
+
+    def __init__(self, message: str):
+        super().__init__(" ".join(str(message).splitlines()))
+
+
+# ----------------------------------------------------------------------------- dataclasses
+
+
+@dataclass(frozen=True)
+class Material:
+    density: float          # kg/m^3
+    youngs_modulus: float   # Pa
+    shear_modulus: float    # Pa
+
+
+@dataclass(frozen=True)
+class Environment:
+    gravity: float          # m/s^2, 0 switches gravity (and the prestress it causes) off
+    mud_density: float      # kg/m^3, buoyancy factor 1 - mud_density/density (REFERENCE §3)
+
+
+@dataclass(frozen=True)
+class Section:
+    name: str
+    length: float           # m
+    outer_diameter: float   # m
+    inner_diameter: float   # m
+    elements: int
+    material: Material      # resolved: the section's own table merged over [material]
+
+    @property
+    def area(self) -> float:
+        """Cross-section area A = pi/4 (OD^2 - ID^2), m^2."""
+        return math.pi / 4 * (self.outer_diameter**2 - self.inner_diameter**2)
+
+    @property
+    def second_moment(self) -> float:
+        """Diametral second moment of area I = pi/64 (OD^4 - ID^4), m^4."""
+        return math.pi / 64 * (self.outer_diameter**4 - self.inner_diameter**4)
+
+    @property
+    def polar_moment(self) -> float:
+        """Polar moment J = 2 I, m^4."""
+        return 2 * self.second_moment
+
+
+@dataclass(frozen=True)
+class Controller:
+    type: str               # "stiff" | "soft" | "torque_feedback" (REFERENCE §8)
+    kp: float | None        # N m s/rad; None: tuned by the runtime
+    ki: float | None        # N m/rad; None: tuned by the runtime
+
+
+@dataclass(frozen=True)
+class Top:
+    lateral: str            # "clamped" | "pinned" | "free"
+    rpm: float              # rev/min, table / set-point speed
+    model: str              # "constant_speed" | "drive"
+    inertia: float | None   # kg m^2, top-drive inertia (required for "drive")
+    torque_limit: float     # N m, motor torque saturation (inf: none)
+    controller: Controller | None  # set exactly when model == "drive"
+
+    @property
+    def omega(self) -> float:
+        """Table speed in rad/s (rpm * 2 pi / 60)."""
+        return self.rpm * 2 * math.pi / 60
+
+
+@dataclass(frozen=True)
+class Friction:
+    law: str                # "paper" | "karnopp" | "detournay"
+    params: tuple[tuple[str, float], ...]  # every parameter of the law, in schema order
+
+    def param(self, name: str) -> float:
+        for key, value in self.params:
+            if key == name:
+                return value
+        raise KeyError(f"friction law {self.law!r} has no parameter {name!r}")
+
+    def as_dict(self) -> dict[str, float]:
+        """The parameters (without ``law``) as a dict, e.g. for ``**kwargs``."""
+        return dict(self.params)
+
+
+@dataclass(frozen=True)
+class Bit:
+    lateral: str            # "clamped" | "pinned" | "free"
+    axial: str              # "free" | "fixed"
+    wob: float              # W0, N
+    formation_stiffness: float  # kf, N/m
+    depth_of_cut: float     # x0, m
+    friction: Friction
+
+
+@dataclass(frozen=True)
+class Damping:
+    rayleigh_alpha: float   # 1/s (mass-proportional)
+    rayleigh_beta: float    # s (stiffness-proportional)
+    modal_ratio: float      # dimensionless, < 1
+    mud_axial: float        # N s/m^2
+    mud_lateral: float      # N s/m^2
+    mud_torsional: float    # N m s/rad per m
+
+    @property
+    def any(self) -> bool:
+        """True if any coefficient is nonzero (the paper case is undamped)."""
+        return any(getattr(self, f.name) != 0 for f in dataclasses.fields(self))
+
+
+@dataclass(frozen=True)
+class Config:
+    title: str
+    material: Material | None   # the [material] table; None if every section has its own
+    environment: Environment
+    sections: tuple[Section, ...]  # rotary table first, bit last
+    top: Top
+    bit: Bit
+    damping: Damping
+    source: str | None = None   # file the config came from, if any
+
+    @property
+    def total_length(self) -> float:
+        """String length from the rotary table to the bit, m."""
+        return sum(s.length for s in self.sections)
+
+    @property
+    def n_elements(self) -> int:
+        return sum(s.elements for s in self.sections)
+
+    def with_top(self, **changes: Any) -> Config:
+        """Validated copy with fields of ``top`` replaced, e.g. ``cfg.with_top(rpm=60)``."""
+        return self._with("top", changes)
+
+    def with_bit(self, **changes: Any) -> Config:
+        """Validated copy with fields of ``bit`` replaced, e.g. ``cfg.with_bit(wob=80e3)``."""
+        return self._with("bit", changes)
+
+    def with_damping(self, **changes: Any) -> Config:
+        """Validated copy with fields of ``damping`` replaced."""
+        return self._with("damping", changes)
+
+    def _with(self, name: str, changes: dict[str, Any]) -> Config:
+        part = getattr(self, name)
+        names = [f.name for f in dataclasses.fields(part)]
+        for key in changes:
+            if key not in names:
+                raise ConfigError(f"{name}.{key}: unknown key (allowed: {', '.join(sorted(names))})")
+        updated = dataclasses.replace(self, **{name: dataclasses.replace(part, **changes)})
+        return config_from_dict(updated.to_dict(), source=self.source)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The config as a TOML-shaped dict; ``config_from_dict(cfg.to_dict()) == cfg``."""
+        top = _table_of(self.top)
+        if top.get("controller") is not None:
+            top["controller"] = _table_of(top["controller"])
+        if top.get("torque_limit") == math.inf:
+            del top["torque_limit"]  # inf is only valid as the default
+        bit = _table_of(self.bit)
+        bit["friction"] = _table_of(bit["friction"])
+        sections = []
+        for s in self.sections:
+            table = _table_of(s)
+            if self.material is not None and s.material == self.material:
+                del table["material"]
+            else:
+                table["material"] = _table_of(s.material)
+            sections.append(table)
+        out: dict[str, Any] = {"title": self.title}
+        if self.material is not None:
+            out["material"] = _table_of(self.material)
+        out |= {"environment": _table_of(self.environment), "sections": sections,
+                "top": top, "bit": bit, "damping": _table_of(self.damping)}
+        return out
+
+
+def _table_of(obj: Any) -> dict[str, Any]:
+    """Shallow dict of a dataclass (or mapping), dropping None values (= key absent)."""
+    if isinstance(obj, Friction):
+        table = {"law": obj.law, **dict(obj.params)}
+    elif dataclasses.is_dataclass(obj):
+        table = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
+    else:
+        table = dict(obj)
+    return {k: v for k, v in table.items() if v is not None}
+
+
+# ----------------------------------------------------------------------------- schema
+
+_REQUIRED = object()
+
+
+@dataclass(frozen=True)
+class _F:
+    """One field: kind ("num", "int", "str", "choice"), default, range [lo, hi) and unit."""
+
+    kind: str
+    default: Any = _REQUIRED
+    lo: float = -math.inf
+    lo_open: bool = False   # True: "> lo", False: ">= lo"
+    hi: float = math.inf    # exclusive
+    unit: str = ""
+    choices: tuple[str, ...] = ()
+
+    def describe(self, finite: bool = False) -> str:
+        if self.kind == "choice":
+            return "one of " + ", ".join(f'"{c}"' for c in self.choices)
+        if self.kind == "str":
+            return "a string"
+        words = ["an integer" if self.kind == "int" else "a finite number" if finite else "a number"]
+        if self.lo > -math.inf:
+            words.append(f"{'>' if self.lo_open else '>='} {_num(self.lo)}")
+        if self.hi < math.inf:
+            words.append(f"{'and ' if self.lo > -math.inf else ''}< {_num(self.hi)}")
+        return " ".join(words)
+
+
+def _pos(unit: str, default: Any = _REQUIRED) -> _F:
+    return _F("num", default, 0.0, True, unit=unit)
+
+
+def _nonneg(unit: str, default: Any = _REQUIRED) -> _F:
+    return _F("num", default, 0.0, False, unit=unit)
+
+
+def _choice(*choices: str, default: Any = _REQUIRED) -> _F:
+    return _F("choice", default, choices=choices)
+
+
+_LATERAL = _choice("clamped", "pinned", "free", default="clamped")
+
+_MATERIAL = {"density": _pos("kg/m^3"), "youngs_modulus": _pos("Pa"), "shear_modulus": _pos("Pa")}
+_ENVIRONMENT = {"gravity": _nonneg("m/s^2", 9.81), "mud_density": _nonneg("kg/m^3", 0.0)}
+_SECTION = {
+    "name": _F("str"),
+    "length": _pos("m"),
+    "outer_diameter": _pos("m"),
+    "inner_diameter": _nonneg("m"),
+    "elements": _F("int", lo=1),
+}
+_TOP = {
+    "lateral": _LATERAL,
+    "rpm": _nonneg("rev/min", 0.0),
+    "model": _choice("constant_speed", "drive", default="constant_speed"),
+    "inertia": _pos("kg m^2", None),
+    "torque_limit": _pos("N m", math.inf),
+}
+_CONTROLLER = {
+    "type": _choice("stiff", "soft", "torque_feedback", default="stiff"),
+    "kp": _nonneg("N m s/rad", None),
+    "ki": _nonneg("N m/rad", None),
+}
+_BIT = {
+    "lateral": _LATERAL,
+    "axial": _choice("free", "fixed", default="free"),
+    "wob": _nonneg("N", 0.0),
+    "formation_stiffness": _nonneg("N/m", 0.0),
+    "depth_of_cut": _nonneg("m", 0.0),
+}
+_FRICTION_LAW = _choice("paper", "karnopp", "detournay", default="paper")
+_FRICTION = {  # REFERENCE §5
+    "paper": {"mu_k": _pos("m", 0.04), "alpha1": _nonneg("s/rad", 2.0), "alpha2": _pos("s^2/rad^2", 1.0)},
+    "karnopp": {
+        "mu_static": _pos("m", 0.06),
+        "mu_kinetic": _pos("m", 0.04),
+        "stribeck_speed": _pos("rad/s", 1.0),
+        "stick_band": _pos("rad/s", 1e-3),
+    },
+    "detournay": {
+        "bit_radius": _pos("m", 0.108),
+        "intrinsic_energy": _pos("Pa", 60e6),
+        "friction_coefficient": _pos("", 0.6),
+        "contact_factor": _pos("", 1.0),
+        "bit_constant": _pos("", 0.6),
+        "rate_of_penetration": _pos("m/s", 0.01),
+        "max_depth_of_cut": _pos("m", 0.005),
+        "regularization_speed": _pos("rad/s", 0.1),
+    },
+}
+_DAMPING = {
+    "rayleigh_alpha": _nonneg("1/s", 0.0),
+    "rayleigh_beta": _nonneg("s", 0.0),
+    "modal_ratio": _F("num", 0.0, 0.0, False, 1.0),
+    "mud_axial": _nonneg("N s/m^2", 0.0),
+    "mud_lateral": _nonneg("N s/m^2", 0.0),
+    "mud_torsional": _nonneg("N m s/rad per m", 0.0),
+}
+_TOP_LEVEL = ("title", "material", "environment", "sections", "top", "bit", "damping")
+
+
+# ----------------------------------------------------------------------------- checking
+
+
+def _num(x: float) -> str:
+    """A reference number for a message: repr without a trailing '.0'."""
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _show(value: Any) -> str:
+    """The offending value as the user wrote it (TOML spelling where possible)."""
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        text = json.dumps(value)
+    elif isinstance(value, Mapping):
+        return "{...}"
+    elif isinstance(value, numbers.Integral):
+        text = str(int(value))
+    elif isinstance(value, numbers.Real):
+        text = repr(float(value))
+    else:
+        text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _join(path: str, key: Any) -> str:
+    return f"{path}.{key}" if path else str(key)
+
+
+def _check(value: Any, spec: _F, path: str) -> Any:
+    """Return the value converted (float / int / str) or raise the field's one-line error."""
+    raw, finite = value, False
+    if spec.kind == "str":
+        ok = isinstance(value, str)
+    elif spec.kind == "choice":
+        ok = isinstance(value, str) and value in spec.choices
+    elif isinstance(value, (bool, np.bool_)):
+        ok = False  # TOML true is not a number
+    elif spec.kind == "int":
+        ok = isinstance(value, numbers.Integral) and value >= spec.lo and value < spec.hi
+        value = int(value) if ok else value
+    else:
+        ok = isinstance(value, numbers.Real) and math.isfinite(value)
+        finite = isinstance(value, numbers.Real) and not ok
+        if ok:
+            value = float(value)
+            ok = (value > spec.lo if spec.lo_open else value >= spec.lo) and value < spec.hi
+    if not ok:
+        raise ConfigError(f"{path} = {_show(raw)}: must be {spec.describe(finite)}")
+    return value
+
+
+def _known(table: Mapping, allowed: Any, path: str, shown: Any = None) -> None:
+    for key in table:
+        if key not in allowed:
+            raise ConfigError(f"{_join(path, key)}: unknown key (allowed: {', '.join(sorted(shown or allowed))})")
+
+
+def _field(table: Mapping, key: str, spec: _F, path: str) -> Any:
+    if key in table:
+        return _check(table[key], spec, _join(path, key))
+    if spec.default is _REQUIRED:
+        unit = f", {spec.unit}" if spec.unit else ""
+        raise ConfigError(f"{_join(path, key)}: required ({spec.describe()}{unit})")
+    return spec.default
+
+
+def _fields(table: Mapping, schema: dict[str, _F], path: str, subtables: tuple[str, ...] = ()) -> dict[str, Any]:
+    _known(table, (*schema, *subtables), path)
+    return {key: _field(table, key, spec, path) for key, spec in schema.items()}
+
+
+def _table(parent: Mapping, key: str, path: str) -> Mapping:
+    value = parent.get(key, {})
+    if not isinstance(value, Mapping):
+        raise ConfigError(f"{_join(path, key)} = {_show(value)}: must be a table")
+    return value
+
+
+# ----------------------------------------------------------------------------- building
+
+
+def _build(data: Any) -> tuple:
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"config = {_show(data)}: must be a table")
+    _known(data, _TOP_LEVEL, "")
+    title = _field(data, "title", _F("str", ""), "")
+    base = Material(**_fields(_table(data, "material", ""), _MATERIAL, "material")) if "material" in data else None
+
+    raw_sections = data.get("sections")
+    if raw_sections is None:
+        raise ConfigError("sections: required (a non-empty array of [[sections]] tables)")
+    if not isinstance(raw_sections, (list, tuple)) or not raw_sections:
+        raise ConfigError(f"sections = {_show(raw_sections)}: must be a non-empty array of [[sections]] tables")
+    sections = []
+    for i, raw in enumerate(raw_sections):
+        path = f"sections[{i}]"
+        if not isinstance(raw, Mapping):
+            raise ConfigError(f"{path} = {_show(raw)}: must be a table")
+        geometry = _fields(raw, _SECTION, path, subtables=("material",))
+        if geometry["inner_diameter"] >= geometry["outer_diameter"]:
+            raise ConfigError(
+                f"{path}.inner_diameter = {_show(raw['inner_diameter'])}: must be >= 0 and below "
+                f"outer_diameter ({_num(geometry['outer_diameter'])} m)")
+        if "material" in raw:  # own table, missing keys taken from [material]
+            schema = _MATERIAL if base is None else {
+                k: dataclasses.replace(s, default=getattr(base, k)) for k, s in _MATERIAL.items()}
+            material = Material(**_fields(_table(raw, "material", path), schema, f"{path}.material"))
+        elif base is None:
+            raise ConfigError(
+                "material: required (a table with density, youngs_modulus, shear_modulus) "
+                f"unless every section has its own [sections.material]; {path} has none")
+        else:
+            material = base
+        sections.append(Section(**geometry, material=material))
+
+    environment = Environment(**_fields(_table(data, "environment", ""), _ENVIRONMENT, "environment"))
+    lightest = min(s.material.density for s in sections)
+    if environment.mud_density >= lightest:
+        raise ConfigError(
+            f"environment.mud_density = {_show(data['environment']['mud_density'])}: must be >= 0 "
+            f"and below the string's material density ({_num(lightest)} kg/m^3)")
+
+    top_table = _table(data, "top", "")
+    top = _fields(top_table, _TOP, "top", subtables=("controller",))
+    drive = top["model"] == "drive"
+    if "controller" in top_table and not drive:
+        raise ConfigError(f'top.controller: only allowed when top.model = "drive" (top.model = "{top["model"]}")')
+    if drive and top["inertia"] is None:
+        raise ConfigError('top.inertia: required when top.model = "drive" (a number > 0, kg m^2)')
+    controller = (Controller(**_fields(_table(top_table, "controller", "top"), _CONTROLLER, "top.controller"))
+                  if drive else None)
+
+    bit_table = _table(data, "bit", "")
+    bit = _fields(bit_table, _BIT, "bit", subtables=("friction",))
+    friction_table = _table(bit_table, "friction", "bit")
+    law = _field(friction_table, "law", _FRICTION_LAW, "bit.friction")
+    schema = _FRICTION[law]
+    for key in friction_table:
+        if key != "law" and key not in schema:
+            owner = next((f' ({key} belongs to law "{o}")' for o, s in _FRICTION.items() if key in s), "")
+            raise ConfigError(f"bit.friction.{key}: unknown key (allowed: {', '.join(sorted(schema))}){owner}")
+    params = {key: _field(friction_table, key, spec, "bit.friction") for key, spec in schema.items()}
+    if law == "karnopp" and params["mu_kinetic"] > params["mu_static"]:
+        raise ConfigError(
+            f"bit.friction.mu_kinetic = {_show(params['mu_kinetic'])}: must be > 0 and <= mu_static "
+            f"({_num(params['mu_static'])} m)")
+
+    damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
+    return (title, base, environment, tuple(sections), Top(**top, controller=controller),
+            Bit(**bit, friction=Friction(law, tuple(params.items()))), damping)
+
+
+def config_from_dict(data: Mapping[str, Any], source: str | None = None) -> Config:
+    """Validate a TOML-shaped dict into a Config; errors are prefixed with ``source`` if given."""
+    try:
+        parts = _build(data)
+    except ConfigError as err:
+        if source is None:
+            raise
+        raise ConfigError(f"{source}: {err}") from None
+    return Config(*parts, source=source)
+
+
+def load_config(path: str | Path) -> Config:
+    """Read and validate a TOML config file. Unreadable files and TOML syntax errors raise ConfigError."""
+    path = Path(path)
+    try:
+        with path.open("rb") as fh:
+            data = tomllib.load(fh)
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot read config file ({err.strerror or err})") from err
+    except UnicodeDecodeError as err:
+        raise ConfigError(f"{path}: not a UTF-8 text file ({err.reason})") from err
+    except tomllib.TOMLDecodeError as err:
+        raise ConfigError(f"{path}: TOML syntax error: {err}") from err
+    return config_from_dict(data, source=str(path))
