@@ -1,0 +1,73 @@
+"""Kernel specs: which symbolic results become which generated numba kernel.
+
+A spec names the kernel, its inputs (always `props`, optionally the local state `e`, `ed`), and
+its output: a 12x12 matrix (symmetric or not) or a 12-vector or a scalar written to `out[0]`.
+The print stage (codegen.py) only sees these specs; templates only see strings.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+import symbolic as S
+
+
+@dataclass(frozen=True)
+class KernelSpec:
+    name: str
+    module: str  # generated module the kernel lives in
+    doc: str
+    expr: sp.Matrix  # 12x12, 12x1 or 1x1
+    inputs: tuple[str, ...]  # subset of ("props", "e", "ed"), in signature order
+    symmetric: bool = False
+
+    @property
+    def shape(self):
+        r, c = self.expr.shape
+        if (r, c) == (1, 1):
+            return (1,)
+        return (r,) if c == 1 else (r, c)
+
+
+def kernel_specs() -> list[KernelSpec]:
+    m = S.element_matrices()
+    sd = S.state_dependent_terms()
+    lin = "element_kernels"
+    nl = "state_kernels"
+    return [
+        KernelSpec("mass_translational", lin, "Translational consistent mass Mt (REFERENCE §3).",
+                   m["mass_translational"], ("props",), True),
+        KernelSpec("mass_rotary", lin, "Rotary-inertia mass Mr from ½ρI(θ̇y²+θ̇z²).",
+                   m["mass_rotary"], ("props",), True),
+        KernelSpec("mass_torsional", lin, "Torsional mass Mφ from ½ρJφ̇².",
+                   m["mass_torsional"], ("props",), True),
+        KernelSpec("gyroscopic", lin, "Gyroscopic matrix per unit Ω (skew), from −ρJΩθyθ̇z.",
+                   m["gyroscopic"], ("props",)),
+        KernelSpec("stiffness_elastic", lin, "Elastic stiffness: axial, both bending planes, torsion.",
+                   m["stiffness_elastic"], ("props",), True),
+        KernelSpec("stiffness_geometric", lin,
+                   "Geometric (gravity/WOB prestress) stiffness for tension P1 -> P2 linear along the element.",
+                   m["stiffness_geometric"], ("props",), True),
+        KernelSpec("damping_viscous", lin,
+                   "Viscous mud damping: c_axial, c_lateral, c_torsional per unit length.",
+                   m["damping_viscous"], ("props",), True),
+        KernelSpec("axial_load_unit", lin, "Consistent nodal load of a unit axial load per unit length.",
+                   m["axial_load_unit"], ("props",)),
+        KernelSpec("prestress_force", lin, "Internal force of the static tension, δ∫Pũ′dx.",
+                   m["prestress_force"], ("props",)),
+        KernelSpec("mass_coupling", nl,
+                   "State-dependent mass −2Me(e) of the torsional-transverse inertia coupling.",
+                   sd["mass_coupling"], ("props", "e"), True),
+        KernelSpec("coupling_force", nl,
+                   "Velocity-dependent force of the torsional-transverse inertia coupling (right-hand side).",
+                   sd["coupling_force"], ("props", "e", "ed")),
+        KernelSpec("axial_bending_energy", nl,
+                   "Nonlinear axial-bending strain energy ∫½EAũ′(v′²+w′²)+⅛EA(v′²+w′²)² dx.",
+                   sp.Matrix([[sd["axial_bending_energy"]]]), ("props", "e")),
+        KernelSpec("axial_bending_force", nl, "Internal force ∂U_nl/∂e of the axial-bending coupling.",
+                   sd["axial_bending_force"], ("props", "e")),
+        KernelSpec("axial_bending_tangent", nl, "Tangent stiffness ∂²U_nl/∂e² of the axial-bending coupling.",
+                   sd["axial_bending_tangent"], ("props", "e"), True),
+    ]

@@ -1,0 +1,9 @@
+# GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
+# inputs sha256: 0402fcfa86363de5ed0b4fc0c122bb72813b602c8be3e5399f8b3b34822ba740
+"""Generated numba element kernels (see manifest.json and derive/)."""
+
+from .element_kernels import mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force  # noqa: F401
+from .state_kernels import mass_coupling, coupling_force, axial_bending_energy, axial_bending_force, axial_bending_tangent  # noqa: F401
+from .element_kernels import DOF_NAMES, PROP_NAMES  # noqa: F401
+
+# kernels: mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force, mass_coupling, coupling_force, axial_bending_energy, axial_bending_force, axial_bending_tangent
