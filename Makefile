@@ -1,0 +1,48 @@
+# dsfem: `make run` and `make test` work on a fresh machine (they create .venv first).
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+DURATION ?= 60
+
+.PHONY: all venv derive check-derive audit test test-slow run bench clean clean-cache
+
+all: test
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[test]"
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+# Regenerate generated/ from derive/. The numba cache of runtime modules that inline the kernels
+# does not see changes in generated/, so it is cleared too.
+derive: $(STAMP)
+	$(PY) derive/generate.py
+	$(MAKE) clean-cache
+
+check-derive: $(STAMP)
+	$(PY) derive/generate.py --check
+
+audit: $(STAMP)
+	$(PY) derive/audit.py
+
+test: $(STAMP) check-derive
+	$(PY) -m pytest -m "not slow" -q
+
+test-slow: $(STAMP)
+	$(PY) -m pytest -m slow -q
+
+run: $(STAMP)
+	$(VENV)/bin/dsfem run examples/khulief2007.toml --duration $(DURATION) --out results
+
+bench: $(STAMP)
+	$(PY) bench/run.py
+
+clean-cache:
+	find src generated -name '*.nbi' -delete -o -name '*.nbc' -delete
+
+clean: clean-cache
+	rm -rf $(VENV) results build *.egg-info src/*.egg-info

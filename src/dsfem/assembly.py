@@ -1,0 +1,244 @@
+"""Global assembly in compiled code: element loop, generated kernels, scatter into band storage.
+
+Storage: a general band matrix with half-bandwidth p stored LAPACK-style, ab[p + i - j, j] =
+A[i, j], shape (2p + 1, n). Constrained DOFs are removed before assembly (dofmap entry −1), which
+keeps the band. Band helpers (matvec, Cholesky solve) live here too so that the integrators can
+call them from numba.
+
+Note on the numba cache: functions here inline the kernels imported from dsfem.generated; numba's
+cache only watches this file, so `make derive` clears the cache when generated/ changes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .generated import (
+    axial_bending_energy,
+    axial_bending_force,
+    axial_bending_tangent,
+    axial_load_unit,
+    coupling_force,
+    damping_viscous,
+    gyroscopic,
+    mass_coupling,
+    mass_rotary,
+    mass_torsional,
+    mass_translational,
+    prestress_force,
+    stiffness_elastic,
+    stiffness_geometric,
+)
+
+#: indices of the constant matrices returned by assemble_linear, in the order of the stack
+LINEAR_MATRICES = (
+    "mass_translational",
+    "mass_rotary",
+    "mass_torsional",
+    "gyroscopic",
+    "stiffness_elastic",
+    "stiffness_geometric",
+    "damping_viscous",
+)
+
+
+def half_bandwidth(dofmap: np.ndarray) -> int:
+    p = 0
+    for row in dofmap:
+        free = row[row >= 0]
+        if free.size:
+            p = max(p, int(free.max() - free.min()))
+    return p
+
+
+@njit(cache=True)
+def _scatter_matrix(local, dofs, p, ab):
+    for a in range(12):
+        i = dofs[a]
+        if i < 0:
+            continue
+        for b in range(12):
+            j = dofs[b]
+            if j < 0:
+                continue
+            ab[p + i - j, j] += local[a, b]
+
+
+@njit(cache=True)
+def _scatter_vector(local, dofs, out):
+    for a in range(12):
+        i = dofs[a]
+        if i >= 0:
+            out[i] += local[a]
+
+
+@njit(cache=True)
+def assemble_linear(props, dofmap, n, p):
+    """Constant matrices (LINEAR_MATRICES order) in band storage, shape (7, 2p+1, n)."""
+    out = np.zeros((7, 2 * p + 1, n))
+    buf = np.empty((12, 12))
+    for el in range(props.shape[0]):
+        pr = props[el]
+        dofs = dofmap[el]
+        mass_translational(pr, buf)
+        _scatter_matrix(buf, dofs, p, out[0])
+        mass_rotary(pr, buf)
+        _scatter_matrix(buf, dofs, p, out[1])
+        mass_torsional(pr, buf)
+        _scatter_matrix(buf, dofs, p, out[2])
+        gyroscopic(pr, buf)
+        _scatter_matrix(buf, dofs, p, out[3])
+        stiffness_elastic(pr, buf)
+        _scatter_matrix(buf, dofs, p, out[4])
+        stiffness_geometric(pr, buf)
+        _scatter_matrix(buf, dofs, p, out[5])
+        damping_viscous(pr, buf)
+        _scatter_matrix(buf, dofs, p, out[6])
+    return out
+
+
+@njit(cache=True)
+def assemble_static_loads(props, load_intensity, dofmap, n):
+    """(gravity load, prestress internal force) over all DOFs of dofmap's numbering."""
+    grav = np.zeros(n)
+    pre = np.zeros(n)
+    buf = np.empty(12)
+    for el in range(props.shape[0]):
+        axial_load_unit(props[el], buf)
+        for a in range(12):
+            buf[a] *= load_intensity[el]
+        _scatter_vector(buf, dofmap[el], grav)
+        prestress_force(props[el], buf)
+        _scatter_vector(buf, dofmap[el], pre)
+    return grav, pre
+
+
+@njit(cache=True)
+def gather(x, dofs, local):
+    for a in range(12):
+        i = dofs[a]
+        local[a] = x[i] if i >= 0 else 0.0
+
+
+@njit(cache=True)
+def add_state_terms(props, dofmap, p, e, ed, inertia_coupling, axial_bending, mass_ab, force,
+                    loc_e, loc_ed, buf_m, buf_v):
+    """Add the state-dependent terms into caller-owned storage.
+
+    mass_ab += Σ −2Me(e) (band), force += coupling force(e, ė) − axial-bending force(e).
+    Each coupling can be switched off (paper-exact linear model when both are False).
+    """
+    for el in range(props.shape[0]):
+        pr = props[el]
+        dofs = dofmap[el]
+        gather(e, dofs, loc_e)
+        if inertia_coupling:
+            gather(ed, dofs, loc_ed)
+            mass_coupling(pr, loc_e, buf_m)
+            _scatter_matrix(buf_m, dofs, p, mass_ab)
+            coupling_force(pr, loc_e, loc_ed, buf_v)
+            _scatter_vector(buf_v, dofs, force)
+        if axial_bending:
+            axial_bending_force(pr, loc_e, buf_v)
+            for a in range(12):
+                buf_v[a] = -buf_v[a]
+            _scatter_vector(buf_v, dofs, force)
+
+
+@njit(cache=True)
+def axial_bending_energy_total(props, dofmap, e):
+    loc = np.empty(12)
+    out = np.empty(1)
+    total = 0.0
+    for el in range(props.shape[0]):
+        gather(e, dofmap[el], loc)
+        axial_bending_energy(props[el], loc, out)
+        total += out[0]
+    return total
+
+
+@njit(cache=True)
+def axial_bending_tangent_band(props, dofmap, p, e, n):
+    ab = np.zeros((2 * p + 1, n))
+    loc = np.empty(12)
+    buf = np.empty((12, 12))
+    for el in range(props.shape[0]):
+        gather(e, dofmap[el], loc)
+        axial_bending_tangent(props[el], loc, buf)
+        _scatter_matrix(buf, dofmap[el], p, ab)
+    return ab
+
+
+@njit(cache=True)
+def mass_coupling_band(props, dofmap, p, e, n):
+    ab = np.zeros((2 * p + 1, n))
+    loc = np.empty(12)
+    buf = np.empty((12, 12))
+    for el in range(props.shape[0]):
+        gather(e, dofmap[el], loc)
+        mass_coupling(props[el], loc, buf)
+        _scatter_matrix(buf, dofmap[el], p, ab)
+    return ab
+
+
+# ---------------------------------------------------------------------------------- band algebra
+def band_to_dense(ab: np.ndarray) -> np.ndarray:
+    rows, n = ab.shape
+    p = (rows - 1) // 2
+    dense = np.zeros((n, n))
+    for k in range(-p, p + 1):  # k = i - j
+        j = np.arange(max(0, -k), min(n, n - k))
+        dense[j + k, j] = ab[p + k, j]
+    return dense
+
+
+@njit(cache=True)
+def band_matvec_add(ab, x, scale, out):
+    """out += scale * A x for A in band storage."""
+    p = (ab.shape[0] - 1) // 2
+    n = ab.shape[1]
+    for j in range(n):
+        xj = scale * x[j]
+        if xj == 0.0:
+            continue
+        lo = max(0, j - p)
+        hi = min(n, j + p + 1)
+        for i in range(lo, hi):
+            out[i] += ab[p + i - j, j] * xj
+
+
+@njit(cache=True)
+def band_cholesky(ab, p, L):
+    """Cholesky of the symmetric band matrix; L[k, j] = L(j + k, j), k = 0..p. False if not SPD."""
+    n = ab.shape[1]
+    for j in range(n):
+        s = ab[p, j]
+        for k in range(max(0, j - p), j):
+            s -= L[j - k, k] * L[j - k, k]
+        if not (s > 0.0):
+            return False
+        d = np.sqrt(s)
+        L[0, j] = d
+        for i in range(j + 1, min(n, j + p + 1)):
+            s = ab[p + i - j, j]
+            for k in range(max(0, i - p), j):
+                s -= L[i - k, k] * L[j - k, k]
+            L[i - j, j] = s / d
+    return True
+
+
+@njit(cache=True)
+def band_cholesky_solve(L, p, b):
+    """Solve (L Lᵀ) x = b in place."""
+    n = b.shape[0]
+    for i in range(n):
+        s = b[i]
+        for k in range(max(0, i - p), i):
+            s -= L[i - k, k] * b[k]
+        b[i] = s / L[0, i]
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for k in range(i + 1, min(n, i + p + 1)):
+            s -= L[k - i, i] * b[k]
+        b[i] = s / L[0, i]

@@ -1,0 +1,251 @@
+"""The drill-string model: mesh, static tension, DOF numbering, boundary conditions, assembly.
+
+    model = dsfem.load("examples/khulief2007.toml")
+    model.n_dof                 # 140 free DOF for the paper case
+    model.modes(rpm=110)        # modal analysis (dsfem.modes)
+
+Nodes are numbered as in the paper: 1 at the rotary table, n_elements + 1 at the bit. Each node
+has the six coordinates u, v, w, θy, θz, φ (REFERENCE §1); u is measured from the static
+equilibrium under gravity and W0, φ relative to the table's rigid rotation Ωt.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+
+from . import assembly
+from .config import Config, load_config
+
+NODE_DOFS = ("u", "v", "w", "theta_y", "theta_z", "phi")
+FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
+                 "theta_z": "lateral", "phi": "torsional"}
+#: lateral DOFs fixed by each lateral boundary option (REFERENCE §6)
+LATERAL_FIXED = {"clamped": ("v", "w", "theta_y", "theta_z"), "pinned": ("v", "w"), "free": ()}
+
+
+def load(path: str | Path) -> "Model":
+    """Read a TOML config and build the model."""
+    return Model(load_config(path))
+
+
+@dataclass(frozen=True)
+class Mesh:
+    node_x: np.ndarray  # (N+1,) depth of each node below the table, m
+    element_section: np.ndarray  # (N,) section index of each element
+    props: np.ndarray  # (N, 12) kernel props (dsfem.generated.PROP_NAMES order)
+    load_intensity: np.ndarray  # (N,) buoyed weight per unit length, N/m
+    tension: np.ndarray  # (N+1,) static tension at the nodes, N (negative = compression)
+
+
+class Model:
+    """Finite-element model of a drill string built from a validated Config."""
+
+    def __init__(self, config: Config):
+        self.config = config
+        self.mesh = build_mesh(config)
+        n_nodes = self.n_nodes
+        fixed = np.zeros((n_nodes, 6), dtype=bool)
+        top, bit = config.top, config.bit
+        fixed[0, NODE_DOFS.index("u")] = True  # hook holds the string axially
+        fixed[0, NODE_DOFS.index("phi")] = True  # constant-speed table: relative twist 0
+        for name in LATERAL_FIXED[top.lateral]:
+            fixed[0, NODE_DOFS.index(name)] = True
+        for name in LATERAL_FIXED[bit.lateral]:
+            fixed[-1, NODE_DOFS.index(name)] = True
+        if bit.axial == "fixed":
+            fixed[-1, NODE_DOFS.index("u")] = True
+        if top.model == "drive":  # the top drive's own inertia carries the top twist (dsfem.control)
+            fixed[0, NODE_DOFS.index("phi")] = False
+        self.fixed = fixed
+        free_index = -np.ones(n_nodes * 6, dtype=np.int64)
+        free_index[~fixed.ravel()] = np.arange(int((~fixed).sum()))
+        self.free_index = free_index
+        n_el = self.n_elements
+        global_dofs = (6 * np.arange(n_el)[:, None] + np.arange(12)[None, :]).astype(np.int64)
+        self.dofmap = free_index[global_dofs]
+        self.dofmap_all = global_dofs
+        self.n_dof = int((~fixed).sum())
+        self.half_bandwidth = assembly.half_bandwidth(self.dofmap)
+        self._linear = assembly.assemble_linear(self.mesh.props, self.dofmap, self.n_dof,
+                                                self.half_bandwidth)
+
+    # ------------------------------------------------------------------ sizes and numbering
+    @property
+    def n_elements(self) -> int:
+        return int(self.mesh.props.shape[0])
+
+    @property
+    def n_nodes(self) -> int:
+        return self.n_elements + 1
+
+    @property
+    def omega(self) -> float:
+        """Table speed, rad/s."""
+        return self.config.top.omega
+
+    def dof(self, node: int, name: str) -> int:
+        """Free DOF index of coordinate `name` at paper node `node` (1 = table); −1 if fixed."""
+        if not 1 <= node <= self.n_nodes:
+            raise ValueError(f"node = {node}: must be between 1 (table) and {self.n_nodes} (bit)")
+        if name not in NODE_DOFS:
+            raise ValueError(f"dof name = {name!r}: must be one of {', '.join(NODE_DOFS)}")
+        return int(self.free_index[6 * (node - 1) + NODE_DOFS.index(name)])
+
+    def node_at_depth(self, depth: float) -> int:
+        """Paper node number nearest to `depth` m below the table."""
+        return int(np.argmin(np.abs(self.mesh.node_x - depth))) + 1
+
+    @cached_property
+    def dof_names(self) -> np.ndarray:
+        names = np.array(NODE_DOFS * self.n_nodes)
+        return names[self.free_index >= 0]
+
+    @cached_property
+    def dof_family(self) -> np.ndarray:
+        return np.array([FAMILY_OF_DOF[n] for n in self.dof_names])
+
+    @cached_property
+    def dof_node(self) -> np.ndarray:
+        nodes = np.repeat(np.arange(1, self.n_nodes + 1), 6)
+        return nodes[self.free_index >= 0]
+
+    # ------------------------------------------------------------------ matrices (band storage)
+    def band(self, name: str) -> np.ndarray:
+        return self._linear[assembly.LINEAR_MATRICES.index(name)]
+
+    @cached_property
+    def mass_band(self) -> np.ndarray:
+        """M0 = Mt + Mr + Mφ (REFERENCE §4)."""
+        return self.band("mass_translational") + self.band("mass_rotary") + self.band("mass_torsional")
+
+    @cached_property
+    def stiffness_band(self) -> np.ndarray:
+        """K = Ke + Kg (Kg is zero when gravity and WOB are off)."""
+        return self.band("stiffness_elastic") + self.band("stiffness_geometric")
+
+    @cached_property
+    def damping_band(self) -> np.ndarray:
+        """Viscous mud damping plus Rayleigh damping α M0 + β K (all zero by default)."""
+        d = self.config.damping
+        return (self.band("damping_viscous") + d.rayleigh_alpha * self.mass_band
+                + d.rayleigh_beta * self.stiffness_band)
+
+    @cached_property
+    def mass(self) -> np.ndarray:
+        return assembly.band_to_dense(self.mass_band)
+
+    @cached_property
+    def stiffness(self) -> np.ndarray:
+        return assembly.band_to_dense(self.stiffness_band)
+
+    @cached_property
+    def gyroscopic(self) -> np.ndarray:
+        """G per unit Ω (skew-symmetric)."""
+        return assembly.band_to_dense(self.band("gyroscopic"))
+
+    @cached_property
+    def damping(self) -> np.ndarray:
+        """Full damping matrix: band part plus modal damping (dense) when modal_ratio > 0."""
+        c = assembly.band_to_dense(self.damping_band)
+        zeta = self.config.damping.modal_ratio
+        if zeta > 0:
+            from scipy.linalg import eigh
+
+            w2, phi = eigh(self.stiffness, self.mass)
+            mphi = self.mass @ phi  # mass-normalised modes: C = M Φ diag(2ζω) Φᵀ M
+            c = c + (mphi * (2 * zeta * np.sqrt(np.maximum(w2, 0.0)))) @ mphi.T
+        return c
+
+    @property
+    def damped(self) -> bool:
+        return self.config.damping.any
+
+    # ------------------------------------------------------------------ static state
+    @cached_property
+    def static_loads(self) -> tuple[np.ndarray, np.ndarray]:
+        """(gravity load, prestress internal force) on the free DOFs."""
+        return assembly.assemble_static_loads(self.mesh.props, self.mesh.load_intensity,
+                                              self.dofmap, self.n_dof)
+
+    @cached_property
+    def bit_axial_dof(self) -> int:
+        return self.dof(self.n_nodes, "u")
+
+    @cached_property
+    def bit_torsion_dof(self) -> int:
+        return self.dof(self.n_nodes, "phi")
+
+    def static_residual(self) -> np.ndarray:
+        """Gravity − prestress − W0 at the bit: zero to round-off when P(x) is the exact static
+        tension (REFERENCE §3, Decision). Any non-zero entry is a double-counted static load."""
+        grav, pre = self.static_loads
+        r = grav - pre
+        if self.bit_axial_dof >= 0:
+            r[self.bit_axial_dof] -= self.config.bit.wob
+        return r
+
+    @property
+    def hook_load(self) -> float:
+        """Static tension at the top (N): buoyed weight − W0."""
+        return float(self.mesh.tension[0])
+
+    @property
+    def neutral_point_height(self) -> float:
+        """Height of the zero-tension point above the bit (m); 0 if the string is all in tension."""
+        x, p = self.mesh.node_x, self.mesh.tension
+        if p[-1] >= 0:
+            return 0.0
+        k = int(np.nonzero(p >= 0)[0][-1]) if (p >= 0).any() else 0
+        x0 = x[k] + (x[k + 1] - x[k]) * p[k] / (p[k] - p[k + 1])
+        return float(x[-1] - x0)
+
+    # ------------------------------------------------------------------ analyses
+    def modes(self, rpm: float | None = None, count: int | None = None):
+        from .modes import modes
+
+        return modes(self, rpm=rpm, count=count)
+
+    def campbell(self, rpm, count: int = 12, orders=(1.0,)):
+        from .modes import campbell
+
+        return campbell(self, rpm=rpm, count=count, orders=orders)
+
+    def __repr__(self) -> str:
+        return (f"Model({self.config.title!r}: {self.n_elements} elements, {self.n_dof} free DOF, "
+                f"{self.config.total_length:g} m, hook load {self.hook_load / 1e3:.1f} kN)")
+
+
+def build_mesh(config: Config) -> Mesh:
+    """Elements of each section (equal lengths), properties and the static tension P(x).
+
+    P is the buoyed weight of the string below x minus W0 (REFERENCE §3); it is linear within an
+    element, so the nodal values define it exactly.
+    """
+    g, rho_mud = config.environment.gravity, config.environment.mud_density
+    rows, sec_index, lengths, load = [], [], [], []
+    for k, s in enumerate(config.sections):
+        m = s.material
+        le = s.length / s.elements
+        w = m.density * s.area * g * (1.0 - rho_mud / m.density)
+        d = config.damping
+        for _ in range(s.elements):
+            rows.append([le, m.density, s.area, s.second_moment, s.polar_moment, m.youngs_modulus,
+                         m.shear_modulus, 0.0, 0.0, d.mud_axial, d.mud_lateral, d.mud_torsional])
+            sec_index.append(k)
+            lengths.append(le)
+            load.append(w)
+    props = np.array(rows, dtype=np.float64)
+    lengths = np.array(lengths)
+    load = np.array(load)
+    node_x = np.concatenate([[0.0], np.cumsum(lengths)])
+    # tension from the bit up: P(L) = −W0, dP/dx = −w
+    below = np.concatenate([np.cumsum((load * lengths)[::-1])[::-1], [0.0]])
+    tension = below - config.bit.wob
+    props[:, 7] = tension[:-1]
+    props[:, 8] = tension[1:]
+    return Mesh(node_x=node_x, element_section=np.array(sec_index), props=props,
+                load_intensity=load, tension=tension)

@@ -1,0 +1,205 @@
+"""Modal analysis: undamped and gyroscopic (state-space) eigenproblems, labels, Campbell diagram.
+
+State space (REFERENCE §4), y = [ė; e]:  A ẏ + B y = 0,  A = [[M, 0], [0, K]],
+B = [[ΩG + C, K], [−K, 0]]. Right and left eigenvectors of (λA + B) r = 0 are normalised so that
+LᵀAR = I. Each mode is labelled by the family (axial, lateral, torsional) holding most of its
+kinetic energy (M is block-diagonal by family), and lateral modes at Ω > 0 as forward or backward
+whirl by the sense of the orbit of the lateral nodes relative to the spin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+
+FAMILIES = ("axial", "lateral", "torsional")
+
+
+@dataclass
+class ComplexModes:
+    """Modes of the state-space problem with Im λ > 0, sorted by |Im λ|."""
+
+    eigenvalues: np.ndarray  # (m,) complex λ (rad/s)
+    right: np.ndarray  # (2n, m) R
+    left: np.ndarray  # (2n, m) L, with Lᵀ A R = I
+    A: np.ndarray
+    B: np.ndarray
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        return np.abs(self.eigenvalues.imag) / (2 * np.pi)
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        lam = self.eigenvalues
+        return -lam.real / np.abs(lam)
+
+
+@dataclass
+class ModalResult:
+    rpm: float
+    dof: int
+    frequencies_hz: np.ndarray
+    families: list[str]
+    whirl: list[str | None]
+    shapes: np.ndarray  # (n, m) displacement part of the mode shapes (real for Ω = 0)
+    damping_ratios: np.ndarray
+    energy_fractions: np.ndarray  # (m, 3) kinetic energy share axial/lateral/torsional
+    model: object = field(repr=False, default=None)
+
+    def to_dict(self) -> dict:
+        return {
+            "dof": self.dof,
+            "rpm": self.rpm,
+            "modes": [
+                {"index": i + 1, "frequency_hz": float(f), "family": fam, "whirl": w}
+                for i, (f, fam, w) in enumerate(zip(self.frequencies_hz, self.families, self.whirl))
+            ],
+        }
+
+    def table(self) -> str:
+        lines = [f"{'#':>3} {'f (Hz)':>10} {'family':<10} {'whirl':<8} {'ζ':>8}"]
+        for i, (f, fam, w, z) in enumerate(zip(self.frequencies_hz, self.families, self.whirl,
+                                                self.damping_ratios)):
+            lines.append(f"{i + 1:>3} {f:>10.4f} {fam:<10} {w or '-':<8} {z:>8.4f}")
+        return "\n".join(lines)
+
+    def plot(self, count: int = 6, ax=None):
+        """Mode shapes of the first `count` modes along the string (dominant component)."""
+        from .plots import plot_mode_shapes
+
+        return plot_mode_shapes(self, count=count, ax=ax)
+
+
+@dataclass
+class CampbellResult:
+    rpm: np.ndarray  # (k,)
+    frequencies_hz: np.ndarray  # (k, m)
+    families: list[list[str]]
+    whirl: list[list[str | None]]
+    orders: tuple[float, ...]
+
+    def to_csv(self, path) -> None:
+        m = self.frequencies_hz.shape[1]
+        header = ["rpm"] + [f"mode{j + 1}_hz" for j in range(m)]
+        header += [f"mode{j + 1}_family" for j in range(m)] + [f"mode{j + 1}_whirl" for j in range(m)]
+        with open(path, "w") as fh:
+            fh.write(",".join(header) + "\n")
+            for i, r in enumerate(self.rpm):
+                row = [f"{r:.6g}"] + [f"{f:.8g}" for f in self.frequencies_hz[i]]
+                row += self.families[i] + [w or "" for w in self.whirl[i]]
+                fh.write(",".join(row) + "\n")
+
+    def plot(self, ax=None):
+        from .plots import plot_campbell
+
+        return plot_campbell(self, ax=ax)
+
+
+def state_space(model, omega: float):
+    """(A, B) of REFERENCE §4 at table speed `omega` (rad/s), damping included."""
+    M, K, G = model.mass, model.stiffness, model.gyroscopic
+    n = M.shape[0]
+    Z = np.zeros((n, n))
+    C = omega * G + (model.damping if model.damped else 0.0)
+    A = np.block([[M, Z], [Z, K]])
+    B = np.block([[C, K], [-K, Z]])
+    return A, B
+
+
+def complex_modes(model, omega: float) -> ComplexModes:
+    """Solve (λA + B) r = 0 with left vectors; keep Im λ > 0; normalise LᵀAR = I."""
+    A, B = state_space(model, omega)
+    mu, vl, vr = sla.eig(B, A, left=True, right=True)  # B r = μ A r, μ = −λ
+    lam = -mu
+    keep = lam.imag > 1e-9 * max(1.0, np.abs(lam).max())
+    lam, vl, vr = lam[keep], vl[:, keep], vr[:, keep]
+    order = np.lexsort((lam.real, np.abs(lam.imag)))
+    lam, vl, vr = lam[order], vl[:, order], vr[:, order]
+    # scipy's left vectors satisfy vlᴴ (B − μA) = 0, i.e. Lᵀ = vlᴴ. Normalise lᵀ A r = 1 per mode.
+    L = vl.conj()
+    scale = np.einsum("im,ij,jm->m", L, A, vr)
+    L = L / scale
+    return ComplexModes(eigenvalues=lam, right=vr, left=L, A=A, B=B)
+
+
+def _energy_fractions(model, shapes: np.ndarray) -> np.ndarray:
+    M = model.mass
+    fam = model.dof_family
+    out = np.zeros((shapes.shape[1], 3))
+    for k, name in enumerate(FAMILIES):
+        idx = np.nonzero(fam == name)[0]
+        sub = shapes[idx]
+        out[:, k] = np.real(np.einsum("im,ij,jm->m", sub.conj(), M[np.ix_(idx, idx)], sub))
+    total = out.sum(axis=1, keepdims=True)
+    return out / np.where(total > 0, total, 1.0)
+
+
+def _whirl(model, shapes: np.ndarray, omega: float) -> list[str | None]:
+    """Forward if the lateral orbits turn with the spin (+X, from Y towards Z)."""
+    v = shapes[model.dof_names == "v"]
+    w = shapes[model.dof_names == "w"]
+    # mean angular momentum of the orbit ∝ −Im(conj(v̂) ŵ) for time dependence e^{+iωt}
+    h = -np.imag(np.sum(v.conj() * w, axis=0))
+    scale = np.sum(np.abs(v) ** 2 + np.abs(w) ** 2, axis=0)
+    out = []
+    for hk, sk in zip(h, scale):
+        if omega <= 0 or sk == 0 or abs(hk) < 1e-6 * sk:
+            out.append(None)
+        else:
+            out.append("forward" if hk * np.sign(omega) > 0 else "backward")
+    return out
+
+
+def modes(model, rpm: float | None = None, count: int | None = None) -> ModalResult:
+    """Natural frequencies and labelled modes at table speed `rpm` (default: the config's).
+
+    At Ω = 0 without damping this is the symmetric generalized eigenproblem K x = ω² M x;
+    otherwise the state-space problem with the gyroscopic (and damping) matrices.
+    """
+    rpm = model.config.top.rpm if rpm is None else float(rpm)
+    if not np.isfinite(rpm) or rpm < 0:
+        raise ValueError(f"rpm = {rpm}: must be a finite number >= 0")
+    if count is not None and count < 1:
+        raise ValueError(f"count = {count}: must be an integer >= 1")
+    omega = rpm * 2 * np.pi / 60
+    n = model.n_dof
+    if omega == 0 and not model.damped:
+        w2, phi = sla.eigh(model.stiffness, model.mass)
+        if w2[0] <= 0:
+            raise RuntimeError(f"stiffness is not positive definite (lowest eigenvalue {w2[0]:.3e}):"
+                               " the string buckles under its own weight and W0, or is unconstrained")
+        freqs = np.sqrt(w2) / (2 * np.pi)
+        shapes = phi
+        zetas = np.zeros_like(freqs)
+    else:
+        cm = complex_modes(model, omega)
+        freqs = cm.frequencies_hz
+        shapes = cm.right[n:]  # displacement part of y = [ė; e]
+        zetas = cm.damping_ratios
+    if count is not None:
+        freqs, shapes, zetas = freqs[:count], shapes[:, :count], zetas[:count]
+    frac = _energy_fractions(model, shapes)
+    families = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
+    whirl = _whirl(model, shapes, omega)
+    whirl = [w if f == "lateral" else None for w, f in zip(whirl, families)]
+    return ModalResult(rpm=rpm, dof=n, frequencies_hz=freqs, families=families, whirl=whirl,
+                       shapes=shapes, damping_ratios=zetas, energy_fractions=frac, model=model)
+
+
+def campbell(model, rpm, count: int = 12, orders=(1.0,)) -> CampbellResult:
+    """Frequencies of the lowest `count` modes over the speeds `rpm`, with excitation orders."""
+    rpm = np.asarray(rpm, dtype=float)
+    if rpm.ndim != 1 or rpm.size < 1 or not np.all(np.isfinite(rpm)) or np.any(rpm < 0):
+        raise ValueError("rpm: must be a non-empty list of finite speeds >= 0 (rev/min)")
+    res = [modes(model, rpm=r, count=count) for r in rpm]
+    m = min(len(r.frequencies_hz) for r in res)
+    return CampbellResult(
+        rpm=rpm,
+        frequencies_hz=np.array([r.frequencies_hz[:m] for r in res]),
+        families=[r.families[:m] for r in res],
+        whirl=[r.whirl[:m] for r in res],
+        orders=tuple(float(o) for o in orders),
+    )
