@@ -114,6 +114,10 @@ def assemble_static_loads(props, load_intensity, dofmap, n):
     return grav, pre
 
 
+#: local indices of the bending coordinates v, w, θy, θz at both nodes
+_BENDING_LOCAL = (1, 2, 3, 4, 7, 8, 9, 10)
+
+
 @njit(cache=True)
 def gather(x, dofs, local):
     for a in range(12):
@@ -127,14 +131,26 @@ def add_state_terms(props, dofmap, p, e, ed, inertia_coupling, axial_bending, ma
     """Add the state-dependent terms into caller-owned storage.
 
     mass_ab += Σ −2Me(e) (band), force += coupling force(e, ė) − axial-bending force(e).
-    Each coupling can be switched off (paper-exact linear model when both are False).
+    Each coupling can be switched off (paper-exact linear model when both are False). Both
+    terms vanish identically when an element has no bending (v, w, θy, θz and their rates all
+    zero), as in a purely axial-torsional run; such elements are skipped, exactly. Returns True
+    if any mass-coupling entry was added.
     """
+    added = False
     for el in range(props.shape[0]):
         pr = props[el]
         dofs = dofmap[el]
         gather(e, dofs, loc_e)
+        gather(ed, dofs, loc_ed)
+        bending = False
+        for a in _BENDING_LOCAL:
+            if loc_e[a] != 0.0 or loc_ed[a] != 0.0:
+                bending = True
+                break
+        if not bending:
+            continue
         if inertia_coupling:
-            gather(ed, dofs, loc_ed)
+            added = True
             mass_coupling(pr, loc_e, buf_m)
             _scatter_matrix(buf_m, dofs, p, mass_ab)
             coupling_force(pr, loc_e, loc_ed, buf_v)
@@ -144,6 +160,7 @@ def add_state_terms(props, dofmap, p, e, ed, inertia_coupling, axial_bending, ma
             for a in range(12):
                 buf_v[a] = -buf_v[a]
             _scatter_vector(buf_v, dofs, force)
+    return added
 
 
 @njit(cache=True)

@@ -153,6 +153,21 @@ def _whirl(model, shapes: np.ndarray, omega: float) -> list[str | None]:
     return out
 
 
+class BucklingError(ValueError):
+    """K = Ke + Kg is not positive definite: the static state is not stable."""
+
+
+def check_stable_statics(model) -> None:
+    try:
+        np.linalg.cholesky(model.stiffness)
+    except np.linalg.LinAlgError:
+        w2 = sla.eigh(model.stiffness, model.mass, eigvals_only=True, subset_by_index=[0, 0])[0]
+        raise BucklingError(
+            f"bit.wob = {model.config.bit.wob:g} N: the static state is unstable (K = Ke + Kg has "
+            f"eigenvalue ω² = {w2:.3g}); the string buckles under W0 and its weight — lower the WOB "
+            "or use stiffer collars") from None
+
+
 def modes(model, rpm: float | None = None, count: int | None = None) -> ModalResult:
     """Natural frequencies and labelled modes at table speed `rpm` (default: the config's).
 
@@ -166,11 +181,9 @@ def modes(model, rpm: float | None = None, count: int | None = None) -> ModalRes
         raise ValueError(f"count = {count}: must be an integer >= 1")
     omega = rpm * 2 * np.pi / 60
     n = model.n_dof
+    check_stable_statics(model)
     if omega == 0 and not model.damped:
         w2, phi = sla.eigh(model.stiffness, model.mass)
-        if w2[0] <= 0:
-            raise RuntimeError(f"stiffness is not positive definite (lowest eigenvalue {w2[0]:.3e}):"
-                               " the string buckles under its own weight and W0, or is unconstrained")
         freqs = np.sqrt(w2) / (2 * np.pi)
         shapes = phi
         zetas = np.zeros_like(freqs)

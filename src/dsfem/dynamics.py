@@ -1,0 +1,379 @@
+"""Equations of motion and the compiled integrator (REFERENCE §3-5).
+
+Full model, measured from the static equilibrium under gravity and W0:
+
+    (M0 + Mc(e)) ë + (ΩG + C) ė + K e = f_static + f_ext + f_c(e, ė) − f_ab(e) + f_bit
+
+with Mc = −2Me the state-dependent inertia-coupling mass, f_c its velocity-dependent force, f_ab
+the nonlinear axial-bending internal force, f_static = gravity − prestress (zero to round-off:
+the static state is a rest state), f_bit = −WOB on the bit's axial DOF (W0 included, so that
+it balances f_static) and −TOB on its torsional DOF.
+
+Reduced model (REFERENCE §4): y = [ė; e] ≈ 2 Re(R q) with k retained complex modes (Im λ > 0;
+their conjugates are implied), q̇ = Λ q + L1ᵀ (f_nonlinear − Mc(e) ë), L1 the velocity rows of L.
+
+Accelerations: (M0 + Mc) ë = f is solved by a fixed-point iteration on the prefactored band
+Cholesky of M0, ë ← M0⁻¹(f − Mc ë). Mc is O(θy) ≪ M0, so this converges in a few sweeps; if it
+does not within MAX_FIXED_POINT sweeps, M0 + Mc is factorised directly. Either way the result
+is the exact solution to round-off.
+
+Integrator: Dormand-Prince 5(4) (Hairer, Nørsett & Wanner, DOPRI5) with its 4th-order dense
+output at the requested times and a PI step-size controller, all inside numba. Why this scheme:
+explicit, embedded error estimate, FSAL (6 right-hand sides per step), the standard
+non-stiff method; the undamped model's highest frequencies (~540 rad/s for the paper mesh) and
+the friction slope at stick bound the step through stability, not accuracy, so a higher-order
+method would not take longer steps.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .assembly import (
+    add_state_terms,
+    band_cholesky,
+    band_cholesky_solve,
+    band_matvec_add,
+)
+from .bit import torque_on_bit, weight_on_bit
+
+MAX_FIXED_POINT = 30
+
+# iflags layout
+(F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
+ F_DAMPED, F_MC_ACTIVE) = range(11)
+N_IFLAGS = 11  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+# fpar layout
+P_OMEGA, P_W0, P_KF, P_X0 = range(4)
+N_FPAR = 4
+# mats layout (band storage)
+M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK = range(5)
+# vecs layout
+V_STATIC, V_EXT, V_ZBIT = range(3)
+
+
+@njit(cache=True)
+def _mass_solve(sys, e, f, acc, mass_band_work, chol_work, ws):
+    """Solve (M0 + Mc(e)) acc = f. Returns the number of fixed-point sweeps (−1 = direct)."""
+    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    p = chol.shape[0] - 1
+    n = f.shape[0]
+    for i in range(n):
+        acc[i] = f[i]
+    band_cholesky_solve(chol, p, acc)
+    if iflags[F_INERTIA] == 0:
+        return 0
+    if iflags[F_MC_ACTIVE] == 0:
+        return 0
+    mc = mats[M_WORK]
+    tmp = ws[0]
+    for sweep in range(MAX_FIXED_POINT):
+        for i in range(n):
+            tmp[i] = f[i]
+        band_matvec_add(mc, acc, -1.0, tmp)
+        band_cholesky_solve(chol, p, tmp)
+        diff = 0.0
+        scale = 1e-300
+        for i in range(n):
+            diff = max(diff, abs(tmp[i] - acc[i]))
+            scale = max(scale, abs(tmp[i]))
+            acc[i] = tmp[i]
+        if diff <= 1e-14 * scale:
+            return sweep + 1
+    # direct: factorise M0 + Mc
+    pp = (mats.shape[1] - 1) // 2
+    for r in range(mats.shape[1]):
+        for j in range(n):
+            mass_band_work[r, j] = mats[M_MASS, r, j] + mc[r, j]
+    ok = band_cholesky(mass_band_work, pp, chol_work)
+    for i in range(n):
+        acc[i] = f[i]
+    if ok:
+        band_cholesky_solve(chol_work, pp, acc)
+    else:
+        for i in range(n):
+            acc[i] = np.nan
+    return -1
+
+
+@njit(cache=True)
+def physical_forces(t, e, ed, sys, f, ws, diag):
+    """Right-hand side force f(e, ė, t) of the full model (everything but the mass terms).
+
+    Also fills mats[M_WORK] with Mc(e). diag receives [WOB, TOB, bit speed, hold torque].
+    """
+    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    n = e.shape[0]
+    p = (mats.shape[1] - 1) // 2
+    omega = fpar[P_OMEGA]
+    for i in range(n):
+        f[i] = vecs[V_STATIC, i] + vecs[V_EXT, i]
+    band_matvec_add(mats[M_STIFF], e, -1.0, f)
+    if omega != 0.0:
+        band_matvec_add(mats[M_GYRO], ed, -omega, f)
+    if iflags[F_DAMPED] != 0:
+        band_matvec_add(mats[M_DAMP], ed, -1.0, f)
+    if iflags[F_DENSE_C] != 0:
+        for i in range(n):
+            s = 0.0
+            for j in range(n):
+                s += c_dense[i, j] * ed[j]
+            f[i] -= s
+    mc = mats[M_WORK]
+    if iflags[F_MC_ACTIVE] != 0:
+        mc[:, :] = 0.0
+    iflags[F_MC_ACTIVE] = 0
+    if iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0:
+        if add_state_terms(props, dofmap, p, e, ed, iflags[F_INERTIA] != 0,
+                           iflags[F_AXIAL_BENDING] != 0, mc, f, ws[1, :12], ws[2, :12],
+                           ws[3:15, :12], ws[15, :12]):
+            iflags[F_MC_ACTIVE] = 1
+    bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
+    wob = fpar[P_W0]
+    tob = 0.0
+    hold = 0.0
+    bit_speed = omega + (ed[bphi] if bphi >= 0 else 0.0)
+    if iflags[F_BIT] != 0:
+        phi_abs = omega * t + (e[bphi] if bphi >= 0 else 0.0)
+        wob = weight_on_bit(fpar[P_W0], fpar[P_KF], fpar[P_X0], phi_abs)
+        if bphi >= 0:
+            if iflags[F_KARNOPP] != 0:
+                # torque that keeps the bit's acceleration zero, with the M0 inverse: a_b/z_b
+                tmp = ws[16]
+                for i in range(n):
+                    tmp[i] = f[i]
+                if bu >= 0:
+                    tmp[bu] -= wob
+                band_cholesky_solve(chol, chol.shape[0] - 1, tmp)
+                hold = tmp[bphi] / vecs[V_ZBIT, bphi]
+            tob, _ = torque_on_bit(iflags[F_LAW], law_params, wob, bit_speed, hold)
+            f[bphi] -= tob
+    if bu >= 0:
+        f[bu] -= wob
+    diag[0] = wob
+    diag[1] = tob
+    diag[2] = bit_speed
+    diag[3] = hold
+
+
+@njit(cache=True)
+def rhs(t, y, sys, out, ws, diag):
+    """ẏ for the full (y = [e; ė]) or reduced (y = [Re q; Im q]) model."""
+    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    n = mats.shape[2]
+    e = ws[17]
+    ed = ws[18]
+    f = ws[19]
+    acc = ws[20]
+    mbw = ws[21:21 + mats.shape[1]]
+    cw = ws[21 + mats.shape[1]:21 + mats.shape[1] + chol.shape[0]]
+    if iflags[F_REDUCED] == 0:
+        for i in range(n):
+            e[i] = y[i]
+            ed[i] = y[n + i]
+        physical_forces(t, e, ed, sys, f, ws, diag)
+        _mass_solve(sys, e, f, acc, mbw, cw, ws)
+        for i in range(n):
+            out[i] = ed[i]
+            out[n + i] = acc[i]
+        return
+    k = lam.shape[0]
+    # y_phys = 2 Re(R q):  R rows 0..n-1 are velocities, n..2n-1 displacements
+    for i in range(n):
+        sv = 0.0
+        sd = 0.0
+        for j in range(k):
+            qr, qi = y[j], y[k + j]
+            sv += R[i, j].real * qr - R[i, j].imag * qi
+            sd += R[n + i, j].real * qr - R[n + i, j].imag * qi
+        ed[i] = 2.0 * sv
+        e[i] = 2.0 * sd
+    physical_forces(t, e, ed, sys, f, ws, diag)
+    # q̇ = Λq + L1ᵀ(f − Mc ë), ë = 2 Re(R1 q̇): fixed point (Mc ≪ M0); Mc = 0 without bending
+    mc = mats[M_WORK]
+    base = 21 + mats.shape[1] + chol.shape[0]
+    g = ws[base]
+    prev = ws[base + 1]
+    for i in range(n):
+        g[i] = f[i]
+    for sweep in range(MAX_FIXED_POINT + 1):
+        for j in range(k):
+            ar = lam[j].real * y[j] - lam[j].imag * y[k + j]
+            ai = lam[j].real * y[k + j] + lam[j].imag * y[j]
+            for i in range(n):
+                ar += L1[i, j].real * g[i]
+                ai += L1[i, j].imag * g[i]
+            out[j] = ar
+            out[k + j] = ai
+        if iflags[F_MC_ACTIVE] == 0:
+            break
+        # ë from the current q̇, then g = f − Mc ë
+        for i in range(n):
+            s = 0.0
+            for j in range(k):
+                s += R[i, j].real * out[j] - R[i, j].imag * out[k + j]
+            acc[i] = 2.0 * s
+        diff = 0.0
+        scale = 1e-300
+        for i in range(n):
+            diff = max(diff, abs(prev[i] - acc[i]))
+            scale = max(scale, abs(acc[i]))
+            prev[i] = acc[i]
+        if sweep > 0 and diff <= 1e-14 * scale:
+            break
+        for i in range(n):
+            g[i] = f[i]
+        band_matvec_add(mc, acc, -1.0, g)
+
+
+def workspace(n: int, p: int) -> np.ndarray:
+    """Scratch rows used by rhs. Layout: 0 mass-solve temp; 1-2 local e, ė; 3-14 local 12x12;
+    15 local vector; 16 hold-torque temp; 17-20 e, ė, f, ë; then the band of M0 + Mc (2p+1 rows),
+    its Cholesky factor (p+1 rows), and two rows for the reduced model's fixed point."""
+    return np.zeros((23 + (2 * p + 1) + (p + 1), max(n, 12)))
+
+
+# ------------------------------------------------------------------------------------ DOPRI5
+# Dormand & Prince (1980) coefficients; dense output from Hairer's DOPRI5 (order 4).
+_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+_A = np.zeros((7, 7))
+_A[1, 0] = 1 / 5
+_A[2, :2] = [3 / 40, 9 / 40]
+_A[3, :3] = [44 / 45, -56 / 15, 32 / 9]
+_A[4, :4] = [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729]
+_A[5, :5] = [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656]
+_A[6, :6] = [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]
+_E = np.array([71 / 57600, 0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
+_D = np.array([-12715105075 / 11282082432, 0, 87487479700 / 32700410799, -10690763975 / 1880347072,
+               701980252875 / 199316789632, -1453857185 / 822651844, 69997945 / 29380423])
+
+STATUS_OK, STATUS_MAX_STEPS, STATUS_STEP_UNDERFLOW, STATUS_NONFINITE = 0, 1, 2, 3
+STATUS_TEXT = {
+    STATUS_OK: "ok",
+    STATUS_MAX_STEPS: "stopped: the maximum number of steps was reached",
+    STATUS_STEP_UNDERFLOW: "stopped: the step size fell below round-off (the problem is too stiff "
+                           "for the explicit integrator at this tolerance)",
+    STATUS_NONFINITE: "stopped: the state became non-finite (unstable or diverging response)",
+}
+
+
+@njit(cache=True)
+def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
+    """Integrate from t_out[0] and write y at every t_out into the returned array.
+
+    Returns (Y, stats, status): stats = [steps, rejected, rhs evaluations, last t reached].
+    On failure the rows computed so far are kept; the rest are NaN.
+    """
+    m = y0.shape[0]
+    n_out = t_out.shape[0]
+    Y = np.full((n_out, m), np.nan)
+    K = np.zeros((7, m))
+    ytmp = np.empty(m)
+    ynew = np.empty(m)
+    diag = np.zeros(4)
+    y = y0.copy()
+    t = t_out[0]
+    t_end = t_out[-1]
+    Y[0] = y
+    rhs(t, y, sys, K[0], ws, diag)
+    nfev = 1
+    # initial step (Hairer's heuristic) unless given
+    h = h0
+    if h <= 0.0:
+        d0 = 0.0
+        d1 = 0.0
+        for i in range(m):
+            sc = atol + rtol * abs(y[i])
+            d0 += (y[i] / sc) ** 2
+            d1 += (K[0, i] / sc) ** 2
+        d0 = np.sqrt(d0 / m)
+        d1 = np.sqrt(d1 / m)
+        h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+        h = min(h, max_step, t_end - t)
+    steps = 0
+    rejected = 0
+    err_old = 1e-4
+    k_out = 1
+    status = 0
+    while k_out < n_out:
+        if steps >= max_steps:
+            status = 1
+            break
+        if h < 1e-14 * max(1.0, abs(t)):
+            status = 2
+            break
+        if t + h > t_end:
+            h = t_end - t
+        for s in range(1, 7):
+            for i in range(m):
+                acc = y[i]
+                for r in range(s):
+                    acc += h * _A[s, r] * K[r, i]
+                ytmp[i] = acc
+            rhs(t + _C[s] * h, ytmp, sys, K[s], ws, diag)
+        nfev += 6
+        for i in range(m):
+            ynew[i] = ytmp[i]  # stage 7 is evaluated at y_{n+1} (FSAL)
+        err = 0.0
+        finite = True
+        for i in range(m):
+            ei = 0.0
+            for s in range(7):
+                ei += _E[s] * K[s, i]
+            sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+            err += (h * ei / sc) ** 2
+            if not np.isfinite(ynew[i]):
+                finite = False
+        err = np.sqrt(err / m)
+        if not finite or not np.isfinite(err):
+            if h < 1e-10:
+                status = 3
+                break
+            h *= 0.25
+            rejected += 1
+            continue
+        if err <= 1.0:
+            # accepted: dense output on (t, t+h]
+            t_new = t + h
+            while k_out < n_out and t_out[k_out] <= t_new + 1e-12 * abs(t_new):
+                th = (t_out[k_out] - t) / h
+                th1 = 1.0 - th
+                for i in range(m):
+                    dy = ynew[i] - y[i]
+                    bspl = h * K[0, i] - dy
+                    r4 = 0.0
+                    for s in range(7):
+                        r4 += _D[s] * K[s, i]
+                    r4 *= h
+                    Y[k_out, i] = y[i] + th * (dy + th1 * (bspl + th * (dy - h * K[6, i] - bspl
+                                                                         + th1 * r4)))
+                k_out += 1
+            for i in range(m):
+                y[i] = ynew[i]
+                K[0, i] = K[6, i]
+            t = t_new
+            steps += 1
+            fac = 0.9 * err ** (-0.7 / 5.0) * err_old ** (0.4 / 5.0) if err > 0 else 10.0
+            fac = min(10.0, max(0.2, fac))
+            err_old = max(err, 1e-4)
+            h = min(h * fac, max_step)
+        else:
+            rejected += 1
+            h *= max(0.2, 0.9 * err ** (-0.2))
+    stats = np.array([float(steps), float(rejected), float(nfev), t])
+    return Y, stats, status
+
+
+@njit(cache=True)
+def diagnostics(sys, T, Y, ws):
+    """[WOB, TOB, bit speed, hold torque] at each stored state (full or reduced)."""
+    out = np.full((Y.shape[0], 4), np.nan)
+    tmp = np.empty(Y.shape[1])
+    diag = np.zeros(4)
+    for k in range(Y.shape[0]):
+        if not np.isfinite(Y[k, 0]):
+            break
+        rhs(T[k], Y[k], sys, tmp, ws, diag)
+        out[k] = diag
+    return out

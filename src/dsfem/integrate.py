@@ -1,0 +1,262 @@
+"""Time integration of the full and reduced models: system set-up, fast and reference paths.
+
+    sim = Dynamics(model, DynamicsOptions(...), modes=None)   # full order
+    sim = Dynamics(model, opts, modes=8)                        # 8 complex modes retained
+    resp = sim.run(y0=None, t=np.linspace(0, 20, 2001), method="fast")   # or "scipy"
+
+`method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.dopri5); `method="scipy"`
+is the reference: scipy.integrate.solve_ivp (DOP853 by default) on the same compiled
+right-hand side.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import dynamics as D
+from .assembly import axial_bending_energy_total, band_cholesky, band_cholesky_solve, mass_coupling_band
+from .bit import LAW_KARNOPP, pack_law
+
+
+@dataclass(frozen=True)
+class DynamicsOptions:
+    """Which physics is on. Defaults: everything the paper has (no damping unless configured)."""
+
+    inertia_coupling: bool = True  # torsional-transverse inertia coupling (−2Me, its forces)
+    axial_bending: bool = True  # nonlinear axial-bending coupling
+    bit: bool = True  # WOB fluctuation kf x0 sin(φb) and TOB; off: constant W0, no torque
+    rpm: float | None = None  # table speed; None = the config's top.rpm
+    external_force: np.ndarray | None = field(default=None, compare=False)  # constant, on free DOFs
+
+
+@dataclass
+class ReducedBasis:
+    """k retained complex modes (Im λ > 0), right/left vectors with LᵀAR = I."""
+
+    eigenvalues: np.ndarray  # (k,)
+    right: np.ndarray  # (2n, k), rows [velocities; displacements]
+    left: np.ndarray  # (2n, k)
+    families: list[str]
+    A: np.ndarray = field(repr=False)  # state-space A of REFERENCE §4
+
+    @property
+    def k(self) -> int:
+        return self.eigenvalues.shape[0]
+
+    def project(self, y_phys: np.ndarray) -> np.ndarray:
+        """Modal coordinates q of a physical state y = [ė; e]: q = Lᵀ A y (by LᵀAR = I)."""
+        return self.left.T @ (self.A @ y_phys)
+
+    def to_physical(self, q: np.ndarray) -> np.ndarray:
+        return 2.0 * np.real(self.right @ q)
+
+
+def reduced_basis(model, omega: float, count: int, families=None) -> ReducedBasis:
+    """The `count` lowest modes, optionally only of the given families (e.g. torsional, axial)."""
+    from .modes import FAMILIES, _energy_fractions, complex_modes
+
+    if count < 1:
+        raise ValueError(f"modes = {count}: must be an integer >= 1")
+    cm = complex_modes(model, omega)
+    n = model.n_dof
+    frac = _energy_fractions(model, cm.right[n:])
+    fam = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
+    idx = [i for i, f in enumerate(fam) if families is None or f in families]
+    if count > len(idx):
+        raise ValueError(f"modes = {count}: the model has only {len(idx)} modes"
+                         + (f" of families {', '.join(families)}" if families else ""))
+    idx = np.array(idx[:count])
+    return ReducedBasis(cm.eigenvalues[idx], cm.right[:, idx], cm.left[:, idx],
+                        [fam[i] for i in idx], cm.A)
+
+
+@dataclass
+class Response:
+    t: np.ndarray
+    y: np.ndarray  # physical state [e; ė] per row (reconstructed for reduced models)
+    diagnostics: np.ndarray  # (nt, 4): WOB, TOB, bit speed (absolute), hold torque
+    stats: dict
+    status: int
+    message: str
+    wall_time_s: float
+    n_dof: int
+    reduced_modes: int | None = None
+    q: np.ndarray | None = None  # modal coordinates for reduced models
+
+    @property
+    def ok(self) -> bool:
+        return self.status == 0
+
+    @property
+    def e(self) -> np.ndarray:
+        return self.y[:, : self.n_dof]
+
+    @property
+    def ed(self) -> np.ndarray:
+        return self.y[:, self.n_dof:]
+
+
+class Dynamics:
+    """The equations of motion of a model, ready to integrate."""
+
+    def __init__(self, model, options: DynamicsOptions | None = None, modes: int | None = None,
+                 families=None):
+        self.model = model
+        self.options = options = options or DynamicsOptions()
+        cfg = model.config
+        rpm = cfg.top.rpm if options.rpm is None else float(options.rpm)
+        self.omega = rpm * 2 * np.pi / 60
+        n, p = model.n_dof, model.half_bandwidth
+        mats = np.zeros((5, 2 * p + 1, n))
+        mats[D.M_MASS] = model.mass_band
+        mats[D.M_STIFF] = model.stiffness_band
+        mats[D.M_GYRO] = model.band("gyroscopic")
+        mats[D.M_DAMP] = model.damping_band
+        chol = np.zeros((p + 1, n))
+        if not band_cholesky(model.mass_band, p, chol):
+            raise RuntimeError("the mass matrix is not positive definite")
+        vecs = np.zeros((3, n))
+        grav, pre = model.static_loads
+        vecs[D.V_STATIC] = grav - pre
+        if options.external_force is not None:
+            fe = np.asarray(options.external_force, dtype=float)
+            if fe.shape != (n,) or not np.all(np.isfinite(fe)):
+                raise ValueError(f"external_force: must be {n} finite values (one per free DOF)")
+            vecs[D.V_EXT] = fe
+        bphi, bu = model.bit_torsion_dof, model.bit_axial_dof
+        if bphi >= 0:
+            z = np.zeros(n)
+            z[bphi] = 1.0
+            band_cholesky_solve(chol, p, z)
+            vecs[D.V_ZBIT] = z
+        law_id, law_params = pack_law(cfg.bit.friction.law, cfg.bit.friction.as_dict())
+        iflags = np.zeros(D.N_IFLAGS, dtype=np.int64)
+        iflags[D.F_INERTIA] = int(options.inertia_coupling)
+        iflags[D.F_AXIAL_BENDING] = int(options.axial_bending)
+        iflags[D.F_BIT] = int(options.bit)
+        iflags[D.F_LAW] = law_id
+        iflags[D.F_KARNOPP] = int(law_id == LAW_KARNOPP)
+        iflags[D.F_BIT_U] = bu
+        iflags[D.F_BIT_PHI] = bphi
+        iflags[D.F_DAMPED] = int(np.any(model.damping_band != 0.0))
+        iflags[D.F_MC_ACTIVE] = 1  # forces the first clear of the Mc work band
+        c_dense = np.zeros((0, 0))
+        if cfg.damping.modal_ratio > 0:
+            iflags[D.F_DENSE_C] = 1
+            c_dense = model.damping - model_damping_band_dense(model)
+        fpar = np.zeros(D.N_FPAR)
+        fpar[D.P_OMEGA] = self.omega
+        fpar[D.P_W0] = cfg.bit.wob
+        fpar[D.P_KF] = cfg.bit.formation_stiffness
+        fpar[D.P_X0] = cfg.bit.depth_of_cut
+        self.basis = None
+        lam = np.zeros(0, dtype=np.complex128)
+        R = np.zeros((0, 0), dtype=np.complex128)
+        L1 = np.zeros((0, 0), dtype=np.complex128)
+        if modes is not None:
+            self.basis = reduced_basis(model, self.omega, modes, families)
+            iflags[D.F_REDUCED] = 1
+            lam = self.basis.eigenvalues.astype(np.complex128)
+            R = np.ascontiguousarray(self.basis.right)
+            # Lᵀ[Q; 0] = L1ᵀ Q with L1 the velocity rows of L
+            L1 = np.ascontiguousarray(self.basis.left[:n])
+        self.sys = (model.mesh.props, model.dofmap, mats, chol, vecs, iflags, fpar, law_params,
+                    lam, R, L1, c_dense)
+        self.ws = D.workspace(n, p)
+        self.n = n
+
+    # ------------------------------------------------------------------------------ states
+    @property
+    def reduced(self) -> bool:
+        return self.basis is not None
+
+    @property
+    def state_size(self) -> int:
+        return 2 * self.basis.k if self.reduced else 2 * self.n
+
+    def physical_to_state(self, e: np.ndarray, ed: np.ndarray) -> np.ndarray:
+        if not self.reduced:
+            return np.concatenate([e, ed])
+        q = self.basis.project(np.concatenate([ed, e]))
+        return np.concatenate([q.real, q.imag])
+
+    def state_to_physical(self, Y: np.ndarray) -> np.ndarray:
+        """Rows [e; ė] from integrator states."""
+        if not self.reduced:
+            return Y
+        k = self.basis.k
+        q = Y[:, :k] + 1j * Y[:, k:]
+        yp = 2.0 * np.real(q @ self.basis.right.T)  # rows [ė; e]
+        return np.concatenate([yp[:, self.n:], yp[:, :self.n]], axis=1)
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        out = np.empty_like(y)
+        D.rhs(t, y, self.sys, out, self.ws, np.zeros(4))
+        return out
+
+    # ------------------------------------------------------------------------------ run
+    def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
+            atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
+            scipy_method: str = "DOP853") -> Response:
+        t = np.asarray(t, dtype=float)
+        if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0) or not np.all(np.isfinite(t)):
+            raise ValueError("t: must be at least two increasing, finite output times (s)")
+        for name, val in (("rtol", rtol), ("atol", atol)):
+            if not (np.isfinite(val) and val > 0):
+                raise ValueError(f"{name} = {val}: must be a finite number > 0")
+        zero = np.zeros(self.n)
+        y0 = self.physical_to_state(zero if e0 is None else np.asarray(e0, float),
+                                    zero if ed0 is None else np.asarray(ed0, float))
+        start = time.perf_counter()
+        if method == "fast":
+            Y, stats, status = D.dopri5(self.sys, y0, t, rtol, atol, 0.0,
+                                        float(min(max_step, 1e300)), int(max_steps), self.ws)
+            stats = {"steps": int(stats[0]), "rejected": int(stats[1]), "rhs_evaluations": int(stats[2]),
+                     "t_reached": float(stats[3])}
+            message = D.STATUS_TEXT[int(status)]
+        elif method == "scipy":
+            from scipy.integrate import solve_ivp
+
+            sol = solve_ivp(self.rhs, (t[0], t[-1]), y0, method=scipy_method, t_eval=t, rtol=rtol,
+                            atol=atol, max_step=max_step)
+            Y = np.full((t.size, y0.size), np.nan)
+            Y[: sol.y.shape[1]] = sol.y.T
+            status = 0 if sol.success else 1
+            stats = {"steps": None, "rejected": None, "rhs_evaluations": int(sol.nfev),
+                     "t_reached": float(sol.t[-1]) if sol.t.size else float(t[0])}
+            message = "ok" if sol.success else f"stopped: {sol.message}"
+        else:
+            raise ValueError(f"method = {method!r}: must be 'fast' or 'scipy'")
+        wall = time.perf_counter() - start
+        diag = D.diagnostics(self.sys, t, Y, self.ws)
+        return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
+                        status=int(status), message=message, wall_time_s=wall, n_dof=self.n,
+                        reduced_modes=self.basis.k if self.reduced else None,
+                        q=Y if self.reduced else None)
+
+    # ------------------------------------------------------------------------------ energy
+    def energy(self, e: np.ndarray, ed: np.ndarray) -> float:
+        """T + U about the static state: ½ėᵀ(M0 + Mc(e))ė + ½eᵀKe + U_nl(e) (REFERENCE §3).
+
+        Conserved with Ω = 0, no damping and the bit law off (Jacobi integral; also at constant
+        Ω, where the gyroscopic forces do no work)."""
+        m = self.model
+        kin = 0.5 * ed @ (m.mass @ ed)
+        if self.options.inertia_coupling:
+            from .assembly import band_to_dense
+
+            mc = band_to_dense(mass_coupling_band(m.mesh.props, m.dofmap, m.half_bandwidth, e, m.n_dof))
+            kin += 0.5 * ed @ (mc @ ed)
+        pot = 0.5 * e @ (m.stiffness @ e)
+        if self.options.axial_bending:
+            pot += axial_bending_energy_total(m.mesh.props, m.dofmap, e)
+        return float(kin + pot)
+
+
+def model_damping_band_dense(model) -> np.ndarray:
+    from .assembly import band_to_dense
+
+    return band_to_dense(model.damping_band)

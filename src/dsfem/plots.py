@@ -1,0 +1,225 @@
+"""Figures: mode shapes, Campbell diagram and generic helpers. No physics lives here.
+
+Every function returns the matplotlib Figure; pass ``ax`` to draw into an existing axes instead.
+Figures are drawn with the non-interactive Agg backend and never shown; ``save(fig, path)``
+writes a PNG and closes the figure.
+
+    fig = model.modes(rpm=0).plot(count=6)      # -> plot_mode_shapes
+    save(model.campbell([0, 60, 120]).plot(), "campbell.png")
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["figure_and_axes", "save", "time_series_figure", "plot_mode_shapes", "plot_campbell"]
+
+DPI = 120
+FAMILY_COLOR = {"axial": "tab:blue", "lateral": "tab:orange", "torsional": "tab:green"}
+FAMILY_LINESTYLE = {"axial": "--", "lateral": "-", "torsional": ":"}
+WHIRL_LINESTYLE = {"forward": "-", "backward": "--", None: "-"}
+WHIRL_MARKER = {"forward": "^", "backward": "v", None: "o"}
+#: displacement component plotted for each family (lateral: see _lateral_deflection)
+FAMILY_COMPONENT = {"axial": "u", "lateral": "v", "torsional": "phi"}
+COMPONENT_LABEL = {"u": "u", "v": "v", "phi": "φ"}
+
+
+def _pyplot():
+    """pyplot on the Agg backend. An already imported pyplot keeps its backend: switching would
+    close the figures of an interactive session, and nothing here calls show() anyway."""
+    import matplotlib
+
+    if "matplotlib.pyplot" not in sys.modules:
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def figure_and_axes(ax=None, figsize: tuple[float, float] = (7.0, 5.0)):
+    """(fig, ax): a new constrained-layout figure with one axes, or ``ax`` and its figure."""
+    if ax is not None:
+        return ax.figure, ax
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=figsize, layout="constrained")
+    return fig, ax
+
+
+def save(fig, path: str | Path) -> Path:
+    """Write ``fig`` as a PNG at 120 dpi and close it. Returns the path."""
+    path = Path(path)
+    try:
+        fig.savefig(path, dpi=DPI, format="png")
+    finally:
+        _pyplot().close(fig)
+    return path
+
+
+def time_series_figure(t, series: Mapping[str, np.ndarray], ylabel: str, title: str, *,
+                       xlabel: str = "time (s)", ax=None):
+    """One line per entry of ``series`` (label -> values sampled at ``t``) against time."""
+    fig, ax = figure_and_axes(ax)
+    t = np.asarray(t, dtype=float)
+    for label, values in series.items():
+        values = np.asarray(values)
+        if values.shape != t.shape:
+            raise ValueError(f"series {label!r}: shape {values.shape} does not match t {t.shape}")
+        ax.plot(t, values, label=label, linewidth=1.0)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    if series:
+        ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+# ----------------------------------------------------------------------------- mode shapes
+
+
+def _real_shape(x: np.ndarray) -> np.ndarray:
+    """A real picture of a (possibly complex) shape: rotate so the largest entry is real."""
+    if not np.iscomplexobj(x):
+        return x
+    k = int(np.argmax(np.abs(x)))
+    if x[k] == 0:
+        return np.zeros(x.shape)
+    return np.real(x * np.exp(-1j * np.angle(x[k])))
+
+
+def _lateral_deflection(v: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Lateral deflection per node.
+
+    Complex shapes (Ω > 0): the orbit size sqrt(|v̂|² + |ŵ|²). The literal |v̂ + i ŵ| of the
+    complex amplitudes is only the forward-whirl part and vanishes for a backward circular orbit.
+    Real shapes (Ω = 0): v, or, when a degenerate pair came out of the solver rotated, the
+    deflection along the principal direction of the (v, w) plane (which is v when w = 0).
+    """
+    if np.iscomplexobj(v) or np.iscomplexobj(w):
+        return np.sqrt(np.abs(v) ** 2 + np.abs(w) ** 2)
+    angle = 0.5 * np.arctan2(2.0 * np.dot(v, w), np.dot(v, v) - np.dot(w, w))
+    return v * np.cos(angle) + w * np.sin(angle)
+
+
+def _nodal(model, shape: np.ndarray, name: str) -> np.ndarray:
+    """Coordinate ``name`` of a free-DOF vector at every node, zero where it is fixed."""
+    out = np.zeros(model.n_nodes, dtype=shape.dtype)
+    pick = model.dof_names == name
+    out[model.dof_node[pick] - 1] = shape[pick]
+    return out
+
+
+def _unit_max(x: np.ndarray) -> np.ndarray:
+    """Scale to max |x| = 1 with the largest entry positive."""
+    k = int(np.argmax(np.abs(x)))
+    return x / x[k] if x[k] != 0 else x
+
+
+def mode_component(result, index: int) -> tuple[str, np.ndarray]:
+    """(component name, nodal values normalised to unit max) of mode ``index`` (0-based)."""
+    model = result.model
+    family = result.families[index]
+    shape = result.shapes[:, index]
+    if family == "lateral":
+        values = _lateral_deflection(_nodal(model, shape, "v"), _nodal(model, shape, "w"))
+        name = "|v, w|" if np.iscomplexobj(shape) else "v"
+    else:
+        name = FAMILY_COMPONENT[family]
+        values = _real_shape(_nodal(model, shape, name))
+        name = COMPONENT_LABEL[name]
+    return name, _unit_max(values)
+
+
+def _mode_label(k: int, frequency: float, family: str, whirl: str | None) -> str:
+    kind = f"{family}, {whirl}" if whirl else family
+    return f"mode {k}: {frequency:#.4g} Hz ({kind})"
+
+
+def plot_mode_shapes(result, count: int = 6, ax=None):
+    """Dominant displacement (axial u, lateral v, torsional φ) of the first ``count`` modes of a
+    ModalResult against depth, each normalised to unit maximum."""
+    if result.model is None:
+        raise ValueError("plot_mode_shapes: the ModalResult has no model (needed for the mesh)")
+    count = min(int(count), len(result.frequencies_hz))
+    if count < 1:
+        raise ValueError(f"count = {count}: must be an integer >= 1")
+    depth = np.asarray(result.model.mesh.node_x)
+    fig, ax = figure_and_axes(ax, figsize=(6.0, 7.0))
+    components = []
+    for i in range(count):
+        name, values = mode_component(result, i)
+        components.append(name)
+        family = result.families[i]
+        ax.plot(values, depth, FAMILY_LINESTYLE.get(family, "-"), linewidth=1.2,
+                label=_mode_label(i + 1, result.frequencies_hz[i], family, result.whirl[i]))
+    ax.axvline(0.0, color="0.6", linewidth=0.6)
+    ax.set_ylim(depth.max(), depth.min())  # depth increases downward
+    ax.set_xlabel(f"normalised displacement ({', '.join(dict.fromkeys(components))})")
+    ax.set_ylabel("depth below rotary table (m)")
+    ax.set_title(f"Mode shapes at {result.rpm:g} rpm")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+# ----------------------------------------------------------------------------- Campbell
+
+
+def _runs(labels: list) -> list[tuple[int, int]]:
+    """[start, stop) index ranges over which ``labels`` stays the same."""
+    runs, start = [], 0
+    for i in range(1, len(labels) + 1):
+        if i == len(labels) or labels[i] != labels[start]:
+            runs.append((start, i))
+            start = i
+    return runs
+
+
+def _category_label(family: str, whirl: str | None) -> str:
+    return f"{family}, {whirl} whirl" if whirl else family
+
+
+def plot_campbell(result, ax=None):
+    """Campbell diagram of a CampbellResult: mode frequencies (Hz) against rotary speed (rpm),
+    coloured by family, forward/backward whirl by line style and marker, and the excitation
+    orders f = order · rpm / 60 as grey lines."""
+    rpm = np.asarray(result.rpm, dtype=float)
+    freqs = np.asarray(result.frequencies_hz, dtype=float)
+    fig, ax = figure_and_axes(ax)
+    seen = set()
+    # Modes are numbered by frequency at each speed, so mode j can change label where branches
+    # cross (or where whirl appears for Ω > 0): each run of constant (family, whirl) is drawn in
+    # its own style, its line starting at the previous point so the branch stays connected.
+    for j in range(freqs.shape[1]):
+        labels = [(result.families[i][j], result.whirl[i][j]) for i in range(len(rpm))]
+        for start, stop in _runs(labels):
+            family, whirl = labels[start]
+            first = max(start - 1, 0)
+            category = (family, whirl)
+            ax.plot(rpm[first:stop], freqs[first:stop, j],
+                    color=FAMILY_COLOR.get(family, "black"),
+                    linestyle=WHIRL_LINESTYLE.get(whirl, "-"), marker=WHIRL_MARKER.get(whirl, "o"),
+                    markevery=slice(start - first, None), markersize=3.5, linewidth=1.2,
+                    label=None if category in seen else _category_label(family, whirl))
+            seen.add(category)
+    low, high = float(rpm.min()), float(rpm.max())
+    if high == low:
+        low, high = 0.0, max(high, 1.0) * 1.1
+    speeds = np.array([low, high])
+    greys = ("0.25", "0.45", "0.6", "0.7")
+    for k, order in enumerate(result.orders):
+        ax.plot(speeds, order * speeds / 60.0, color=greys[k % len(greys)], linestyle="-.",
+                linewidth=1.0, label=f"{order:g}×")
+    top = float(np.nanmax(freqs)) if freqs.size else 1.0
+    ax.set_xlim(low, high)
+    ax.set_ylim(0.0, 1.08 * top if top > 0 else 1.0)  # orders above the modes are clipped
+    ax.set_xlabel("rotary speed (rpm)")
+    ax.set_ylabel("frequency (Hz)")
+    ax.set_title("Campbell diagram")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    return fig
