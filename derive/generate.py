@@ -51,7 +51,8 @@ class _Printer(PythonCodePrinter):
         base, exp = expr.as_base_exp()
         if exp.is_Integer and 0 < exp <= 4:
             b = self.parenthesize(base, 100)
-            return "*".join([b] * int(exp))
+            # parenthesised: the Mul printer puts powers in denominators after a bare "/"
+            return "(" + "*".join([b] * int(exp)) + ")" if exp > 1 else b
         if exp.is_Integer and -4 <= exp < 0:
             b = self.parenthesize(base, 100)
             return "(1.0/(" + "*".join([b] * int(-exp)) + "))"

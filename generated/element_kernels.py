@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 0402fcfa86363de5ed0b4fc0c122bb72813b602c8be3e5399f8b3b34822ba740
+# inputs sha256: c3a2b11e6322652e6aa9b7cf00fbade2832fec5688a4ec834592e51713da7946
 # sympy 1.14.0; 120 operations in 9 kernels
 """Constant element matrices and load vectors of the rotating 3D drill-string element.
 
@@ -29,13 +29,13 @@ def mass_translational(props, out):
     t1 = l*t0
     t2 = (0.3333333333333333)*t1
     t3 = (0.37142857142857144)*t1
-    t4 = l*l*t0
+    t4 = (l*l)*t0
     t5 = (0.05238095238095238)*t4
     t6 = (0.12857142857142856)*t1
     t7 = (0.030952380952380953)*t4
     t8 = -t7
     t9 = -t5
-    t10 = l*l*l*t0
+    t10 = (l*l*l)*t0
     t11 = (0.009523809523809525)*t10
     t12 = -0.007142857142857143*t10
     out[0, 0] = t2
@@ -487,8 +487,8 @@ def stiffness_elastic(props, out):
     t1 = E*t0
     t2 = A*t1
     t3 = E*I
-    t4 = 12.0*t3/l*l*l
-    t5 = 6.0*t3/l*l
+    t4 = 12.0*t3/(l*l*l)
+    t5 = 6.0*t3/(l*l)
     t6 = -t4
     t7 = -t5
     t8 = I*t1
@@ -690,13 +690,13 @@ def damping_viscous(props, out):
     t1 = (0.3333333333333333)*t0
     t2 = c_lateral*l
     t3 = (0.37142857142857144)*t2
-    t4 = c_lateral*l*l
+    t4 = c_lateral*(l*l)
     t5 = (0.05238095238095238)*t4
     t6 = (0.12857142857142856)*t2
     t7 = (0.030952380952380953)*t4
     t8 = -t7
     t9 = -t5
-    t10 = c_lateral*l*l*l
+    t10 = c_lateral*(l*l*l)
     t11 = (0.009523809523809525)*t10
     t12 = -0.007142857142857143*t10
     t13 = c_torsional*l

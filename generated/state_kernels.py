@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 0402fcfa86363de5ed0b4fc0c122bb72813b602c8be3e5399f8b3b34822ba740
+# inputs sha256: c3a2b11e6322652e6aa9b7cf00fbade2832fec5688a4ec834592e51713da7946
 # sympy 1.14.0; 2502 operations in 5 kernels
 """State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.
 
@@ -211,24 +211,24 @@ def axial_bending_energy(props, e, out):
     t3 = e_u1*t2
     t4 = e_u2*t2
     t5 = e_theta_z1*e_theta_z2
-    t6 = e_theta_y1*e_theta_y1
+    t6 = (e_theta_y1*e_theta_y1)
     t7 = (0.06666666666666667)*t1
     t8 = e_u1*t7
     t9 = e_u2*t7
-    t10 = e_theta_y1*e_theta_y1*e_theta_y1
+    t10 = (e_theta_y1*e_theta_y1*e_theta_y1)
     t11 = (0.0035714285714285713)*t1
     t12 = e_w1*t11
     t13 = e_w2*t11
     t14 = l*t1
     t15 = (0.007142857142857143)*t14
-    t16 = e_theta_y2*e_theta_y2
-    t17 = e_theta_y2*e_theta_y2*e_theta_y2
-    t18 = e_theta_z1*e_theta_z1
-    t19 = e_theta_z1*e_theta_z1*e_theta_z1
+    t16 = (e_theta_y2*e_theta_y2)
+    t17 = (e_theta_y2*e_theta_y2*e_theta_y2)
+    t18 = (e_theta_z1*e_theta_z1)
+    t19 = (e_theta_z1*e_theta_z1*e_theta_z1)
     t20 = e_v1*t11
     t21 = e_v2*t11
-    t22 = e_theta_z2*e_theta_z2
-    t23 = e_theta_z2*e_theta_z2*e_theta_z2
+    t22 = (e_theta_z2*e_theta_z2)
+    t23 = (e_theta_z2*e_theta_z2*e_theta_z2)
     t24 = (0.007142857142857143)*t1
     t25 = t0*t24
     t26 = e_v1*t25
@@ -255,7 +255,7 @@ def axial_bending_energy(props, e, out):
     t47 = e_v1*t34
     t48 = e_v2*t34
     t49 = e_theta_z2*t18
-    t50 = t1/l*l*l
+    t50 = t1/(l*l*l)
     t51 = (0.2571428571428571)*t50
     t52 = t18*t36
     t53 = t1/l
@@ -266,28 +266,28 @@ def axial_bending_energy(props, e, out):
     t58 = e_v1*t55
     t59 = e_v1*t56
     t60 = e_v1*e_v2
-    t61 = t1/l*l
+    t61 = t1/(l*l)
     t62 = (1.2)*t61
     t63 = e_u1*t62
     t64 = e_w1*e_w2
     t65 = e_u2*t62
-    t66 = e_w1*e_w1*e_w1
+    t66 = (e_w1*e_w1*e_w1)
     t67 = (0.12857142857142856)*t61
     t68 = t66*t67
-    t69 = e_w2*e_w2*e_w2
+    t69 = (e_w2*e_w2*e_w2)
     t70 = t67*t69
     t71 = (0.014285714285714285)*t14
     t72 = (0.0011904761904761906)*t14
-    t73 = e_v1*e_v1*e_v1
+    t73 = (e_v1*e_v1*e_v1)
     t74 = t67*t73
-    t75 = e_v2*e_v2*e_v2
+    t75 = (e_v2*e_v2*e_v2)
     t76 = t67*t75
-    t77 = e_v1*e_v1
+    t77 = (e_v1*e_v1)
     t78 = (0.6)*t61
     t79 = e_u1*t78
-    t80 = e_v2*e_v2
-    t81 = e_w1*e_w1
-    t82 = e_w2*e_w2
+    t80 = (e_v2*e_v2)
+    t81 = (e_w1*e_w1)
+    t82 = (e_w2*e_w2)
     t83 = e_u2*t78
     t84 = (1.0285714285714285)*t50
     t85 = e_v1*t84
@@ -338,7 +338,7 @@ def axial_bending_energy(props, e, out):
     t130 = (0.5142857142857142)*t50
     t131 = t130*t77
     t132 = t130*t80
-    out[0] = e_theta_y1*e_theta_y1*e_theta_y1*e_theta_y1*t15 - e_theta_y1*t17*t36 - e_theta_y1*t68 + e_theta_y1*t70 + e_theta_y2*e_theta_y2*e_theta_y2*e_theta_y2*t15 - e_theta_y2*t10*t36 - e_theta_y2*t68 + e_theta_y2*t70 + e_theta_z1*e_theta_z1*e_theta_z1*e_theta_z1*t15 - e_theta_z1*t23*t36 + e_theta_z1*t26 - e_theta_z1*t58 + e_theta_z1*t59 + e_theta_z1*t74 - e_theta_z1*t76 + e_theta_z2*e_theta_z2*e_theta_z2*e_theta_z2*t15 - e_theta_z2*t19*t36 + e_theta_z2*t26 - e_theta_z2*t58 + e_theta_z2*t59 + e_theta_z2*t74 - e_theta_z2*t76 + e_v1*e_v1*e_v1*e_v1*t51 + e_v2*e_v2*e_v2*e_v2*t51 - e_v2*t73*t84 + e_w1*e_w1*e_w1*e_w1*t51 + e_w2*e_w2*e_w2*e_w2*t51 - e_w2*t66*t84 + (0.004761904761904762)*t0*t14*t5 - t0*t22*t36 + t0*t3 - t0*t4 - t0*t52 + t10*t12 - t10*t13 - t100*t29 - t100*t32 + t101*t31 + t101*t33 - t103*t16 - t103*t6 - t105*t16 - t105*t6 - t106*t77 - t106*t80 + t107*t77 + t107*t80 + t108*t87 + t108*t93 + t110*t81 + t110*t82 - t111*t27 - t111*t28 - t112*t81 - t112*t82 - t113*t18 - t113*t22 - t114*t18 - t114*t22 + t115*t81 + t115*t82 - t116*t81 - t116*t82 - t117*t81 - t117*t82 - t118*t77 - t118*t80 + t12*t17 + t120*t77 + t120*t80 + t122*t81 + t122*t82 + t123*t77 + t123*t80 + t124*t81 + t124*t82 + t125*t77 + t125*t80 + t126*t81 + t126*t82 + t127*t77 + t127*t80 + t128*t81 + t128*t82 + t129*t77*t80 + t129*t81*t82 - t13*t17 + t131*t81 + t131*t82 + t132*t81 + t132*t82 + t16*t18*t72 + t16*t22*t71 - t16*t36*t5 + t16*t40 - t16*t41 - t16*t42 + t16*t43 + t16*t57 - t16*t8 + t16*t9 + t18*t37 - t18*t38 - t18*t44 + t18*t45 + t18*t6*t71 - t18*t8 + t18*t9 - t19*t20 + t19*t21 - t20*t23 + t21*t23 - t22*t37 + t22*t38 + t22*t44 - t22*t45 + t22*t52 + t22*t6*t72 - t22*t8 + t22*t9 - t25*t27 - t25*t28 + t27*t55 - t27*t56 + t27*t96 + t28*t55 - t28*t56 + t28*t96 - t29*t30 - t29*t35 + t29*t55 - t29*t56 - t29*t89 + t29*t90 + t29*t92 + t3*t5 + t30*t31 - t30*t32 + t30*t33 + t31*t35 - t31*t55 + t31*t56 + t31*t89 - t31*t90 - t31*t92 - t32*t39 + t32*t55 - t32*t56 + t32*t92 - t32*t94 + t32*t95 + t33*t39 - t33*t55 + t33*t56 - t33*t92 + t33*t94 - t33*t95 - t4*t5 - t40*t6 + t41*t6 + t42*t6 - t43*t6 + t46*t47 - t46*t48 + t47*t49 - t48*t49 - t5*t57 + (2.057142857142857)*t50*t60*t64 - t6*t8 + t6*t9 + t60*t63 - t60*t65 + t63*t64 - t64*t65 - t69*t86 - t75*t85 - t77*t79 + t77*t83 - t77*t97 + t77*t98 - t79*t80 - t79*t81 - t79*t82 + t80*t83 - t80*t97 + t80*t98 + t81*t83 + t82*t83 - t87*t96 - t93*t96
+    out[0] = (e_theta_y1*e_theta_y1*e_theta_y1*e_theta_y1)*t15 - e_theta_y1*t17*t36 - e_theta_y1*t68 + e_theta_y1*t70 + (e_theta_y2*e_theta_y2*e_theta_y2*e_theta_y2)*t15 - e_theta_y2*t10*t36 - e_theta_y2*t68 + e_theta_y2*t70 + (e_theta_z1*e_theta_z1*e_theta_z1*e_theta_z1)*t15 - e_theta_z1*t23*t36 + e_theta_z1*t26 - e_theta_z1*t58 + e_theta_z1*t59 + e_theta_z1*t74 - e_theta_z1*t76 + (e_theta_z2*e_theta_z2*e_theta_z2*e_theta_z2)*t15 - e_theta_z2*t19*t36 + e_theta_z2*t26 - e_theta_z2*t58 + e_theta_z2*t59 + e_theta_z2*t74 - e_theta_z2*t76 + (e_v1*e_v1*e_v1*e_v1)*t51 + (e_v2*e_v2*e_v2*e_v2)*t51 - e_v2*t73*t84 + (e_w1*e_w1*e_w1*e_w1)*t51 + (e_w2*e_w2*e_w2*e_w2)*t51 - e_w2*t66*t84 + (0.004761904761904762)*t0*t14*t5 - t0*t22*t36 + t0*t3 - t0*t4 - t0*t52 + t10*t12 - t10*t13 - t100*t29 - t100*t32 + t101*t31 + t101*t33 - t103*t16 - t103*t6 - t105*t16 - t105*t6 - t106*t77 - t106*t80 + t107*t77 + t107*t80 + t108*t87 + t108*t93 + t110*t81 + t110*t82 - t111*t27 - t111*t28 - t112*t81 - t112*t82 - t113*t18 - t113*t22 - t114*t18 - t114*t22 + t115*t81 + t115*t82 - t116*t81 - t116*t82 - t117*t81 - t117*t82 - t118*t77 - t118*t80 + t12*t17 + t120*t77 + t120*t80 + t122*t81 + t122*t82 + t123*t77 + t123*t80 + t124*t81 + t124*t82 + t125*t77 + t125*t80 + t126*t81 + t126*t82 + t127*t77 + t127*t80 + t128*t81 + t128*t82 + t129*t77*t80 + t129*t81*t82 - t13*t17 + t131*t81 + t131*t82 + t132*t81 + t132*t82 + t16*t18*t72 + t16*t22*t71 - t16*t36*t5 + t16*t40 - t16*t41 - t16*t42 + t16*t43 + t16*t57 - t16*t8 + t16*t9 + t18*t37 - t18*t38 - t18*t44 + t18*t45 + t18*t6*t71 - t18*t8 + t18*t9 - t19*t20 + t19*t21 - t20*t23 + t21*t23 - t22*t37 + t22*t38 + t22*t44 - t22*t45 + t22*t52 + t22*t6*t72 - t22*t8 + t22*t9 - t25*t27 - t25*t28 + t27*t55 - t27*t56 + t27*t96 + t28*t55 - t28*t56 + t28*t96 - t29*t30 - t29*t35 + t29*t55 - t29*t56 - t29*t89 + t29*t90 + t29*t92 + t3*t5 + t30*t31 - t30*t32 + t30*t33 + t31*t35 - t31*t55 + t31*t56 + t31*t89 - t31*t90 - t31*t92 - t32*t39 + t32*t55 - t32*t56 + t32*t92 - t32*t94 + t32*t95 + t33*t39 - t33*t55 + t33*t56 - t33*t92 + t33*t94 - t33*t95 - t4*t5 - t40*t6 + t41*t6 + t42*t6 - t43*t6 + t46*t47 - t46*t48 + t47*t49 - t48*t49 - t5*t57 + (2.057142857142857)*t50*t60*t64 - t6*t8 + t6*t9 + t60*t63 - t60*t65 + t63*t64 - t64*t65 - t69*t86 - t75*t85 - t77*t79 + t77*t83 - t77*t97 + t77*t98 - t79*t80 - t79*t81 - t79*t82 + t80*t83 - t80*t97 + t80*t98 + t81*t83 + t82*t83 - t87*t96 - t93*t96
 
 
 @njit(cache=True)
@@ -360,12 +360,12 @@ def axial_bending_force(props, e, out):
     e_w1 = e[2]
     e_w2 = e[8]
     l = props[0]
-    t0 = e_theta_y1*e_theta_y1
+    t0 = (e_theta_y1*e_theta_y1)
     t1 = A*E
     t2 = (0.06666666666666667)*t1
-    t3 = e_theta_y2*e_theta_y2
-    t4 = e_theta_z1*e_theta_z1
-    t5 = e_theta_z2*e_theta_z2
+    t3 = (e_theta_y2*e_theta_y2)
+    t4 = (e_theta_z1*e_theta_z1)
+    t5 = (e_theta_z2*e_theta_z2)
     t6 = (1.0/(l))
     t7 = e_theta_y1*e_w2
     t8 = t1*t6
@@ -373,17 +373,17 @@ def axial_bending_force(props, e, out):
     t10 = e_theta_y2*t9
     t11 = e_v1*t9
     t12 = (1.0/(l*l))
-    t13 = e_v1*e_v1
+    t13 = (e_v1*e_v1)
     t14 = t1*t12
     t15 = (0.6)*t14
-    t16 = e_v2*e_v2
-    t17 = e_w1*e_w1
-    t18 = e_w2*e_w2
+    t16 = (e_v2*e_v2)
+    t17 = (e_w1*e_w1)
+    t18 = (e_w2*e_w2)
     t19 = -0.03333333333333333*A*E*e_theta_y1*e_theta_y2 - 0.1*A*E*e_theta_y1*e_w1*t6 - 0.1*A*E*e_theta_y2*e_w1*t6 - 0.03333333333333333*A*E*e_theta_z1*e_theta_z2 - 0.1*A*E*e_theta_z1*e_v2*t6 - 0.1*A*E*e_theta_z2*e_v2*t6 - 1.2*A*E*e_v1*e_v2*t12 - 1.2*A*E*e_w1*e_w2*t12 + e_theta_z1*t11 + e_theta_z2*t11 + e_w2*t10 + t0*t2 + t13*t15 + t15*t16 + t15*t17 + t15*t18 + t2*t3 + t2*t4 + t2*t5 + t7*t9
-    t20 = e_theta_z1*e_theta_z1*e_theta_z1
+    t20 = (e_theta_z1*e_theta_z1*e_theta_z1)
     t21 = (0.0035714285714285713)*t1
     t22 = t20*t21
-    t23 = e_theta_z2*e_theta_z2*e_theta_z2
+    t23 = (e_theta_z2*e_theta_z2*e_theta_z2)
     t24 = t21*t23
     t25 = e_theta_y2*t1
     t26 = (0.007142857142857143)*e_theta_y1
@@ -406,11 +406,11 @@ def axial_bending_force(props, e, out):
     t43 = (1.2)*t14
     t44 = e_u1*t43
     t45 = e_u2*t43
-    t46 = e_v1*e_v1*e_v1
+    t46 = (e_v1*e_v1*e_v1)
     t47 = (1.0/(l*l*l))
     t48 = t1*t47
     t49 = (1.0285714285714285)*t48
-    t50 = e_v2*e_v2*e_v2
+    t50 = (e_v2*e_v2*e_v2)
     t51 = e_w1*t8
     t52 = (0.08571428571428572)*t51
     t53 = e_theta_y1*e_theta_z1
@@ -453,8 +453,8 @@ def axial_bending_force(props, e, out):
     t90 = e_v2*t13
     t91 = e_v2*t49
     t92 = -e_theta_y2*t57*t63 + e_theta_y2*t65 + e_theta_z1*t41 + e_theta_z1*t81 + e_theta_z2*t81 - e_u1*t42 + e_u2*t42 + e_v1*t16*t88 - e_v1*t44 + e_v1*t45 + e_v2*t44 - e_v2*t45 + t0*t76 - t0*t78 + t17*t83 + t17*t87 + t17*t89 - t17*t91 + t18*t83 + t18*t87 + t18*t89 - t18*t91 - t22 - t24 + t25*t27 + t26*t28 + t3*t76 - t3*t78 - t30 + t32 + t33 - t34 + t37 + t39 + t4*t84 - t4*t85 - t40*t9 + t46*t49 - t49*t50 + t5*t84 - t5*t85 - t52*t53 - t52*t60 + t54*t55 - t56*t58 + t56*t59 + t58*t64 + t58*t7 - t59*t64 - t59*t7 + t61*t62 - t63*t73 - t66*t68 - t66*t70 - t68*t71 - t70*t71 + t73*t74 + t79*t80 + t79*t86 - t88*t90
-    t93 = e_theta_y1*e_theta_y1*e_theta_y1
-    t94 = e_theta_y2*e_theta_y2*e_theta_y2
+    t93 = (e_theta_y1*e_theta_y1*e_theta_y1)
+    t94 = (e_theta_y2*e_theta_y2*e_theta_y2)
     t95 = t1*t27
     t96 = (0.007142857142857143)*e_theta_z1
     t97 = t3*t35
@@ -465,8 +465,8 @@ def axial_bending_force(props, e, out):
     t102 = e_theta_y2*t101
     t103 = e_theta_y2*t21
     t104 = t103*t4
-    t105 = e_w1*e_w1*e_w1
-    t106 = e_w2*e_w2*e_w2
+    t105 = (e_w1*e_w1*e_w1)
+    t106 = (e_w2*e_w2*e_w2)
     t107 = e_theta_z1*e_v1
     t108 = e_theta_z1*e_v2
     t109 = e_w1*t67
@@ -618,21 +618,21 @@ def axial_bending_tangent(props, e, out):
     t20 = (0.03333333333333333)*t2
     t21 = e_theta_y1*t20 - e_theta_y2*t12 + t13 - t14
     t22 = e_theta_z1*t20 - e_theta_z2*t12 - t16 + t17
-    t23 = e_theta_y1*e_theta_y1
+    t23 = (e_theta_y1*e_theta_y1)
     t24 = t0*t2
     t25 = (0.04285714285714286)*t24
-    t26 = e_theta_y2*e_theta_y2
-    t27 = e_theta_z1*e_theta_z1
+    t26 = (e_theta_y2*e_theta_y2)
+    t27 = (e_theta_z1*e_theta_z1)
     t28 = (0.12857142857142856)*t24
-    t29 = e_theta_z2*e_theta_z2
-    t30 = e_w1*e_w1
+    t29 = (e_theta_z2*e_theta_z2)
+    t30 = (e_w1*e_w1)
     t31 = (1.0/(l*l*l))
     t32 = t2*t31
     t33 = (1.0285714285714285)*t32
-    t34 = e_w2*e_w2
-    t35 = e_v1*e_v1
+    t34 = (e_w2*e_w2)
+    t35 = (e_v1*e_v1)
     t36 = (3.085714285714286)*t32
-    t37 = e_v2*e_v2
+    t37 = (e_v2*e_v2)
     t38 = t31*t5
     t39 = e_v2*t38
     t40 = (2.057142857142857)*e_w2

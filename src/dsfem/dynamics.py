@@ -99,7 +99,8 @@ def _mass_solve(sys, e, f, acc, mass_band_work, chol_work, ws):
 
 @njit(cache=True)
 def physical_forces(t, e, ed, sys, f, ws, diag):
-    """Right-hand side force f(e, ė, t) of the full model (everything but the mass terms).
+    """Right-hand side force f(e, ė, t) of the full model (everything but the mass terms);
+    for the reduced model only the part not already in Λ (no K e, ΩG ė, C ė).
 
     Also fills mats[M_WORK] with Mc(e). diag receives [WOB, TOB, bit speed, hold torque].
     """
@@ -109,12 +110,15 @@ def physical_forces(t, e, ed, sys, f, ws, diag):
     omega = fpar[P_OMEGA]
     for i in range(n):
         f[i] = vecs[V_STATIC, i] + vecs[V_EXT, i]
-    band_matvec_add(mats[M_STIFF], e, -1.0, f)
-    if omega != 0.0:
+    # the reduced model carries K, ΩG and C in its eigenvalues Λ: only the rest is projected
+    linear = iflags[F_REDUCED] == 0
+    if linear:
+        band_matvec_add(mats[M_STIFF], e, -1.0, f)
+    if linear and omega != 0.0:
         band_matvec_add(mats[M_GYRO], ed, -omega, f)
-    if iflags[F_DAMPED] != 0:
+    if linear and iflags[F_DAMPED] != 0:
         band_matvec_add(mats[M_DAMP], ed, -1.0, f)
-    if iflags[F_DENSE_C] != 0:
+    if linear and iflags[F_DENSE_C] != 0:
         for i in range(n):
             s = 0.0
             for j in range(n):
@@ -143,6 +147,10 @@ def physical_forces(t, e, ed, sys, f, ws, diag):
                 tmp = ws[16]
                 for i in range(n):
                     tmp[i] = f[i]
+                if not linear:  # the reduced model's f lacks the linear forces
+                    band_matvec_add(mats[M_STIFF], e, -1.0, tmp)
+                    band_matvec_add(mats[M_GYRO], ed, -omega, tmp)
+                    band_matvec_add(mats[M_DAMP], ed, -1.0, tmp)
                 if bu >= 0:
                     tmp[bu] -= wob
                 band_cholesky_solve(chol, chol.shape[0] - 1, tmp)
@@ -262,7 +270,8 @@ STATUS_TEXT = {
 def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
     """Integrate from t_out[0] and write y at every t_out into the returned array.
 
-    Returns (Y, stats, status): stats = [steps, rejected, rhs evaluations, last t reached].
+    Returns (Y, stats, status): stats = [steps, rejected, rhs evaluations, last t reached,
+    last step size] (pass the last step size back as h0 to continue a run in chunks).
     On failure the rows computed so far are kept; the rest are NaN.
     """
     m = y0.shape[0]
@@ -361,7 +370,7 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
         else:
             rejected += 1
             h *= max(0.2, 0.9 * err ** (-0.2))
-    stats = np.array([float(steps), float(rejected), float(nfev), t])
+    stats = np.array([float(steps), float(rejected), float(nfev), t, h])
     return Y, stats, status
 
 

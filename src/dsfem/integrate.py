@@ -200,7 +200,12 @@ class Dynamics:
     # ------------------------------------------------------------------------------ run
     def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
             atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
-            scipy_method: str = "DOP853") -> Response:
+            scipy_method: str = "DOP853", progress=None) -> Response:
+        """Integrate over the output times `t` (s) from the static state plus (e0, ė0).
+
+        progress: None, or a callable(t_reached, t_end) called between chunks of the compiled
+        run (the run is split into about 50 chunks then; the step size carries over).
+        """
         t = np.asarray(t, dtype=float)
         if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0) or not np.all(np.isfinite(t)):
             raise ValueError("t: must be at least two increasing, finite output times (s)")
@@ -212,10 +217,7 @@ class Dynamics:
                                     zero if ed0 is None else np.asarray(ed0, float))
         start = time.perf_counter()
         if method == "fast":
-            Y, stats, status = D.dopri5(self.sys, y0, t, rtol, atol, 0.0,
-                                        float(min(max_step, 1e300)), int(max_steps), self.ws)
-            stats = {"steps": int(stats[0]), "rejected": int(stats[1]), "rhs_evaluations": int(stats[2]),
-                     "t_reached": float(stats[3])}
+            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress)
             message = D.STATUS_TEXT[int(status)]
         elif method == "scipy":
             from scipy.integrate import solve_ivp
@@ -236,6 +238,29 @@ class Dynamics:
                         status=int(status), message=message, wall_time_s=wall, n_dof=self.n,
                         reduced_modes=self.basis.k if self.reduced else None,
                         q=Y if self.reduced else None)
+
+    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress):
+        max_step = float(min(max_step, 1e300))
+        if progress is None:
+            Y, st, status = D.dopri5(self.sys, y0, t, rtol, atol, 0.0, max_step, int(max_steps), self.ws)
+            return Y, {"steps": int(st[0]), "rejected": int(st[1]), "rhs_evaluations": int(st[2]),
+                       "t_reached": float(st[3])}, int(status)
+        Y = np.full((t.size, y0.size), np.nan)
+        bounds = np.unique(np.linspace(0, t.size - 1, min(51, t.size)).astype(int))
+        total = np.zeros(3)
+        h, y, status, reached = 0.0, y0, 0, float(t[0])
+        for a, b in zip(bounds[:-1], bounds[1:]):
+            Yc, st, status = D.dopri5(self.sys, y, t[a:b + 1], rtol, atol, h, max_step,
+                                      int(max_steps - total[0]), self.ws)
+            Y[a:b + 1] = Yc
+            total += st[:3]
+            h, reached = float(st[4]), float(st[3])
+            progress(reached, float(t[-1]))
+            if status != 0:
+                break
+            y = Yc[-1].copy()
+        return Y, {"steps": int(total[0]), "rejected": int(total[1]),
+                   "rhs_evaluations": int(total[2]), "t_reached": reached}, int(status)
 
     # ------------------------------------------------------------------------------ energy
     def energy(self, e: np.ndarray, ed: np.ndarray) -> float:

@@ -223,3 +223,66 @@ def plot_campbell(result, ax=None):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize="small")
     return fig
+
+
+# ----------------------------------------------------------------------------- time responses
+
+
+def plot_stick_slip(result, out_dir=None) -> dict:
+    """Analogues of the paper's Figs 12-16 plus the axial bit motion. Returns {name: Figure}
+    or, with ``out_dir``, {name: path} of the PNGs written there."""
+    s = result.series
+    t = s["t_s"]
+    window = result.metrics.get("window_s", 20.0)
+    last = t >= t[-1] - window
+    figs = {
+        "fig12_table_speed": time_series_figure(
+            t, {"table": s["table_speed_rad_s"]}, "angular speed (rad/s)",
+            "Angular speed at the rotary table (cf. Fig. 12)"),
+        "fig13_speed_200m_above_bit": time_series_figure(
+            t, {"200 m above the bit": s["speed_200m_above_bit_rad_s"]}, "angular speed (rad/s)",
+            "Angular speed 200 m above the bit (cf. Fig. 13)"),
+        "fig14_bit_speed": time_series_figure(
+            t[last], {"bit": s["bit_speed_rad_s"][last], "table": s["table_speed_rad_s"][last]},
+            "angular speed (rad/s)", f"Bit speed, last {window:g} s (cf. Fig. 14)"),
+        "fig15_torque_on_bit": time_series_figure(
+            t, {"TOB": s["tob_nm"]}, "torque on bit (N m)", "Torque on bit (cf. Fig. 15)"),
+        "bit_axial_motion": time_series_figure(
+            t, {"bit": 1e3 * s["bit_axial_m"]}, "axial displacement (mm)",
+            "Axial bit motion about the static state"),
+    }
+    fig, ax = figure_and_axes()
+    ax.plot(s["bit_twist_rad"][last], s["bit_speed_rad_s"][last], linewidth=0.8)
+    ax.set_xlabel("bit angle relative to the table (rad)")
+    ax.set_ylabel("bit speed (rad/s)")
+    ax.set_title(f"Phase plane of the bit, last {window:g} s (cf. Fig. 16)")
+    ax.grid(True, alpha=0.3)
+    figs["fig16_phase_plane"] = fig
+    if out_dir is None:
+        return figs
+    return {name: save(f, Path(out_dir) / f"{name}.png") for name, f in figs.items()}
+
+
+def plot_transient(result, out_dir=None) -> dict:
+    """Lateral response at the observed node, full vs each reduced model (cf. Figs 3-5), and
+    the axial and torsional responses caused by the lateral excitation (cf. Figs 6-11)."""
+    s = result.series
+    t = s["t_s"]
+    node = result.observe_node
+    lateral = {"full order": 1e3 * s["lateral_full_m"]}
+    for k in result.reduced_modes:
+        lateral[f"reduced, {k} modes"] = 1e3 * s[f"lateral_reduced{k}_m"]
+    figs = {
+        "lateral_node": time_series_figure(
+            t, lateral, f"lateral displacement v at node {node} (mm)",
+            f"Transient lateral response at node {node}: {result.case} (cf. Figs 3-5)"),
+        "axial_response": time_series_figure(
+            t, {"full order": 1e6 * s["axial_full_m"]}, "axial bit displacement (µm)",
+            f"Axial response to lateral {result.case} (cf. Figs 6-8)"),
+        "torsional_response": time_series_figure(
+            t, {"full order": 1e6 * s["torsion_full_rad"]}, "bit twist φ (µrad)",
+            f"Torsional response to lateral {result.case} (cf. Figs 9-11)"),
+    }
+    if out_dir is None:
+        return figs
+    return {name: save(f, Path(out_dir) / f"{name}.png") for name, f in figs.items()}

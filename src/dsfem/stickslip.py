@@ -1,0 +1,167 @@
+"""Self-excited stick-slip at the bit (the paper's §2.2 and §4.3, Figs 12-16).
+
+    result = dsfem.stickslip.simulate(model, duration=60.0)           # full order
+    result = dsfem.stickslip.simulate(model, duration=60.0, modes=12)  # reduced
+    result.metrics        # SSI, stick fraction, period, TOB statistics (dsfem.metrics)
+    result.write("results/")
+
+Start (the paper: "the initial bit speed is 110 rpm, same as the rotary speed"): the static
+equilibrium under gravity and W0 with the whole string turning rigidly at the table speed,
+i.e. e = 0, ė = 0 in coordinates relative to Ωt. The bit law then winds the string up.
+
+Reduced models retain the lowest modes of the torsional and axial families: in a vertical
+string with the bit held laterally nothing excites lateral motion here, so lateral modes would
+carry no energy (they stay exactly zero in the full model too).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .integrate import Dynamics, DynamicsOptions, Response
+from .metrics import stick_slip_metrics
+
+#: time-series columns written to timeseries.csv (name, unit, meaning)
+COLUMNS = (
+    ("t_s", "s", "time"),
+    ("table_speed_rad_s", "rad/s", "rotary table speed"),
+    ("speed_200m_above_bit_rad_s", "rad/s", "absolute angular speed at the node nearest 200 m above the bit"),
+    ("bit_speed_rad_s", "rad/s", "absolute bit speed Ω + φ̇_bit"),
+    ("tob_nm", "N m", "torque on bit"),
+    ("wob_n", "N", "weight on bit W0 + kf x0 sin(φ_b)"),
+    ("bit_twist_rad", "rad", "bit angle relative to the table (φ_bit − φ_top)"),
+    ("bit_axial_m", "m", "axial bit displacement from the static state (positive down)"),
+    ("surface_torque_nm", "N m", "torque in the top element GJ (φ2 − φ1)/l"),
+)
+
+
+@dataclass
+class StickSlipResult:
+    series: dict[str, np.ndarray]
+    metrics: dict
+    response: Response = field(repr=False)
+    model_kind: str = "full"
+
+    def summary(self) -> dict:
+        out = {k: _json_number(v) for k, v in self.metrics.items()}
+        out.update({
+            "model": self.model_kind,
+            "dof": int(self.response.reduced_modes or self.response.n_dof),
+            "wall_time_s": float(self.response.wall_time_s),
+            "duration_s": float(self.series["t_s"][-1] - self.series["t_s"][0]),
+            "solver_status": self.response.message,
+            "solver_steps": self.response.stats.get("steps"),
+        })
+        return out
+
+    def plot(self, out_dir=None) -> dict:
+        from .plots import plot_stick_slip
+
+        return plot_stick_slip(self, out_dir)
+
+    def write(self, out_dir) -> dict[str, Path]:
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        paths = {"timeseries": out / "timeseries.csv", "summary": out / "summary.json"}
+        write_csv(paths["timeseries"], self.series, COLUMNS)
+        paths["summary"].write_text(json.dumps(self.summary(), indent=2) + "\n")
+        paths.update(self.plot(out))
+        return paths
+
+
+def _json_number(v):
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, float, np.floating, np.integer)):
+        v = float(v)
+        return v if np.isfinite(v) else None
+    return v
+
+
+def write_csv(path: Path, series: dict, columns) -> None:
+    names = [c[0] for c in columns]
+    data = np.column_stack([series[n] for n in names])
+    header = ",".join(names)
+    doc = "; ".join(f"{n} [{u}]: {m}" for n, u, m in columns)
+    np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.9g")
+    path.with_suffix(".columns.txt").write_text(doc.replace("; ", "\n") + "\n")
+
+
+def terminal_progress(label: str = "simulating"):
+    """A one-line progress bar on an interactive terminal; None (silent) otherwise or in CI."""
+    import os
+
+    if not sys.stderr.isatty() or os.environ.get("CI"):
+        return None
+    start = time.perf_counter()
+
+    def report(t_reached: float, t_end: float) -> None:
+        frac = min(1.0, t_reached / t_end) if t_end > 0 else 1.0
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r{label} [{bar:<30}] {100 * frac:5.1f}%  t = {t_reached:6.1f} s"
+                         f"  ({time.perf_counter() - start:5.1f} s wall)")
+        if frac >= 1.0:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return report
+
+
+def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = 0.01,
+             window_s: float = 20.0, rtol: float = 1e-7, atol: float = 1e-9,
+             options: DynamicsOptions | None = None, progress=None, method: str = "fast",
+             stick_threshold: float | None = None) -> StickSlipResult:
+    """Run the bit-rock interaction from the rigidly rotating static state."""
+    if not (np.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration = {duration}: must be a finite number of seconds > 0")
+    if not (np.isfinite(dt_out) and 0 < dt_out <= duration):
+        raise ValueError(f"dt_out = {dt_out}: must be > 0 and at most the duration")
+    if model.bit_torsion_dof < 0:
+        raise ValueError("the bit's torsional DOF is fixed: stick-slip needs it free")
+    dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
+                   families=("torsional", "axial") if modes is not None else None)
+    n_out = int(round(duration / dt_out)) + 1
+    t = np.linspace(0.0, duration, n_out)
+    resp = dyn.run(t, method=method, rtol=rtol, atol=atol,
+                   progress=progress if duration >= 5 else None)
+    series = stick_slip_series(model, dyn, resp)
+    done = np.isfinite(series["bit_speed_rad_s"])
+    if done.sum() < 3:
+        raise RuntimeError(f"the integration failed at the start ({resp.message})")
+    metrics = stick_slip_metrics(series["t_s"][done], series["bit_speed_rad_s"][done],
+                                 series["table_speed_rad_s"][done], series["tob_nm"][done],
+                                 window_s=min(window_s, float(t[done][-1])),
+                                 stick_threshold=stick_threshold)
+    return StickSlipResult(series=series, metrics=metrics, response=resp,
+                           model_kind="full" if modes is None else "reduced")
+
+
+def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndarray]:
+    omega = dyn.omega
+    n_bit = model.n_nodes
+    node_200 = model.node_at_depth(model.mesh.node_x[-1] - 200.0)
+    e, ed = resp.e, resp.ed
+
+    def coord(node, name, arr):
+        k = model.dof(node, name)
+        return arr[:, k] if k >= 0 else np.zeros(arr.shape[0])
+
+    props0 = model.mesh.props[0]
+    gj_over_l = props0[6] * props0[4] / props0[0]
+    return {
+        "t_s": resp.t,
+        "table_speed_rad_s": omega + coord(1, "phi", ed),
+        "speed_200m_above_bit_rad_s": omega + coord(node_200, "phi", ed),
+        "bit_speed_rad_s": omega + coord(n_bit, "phi", ed),
+        "tob_nm": resp.diagnostics[:, 1],
+        "wob_n": resp.diagnostics[:, 0],
+        "bit_twist_rad": coord(n_bit, "phi", e) - coord(1, "phi", e),
+        "bit_axial_m": coord(n_bit, "u", e),
+        "surface_torque_nm": gj_over_l * (coord(2, "phi", e) - coord(1, "phi", e)),
+    }
