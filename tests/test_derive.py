@@ -66,13 +66,22 @@ def angle_functions():
             sp.Function("psi", real=True)(t))
 
 
+def trig_zero(expr):
+    """Exact zero test for polynomials in sin/cos of the angles (cheaper than simplify)."""
+    expr = sp.expand(expr).subs({sp.sin(a) ** 2: 1 - sp.cos(a) ** 2 for a in angle_functions()})
+    return sp.expand(expr) == 0
+
+
 def test_rotation_is_bending_then_spin():
     """θz about Z, then θy about the new y, then ψ about the deformed axis (REFERENCE §2)."""
     th_y, th_z, psi = angle_functions()
     R = S.cross_section_angular_velocity()["rotation"]
     want = rotation_about("z", th_z) * rotation_about("y", th_y) * rotation_about("x", psi)
-    assert (R - want).applyfunc(sp.simplify) == sp.zeros(3, 3)
-    assert (R.T * R).applyfunc(sp.simplify) == sp.eye(3)
+    assert (R - want).applyfunc(sp.expand) == sp.zeros(3, 3)
+    assert all(trig_zero(x) for x in R.T * R - sp.eye(3))
+    # and not the spin-first sequence that the transcript lists (REFERENCE §2, Decision)
+    spin_first = rotation_about("x", psi) * rotation_about("z", th_z) * rotation_about("y", th_y)
+    assert not all(trig_zero(x) for x in R - spin_first)
 
 
 def test_axis_direction_matches_bending_slopes():
@@ -87,15 +96,15 @@ def test_axis_direction_matches_bending_slopes():
 def test_exact_angular_velocity_from_rotation_matrices():
     th_y, th_z, psi = angle_functions()
     R = rotation_about("z", th_z) * rotation_about("y", th_y) * rotation_about("x", psi)
-    W = (R.T * R.diff(t)).applyfunc(sp.simplify)
-    assert (W + W.T).applyfunc(sp.simplify) == sp.zeros(3, 3)  # a skew tensor
-    mine = sp.Matrix([W[2, 1], W[0, 2], W[1, 0]])
+    W = R.T * R.diff(t)
+    assert all(trig_zero(x) for x in W + W.T)  # a skew tensor
+    mine = sp.Matrix([W[2, 1], W[0, 2], W[1, 0]])  # body-frame components
     derived = S.cross_section_angular_velocity()["omega_exact"]
-    assert (derived - mine).applyfunc(sp.simplify) == sp.zeros(3, 1)
+    assert all(trig_zero(x) for x in derived - mine)
     # the classical closed forms
     dy, dz, dpsi = th_y.diff(t), th_z.diff(t), psi.diff(t)
-    assert sp.simplify(derived[0] - (dpsi - sp.sin(th_y) * dz)) == 0
-    assert sp.simplify(derived[1] ** 2 + derived[2] ** 2 - (dy**2 + sp.cos(th_y) ** 2 * dz**2)) == 0
+    assert trig_zero(derived[0] - (dpsi - sp.sin(th_y) * dz))
+    assert trig_zero(derived[1] ** 2 + derived[2] ** 2 - (dy**2 + sp.cos(th_y) ** 2 * dz**2))
 
 
 def test_truncated_angular_velocity_is_reference_section_2():

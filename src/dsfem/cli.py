@@ -242,6 +242,165 @@ def run_campbell(args: argparse.Namespace) -> int:
     return 0
 
 
+# ----------------------------------------------------------------------------- transient
+
+
+def _transient_arguments(parser: argparse.ArgumentParser) -> None:
+    from .transient import CASES
+
+    add_config_argument(parser)
+    parser.add_argument("--case", required=True, choices=CASES,
+                        help="lateral excitation at node 10 (the paper's §4.1-4.2)")
+    parser.add_argument("--modes", type=int, nargs="+", default=[5, 8], metavar="N",
+                        help="retained complex modes of each reduced model (default: 5 8)")
+    parser.add_argument("--duration", default="10", metavar="S", help="simulated time, s (default 10)")
+    parser.add_argument("--amplitude", default=None, metavar="X",
+                        help="force (N) for initial-displacement/constant-force, velocity (m/s) for "
+                             "initial-velocity (defaults: 100 N, 0.1 m/s)")
+    parser.add_argument("--out", required=True, metavar="DIR", help="output directory")
+
+
+@command("transient", "transient response to lateral excitation, full vs reduced (Figs 3-11)",
+         _transient_arguments)
+def run_transient_command(args: argparse.Namespace) -> int:
+    duration = parse_number(args.duration, "--duration")
+    if duration <= 0:
+        raise CLIError(f"--duration {args.duration}: must be > 0 s")
+    modes = [check_count(k, "--modes") for k in args.modes]
+    amplitude = None if args.amplitude is None else parse_number(args.amplitude, "--amplitude")
+    out = check_output_dir(args.out)
+    model = load_model(args.config)
+    from .transient import run_transient
+
+    result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude)
+    make_output_dir(out)
+    paths = result.write(out)
+    print(json.dumps(result.summary(), indent=2))
+    for p in paths.values():
+        print(p, file=sys.stderr)
+    return 0
+
+
+# ----------------------------------------------------------------------------- simulate
+
+
+def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_argument(parser)
+    parser.add_argument("--duration", default="60", metavar="S", help="simulated time, s (default 60)")
+    parser.add_argument("--model", choices=("full", "reduced"), default="full",
+                        help="full order, or reduced to --modes torsional+axial modes (default full)")
+    parser.add_argument("--modes", type=int, default=12, metavar="N",
+                        help="retained modes of the reduced model (default 12)")
+    parser.add_argument("--window", default="20", metavar="S",
+                        help="metrics over the last S seconds (default 20)")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="write figures, timeseries.csv and summary.json here")
+    parser.add_argument("--json", action="store_true", help="print summary.json to stdout")
+
+
+def _simulate(args, config_path, out):
+    from .stickslip import simulate, terminal_progress
+
+    duration = parse_number(args.duration, "--duration")
+    window = parse_number(args.window, "--window")
+    if duration <= 0 or window <= 0:
+        raise CLIError("--duration and --window: must be > 0 s")
+    modes = check_count(args.modes, "--modes") if args.model == "reduced" else None
+    model = load_model(config_path)
+    result = simulate(model, duration=duration, modes=modes, window_s=window,
+                      progress=terminal_progress(f"stick-slip ({args.model})"))
+    if out is not None:
+        make_output_dir(out)
+        result.write(out)
+    return model, result
+
+
+@command("simulate", "self-excited stick-slip at the bit (Figs 12-16) and its metrics",
+         _simulate_arguments)
+def run_simulate(args: argparse.Namespace) -> int:
+    out = None if args.out is None else check_output_dir(args.out)
+    _, result = _simulate(args, args.config, out)
+    summary = result.summary()
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(_summary_text(summary))
+    if result.response.status != 0:
+        print(f"dsfem: warning: {result.response.message}; metrics cover the computed part",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def _summary_text(s: dict) -> str:
+    def num(key, unit="", fmt=".3f"):
+        v = s.get(key)
+        return "n/a" if v is None else f"{v:{fmt}}{unit}"
+
+    return "\n".join([
+        f"model {s['model']} ({s['dof']} DOF), {s['duration_s']:g} s simulated in {s['wall_time_s']:.2f} s",
+        f"regime over the last {num('window_s', ' s', '.1f')}: {s['regime']}",
+        f"table speed {num('table_speed_rad_s', ' rad/s')}; bit speed {num('bit_speed_min_rad_s')} .. "
+        f"{num('bit_speed_max_rad_s')} rad/s, mean {num('bit_speed_mean_rad_s', ' rad/s')}",
+        f"peak bit / table speed {num('peak_ratio', '', '.2f')}; SSI {num('ssi', '', '.2f')} "
+        f"(peak-to-peak {num('ssi_peak_to_peak', '', '.2f')})",
+        f"stick fraction {num('stick_fraction', '', '.3f')} (|ω| < {num('stick_threshold_rad_s', ' rad/s', 'g')});"
+        f" period {num('period_s', ' s', '.2f')}",
+        f"TOB mean {num('tob_mean_nm', ' N m', '.0f')}, min {num('tob_min_nm', '', '.0f')}, "
+        f"max {num('tob_max_nm', ' N m', '.0f')}",
+    ])
+
+
+# ----------------------------------------------------------------------------- run (make run)
+
+
+def _run_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_argument(parser)
+    parser.add_argument("--duration", default="60", metavar="S", help="stick-slip time, s (default 60)")
+    parser.add_argument("--out", default="results", metavar="DIR", help="output directory (default results)")
+
+
+@command("run", "the whole paper case: modes, Campbell, transients, stick-slip (full and reduced)",
+         _run_arguments)
+def run_all(args: argparse.Namespace) -> int:
+    import time
+
+    out = check_output_dir(args.out)
+    start = time.perf_counter()
+    model = load_model(args.config)
+    make_output_dir(out)
+    from . import plots
+    from .transient import CASES, run_transient
+
+    modes = model.modes(count=24)
+    (out / "modes.json").write_text(json.dumps(modes.to_dict(), indent=2) + "\n")
+    plots.save(modes.plot(count=6), out / "mode_shapes.png")
+    camp = model.campbell(np.linspace(0, 200, 21), count=16, orders=(1.0, 3.0))
+    camp.to_csv(out / "campbell.csv")
+    plots.save(camp.plot(), out / "campbell.png")
+    print(f"{model!r}")
+    print(modes.table())
+    summary = {"model": repr(model), "dof": model.n_dof, "hook_load_n": model.hook_load,
+               "neutral_point_above_bit_m": model.neutral_point_height,
+               "modes": modes.to_dict()["modes"][:12], "transients": {}, "stick_slip": {}}
+    for case in CASES:
+        tr = run_transient(model, case, modes=(5, 8), duration=10.0)
+        tr.write(out / f"transient_{case}")
+        summary["transients"][case] = tr.summary()
+        print(f"transient {case}: RMS error at node 3, reduced vs full: "
+              + ", ".join(f"{k} modes {v:.3f}" for k, v in tr.summary()["rms_error_reduced_vs_full"].items()))
+    for kind in ("full", "reduced"):
+        ns = argparse.Namespace(duration=args.duration, window="20", model=kind, modes=12)
+        _, res = _simulate(ns, args.config, out / f"stickslip_{kind}")
+        summary["stick_slip"][kind] = res.summary()
+        print(f"\nstick-slip, {kind} model")
+        print(_summary_text(res.summary()))
+    summary["wall_time_s"] = time.perf_counter() - start
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    print(f"\nwrote {out}/ (figures, time series, summary.json) in {summary['wall_time_s']:.0f} s")
+    return 0
+
+
 # ----------------------------------------------------------------------------- entry point
 
 
