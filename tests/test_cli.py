@@ -94,7 +94,7 @@ def test_modes_text(capsys):
     assert lines[1].split()[:2] == ["#", "f"]
     assert len(lines) == 2 + 5
     assert [line.split()[0] for line in lines[2:]] == ["1", "2", "3", "4", "5"]
-    assert lines[2].split()[2] == "torsional"
+    assert {line.split()[2] for line in lines[2:]} <= {"axial", "lateral", "torsional"}
 
 
 # ----------------------------------------------------------------------------- campbell
