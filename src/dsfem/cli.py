@@ -351,6 +351,43 @@ def _summary_text(s: dict) -> str:
     ])
 
 
+# ----------------------------------------------------------------------------- stability
+
+
+def _stability_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_argument(parser)
+    parser.add_argument("--wob", required=True, metavar="A:B:N", help="weights on bit, N")
+    parser.add_argument("--rpm", required=True, metavar="A:B:N", help="table speeds, rev/min")
+    parser.add_argument("--out", default=None, metavar="DIR", help="write stability.csv and .png")
+
+
+@command("stability", "linear stability map of steady drilling over WOB x rpm (constant-speed table)",
+         _stability_arguments)
+def run_stability(args: argparse.Namespace) -> int:
+    wob = parse_range(args.wob, "--wob")
+    rpm = parse_range(args.rpm, "--rpm")
+    if np.any(rpm <= 0):
+        raise CLIError(f"--rpm {args.rpm}: values must be > 0")
+    out = None if args.out is None else check_output_dir(args.out)
+    model = load_model(args.config)
+    from .stability import stability_map
+
+    result = stability_map(model, wob, rpm)
+    n_unstable = int((~result.stable).sum())
+    print(f"{model!r}: {result.growth_rate.size} points, {n_unstable} unstable "
+          f"(steady drilling self-excites), {result.growth_rate.size - n_unstable} stable")
+    if out is not None:
+        from . import plots
+
+        fig = result.plot()
+        make_output_dir(out)
+        result.to_csv(out / "stability.csv")
+        plots.save(fig, out / "stability.png")
+        print(out / "stability.csv")
+        print(out / "stability.png")
+    return 0
+
+
 # ----------------------------------------------------------------------------- run (make run)
 
 

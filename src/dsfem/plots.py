@@ -286,3 +286,19 @@ def plot_transient(result, out_dir=None) -> dict:
     if out_dir is None:
         return figs
     return {name: save(f, Path(out_dir) / f"{name}.png") for name, f in figs.items()}
+
+
+def plot_stability(result, ax=None):
+    """Growth rate of the least stable torsional mode over WOB x rpm, with the boundary."""
+    fig, ax = figure_and_axes(ax)
+    W, R = np.meshgrid(result.rpm, result.wob / 1e3)
+    g = result.growth_rate
+    lim = float(np.nanmax(np.abs(g))) or 1.0
+    mesh = ax.pcolormesh(W, R, g, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+    fig.colorbar(mesh, ax=ax, label="growth rate of the least stable mode (1/s)")
+    if g.shape[0] > 1 and g.shape[1] > 1 and np.nanmin(g) < 0 < np.nanmax(g):
+        ax.contour(W, R, g, levels=[0.0], colors="k", linewidths=1.5)
+    ax.set_xlabel("rotary speed (rpm)")
+    ax.set_ylabel("weight on bit W0 (kN)")
+    ax.set_title("Linear stability of steady drilling (red: unstable, black: boundary)")
+    return fig

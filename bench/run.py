@@ -1,0 +1,475 @@
+"""dsfem benchmarks: `make bench` (or `python bench/run.py`). See bench/README.md.
+
+Prints a table and writes bench/out/results.json. Every speed is reported as a ratio against a
+baseline or a target measured in this same run; repeats are interleaved and both the best and
+the median are kept (the machine may be loaded by other processes).
+
+    python bench/run.py                 # everything (about 5-8 minutes on 2 cores)
+    python bench/run.py --quick         # shorter spans, fewer repeats (a smoke run, ~2 min)
+    python bench/run.py --blas-threads default   # leave OpenBLAS/MKL threading alone
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+# BLAS threading must be fixed before NumPy loads. Default: one thread (see README: on a loaded
+# 2-core machine a multi-threaded OpenBLAS spins and slows small dense solves by 5-15x, which
+# would flatter dsfem against the NumPy baseline). `--blas-threads default` leaves it alone.
+_BLAS_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _blas_threads_arg(argv) -> str:
+    for i, a in enumerate(argv):
+        if a == "--blas-threads" and i + 1 < len(argv):
+            return argv[i + 1]
+        if a.startswith("--blas-threads="):
+            return a.split("=", 1)[1]
+    return "1"
+
+
+_BLAS = _blas_threads_arg(sys.argv[1:])
+_BLAS_ENV_BEFORE = {v: os.environ.get(v) for v in _BLAS_VARS}
+if _BLAS != "default":
+    for _v in _BLAS_VARS:
+        os.environ[_v] = _BLAS
+
+import json  # noqa: E402
+import platform  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+CASE = ROOT / "examples" / "khulief2007.toml"
+sys.path.insert(0, str(HERE))
+
+RTOL_T, ATOL_T = 1e-8, 1e-11  # transient tolerance (the issue's)
+T_TRANSIENT, DT_TRANSIENT = 20.0, 0.005
+T_STICKSLIP = 60.0
+
+
+def log(msg: str) -> None:
+    print(f"[bench {time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
+
+
+def summary(samples) -> dict:
+    samples = [float(s) for s in samples]
+    return {"best": min(samples), "median": statistics.median(samples), "samples": samples}
+
+
+def ratio(a, b):
+    return float(a) / float(b) if b else float("nan")
+
+
+# ------------------------------------------------------------------------------------ machine
+def machine() -> dict:
+    import numba
+    import scipy
+
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.lower().startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    try:
+        affinity = len(os.sched_getaffinity(0))
+    except AttributeError:
+        affinity = None
+    try:
+        import sympy
+
+        sympy_version = sympy.__version__
+    except ImportError:
+        sympy_version = None
+    return {
+        "cpu_model": cpu,
+        "cores": os.cpu_count(),
+        "cores_available": affinity,
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "numba": numba.__version__,
+        "sympy": sympy_version,
+        "blas_threads": _BLAS,
+        "loadavg_start": list(os.getloadavg()),
+    }
+
+
+# ------------------------------------------------------------------------------------ 1. derive
+def bench_derive(repeats: int) -> dict:
+    walls, identical = [], None
+    for i in range(repeats):
+        with tempfile.TemporaryDirectory() as tmp:
+            start = time.perf_counter()
+            proc = subprocess.run([sys.executable, str(ROOT / "derive" / "generate.py"), "--out", tmp],
+                                  cwd=ROOT, capture_output=True, text=True)
+            walls.append(time.perf_counter() - start)
+            if proc.returncode != 0:
+                raise RuntimeError(f"derive/generate.py failed:\n{proc.stderr}")
+            if identical is None:
+                names = sorted(p.name for p in Path(tmp).iterdir() if p.is_file())
+                identical = all((ROOT / "generated" / n).is_file()
+                                and (Path(tmp) / n).read_bytes() == (ROOT / "generated" / n).read_bytes()
+                                for n in names)
+        log(f"derive {i + 1}/{repeats}: {walls[-1]:.1f} s")
+    s = summary(walls)
+    return {"wall_s": s, "target_s": 120.0, "headroom": ratio(120.0, s["best"]),
+            "met": s["best"] < 120.0, "output_identical_to_generated": identical}
+
+
+# ------------------------------------------------------------------------------------ 2. modes
+MODES_SNIPPET = f"import dsfem; dsfem.load({str(CASE)!r}).modes(rpm=110)"
+WARM_SNIPPET = f"""
+import json, time, dsfem
+dsfem.load({str(CASE)!r}).modes(rpm=110)
+w = []
+for _ in range({{n}}):
+    t0 = time.perf_counter(); dsfem.load({str(CASE)!r}).modes(rpm=110); w.append(time.perf_counter() - t0)
+print(json.dumps(w))
+"""
+
+
+def _subprocess_wall(code: str, env=None) -> float:
+    start = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, env=env)
+    wall = time.perf_counter() - start
+    if proc.returncode != 0:
+        raise RuntimeError(f"subprocess failed:\n{proc.stderr}")
+    return wall
+
+
+def bench_modes(repeats: int, cold_repeats: int) -> dict:
+    import dsfem
+
+    _subprocess_wall(MODES_SNIPPET)  # make sure the numba cache is populated (not timed)
+    cached = []
+    for i in range(repeats):
+        cached.append(_subprocess_wall(MODES_SNIPPET))
+        log(f"modes cold start, cache present {i + 1}/{repeats}: {cached[-1]:.2f} s")
+    empty = []
+    for i in range(cold_repeats):
+        with tempfile.TemporaryDirectory() as cache:
+            env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+            empty.append(_subprocess_wall(MODES_SNIPPET, env))
+        log(f"modes cold start, empty NUMBA_CACHE_DIR {i + 1}/{cold_repeats}: {empty[-1]:.1f} s")
+    dsfem.load(CASE).modes(rpm=110)  # warm this process
+    warm, warm_modes_only = [], []
+    for _ in range(max(5, repeats)):
+        t0 = time.perf_counter()
+        model = dsfem.load(CASE)
+        t1 = time.perf_counter()
+        model.modes(rpm=110)
+        t2 = time.perf_counter()
+        warm.append(t2 - t0)
+        warm_modes_only.append(t2 - t1)
+    log(f"modes warm in-process: best {min(warm):.3f} s")
+    out = {"cold_cached_s": summary(cached), "cold_empty_cache_s": summary(empty) if empty else None,
+           "warm_s": summary(warm), "warm_modes_only_s": summary(warm_modes_only),
+           "target_warm_s": 1.0}
+    out["headroom"] = ratio(1.0, out["warm_s"]["best"])
+    out["met"] = out["warm_s"]["best"] < 1.0
+    if _BLAS != "default":  # the same warm measure with the BLAS threading left alone
+        env = dict(os.environ)
+        for v, val in _BLAS_ENV_BEFORE.items():
+            if val is None:
+                env.pop(v, None)
+            else:
+                env[v] = val
+        proc = subprocess.run([sys.executable, "-c", WARM_SNIPPET.format(n=max(3, repeats))], cwd=ROOT,
+                              capture_output=True, text=True, env=env)
+        if proc.returncode == 0:
+            out["warm_default_blas_threads_s"] = summary(json.loads(proc.stdout.strip().splitlines()[-1]))
+            log(f"modes warm, default BLAS threads: best {out['warm_default_blas_threads_s']['best']:.3f} s")
+    return out
+
+
+# ------------------------------------------------------------------------------------ 3. transients
+def bench_transients(repeats: int, duration: float) -> dict:
+    import dsfem
+    from dsfem.integrate import Dynamics, DynamicsOptions
+    from dsfem.transient import excitation
+
+    model = dsfem.load(CASE)
+    e0, ed0, force = excitation(model, "initial-velocity")
+    # as dsfem.transient.run_transient: both couplings on, bit law off, constant force (zero here)
+    opts = DynamicsOptions(inertia_coupling=True, axial_bending=True, bit=False, external_force=force)
+    t = np.linspace(0.0, duration, int(round(duration / DT_TRANSIENT)) + 1)
+    obs = model.dof(3, "v")
+    out = {"case": "initial-velocity (0.1 m/s lateral at node 10), bit law off, both couplings on",
+           "duration_s": duration, "rtol": RTOL_T, "atol": ATOL_T, "scipy_method": "DOP853"}
+    for label, modes, reps in (("full", None, repeats), ("reduced8", 8, max(5, repeats))):
+        dyn = Dynamics(model, opts, modes=modes)
+        for method in ("fast", "scipy"):  # warm-up (dispatch, cache load), not timed
+            dyn.run(t[:3], e0, ed0, method=method, rtol=RTOL_T, atol=ATOL_T)
+        walls = {"fast": [], "scipy": []}
+        resp = {}
+        for i in range(reps):
+            for method in ("fast", "scipy"):
+                r = dyn.run(t, e0, ed0, method=method, rtol=RTOL_T, atol=ATOL_T)
+                if not r.ok:
+                    raise RuntimeError(f"transient {label} {method}: {r.message}")
+                walls[method].append(r.wall_time_s)
+                resp[method] = r
+            log(f"transient {label} {i + 1}/{reps}: fast {walls['fast'][-1]:.3f} s, "
+                f"scipy {walls['scipy'][-1]:.3f} s")
+        fast, sp = summary(walls["fast"]), summary(walls["scipy"])
+        vf, vs = resp["fast"].e[:, obs], resp["scipy"].e[:, obs]
+        rtf = duration / fast["best"]
+        aim_rtf = 100.0 if modes is None else 10_000.0
+        out[label] = {
+            "dof": model.n_dof if modes is None else f"{modes} complex modes",
+            "fast_s": fast, "scipy_s": sp,
+            "fast_stats": resp["fast"].stats, "scipy_stats": resp["scipy"].stats,
+            "us_per_rhs_fast": 1e6 * fast["best"] / resp["fast"].stats["rhs_evaluations"],
+            "us_per_rhs_scipy": 1e6 * sp["best"] / resp["scipy"].stats["rhs_evaluations"],
+            "speedup_scipy_over_fast": ratio(sp["best"], fast["best"]),
+            "speedup_scipy_over_fast_median": ratio(sp["median"], fast["median"]),
+            "real_time_factor": rtf,
+            "real_time_factor_median": duration / fast["median"],
+            "aim_speedup": 10.0, "met_speedup": ratio(sp["best"], fast["best"]) >= 10.0,
+            "aim_real_time_factor": aim_rtf, "met_real_time_factor": rtf >= aim_rtf,
+            "fast_vs_scipy_max_rel_diff_v_node3": float(np.max(np.abs(vf - vs)) / np.max(np.abs(vs))),
+        }
+    return out
+
+
+# ------------------------------------------------------------------------------------ 4. stick-slip
+def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats: int,
+                    reduced_modes: int = 12) -> dict:
+    import dsfem
+    from baseline import METHOD, PlainFull, PlainReduced
+    from dsfem.integrate import Dynamics
+    from dsfem.stickslip import simulate
+
+    model = dsfem.load(CASE)
+    out = {"duration_s": duration, "baseline_span_s": span, "baseline_method": METHOD,
+           "rtol": 1e-7, "atol": 1e-9, "reduced_modes": reduced_modes}
+    simulate(model, 0.05)  # warm-up
+    simulate(model, 0.05, modes=reduced_modes)
+    for label, modes in (("full", None), ("reduced12", reduced_modes)):
+        integ, total, res = [], [], None
+        for i in range(repeats):
+            t0 = time.perf_counter()
+            res = simulate(model, duration, modes=modes)
+            total.append(time.perf_counter() - t0)
+            integ.append(res.response.wall_time_s)
+            if not res.response.ok:
+                raise RuntimeError(f"stick-slip {label}: {res.response.message}")
+            log(f"stick-slip {label} {duration:g} s {i + 1}/{repeats}: {total[-1]:.2f} s "
+                f"(integration {integ[-1]:.2f} s)")
+        integ_s, total_s = summary(integ), summary(total)
+        out[label] = {
+            "dof": model.n_dof if modes is None else f"{modes} complex modes (torsional+axial)",
+            "integration_s": integ_s, "simulate_call_s": total_s, "stats": res.response.stats,
+            "real_time_factor": duration / total_s["best"],
+            "real_time_factor_median": duration / total_s["median"],
+            "real_time_factor_integration_only": duration / integ_s["best"],
+            "ssi": res.metrics.get("ssi"), "stick_fraction": res.metrics.get("stick_fraction"),
+            "aim_real_time_factor": 100.0 if modes is None else None,
+        }
+        if modes is None:
+            out[label]["met_real_time_factor"] = duration / total_s["best"] >= 100.0
+
+    # --- baseline on a shorter span, dsfem on the same span, same process
+    t = np.linspace(0.0, span, int(round(span / 0.01)) + 1)
+    verify = t <= 2.0 + 1e-9
+    for label, modes in (("full", None), ("reduced12", reduced_modes)):
+        plain = PlainFull(model) if modes is None else PlainReduced(model, modes)
+        plain.rhs(0.0, plain.initial_state())  # warm-up
+        dsf, dsf_res = [], None
+        for i in range(max(3, repeats)):
+            dsf_res = simulate(model, span, modes=modes)
+            dsf.append(dsf_res.response.wall_time_s)
+        base, sol = [], None
+        for i in range(baseline_repeats):
+            sol, wall = plain.solve(t, rtol=1e-7, atol=1e-9)
+            base.append(wall)
+            log(f"baseline {label} {span:g} s {i + 1}/{baseline_repeats}: {wall:.1f} s "
+                f"({sol.nfev} rhs); dsfem same span {min(dsf):.3f} s")
+        # same integrator (RK45) on dsfem's compiled right-hand side: isolates the equations
+        dyn = Dynamics(model, modes=modes, families=("torsional", "axial") if modes else None)
+        dyn.run(t[:3], method="scipy", rtol=1e-7, atol=1e-9, scipy_method=METHOD)
+        sp_walls, sp_res = [], None
+        for i in range(max(3, repeats)):
+            sp_res = dyn.run(t, method="scipy", rtol=1e-7, atol=1e-9, scipy_method=METHOD)
+            sp_walls.append(sp_res.wall_time_s)
+        bit_plain = plain.bit_speed(sol.y.T)
+        bit_fast = dsf_res.series["bit_speed_rad_s"]
+        bit_sp = dyn.omega + sp_res.ed[:, model.bit_torsion_dof]
+        base_s, dsf_s, sp_s = summary(base), summary(dsf), summary(sp_walls)
+        per_s_base = base_s["best"] / span
+        per_s_long = out[label]["integration_s"]["best"] / duration
+        out[label]["baseline"] = {
+            "wall_s": base_s, "rhs_evaluations": int(sol.nfev),
+            "us_per_rhs": 1e6 * base_s["best"] / sol.nfev,
+            "dsfem_same_span_s": dsf_s, "dsfem_same_span_stats": dsf_res.response.stats,
+            "scipy_rk45_compiled_rhs_s": sp_s,
+            "speedup_same_span": ratio(base_s["best"], dsf_s["best"]),
+            "speedup_same_span_median": ratio(base_s["median"], dsf_s["median"]),
+            "speedup_per_simulated_second_vs_long_run": ratio(per_s_base, per_s_long),
+            "speedup_compiled_rhs_in_scipy_rk45": ratio(base_s["best"], sp_s["best"]),
+            "baseline_real_time_factor": span / base_s["best"],
+            "max_bit_speed_diff_2s_plain_vs_dsfem_rk45": float(np.max(np.abs(bit_plain - bit_sp)[verify])),
+            "max_bit_speed_diff_2s_plain_vs_dsfem_fast": float(np.max(np.abs(bit_plain - bit_fast)[verify])),
+            "max_bit_speed_diff_span_plain_vs_dsfem_fast": float(np.max(np.abs(bit_plain - bit_fast))),
+            "aim_speedup": 10.0 if modes is None else None,
+        }
+        if modes is None:
+            out[label]["baseline"]["met_speedup"] = ratio(base_s["best"], dsf_s["best"]) >= 10.0
+    return out
+
+
+# ------------------------------------------------------------------------------------ table
+def _yes(flag) -> str:
+    return "—" if flag is None else ("MET" if flag else "NOT MET")
+
+
+def _t(s: dict) -> str:
+    b, m = s["best"], s["median"]
+    if b < 1:
+        return f"{b * 1e3:8.1f} ms  (median {m * 1e3:.1f} ms)"
+    return f"{b:8.2f} s   (median {m:.2f} s)"
+
+
+def table(res: dict) -> str:
+    L = []
+    mc = res["machine"]
+    L.append("dsfem benchmarks: best of N repeats (median in brackets); ratios from this one run")
+    L.append(f"machine: {mc['cpu_model']}, {mc['cores']} cores ({mc['cores_available']} available), "
+             f"load avg at start {mc['loadavg_start'][0]:.2f} / end {mc.get('loadavg_end', [float('nan')])[0]:.2f}")
+    L.append(f"python {mc['python']}, numpy {mc['numpy']}, scipy {mc['scipy']}, numba {mc['numba']}, "
+             f"sympy {mc['sympy']}; BLAS threads: {mc['blas_threads']}")
+    L.append("")
+    if "derive" in res:
+        d = res["derive"]
+        L.append("1. make derive (derive/generate.py into a temp folder, fresh interpreter)")
+        L.append(f"   wall                      {_t(d['wall_s'])}   target < 120 s: "
+                 f"{d['headroom']:.1f}x headroom  {_yes(d['met'])}")
+        L.append(f"   output identical to generated/: {d['output_identical_to_generated']}")
+        L.append("")
+    if "modes" in res:
+        m = res["modes"]
+        L.append("2. dsfem modes, paper case, rpm 110 (load + complex modes)")
+        L.append(f"   cold, NUMBA cache present {_t(m['cold_cached_s'])}   (fresh python -c, incl. interpreter)")
+        if m.get("cold_empty_cache_s"):
+            L.append(f"   cold, empty NUMBA cache   {_t(m['cold_empty_cache_s'])}   (true cold compile)")
+        L.append(f"   warm, in-process          {_t(m['warm_s'])}   target < 1 s: "
+                 f"{m['headroom']:.1f}x headroom  {_yes(m['met'])}")
+        L.append(f"     of which modes()        {_t(m['warm_modes_only_s'])}")
+        if "warm_default_blas_threads_s" in m:
+            L.append(f"   warm, default BLAS threads{_t(m['warm_default_blas_threads_s'])}   (subprocess, info)")
+        L.append("")
+    if "transients" in res:
+        tr = res["transients"]
+        L.append(f"3. transients, {tr['case']}; {tr['duration_s']:g} s simulated, "
+                 f"rtol {tr['rtol']:g}, atol {tr['atol']:g}; scipy = solve_ivp {tr['scipy_method']} on the same compiled RHS")
+        for label in ("full", "reduced8"):
+            x = tr[label]
+            L.append(f"   {label} ({x['dof']}{' DOF' if label == 'full' else ''})")
+            L.append(f"     fast                    {_t(x['fast_s'])}   {x['fast_stats']['steps']} steps, "
+                     f"{x['fast_stats']['rhs_evaluations']} RHS, {x['us_per_rhs_fast']:.1f} us/RHS")
+            L.append(f"     scipy                   {_t(x['scipy_s'])}   {x['scipy_stats']['rhs_evaluations']} RHS, "
+                     f"{x['us_per_rhs_scipy']:.1f} us/RHS")
+            L.append(f"     scipy/fast              {x['speedup_scipy_over_fast']:8.2f}x  (median {x['speedup_scipy_over_fast_median']:.2f}x)"
+                     f"   aim >= 10x: {_yes(x['met_speedup'])}")
+            L.append(f"     real-time factor        {x['real_time_factor']:8.1f}x  (median {x['real_time_factor_median']:.1f}x)"
+                     f"   aim >= {x['aim_real_time_factor']:g}x: {_yes(x['met_real_time_factor'])}")
+            L.append(f"     fast vs scipy, max |dv| node 3 / peak: {x['fast_vs_scipy_max_rel_diff_v_node3']:.1e}")
+        L.append("")
+    if "stickslip" in res:
+        ss = res["stickslip"]
+        L.append(f"4. stick-slip, paper case, {ss['duration_s']:g} s, all couplings, rtol {ss['rtol']:g}, atol {ss['atol']:g}")
+        for label in ("full", "reduced12"):
+            x = ss[label]
+            b = x["baseline"]
+            L.append(f"   {label} ({x['dof']}{' DOF' if label == 'full' else ''})")
+            L.append(f"     simulate() {ss['duration_s']:g} s          {_t(x['simulate_call_s'])}   "
+                     f"integration {x['integration_s']['best']:.2f} s, {x['stats']['steps']} steps")
+            aim = f"   aim >= 100x: {_yes(x.get('met_real_time_factor'))}" if label == "full" else ""
+            L.append(f"     real-time factor        {x['real_time_factor']:8.1f}x  (median {x['real_time_factor_median']:.1f}x; "
+                     f"integration only {x['real_time_factor_integration_only']:.1f}x){aim}")
+            L.append(f"     plain baseline, {ss['baseline_span_s']:g} s span (scipy {ss['baseline_method']}, dense NumPy, Python element loop):")
+            L.append(f"       baseline              {_t(b['wall_s'])}   {b['rhs_evaluations']} RHS, {b['us_per_rhs']:.0f} us/RHS, "
+                     f"{b['baseline_real_time_factor']:.2f}x real time")
+            L.append(f"       dsfem, same span      {_t(b['dsfem_same_span_s'])}")
+            L.append(f"       scipy RK45 + dsfem RHS{_t(b['scipy_rk45_compiled_rhs_s'])}   (info: compiled RHS, Python integrator)")
+            aim = f"   aim >= 10x: {_yes(b.get('met_speedup'))}" if label == "full" else ""
+            L.append(f"       baseline/dsfem        {b['speedup_same_span']:8.1f}x  (median {b['speedup_same_span_median']:.1f}x){aim}")
+            L.append(f"       per simulated second, baseline span vs dsfem {ss['duration_s']:g} s run: "
+                     f"{b['speedup_per_simulated_second_vs_long_run']:.1f}x")
+            L.append(f"       check, max |bit speed diff| over 2 s: plain vs dsfem RHS both RK45 "
+                     f"{b['max_bit_speed_diff_2s_plain_vs_dsfem_rk45']:.1e} rad/s; plain RK45 vs dsfem fast "
+                     f"{b['max_bit_speed_diff_2s_plain_vs_dsfem_fast']:.1e} rad/s")
+        L.append("")
+    L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
+    return "\n".join(L)
+
+
+# ------------------------------------------------------------------------------------ main
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="shorter spans and fewer repeats (smoke run)")
+    ap.add_argument("--repeats", type=int, default=None, help="repeats per measurement (default 3)")
+    ap.add_argument("--baseline-span", type=float, default=None,
+                    help="simulated seconds for the plain stick-slip baseline (default 5)")
+    ap.add_argument("--only", nargs="+", choices=("derive", "modes", "transients", "stickslip"),
+                    help="run only these sections")
+    ap.add_argument("--blas-threads", default="1",
+                    help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
+    ap.add_argument("--out", type=Path, default=HERE / "out" / "results.json")
+    args = ap.parse_args(argv)
+    repeats = args.repeats or (2 if args.quick else 3)
+    span = args.baseline_span or (2.0 if args.quick else 5.0)
+    only = set(args.only or ("derive", "modes", "transients", "stickslip"))
+    start = time.perf_counter()
+    res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
+    log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
+        f"load {res['machine']['loadavg_start'][0]:.2f}")
+    if "derive" in only:
+        res["derive"] = bench_derive(1 if args.quick else 2)
+    if "modes" in only:
+        res["modes"] = bench_modes(repeats, 0 if args.quick else 2)
+    if "transients" in only:
+        res["transients"] = bench_transients(repeats, 5.0 if args.quick else T_TRANSIENT)
+    if "stickslip" in only:
+        res["stickslip"] = bench_stickslip(repeats, 10.0 if args.quick else T_STICKSLIP, span,
+                                           1 if args.quick else 2)
+    res["machine"]["loadavg_end"] = list(os.getloadavg())
+    res["total_wall_s"] = time.perf_counter() - start
+    text = table(res)
+    print(text)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    res["table"] = text
+    args.out.write_text(json.dumps(res, indent=2, default=_json_default) + "\n")
+    print(f"\nwrote {args.out.relative_to(ROOT) if args.out.is_relative_to(ROOT) else args.out}")
+    return 0
+
+
+def _json_default(o):
+    if isinstance(o, (np.integer,)):
+        return int(o)
+    if isinstance(o, (np.floating,)):
+        return float(o)
+    if isinstance(o, np.bool_):
+        return bool(o)
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(f"not JSON serialisable: {type(o)}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
