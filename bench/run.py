@@ -108,6 +108,25 @@ def machine() -> dict:
 
 
 # ------------------------------------------------------------------------------------ 1. derive
+def _compare_generated(tmp: Path) -> str:
+    """'identical', 'kernels identical (inputs hash differs)' or 'differs' against generated/."""
+    def strip(text: str) -> str:
+        return "\n".join(line for line in text.splitlines() if "inputs sha256" not in line
+                         and "inputs_sha256" not in line)
+
+    exact, code = True, True
+    for path in sorted(p for p in tmp.iterdir() if p.is_file()):
+        ref = ROOT / "generated" / path.name
+        new = path.read_text()
+        old = ref.read_text() if ref.is_file() else ""
+        exact &= new == old
+        code &= strip(new) == strip(old)
+    if exact:
+        return "identical"
+    return "kernels identical (inputs hash differs: derive/ changed since generated/ was written)" \
+        if code else "differs"
+
+
 def bench_derive(repeats: int) -> dict:
     walls, identical = [], None
     for i in range(repeats):
@@ -119,10 +138,7 @@ def bench_derive(repeats: int) -> dict:
             if proc.returncode != 0:
                 raise RuntimeError(f"derive/generate.py failed:\n{proc.stderr}")
             if identical is None:
-                names = sorted(p.name for p in Path(tmp).iterdir() if p.is_file())
-                identical = all((ROOT / "generated" / n).is_file()
-                                and (Path(tmp) / n).read_bytes() == (ROOT / "generated" / n).read_bytes()
-                                for n in names)
+                identical = _compare_generated(Path(tmp))
         log(f"derive {i + 1}/{repeats}: {walls[-1]:.1f} s")
     s = summary(walls)
     return {"wall_s": s, "target_s": 120.0, "headroom": ratio(120.0, s["best"]),
@@ -209,7 +225,7 @@ def bench_transients(repeats: int, duration: float) -> dict:
     obs = model.dof(3, "v")
     out = {"case": "initial-velocity (0.1 m/s lateral at node 10), bit law off, both couplings on",
            "duration_s": duration, "rtol": RTOL_T, "atol": ATOL_T, "scipy_method": "DOP853"}
-    for label, modes, reps in (("full", None, repeats), ("reduced8", 8, max(5, repeats))):
+    for label, modes, reps in (("full", None, repeats), ("reduced8", 8, max(10, 3 * repeats))):
         dyn = Dynamics(model, opts, modes=modes)
         for method in ("fast", "scipy"):  # warm-up (dispatch, cache load), not timed
             dyn.run(t[:3], e0, ed0, method=method, rtol=RTOL_T, atol=ATOL_T)

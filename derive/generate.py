@@ -31,6 +31,7 @@ import symbolic as S  # noqa: E402
 
 ROOT = HERE.parent
 TEMPLATE = "kernels.py.j2"
+GENERATOR_SOURCES = ("symbolic.py", "kernels.py", "generate.py")
 MODULE_DOCS = {
     "element_kernels": "Constant element matrices and load vectors of the rotating 3D drill-string element.",
     "state_kernels": "State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.",
@@ -120,7 +121,9 @@ def print_kernel(spec: K.KernelSpec) -> dict:
 
 def input_hash() -> str:
     h = hashlib.sha256()
-    for path in sorted(HERE.glob("*.py")) + sorted((HERE / "templates").glob("*.j2")):
+    # only what the generated text depends on (the audit script is not an input)
+    sources = [HERE / n for n in GENERATOR_SOURCES]
+    for path in sources + sorted((HERE / "templates").glob("*.j2")):
         h.update(path.name.encode())
         h.update(path.read_bytes())
     h.update(sp.__version__.encode())

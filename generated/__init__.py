@@ -1,5 +1,5 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
-# inputs sha256: c3a2b11e6322652e6aa9b7cf00fbade2832fec5688a4ec834592e51713da7946
+# inputs sha256: 8478f6079a696033040e9a91c7a7e52c5ff29adf89336d153d8e8763cb667aa9
 """Generated numba element kernels (see manifest.json and derive/)."""
 
 from .element_kernels import mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force  # noqa: F401
