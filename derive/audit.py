@@ -48,7 +48,8 @@ def show(label: str, expr) -> None:
     print(sp.pretty(expr, use_unicode=True, num_columns=WIDTH))
 
 
-_DOTTED = {"thetad_y": "θ̇_y", "thetad_z": "θ̇_z", "psid": "ψ̇", "phid": "φ̇", "ud": "u̇", "vd": "v̇", "wd": "ẇ"}
+_DOTTED = {"thetad_y": "θ̇_y", "thetad_z": "θ̇_z", "psid": "ψ̇", "phid": "φ̇",
+           "ud": "u̇", "vd": "v̇", "wd": "ẇ"}
 
 
 def for_display(expr, trig_short=False):
@@ -169,6 +170,15 @@ def rigid_body_modes():
     return R
 
 
+def hermite_slopes(q):
+    """v′(ξ), w′(ξ) from nodal values q, with the cubic Hermite slopes written out (REFERENCE §1)."""
+    xi = S.xi
+    dH = [(-6 * xi + 6 * xi**2) / l, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / l, 3 * xi**2 - 2 * xi]
+    v_slope = sum(h * q[i] for h, i in zip(dH, PLANE_VZ))
+    w_slope = sum(h * qw for h, qw in zip(dH, FLIP * q.extract(PLANE_WY, [0])))  # (w, w′) = (w, −θy)
+    return v_slope, w_slope
+
+
 #: an exact numeric sample (drill collar-like, rational) for definiteness and rank checks
 SAMPLE = {S.l: sp.Rational(25, 2), S.rho: 7850, S.A: sp.Rational(363, 10000), S.I: sp.Rational(131, 10**6),
           S.J: sp.Rational(262, 10**6), S.E: 210 * 10**9, S.G: sp.Rational(76923, 1000) * 10**9,
@@ -197,7 +207,8 @@ def audit_kinematics():
     eps = sp.Symbol("eps")
     axis = R[:, 0].subs({th_y: eps * th_y, th_z: eps * th_z}).applyfunc(
         lambda x: sp.series(x, eps, 0, 2).removeO().subs(eps, 1))
-    check("deformed axis R·eₓ ≈ (1, θz, −θy): θz = v′, θy = −w′ (§1)", is_zero(axis - sp.Matrix([1, th_z, -th_y])))
+    check("deformed axis R·eₓ ≈ (1, θz, −θy): θz = v′, θy = −w′ (§1)",
+          is_zero(axis - sp.Matrix([1, th_z, -th_y])))
 
     section("§2  Angular velocity, body frame: ω = vee(Rᵀ Ṙ)")
     omega = w["omega_exact"]
@@ -248,7 +259,8 @@ def audit_energies():
     U_ref = EA / 2 * strain**2 + S.E * S.I / 2 * (vpp**2 + wpp**2) + S.G * S.J / 2 * phip**2
     print()
     check("T = REFERENCE §3 (rotational part from the derived ω, to cubic order)", is_zero(dens["T"] - T_ref))
-    check("U = ½EAε² + ½EI(v″²+w″²) + ½GJφ′², ε = u′ + ½(v′²+w′²)", is_zero(dens["U"] - U_ref))
+    check("U = ½EAε² + ½EI(v″²+w″²) + ½GJφ′², ε = u′ + ½(v′²+w′²)",
+          is_zero(dens["U"] - U_ref))
     check("½EAε² = ½EAu′² + ½EAu′(v′²+w′²) + ⅛EA(v′²+w′²)²",
           is_zero(EA / 2 * strain**2 - (EA / 2 * up**2 + EA / 2 * up * (vp**2 + wp**2)
                                         + EA / 8 * (vp**2 + wp**2) ** 2)))
@@ -283,7 +295,8 @@ def audit_element_matrices():
     show_matrix("mass_translational Mt", M, vz, vz, S.rho * S.A * l / 420)
     check("Mt symmetric", is_zero(M - M.T))
     check("Mt (v, θz) = ρAl/420·[156, 22l, 54, −13l; …]", is_zero(ext(M, vz) - textbook_mass(S.rho * S.A)))
-    check("Mt (w, θy) = T·[same]·T (θy = −w′)", is_zero(ext(M, wy) - FLIP * textbook_mass(S.rho * S.A) * FLIP))
+    check("Mt (w, θy) = T·[same]·T (θy = −w′)",
+          is_zero(ext(M, wy) - FLIP * textbook_mass(S.rho * S.A) * FLIP))
     check("Mt axial = ρAl/6·[2, 1; 1, 2]", is_zero(ext(M, AXIAL) - textbook_rod_mass(S.rho * S.A)))
     check("translations carry the element mass ρAl",
           all(is_zero((R[:, k].T * M * R[:, k])[0] - S.rho * S.A * l) for k in range(3)))
@@ -329,15 +342,24 @@ def audit_element_matrices():
     check("Kg (v, θz), constant P = P/(30l)·[36, 3l, −36, 3l; …]", is_zero(ext(Kc, vz) - textbook_slope(P)))
     check("Kg (w, θy), constant P = T·[same]·T", is_zero(ext(Kc, wy) - FLIP * textbook_slope(P) * FLIP))
     check("Kg annihilates translations", is_zero(K * R[:, :3]))
-    check("rigid rotation: r_zᵀ Kg r_z = ∫P dx", is_zero((R[:, 3].T * K * R[:, 3])[0] - (S.P1 + S.P2) / 2 * l))
+    xi, e = S.xi, S.e
+    v_slope, w_slope = hermite_slopes(e)
+    tension = S.P1 * (1 - xi) + S.P2 * xi
+    check("Kg, linear P: eᵀKg e = ∫P(x)(v′² + w′²)dx, P = P1(1 − ξ) + P2 ξ",
+          is_zero((e.T * K * e)[0]
+                  - l * sp.integrate(sp.expand(tension * (v_slope**2 + w_slope**2)), (xi, 0, 1))))
+    check("rigid rotation: r_zᵀ Kg r_z = ∫P dx",
+          is_zero((R[:, 3].T * K * R[:, 3])[0] - (S.P1 + S.P2) / 2 * l))
 
     C = m["damping_viscous"]
     show_matrix("damping_viscous C", C, vz, vz, S.c_lat * l / 420)
     check("C symmetric", is_zero(C - C.T))
     check("C lateral = consistent-mass pattern with c_lateral",
-          is_zero(ext(C, vz) - textbook_mass(S.c_lat)) and is_zero(ext(C, wy) - FLIP * textbook_mass(S.c_lat) * FLIP))
+          is_zero(ext(C, vz) - textbook_mass(S.c_lat))
+          and is_zero(ext(C, wy) - FLIP * textbook_mass(S.c_lat) * FLIP))
     check("C axial, torsion = c·l/6·[2, 1; 1, 2]",
-          is_zero(ext(C, AXIAL) - textbook_rod_mass(S.c_ax)) and is_zero(ext(C, TORSION) - textbook_rod_mass(S.c_tor)))
+          is_zero(ext(C, AXIAL) - textbook_rod_mass(S.c_ax))
+          and is_zero(ext(C, TORSION) - textbook_rod_mass(S.c_tor)))
     check("C positive semidefinite at the numeric sample", C.subs(SAMPLE).is_positive_semidefinite)
 
     for name, want in (("axial_load_unit", (l / 2, l / 2)),
@@ -378,18 +400,17 @@ def audit_state_terms():
     check("f = −(dMc/dt)ė + ∂L3/∂e (Lagrange)",
           is_zero(f - (-dMc * ed + sp.Matrix([sd["L3"].diff(q) for q in e]))))
 
-    section("State-dependent terms: axial-bending coupling, U_nl = ∫ ½EA ũ′(v′²+w′²) + ⅛EA(v′²+w′²)² dx")
+    section("State-dependent terms: axial-bending coupling, "
+            "U_nl = ∫ ½EA ũ′(v′²+w′²) + ⅛EA(v′²+w′²)² dx")
     U, F, Kt = sd["axial_bending_energy"], sd["axial_bending_force"], sd["axial_bending_tangent"]
     print(f"\naxial_bending_energy: scalar, {sp.count_ops(U)} operations")
     print(f"axial_bending_force: 12-vector, {sp.count_ops(F)} operations")
     print(f"axial_bending_tangent: 12x12, {sp.count_ops(Kt)} operations")
     show(f"sample entry F[{LABELS[IX['u1']]}] =", sp.factor(F[IX["u1"]]))
     print()
-    # ũ′ = (u2 − u1)/l, so ∂U_nl/∂u1 = −EA/(2l)·∫(v′² + w′²)dx (Hermite slopes written out here)
+    # ũ′ = (u2 − u1)/l, so ∂U_nl/∂u1 = −EA/(2l)·∫(v′² + w′²)dx
     xi = S.xi
-    dH = [(-6 * xi + 6 * xi**2) / l, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / l, 3 * xi**2 - 2 * xi]
-    v_slope = sum(h * e[i] for h, i in zip(dH, PLANE_VZ))
-    w_slope = sum(h * q for h, q in zip(dH, FLIP * e.extract(PLANE_WY, [0])))
+    v_slope, w_slope = hermite_slopes(e)
     slopes_sq = l * sp.integrate(sp.expand(v_slope**2 + w_slope**2), (xi, 0, 1))
     check("F[u1] = −EA/(2l)·∫(v′² + w′²)dx", is_zero(F[IX["u1"]] + S.E * S.A / (2 * l) * slopes_sq))
     check("F = ∂U_nl/∂e", is_zero(F - sp.Matrix([U.diff(q) for q in e])))
@@ -412,10 +433,11 @@ def main() -> int:
     start = time.perf_counter()
     print("dsfem derivation audit (derive/symbolic.py; REFERENCE.md §1-3, §10)")
     print(f"sympy {sp.__version__}; PROPS = {', '.join(S.PROP_NAMES)}")
-    audit_kinematics()
-    audit_energies()
-    audit_element_matrices()
-    audit_state_terms()
+    for step in (audit_kinematics, audit_energies, audit_element_matrices, audit_state_terms):
+        try:
+            step()
+        except Exception as exc:  # a broken derivation step is a failed check, not the end of the audit
+            check(f"{step.__name__} runs", False, f"{type(exc).__name__}: {exc}")
     failed = [name for name, ok in RESULTS if not ok]
     section(f"{len(RESULTS) - len(failed)} of {len(RESULTS)} checks passed "
             f"in {time.perf_counter() - start:.1f} s")

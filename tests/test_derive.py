@@ -170,7 +170,8 @@ def test_strain_and_potential_energy_density_are_reference():
              + sp.Rational(1, 2) * S.G * S.J * s["phip"] ** 2)
     assert sp.expand(dens["U"] - U_ref) == 0
     # the expansion of ½EAε² named in §3: axial + axial-bending coupling + quartic
-    split = (sp.Rational(1, 2) * EA * s["up"] ** 2 + sp.Rational(1, 2) * EA * s["up"] * (s["vp"] ** 2 + s["wp"] ** 2)
+    split = (sp.Rational(1, 2) * EA * s["up"] ** 2
+             + sp.Rational(1, 2) * EA * s["up"] * (s["vp"] ** 2 + s["wp"] ** 2)
              + sp.Rational(1, 8) * EA * (s["vp"] ** 2 + s["wp"] ** 2) ** 2)
     assert sp.expand(sp.Rational(1, 2) * EA * strain**2 - split) == 0
     g = sp.Symbol("g", nonnegative=True)

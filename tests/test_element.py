@@ -609,7 +609,7 @@ def _dMc_dt(p, e, ed, h=1e-3):
 
 
 def test_coupling_force_is_lagrange_of_L3():
-    """f = −[d/dt(∂L3/∂ė) − Mc ë − ∂L3/∂e] = −(dMc/dt) ė + ∂L3/∂e, with L3 = ½ėᵀMc(e)ė."""
+    """f = −[d/dt(∂L3/∂ė) − Mc ë − ∂L3/∂e] = −(dMc/dt) ė + ∂L3/∂e, L3 = ½ėᵀMc(e)ė."""
     for p, e, ed, _ in _coupling_cases():
         dL_de = np.empty(12)
         for k in range(12):

@@ -103,7 +103,6 @@ def _reference(references, spec, sample):
 
 @pytest.mark.parametrize("spec", SPECS, ids=SPEC_IDS)
 def test_kernel_matches_sympy(spec, samples, references):
-    worst = 0.0
     for k, sample in enumerate(samples):
         got = _call(spec, sample)
         assert np.all(np.isfinite(got)), f"{spec.name}: entries left unwritten (NaN) at set {k}"
@@ -111,7 +110,6 @@ def test_kernel_matches_sympy(spec, samples, references):
         scale = np.max(np.abs(want))
         assert scale > 0.0, f"{spec.name}: reference is identically zero at set {k}"
         err = np.max(np.abs(got - want)) / scale
-        worst = max(worst, err)
         assert err <= RTOL, (
             f"{spec.name}, set {k}: max |kernel - sympy| / max|sympy| = {err:.3e} > {RTOL:.0e}; "
             f"worst entry {np.unravel_index(np.argmax(np.abs(got - want)), spec.shape)}"
