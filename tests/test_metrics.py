@@ -140,3 +140,13 @@ def test_bad_input_raises(kwargs, match):
 def test_too_few_samples_raises():
     with pytest.raises(ValueError, match="t"):
         stick_slip_metrics([0.0, 1.0], [1.0, 1.0], 1.0, [0.0, 0.0])
+
+
+def test_period_ignores_ripple_riding_on_the_slip_phase():
+    # a 4 s stick-slip-like cycle plus a fast ripple that crosses the mean several times per
+    # cycle (as the kf·x0 WOB ripple does): the period must stay the slow one
+    t = np.linspace(0.0, 40.0, 40001)
+    slow = 12.0 + 12.0 * np.sin(2 * np.pi * t / 4.0)
+    ripple = 1.5 * np.sin(2 * np.pi * t / 0.3)
+    m = stick_slip_metrics(t, slow + ripple, 11.5, np.zeros_like(t), window_s=40.0)
+    assert m["period_s"] == pytest.approx(4.0, rel=0.02)

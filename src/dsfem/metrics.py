@@ -33,11 +33,25 @@ def _trapezoid_weights(t):
     return w
 
 
-def _upward_mean_crossings(t, x, level):
-    """Times where x rises through level, linearly interpolated between samples."""
-    i = np.nonzero((x[:-1] < level) & (x[1:] >= level))[0]
-    frac = (level - x[i]) / (x[i + 1] - x[i])
-    return t[i] + frac * (t[i + 1] - t[i])
+#: hysteresis of the crossing detector, as a share of the window's speed range: a rise through
+#: the mean counts only after the speed has been below mean − band since the last one, so the
+#: kf·x0 WOB ripple riding on the slip phase does not count as extra cycles
+CROSSING_HYSTERESIS = 0.25
+
+
+def _upward_mean_crossings(t, x, level, band=0.0):
+    """Times where x rises through level (linearly interpolated between samples), each counted
+    only once x has dropped below level − band since the previous one."""
+    out = []
+    armed = x[0] < level - band
+    for i in range(x.size - 1):
+        if x[i] < level - band:
+            armed = True
+        if armed and x[i] < level <= x[i + 1]:
+            frac = (level - x[i]) / (x[i + 1] - x[i])
+            out.append(t[i] + frac * (t[i + 1] - t[i]))
+            armed = False
+    return np.array(out)
 
 
 def stick_slip_metrics(t, bit_speed, table_speed, tob, window_s=20.0, stick_threshold=None) -> dict:
@@ -51,7 +65,8 @@ def stick_slip_metrics(t, bit_speed, table_speed, tob, window_s=20.0, stick_thre
     bit_speed_max_rad_s, bit_speed_mean_rad_s, peak_ratio = w_max/table mean,
     ssi = (w_max - w_min)/(2 w_mean), ssi_peak_to_peak = (w_max - w_min)/w_mean,
     stick_fraction (time share with |w| < threshold), stick_threshold_rad_s, period_s (median
-    spacing of upward crossings of the window mean; NaN with fewer than 3 crossings),
+    spacing of upward crossings of the window mean, with CROSSING_HYSTERESIS; NaN with fewer
+    than 3 crossings),
     tob_mean_nm, tob_min_nm, tob_max_nm, window_s (span actually used), stick_slip (bool,
     stick_fraction > 0) and regime: "stick-slip" if the bit sticks, "torsional oscillation" if
     ssi > 0.1 without sticking, else "steady". Ratios with a zero denominator are NaN/inf.
@@ -95,7 +110,7 @@ def stick_slip_metrics(t, bit_speed, table_speed, tob, window_s=20.0, stick_thre
         ssi_pp = float(spread / np.float64(w_mean))
         peak_ratio = float(np.float64(w_max) / np.float64(table_mean))
     stick_fraction = float(np.dot(weights, np.abs(w) < threshold) / span)
-    crossings = _upward_mean_crossings(t, w, w_mean)
+    crossings = _upward_mean_crossings(t, w, w_mean, CROSSING_HYSTERESIS * (w_max - w_min))
     period = float(np.median(np.diff(crossings))) if crossings.size >= 3 else float("nan")
     sticks = stick_fraction > 0.0
     ssi = 0.5 * ssi_pp
