@@ -133,7 +133,8 @@ def test_paper_case_reaches_stick_slip(full_run):
     """Over 40-60 s the bit nearly stops and then overshoots to a few times the table speed.
 
     Measured: bit speed −0.67 … 26.7 rad/s at Ω = 11.52 rad/s, peak_ratio 2.32 (the paper says
-    about 3), stick_fraction 0.018, cycle 3.8 s, mean TOB 4512 N m against μk·W0·f(Ω) = 4689 N m.
+    about 3), stick_fraction 0.018, period_s 3.86 s, mean TOB 4512 N m against μk·W0·f(Ω) =
+    4689 N m.
 
     The mean TOB need not equal the steady value μk·W0·f(Ω): TOB = μk·WOB(t)·f(ω_b(t)) and f is
     nonlinear, so the mean of f over the cycle (1.07 here) is not f of the mean speed (1.17);
@@ -167,8 +168,12 @@ def test_paper_case_reaches_stick_slip(full_run):
 
 
 def test_period_metric_is_the_limit_cycle_period(full_run):
+    """metrics.period_s is the stick-slip cycle, not the ripple: 3.86 s (median, crossings of
+    the mean) against 3.80 s here (mean, crossings of the middle of the range), cycles 3.78-3.83 s.
+    Before the crossing detector had hysteresis, the ripple of the undamped string's higher
+    torsional modes added crossings and the paper case reported 1.73 s."""
     cycle = np.diff(cycles(full_run)).mean()
-    assert full_run.metrics["period_s"] == pytest.approx(cycle, rel=0.1)
+    assert full_run.metrics["period_s"] == pytest.approx(cycle, rel=0.05)
 
 
 # ------------------------------------------------------------------------- steady drilling
@@ -238,10 +243,10 @@ def test_undamped_300_rpm_does_not_stick_but_oscillates(paper_config):
 def test_reduced_model_reproduces_full_metrics(full_run, reduced_run):
     """16 torsional + axial complex modes (32 states) against the 140-DOF model, 40-60 s.
 
-    Measured full / reduced: mean bit speed 12.11 / 12.08 rad/s (−0.3 %), mean TOB 4512 / 4516
-    N m (+0.1 %), cycle 3.80 / 3.81 s, peak ratio 2.321 / 2.304 (−0.8 %), SSI 1.131 / 1.117
-    (−1.3 %), max TOB 9057 / 9031 N m. These are asserted within a few per cent (period: also
-    checked against an independent hysteresis cycle time).
+    Measured full / reduced: period_s 3.856 / 3.844 s (−0.3 %), mean bit speed 12.11 / 12.08
+    rad/s (−0.3 %), mean TOB 4512 / 4516 N m (+0.1 %), peak ratio 2.321 / 2.304 (−0.8 %), SSI
+    1.131 / 1.117 (−1.3 %), max TOB 9057 / 9031 N m. These are asserted within a few per cent;
+    the period also as the mean cycle of an independent hysteresis detector (3.80 / 3.81 s).
 
     Looser, and why: the minimum bit speed (−0.67 / −0.45 rad/s), the stick fraction (0.018 /
     0.025) and the minimum TOB (−7422 / −5626 N m) are set by the brief backward swing at the end
@@ -256,8 +261,9 @@ def test_reduced_model_reproduces_full_metrics(full_run, reduced_run):
     assert reduced_run.response.reduced_modes == REDUCED_MODES
     summary = reduced_run.summary()
     assert summary["dof"] == REDUCED_MODES and summary["model"] == "reduced"
-    for key, rel in (("bit_speed_mean_rad_s", 0.01), ("tob_mean_nm", 0.01), ("peak_ratio", 0.03),
-                     ("bit_speed_max_rad_s", 0.03), ("ssi", 0.05), ("tob_max_nm", 0.03)):
+    for key, rel in (("period_s", 0.02), ("bit_speed_mean_rad_s", 0.01), ("tob_mean_nm", 0.01),
+                     ("peak_ratio", 0.03), ("bit_speed_max_rad_s", 0.03), ("ssi", 0.05),
+                     ("tob_max_nm", 0.03)):
         assert red[key] == pytest.approx(full[key], rel=rel), (key, full[key], red[key])
     cycle_full, cycle_red = np.diff(cycles(full_run)).mean(), np.diff(cycles(reduced_run)).mean()
     assert cycle_red == pytest.approx(cycle_full, rel=0.02)
@@ -273,12 +279,12 @@ def test_reduced_model_reproduces_full_metrics(full_run, reduced_run):
 @pytest.mark.parametrize("modes", [8, 12, 20])
 def test_reduced_model_metrics_for_other_mode_counts(full_run, paper_model, modes):
     """The robust metrics stay within a few per cent for 8-20 modes too (measured: mean TOB
-    within 0.1 %, mean bit speed 0.3 %, peak ratio 1.7 %, SSI 2.9 %, cycle 0.7 %)."""
+    within 0.1 %, mean bit speed 0.3 %, peak ratio 1.7 %, SSI 2.9 %, period_s 1.3 %)."""
     r = stickslip.simulate(paper_model, duration=DURATION_S, window_s=WINDOW_S, modes=modes)
     full, red = full_run.metrics, r.metrics
     assert red["regime"] == "stick-slip"
-    for key, rel in (("bit_speed_mean_rad_s", 0.01), ("tob_mean_nm", 0.01), ("peak_ratio", 0.03),
-                     ("ssi", 0.05)):
+    for key, rel in (("period_s", 0.02), ("bit_speed_mean_rad_s", 0.01), ("tob_mean_nm", 0.01),
+                     ("peak_ratio", 0.03), ("ssi", 0.05)):
         assert red[key] == pytest.approx(full[key], rel=rel), (key, full[key], red[key])
     assert np.diff(cycles(r)).mean() == pytest.approx(np.diff(cycles(full_run)).mean(), rel=0.02)
 
