@@ -17,7 +17,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import dynamics as D
-from .assembly import axial_bending_energy_total, band_cholesky, band_cholesky_solve, mass_coupling_band
+from .assembly import (
+    axial_bending_energy_total,
+    band_cholesky,
+    band_cholesky_solve,
+    band_to_dense,
+    mass_coupling_band,
+)
 from .bit import LAW_KARNOPP, pack_law
 
 
@@ -146,7 +152,7 @@ class Dynamics:
         c_dense = np.zeros((0, 0))
         if cfg.damping.modal_ratio > 0:
             iflags[D.F_DENSE_C] = 1
-            c_dense = model.damping - model_damping_band_dense(model)
+            c_dense = model.damping - band_to_dense(model.damping_band)  # modal part only
         fpar = np.zeros(D.N_FPAR)
         fpar[D.P_OMEGA] = self.omega
         fpar[D.P_W0] = cfg.bit.wob
@@ -271,8 +277,6 @@ class Dynamics:
         m = self.model
         kin = 0.5 * ed @ (m.mass @ ed)
         if self.options.inertia_coupling:
-            from .assembly import band_to_dense
-
             mc = band_to_dense(mass_coupling_band(m.mesh.props, m.dofmap, m.half_bandwidth, e, m.n_dof))
             kin += 0.5 * ed @ (mc @ ed)
         pot = 0.5 * e @ (m.stiffness @ e)
@@ -280,8 +284,3 @@ class Dynamics:
             pot += axial_bending_energy_total(m.mesh.props, m.dofmap, e)
         return float(kin + pot)
 
-
-def model_damping_band_dense(model) -> np.ndarray:
-    from .assembly import band_to_dense
-
-    return band_to_dense(model.damping_band)
