@@ -30,7 +30,7 @@ def test_bit_damping_sign_decides_stability_of_the_undamped_string(model):
 
 
 def test_growth_rate_matches_a_direct_quadratic_eigenproblem(model):
-    M, K, C, bit = torsional_subsystem(model)
+    M, K, C, bit, _ = torsional_subsystem(model)
     omega = 110 * 2 * np.pi / 60
     cb = 0.04 * 100e3 * paper_f_slope(omega)
     Cb = C.copy()

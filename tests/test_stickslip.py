@@ -164,7 +164,7 @@ def test_paper_case_reaches_stick_slip(full_run):
     # over whole cycles: mean bit speed = table speed, mean top torque = mean TOB
     assert whole_cycle_mean(full_run, "bit_speed_rad_s") == pytest.approx(omega, rel=0.01)
     surface = whole_cycle_mean(full_run, "surface_torque_nm")
-    assert -surface == pytest.approx(whole_cycle_mean(full_run, "tob_nm"), rel=0.03)
+    assert surface == pytest.approx(whole_cycle_mean(full_run, "tob_nm"), rel=0.03)
 
 
 def test_period_metric_is_the_limit_cycle_period(full_run):

@@ -43,11 +43,18 @@ MAX_FIXED_POINT = 30
 
 # iflags layout
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
- F_DAMPED, F_MC_ACTIVE) = range(11)
-N_IFLAGS = 11  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
-# fpar layout
-P_OMEGA, P_W0, P_KF, P_X0 = range(4)
-N_FPAR = 4
+ F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2) = range(13)
+N_IFLAGS = 13  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+# F_TOP: the top's torsional DOF when a top drive turns the string (−1: constant-speed table);
+# F_TOP2: the torsional DOF of the node below it (the top element's torque is the string torque)
+# fpar layout: table / set-point speed, bit law, and the top-drive controller (dsfem.control)
+(P_OMEGA, P_W0, P_KF, P_X0, P_KP, P_KI, P_FB, P_TLIM, P_TAUF, P_GJL) = range(10)
+N_FPAR = 10
+#: controller states appended to the integrator state with a top drive: ∫ speed error dt (rad)
+#: and the low-passed string torque (N m) whose difference from the string torque is fed back
+N_CONTROL = 2
+#: diag layout: WOB, TOB, bit speed, hold torque, motor torque, string torque, controller rates
+N_DIAG = 8
 # mats layout (band storage)
 M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK = range(5)
 # vecs layout
@@ -99,11 +106,40 @@ def _mass_solve(sys, e, f, acc, mass_band_work, chol_work, ws):
 
 
 @njit(cache=True)
-def physical_forces(t, e, ed, sys, f, ws, diag):
+def top_drive(e, ed, cs, iflags, fpar, diag):
+    """Motor torque of the top drive's controller (REFERENCE §8), and the controller's rates.
+
+    Speed error ε = ω_cmd − ω_td with ω_td = Ω + φ̇_top and ω_cmd = Ω − g (T_s − T_lp): g = 1/ζ
+    for torque feedback (0 otherwise), T_s = GJ/l (φ_top − φ_2) the string torque at the top and
+    T_lp its low-pass (time constant τ), so only the dynamic torque moves the set point.
+    T_motor = sat(kp ε + ki ∫ε dt) at ± the torque limit; the integrator is clamped while the
+    motor saturates in the direction of the error (anti-windup). Returns T_motor; diag[4:8]
+    receives [T_motor, T_s, d/dt ∫ε, d/dt T_lp].
+    """
+    top, top2 = iflags[F_TOP], iflags[F_TOP2]
+    ts = fpar[P_GJL] * (e[top] - (e[top2] if top2 >= 0 else 0.0))
+    err = -ed[top] - fpar[P_FB] * (ts - cs[1])
+    raw = fpar[P_KP] * err + fpar[P_KI] * cs[0]
+    lim = fpar[P_TLIM]
+    tm = min(lim, max(-lim, raw))
+    zrate = err
+    if raw != tm and raw * err > 0.0:
+        zrate = 0.0
+    diag[4] = tm
+    diag[5] = ts
+    diag[6] = zrate
+    diag[7] = (ts - cs[1]) / fpar[P_TAUF] if fpar[P_TAUF] > 0.0 else 0.0
+    return tm
+
+
+@njit(cache=True)
+def physical_forces(t, e, ed, cs, sys, f, ws, diag):
     """Right-hand side force f(e, ė, t) of the full model (everything but the mass terms);
     for the reduced model only the part not already in Λ (no K e, ΩG ė, C ė).
 
-    Also fills mats[M_WORK] with Mc(e). diag receives [WOB, TOB, bit speed, hold torque].
+    cs: the controller states (see N_CONTROL; ignored without a top drive).
+    Also fills mats[M_WORK] with Mc(e). diag (N_DIAG) receives [WOB, TOB, bit speed, hold
+    torque, motor torque, string torque, controller rates].
     """
     props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
     n = e.shape[0]
@@ -134,6 +170,8 @@ def physical_forces(t, e, ed, sys, f, ws, diag):
                            iflags[F_AXIAL_BENDING] != 0, mc, f, ws[1, :12], ws[2, :12],
                            ws[3:15, :12], ws[15, :12]):
             iflags[F_MC_ACTIVE] = 1
+    if iflags[F_TOP] >= 0:
+        f[iflags[F_TOP]] += top_drive(e, ed, cs, iflags, fpar, diag)
     bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
     wob = fpar[P_W0]
     tob = 0.0
@@ -168,7 +206,8 @@ def physical_forces(t, e, ed, sys, f, ws, diag):
 
 @njit(cache=True)
 def rhs(t, y, sys, out, ws, diag):
-    """ẏ for the full (y = [e; ė]) or reduced (y = [Re q; Im q]) model."""
+    """ẏ for the full (y = [e; ė]) or reduced (y = [Re q; Im q]) model; with a top drive the
+    N_CONTROL controller states follow (full model only)."""
     props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
     n = mats.shape[2]
     e = ws[17]
@@ -181,11 +220,14 @@ def rhs(t, y, sys, out, ws, diag):
         for i in range(n):
             e[i] = y[i]
             ed[i] = y[n + i]
-        physical_forces(t, e, ed, sys, f, ws, diag)
+        physical_forces(t, e, ed, y[2 * n:], sys, f, ws, diag)
         _mass_solve(sys, e, f, acc, mbw, cw, ws)
         for i in range(n):
             out[i] = ed[i]
             out[n + i] = acc[i]
+        if iflags[F_TOP] >= 0:
+            out[2 * n] = diag[6]
+            out[2 * n + 1] = diag[7]
         return
     k = lam.shape[0]
     # y_phys = 2 Re(R q):  R rows 0..n-1 are velocities, n..2n-1 displacements
@@ -198,7 +240,7 @@ def rhs(t, y, sys, out, ws, diag):
             sd += R[n + i, j].real * qr - R[n + i, j].imag * qi
         ed[i] = 2.0 * sv
         e[i] = 2.0 * sd
-    physical_forces(t, e, ed, sys, f, ws, diag)
+    physical_forces(t, e, ed, y[2 * k:], sys, f, ws, diag)
     # q̇ = Λq + L1ᵀ(f − Mc ë), ë = 2 Re(R1 q̇): fixed point (Mc ≪ M0); Mc = 0 without bending
     mc = mats[M_WORK]
     base = 21 + mats.shape[1] + chol.shape[0]
@@ -281,7 +323,7 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
     K = np.zeros((7, m))
     ytmp = np.empty(m)
     ynew = np.empty(m)
-    diag = np.zeros(4)
+    diag = np.zeros(N_DIAG)
     y = y0.copy()
     t = t_out[0]
     t_end = t_out[-1]
@@ -377,13 +419,17 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
 
 @njit(cache=True)
 def diagnostics(sys, T, Y, ws):
-    """[WOB, TOB, bit speed, hold torque] at each stored state (full or reduced)."""
-    out = np.full((Y.shape[0], 4), np.nan)
+    """[WOB, TOB, bit speed, hold torque, motor torque, string torque] at each stored state
+    (full or reduced); the last two are NaN without a top drive."""
+    out = np.full((Y.shape[0], 6), np.nan)
     tmp = np.empty(Y.shape[1])
-    diag = np.zeros(4)
+    diag = np.zeros(N_DIAG)
+    drive = sys[5][F_TOP] >= 0
     for k in range(Y.shape[0]):
         if not np.isfinite(Y[k, 0]):
             break
         rhs(T[k], Y[k], sys, tmp, ws, diag)
-        out[k] = diag
+        out[k, :4] = diag[:4]
+        if drive:
+            out[k, 4:6] = diag[4:6]
     return out

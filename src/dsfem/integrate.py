@@ -83,7 +83,8 @@ def reduced_basis(model, omega: float, count: int, families=None) -> ReducedBasi
 class Response:
     t: np.ndarray
     y: np.ndarray  # physical state [e; ė] per row (reconstructed for reduced models)
-    diagnostics: np.ndarray  # (nt, 4): WOB, TOB, bit speed (absolute), hold torque
+    diagnostics: np.ndarray  # (nt, 6): WOB, TOB, bit speed (absolute), hold torque, motor
+    #                          torque and string torque at the top (the last two NaN without a top drive)
     stats: dict
     status: int
     message: str
@@ -91,6 +92,7 @@ class Response:
     n_dof: int
     reduced_modes: int | None = None
     q: np.ndarray | None = None  # modal coordinates for reduced models
+    control: np.ndarray | None = None  # (nt, 2) top-drive controller states: ∫ε dt, T_lp
 
     @property
     def ok(self) -> bool:
@@ -113,6 +115,9 @@ class Dynamics:
         self.model = model
         self.options = options = options or DynamicsOptions()
         cfg = model.config
+        if modes is not None and model.has_top_drive:
+            raise ValueError('modes: a reduced model needs the top twist held (top.model = '
+                             '"constant_speed"); with a top drive use the full model (modes = None)')
         rpm = cfg.top.rpm if options.rpm is None else float(options.rpm)
         self.omega = rpm * 2 * np.pi / 60
         n, p = model.n_dof, model.half_bandwidth
@@ -158,6 +163,17 @@ class Dynamics:
         fpar[D.P_W0] = cfg.bit.wob
         fpar[D.P_KF] = cfg.bit.formation_stiffness
         fpar[D.P_X0] = cfg.bit.depth_of_cut
+        self.gains = None
+        iflags[D.F_TOP] = model.top_torsion_dof
+        iflags[D.F_TOP2] = model.dof(2, "phi")
+        if model.has_top_drive:
+            from .control import string_torque_coefficient, tune
+
+            self.gains = g = tune(model)
+            fpar[D.P_KP], fpar[D.P_KI], fpar[D.P_FB] = g.kp, g.ki, g.feedback_gain
+            fpar[D.P_TLIM], fpar[D.P_TAUF] = min(g.torque_limit, 1e300), g.filter_time_s
+            fpar[D.P_GJL] = string_torque_coefficient(model)
+        self.n_control = D.N_CONTROL if model.has_top_drive else 0
         self.basis = None
         lam = np.zeros(0, dtype=np.complex128)
         R = np.zeros((0, 0), dtype=np.complex128)
@@ -181,18 +197,22 @@ class Dynamics:
 
     @property
     def state_size(self) -> int:
-        return 2 * self.basis.k if self.reduced else 2 * self.n
+        return (2 * self.basis.k if self.reduced else 2 * self.n) + self.n_control
 
-    def physical_to_state(self, e: np.ndarray, ed: np.ndarray) -> np.ndarray:
+    def physical_to_state(self, e: np.ndarray, ed: np.ndarray, c=None) -> np.ndarray:
+        """Integrator state from e, ė and (with a top drive) the controller states c."""
+        c = np.zeros(self.n_control) if c is None else np.asarray(c, dtype=float)
+        if c.shape != (self.n_control,) or not np.all(np.isfinite(c)):
+            raise ValueError(f"c0: must be {self.n_control} finite controller states")
         if not self.reduced:
-            return np.concatenate([e, ed])
+            return np.concatenate([e, ed, c])
         q = self.basis.project(np.concatenate([ed, e]))
         return np.concatenate([q.real, q.imag])
 
     def state_to_physical(self, Y: np.ndarray) -> np.ndarray:
         """Rows [e; ė] from integrator states."""
         if not self.reduced:
-            return Y
+            return Y[:, :2 * self.n]
         k = self.basis.k
         q = Y[:, :k] + 1j * Y[:, k:]
         yp = 2.0 * np.real(q @ self.basis.right.T)  # rows [ė; e]
@@ -200,14 +220,39 @@ class Dynamics:
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         out = np.empty_like(y)
-        D.rhs(t, y, self.sys, out, self.ws, np.zeros(4))
+        D.rhs(t, y, self.sys, out, self.ws, np.zeros(D.N_DIAG))
         return out
 
     # ------------------------------------------------------------------------------ run
+    def steady_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(e, ė, c) of steady drilling at W0 and the set-point speed: the string turning rigidly
+        at Ω, twisted by the steady TOB0 = TOB(W0, Ω) that the table or motor supplies
+        (with a top drive its angle is the reference, φ_top = 0, and the integrator holds
+        ki ∫ε = TOB0). Start here to see whether steady drilling is stable (dsfem.stability)."""
+        from .bit import torque_on_bit
+
+        m = self.model
+        props, dofmap, mats, chol, vecs, iflags, fpar, law_params, *_ = self.sys
+        e = np.zeros(self.n)
+        c = np.zeros(self.n_control)
+        bphi = m.bit_torsion_dof
+        if bphi < 0 or not self.options.bit:
+            return e, np.zeros(self.n), c
+        tob0, _ = torque_on_bit(int(iflags[D.F_LAW]), law_params, fpar[D.P_W0], self.omega, 0.0)
+        idx = np.nonzero((m.dof_family == "torsional") & (np.arange(self.n) != m.top_torsion_dof))[0]
+        f = np.zeros(self.n)
+        f[bphi] = -tob0
+        e[idx] = np.linalg.solve(m.stiffness[np.ix_(idx, idx)], f[idx])
+        if m.has_top_drive:
+            c[0] = tob0 / self.gains.ki if self.gains.ki > 0 else 0.0
+            c[1] = tob0  # the low-passed string torque has settled
+        return e, np.zeros(self.n), c
+
     def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
             atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
-            scipy_method: str = "DOP853", progress=None) -> Response:
-        """Integrate over the output times `t` (s) from the static state plus (e0, ė0).
+            scipy_method: str = "DOP853", progress=None, c0=None) -> Response:
+        """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
+        with a top drive from the controller states c0 (default zero: motor torque 0).
 
         progress: None, or a callable(t_reached, t_end) called between chunks of the compiled
         run (the run is split into about 50 chunks then; the step size carries over).
@@ -220,7 +265,7 @@ class Dynamics:
                 raise ValueError(f"{name} = {val}: must be a finite number > 0")
         zero = np.zeros(self.n)
         y0 = self.physical_to_state(zero if e0 is None else np.asarray(e0, float),
-                                    zero if ed0 is None else np.asarray(ed0, float))
+                                    zero if ed0 is None else np.asarray(ed0, float), c0)
         start = time.perf_counter()
         if method == "fast":
             Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress)
@@ -243,7 +288,8 @@ class Dynamics:
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
                         status=int(status), message=message, wall_time_s=wall, n_dof=self.n,
                         reduced_modes=self.basis.k if self.reduced else None,
-                        q=Y if self.reduced else None)
+                        q=Y if self.reduced else None,
+                        control=Y[:, 2 * self.n:] if self.n_control else None)
 
     def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress):
         max_step = float(min(max_step, 1e300))

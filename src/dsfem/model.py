@@ -119,8 +119,12 @@ class Model:
 
     @cached_property
     def mass_band(self) -> np.ndarray:
-        """M0 = Mt + Mr + Mφ (REFERENCE §4)."""
-        return self.band("mass_translational") + self.band("mass_rotary") + self.band("mass_torsional")
+        """M0 = Mt + Mr + Mφ (REFERENCE §4), plus the top drive's inertia J_td on the top's
+        torsional DOF when top.model = "drive" (REFERENCE §8)."""
+        m = self.band("mass_translational") + self.band("mass_rotary") + self.band("mass_torsional")
+        if self.top_torsion_dof >= 0:
+            m[self.half_bandwidth, self.top_torsion_dof] += self.config.top.inertia
+        return m
 
     @cached_property
     def stiffness_band(self) -> np.ndarray:
@@ -178,6 +182,15 @@ class Model:
     @cached_property
     def bit_torsion_dof(self) -> int:
         return self.dof(self.n_nodes, "phi")
+
+    @cached_property
+    def top_torsion_dof(self) -> int:
+        """The top's torsional DOF: free (≥ 0) only with a top drive, −1 for the constant-speed table."""
+        return self.dof(1, "phi")
+
+    @property
+    def has_top_drive(self) -> bool:
+        return self.top_torsion_dof >= 0
 
     def static_residual(self) -> np.ndarray:
         """Gravity − prestress − W0 at the bit: zero to round-off when P(x) is the exact static

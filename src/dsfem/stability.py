@@ -8,7 +8,8 @@ linear and time-invariant; its least stable eigenvalue says whether steady drill
 Lateral and axial motion do not enter at linear order about this state (the kf·x0 WOB ripple is
 a forcing, not a change of stability), so each map point is a small eigenproblem.
 
-Scope: the constant-speed table of the paper; the top-drive controllers are not modelled here.
+With a top drive (``[top] model = "drive"``) the top's torsional DOF, the top drive's inertia
+and the controller's states join the linear system (dsfem.control): the closed loop.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ class StabilityMap:
     growth_rate: np.ndarray  # (nw, nr) max Re λ, 1/s (> 0: steady drilling unstable)
     damping_ratio: np.ndarray  # (nw, nr) of the least stable mode (< 0: unstable)
     frequency_hz: np.ndarray  # (nw, nr) of the least stable mode
+    controller: str = "constant_speed"
 
     @property
     def stable(self) -> np.ndarray:
@@ -49,28 +51,71 @@ class StabilityMap:
 
 
 def torsional_subsystem(model):
-    """(M, K, C, bit index) restricted to the torsional DOFs."""
+    """(M, K, C, bit index, top index) restricted to the torsional DOFs; top index −1 for the
+    constant-speed table (top twist held), else the top drive's DOF (M includes J_td)."""
     idx = np.nonzero(model.dof_family == "torsional")[0]
     sub = np.ix_(idx, idx)
     C = model.damping[sub] if model.damped else np.zeros((idx.size, idx.size))
     bit = int(np.nonzero(idx == model.bit_torsion_dof)[0][0])
-    return model.mass[sub], model.stiffness[sub], C, bit
+    top = int(np.nonzero(idx == model.top_torsion_dof)[0][0]) if model.has_top_drive else -1
+    return model.mass[sub], model.stiffness[sub], C, bit, top
 
 
-def least_stable(M, K, C, bit: int, bit_damping: float) -> tuple[float, float, float]:
-    """(growth rate, damping ratio, frequency Hz) of the least stable mode."""
+def closed_loop(M, K, C, bit: int, bit_damping: float, top: int = -1, gains=None, gjl: float = 0.0):
+    """State matrix of the linearised torsional system, x = [φ; φ̇] plus, with a top drive,
+    the controller's integrator ∫ε dt (when ki > 0) and torque low-pass T_lp (torque feedback).
+
+    Top drive (dsfem.control): ε = −φ̇_top − g (T_s − T_lp), T_s = gjl (φ_top − φ_2),
+    T_motor = kp ε + ki ∫ε dt on the top DOF; the torque limit is not active about steady drilling
+    (it is a large-signal effect)."""
     n = M.shape[0]
     Cb = C.copy()
     Cb[bit, bit] += bit_damping
     Minv = np.linalg.inv(M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cb]])
+    if top < 0:
+        return np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cb]])
+    use_z = gains.ki > 0
+    use_f = gains.feedback_gain > 0 and gains.filter_time_s > 0
+    m = 2 * n + use_z + use_f
+    iz, il = 2 * n, 2 * n + use_z
+    # ε as a row over the state
+    ts = np.zeros(m)
+    ts[top] = gjl
+    ts[top + 1] = -gjl  # the node below the top is the next torsional DOF
+    eps = -gains.feedback_gain * ts
+    eps[n + top] -= 1.0
+    if use_f:
+        eps[il] += gains.feedback_gain
+    tm = gains.kp * eps
+    if use_z:
+        tm[iz] += gains.ki
+    A = np.zeros((m, m))
+    A[:n, n:2 * n] = np.eye(n)
+    A[n:2 * n, :n] = -Minv @ K
+    A[n:2 * n, n:2 * n] = -Minv @ Cb
+    A[n:2 * n, :] += np.outer(Minv[:, top], tm)
+    if use_z:
+        A[iz] = eps
+    if use_f:
+        A[il] = ts / gains.filter_time_s
+        A[il, il] -= 1.0 / gains.filter_time_s
+    return A
+
+
+def least_stable(A) -> tuple[float, float, float]:
+    """(growth rate, damping ratio, frequency Hz) of the least stable eigenvalue of A, leaving
+    out exact zeros (|λ| < 1e-9 max|λ|): the rigid-body angle of a top drive, which is neutral
+    and does not decide whether steady drilling is stable."""
     lam = sla.eigvals(A)
+    lam = lam[np.abs(lam) > 1e-9 * np.abs(lam).max()]
     k = int(np.argmax(lam.real))
     mag = abs(lam[k])
-    return float(lam[k].real), float(-lam[k].real / mag) if mag > 0 else 0.0, float(abs(lam[k].imag) / (2 * np.pi))
+    return float(lam[k].real), float(-lam[k].real / mag), float(abs(lam[k].imag) / (2 * np.pi))
 
 
 def stability_map(model, wob, rpm) -> StabilityMap:
+    """Least stable mode of steady drilling at each (WOB, RPM), with the config's table or top
+    drive and controller (gains tuned as in dsfem.control)."""
     wob = np.asarray(wob, dtype=float)
     rpm = np.asarray(rpm, dtype=float)
     if wob.ndim != 1 or wob.size < 1 or np.any(~np.isfinite(wob)) or np.any(wob < 0):
@@ -79,13 +124,18 @@ def stability_map(model, wob, rpm) -> StabilityMap:
         raise ValueError("rpm: must be one or more finite speeds > 0 (rev/min)")
     if model.bit_torsion_dof < 0:
         raise ValueError("the bit's torsional DOF is fixed: nothing can stick")
+    from .control import string_torque_coefficient, tune
+
     fr = model.config.bit.friction
     law, params = pack_law(fr.law, fr.as_dict())
-    M, K, C, bit = torsional_subsystem(model)
+    M, K, C, bit, top = torsional_subsystem(model)
+    gains = tune(model) if top >= 0 else None
+    gjl = string_torque_coefficient(model)
     shape = (wob.size, rpm.size)
     g, z, f = np.empty(shape), np.empty(shape), np.empty(shape)
     for i, w in enumerate(wob):
         for j, r in enumerate(rpm):
             cb = friction_slope(law, params, w, r * 2 * np.pi / 60)
-            g[i, j], z[i, j], f[i, j] = least_stable(M, K, C, bit, cb)
-    return StabilityMap(wob=wob, rpm=rpm, growth_rate=g, damping_ratio=z, frequency_hz=f)
+            g[i, j], z[i, j], f[i, j] = least_stable(closed_loop(M, K, C, bit, cb, top, gains, gjl))
+    return StabilityMap(wob=wob, rpm=rpm, growth_rate=g, damping_ratio=z, frequency_hz=f,
+                        controller=gains.type if gains else "constant_speed")

@@ -37,7 +37,12 @@ COLUMNS = (
     ("wob_n", "N", "weight on bit W0 + kf x0 sin(φ_b)"),
     ("bit_twist_rad", "rad", "bit angle relative to the table (φ_bit − φ_top)"),
     ("bit_axial_m", "m", "axial bit displacement from the static state (positive down)"),
-    ("surface_torque_nm", "N m", "torque in the top element GJ (φ2 − φ1)/l"),
+    ("surface_torque_nm", "N m", "string torque at the top, GJ (φ1 − φ2)/l of the top element (positive drilling)"),
+)
+#: extra columns with a top drive (top.model = "drive")
+DRIVE_COLUMNS = (
+    ("motor_torque_nm", "N m", "top-drive motor torque from the controller (after the torque limit)"),
+    ("top_drive_speed_rpm", "rev/min", "top-drive speed (rpm)"),
 )
 
 
@@ -47,6 +52,12 @@ class StickSlipResult:
     metrics: dict
     response: Response = field(repr=False)
     model_kind: str = "full"
+    gains: object = None  # dsfem.control.ControllerGains with a top drive
+    start: str = "rest"
+
+    @property
+    def columns(self):
+        return COLUMNS + (DRIVE_COLUMNS if self.gains is not None else ())
 
     def summary(self) -> dict:
         out = {k: _json_number(v) for k, v in self.metrics.items()}
@@ -57,7 +68,14 @@ class StickSlipResult:
             "duration_s": float(self.series["t_s"][-1] - self.series["t_s"][0]),
             "solver_status": self.response.message,
             "solver_steps": self.response.stats.get("steps"),
+            "start": self.start,
+            "top": "drive" if self.gains is not None else "constant_speed",
         })
+        if self.gains is not None:
+            out["controller"] = self.gains.to_dict()
+            motor = self.series["motor_torque_nm"]
+            done = np.isfinite(motor)
+            out["motor_torque_max_nm"] = _json_number(np.abs(motor[done]).max()) if done.any() else None
         return out
 
     def plot(self, out_dir=None) -> dict:
@@ -69,7 +87,7 @@ class StickSlipResult:
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         paths = {"timeseries": out / "timeseries.csv", "summary": out / "summary.json"}
-        write_csv(paths["timeseries"], self.series, COLUMNS)
+        write_csv(paths["timeseries"], self.series, self.columns)
         paths["summary"].write_text(json.dumps(self.summary(), indent=2) + "\n")
         paths.update(self.plot(out))
         return paths
@@ -116,8 +134,16 @@ def terminal_progress(label: str = "simulating"):
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = 0.01,
              window_s: float = 20.0, rtol: float = 1e-7, atol: float = 1e-9,
              options: DynamicsOptions | None = None, progress=None, method: str = "fast",
-             stick_threshold: float | None = None) -> StickSlipResult:
-    """Run the bit-rock interaction from the rigidly rotating static state."""
+             stick_threshold: float | None = None, start: str = "rest") -> StickSlipResult:
+    """Run the bit-rock interaction.
+
+    start = "rest": the paper's start, the static state turning rigidly at the table speed,
+    untwisted (the bit torque then winds the string up; a top drive's motor starts at zero
+    torque). start = "steady": steady drilling at W0 (Dynamics.steady_state), so that what
+    follows shows whether steady drilling is stable: the WOB ripple kf x0 sin φ_b perturbs it.
+    """
+    if start not in ("rest", "steady"):
+        raise ValueError(f"start = {start!r}: must be 'rest' or 'steady'")
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration = {duration}: must be a finite number of seconds > 0")
     if not (np.isfinite(dt_out) and 0 < dt_out <= duration):
@@ -128,7 +154,12 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
                    families=("torsional", "axial") if modes is not None else None)
     n_out = int(round(duration / dt_out)) + 1
     t = np.linspace(0.0, duration, n_out)
-    resp = dyn.run(t, method=method, rtol=rtol, atol=atol,
+    e0 = ed0 = c0 = None
+    if start == "steady":
+        e0, ed0, c0 = dyn.steady_state()
+        if dyn.reduced:
+            c0 = None
+    resp = dyn.run(t, e0=e0, ed0=ed0, c0=c0, method=method, rtol=rtol, atol=atol,
                    progress=progress if duration >= 5 else None)
     series = stick_slip_series(model, dyn, resp)
     done = np.isfinite(series["bit_speed_rad_s"])
@@ -139,7 +170,8 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
                                  window_s=min(window_s, float(t[done][-1])),
                                  stick_threshold=stick_threshold)
     return StickSlipResult(series=series, metrics=metrics, response=resp,
-                           model_kind="full" if modes is None else "reduced")
+                           model_kind="full" if modes is None else "reduced", gains=dyn.gains,
+                           start=start)
 
 
 def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndarray]:
@@ -154,7 +186,7 @@ def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndar
 
     props0 = model.mesh.props[0]
     gj_over_l = props0[6] * props0[4] / props0[0]
-    return {
+    series = {
         "t_s": resp.t,
         "table_speed_rad_s": omega + coord(1, "phi", ed),
         "speed_200m_above_bit_rad_s": omega + coord(node_200, "phi", ed),
@@ -163,5 +195,9 @@ def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndar
         "wob_n": resp.diagnostics[:, 0],
         "bit_twist_rad": coord(n_bit, "phi", e) - coord(1, "phi", e),
         "bit_axial_m": coord(n_bit, "u", e),
-        "surface_torque_nm": gj_over_l * (coord(2, "phi", e) - coord(1, "phi", e)),
+        "surface_torque_nm": gj_over_l * (coord(1, "phi", e) - coord(2, "phi", e)),
     }
+    if model.has_top_drive:
+        series["motor_torque_nm"] = resp.diagnostics[:, 4]
+        series["top_drive_speed_rpm"] = series["table_speed_rad_s"] * 60 / (2 * np.pi)
+    return series
