@@ -347,6 +347,99 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
     return out
 
 
+# ------------------------------------------------------------------------------------ sweeps
+SWEEP_CASE = ROOT / "examples" / "torque_feedback.toml"
+
+
+def _sweep_points(n: int, controller: str = "torque_feedback") -> list[dict]:
+    wob = np.linspace(40e3, 200e3, max(1, int(np.ceil(np.sqrt(n)))))
+    rpm = np.linspace(40.0, 200.0, max(1, int(np.ceil(n / wob.size))))
+    pts = [{"wob_n": float(w), "rpm": float(r), "controller": controller} for w in wob for r in rpm]
+    return pts[:n]
+
+
+def bench_sweep(repeats: int, points: int, duration: float, scaling: tuple[int, ...]) -> dict:
+    """Linear maps; sweep throughput, 2 local workers vs one process; cost against points."""
+    import functools
+    from dataclasses import asdict
+
+    import dsfem
+    from distributed import Client, LocalCluster
+
+    from dsfem import sweep as engine
+    from dsfem.control import with_controller
+    from dsfem.model import Model
+    from dsfem.severity import SweepSettings, point_task
+    from dsfem.stability import stability_map
+
+    out = {}
+    cfg = dsfem.load(SWEEP_CASE).config
+    wob, rpm = np.linspace(0.0, 250e3, 50), np.linspace(20.0, 220.0, 50)
+    for label, ctrl in (("constant_speed", "constant_speed"), ("torque_feedback", "torque_feedback")):
+        model = Model(with_controller(cfg, ctrl))
+        stability_map(model, wob[:2], rpm[:2])  # warm-up
+        walls = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            stability_map(model, wob, rpm)
+            walls.append(time.perf_counter() - t0)
+        s = summary(walls)
+        out[f"stability_50x50_{label}_s"] = s
+        out[f"stability_50x50_{label}_headroom_vs_10s"] = ratio(10.0, s["best"])
+        log(f"stability 50x50 {label}: {s['best']:.2f} s")
+
+    settings = SweepSettings(duration_s=duration, window_s=duration / 3, start="rest")
+    task = functools.partial(point_task, config=cfg.to_dict(), settings=asdict(settings))
+    pts = _sweep_points(points)
+    task(pts[0])  # compile / load the numba cache in this process
+    out["settings"] = {"points": points, "duration_s": duration, "case": SWEEP_CASE.name,
+                       "controller": "torque_feedback", "start": "rest"}
+
+    def run(scheduler, n, tag):
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            res = engine.run_sweep(task, _sweep_points(n), Path(tmp) / "s", meta={"bench": tag},
+                                   scheduler=scheduler, n_workers=2)
+            wall = time.perf_counter() - t0
+        if res.failed:
+            raise RuntimeError(f"sweep bench ({tag}): {res.failed} points failed")
+        return wall
+
+    serial = [run("serial", points, "serial") for _ in range(repeats)]
+    log(f"sweep {points} points serial: {min(serial):.1f} s")
+    cold = [run(None, points, "local") for _ in range(max(1, repeats - 1))]
+    log(f"sweep {points} points, new LocalCluster(2) each time: {min(cold):.1f} s")
+    import logging
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None, silence_logs=logging.ERROR,
+                      scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}) as cluster, \
+            Client(cluster) as client:
+        client.run(task, pts[0])  # workers load the numba cache once
+        warm = [run(cluster.scheduler_address, points, "warm") for _ in range(repeats)]
+        log(f"sweep {points} points on a running 2-worker cluster: {min(warm):.1f} s")
+        scale = []
+        for n in scaling:
+            w = run(cluster.scheduler_address, n, f"scale{n}")
+            scale.append({"points": n, "wall_s": w, "s_per_point": w / n})
+            log(f"  scaling: {n} points {w:.1f} s")
+    ser, cld, wrm = summary(serial), summary(cold), summary(warm)
+    ns = np.array([x["points"] for x in scale], float)
+    ws = np.array([x["wall_s"] for x in scale])
+    slope, intercept = np.polyfit(ns, ws, 1)
+    out.update({
+        "serial_s": ser, "local_cluster_incl_startup_s": cld, "running_cluster_s": wrm,
+        "throughput_serial_pts_per_s": points / ser["best"],
+        "throughput_2_workers_pts_per_s": points / wrm["best"],
+        "speedup_2_workers_vs_serial": ratio(ser["best"], wrm["best"]),
+        "speedup_2_workers_incl_startup_vs_serial": ratio(ser["best"], cld["best"]),
+        "scaling": scale, "scaling_fit_s_per_point": float(slope),
+        "scaling_fit_fixed_s": float(intercept),
+        "scaling_largest_over_smallest_per_point": scale[-1]["s_per_point"] / scale[0]["s_per_point"],
+    })
+    return out
+
+
 # ------------------------------------------------------------------------------------ table
 def _yes(flag) -> str:
     return "—" if flag is None else ("MET" if flag else "NOT MET")
@@ -429,6 +522,24 @@ def table(res: dict) -> str:
                      f"{b['max_bit_speed_diff_2s_plain_vs_dsfem_rk45']:.1e} rad/s; plain RK45 vs dsfem fast "
                      f"{b['max_bit_speed_diff_2s_plain_vs_dsfem_fast']:.1e} rad/s")
         L.append("")
+    if "sweep" in res:
+        sw = res["sweep"]
+        st = sw["settings"]
+        L.append("5. stability maps and severity sweeps")
+        for label in ("constant_speed", "torque_feedback"):
+            L.append(f"   50 x 50 linear map, {label:16s}{_t(sw[f'stability_50x50_{label}_s'])}   "
+                     f"target 'seconds' (< 10 s): {sw[f'stability_50x50_{label}_headroom_vs_10s']:.1f}x headroom")
+        L.append(f"   sweep of {st['points']} points ({st['case']}, {st['duration_s']:g} s simulated each, full model)")
+        L.append(f"     one process (serial)    {_t(sw['serial_s'])}   {sw['throughput_serial_pts_per_s']:.2f} points/s")
+        L.append(f"     2 workers, running      {_t(sw['running_cluster_s'])}   {sw['throughput_2_workers_pts_per_s']:.2f} points/s"
+                 f"   = {sw['speedup_2_workers_vs_serial']:.2f}x one process")
+        L.append(f"     2 workers, new cluster  {_t(sw['local_cluster_incl_startup_s'])}   "
+                 f"= {sw['speedup_2_workers_incl_startup_vs_serial']:.2f}x one process (cluster start-up included)")
+        L.append("     cost against points (running cluster): "
+                 + ", ".join(f"{x['points']}: {x['wall_s']:.1f} s" for x in sw["scaling"])
+                 + f"; fit {sw['scaling_fit_s_per_point']:.2f} s/point + {sw['scaling_fit_fixed_s']:.2f} s; "
+                 f"per-point cost largest/smallest {sw['scaling_largest_over_smallest_per_point']:.2f}")
+        L.append("")
     L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
     return "\n".join(L)
 
@@ -440,7 +551,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=None, help="repeats per measurement (default 3)")
     ap.add_argument("--baseline-span", type=float, default=None,
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
-    ap.add_argument("--only", nargs="+", choices=("derive", "modes", "transients", "stickslip"),
+    ap.add_argument("--only", nargs="+", choices=("derive", "modes", "transients", "stickslip", "sweep"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -448,7 +559,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
-    only = set(args.only or ("derive", "modes", "transients", "stickslip"))
+    only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -462,6 +573,9 @@ def main(argv=None) -> int:
     if "stickslip" in only:
         res["stickslip"] = bench_stickslip(repeats, 10.0 if args.quick else T_STICKSLIP, span,
                                            1 if args.quick else 2)
+    if "sweep" in only:
+        res["sweep"] = bench_sweep(repeats if not args.quick else 1, 4 if args.quick else 12,
+                                   10.0 if args.quick else 30.0, (2, 4) if args.quick else (4, 8, 16, 32))
     res["machine"]["loadavg_end"] = list(os.getloadavg())
     res["total_wall_s"] = time.perf_counter() - start
     text = table(res)

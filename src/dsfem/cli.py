@@ -296,6 +296,9 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default=None, metavar="DIR",
                         help="write figures, timeseries.csv and summary.json here")
     parser.add_argument("--json", action="store_true", help="print summary.json to stdout")
+    parser.add_argument("--start", choices=("rest", "steady"), default="rest",
+                        help="rest: the paper's start, turning untwisted at the table speed; "
+                             "steady: steady drilling at W0 (default rest)")
 
 
 def _simulate(args, config_path, out):
@@ -308,7 +311,8 @@ def _simulate(args, config_path, out):
     modes = check_count(args.modes, "--modes") if args.model == "reduced" else None
     model = load_model(config_path)
     result = simulate(model, duration=duration, modes=modes, window_s=window,
-                      progress=terminal_progress(f"stick-slip ({args.model})"))
+                      progress=terminal_progress(f"stick-slip ({args.model})"),
+                      start=getattr(args, "start", "rest"))
     if out is not None:
         make_output_dir(out)
         result.write(out)
@@ -359,21 +363,48 @@ def _stability_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--wob", required=True, metavar="A:B:N", help="weights on bit, N")
     parser.add_argument("--rpm", required=True, metavar="A:B:N", help="table speeds, rev/min")
     parser.add_argument("--out", default=None, metavar="DIR", help="write stability.csv and .png")
+    _controller_argument(parser)
 
 
-@command("stability", "linear stability map of steady drilling over WOB x rpm (constant-speed table)",
-         _stability_arguments)
-def run_stability(args: argparse.Namespace) -> int:
+def _controller_argument(parser: argparse.ArgumentParser) -> None:
+    from .severity import ALL_CONTROLLERS
+
+    parser.add_argument("--controller", choices=ALL_CONTROLLERS, default=None,
+                        help="turn the string with this top-drive controller (gains tuned, "
+                             "see dsfem.control) instead of the config's top (default: the config's)")
+
+
+def _grid(args) -> tuple[np.ndarray, np.ndarray]:
     wob = parse_range(args.wob, "--wob")
     rpm = parse_range(args.rpm, "--rpm")
     if np.any(rpm <= 0):
         raise CLIError(f"--rpm {args.rpm}: values must be > 0")
+    return wob, rpm
+
+
+def _controller_of(config) -> str:
+    return config.top.controller.type if config.top.model == "drive" else "constant_speed"
+
+
+@command("stability", "linear stability map of steady drilling over WOB x rpm (table or top drive)",
+         _stability_arguments)
+def run_stability(args: argparse.Namespace) -> int:
+    wob, rpm = _grid(args)
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
     from .stability import stability_map
 
+    if args.controller is not None:
+        from .control import with_controller
+        from .model import Model
+
+        model = Model(with_controller(model.config, args.controller))
     result = stability_map(model, wob, rpm)
     n_unstable = int((~result.stable).sum())
+    if model.has_top_drive:
+        from .control import tune
+
+        print(tune(model).describe())
     print(f"{model!r}: {result.growth_rate.size} points, {n_unstable} unstable "
           f"(steady drilling self-excites), {result.growth_rate.size - n_unstable} stable")
     if out is not None:
@@ -385,6 +416,164 @@ def run_stability(args: argparse.Namespace) -> int:
         plots.save(fig, out / "stability.png")
         print(out / "stability.csv")
         print(out / "stability.png")
+    return 0
+
+
+# ----------------------------------------------------------------------------- sweep, recommend
+
+
+def _sweep_common_arguments(parser: argparse.ArgumentParser, wob: str | None, rpm: str | None) -> None:
+    add_config_argument(parser)
+    kw = {"required": True} if wob is None else {"default": wob}
+    parser.add_argument("--wob", metavar="A:B:N", help="weights on bit W0, N"
+                        + ("" if wob is None else f" (default {wob})"), **kw)
+    kw = {"required": True} if rpm is None else {"default": rpm}
+    parser.add_argument("--rpm", metavar="A:B:N", help="rotary speeds, rev/min"
+                        + ("" if rpm is None else f" (default {rpm})"), **kw)
+    parser.add_argument("--duration", default="60", metavar="S",
+                        help="simulated time per point, s (default 60)")
+    parser.add_argument("--window", default="20", metavar="S",
+                        help="metrics over the last S seconds of each point (default 20)")
+    parser.add_argument("--start", choices=("rest", "steady"), default="rest",
+                        help="start of each simulation (see simulate; default rest)")
+    parser.add_argument("--ssi-max", default="0.5", metavar="X",
+                        help="SSI below which a point without sticking counts as free of stick-slip (default 0.5)")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help="Dask scheduler address (tcp://host:port) of a running cluster; "
+                             "default: a LocalCluster on this machine; 'serial': no Dask")
+    parser.add_argument("--workers", type=int, default=2, metavar="N",
+                        help="workers of the LocalCluster (default 2)")
+
+
+def _sweep_arguments(parser: argparse.ArgumentParser) -> None:
+    _sweep_common_arguments(parser, None, None)
+    _controller_argument(parser)
+    parser.add_argument("--retry-failed", action="store_true",
+                        help="recompute points recorded as failed (finished points are always kept)")
+    parser.add_argument("--out", required=True, metavar="DIR",
+                        help="output folder; a sweep started again on it resumes")
+
+
+def _sweep_settings(args):
+    from .severity import SweepSettings
+
+    duration = parse_number(args.duration, "--duration")
+    window = parse_number(args.window, "--window")
+    if duration <= 0 or window <= 0:
+        raise CLIError("--duration and --window: must be > 0 s")
+    if window > duration:
+        raise CLIError(f"--window {args.window}: must not exceed --duration {args.duration}")
+    ssi_max = parse_number(args.ssi_max, "--ssi-max")
+    if ssi_max <= 0:
+        raise CLIError(f"--ssi-max {args.ssi_max}: must be > 0")
+    check_count(args.workers, "--workers")
+    return SweepSettings(duration_s=duration, window_s=window, start=args.start), ssi_max
+
+
+def sweep_progress(label: str):
+    """Progress of a sweep: a bar on a terminal, a line per tenth of the points otherwise."""
+    import os
+    import time
+
+    tty = sys.stderr.isatty() and not os.environ.get("CI")
+    start = time.perf_counter()
+    last = [-1]
+
+    def report(done: int, total: int, record=None) -> None:
+        frac = done / total if total else 1.0
+        if tty:
+            bar = "#" * int(30 * frac)
+            sys.stderr.write(f"\r{label} [{bar:<30}] {done}/{total} points"
+                             f"  ({time.perf_counter() - start:6.1f} s)")
+            if done >= total:
+                sys.stderr.write("\n")
+        elif int(10 * frac) > last[0]:
+            last[0] = int(10 * frac)
+            sys.stderr.write(f"{label}: {done}/{total} points ({time.perf_counter() - start:.1f} s)\n")
+        sys.stderr.flush()
+
+    return report
+
+
+@command("sweep", "stick-slip severity over WOB x rpm: one simulation per point on Dask, resumable",
+         _sweep_arguments)
+def run_sweep_command(args: argparse.Namespace) -> int:
+    wob, rpm = _grid(args)
+    settings, ssi_max = _sweep_settings(args)
+    out = check_output_dir(args.out)
+    model = load_model(args.config)
+    controller = args.controller or _controller_of(model.config)
+    from .severity import severity_sweep
+
+    make_output_dir(out)
+    try:
+        res = severity_sweep(model.config, wob, rpm, controller, out, settings,
+                             scheduler=args.scheduler, n_workers=args.workers,
+                             progress=sweep_progress(f"sweep ({controller})"),
+                             retry_failed=args.retry_failed, ssi_max=ssi_max)
+    except KeyboardInterrupt:
+        print(f"dsfem: interrupted; finished points are kept in {out}/points/, "
+              "run the same command again to resume", file=sys.stderr)
+        return 130
+    n = res.ssi.size
+    print(f"{controller}: {n} points ({res.computed} computed, {res.skipped} already done, "
+          f"{res.failed} failed) in {res.wall_time_s:.1f} s")
+    print(f"stick-slip at {int(np.nansum(res.stick_fraction > 0))}, free of stick-slip at "
+          f"{int(res.free.sum())}; linearly unstable at {int((~res.stability.stable).sum())}")
+    for name in ("severity.csv", "ssi_map.png", "stability.csv", "summary.json"):
+        print(out / name)
+    return 1 if res.failed else 0
+
+
+def _recommend_arguments(parser: argparse.ArgumentParser) -> None:
+    _sweep_common_arguments(parser, "50e3:200e3:4", "60:180:4")
+    parser.add_argument("--controllers", default="stiff,soft,torque_feedback", metavar="LIST",
+                        help="comma-separated controllers to compare (default stiff,soft,torque_feedback; "
+                             "also constant_speed)")
+    parser.add_argument("--out", required=True, metavar="DIR",
+                        help="output folder (one resumable sweep per controller inside)")
+
+
+@command("recommend", "stick-slip envelope per controller and a recommended operating point",
+         _recommend_arguments)
+def run_recommend(args: argparse.Namespace) -> int:
+    from .severity import ALL_CONTROLLERS, recommend
+
+    wob, rpm = _grid(args)
+    settings, ssi_max = _sweep_settings(args)
+    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
+    for c in controllers:
+        if c not in ALL_CONTROLLERS:
+            raise CLIError(f"--controllers {args.controllers}: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
+    if not controllers:
+        raise CLIError(f"--controllers {args.controllers!r}: name at least one controller")
+    out = check_output_dir(args.out)
+    model = load_model(args.config)
+    make_output_dir(out)
+    reporters: dict = {}
+
+    def progress(controller, *state):
+        if controller not in reporters:
+            reporters[controller] = sweep_progress(f"sweep ({controller})")
+        reporters[controller](*state)
+
+    try:
+        rec = recommend(model.config, controllers, wob, rpm, out, settings, ssi_max=ssi_max,
+                        scheduler=args.scheduler, n_workers=args.workers, progress=progress)
+    except KeyboardInterrupt:
+        print(f"dsfem: interrupted; finished points are kept in {out}/, run again to resume",
+              file=sys.stderr)
+        return 130
+    d = rec.to_dict()
+    print(f"criterion: {d['criterion']['free_of_stick_slip']}; ROP proxy {d['criterion']['rop_proxy']}")
+    for name, c in d["controllers"].items():
+        b = c["recommended"]
+        best = (f"recommended W0 = {b['wob_n'] / 1e3:.0f} kN at {b['rpm']:.0f} rpm (SSI {b['ssi']:.2f})"
+                if b else "no stick-slip-free point on this grid")
+        print(f"{name:16s} free at {c['free_points']}/{c['points']} points; {best}")
+    print(f"best: {d['best_controller']}")
+    print(out / "recommendation.json")
+    print(out / "envelopes.png")
     return 0
 
 

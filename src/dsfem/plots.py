@@ -300,5 +300,65 @@ def plot_stability(result, ax=None):
         ax.contour(W, R, g, levels=[0.0], colors="k", linewidths=1.5)
     ax.set_xlabel("rotary speed (rpm)")
     ax.set_ylabel("weight on bit W0 (kN)")
-    ax.set_title("Linear stability of steady drilling (red: unstable, black: boundary)")
+    ax.set_title(f"Linear stability of steady drilling, {result.controller.replace('_', ' ')}\n"
+                 "(red: unstable, black: boundary)")
+    return fig
+
+
+def _stability_boundary(ax, stab, label: str = "linear stability boundary", color: str = "k"):
+    """Contour growth rate = 0 of a StabilityMap (rpm on x, kN on y), if it crosses zero."""
+    g = stab.growth_rate
+    if g.shape[0] > 1 and g.shape[1] > 1 and np.nanmin(g) < 0 < np.nanmax(g):
+        R, W = np.meshgrid(stab.rpm, stab.wob / 1e3)
+        ax.contour(R, W, g, levels=[0.0], colors=color, linewidths=2.0, linestyles="--")
+        ax.plot([], [], color=color, ls="--", lw=2.0, label=label)
+        return True
+    return False
+
+
+def plot_severity(res, ax=None):
+    """SSI of each simulated point over WOB x rpm, failed points crossed, stick-slip points
+    ringed, with the linear stability boundary of the same controller dashed."""
+    fig, ax = figure_and_axes(ax)
+    R, W = np.meshgrid(res.rpm, res.wob / 1e3)
+    ssi = np.ma.masked_invalid(res.ssi)
+    mesh = ax.pcolormesh(R, W, ssi, cmap="magma_r", vmin=0.0,
+                         vmax=max(1.0, float(np.nanmax(res.ssi)) if np.isfinite(res.ssi).any() else 1.0),
+                         shading="auto")
+    fig.colorbar(mesh, ax=ax, label="SSI = (ω_max − ω_min) / (2 ω_mean)")
+    stick = np.nan_to_num(res.stick_fraction) > 0
+    if stick.any():
+        ax.plot(R[stick], W[stick], "o", mfc="none", mec="tab:cyan", ms=9, label="bit sticks")
+    bad = res.status != "ok"
+    if bad.any():
+        ax.plot(R[bad], W[bad], "x", color="tab:red", ms=9, label="simulation failed")
+    if not _stability_boundary(ax, res.boundary if res.boundary is not None else res.stability):
+        state = "stable" if res.stability.stable.all() else "unstable"
+        ax.plot([], [], " ", label=f"linearly {state} everywhere")
+    ax.set_xlabel("rotary speed (rpm)")
+    ax.set_ylabel("weight on bit W0 (kN)")
+    ax.set_title(f"Stick-slip severity, {res.controller.replace('_', ' ')}")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, fontsize=8, frameon=False)
+    return fig
+
+
+def plot_envelopes(rec, ax=None):
+    """Stick-slip envelopes (largest stick-slip-free WOB at each rpm) per controller, with the
+    recommended operating points."""
+    fig, ax = figure_and_axes(ax)
+    colors = ["tab:gray", "tab:blue", "tab:green", "tab:purple", "tab:orange"]
+    for k, (name, m) in enumerate(rec.maps.items()):
+        c = colors[k % len(colors)]
+        env = m.envelope()
+        ax.plot(m.rpm, env / 1e3, "-o", color=c, label=f"{name.replace('_', ' ')}")
+        b = rec.best[name]
+        if b is not None:
+            ax.plot(b["rpm"], b["wob_n"] / 1e3, "*", color=c, ms=22 - 4 * k, mec="k", zorder=3 + k)
+    ax.plot([], [], "*", color="w", mec="k", ms=12, label="recommended (max WOB x RPM)")
+    ax.set_xlabel("rotary speed (rpm)")
+    ax.set_ylabel("largest WOB free of stick-slip (kN)")
+    m0 = next(iter(rec.maps.values()))
+    ax.set_ylim(0, m0.wob.max() / 1e3 * 1.08)
+    ax.set_title(f"Stick-slip envelopes (free: no sticking and SSI < {rec.ssi_max:g})")
+    ax.legend(fontsize=8)
     return fig

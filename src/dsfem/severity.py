@@ -1,0 +1,319 @@
+"""Stick-slip severity over WOB x RPM, and operating recommendations (REFERENCE §8-9).
+
+    res = severity_sweep(config, wob, rpm, "soft", "out/soft")     # each point a simulation
+    rec = recommend(config, ["stiff", "soft", "torque_feedback"], wob, rpm, "out/recommend")
+
+Each (WOB, RPM) point is an independent nonlinear simulation (dsfem.stickslip.simulate, full
+model) run on Dask distributed through dsfem.sweep: durable per-point records, resume, failures
+recorded. The map of SSI is drawn with the linear stability boundary of the same controller
+(dsfem.stability) on it.
+
+Recommendation criterion (the issue leaves the proxy open; this is the choice):
+- a point is *free of stick-slip* when its simulation finished, the bit never dropped below the
+  stick threshold in the metrics window (stick_fraction = 0) and SSI < ``ssi_max`` (default 0.5,
+  SSI = (ω_max − ω_min)/(2 ω_mean)), and, with a top drive, the motor stayed below its torque limit;
+- the *envelope* at an RPM is the largest WOB reached from the lowest grid WOB upwards through
+  free points only (an engineer raising the weight stops at the first stick-slip);
+- the *recommended point* maximises the rate-of-penetration proxy ROP ∝ WOB × RPM (the linear
+  drill-off model, exponents 1) over the points inside the envelope.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import sweep as engine
+from .config import config_from_dict
+from .control import CONTROLLERS, with_controller
+
+ALL_CONTROLLERS = ("constant_speed",) + CONTROLLERS
+BOUNDARY_GRID = 60  # the linear stability boundary on the SSI map: 60 x 60 eigenproblems (~2 s)
+
+#: per-point metrics written to the CSV (after wob_n, rpm, controller, status, error)
+METRIC_COLUMNS = [
+    "ssi", "ssi_peak_to_peak", "stick_fraction", "stick_slip", "regime", "peak_ratio",
+    "bit_speed_min_rad_s", "bit_speed_max_rad_s", "bit_speed_mean_rad_s", "period_s",
+    "tob_mean_nm", "tob_min_nm", "tob_max_nm", "surface_torque_mean_nm",
+    "surface_torque_range_nm", "motor_torque_max_nm", "torque_limited", "window_s",
+    "solver_status", "wall_time_s",
+]
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    """How each point is simulated (full model)."""
+
+    duration_s: float = 60.0  # as dsfem simulate: the soft controller's slowest mode decays in ~14 s
+    window_s: float = 20.0
+    start: str = "rest"  # "rest": the paper's start; "steady": steady drilling (linear check)
+    dt_out_s: float = 0.01
+
+    def __post_init__(self):
+        for name in ("duration_s", "window_s", "dt_out_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} = {v!r}: must be a finite number of seconds > 0")
+        if self.window_s > self.duration_s:
+            raise ValueError(f"window_s = {self.window_s}: must not exceed duration_s = {self.duration_s}")
+        if self.start not in ("rest", "steady"):
+            raise ValueError(f"start = {self.start!r}: must be 'rest' or 'steady'")
+
+
+def check_grid(wob, rpm) -> tuple[np.ndarray, np.ndarray]:
+    wob = np.atleast_1d(np.asarray(wob, dtype=float))
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    if wob.ndim != 1 or wob.size < 1 or not np.all(np.isfinite(wob)) or np.any(wob < 0):
+        raise ValueError("wob: must be one or more finite weights >= 0 N")
+    if rpm.ndim != 1 or rpm.size < 1 or not np.all(np.isfinite(rpm)) or np.any(rpm <= 0):
+        raise ValueError("rpm: must be one or more finite speeds > 0 rev/min")
+    if np.unique(wob).size != wob.size or np.unique(rpm).size != rpm.size:
+        raise ValueError("wob, rpm: values must not repeat")
+    return np.sort(wob), np.sort(rpm)
+
+
+def point_config(config, wob: float, rpm: float, controller: str):
+    return with_controller(config.with_bit(wob=float(wob)).with_top(rpm=float(rpm)), controller)
+
+
+def point_task(point: dict, config: dict, settings: dict) -> dict:
+    """One sweep point: simulate and return its metrics (runs on a Dask worker)."""
+    from .model import Model
+    from .stickslip import simulate
+
+    s = SweepSettings(**settings)
+    cfg = point_config(config_from_dict(config), point["wob_n"], point["rpm"], point["controller"])
+    result = simulate(Model(cfg), duration=s.duration_s, window_s=s.window_s, dt_out=s.dt_out_s,
+                      start=s.start)
+    resp = result.response
+    if resp.status != 0:
+        raise RuntimeError(f"{resp.message} at t = {resp.stats['t_reached']:.3g} s")
+    m = dict(result.metrics)
+    series = result.series
+    keep = series["t_s"] >= series["t_s"][-1] - m["window_s"] - 1e-9
+    surface = series["surface_torque_nm"][keep]
+    m["surface_torque_mean_nm"] = float(surface.mean())
+    m["surface_torque_range_nm"] = float(surface.max() - surface.min())
+    if result.gains is not None:
+        motor = series["motor_torque_nm"]
+        m["motor_torque_max_nm"] = float(np.abs(motor).max())
+        m["torque_limited"] = bool(m["motor_torque_max_nm"] >= result.gains.torque_limit * (1 - 1e-9))
+    else:
+        m["motor_torque_max_nm"] = None
+        m["torque_limited"] = False
+    m["solver_status"] = resp.message
+    m["wall_time_s"] = float(resp.wall_time_s)
+    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in m.items()}
+
+
+def config_digest(config) -> str:
+    text = json.dumps(config.to_dict(), sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@dataclass
+class SeverityMap:
+    controller: str
+    wob: np.ndarray  # (nw,) N
+    rpm: np.ndarray  # (nr,) rev/min
+    records: list[dict]
+    ssi: np.ndarray  # (nw, nr), NaN where a point failed
+    stick_fraction: np.ndarray
+    free: np.ndarray  # (nw, nr) bool: free of stick-slip (module docstring)
+    status: np.ndarray  # (nw, nr) "ok" | "error"
+    stability: object  # dsfem.stability.StabilityMap on the same grid
+    boundary: object = None  # the same on a fine grid over the same range, to draw the boundary
+    computed: int = 0
+    skipped: int = 0
+    wall_time_s: float = 0.0
+
+    @property
+    def failed(self) -> int:
+        return int((self.status != "ok").sum())
+
+    def envelope(self) -> np.ndarray:
+        """(nr,) largest WOB free of stick-slip from the bottom of the grid upwards; NaN if the
+        lowest WOB already sticks (or failed)."""
+        env = np.full(self.rpm.size, np.nan)
+        for j in range(self.rpm.size):
+            for i in range(self.wob.size):
+                if not self.free[i, j]:
+                    break
+                env[j] = self.wob[i]
+        return env
+
+    def plot(self, ax=None):
+        from .plots import plot_severity
+
+        return plot_severity(self, ax=ax)
+
+
+def _is_free(metrics: dict, ssi_max: float) -> bool:
+    ssi = metrics.get("ssi")
+    return (ssi is not None and ssi < ssi_max and metrics.get("stick_fraction") == 0.0
+            and not metrics.get("torque_limited", False))
+
+
+def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSettings | None = None,
+                   *, scheduler: str | None = None, n_workers: int = 2, progress=None,
+                   retry_failed: bool = False, ssi_max: float = 0.5) -> SeverityMap:
+    """Simulate every (WOB, RPM) with `controller`; write records, CSV, map and summary."""
+    from .model import Model
+    from .stability import stability_map
+
+    if controller not in ALL_CONTROLLERS:
+        raise ValueError(f"controller = {controller!r}: must be one of {', '.join(ALL_CONTROLLERS)}")
+    if not (math.isfinite(ssi_max) and ssi_max > 0):
+        raise ValueError(f"ssi_max = {ssi_max}: must be a finite number > 0")
+    settings = settings or SweepSettings()
+    wob, rpm = check_grid(wob, rpm)
+    # validate the controller on this config before any worker starts (and for the linear map)
+    lin_model = Model(point_config(config, wob[0], rpm[0], controller))
+    lin = stability_map(lin_model, wob, rpm)
+    fine = stability_map(lin_model, np.linspace(wob[0], wob[-1], BOUNDARY_GRID) if wob.size > 1 else wob,
+                         np.linspace(rpm[0], rpm[-1], BOUNDARY_GRID) if rpm.size > 1 else rpm)
+    out = Path(out_dir)
+    points = [{"wob_n": float(w), "rpm": float(r), "controller": controller} for w in wob for r in rpm]
+    meta = {"config_sha256": config_digest(config), "controller": controller,
+            "settings": asdict(settings)}
+    task = functools.partial(point_task, config=config.to_dict(), settings=asdict(settings))
+    outcome = engine.run_sweep(task, points, out, meta=meta, scheduler=scheduler,
+                               n_workers=n_workers, progress=progress, retry_failed=retry_failed)
+    by_key = {engine.point_key(r["point"]): r for r in outcome.records}
+    shape = (wob.size, rpm.size)
+    ssi, stick = np.full(shape, np.nan), np.full(shape, np.nan)
+    free = np.zeros(shape, bool)
+    status = np.full(shape, "error", dtype=object)
+    records = []
+    for i, w in enumerate(wob):
+        for j, r in enumerate(rpm):
+            rec = by_key[engine.point_key({"wob_n": float(w), "rpm": float(r), "controller": controller})]
+            records.append(rec)
+            status[i, j] = rec["status"]
+            if rec["status"] == "ok":
+                met = rec["metrics"]
+                ssi[i, j] = np.nan if met.get("ssi") is None else met["ssi"]
+                stick[i, j] = met["stick_fraction"]
+                free[i, j] = _is_free(met, ssi_max)
+    res = SeverityMap(controller=controller, wob=wob, rpm=rpm, records=records, ssi=ssi,
+                      stick_fraction=stick, free=free, status=status, stability=lin, boundary=fine,
+                      computed=outcome.computed, skipped=outcome.skipped,
+                      wall_time_s=outcome.wall_time_s)
+    _write_severity(res, out, settings, ssi_max)
+    return res
+
+
+def _write_severity(res: SeverityMap, out: Path, settings: SweepSettings, ssi_max: float) -> None:
+    from . import plots
+
+    engine.write_records_csv(res.records, out / "severity.csv", METRIC_COLUMNS)
+    res.stability.to_csv(out / "stability.csv")
+    plots.save(res.plot(), out / "ssi_map.png")
+    summary = {
+        "controller": res.controller, "points": int(res.ssi.size), "computed": res.computed,
+        "skipped": res.skipped, "failed": res.failed,
+        "stick_slip_points": int(np.nansum(res.stick_fraction > 0)),
+        "free_points": int(res.free.sum()), "ssi_max": ssi_max,
+        "linearly_unstable_points": int((~res.stability.stable).sum()),
+        "settings": asdict(settings), "wall_time_s": res.wall_time_s,
+        "envelope": _envelope_rows(res.rpm, res.envelope()),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+
+
+def _envelope_rows(rpm, env) -> list[dict]:
+    return [{"rpm": float(r), "max_wob_n": None if np.isnan(w) else float(w)} for r, w in zip(rpm, env)]
+
+
+def linear_envelope(stab) -> np.ndarray:
+    """(nr,) largest WOB that is linearly stable from the bottom of the grid upwards."""
+    env = np.full(stab.rpm.size, np.nan)
+    for j in range(stab.rpm.size):
+        for i in range(stab.wob.size):
+            if not stab.stable[i, j]:
+                break
+            env[j] = stab.wob[i]
+    return env
+
+
+@dataclass
+class Recommendation:
+    maps: dict[str, SeverityMap]
+    best: dict[str, dict | None]  # per controller: wob_n, rpm, rop_proxy, ssi, ...
+    ssi_max: float
+
+    def to_dict(self) -> dict:
+        out = {
+            "criterion": {
+                "free_of_stick_slip": f"simulation ok, stick_fraction = 0 and SSI < {self.ssi_max:g} "
+                                      "in the metrics window, motor below its torque limit",
+                "envelope": "largest WOB at each RPM reached from the lowest grid WOB through "
+                            "free points only",
+                "rop_proxy": "WOB x RPM (linear drill-off model), in N rev/min",
+                "recommended": "the point inside the envelope with the largest ROP proxy",
+            },
+            "controllers": {},
+        }
+        for name, m in self.maps.items():
+            out["controllers"][name] = {
+                "envelope": _envelope_rows(m.rpm, m.envelope()),
+                "linear_envelope": _envelope_rows(m.rpm, linear_envelope(m.stability)),
+                "recommended": self.best[name],
+                "free_points": int(m.free.sum()), "points": int(m.free.size), "failed": m.failed,
+            }
+        ranked = [(b["rop_proxy"], n) for n, b in self.best.items() if b is not None]
+        out["best_controller"] = max(ranked)[1] if ranked else None
+        return out
+
+    def plot(self):
+        from .plots import plot_envelopes
+
+        return plot_envelopes(self)
+
+
+def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | None = None, *,
+              ssi_max: float = 0.5, scheduler: str | None = None, n_workers: int = 2,
+              progress=None) -> Recommendation:
+    """Sweep each controller (resumable, out_dir/<controller>/), then envelopes and best points."""
+    controllers = list(dict.fromkeys(controllers))
+    if not controllers:
+        raise ValueError("controllers: name at least one of " + ", ".join(ALL_CONTROLLERS))
+    for c in controllers:
+        if c not in ALL_CONTROLLERS:
+            raise ValueError(f"controllers: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
+    out = Path(out_dir)
+    maps, best = {}, {}
+    for c in controllers:
+        m = severity_sweep(config, wob, rpm, c, out / c, settings, scheduler=scheduler,
+                           n_workers=n_workers, ssi_max=ssi_max,
+                           progress=None if progress is None else functools.partial(progress, c))
+        maps[c] = m
+        best[c] = _best_point(m)
+    rec = Recommendation(maps=maps, best=best, ssi_max=ssi_max)
+    from . import plots
+
+    (out / "recommendation.json").write_text(json.dumps(rec.to_dict(), indent=2) + "\n")
+    plots.save(rec.plot(), out / "envelopes.png")
+    return rec
+
+
+def _best_point(m: SeverityMap) -> dict | None:
+    env = m.envelope()
+    best = None
+    for i, w in enumerate(m.wob):
+        for j, r in enumerate(m.rpm):
+            if np.isnan(env[j]) or w > env[j]:
+                continue
+            rop = float(w * r)
+            if best is None or rop > best["rop_proxy"]:
+                rec = m.records[i * m.rpm.size + j]["metrics"]
+                best = {"wob_n": float(w), "rpm": float(r), "rop_proxy": rop,
+                        "ssi": rec["ssi"], "bit_speed_min_rad_s": rec["bit_speed_min_rad_s"],
+                        "surface_torque_mean_nm": rec["surface_torque_mean_nm"]}
+    return best
