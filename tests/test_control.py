@@ -82,6 +82,26 @@ def test_reduced_model_with_a_top_drive_is_refused(paper):
         Dynamics(Model(with_controller(paper.config, "soft")), modes=8)
 
 
+def _torsional(modes):
+    return np.array([f for f, fam in zip(modes.frequencies_hz, modes.families) if fam == "torsional"])
+
+
+def test_open_loop_modes_with_a_top_drive(paper):
+    """Controller off: a 0 Hz rigid-body rotation, torsional modes between the free-top and the
+    held-top string; J_td → ∞ gives back the paper's held top; lateral and axial unchanged; the
+    state-space route (110 rpm) agrees with the symmetric one (0 rpm) for torsion."""
+    held = paper.modes(rpm=0, count=60)
+    drive = Model(with_controller(paper.config, "soft"))
+    m0 = drive.modes(rpm=0, count=61)
+    t0 = _torsional(m0)
+    assert t0[0] < 1e-5 and _torsional(held)[0] < t0[1]
+    assert _torsional(drive.modes(rpm=110, count=60))[0] == pytest.approx(t0[1], rel=1e-9)
+    others = lambda m: np.array([f for f, fam in zip(m.frequencies_hz, m.families) if fam != "torsional"])  # noqa: E731
+    np.testing.assert_allclose(others(m0)[:40], others(held)[:40], rtol=1e-9)
+    heavy = Model(paper.config.with_top(model="drive", inertia=1e9, controller={"type": "soft"}))
+    assert _torsional(heavy.modes(rpm=0, count=61))[1] == pytest.approx(_torsional(held)[0], rel=1e-5)
+
+
 # ------------------------------------------------------------ closed loop vs nonlinear
 @pytest.mark.parametrize("controller", ("constant_speed",) + CONTROLLERS)
 def test_linear_closed_loop_matches_the_nonlinear_dynamics_at_small_amplitude(damped, controller):

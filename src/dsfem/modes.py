@@ -1,7 +1,8 @@
 """Modal analysis: undamped and gyroscopic (state-space) eigenproblems, labels, Campbell diagram.
 
 State space (REFERENCE §4), y = [ė; e]:  A ẏ + B y = 0,  A = [[M, 0], [0, K]],
-B = [[ΩG + C, K], [−K, 0]]. Right and left eigenvectors of (λA + B) r = 0 are normalised so that
+B = [[ΩG + C, K], [−K, 0]] (with a top drive, whose free rigid-body rotation makes K singular:
+A = [[M, 0], [0, I]], B = [[ΩG + C, K], [−I, 0]]). Right and left eigenvectors of (λA + B) r = 0 are normalised so that
 LᵀAR = I. Each mode is labelled by the family (axial, lateral, torsional) holding most of its
 kinetic energy (M is block-diagonal by family), and lateral modes at Ω > 0 as forward or backward
 whirl by the sense of the orbit of the lateral nodes relative to the spin.
@@ -104,6 +105,11 @@ def state_space(model, omega: float):
     n = M.shape[0]
     Z = np.zeros((n, n))
     C = omega * G + (model.damping if model.damped else 0.0)
+    if model.has_top_drive:
+        # K is singular (the string turns freely as a whole): [[M, 0], [0, K]] would make the
+        # pencil singular, so the second row is the plain kinematic identity λ e − ė = 0 instead
+        I = np.eye(n)
+        return np.block([[M, Z], [Z, I]]), np.block([[C, K], [-I, Z]])
     A = np.block([[M, Z], [Z, K]])
     B = np.block([[C, K], [-K, Z]])
     return A, B
@@ -158,10 +164,17 @@ class BucklingError(ValueError):
 
 
 def check_stable_statics(model) -> None:
+    """Raise BucklingError unless K is positive definite. With a top drive the string may turn
+    freely as a whole (a rigid-body torsional mode, ω = 0): K is checked with the top's
+    torsional DOF held."""
+    K, M = model.stiffness, model.mass
+    if model.has_top_drive:
+        keep = np.arange(model.n_dof) != model.top_torsion_dof
+        K, M = K[np.ix_(keep, keep)], M[np.ix_(keep, keep)]
     try:
-        np.linalg.cholesky(model.stiffness)
+        np.linalg.cholesky(K)
     except np.linalg.LinAlgError:
-        w2 = sla.eigh(model.stiffness, model.mass, eigvals_only=True, subset_by_index=[0, 0])[0]
+        w2 = sla.eigh(K, M, eigvals_only=True, subset_by_index=[0, 0])[0]
         raise BucklingError(
             f"bit.wob = {model.config.bit.wob:g} N: the static state is unstable (K = Ke + Kg has "
             f"eigenvalue ω² = {w2:.3g}); the string buckles under W0 and its weight — lower the WOB "
@@ -173,6 +186,11 @@ def modes(model, rpm: float | None = None, count: int | None = None) -> ModalRes
 
     At Ω = 0 without damping this is the symmetric generalized eigenproblem K x = ω² M x;
     otherwise the state-space problem with the gyroscopic (and damping) matrices.
+
+    With a top drive (top.model = "drive") these are the open-loop modes: the top drive's
+    inertia at the top with its controller off, so the string can turn as a whole (listed as a
+    0 Hz torsional mode in the undamped case; the state-space route keeps only oscillating modes).
+    The closed loop is analysed by dsfem.stability.
     """
     rpm = model.config.top.rpm if rpm is None else float(rpm)
     if not np.isfinite(rpm) or rpm < 0:
@@ -184,7 +202,7 @@ def modes(model, rpm: float | None = None, count: int | None = None) -> ModalRes
     check_stable_statics(model)
     if omega == 0 and not model.damped:
         w2, phi = sla.eigh(model.stiffness, model.mass)
-        freqs = np.sqrt(w2) / (2 * np.pi)
+        freqs = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)  # a top drive's rigid-body mode: ±round-off
         shapes = phi
         zetas = np.zeros_like(freqs)
     else:
