@@ -35,8 +35,14 @@ test: $(STAMP) check-derive
 test-slow: $(STAMP)
 	$(PY) -m pytest -m slow -q
 
+CONTROL_EXAMPLES := stiff_pi soft_speed torque_feedback
+
 run: $(STAMP)
 	$(VENV)/bin/dsfem run examples/khulief2007.toml --duration $(DURATION) --out results
+	for c in $(CONTROL_EXAMPLES); do \
+	  $(VENV)/bin/dsfem simulate examples/$$c.toml --duration $(DURATION) --out results/control/$$c || exit 1; \
+	  $(VENV)/bin/dsfem stability examples/$$c.toml --wob 0:250e3:50 --rpm 20:220:50 --out results/control/$$c || exit 1; \
+	done
 
 bench: $(STAMP)
 	$(PY) bench/run.py

@@ -258,6 +258,23 @@ def plot_stick_slip(result, out_dir=None) -> dict:
     ax.set_title(f"Phase plane of the bit, last {window:g} s (cf. Fig. 16)")
     ax.grid(True, alpha=0.3)
     figs["fig16_phase_plane"] = fig
+    if "motor_torque_nm" in s:  # a top drive: what the controller does
+        fig, (a1, a2) = _pyplot().subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
+        a1.plot(t, s["table_speed_rad_s"], label="top drive", linewidth=0.9)
+        a1.plot(t, s["bit_speed_rad_s"], label="bit", linewidth=0.7, alpha=0.8)
+        a1.set_ylabel("angular speed (rad/s)")
+        a1.legend(fontsize=8)
+        a2.plot(t, s["motor_torque_nm"] / 1e3, label="motor", linewidth=0.9)
+        a2.plot(t, s["surface_torque_nm"] / 1e3, label="string at the top", linewidth=0.7)
+        a2.plot(t, s["tob_nm"] / 1e3, label="on bit", linewidth=0.7, alpha=0.8)
+        a2.set_ylabel("torque (kN m)")
+        a2.set_xlabel("time (s)")
+        a2.legend(fontsize=8)
+        for a in (a1, a2):
+            a.grid(True, alpha=0.3)
+        gains = getattr(result, "gains", None)
+        a1.set_title("Top drive" + (f": {gains.type.replace('_', ' ')} control" if gains else ""))
+        figs["top_drive"] = fig
     if out_dir is None:
         return figs
     return {name: save(f, Path(out_dir) / f"{name}.png") for name, f in figs.items()}
