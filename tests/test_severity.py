@@ -151,3 +151,35 @@ def test_cli_sweep_serial_then_resume(tmp_path, capsys):
     assert "2 points (0 computed, 2 already done, 0 failed)" in capsys.readouterr().out
     assert cli.main(["recommend", str(TF), "--controllers", "soft,bogus", "--out", str(tmp_path / "r")]) == 2
     assert "'bogus' is not one of" in capsys.readouterr().err
+
+
+def test_cli_sweep_interrupted_by_sigint_resumes_without_recomputing(tmp_path):
+    """The real command, stopped with Ctrl-C (SIGINT) once a point is on disk: exit 130 with a
+    hint; started again, every point ends up exactly once and the finished ones are untouched."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    args = [sys.executable, "-m", "dsfem.cli", "sweep", str(TF), "--wob", "50e3:150e3:3",
+            "--rpm", "60:180:3", "--duration", "10", "--window", "5", "--scheduler", "serial",
+            "--out", str(tmp_path)]
+    env = {k: v for k, v in os.environ.items() if k != "CI"}
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    points = tmp_path / "points"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not list(points.glob("*.json")) and proc.poll() is None:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, (proc.returncode, err)
+    assert "run the same command again to resume" in err
+    before = {p.name: p.read_text() for p in points.glob("*.json")}
+    assert 1 <= len(before) < 9, len(before)
+    assert cli.main(args[3:]) == 0
+    after = {p.name: p.read_text() for p in points.glob("*.json")}
+    assert len(after) == 9 and all(after[k] == v for k, v in before.items())
+    rows = (tmp_path / "severity.csv").read_text().strip().splitlines()[1:]
+    keys = [tuple(r.split(",")[:3]) for r in rows]
+    assert len(keys) == 9 and len(set(keys)) == 9

@@ -341,8 +341,15 @@ def _summary_text(s: dict) -> str:
         v = s.get(key)
         return "n/a" if v is None else f"{v:{fmt}}{unit}"
 
-    return "\n".join([
-        f"model {s['model']} ({s['dof']} DOF), {s['duration_s']:g} s simulated in {s['wall_time_s']:.2f} s",
+    lines = []
+    if s.get("controller"):
+        c = s["controller"]
+        lines.append(f"top drive, {c['type']} control: kp {c['kp']:.4g} N m s/rad, ki {c['ki']:.4g} N m/rad"
+                     f" ({'tuned' if c['kp_tuned'] or c['ki_tuned'] else 'given'}); "
+                     f"peak motor torque {num('motor_torque_max_nm', ' N m', '.0f')}")
+    return "\n".join(lines + [
+        f"model {s['model']} ({s['dof']} DOF), {s['duration_s']:g} s simulated in {s['wall_time_s']:.2f} s, "
+        f"{s.get('start', 'rest')} start",
         f"regime over the last {num('window_s', ' s', '.1f')}: {s['regime']}",
         f"table speed {num('table_speed_rad_s', ' rad/s')}; bit speed {num('bit_speed_min_rad_s')} .. "
         f"{num('bit_speed_max_rad_s')} rad/s, mean {num('bit_speed_mean_rad_s', ' rad/s')}",

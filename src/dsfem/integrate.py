@@ -11,6 +11,8 @@ right-hand side.
 
 from __future__ import annotations
 
+import signal
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -25,6 +27,31 @@ from .assembly import (
     mass_coupling_band,
 )
 from .bit import LAW_KARNOPP, pack_law
+
+
+def _compiled(fn, *args):
+    """Call a long-running compiled function with Ctrl-C deferred to its return.
+
+    Numba code calls back into the interpreter (e.g. to load its constant arrays); a SIGINT that
+    the default handler turns into KeyboardInterrupt inside such a callback surfaces as a
+    SystemError ("returned a result with an exception set") and has been seen to crash the
+    process. So, on the main thread, SIGINT only sets a flag while the compiled call runs, and
+    the previous handler is invoked once it has returned (KeyboardInterrupt by default).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return fn(*args)
+    hits: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: hits.append(signum))
+    try:
+        out = fn(*args)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if hits:
+        if callable(previous):
+            previous(signal.SIGINT, None)
+        elif previous != signal.SIG_IGN:
+            raise KeyboardInterrupt
+    return out
 
 
 @dataclass(frozen=True)
@@ -284,7 +311,7 @@ class Dynamics:
         else:
             raise ValueError(f"method = {method!r}: must be 'fast' or 'scipy'")
         wall = time.perf_counter() - start
-        diag = D.diagnostics(self.sys, t, Y, self.ws)
+        diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
                         status=int(status), message=message, wall_time_s=wall, n_dof=self.n,
                         reduced_modes=self.basis.k if self.reduced else None,
@@ -294,7 +321,8 @@ class Dynamics:
     def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress):
         max_step = float(min(max_step, 1e300))
         if progress is None:
-            Y, st, status = D.dopri5(self.sys, y0, t, rtol, atol, 0.0, max_step, int(max_steps), self.ws)
+            Y, st, status = _compiled(D.dopri5, self.sys, y0, t, rtol, atol, 0.0, max_step,
+                                      int(max_steps), self.ws)
             return Y, {"steps": int(st[0]), "rejected": int(st[1]), "rhs_evaluations": int(st[2]),
                        "t_reached": float(st[3])}, int(status)
         Y = np.full((t.size, y0.size), np.nan)
@@ -302,8 +330,8 @@ class Dynamics:
         total = np.zeros(3)
         h, y, status, reached = 0.0, y0, 0, float(t[0])
         for a, b in zip(bounds[:-1], bounds[1:]):
-            Yc, st, status = D.dopri5(self.sys, y, t[a:b + 1], rtol, atol, h, max_step,
-                                      int(max_steps - total[0]), self.ws)
+            Yc, st, status = _compiled(D.dopri5, self.sys, y, t[a:b + 1], rtol, atol, h, max_step,
+                                       int(max_steps - total[0]), self.ws)
             Y[a:b + 1] = Yc
             total += st[:3]
             h, reached = float(st[4]), float(st[3])

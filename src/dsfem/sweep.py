@@ -149,6 +149,8 @@ def _run_point(task: Callable[[dict], dict], point: dict) -> dict:
         metrics = json.loads(json.dumps(metrics, default=_json_default))
         status, error = "ok", ""
     except Exception as exc:  # noqa: BLE001 - a failing point is a result, not a crash
+        if isinstance(exc.__cause__, KeyboardInterrupt):  # Ctrl-C inside compiled code
+            raise KeyboardInterrupt from None
         metrics, status, error = {}, "error", _one_line(exc)
     return {
         "key": point_key(point),
