@@ -132,6 +132,8 @@ def test_bad_settings_rejected():
     (["--wob", "50e3", "--rpm", "0:100:3"], "--rpm 0:100:3: values must be > 0"),
     (["--wob", "50e3", "--rpm", "60", "--duration", "5", "--window", "10"], "--window 10: must not exceed"),
     (["--wob", "50e3", "--rpm", "60", "--workers", "0"], "--workers 0: must be an integer >= 1"),
+    (["--wob", "50e3", "--rpm", "60", "--scheduler", "foo"], "scheduler: missing port number"),
+    (["--wob", "50e3", "--rpm", "60", "--scheduler", "tcp://127.0.0.1:1"], "scheduler: cannot reach"),
 ])
 def test_cli_sweep_rejects_bad_ranges_before_doing_anything(tmp_path, capsys, args, message):
     out = tmp_path / "out"

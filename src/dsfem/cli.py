@@ -512,8 +512,7 @@ def run_sweep_command(args: argparse.Namespace) -> int:
     controller = args.controller or _controller_of(model.config)
     from .severity import severity_sweep
 
-    make_output_dir(out)
-    try:
+    try:  # the sweep creates `out` once its inputs and the scheduler have been checked
         res = severity_sweep(model.config, wob, rpm, controller, out, settings,
                              scheduler=args.scheduler, n_workers=args.workers,
                              progress=sweep_progress(f"sweep ({controller})"),
@@ -556,7 +555,6 @@ def run_recommend(args: argparse.Namespace) -> int:
         raise CLIError(f"--controllers {args.controllers!r}: name at least one controller")
     out = check_output_dir(args.out)
     model = load_model(args.config)
-    make_output_dir(out)
     reporters: dict = {}
 
     def progress(controller, *state):

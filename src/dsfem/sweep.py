@@ -27,6 +27,7 @@ import json
 import logging
 import math
 import os
+import socket
 import sys
 import time
 import uuid
@@ -494,6 +495,7 @@ def run_sweep(
     if not isinstance(retry_failed, bool):
         raise ValueError(f"retry_failed: expected True or False, got {retry_failed!r}")
     meta_n = _normalise_meta(meta)
+    _check_scheduler(scheduler)
 
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
@@ -540,6 +542,24 @@ def run_sweep(
         failed=sum(r["status"] == "error" for r in records),
         wall_time_s=time.perf_counter() - t0,
     )
+
+
+def _check_scheduler(scheduler: str | None) -> None:
+    """Refuse a malformed or unreachable scheduler address before anything is written (a
+    Client that fails to connect also hangs for a minute on garbage collection)."""
+    if scheduler is None or scheduler == SERIAL:
+        return
+    from distributed.comm.addressing import get_address_host_port
+
+    try:
+        host, port = get_address_host_port(scheduler)
+    except ValueError as exc:
+        raise ValueError(f"scheduler: {exc} (expected {SERIAL!r} or an address like "
+                         "'tcp://host:port')") from None
+    try:
+        socket.create_connection((host, port), timeout=5.0).close()
+    except OSError as exc:
+        raise ValueError(f"scheduler: cannot reach {scheduler} ({exc.strerror or exc})") from None
 
 
 def _run_dask(
