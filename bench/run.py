@@ -298,6 +298,25 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
         if modes is None:
             out[label]["met_real_time_factor"] = duration / total_s["best"] >= 100.0
 
+    # --- the axial-torsional model (lateral DOFs held; exact for stick-slip), same 60 s
+    from dsfem.model import Model
+
+    small = Model(model.config, lateral=False)
+    simulate(small, 0.05)
+    walls, res = [], None
+    for i in range(repeats):
+        t0 = time.perf_counter()
+        res = simulate(small, duration)
+        walls.append(time.perf_counter() - t0)
+    s_small = summary(walls)
+    out["full_no_lateral"] = {
+        "dof": small.n_dof, "simulate_call_s": s_small, "stats": res.response.stats,
+        "real_time_factor": duration / s_small["best"],
+        "speedup_vs_full": ratio(out["full"]["simulate_call_s"]["best"], s_small["best"]),
+        "ssi": res.metrics.get("ssi"), "ssi_full": out["full"]["ssi"],
+    }
+    log(f"stick-slip axial+torsional {duration:g} s: {s_small['best']:.2f} s")
+
     # --- baseline on a shorter span, dsfem on the same span, same process
     t = np.linspace(0.0, span, int(round(span / 0.01)) + 1)
     verify = t <= 2.0 + 1e-9
@@ -521,6 +540,11 @@ def table(res: dict) -> str:
             L.append(f"       check, max |bit speed diff| over 2 s: plain vs dsfem RHS both RK45 "
                      f"{b['max_bit_speed_diff_2s_plain_vs_dsfem_rk45']:.1e} rad/s; plain RK45 vs dsfem fast "
                      f"{b['max_bit_speed_diff_2s_plain_vs_dsfem_fast']:.1e} rad/s")
+        x = ss["full_no_lateral"]
+        L.append(f"   axial + torsional DOFs only ({x['dof']} DOF; lateral held, exact here)")
+        L.append(f"     simulate() {ss['duration_s']:g} s          {_t(x['simulate_call_s'])}   "
+                 f"{x['stats']['steps']} steps; real-time factor {x['real_time_factor']:.1f}x, "
+                 f"{x['speedup_vs_full']:.2f}x the 140-DOF run; SSI {x['ssi']:.3f} (140 DOF: {x['ssi_full']:.3f})")
         L.append("")
     if "sweep" in res:
         sw = res["sweep"]
@@ -529,7 +553,7 @@ def table(res: dict) -> str:
         for label in ("constant_speed", "torque_feedback"):
             L.append(f"   50 x 50 linear map, {label:16s}{_t(sw[f'stability_50x50_{label}_s'])}   "
                      f"target 'seconds' (< 10 s): {sw[f'stability_50x50_{label}_headroom_vs_10s']:.1f}x headroom")
-        L.append(f"   sweep of {st['points']} points ({st['case']}, {st['duration_s']:g} s simulated each, full model)")
+        L.append(f"   sweep of {st['points']} points ({st['case']}, {st['duration_s']:g} s simulated each, axial + torsional DOFs)")
         L.append(f"     one process (serial)    {_t(sw['serial_s'])}   {sw['throughput_serial_pts_per_s']:.2f} points/s")
         L.append(f"     2 workers, running      {_t(sw['running_cluster_s'])}   {sw['throughput_2_workers_pts_per_s']:.2f} points/s"
                  f"   = {sw['speedup_2_workers_vs_serial']:.2f}x one process")

@@ -177,6 +177,22 @@ def test_very_stiff_pi_reproduces_the_constant_speed_table(damped):
         assert drive[key] == pytest.approx(table[key], rel=0.005), key
 
 
+def test_axial_torsional_model_is_exact_for_stick_slip():
+    """Stick-slip never moves the lateral DOFs (they stay exactly 0 in the 140-DOF run), so the
+    model with them held (what sweeps use) gives the same bit speed, up to the integrator
+    tolerance: 1.6e-9 rad/s at rtol 1e-10 (measured; 4e-6 at rtol 1e-7)."""
+    cfg = dsfem.load(EXAMPLES / "torque_feedback.toml").config
+    full, small = Model(cfg), Model(cfg, lateral=False)
+    assert full.n_dof == 141 and small.n_dof == 49
+    a = simulate(full, 10.0, rtol=1e-10, atol=1e-12, window_s=5.0)
+    b = simulate(small, 10.0, rtol=1e-10, atol=1e-12, window_s=5.0)
+    lateral = full.dof_family == "lateral"
+    assert np.all(a.response.e[:, lateral] == 0.0) and np.all(a.response.ed[:, lateral] == 0.0)
+    for col in ("bit_speed_rad_s", "tob_nm", "motor_torque_nm", "bit_axial_m"):
+        scale = np.abs(a.series[col]).max()
+        assert np.abs(a.series[col] - b.series[col]).max() < 1e-7 * scale, col
+
+
 # ------------------------------------------------------------------ the issue's claim
 @pytest.fixture(scope="module")
 def example_runs():

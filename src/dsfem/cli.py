@@ -299,6 +299,9 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--start", choices=("rest", "steady"), default="rest",
                         help="rest: the paper's start, turning untwisted at the table speed; "
                              "steady: steady drilling at W0 (default rest)")
+    parser.add_argument("--no-lateral", action="store_true",
+                        help="hold the lateral DOFs (full model only): exact for stick-slip, whose "
+                             "lateral motion is identically zero, and about 2x faster")
 
 
 def _simulate(args, config_path, out):
@@ -309,7 +312,14 @@ def _simulate(args, config_path, out):
     if duration <= 0 or window <= 0:
         raise CLIError("--duration and --window: must be > 0 s")
     modes = check_count(args.modes, "--modes") if args.model == "reduced" else None
+    if getattr(args, "no_lateral", False) and modes is not None:
+        raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
+                       "torsional and axial modes already)")
     model = load_model(config_path)
+    if getattr(args, "no_lateral", False):
+        from .model import Model
+
+        model = Model(model.config, lateral=False)
     result = simulate(model, duration=duration, modes=modes, window_s=window,
                       progress=terminal_progress(f"stick-slip ({args.model})"),
                       start=getattr(args, "start", "rest"))

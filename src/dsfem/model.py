@@ -44,8 +44,14 @@ class Mesh:
 class Model:
     """Finite-element model of a drill string built from a validated Config."""
 
-    def __init__(self, config: Config):
+    def __init__(self, config: Config, lateral: bool = True):
+        """lateral=False holds every lateral DOF (v, w, θy, θz at all nodes): the axial and
+        torsional model. Exact for motions that start with no lateral displacement or velocity
+        and have no lateral load, such as stick-slip of the vertical string: that subspace is
+        invariant (the couplings are quadratic in the lateral motion), so the lateral DOFs would
+        stay zero anyway (tests/test_stickslip.py compares both)."""
         self.config = config
+        self.lateral = bool(lateral)
         self.mesh = build_mesh(config)
         n_nodes = self.n_nodes
         fixed = np.zeros((n_nodes, 6), dtype=bool)
@@ -60,6 +66,9 @@ class Model:
             fixed[-1, NODE_DOFS.index("u")] = True
         if top.model == "drive":  # the top drive's own inertia carries the top twist (dsfem.control)
             fixed[0, NODE_DOFS.index("phi")] = False
+        if not self.lateral:
+            for name in LATERAL_FIXED["clamped"]:
+                fixed[:, NODE_DOFS.index(name)] = True
         self.fixed = fixed
         free_index = -np.ones(n_nodes * 6, dtype=np.int64)
         free_index[~fixed.ravel()] = np.arange(int((~fixed).sum()))
@@ -228,7 +237,8 @@ class Model:
         return campbell(self, rpm=rpm, count=count, orders=orders)
 
     def __repr__(self) -> str:
-        return (f"Model({self.config.title!r}: {self.n_elements} elements, {self.n_dof} free DOF, "
+        kind = "" if self.lateral else " (axial and torsional only)"
+        return (f"Model({self.config.title!r}: {self.n_elements} elements, {self.n_dof} free DOF{kind}, "
                 f"{self.config.total_length:g} m, hook load {self.hook_load / 1e3:.1f} kN)")
 
 

@@ -3,8 +3,9 @@
     res = severity_sweep(config, wob, rpm, "soft", "out/soft")     # each point a simulation
     rec = recommend(config, ["stiff", "soft", "torque_feedback"], wob, rpm, "out/recommend")
 
-Each (WOB, RPM) point is an independent nonlinear simulation (dsfem.stickslip.simulate, full
-model) run on Dask distributed through dsfem.sweep: durable per-point records, resume, failures
+Each (WOB, RPM) point is an independent nonlinear simulation (dsfem.stickslip.simulate, all
+axial and torsional DOFs; the lateral ones are left out because stick-slip of the vertical
+string never moves them, see dsfem.model.Model) run on Dask distributed through dsfem.sweep: durable per-point records, resume, failures
 recorded. The map of SSI is drawn with the linear stability boundary of the same controller
 (dsfem.stability) on it.
 
@@ -89,8 +90,10 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
 
     s = SweepSettings(**settings)
     cfg = point_config(config_from_dict(config), point["wob_n"], point["rpm"], point["controller"])
-    result = simulate(Model(cfg), duration=s.duration_s, window_s=s.window_s, dt_out=s.dt_out_s,
-                      start=s.start)
+    # axial and torsional DOFs only: exact here, the lateral motion of stick-slip is identically
+    # zero (dsfem.model.Model), and 2x faster
+    result = simulate(Model(cfg, lateral=False), duration=s.duration_s, window_s=s.window_s,
+                      dt_out=s.dt_out_s, start=s.start)
     resp = result.response
     if resp.status != 0:
         raise RuntimeError(f"{resp.message} at t = {resp.stats['t_reached']:.3g} s")
