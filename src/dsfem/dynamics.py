@@ -9,6 +9,10 @@ the nonlinear axial-bending internal force, f_static = gravity − prestress (ze
 the static state is a rest state), f_bit = −WOB on the bit's axial DOF (W0 included, so that
 it balances f_static) and −TOB on its torsional DOF.
 
+With a top drive (dsfem.control) the top's torsional DOF is free, J_td is part of M0, the
+motor torque of top_drive() acts on that DOF and the controller's N_CONTROL states follow e, ė in
+the integrator state (full model only).
+
 Reduced model (REFERENCE §4): y = [ė; e] ≈ 2 Re(R q) with k retained complex modes (Im λ > 0;
 their conjugates are implied), q̇ = Λ q + L1ᵀ (f_nonlinear − Mc(e) ë), L1 the velocity rows of L.
 
