@@ -313,8 +313,7 @@ def plot_stability(result, ax=None):
     lim = float(np.nanmax(np.abs(g))) or 1.0
     mesh = ax.pcolormesh(W, R, g, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
     fig.colorbar(mesh, ax=ax, label="growth rate of the least stable mode (1/s)")
-    if g.shape[0] > 1 and g.shape[1] > 1 and np.nanmin(g) < 0 < np.nanmax(g):
-        ax.contour(W, R, g, levels=[0.0], colors="k", linewidths=1.5)
+    _stability_boundary(ax, result, linestyle="-")
     ax.set_xlabel("rotary speed (rpm)")
     ax.set_ylabel("weight on bit W0 (kN)")
     ax.set_title(f"Linear stability of steady drilling, {result.controller.replace('_', ' ')}\n"
@@ -322,13 +321,13 @@ def plot_stability(result, ax=None):
     return fig
 
 
-def _stability_boundary(ax, stab, label: str = "linear stability boundary", color: str = "k"):
+def _stability_boundary(ax, stab, label: str = "linear stability boundary", linestyle: str = "--"):
     """Contour growth rate = 0 of a StabilityMap (rpm on x, kN on y), if it crosses zero."""
     g = stab.growth_rate
     if g.shape[0] > 1 and g.shape[1] > 1 and np.nanmin(g) < 0 < np.nanmax(g):
         R, W = np.meshgrid(stab.rpm, stab.wob / 1e3)
-        ax.contour(R, W, g, levels=[0.0], colors=color, linewidths=2.0, linestyles="--")
-        ax.plot([], [], color=color, ls="--", lw=2.0, label=label)
+        ax.contour(R, W, g, levels=[0.0], colors="k", linewidths=2.0, linestyles=linestyle)
+        ax.plot([], [], color="k", ls=linestyle, lw=2.0, label=label)
         return True
     return False
 

@@ -103,13 +103,9 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
     surface = series["surface_torque_nm"][keep]
     m["surface_torque_mean_nm"] = float(surface.mean())
     m["surface_torque_range_nm"] = float(surface.max() - surface.min())
-    if result.gains is not None:
-        motor = series["motor_torque_nm"]
-        m["motor_torque_max_nm"] = float(np.abs(motor).max())
-        m["torque_limited"] = bool(m["motor_torque_max_nm"] >= result.gains.torque_limit * (1 - 1e-9))
-    else:
-        m["motor_torque_max_nm"] = None
-        m["torque_limited"] = False
+    m["motor_torque_max_nm"] = result.summary().get("motor_torque_max_nm")
+    m["torque_limited"] = bool(result.gains is not None and m["motor_torque_max_nm"] is not None
+                               and m["motor_torque_max_nm"] >= result.gains.torque_limit * (1 - 1e-9))
     m["solver_status"] = resp.message
     m["wall_time_s"] = float(resp.wall_time_s)
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in m.items()}
@@ -143,13 +139,7 @@ class SeverityMap:
     def envelope(self) -> np.ndarray:
         """(nr,) largest WOB free of stick-slip from the bottom of the grid upwards; NaN if the
         lowest WOB already sticks (or failed)."""
-        env = np.full(self.rpm.size, np.nan)
-        for j in range(self.rpm.size):
-            for i in range(self.wob.size):
-                if not self.free[i, j]:
-                    break
-                env[j] = self.wob[i]
-        return env
+        return bottom_up_envelope(self.wob, self.free)
 
     def plot(self, ax=None):
         from .plots import plot_severity
@@ -234,15 +224,17 @@ def _envelope_rows(rpm, env) -> list[dict]:
     return [{"rpm": float(r), "max_wob_n": None if np.isnan(w) else float(w)} for r, w in zip(rpm, env)]
 
 
+def bottom_up_envelope(wob: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """(nr,) per column of ok (nw, nr): the largest wob reached from wob[0] upwards through ok
+    points only; NaN where ok[0] is already False."""
+    run = np.logical_and.accumulate(ok, axis=0)  # True while every point below is ok
+    count = run.sum(axis=0)
+    return np.where(count > 0, wob[np.maximum(count - 1, 0)], np.nan)
+
+
 def linear_envelope(stab) -> np.ndarray:
     """(nr,) largest WOB that is linearly stable from the bottom of the grid upwards."""
-    env = np.full(stab.rpm.size, np.nan)
-    for j in range(stab.rpm.size):
-        for i in range(stab.wob.size):
-            if not stab.stable[i, j]:
-                break
-            env[j] = stab.wob[i]
-    return env
+    return bottom_up_envelope(stab.wob, stab.stable)
 
 
 @dataclass

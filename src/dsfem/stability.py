@@ -130,12 +130,20 @@ def stability_map(model, wob, rpm) -> StabilityMap:
     law, params = pack_law(fr.law, fr.as_dict())
     M, K, C, bit, top = torsional_subsystem(model)
     gains = tune(model) if top >= 0 else None
-    gjl = string_torque_coefficient(model)
+    # the bit damping c_b only changes the column of φ̇_bit in the acceleration rows:
+    # A(c_b) = A(0) − c_b M⁻¹ e_bit there, so the closed loop is built once
+    n = M.shape[0]
+    A0 = closed_loop(M, K, C, bit, 0.0, top, gains, string_torque_coefficient(model))
+    unit = np.zeros(n)
+    unit[bit] = 1.0
+    minv_bit = np.linalg.solve(M, unit)
     shape = (wob.size, rpm.size)
     g, z, f = np.empty(shape), np.empty(shape), np.empty(shape)
     for i, w in enumerate(wob):
         for j, r in enumerate(rpm):
             cb = friction_slope(law, params, w, r * 2 * np.pi / 60)
-            g[i, j], z[i, j], f[i, j] = least_stable(closed_loop(M, K, C, bit, cb, top, gains, gjl))
+            A = A0.copy()
+            A[n:2 * n, n + bit] -= cb * minv_bit
+            g[i, j], z[i, j], f[i, j] = least_stable(A)
     return StabilityMap(wob=wob, rpm=rpm, growth_rate=g, damping_ratio=z, frequency_hz=f,
                         controller=gains.type if gains else "constant_speed")

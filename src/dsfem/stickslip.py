@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .control import string_torque_coefficient
 from .integrate import Dynamics, DynamicsOptions, Response
 from .metrics import stick_slip_metrics
 
@@ -184,8 +185,7 @@ def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndar
         k = model.dof(node, name)
         return arr[:, k] if k >= 0 else np.zeros(arr.shape[0])
 
-    props0 = model.mesh.props[0]
-    gj_over_l = props0[6] * props0[4] / props0[0]
+    gj_over_l = string_torque_coefficient(model)
     series = {
         "t_s": resp.t,
         "table_speed_rad_s": omega + coord(1, "phi", ed),
