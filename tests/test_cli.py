@@ -107,11 +107,13 @@ def test_campbell_writes_csv_and_png(tmp_path, capsys):
     assert code == 0
     printed = capsys.readouterr().out.split()
     csv_path, png_path = out / "campbell.csv", out / "campbell.png"
-    assert printed == [str(csv_path), str(png_path)]
+    assert printed == [str(csv_path), str(out / "critical_speeds.csv"), str(out / "campbell.json"),
+                       str(png_path)]
     with csv_path.open() as fh:
         rows = list(csv.reader(fh))
     header, body = rows[0], rows[1:]
-    assert header[0] == "rpm" and "mode6_hz" in header
+    assert header[0] == "rpm" and len(header) == 1 + 6  # one column per mode branch
+    assert all(h.endswith("_hz") and h.split("_")[0] in FAMILIES for h in header[1:])
     assert len(body) == 3
     assert [float(r[0]) for r in body] == [0.0, 60.0, 120.0]
     data = png_path.read_bytes()

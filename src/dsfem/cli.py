@@ -212,34 +212,56 @@ def _campbell_arguments(parser: argparse.ArgumentParser) -> None:
     add_config_argument(parser)
     parser.add_argument("--rpm", required=True, metavar="A:B:N",
                         help="speeds, rev/min: N values from A to B inclusive (or one value A)")
-    parser.add_argument("--out", required=True, metavar="DIR",
-                        help="output directory for campbell.csv and campbell.png (created if missing)")
-    parser.add_argument("--count", type=int, default=12, metavar="N",
-                        help="number of modes per speed (default: 12)")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="output directory for campbell.csv, campbell.png, critical_speeds.csv "
+                             "and campbell.json (created if missing)")
+    parser.add_argument("--count", type=int, default=None, metavar="N",
+                        help="keep only the N lowest modes (default: every mode in the window)")
     parser.add_argument("--orders", default="1", metavar="LIST",
                         help="excitation orders drawn as f = order·rpm/60, e.g. 1,3 (default: 1)")
+    parser.add_argument("--fmax", default=None, metavar="HZ",
+                        help="top of the frequency window (default: the highest order at the top "
+                             "speed + 10 %%)")
+    parser.add_argument("--json", action="store_true",
+                        help='print {"rpm", "orders", "fmax_hz", "modes", "critical_speeds"} as JSON')
 
 
-@command("campbell", "Campbell diagram: frequencies over a speed range (CSV + PNG)",
+@command("campbell", "Campbell diagram and critical speeds over a speed range (CSV + PNG + JSON)",
          _campbell_arguments)
 def run_campbell(args: argparse.Namespace) -> int:
     rpm = parse_range(args.rpm, "--rpm")
-    count = check_count(args.count)
+    count = None if args.count is None else check_count(args.count)
     orders = parse_list(args.orders, "--orders")
-    out = check_output_dir(args.out)
+    fmax = None if args.fmax is None else parse_number(args.fmax, "--fmax")
+    if fmax is not None and fmax <= 0:
+        raise CLIError(f"--fmax {args.fmax}: must be > 0 Hz")
+    if args.out is None and not args.json:
+        raise CLIError("give --out DIR (files) or --json (stdout), or both")
+    out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
-    result = model.campbell(rpm, count=count, orders=orders)
+    result = model.campbell(rpm, count=count, orders=orders, fmax_hz=fmax)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    if out is not None:
+        fig = result.plot()
+        make_output_dir(out)
+        paths = write_campbell(result, out, fig)
+        for p in paths:
+            print(p, file=sys.stderr if args.json else sys.stdout)
+    return 0
 
+
+def write_campbell(result, out: Path, fig=None) -> list[Path]:
+    """campbell.csv (one column per mode), critical_speeds.csv, campbell.json, campbell.png."""
     from . import plots
 
-    fig = result.plot()
-    make_output_dir(out)
-    csv_path, png_path = out / "campbell.csv", out / "campbell.png"
-    result.to_csv(csv_path)
-    plots.save(fig, png_path)
-    print(csv_path)
-    print(png_path)
-    return 0
+    paths = [out / "campbell.csv", out / "critical_speeds.csv", out / "campbell.json",
+             out / "campbell.png"]
+    result.to_csv(paths[0])
+    result.critical_speeds_to_csv(paths[1])
+    paths[2].write_text(json.dumps(result.to_dict(), indent=2) + "\n")
+    plots.save(result.plot() if fig is None else fig, paths[3])
+    return paths
 
 
 # ----------------------------------------------------------------------------- transient

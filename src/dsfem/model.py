@@ -231,10 +231,10 @@ class Model:
 
         return modes(self, rpm=rpm, count=count)
 
-    def campbell(self, rpm, count: int = 12, orders=(1.0,)):
+    def campbell(self, rpm, count: int | None = None, orders=(1.0,), fmax_hz: float | None = None):
         from .modes import campbell
 
-        return campbell(self, rpm=rpm, count=count, orders=orders)
+        return campbell(self, rpm=rpm, count=count, orders=orders, fmax_hz=fmax_hz)
 
     def __repr__(self) -> str:
         kind = "" if self.lateral else " (axial and torsional only)"

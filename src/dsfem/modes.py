@@ -10,6 +10,7 @@ whirl by the sense of the orbit of the lateral nodes relative to the spin.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -75,23 +76,88 @@ class ModalResult:
 
 
 @dataclass
+class Branch:
+    """One mode followed across the speeds: the k-th mode of its family (and, lateral, whirl)."""
+
+    family: str
+    whirl: str | None  # lateral: "forward" / "backward" (at Ω = 0 the two branches of a pair meet)
+    number: int  # 1-based within (family, whirl)
+    frequencies_hz: np.ndarray  # (k,) at CampbellResult.rpm; NaN where the mode does not exist
+
+    @property
+    def name(self) -> str:
+        """Short label: T1 (torsional), A2 (axial), L3F / L3B (lateral forward / backward)."""
+        tag = {"forward": "F", "backward": "B"}.get(self.whirl, "")
+        return f"{self.family[0].upper()}{self.number}{tag}"
+
+    @property
+    def column(self) -> str:
+        return "_".join([self.family, str(self.number)] + ([self.whirl] if self.whirl else [])) + "_hz"
+
+
+@dataclass
 class CampbellResult:
     rpm: np.ndarray  # (k,)
-    frequencies_hz: np.ndarray  # (k, m)
+    frequencies_hz: np.ndarray  # (k, m) the modes of the window, sorted at each speed
     families: list[list[str]]
     whirl: list[list[str | None]]
     orders: tuple[float, ...]
+    branches: list[Branch] = field(default_factory=list)  # every mode of the window, tracked
+    fmax_hz: float = math.inf  # top of the frequency window
+
+    def critical_speeds(self) -> list[dict]:
+        """Each crossing of an order line f = order·rpm/60 with a mode, sorted by rpm.
+
+        Linear interpolation between the computed speeds: exact for torsional and axial modes,
+        whose frequencies do not depend on the speed in the linear model (only lateral modes
+        have gyroscopic terms); a finer --rpm grid sharpens the lateral ones."""
+        out = []
+        rpm = self.rpm
+        for b in self.branches:
+            for order in self.orders:
+                d = b.frequencies_hz - order * rpm / 60.0
+                for i in range(rpm.size):
+                    cross = None
+                    if d[i] == 0 and rpm[i] > 0:
+                        cross = rpm[i]
+                    elif i + 1 < rpm.size and np.isfinite(d[i] * d[i + 1]) and d[i] * d[i + 1] < 0:
+                        cross = rpm[i] + (rpm[i + 1] - rpm[i]) * d[i] / (d[i] - d[i + 1])
+                    if cross is not None:
+                        out.append({"rpm": float(cross), "rad_s": float(cross * np.pi / 30),
+                                    "frequency_hz": float(order * cross / 60.0), "order": order,
+                                    "mode": b.name, "family": b.family, "whirl": b.whirl})
+        out.sort(key=lambda c: (c["rpm"], c["order"], c["mode"]))
+        return out
+
+    def to_dict(self) -> dict:
+        """JSON document of ``dsfem campbell --json`` (and campbell.json)."""
+        return {
+            "rpm": [float(r) for r in self.rpm],
+            "orders": list(self.orders),
+            "fmax_hz": float(self.fmax_hz),
+            "modes": [{"mode": b.name, "family": b.family, "whirl": b.whirl,
+                       "frequency_min_hz": _finite_or_none(np.nanmin(b.frequencies_hz)),
+                       "frequency_max_hz": _finite_or_none(np.nanmax(b.frequencies_hz))}
+                      for b in self.branches],
+            "critical_speeds": self.critical_speeds(),
+        }
 
     def to_csv(self, path) -> None:
-        m = self.frequencies_hz.shape[1]
-        header = ["rpm"] + [f"mode{j + 1}_hz" for j in range(m)]
-        header += [f"mode{j + 1}_family" for j in range(m)] + [f"mode{j + 1}_whirl" for j in range(m)]
+        """One row per speed, one column per mode branch (named family_number[_whirl]_hz)."""
+        header = ["rpm"] + [b.column for b in self.branches]
         with open(path, "w") as fh:
             fh.write(",".join(header) + "\n")
             for i, r in enumerate(self.rpm):
-                row = [f"{r:.6g}"] + [f"{f:.8g}" for f in self.frequencies_hz[i]]
-                row += self.families[i] + [w or "" for w in self.whirl[i]]
+                row = [f"{r:.6g}"] + [f"{b.frequencies_hz[i]:.8g}" for b in self.branches]
                 fh.write(",".join(row) + "\n")
+
+    def critical_speeds_to_csv(self, path) -> None:
+        keys = ("rpm", "rad_s", "frequency_hz", "order", "mode", "family", "whirl")
+        with open(path, "w") as fh:
+            fh.write(",".join(keys) + "\n")
+            for c in self.critical_speeds():
+                fh.write(f"{c['rpm']:.6f},{c['rad_s']:.6f},{c['frequency_hz']:.6f},{c['order']:g},"
+                         f"{c['mode']},{c['family']},{c['whirl'] or ''}\n")
 
     def plot(self, ax=None):
         from .plots import plot_campbell
@@ -220,17 +286,81 @@ def modes(model, rpm: float | None = None, count: int | None = None) -> ModalRes
                        shapes=shapes, damping_ratios=zetas, energy_fractions=frac, model=model)
 
 
-def campbell(model, rpm, count: int = 12, orders=(1.0,)) -> CampbellResult:
-    """Frequencies of the lowest `count` modes over the speeds `rpm`, with excitation orders."""
+#: margin above the highest excitation frequency in the default Campbell window
+CAMPBELL_MARGIN = 0.10
+
+
+def _finite_or_none(x):
+    x = float(x)
+    return x if np.isfinite(x) else None
+
+
+def _branch_values(result: ModalResult) -> dict[tuple[str, str | None], np.ndarray]:
+    """Frequencies of one speed's modes by (family, whirl), each sorted: the k-th entry of a key
+    is the k-th branch. Families do not couple in the linear model (M, K, G are block-diagonal
+    by family), so sorting within a family follows each mode. A lateral pair is degenerate at
+    Ω = 0 (no whirl yet): its two members start the backward and the forward branch. Rigid-body
+    modes (0 Hz, a free top drive) are left out."""
+    f = np.asarray(result.frequencies_hz)
+    keep = f > 1e-9 * max(1.0, float(f.max(initial=0.0)))
+    out = {}
+    for family in FAMILIES:
+        idx = [i for i in np.nonzero(keep)[0] if result.families[i] == family]
+        if family != "lateral":
+            out[(family, None)] = np.sort(f[idx])
+            continue
+        whirls = [result.whirl[i] for i in idx]
+        if all(w is not None for w in whirls):
+            for w in ("backward", "forward"):
+                out[("lateral", w)] = np.sort([f[i] for i in idx if result.whirl[i] == w])
+        else:  # Ω = 0 (or unlabelled orbits): sorted pairs, lower member backward
+            lat = np.sort(f[idx])
+            out[("lateral", "backward")], out[("lateral", "forward")] = lat[0::2], lat[1::2]
+    return out
+
+
+def campbell(model, rpm, count: int | None = None, orders=(1.0,), fmax_hz: float | None = None,
+             margin: float = CAMPBELL_MARGIN) -> CampbellResult:
+    """Modes over the speeds `rpm` (rev/min) with the excitation orders f = order·rpm/60.
+
+    The frequency window runs up to `fmax_hz`, by default what the highest order reaches at the
+    top speed plus `margin` (10 %); every mode that enters it is kept (all families), followed
+    across the speeds as a branch. `count` keeps only the lowest `count` branches. With a top
+    speed of 0 and no `fmax_hz` the window holds the lowest 12 modes (or `count`)."""
     rpm = np.asarray(rpm, dtype=float)
     if rpm.ndim != 1 or rpm.size < 1 or not np.all(np.isfinite(rpm)) or np.any(rpm < 0):
         raise ValueError("rpm: must be a non-empty list of finite speeds >= 0 (rev/min)")
-    res = [modes(model, rpm=r, count=count) for r in rpm]
-    m = min(len(r.frequencies_hz) for r in res)
-    return CampbellResult(
-        rpm=rpm,
-        frequencies_hz=np.array([r.frequencies_hz[:m] for r in res]),
-        families=[r.families[:m] for r in res],
-        whirl=[r.whirl[:m] for r in res],
-        orders=tuple(float(o) for o in orders),
-    )
+    orders = tuple(float(o) for o in orders)
+    if not orders or any(not np.isfinite(o) or o <= 0 for o in orders):
+        raise ValueError(f"orders = {orders}: must be one or more finite numbers > 0")
+    if count is not None and count < 1:
+        raise ValueError(f"count = {count}: must be an integer >= 1")
+    if fmax_hz is not None and not (np.isfinite(fmax_hz) and fmax_hz > 0):
+        raise ValueError(f"fmax_hz = {fmax_hz}: must be a finite frequency > 0")
+    per_speed = [_branch_values(modes(model, rpm=r)) for r in rpm]
+    branches = []
+    for key in per_speed[0]:
+        n = max(len(v[key]) for v in per_speed)
+        for k in range(n):
+            f = np.array([v[key][k] if k < len(v[key]) else np.nan for v in per_speed])
+            branches.append(Branch(family=key[0], whirl=key[1], number=k + 1, frequencies_hz=f))
+    branches.sort(key=lambda b: (np.nanmin(b.frequencies_hz), b.name))
+    if fmax_hz is None:
+        fmax_hz = (1.0 + margin) * max(orders) * float(rpm.max()) / 60.0
+    if fmax_hz > 0:
+        branches = [b for b in branches if np.nanmin(b.frequencies_hz) <= fmax_hz]
+    else:
+        branches = branches[:count or 12]
+        fmax_hz = float(np.nanmax([np.nanmax(b.frequencies_hz) for b in branches]))
+    if count is not None:
+        branches = branches[:count]
+    branches.sort(key=lambda b: (FAMILIES.index(b.family), b.whirl or "", b.number))
+    freqs = np.array([[b.frequencies_hz[i] for b in branches] for i in range(rpm.size)])
+    order = np.argsort(freqs, axis=1, kind="stable")
+    spinning = rpm > 0
+    families = [[branches[j].family for j in row] for row in order]
+    whirl = [[branches[j].whirl if spinning[i] else None for j in row]
+             for i, row in enumerate(order)]
+    return CampbellResult(rpm=rpm, frequencies_hz=np.take_along_axis(freqs, order, axis=1),
+                          families=families, whirl=whirl, orders=orders, branches=branches,
+                          fmax_hz=float(fmax_hz))

@@ -183,46 +183,135 @@ def _category_label(family: str, whirl: str | None) -> str:
     return f"{family}, {whirl} whirl" if whirl else family
 
 
-def plot_campbell(result, ax=None):
-    """Campbell diagram of a CampbellResult: mode frequencies (Hz) against rotary speed (rpm),
-    coloured by family, forward/backward whirl by line style and marker, and the excitation
-    orders f = order · rpm / 60 as grey lines."""
+def _secondary_speed_axis(ax, primary: str, which: str = "y"):
+    """A second axis in the other speed unit: rpm beside rad/s, or rad/s beside rpm."""
+    to_rpm, to_rad = (lambda w: w * 30.0 / np.pi), (lambda n: n * np.pi / 30.0)
+    functions = (to_rpm, to_rad) if primary == "rad/s" else (to_rad, to_rpm)
+    other = "rev/min" if primary == "rad/s" else "rad/s"
+    if which == "y":
+        sec = ax.secondary_yaxis("right", functions=functions)
+        sec.set_ylabel(other)
+    else:
+        sec = ax.secondary_xaxis("top", functions=functions)
+        sec.set_xlabel(other)
+    return sec
+
+
+#: Campbell line width and draw order by family: the few torsional and axial modes on top of
+#: the many lateral ones
+CAMPBELL_WIDTH = {"axial": 2.2, "torsional": 2.2, "lateral": 0.8}
+CAMPBELL_ZORDER = {"axial": 4, "torsional": 4, "lateral": 2}
+CROSSING_MARKER = {"forward": "^", "backward": "v", None: "o"}
+
+
+def _draw_campbell(ax, result, crossings, low, high, fmax, labels=True):
+    """Branches, order lines and crossings of a CampbellResult into ``ax``."""
     rpm = np.asarray(result.rpm, dtype=float)
-    freqs = np.asarray(result.frequencies_hz, dtype=float)
-    fig, ax = figure_and_axes(ax)
     seen = set()
-    # Modes are numbered by frequency at each speed, so mode j can change label where branches
-    # cross (or where whirl appears for Ω > 0): each run of constant (family, whirl) is drawn in
-    # its own style, its line starting at the previous point so the branch stays connected.
-    for j in range(freqs.shape[1]):
-        labels = [(result.families[i][j], result.whirl[i][j]) for i in range(len(rpm))]
-        for start, stop in _runs(labels):
-            family, whirl = labels[start]
-            first = max(start - 1, 0)
-            category = (family, whirl)
-            ax.plot(rpm[first:stop], freqs[first:stop, j],
-                    color=FAMILY_COLOR.get(family, "black"),
-                    linestyle=WHIRL_LINESTYLE.get(whirl, "-"), marker=WHIRL_MARKER.get(whirl, "o"),
-                    markevery=slice(start - first, None), markersize=3.5, linewidth=1.2,
-                    label=None if category in seen else _category_label(family, whirl))
-            seen.add(category)
+    for b in result.branches:
+        category = (b.family, b.whirl if b.family == "lateral" else None)
+        ax.plot(rpm, b.frequencies_hz, color=FAMILY_COLOR.get(b.family, "black"),
+                linestyle=WHIRL_LINESTYLE.get(category[1], "-"), linewidth=CAMPBELL_WIDTH[b.family],
+                alpha=0.6 if b.family == "lateral" else 1.0,
+                zorder=CAMPBELL_ZORDER[b.family] + (0.5 if b.whirl == "backward" else 0),
+                label=None if category in seen else _category_label(*category))
+        if rpm.size == 1:  # one speed: the modes as points
+            ax.plot(rpm, b.frequencies_hz, "o", color=FAMILY_COLOR.get(b.family, "black"))
+        seen.add(category)
+    speeds = np.array([low, high])
+    for order in result.orders:
+        f = order * speeds / 60.0
+        ax.plot(speeds, f, color="black", linestyle="-.", linewidth=1.3, zorder=5)
+        if labels:  # at the line's end, or where it leaves the window
+            x_end = high if f[1] <= fmax else 60.0 * fmax / order
+            ax.annotate(f"{order:g}×", (x_end, order * x_end / 60.0), xytext=(-4, 4),
+                        textcoords="offset points", ha="right", va="bottom", fontsize=10,
+                        fontweight="bold", zorder=7)
+    placed = []  # label anchors in axes fractions: a label near the previous one goes above-left
+    for c in crossings:
+        lateral = c["family"] == "lateral"
+        ax.plot(c["rpm"], c["frequency_hz"], CROSSING_MARKER[c["whirl"]],
+                ms=4.5 if lateral else 8, mfc=FAMILY_COLOR[c["family"]] if lateral else "white",
+                mec="black" if lateral else FAMILY_COLOR[c["family"]], mew=0.6 if lateral else 2.0,
+                zorder=6)
+        if not lateral and low <= c["rpm"] <= high and c["frequency_hz"] <= fmax:
+            here = ((c["rpm"] - low) / (high - low), c["frequency_hz"] / fmax)
+            near = any(abs(here[0] - p[0]) < 0.06 and abs(here[1] - p[1]) < 0.05 for p in placed)
+            placed.append(here)
+            ax.annotate(f"{c['mode']} {c['rpm']:.0f}", (c["rpm"], c["frequency_hz"]),
+                        xytext=(-6, 5) if near else (5, -9), ha="right" if near else "left",
+                        textcoords="offset points", fontsize=7.5,
+                        color=FAMILY_COLOR[c["family"]], zorder=7, annotation_clip=True,
+                        bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8))
+    ax.set_xlim(low, high)
+    ax.set_ylim(0.0, fmax)
+    ax.grid(True, alpha=0.3)
+
+
+def plot_campbell(result, ax=None):
+    """Campbell diagram of a CampbellResult: every mode branch of its frequency window against
+    rotary speed, coloured by family, lateral forward whirl solid and backward dashed, the
+    excitation orders f = order · rpm / 60 in black, each crossing (critical speed) marked and
+    the torsional and axial ones labelled with mode and rpm. When lateral modes crowd the
+    bottom, an inset enlarges the lowest torsional and axial crossings."""
+    rpm = np.asarray(result.rpm, dtype=float)
+    fig, ax = figure_and_axes(ax, figsize=(9.0, 6.5))
     low, high = float(rpm.min()), float(rpm.max())
     if high == low:
         low, high = 0.0, max(high, 1.0) * 1.1
-    speeds = np.array([low, high])
-    greys = ("0.25", "0.45", "0.6", "0.7")
-    for k, order in enumerate(result.orders):
-        ax.plot(speeds, order * speeds / 60.0, color=greys[k % len(greys)], linestyle="-.",
-                linewidth=1.0, label=f"{order:g}×")
-    top = float(np.nanmax(freqs)) if freqs.size else 1.0
-    ax.set_xlim(low, high)
-    ax.set_ylim(0.0, 1.08 * top if top > 0 else 1.0)  # orders above the modes are clipped
-    ax.set_xlabel("rotary speed (rpm)")
+    fmax = float(result.fmax_hz)
+    crossings = result.critical_speeds()
+    _draw_campbell(ax, result, crossings, low, high, fmax)
+    ax.plot([], [], "o", ms=8, mfc="white", mec="0.3", mew=2.0,
+            label="critical speed (torsional/axial: mode, rpm)")
+    ax.plot([], [], "^", ms=5, mfc="tab:orange", mec="black", mew=0.6, label="critical speed, lateral forward")
+    ax.plot([], [], "v", ms=5, mfc="tab:orange", mec="black", mew=0.6, label="critical speed, lateral backward")
+    ax.set_xlabel("rotary speed (rev/min)")
     ax.set_ylabel("frequency (Hz)")
-    ax.set_title("Campbell diagram")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
+    _secondary_speed_axis(ax, "rpm", which="x")
+    count = {f: sum(b.family == f for b in result.branches) for f in ("torsional", "axial", "lateral")}
+    ax.set_title(f"Campbell diagram: every mode below {fmax:.3g} Hz "
+                 f"({count['torsional']} torsional, {count['axial']} axial, "
+                 f"{count['lateral'] // 2} lateral pairs); {len(crossings)} critical speeds",
+                 fontsize=10)
+    split = _largest_whirl_split(result)
+    if split is not None:
+        ax.text(0.01, 0.99, f"forward and backward whirl of a lateral pair differ by at most "
+                f"{split:.2g} Hz here:\nthe solid and dashed lines overlap",
+                transform=ax.transAxes, va="top", fontsize=7.5, color="0.25",
+                bbox=dict(fc="white", ec="0.8", alpha=0.9), zorder=8)
+    _campbell_inset(ax, result, crossings, low, high, fmax)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=8, frameon=False)
     return fig
+
+
+def _campbell_inset(ax, result, crossings, low, high, fmax):
+    """Enlarge the corner below the second-lowest torsional/axial mode when more than a dozen
+    lateral branches run through it (the lowest order line reaches its top at the inset's
+    right edge)."""
+    lowest = sorted(np.nanmin(b.frequencies_hz) for b in result.branches if b.family != "lateral")
+    if not lowest:
+        return None
+    f_top = 1.2 * lowest[min(1, len(lowest) - 1)]
+    crowd = sum(np.nanmin(b.frequencies_hz) < f_top for b in result.branches if b.family == "lateral")
+    x_top = min(high, 60.0 * f_top / min(result.orders))
+    if crowd < 12 or f_top > 0.5 * fmax or x_top - low < 0.05 * (high - low):
+        return None
+    inset = ax.inset_axes([0.06, 0.42, 0.34, 0.42])
+    _draw_campbell(inset, result, crossings, low, x_top, f_top, labels=False)
+    inset.tick_params(labelsize=7)
+    inset.set_title("enlarged", fontsize=7.5, pad=2)
+    ax.indicate_inset_zoom(inset, edgecolor="0.4")
+    return inset
+
+
+def _largest_whirl_split(result) -> float | None:
+    pairs = {}
+    for b in result.branches:
+        if b.family == "lateral" and b.whirl:
+            pairs.setdefault(b.number, {})[b.whirl] = b.frequencies_hz
+    gaps = [np.nanmax(np.abs(p["forward"] - p["backward"])) for p in pairs.values() if len(p) == 2]
+    return float(max(gaps)) if gaps else None
 
 
 # ----------------------------------------------------------------------------- time responses
