@@ -638,13 +638,24 @@ def run_all(args: argparse.Namespace) -> int:
     modes = model.modes(count=24)
     (out / "modes.json").write_text(json.dumps(modes.to_dict(), indent=2) + "\n")
     plots.save(modes.plot(count=6), out / "mode_shapes.png")
-    camp = model.campbell(np.linspace(0, 200, 21), count=16, orders=(1.0, 3.0))
-    camp.to_csv(out / "campbell.csv")
-    plots.save(camp.plot(), out / "campbell.png")
+    camp = model.campbell(np.linspace(0, 200, 41), orders=(1.0, 3.0))
+    write_campbell(camp, out)
     print(f"{model!r}")
     print(modes.table())
-    summary = {"model": repr(model), "dof": model.n_dof, "hook_load_n": model.hook_load,
+    print("torsional and axial critical speeds (rpm): " + ", ".join(
+        f"{c['mode']} {c['order']:g}× {c['rpm']:.1f}" for c in camp.critical_speeds()
+        if c["family"] != "lateral"))
+    from .report import buckling_wob, write_report
+
+    cfg = model.config
+    summary = {"model": repr(model), "title": cfg.title, "dof": model.n_dof,
+               "elements": model.n_elements,
+               "sections": [{"name": s.name, "length_m": s.length, "outer_diameter_m": s.outer_diameter,
+                             "inner_diameter_m": s.inner_diameter, "elements": s.elements}
+                            for s in cfg.sections],
+               "wob_n": cfg.bit.wob, "rpm": cfg.top.rpm, "hook_load_n": model.hook_load,
                "neutral_point_above_bit_m": model.neutral_point_height,
+               "buckling_wob_n": buckling_wob(model),
                "modes": modes.to_dict()["modes"][:12], "transients": {}, "stick_slip": {}}
     for case in CASES:
         tr = run_transient(model, case, modes=(5, 8), duration=10.0)
@@ -660,7 +671,29 @@ def run_all(args: argparse.Namespace) -> int:
         print(_summary_text(res.summary()))
     summary["wall_time_s"] = time.perf_counter() - start
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    report = write_report(out)
     print(f"\nwrote {out}/ (figures, time series, summary.json) in {summary['wall_time_s']:.0f} s")
+    print(f"report: {report}")
+    return 0
+
+
+# ----------------------------------------------------------------------------- report
+
+
+def _report_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("dir", metavar="DIR", help="a results folder (of dsfem run, simulate, ...)")
+    parser.add_argument("--out", default=None, metavar="FILE",
+                        help="where to write the page (default DIR/report.html)")
+
+
+@command("report", "one self-contained HTML page (figures embedded) from a results folder",
+         _report_arguments)
+def run_report(args: argparse.Namespace) -> int:
+    from .report import write_report
+
+    if not Path(args.dir).is_dir():
+        raise CLIError(f"{args.dir}: not a directory")
+    print(write_report(args.dir, args.out))
     return 0
 
 

@@ -335,15 +335,18 @@ def plot_stick_slip(result, out_dir=None) -> dict:
             t[last], {"bit": s["bit_speed_rad_s"][last], "table": s["table_speed_rad_s"][last]},
             "angular speed (rad/s)", f"Bit speed, last {window:g} s (cf. Fig. 14)"),
         "fig15_torque_on_bit": time_series_figure(
-            t, {"TOB": s["tob_nm"]}, "torque on bit (N m)", "Torque on bit (cf. Fig. 15)"),
+            t, {"TOB": s["tob_nm"] / 1e3}, "torque on bit (kN·m)", "Torque on bit (cf. Fig. 15)"),
         "bit_axial_motion": time_series_figure(
             t, {"bit": 1e3 * s["bit_axial_m"]}, "axial displacement (mm)",
             "Axial bit motion about the static state"),
     }
+    for name in ("fig12_table_speed", "fig13_speed_200m_above_bit", "fig14_bit_speed"):
+        _secondary_speed_axis(figs[name].axes[0], "rad/s")
     fig, ax = figure_and_axes()
     ax.plot(s["bit_twist_rad"][last], s["bit_speed_rad_s"][last], linewidth=0.8)
     ax.set_xlabel("bit angle relative to the table (rad)")
     ax.set_ylabel("bit speed (rad/s)")
+    _secondary_speed_axis(ax, "rad/s")
     ax.set_title(f"Phase plane of the bit, last {window:g} s (cf. Fig. 16)")
     ax.grid(True, alpha=0.3)
     figs["fig16_phase_plane"] = fig
@@ -352,11 +355,12 @@ def plot_stick_slip(result, out_dir=None) -> dict:
         a1.plot(t, s["table_speed_rad_s"], label="top drive", linewidth=0.9)
         a1.plot(t, s["bit_speed_rad_s"], label="bit", linewidth=0.7, alpha=0.8)
         a1.set_ylabel("angular speed (rad/s)")
+        _secondary_speed_axis(a1, "rad/s")
         a1.legend(fontsize=8)
         a2.plot(t, s["motor_torque_nm"] / 1e3, label="motor", linewidth=0.9)
         a2.plot(t, s["surface_torque_nm"] / 1e3, label="string at the top", linewidth=0.7)
         a2.plot(t, s["tob_nm"] / 1e3, label="on bit", linewidth=0.7, alpha=0.8)
-        a2.set_ylabel("torque (kN m)")
+        a2.set_ylabel("torque (kN·m)")
         a2.set_xlabel("time (s)")
         a2.legend(fontsize=8)
         for a in (a1, a2):

@@ -1,0 +1,573 @@
+"""One self-contained HTML page for a results folder: ``dsfem report DIR`` -> DIR/report.html.
+
+    from dsfem.report import write_report
+    write_report("results")          # what `dsfem run` calls last, and `dsfem report results`
+
+The page reads only what the folder holds (JSON summaries, CSV tables and PNG figures written by
+`dsfem run`, `simulate`, `transient`, `campbell`, `stability` and `converge`) and shows a section
+for each part it finds: model summary, mode table, Campbell diagram with critical speeds,
+transients with their error table, stick-slip figures and metrics, mesh convergence, controller
+comparison with stability maps. Figures are embedded as base64 PNG, there is no script, style
+sheet or font from outside: the file opens anywhere, offline.
+
+Every number on the page is written by ``_Page.num`` into a ``<span class="q">`` that names the
+file and key it came from (``data-src``, ``data-key``) with the scale and format used, so that a
+test can check each one against its source. Text of the page's own (units, labels, thresholds
+that are part of the report's wording) sits in ``class="fixed"`` elements.
+
+The markup is well-formed XML (void elements closed, everything escaped), so that a strict
+parser reads it too.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import datetime as _dt
+import html
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+
+__all__ = ["write_report", "build_report", "buckling_wob", "NoResultsError"]
+
+REPORT_NAME = "report.html"
+#: critical speeds within this share of the operating speed are highlighted
+NEAR_OPERATING = 0.10
+RPM_PER_RAD_S = 30.0 / math.pi
+
+
+class NoResultsError(ValueError):
+    """The folder holds nothing a report could show."""
+
+
+# ----------------------------------------------------------------------------- buckling WOB
+
+
+def buckling_wob(model) -> float | None:
+    """Weight on bit (N) at which the lateral stiffness K_e + K_g first loses positive
+    definiteness (REFERENCE §12, no borehole wall); None if no WOB buckles the string.
+
+    K_g is linear in the tension P(x) = weight below x − W0, so K(W0) = K(0) − W0·G with G the
+    geometric stiffness of a unit uniform compression: the answer is 1/μ_max of G x = μ K(0) x
+    on the lateral DOFs. Kept here, isolated, until the model carries its own buckling check."""
+    from .model import Model
+
+    config = model.config
+    unloaded = Model(config.with_bit(wob=0.0), lateral=True)
+    unit = Model(config.with_bit(wob=1.0), lateral=True)
+    lateral = unloaded.dof_family == "lateral"
+    if not lateral.any():
+        return None
+    sub = np.ix_(lateral, lateral)
+    k0 = unloaded.stiffness[sub]
+    g = k0 - unit.stiffness[sub]
+    import scipy.linalg as sla
+
+    try:
+        mu = sla.eigh(g, k0, eigvals_only=True)
+    except np.linalg.LinAlgError:  # K(0) not positive definite: a free lateral rigid-body motion
+        return None
+    top = float(mu.max())
+    return 1.0 / top if top > 0 else None
+
+
+# ----------------------------------------------------------------------------- reading
+
+
+def _read_json(path: Path):
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _read_csv(path: Path) -> list[dict]:
+    try:
+        with path.open(newline="") as fh:
+            return list(csv.DictReader(fh))
+    except OSError:
+        return []
+
+
+def stability_counts(rows: list[dict]) -> dict:
+    """Points and linearly unstable points of a stability.csv (as quoted on the page)."""
+    return {"points": len(rows), "unstable_points": sum(r.get("stable") == "0" for r in rows)}
+
+
+def _lookup(data, key: str):
+    for part in key.split("."):
+        if isinstance(data, list):
+            data = data[int(part)]
+        elif isinstance(data, dict):
+            data = data[part]
+        else:
+            raise KeyError(key)
+    return data
+
+
+# ----------------------------------------------------------------------------- page builder
+
+
+class _Page:
+    def __init__(self, root: Path):
+        self.root = root
+        self.parts: list[str] = []
+        self.toc: list[tuple[str, str]] = []
+        self.sources: dict[str, object] = {}
+
+    # --- quoting data
+    def load(self, rel: str):
+        if rel not in self.sources:
+            self.sources[rel] = _read_json(self.root / rel)
+        return self.sources[rel]
+
+    def value(self, rel: str, key: str):
+        data = self.load(rel)
+        try:
+            return _lookup(data, key)
+        except (KeyError, IndexError, ValueError, TypeError):
+            return None
+
+    def num(self, rel: str, key: str, fmt: str = ".4g", scale: float = 1.0, value=None) -> str:
+        """A number from file ``rel`` at ``key`` (dots into dicts and lists), times ``scale``."""
+        v = self.value(rel, key) if value is None else value
+        if v is None or isinstance(v, bool) or not isinstance(v, (int, float)):
+            return '<span class="na">n/a</span>'
+        text = format(v if scale == 1.0 else v * scale, fmt)
+        return (f'<span class="q" data-src="{_e(rel)}" data-key="{_e(key)}" '
+                f'data-scale="{scale!r}" data-fmt="{_e(fmt)}">{_e(text)}</span>')
+
+    def text(self, rel: str, key: str, default: str = "n/a") -> str:
+        """A string from a source file (may hold digits, e.g. a title)."""
+        v = self.value(rel, key)
+        if v is None:
+            return f'<span class="na">{_e(default)}</span>'
+        return f'<span class="t" data-src="{_e(rel)}" data-key="{_e(key)}">{_e(str(v))}</span>'
+
+    # --- structure
+    def section(self, ident: str, title: str, sources: list[str]) -> None:
+        self.toc.append((ident, title))
+        files = ", ".join(f"<code>{_e(s)}</code>" for s in sources)
+        self.parts.append(f'<section id="{ident}"><h2>{_e(title)}</h2>'
+                          f'<p class="src">from {files}</p>')
+
+    def end(self) -> None:
+        self.parts.append("</section>")
+
+    def add(self, markup: str) -> None:
+        self.parts.append(markup)
+
+    def figure(self, rel: str, caption: str) -> bool:
+        path = self.root / rel
+        try:
+            data = path.read_bytes()
+        except OSError:
+            return False
+        if not data.startswith(b"\x89PNG"):
+            return False
+        b64 = base64.b64encode(data).decode("ascii")
+        self.parts.append(f'<figure><img src="data:image/png;base64,{b64}" data-file="{_e(rel)}" '
+                          f'alt="{_e(caption)}" /><figcaption>{caption}</figcaption></figure>')
+        return True
+
+
+def _e(text: str) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def _fixed(text: str) -> str:
+    return f'<span class="fixed">{_e(text)}</span>'
+
+
+def _table(header: list[str], rows: list[list[str]], cls: str = "") -> str:
+    head = "".join(f"<th>{h}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows)
+    return f'<table class="{cls}"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
+
+
+# ----------------------------------------------------------------------------- sections
+
+
+def _model_section(page: _Page) -> None:
+    rel = "summary.json"
+    s = page.load(rel)
+    if not isinstance(s, dict) or "hook_load_n" not in s:
+        return
+    page.section("model", "Model", [rel])
+    rows = []
+    if "title" in s:
+        rows.append(["case", page.text(rel, "title")])
+    rows += [
+        ["free degrees of freedom", page.num(rel, "dof", "d")],
+        ["elements", page.num(rel, "elements", "d")] if "elements" in s else None,
+        ["hook load (static tension at the top)", page.num(rel, "hook_load_n", ".1f", 1e-3)
+         + _fixed(" kN")],
+        ["neutral point (zero tension) above the bit",
+         page.num(rel, "neutral_point_above_bit_m", ".1f") + _fixed(" m")],
+    ]
+    if "wob_n" in s:
+        rows.append(["weight on bit W0", page.num(rel, "wob_n", ".1f", 1e-3) + _fixed(" kN")])
+    if "rpm" in s:
+        rows.append(["rotary speed", page.num(rel, "rpm", ".4g") + _fixed(" rpm = ")
+                     + page.num(rel, "rpm", ".4g", 1 / RPM_PER_RAD_S) + _fixed(" rad/s")])
+    if "buckling_wob_n" in s:
+        b = s["buckling_wob_n"]
+        rows.append(["buckling WOB (lateral stiffness loses definiteness, no wall)",
+                     page.num(rel, "buckling_wob_n", ".1f", 1e-3) + _fixed(" kN") if b is not None
+                     else _fixed("none: the string does not buckle under any WOB")])
+    page.add(_table(["", ""], [r for r in rows if r], "kv"))
+    sections = s.get("sections") or []
+    if sections:
+        head = ["section (top to bottom)", "length (m)", "OD (mm)", "ID (mm)", "elements"]
+        body = [[page.text(rel, f"sections.{i}.name"),
+                 page.num(rel, f"sections.{i}.length_m", ".1f"),
+                 page.num(rel, f"sections.{i}.outer_diameter_m", ".1f", 1e3),
+                 page.num(rel, f"sections.{i}.inner_diameter_m", ".1f", 1e3),
+                 page.num(rel, f"sections.{i}.elements", "d")] for i in range(len(sections))]
+        page.add(_table(head, body))
+    page.end()
+
+
+def _modes_section(page: _Page) -> None:
+    rel = "modes.json"
+    m = page.load(rel)
+    if not isinstance(m, dict) or not m.get("modes"):
+        return
+    page.section("modes", "Natural frequencies", [rel, "mode_shapes.png"])
+    page.add("<p>Modes at " + page.num(rel, "rpm", ".4g") + _fixed(" rpm") + " of the model with "
+             + page.num(rel, "dof", "d") + _fixed(" DOF")
+             + ", labelled by the family holding most of the kinetic energy; lateral modes of a "
+               "spinning string whirl forward (with the spin) or backward.</p>")
+    rows = []
+    for i, mode in enumerate(m["modes"]):
+        rows.append([page.num(rel, f"modes.{i}.index", "d"),
+                     page.num(rel, f"modes.{i}.frequency_hz", ".4f"),
+                     page.num(rel, f"modes.{i}.frequency_hz", ".4g", 60.0),
+                     page.text(rel, f"modes.{i}.family"),
+                     page.text(rel, f"modes.{i}.whirl", "–")])
+    page.add(_table(["mode", "f (Hz)", "f (cycles/min)", "family", "whirl"], rows, "narrow"))
+    page.figure("mode_shapes.png", "Mode shapes of the lowest modes against depth (dominant "
+                "component, unit maximum).")
+    page.end()
+
+
+def _campbell_section(page: _Page, operating_rpm: float | None) -> None:
+    rel = "campbell.json"
+    c = page.load(rel)
+    if not isinstance(c, dict):
+        return
+    page.section("campbell", "Campbell diagram and critical speeds",
+                 [rel, "campbell.png", "critical_speeds.csv"])
+    speeds = c.get("critical_speeds") or []
+    orders = c.get("orders") or []
+    page.add("<p>Every mode below " + page.num(rel, "fmax_hz", ".3g") + _fixed(" Hz")
+             + " (the highest excitation order at the top speed plus a margin), between "
+             + page.num(rel, "rpm.0", ".4g") + " and " + page.num(rel, f"rpm.{len(c['rpm']) - 1}", ".4g")
+             + _fixed(" rpm") + "; excitation orders "
+             + ", ".join(page.num(rel, f"orders.{k}", "g") + _fixed("×") for k in range(len(orders)))
+             + ". A critical speed is a crossing of an order line with a mode: running there "
+               "excites that mode resonantly.</p>")
+    page.figure("campbell.png", "Campbell diagram: mode frequencies against rotary speed, "
+                "families in colour, lateral forward whirl solid and backward dashed, order "
+                "lines black, critical speeds marked (torsional and axial labelled with mode and rpm).")
+
+    def row(k: int) -> list[str]:
+        key = f"critical_speeds.{k}"
+        near = (operating_rpm is not None and
+                abs(speeds[k]["rpm"] - operating_rpm) <= NEAR_OPERATING * operating_rpm)
+        return [page.num(rel, f"{key}.rpm", ".1f") + (_fixed(" ◀ near operating speed") if near else ""),
+                page.num(rel, f"{key}.rad_s", ".2f"), page.num(rel, f"{key}.frequency_hz", ".4f"),
+                page.num(rel, f"{key}.order", "g") + _fixed("×"), page.text(rel, f"{key}.mode"),
+                page.text(rel, f"{key}.family"), page.text(rel, f"{key}.whirl", "–")]
+
+    head = ["rpm", "rad/s", "f (Hz)", "order", "mode", "family", "whirl"]
+    main = [k for k, s in enumerate(speeds) if s["family"] != "lateral"]
+    lateral = [k for k, s in enumerate(speeds) if s["family"] == "lateral"]
+    if operating_rpm is not None:
+        page.add("<p>Rows marked ◀ lie within " + _fixed(f"{100 * NEAR_OPERATING:g} %")
+                 + " of the operating speed, " + page.num("modes.json", "rpm", ".4g")
+                 + _fixed(" rpm") + ".</p>")
+    page.add("<h3>Torsional and axial critical speeds</h3>")
+    page.add(_table(head, [row(k) for k in main]) if main else
+             "<p>No torsional or axial mode meets an order line in this speed range.</p>")
+    if lateral:
+        page.add("<details><summary>Lateral critical speeds (forward and backward whirl)</summary>"
+                 + _table(head, [row(k) for k in lateral])
+                 + "</details>")
+    page.end()
+
+
+def _transient_section(page: _Page, folders: list[tuple[str, str]]) -> None:
+    if not folders:
+        return
+    page.section("transients", "Transient response to lateral excitation",
+                 [f"{p}summary.json" for _, p in folders])
+    first = folders[0][1] + "summary.json"
+    ks = [str(k) for k in (page.load(first) or {}).get("modes", [])]
+    head = ["case", "amplitude", "full model DOF", "full model wall time (s)"]
+    head += [f"RMS error, {page.num(first, f'modes.{j}', 'd')} modes" for j in range(len(ks))]
+    rows = []
+    for case, p in folders:
+        rel = p + "summary.json"
+        rows.append([page.text(rel, "case"),
+                     page.num(rel, "amplitude", ".3g") + " " + page.text(rel, "amplitude_unit", ""),
+                     page.num(rel, "full.dof", "d"), page.num(rel, "full.wall_time_s", ".2f")]
+                    + [page.num(rel, f"rms_error_reduced_vs_full.{k}", ".3f") for k in ks])
+    page.add("<p>Lateral displacement at the observed node: the full model against reduced "
+             "models that keep the lowest complex modes. The error is the RMS of the difference "
+             "over the RMS of the full response (0 = identical).</p>")
+    page.add(_table(head, rows))
+    for case, p in folders:
+        page.add(f"<h3>{_e(case)}</h3>")
+        page.figure(p + "lateral_node.png", f"Lateral response, full against reduced ({_e(case)}).")
+        extra = [p + "axial_response.png", p + "torsional_response.png"]
+        if any((page.root / x).exists() for x in extra):
+            page.add("<details><summary>axial and torsional response</summary>")
+            page.figure(extra[0], "Axial bit motion caused by the lateral motion.")
+            page.figure(extra[1], "Torsional bit motion caused by the lateral motion.")
+            page.add("</details>")
+    page.end()
+
+
+#: stick-slip metrics quoted: (label, key, format, scale, unit)
+STICK_SLIP_ROWS = [
+    ("regime", "regime", None, 1.0, ""),
+    ("model DOF (or retained modes)", "dof", "d", 1.0, ""),
+    ("SSI = (ω_max − ω_min) / (2 ω_mean)", "ssi", ".2f", 1.0, ""),
+    ("SSI, peak to peak", "ssi_peak_to_peak", ".2f", 1.0, ""),
+    ("stick fraction", "stick_fraction", ".3f", 1.0, ""),
+    ("limit-cycle period", "period_s", ".2f", 1.0, " s"),
+    ("peak bit speed / table speed", "peak_ratio", ".2f", 1.0, ""),
+    ("table speed", "table_speed_rad_s", ".2f", 1.0, " rad/s"),
+    ("table speed", "table_speed_rad_s", ".1f", RPM_PER_RAD_S, " rpm"),
+    ("bit speed, min", "bit_speed_min_rad_s", ".1f", RPM_PER_RAD_S, " rpm"),
+    ("bit speed, max", "bit_speed_max_rad_s", ".1f", RPM_PER_RAD_S, " rpm"),
+    ("bit speed, mean", "bit_speed_mean_rad_s", ".1f", RPM_PER_RAD_S, " rpm"),
+    ("torque on bit, mean", "tob_mean_nm", ".2f", 1e-3, " kN·m"),
+    ("torque on bit, min", "tob_min_nm", ".2f", 1e-3, " kN·m"),
+    ("torque on bit, max", "tob_max_nm", ".2f", 1e-3, " kN·m"),
+    ("metrics window (last)", "window_s", ".3g", 1.0, " s"),
+    ("simulated time", "duration_s", ".3g", 1.0, " s"),
+    ("wall time", "wall_time_s", ".1f", 1.0, " s"),
+]
+
+
+def _metric_cell(page: _Page, rel: str, key: str, fmt, scale, unit) -> str:
+    if fmt is None:
+        return page.text(rel, key)
+    cell = page.num(rel, key, fmt, scale)
+    return cell + (_fixed(unit) if unit and "n/a" not in cell else "")
+
+
+def _stick_slip_section(page: _Page, folders: list[tuple[str, str]]) -> None:
+    if not folders:
+        return
+    page.section("stickslip", "Stick-slip at the bit", [f"{p}summary.json" for _, p in folders])
+    page.add("<p>Self-excited torsional oscillation driven by the velocity-weakening bit; metrics "
+             "over the last part of the run (the window).</p>")
+    rows = [[_e(label)] + [_metric_cell(page, p + "summary.json", key, fmt, scale, unit)
+                           for _, p in folders]
+            for label, key, fmt, scale, unit in STICK_SLIP_ROWS]
+    page.add(_table(["metric"] + [_e(name) for name, _ in folders], rows))
+    for name, p in folders:
+        page.add(f"<h3>{_e(name)}</h3>")
+        page.figure(p + "fig14_bit_speed.png", "Bit and table speed over the metrics window "
+                    "(rad/s, rpm on the right).")
+        page.figure(p + "fig15_torque_on_bit.png", "Torque on bit.")
+        page.figure(p + "fig16_phase_plane.png", "Phase plane of the bit: the limit cycle.")
+        rest = [p + f for f in ("fig12_table_speed.png", "fig13_speed_200m_above_bit.png",
+                                "bit_axial_motion.png")]
+        if any((page.root / x).exists() for x in rest):
+            page.add("<details><summary>table speed, speed above the bit, axial bit motion</summary>")
+            page.figure(rest[0], "Speed at the rotary table.")
+            page.figure(rest[1], "Speed 200 m above the bit.")
+            page.figure(rest[2], "Axial bit motion about the static state.")
+            page.add("</details>")
+    page.end()
+
+
+def _convergence_section(page: _Page, files: list[str]) -> None:
+    docs = [(rel, page.load(rel)) for rel in files]
+    docs = [(rel, d) for rel, d in docs if isinstance(d, dict) and isinstance(d.get("levels"), list)]
+    if not docs:
+        return
+    page.section("convergence", "Mesh convergence", [rel for rel, _ in docs])
+    for rel, d in docs:
+        page.add(f"<h3>{_e(Path(rel).stem)}</h3>")
+        if "verdict" in d:
+            page.add("<p><b>verdict:</b> " + page.text(rel, "verdict")
+                     + ("; " + page.text(rel, "reason") if "reason" in d else "") + "</p>")
+        levels = [lv for lv in d["levels"] if isinstance(lv, dict)]
+        columns = []
+        for lv in levels:
+            for k, v in lv.items():
+                if k not in columns and (isinstance(v, (int, float, str)) or v is None):
+                    columns.append(k)
+        rows = []
+        for i, lv in enumerate(levels):
+            cells = []
+            for k in columns:
+                v = lv.get(k)
+                if isinstance(v, str):
+                    cells.append(page.text(rel, f"levels.{i}.{k}"))
+                elif isinstance(v, int) and not isinstance(v, bool):
+                    cells.append(page.num(rel, f"levels.{i}.{k}", "d"))
+                else:
+                    cells.append(page.num(rel, f"levels.{i}.{k}", ".4g"))
+            rows.append(cells)
+        page.add(_table([_e(c) for c in columns], rows))
+    page.end()
+
+
+def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
+    if not folders:
+        return
+    page.section("control", "Top-drive control and stability maps",
+                 [f"{p}summary.json" for _, p in folders] + [f"{p}stability.csv" for _, p in folders])
+    page.add("<p>The same string and bit turned by a top drive with each controller, from the "
+             "paper's start; the linear stability map says where steady drilling self-excites "
+             "(growth rate of the least stable mode &gt; 0) without a time simulation.</p>")
+    rows_spec = [
+        ("controller", "controller.type", None, 1.0, ""),
+        ("kp", "controller.kp", ".4g", 1.0, " N·m·s/rad"),
+        ("ki", "controller.ki", ".4g", 1.0, " N·m/rad"),
+        ("regime", "regime", None, 1.0, ""),
+        ("SSI", "ssi", ".2f", 1.0, ""),
+        ("stick fraction", "stick_fraction", ".3f", 1.0, ""),
+        ("peak bit speed / set point", "peak_ratio", ".2f", 1.0, ""),
+        ("bit speed, min", "bit_speed_min_rad_s", ".1f", RPM_PER_RAD_S, " rpm"),
+        ("peak motor torque", "motor_torque_max_nm", ".2f", 1e-3, " kN·m"),
+        ("torque on bit, mean", "tob_mean_nm", ".2f", 1e-3, " kN·m"),
+    ]
+    rows = [[_e(label)] + [_metric_cell(page, p + "summary.json", key, fmt, scale, unit)
+                           for _, p in folders]
+            for label, key, fmt, scale, unit in rows_spec]
+    stab = []
+    for _, p in folders:
+        rel = p + "stability.csv"
+        counts = stability_counts(_read_csv(page.root / rel))
+        if counts["points"]:
+            stab.append(page.num(rel, "unstable_points", "d", value=counts["unstable_points"])
+                        + " of " + page.num(rel, "points", "d", value=counts["points"]))
+        else:
+            stab.append('<span class="na">n/a</span>')
+    rows.append(["linearly unstable map points"] + stab)
+    page.add(_table(["", *(_e(name) for name, _ in folders)], rows))
+    for name, p in folders:
+        page.add(f"<h3>{_e(name)}</h3>")
+        page.figure(p + "stability.png", f"Linear stability map, {_e(name)}: growth rate over WOB × "
+                    "rpm (red unstable, black boundary).")
+        page.figure(p + "top_drive.png", f"Top drive, {_e(name)}: speeds and torques.")
+        page.figure(p + "fig14_bit_speed.png", f"Bit speed, {_e(name)}.")
+    page.end()
+
+
+# ----------------------------------------------------------------------------- discovery
+
+
+def _subfolders(root: Path, pattern: str) -> list[tuple[str, str]]:
+    out = []
+    for d in sorted(root.glob(pattern)):
+        if d.is_dir() and (d / "summary.json").exists():
+            out.append((d.name, d.relative_to(root).as_posix() + "/"))
+    return out
+
+
+def build_report(results_dir) -> str:
+    """The HTML text of the report of ``results_dir``."""
+    root = Path(results_dir)
+    if not root.is_dir():
+        raise NoResultsError(f"{root}: not a directory")
+    page = _Page(root)
+    top = page.load("summary.json")
+    top = top if isinstance(top, dict) else {}
+    transients = [(name.removeprefix("transient_"), p) for name, p in _subfolders(root, "transient_*")]
+    stick = [(name.removeprefix("stickslip_") + " model", p)
+             for name, p in _subfolders(root, "stickslip_*")]
+    control = _subfolders(root, "control/*")
+    control += [(d.name, d.relative_to(root).as_posix() + "/") for d in sorted(root.glob("control/*"))
+                if d.is_dir() and not (d / "summary.json").exists() and (d / "stability.csv").exists()]
+    if "case" in top:  # a `dsfem transient --out DIR` folder
+        transients.append((top["case"], ""))
+    elif "ssi" in top or "regime" in top:  # a `dsfem simulate --out DIR` folder
+        (control if top.get("controller") else stick).append((root.name or "run", ""))
+    elif (root / "stability.csv").exists():
+        control.append((root.name or "stability", ""))
+    convergence = sorted(p.relative_to(root).as_posix() for p in root.glob("convergence/**/*.json"))
+    if (root / "convergence.json").exists():
+        convergence.insert(0, "convergence.json")
+    modes = page.load("modes.json")
+    operating = modes.get("rpm") if isinstance(modes, dict) else None
+
+    _model_section(page)
+    _modes_section(page)
+    _campbell_section(page, operating)
+    _transient_section(page, transients)
+    _stick_slip_section(page, stick)
+    _convergence_section(page, convergence)
+    _control_section(page, control)
+    if not page.toc:
+        raise NoResultsError(f"{root}: no dsfem results found (summary.json, modes.json, "
+                             "campbell.json, transient_*/, stickslip_*/, control/*/)")
+    title = top.get("title") or "dsfem results"
+    stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    nav = " · ".join(f'<a href="#{i}">{_e(t)}</a>' for i, t in page.toc)
+    head_title = (page.text("summary.json", "title") if "title" in top else _e(title))
+    return "\n".join([
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8" />',
+        '<meta name="viewport" content="width=device-width, initial-scale=1" />',
+        f"<title>dsfem report: {_e(title)}</title>",
+        f"<style>{_CSS}</style></head><body>",
+        f"<header><h1>{head_title}</h1>",
+        f'<p class="fixed meta">dsfem {_e(__version__)} report of <code>{_e(root.resolve())}</code>, '
+        f"built {_e(stamp)}. Each section names the files it was built from.</p>",
+        f"<nav>{nav}</nav></header><main>",
+        *page.parts,
+        "</main></body></html>",
+        "",
+    ])
+
+
+def write_report(results_dir, path=None) -> Path:
+    """Write DIR/report.html (or ``path``); returns the path."""
+    text = build_report(results_dir)
+    out = Path(results_dir) / REPORT_NAME if path is None else Path(path)
+    tmp = out.with_name(out.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(out)
+    return out
+
+
+_CSS = """
+body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,"DejaVu Sans",sans-serif;margin:0;
+color:#1d232a;background:#fff;line-height:1.45}
+header{background:#1f3a5a;color:#fff;padding:14px 28px}
+header h1{margin:0 0 4px 0;font-size:1.45em}
+header .meta{margin:0 0 6px 0;font-size:.85em;opacity:.85}
+header code{color:#fff}
+nav a{color:#cfe3ff;margin-right:4px;text-decoration:none}
+main{max-width:1120px;margin:0 auto;padding:8px 28px 40px}
+section{border-bottom:1px solid #dde3ea;padding:6px 0 18px}
+h2{color:#1f3a5a;margin:18px 0 4px}
+h3{margin:16px 0 6px;font-size:1.05em}
+p.src{font-size:.8em;color:#667;margin:0 0 8px}
+table{border-collapse:collapse;margin:8px 0 12px;font-size:.9em}
+th,td{border:1px solid #d5dbe2;padding:3px 9px;text-align:left;vertical-align:top}
+th{background:#eef2f6}
+tbody tr:nth-child(even){background:#f8fafc}
+table.kv td:first-child{color:#445}
+td .q,td .na{font-variant-numeric:tabular-nums}
+.na{color:#99a}
+figure{margin:10px 0 16px}
+figure img{max-width:100%;height:auto;border:1px solid #e3e7ec}
+figcaption{font-size:.85em;color:#445}
+details{margin:8px 0}
+summary{cursor:pointer;color:#1f3a5a}
+code{font-size:.9em}
+"""
