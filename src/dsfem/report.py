@@ -27,6 +27,7 @@ import datetime as _dt
 import html
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -172,7 +173,8 @@ class _Page:
             return False
         b64 = base64.b64encode(data).decode("ascii")
         self.parts.append(f'<figure><img src="data:image/png;base64,{b64}" data-file="{_e(rel)}" '
-                          f'alt="{_e(caption)}" /><figcaption>{caption}</figcaption></figure>')
+                          f'alt="{_e(re.sub("<[^>]+>", "", caption))}" />'
+                          f"<figcaption>{caption}</figcaption></figure>")
         return True
 
 
@@ -211,7 +213,7 @@ def _model_section(page: _Page) -> None:
          page.num(rel, "neutral_point_above_bit_m", ".1f") + _fixed(" m")],
     ]
     if "wob_n" in s:
-        rows.append(["weight on bit W0", page.num(rel, "wob_n", ".1f", 1e-3) + _fixed(" kN")])
+        rows.append(["weight on bit W₀", page.num(rel, "wob_n", ".1f", 1e-3) + _fixed(" kN")])
     if "rpm" in s:
         rows.append(["rotary speed", page.num(rel, "rpm", ".4g") + _fixed(" rpm = ")
                      + page.num(rel, "rpm", ".4g", 1 / RPM_PER_RAD_S) + _fixed(" rad/s")])
@@ -320,7 +322,7 @@ def _transient_section(page: _Page, folders: list[tuple[str, str]]) -> None:
                     + [page.num(rel, f"rms_error_reduced_vs_full.{k}", ".3f") for k in ks])
     page.add("<p>Lateral displacement at the observed node: the full model against reduced "
              "models that keep the lowest complex modes. The error is the RMS of the difference "
-             "over the RMS of the full response (0 = identical).</p>")
+             "over the RMS of the full response (" + _fixed("0 = identical") + ").</p>")
     page.add(_table(head, rows))
     for case, p in folders:
         page.add(f"<h3>{_e(case)}</h3>")
@@ -370,8 +372,8 @@ def _stick_slip_section(page: _Page, folders: list[tuple[str, str]]) -> None:
     page.section("stickslip", "Stick-slip at the bit", [f"{p}summary.json" for _, p in folders])
     page.add("<p>Self-excited torsional oscillation driven by the velocity-weakening bit; metrics "
              "over the last part of the run (the window).</p>")
-    rows = [[_e(label)] + [_metric_cell(page, p + "summary.json", key, fmt, scale, unit)
-                           for _, p in folders]
+    rows = [[_fixed(label)] + [_metric_cell(page, p + "summary.json", key, fmt, scale, unit)
+                               for _, p in folders]
             for label, key, fmt, scale, unit in STICK_SLIP_ROWS]
     page.add(_table(["metric"] + [_e(name) for name, _ in folders], rows))
     for name, p in folders:
@@ -385,7 +387,7 @@ def _stick_slip_section(page: _Page, folders: list[tuple[str, str]]) -> None:
         if any((page.root / x).exists() for x in rest):
             page.add("<details><summary>table speed, speed above the bit, axial bit motion</summary>")
             page.figure(rest[0], "Speed at the rotary table.")
-            page.figure(rest[1], "Speed 200 m above the bit.")
+            page.figure(rest[1], _fixed("Speed 200 m above the bit (cf. Fig. 13)."))
             page.figure(rest[2], "Axial bit motion about the static state.")
             page.add("</details>")
     page.end()
@@ -431,7 +433,7 @@ def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
                  [f"{p}summary.json" for _, p in folders] + [f"{p}stability.csv" for _, p in folders])
     page.add("<p>The same string and bit turned by a top drive with each controller, from the "
              "paper's start; the linear stability map says where steady drilling self-excites "
-             "(growth rate of the least stable mode &gt; 0) without a time simulation.</p>")
+             "(" + _fixed("growth rate of the least stable mode > 0") + ") without a time simulation.</p>")
     rows_spec = [
         ("controller", "controller.type", None, 1.0, ""),
         ("kp", "controller.kp", ".4g", 1.0, " N·m·s/rad"),
