@@ -252,9 +252,11 @@ def _modes_section(page: _Page) -> None:
                      page.num(rel, f"modes.{i}.frequency_hz", ".4g", 60.0),
                      page.text(rel, f"modes.{i}.family"),
                      page.text(rel, f"modes.{i}.whirl", "–")])
+    page.add('<div class="grid">')
     page.add(_table(["mode", "f (Hz)", "f (cycles/min)", "family", "whirl"], rows, "narrow"))
     page.figure("mode_shapes.png", "Mode shapes of the lowest modes against depth (dominant "
                 "component, unit maximum).")
+    page.add("</div>")
     page.end()
 
 
@@ -324,15 +326,18 @@ def _transient_section(page: _Page, folders: list[tuple[str, str]]) -> None:
              "models that keep the lowest complex modes. The error is the RMS of the difference "
              "over the RMS of the full response (" + _fixed("0 = identical") + ").</p>")
     page.add(_table(head, rows))
+    page.add('<div class="grid">')
     for case, p in folders:
-        page.add(f"<h3>{_e(case)}</h3>")
         page.figure(p + "lateral_node.png", f"Lateral response, full against reduced ({_e(case)}).")
-        extra = [p + "axial_response.png", p + "torsional_response.png"]
-        if any((page.root / x).exists() for x in extra):
-            page.add("<details><summary>axial and torsional response</summary>")
-            page.figure(extra[0], "Axial bit motion caused by the lateral motion.")
-            page.figure(extra[1], "Torsional bit motion caused by the lateral motion.")
-            page.add("</details>")
+    page.add("</div>")
+    extra = [(case, p + f) for case, p in folders for f in ("axial_response.png", "torsional_response.png")]
+    if any((page.root / x).exists() for _, x in extra):
+        page.add('<details><summary>axial and torsional response caused by the lateral motion</summary>'
+                 '<div class="grid">')
+        for case, x in extra:
+            kind = "Axial" if "axial" in x else "Torsional"
+            page.figure(x, f"{kind} bit motion ({_e(case)}).")
+        page.add("</div></details>")
     page.end()
 
 
@@ -377,19 +382,19 @@ def _stick_slip_section(page: _Page, folders: list[tuple[str, str]]) -> None:
             for label, key, fmt, scale, unit in STICK_SLIP_ROWS]
     page.add(_table(["metric"] + [_e(name) for name, _ in folders], rows))
     for name, p in folders:
-        page.add(f"<h3>{_e(name)}</h3>")
+        page.add(f'<h3>{_e(name)}</h3><div class="grid">')
         page.figure(p + "fig14_bit_speed.png", "Bit and table speed over the metrics window "
                     "(rad/s, rpm on the right).")
-        page.figure(p + "fig15_torque_on_bit.png", "Torque on bit.")
         page.figure(p + "fig16_phase_plane.png", "Phase plane of the bit: the limit cycle.")
-        rest = [p + f for f in ("fig12_table_speed.png", "fig13_speed_200m_above_bit.png",
-                                "bit_axial_motion.png")]
+        page.figure(p + "fig15_torque_on_bit.png", "Torque on bit.")
+        page.figure(p + "bit_axial_motion.png", "Axial bit motion about the static state.")
+        page.add("</div>")
+        rest = [p + f for f in ("fig12_table_speed.png", "fig13_speed_200m_above_bit.png")]
         if any((page.root / x).exists() for x in rest):
-            page.add("<details><summary>table speed, speed above the bit, axial bit motion</summary>")
+            page.add('<details><summary>speed at the table and above the bit</summary><div class="grid">')
             page.figure(rest[0], "Speed at the rotary table.")
             page.figure(rest[1], _fixed("Speed 200 m above the bit (cf. Fig. 13)."))
-            page.figure(rest[2], "Axial bit motion about the static state.")
-            page.add("</details>")
+            page.add("</div></details>")
     page.end()
 
 
@@ -461,11 +466,11 @@ def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
     rows.append(["linearly unstable map points"] + stab)
     page.add(_table(["", *(_e(name) for name, _ in folders)], rows))
     for name, p in folders:
-        page.add(f"<h3>{_e(name)}</h3>")
+        page.add(f'<h3>{_e(name)}</h3><div class="grid">')
         page.figure(p + "stability.png", f"Linear stability map, {_e(name)}: growth rate over WOB × "
                     "rpm (red unstable, black boundary).")
         page.figure(p + "top_drive.png", f"Top drive, {_e(name)}: speeds and torques.")
-        page.figure(p + "fig14_bit_speed.png", f"Bit speed, {_e(name)}.")
+        page.add("</div>")
     page.end()
 
 
@@ -567,6 +572,8 @@ table.kv td:first-child{color:#445}
 td .q,td .na{font-variant-numeric:tabular-nums}
 .na{color:#99a}
 figure{margin:10px 0 16px}
+.grid{display:grid;grid-template-columns:repeat(auto-fit,minmax(460px,1fr));gap:4px 18px;align-items:start}
+.grid table{margin-top:10px}
 figure img{max-width:100%;height:auto;border:1px solid #e3e7ec}
 figcaption{font-size:.85em;color:#445}
 details{margin:8px 0}
