@@ -154,7 +154,28 @@ def test_figure_colours_families_and_marks_every_crossing(diagram):
     colours = {to_hex(FAMILY_COLOR[f]) for f in ("torsional", "axial", "lateral")}
     assert len(colours) == 3
     assert ax.get_ylim() == pytest.approx((0.0, diagram.fmax_hz))
+    fig.canvas.draw()
+    rad_s = [a for a in ax.child_axes if a.get_xlabel() == "rad/s"]
+    assert len(rad_s) == 1
+    np.testing.assert_allclose(rad_s[0].get_xlim(), np.array(ax.get_xlim()) * np.pi / 30)
     # one single-point marker line per critical speed (plus three legend proxies without data)
     points = [ln for ln in ax.lines if len(ln.get_xdata()) == 1 and ln.get_marker() in "^vo"]
     assert len(points) == len(diagram.critical_speeds())
     _pyplot().close(fig)
+
+
+def test_free_top_drive_rigid_rotation_is_not_a_branch():
+    """Undamped with a top drive, 0 rpm gives a 0 Hz rigid-body rotation (eigh, round-off) that
+    the state-space route at speed does not: it must not shift the torsional branches."""
+    from dsfem.model import Model
+
+    drive = dsfem.load(PAPER.with_name("soft_speed.toml")).config.with_damping(rayleigh_beta=0.0)
+    model = Model(drive)
+    assert model.has_top_drive and not model.damped
+    still = model.modes(rpm=0)
+    assert still.families[0] == "torsional" and still.frequencies_hz[0] < 1e-5
+    c = model.campbell([0.0, 100.0, 200.0], orders=(1,))
+    torsional = [b for b in c.branches if b.family == "torsional"]
+    assert torsional and torsional[0].frequencies_hz[0] > 0.1
+    for b in torsional:
+        np.testing.assert_allclose(b.frequencies_hz, b.frequencies_hz[1], rtol=1e-6)

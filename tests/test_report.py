@@ -287,3 +287,35 @@ def test_headless_chromium_draws_the_page(results, tmp_path):
     assert dark.mean() > 0.005  # text is drawn
     rows_used = (~white).any(axis=1)
     assert rows_used[2000:].mean() > 0.3  # the figures below the first screen were drawn too
+
+
+# ----------------------------------------------------------------------------- figure units
+
+
+def test_speed_figures_carry_rpm_and_torque_is_in_kNm(tmp_path):
+    """Every speed axis of the stick-slip and top-drive figures has a rev/min axis beside rad/s
+    that maps 1 rad/s to 30/π rpm; torque axes are in kN·m with the data in kN·m."""
+    from dsfem.plots import _pyplot
+    from dsfem.stickslip import simulate
+
+    cfg = coarse(EXAMPLES / "soft_speed.toml", tmp_path / "soft.toml")
+    res = simulate(dsfem.load(cfg), duration=2.0, window_s=1.0)
+    figs = res.plot()
+    speed_axes = 0
+    for name, fig in figs.items():
+        fig.canvas.draw()
+        for ax in fig.axes:
+            label = ax.get_ylabel()
+            if "rad/s" in label and "rpm" not in name:
+                sec = [a for a in ax.child_axes if a.get_ylabel() == "rev/min"]
+                assert len(sec) == 1, (name, label)
+                np.testing.assert_allclose(sec[0].get_ylim(), np.array(ax.get_ylim()) * 30 / np.pi)
+                speed_axes += 1
+            if "torque" in label:
+                assert "kN·m" in label, (name, label)
+                peak = max(np.nanmax(np.abs(ln.get_ydata())) for ln in ax.lines)
+                assert peak < 50  # kN·m: the paper's torques are a few kN·m, i.e. thousands of N·m
+        _pyplot().close(fig)
+    assert speed_axes == 5  # Figs 12, 13, 14, 16 and the top drive's speed panel
+    tob = figs["fig15_torque_on_bit"].axes[0].lines[0].get_ydata()
+    np.testing.assert_allclose(tob, res.series["tob_nm"] / 1e3)

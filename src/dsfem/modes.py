@@ -300,9 +300,10 @@ def _branch_values(result: ModalResult) -> dict[tuple[str, str | None], np.ndarr
     is the k-th branch. Families do not couple in the linear model (M, K, G are block-diagonal
     by family), so sorting within a family follows each mode. A lateral pair is degenerate at
     Ω = 0 (no whirl yet): its two members start the backward and the forward branch. Rigid-body
-    modes (0 Hz, a free top drive) are left out."""
+    modes (0 Hz, a free top drive; round-off leaves about 1e-8 of the highest mode) are left out:
+    the state-space route at Ω > 0 never returns them."""
     f = np.asarray(result.frequencies_hz)
-    keep = f > 1e-9 * max(1.0, float(f.max(initial=0.0)))
+    keep = f > 1e-6 * float(f.max(initial=0.0))
     out = {}
     for family in FAMILIES:
         idx = [i for i in np.nonzero(keep)[0] if result.families[i] == family]

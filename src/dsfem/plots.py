@@ -1,4 +1,5 @@
-"""Figures: mode shapes, Campbell diagram and generic helpers. No physics lives here.
+"""Figures: mode shapes, Campbell diagram, time responses, maps and generic helpers. No physics
+lives here. Speeds carry rpm beside rad/s (a secondary axis), torque is in kN·m, WOB in kN.
 
 Every function returns the matplotlib Figure; pass ``ax`` to draw into an existing axes instead.
 Figures are drawn with the non-interactive Agg backend and never shown; ``save(fig, path)``
@@ -16,13 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["figure_and_axes", "save", "time_series_figure", "plot_mode_shapes", "plot_campbell"]
+__all__ = ["figure_and_axes", "save", "time_series_figure", "plot_mode_shapes", "plot_campbell",
+           "plot_stick_slip", "plot_transient", "plot_stability", "plot_severity", "plot_envelopes"]
 
 DPI = 120
 FAMILY_COLOR = {"axial": "tab:blue", "lateral": "tab:orange", "torsional": "tab:green"}
 FAMILY_LINESTYLE = {"axial": "--", "lateral": "-", "torsional": ":"}
 WHIRL_LINESTYLE = {"forward": "-", "backward": "--", None: "-"}
-WHIRL_MARKER = {"forward": "^", "backward": "v", None: "o"}
 #: displacement component plotted for each family (lateral: see _lateral_deflection)
 FAMILY_COMPONENT = {"axial": "u", "lateral": "v", "torsional": "phi"}
 COMPONENT_LABEL = {"u": "u", "v": "v", "phi": "φ"}
@@ -167,16 +168,6 @@ def plot_mode_shapes(result, count: int = 6, ax=None):
 
 
 # ----------------------------------------------------------------------------- Campbell
-
-
-def _runs(labels: list) -> list[tuple[int, int]]:
-    """[start, stop) index ranges over which ``labels`` stays the same."""
-    runs, start = [], 0
-    for i in range(1, len(labels) + 1):
-        if i == len(labels) or labels[i] != labels[start]:
-            runs.append((start, i))
-            start = i
-    return runs
 
 
 def _category_label(family: str, whirl: str | None) -> str:

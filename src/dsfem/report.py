@@ -154,8 +154,14 @@ class _Page:
     def section(self, ident: str, title: str, sources: list[str]) -> None:
         self.toc.append((ident, title))
         files = ", ".join(f"<code>{_e(s)}</code>" for s in sources)
+        times = [(self.root / s).stat().st_mtime for s in sources if (self.root / s).exists()]
+        written = ""
+        if times:  # so that results left in the folder by an older run show as such
+            lo, hi = (_dt.datetime.fromtimestamp(t, _dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+                      for t in (min(times), max(times)))
+            written = _fixed(f", written {lo}" if lo == hi else f", written {lo} to {hi}")
         self.parts.append(f'<section id="{ident}"><h2>{_e(title)}</h2>'
-                          f'<p class="src">from {files}</p>')
+                          f'<p class="src">from {files}{written}</p>')
 
     def end(self) -> None:
         self.parts.append("</section>")
@@ -240,7 +246,8 @@ def _modes_section(page: _Page) -> None:
     m = page.load(rel)
     if not isinstance(m, dict) or not m.get("modes"):
         return
-    page.section("modes", "Natural frequencies", [rel, "mode_shapes.png"])
+    page.section("modes", "Natural frequencies", [rel, "mode_shapes.png"]
+                 + (["campbell.json"] if (page.root / "campbell.json").exists() else []))
     page.add("<p>Modes at " + page.num(rel, "rpm", ".4g") + _fixed(" rpm") + " of the model with "
              + page.num(rel, "dof", "d") + _fixed(" DOF")
              + ", labelled by the family holding most of the kinetic energy; lateral modes of a "
@@ -257,6 +264,21 @@ def _modes_section(page: _Page) -> None:
     page.figure("mode_shapes.png", "Mode shapes of the lowest modes against depth (dominant "
                 "component, unit maximum).")
     page.add("</div>")
+    camp = page.load("campbell.json")
+    if isinstance(camp, dict) and camp.get("modes"):
+        picks = sorted((k for k, b in enumerate(camp["modes"])
+                        if b.get("family") != "lateral" and b.get("frequency_min_hz") is not None),
+                       key=lambda k: camp["modes"][k]["frequency_min_hz"])
+        if picks:
+            page.add("<h3>Torsional and axial modes in the Campbell window</h3>"
+                     "<p>Lowest torsional and axial modes, which the table above (lowest modes "
+                     "overall) may not reach: their frequencies do not change with speed.</p>")
+            rows = [[page.text("campbell.json", f"modes.{k}.mode"),
+                     page.text("campbell.json", f"modes.{k}.family"),
+                     page.num("campbell.json", f"modes.{k}.frequency_min_hz", ".4f"),
+                     page.num("campbell.json", f"modes.{k}.frequency_min_hz", ".4g", 60.0)]
+                    for k in picks]
+            page.add(_table(["mode", "family", "f (Hz)", "f (cycles/min)"], rows, "narrow"))
     page.end()
 
 
