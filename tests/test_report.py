@@ -213,15 +213,19 @@ def test_convergence_table_only_when_present(results, tmp_path):
     folder = tmp_path / "res"
     shutil.copytree(results, folder)
     (folder / "convergence").mkdir()
-    doc = {"levels": [{"elements": 24, "peak_ratio": 2.269, "period_s": 3.819},
-                      {"elements": 48, "peak_ratio": 2.2702, "period_s": 3.8187}],
+    doc = {"levels": [{"elements": 24, "peak_ratio": 2.269, "metrics": {"period_s": 3.819}},
+                      {"elements": 48, "peak_ratio": 2.2702, "metrics": {"period_s": 3.8187}}],
            "verdict": "converged", "reason": "peak ratio and period move by < 0.1 % from 24 to 48"}
     (folder / "convergence" / "paper.json").write_text(json.dumps(doc))
+    (folder / "convergence" / "notes.json").write_text(json.dumps({"no": "levels"}))  # not a table
     text = page_of(folder)
     sec = tree(text).find(".//section[@id='convergence']")
     assert sec is not None
+    assert ["".join(th.itertext()) for th in sec.iter("th")] == ["elements", "peak_ratio",
+                                                                  "metrics.period_s"]
     cells = ["".join(td.itertext()) for td in sec.iter("td")]
     assert cells == ["24", "2.269", "3.819", "48", "2.27", "3.819"]
+    assert len(list(sec.iter("table"))) == 1
     assert "converged" in "".join(sec.itertext()) and doc["reason"] in "".join(sec.itertext())
     assert quote_errors(folder, text) == []
 

@@ -260,7 +260,7 @@ def _modes_section(page: _Page) -> None:
                      page.text(rel, f"modes.{i}.family"),
                      page.text(rel, f"modes.{i}.whirl", "–")])
     page.add('<div class="grid">')
-    page.add(_table(["mode", "f (Hz)", "f (cycles/min)", "family", "whirl"], rows, "narrow"))
+    page.add(_table(["mode", "f (Hz)", _fixed("60 f (rpm where 1× meets it)"), "family", "whirl"], rows, "narrow"))
     page.figure("mode_shapes.png", "Mode shapes of the lowest modes against depth (dominant "
                 "component, unit maximum).")
     page.add("</div>")
@@ -278,7 +278,7 @@ def _modes_section(page: _Page) -> None:
                      page.num("campbell.json", f"modes.{k}.frequency_min_hz", ".4f"),
                      page.num("campbell.json", f"modes.{k}.frequency_min_hz", ".4g", 60.0)]
                     for k in picks]
-            page.add(_table(["mode", "family", "f (Hz)", "f (cycles/min)"], rows, "narrow"))
+            page.add(_table(["mode", "family", "f (Hz)", _fixed("60 f (rpm where 1× meets it)")], rows, "narrow"))
     page.end()
 
 
@@ -431,17 +431,23 @@ def _convergence_section(page: _Page, files: list[str]) -> None:
         if "verdict" in d:
             page.add("<p><b>verdict:</b> " + page.text(rel, "verdict")
                      + ("; " + page.text(rel, "reason") if "reason" in d else "") + "</p>")
-        levels = [lv for lv in d["levels"] if isinstance(lv, dict)]
-        columns = []
+        levels = [lv if isinstance(lv, dict) else {} for lv in d["levels"]]
+        columns = []  # scalar entries of each level, and of dicts one level down ("metrics.ssi")
         for lv in levels:
             for k, v in lv.items():
-                if k not in columns and (isinstance(v, (int, float, str)) or v is None):
-                    columns.append(k)
+                items = ([(f"{k}.{k2}", v2) for k2, v2 in v.items()] if isinstance(v, dict)
+                         else [(k, v)])
+                for name, v2 in items:
+                    if name not in columns and (isinstance(v2, (int, float, str)) or v2 is None):
+                        columns.append(name)
         rows = []
         for i, lv in enumerate(levels):
             cells = []
             for k in columns:
-                v = lv.get(k)
+                try:
+                    v = _lookup(lv, k)
+                except (KeyError, IndexError, ValueError, TypeError):
+                    v = None
                 if isinstance(v, str):
                     cells.append(page.text(rel, f"levels.{i}.{k}"))
                 elif isinstance(v, int) and not isinstance(v, bool):
@@ -527,9 +533,8 @@ def build_report(results_dir) -> str:
         (control if top.get("controller") else stick).append((root.name or "run", ""))
     elif (root / "stability.csv").exists():
         control.append((root.name or "stability", ""))
-    convergence = sorted(p.relative_to(root).as_posix() for p in root.glob("convergence/**/*.json"))
-    if (root / "convergence.json").exists():
-        convergence.insert(0, "convergence.json")
+    convergence = sorted({p.relative_to(root).as_posix() for pattern in
+                          ("convergence/**/*.json", "**/convergence.json") for p in root.glob(pattern)})
     modes = page.load("modes.json")
     operating = modes.get("rpm") if isinstance(modes, dict) else None
 
