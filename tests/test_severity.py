@@ -30,11 +30,12 @@ def tf_config():
 
 
 def test_sweep_on_two_local_workers_agrees_with_linear_stability(tf_config, tmp_path):
-    """Steady start (so the question is the stability of steady drilling), 40 s per point:
+    """Steady start (so the question is the stability of steady drilling), 40 s per point, WOB
+    below the buckling WOB (170.6 kN):
     points with linear growth < −0.03 /s stay free of stick-slip, points with growth > 0.2 /s
     grow into severe torsional oscillation or stick-slip (SSI > 0.5)."""
     settings = SweepSettings(duration_s=40.0, window_s=10.0, start="steady")
-    res = severity_sweep(tf_config, [40e3, 180e3], [40.0, 180.0], "torque_feedback", tmp_path,
+    res = severity_sweep(tf_config, [40e3, 160e3], [40.0, 180.0], "torque_feedback", tmp_path,
                          settings, scheduler=None, n_workers=2)
     assert res.failed == 0 and res.computed == 4 and res.skipped == 0
     workers = {r["worker"] for r in res.records}
@@ -51,7 +52,7 @@ def test_sweep_on_two_local_workers_agrees_with_linear_stability(tf_config, tmp_
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["points"] == 4 and summary["failed"] == 0
     # started again on the same folder: nothing recomputed
-    again = severity_sweep(tf_config, [40e3, 180e3], [40.0, 180.0], "torque_feedback", tmp_path,
+    again = severity_sweep(tf_config, [40e3, 160e3], [40.0, 180.0], "torque_feedback", tmp_path,
                            settings, scheduler="serial")
     assert (again.computed, again.skipped) == (0, 4)
     np.testing.assert_array_equal(again.ssi, res.ssi)

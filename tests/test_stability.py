@@ -64,8 +64,9 @@ def test_bad_ranges_rejected(model, wob, rpm):
 def test_undamped_least_stable_mode_is_a_mesh_artefact(model):
     """README "Damping in the controller examples": undamped, the least stable mode is the
     highest bit-local torsional mode of the mesh. Halving the elements doubles its frequency
-    (46 -> 100 -> 201 Hz measured) and its growth does not fall (7.05 -> 8.15 -> 9.18 /s at
-    200 kN, 30 rpm): it belongs to the discretisation, not to the string."""
+    (46 -> 100 -> 205 Hz measured) and its growth does not fall (5.20 -> 5.85 -> 6.34 /s at
+    150 kN, 30 rpm; below the buckling WOB of 170.6 kN): it belongs to the discretisation, not
+    to the string."""
     from dsfem.config import config_from_dict
 
     d = model.config.to_dict()
@@ -73,7 +74,7 @@ def test_undamped_least_stable_mode_is_a_mesh_artefact(model):
     for k in (1, 2, 4):
         fine = config_from_dict({**d, "sections": [{**s, "elements": s["elements"] * k}
                                                    for s in d["sections"]]})
-        r = stability_map(dsfem.model.Model(fine), [200e3], [30.0])
+        r = stability_map(dsfem.model.Model(fine), [150e3], [30.0])
         growth.append(r.growth_rate[0, 0])
         freq.append(r.frequency_hz[0, 0])
     assert freq[0] > 40 and freq[1] / freq[0] > 1.9 and freq[2] / freq[1] > 1.9, freq

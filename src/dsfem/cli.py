@@ -417,13 +417,20 @@ def run_stability(args: argparse.Namespace) -> int:
 
         model = Model(with_controller(model.config, args.controller))
     result = stability_map(model, wob, rpm)
-    n_unstable = int((~result.stable).sum())
+    if result.buckled.all():  # nothing to map: refuse as simulate does
+        from .model import Model
+
+        Model(model.config.with_bit(wob=float(wob[0]))).check_buckling()
+    n_buckled = int(result.buckled.sum())
+    n_unstable = int((~result.stable).sum()) - n_buckled
     if model.has_top_drive:
         from .control import tune
 
         print(tune(model).describe())
     print(f"{model!r}: {result.growth_rate.size} points, {n_unstable} unstable "
-          f"(steady drilling self-excites), {result.growth_rate.size - n_unstable} stable")
+          f"(steady drilling self-excites), {result.growth_rate.size - n_unstable - n_buckled} stable"
+          + (f", {n_buckled} buckled (W0 >= {result.buckling_wob / 1e3:.1f} kN, outside the model)"
+             if n_buckled else ""))
     if out is not None:
         from . import plots
 

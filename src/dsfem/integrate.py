@@ -139,6 +139,7 @@ class Dynamics:
 
     def __init__(self, model, options: DynamicsOptions | None = None, modes: int | None = None,
                  families=None):
+        model.check_buckling()  # past buckling the model has no valid state (REFERENCE §12)
         self.model = model
         self.options = options = options or DynamicsOptions()
         cfg = model.config

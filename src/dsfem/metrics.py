@@ -68,8 +68,9 @@ def stick_slip_metrics(t, bit_speed, table_speed, tob, window_s=20.0, stick_thre
     spacing of upward crossings of the window mean, with CROSSING_HYSTERESIS; NaN with fewer
     than 3 crossings),
     tob_mean_nm, tob_min_nm, tob_max_nm, window_s (span actually used), stick_slip (bool,
-    stick_fraction > 0) and regime: "stick-slip" if the bit sticks, "torsional oscillation" if
-    ssi > 0.1 without sticking, else "steady". Ratios with a zero denominator are NaN/inf.
+    stick_fraction > 0) and regime: "not turning" if neither table nor bit ever reaches the stick
+    threshold (stick_slip False: a string at rest is not stick-slip), "stick-slip" if the bit
+    sticks, "torsional oscillation" if ssi > 0.1 without sticking, else "steady". Ratios with a zero denominator are NaN/inf.
     """
     t = np.asarray(t, dtype=np.float64)
     if t.ndim != 1 or t.size < 3:
@@ -112,9 +113,13 @@ def stick_slip_metrics(t, bit_speed, table_speed, tob, window_s=20.0, stick_thre
     stick_fraction = float(np.dot(weights, np.abs(w) < threshold) / span)
     crossings = _upward_mean_crossings(t, w, w_mean, CROSSING_HYSTERESIS * (w_max - w_min))
     period = float(np.median(np.diff(crossings))) if crossings.size >= 3 else float("nan")
-    sticks = stick_fraction > 0.0
     ssi = 0.5 * ssi_pp
-    regime = "stick-slip" if sticks else ("torsional oscillation" if ssi > OSCILLATION_SSI else "steady")
+    if max(abs(w_max), abs(w_min)) < threshold and abs(table_mean) < threshold:
+        # neither the table nor the bit turns: a string at rest does not stick-slip
+        sticks, regime = False, "not turning"
+    else:
+        sticks = stick_fraction > 0.0
+        regime = "stick-slip" if sticks else ("torsional oscillation" if ssi > OSCILLATION_SSI else "steady")
     return {
         "table_speed_rad_s": table_mean,
         "bit_speed_min_rad_s": w_min,

@@ -11,6 +11,7 @@ equilibrium under gravity and W0, φ relative to the table's rigid rotation Ωt.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -18,13 +19,55 @@ from pathlib import Path
 import numpy as np
 
 from . import assembly
-from .config import Config, load_config
+from .config import Config, ConfigError, load_config
 
 NODE_DOFS = ("u", "v", "w", "theta_y", "theta_z", "phi")
 FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
                  "theta_z": "lateral", "phi": "torsional"}
 #: lateral DOFs fixed by each lateral boundary option (REFERENCE §6)
 LATERAL_FIXED = {"clamped": ("v", "w", "theta_y", "theta_z"), "pinned": ("v", "w"), "free": ()}
+#: largest length ratio of neighbouring elements: the bending stiffness scales as 1/l³, so a ratio
+#: r mixes terms r³ apart; past 1e3 (1e9 in K) the lowest eigenvalues are round-off
+MAX_ELEMENT_LENGTH_RATIO = 1e3
+#: relative accuracy of the buckling WOB found by bisection
+BUCKLING_RTOL = 1e-7
+
+
+class MemoryLimitError(ValueError):
+    """A dense computation would need more memory than this machine has available."""
+
+
+def available_memory() -> float:
+    """Bytes of memory available to a new allocation (MemAvailable on Linux), inf if unknown."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    try:
+        import os
+
+        return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return math.inf
+
+
+def check_dense_memory(n: int, copies: float, what: str, instead: str) -> None:
+    """Refuse (one line) a dense computation on n x n float64 matrices, `copies` of them, that
+    would not fit in 80 % of the available memory."""
+    need = 8.0 * copies * float(n) * float(n)
+    have = available_memory()
+    if need > 0.8 * have:
+        raise MemoryLimitError(
+            f"{what} of {n} x {n} needs about {need / 2**30:.1f} GiB of memory, "
+            f"{have / 2**30:.1f} GiB are available; {instead}")
+
+
+class BucklingError(ValueError):
+    """The static state is not stable: the lateral stiffness Ke + Kg with the static tension is not
+    positive definite (REFERENCE §12). Past buckling the model has no valid state."""
 
 
 def load(path: str | Path) -> "Model":
@@ -50,32 +93,21 @@ class Model:
         and have no lateral load, such as stick-slip of the vertical string: that subspace is
         invariant (the couplings are quadratic in the lateral motion), so the lateral DOFs would
         stay zero anyway (tests/test_stickslip.py compares both)."""
+        from .config import Config as _Config
+
+        if not isinstance(config, _Config):
+            raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
+                            f"{type(config).__name__}")
         self.config = config
         self.lateral = bool(lateral)
+        check_element_lengths(config)
         self.mesh = build_mesh(config)
-        n_nodes = self.n_nodes
-        fixed = np.zeros((n_nodes, 6), dtype=bool)
-        top, bit = config.top, config.bit
-        fixed[0, NODE_DOFS.index("u")] = True  # hook holds the string axially
-        fixed[0, NODE_DOFS.index("phi")] = True  # constant-speed table: relative twist 0
-        for name in LATERAL_FIXED[top.lateral]:
-            fixed[0, NODE_DOFS.index(name)] = True
-        for name in LATERAL_FIXED[bit.lateral]:
-            fixed[-1, NODE_DOFS.index(name)] = True
-        if bit.axial == "fixed":
-            fixed[-1, NODE_DOFS.index("u")] = True
-        if top.model == "drive":  # the top drive's own inertia carries the top twist (dsfem.control)
-            fixed[0, NODE_DOFS.index("phi")] = False
-        if not self.lateral:
-            for name in LATERAL_FIXED["clamped"]:
-                fixed[:, NODE_DOFS.index(name)] = True
+        fixed = boundary_fixed(config, self.n_nodes, lateral=self.lateral)
         self.fixed = fixed
-        free_index = -np.ones(n_nodes * 6, dtype=np.int64)
-        free_index[~fixed.ravel()] = np.arange(int((~fixed).sum()))
+        free_index, self.dofmap = _numbering(fixed, self.n_elements)
         self.free_index = free_index
         n_el = self.n_elements
         global_dofs = (6 * np.arange(n_el)[:, None] + np.arange(12)[None, :]).astype(np.int64)
-        self.dofmap = free_index[global_dofs]
         self.dofmap_all = global_dofs
         self.n_dof = int((~fixed).sum())
         self.half_bandwidth = assembly.half_bandwidth(self.dofmap)
@@ -147,23 +179,39 @@ class Model:
         return (self.band("damping_viscous") + d.rayleigh_alpha * self.mass_band
                 + d.rayleigh_beta * self.stiffness_band)
 
+    def _dense(self, band: np.ndarray, copies: float = 1.0) -> np.ndarray:
+        check_dense_memory(self.n_dof, copies, "a dense matrix", "use fewer elements")
+        return assembly.band_to_dense(band)
+
     @cached_property
     def mass(self) -> np.ndarray:
-        return assembly.band_to_dense(self.mass_band)
+        return self._dense(self.mass_band)
 
     @cached_property
     def stiffness(self) -> np.ndarray:
-        return assembly.band_to_dense(self.stiffness_band)
+        return self._dense(self.stiffness_band)
 
     @cached_property
     def gyroscopic(self) -> np.ndarray:
         """G per unit Ω (skew-symmetric)."""
-        return assembly.band_to_dense(self.band("gyroscopic"))
+        return self._dense(self.band("gyroscopic"))
+
+    def sparse(self, band: np.ndarray):
+        """A band matrix as scipy.sparse CSC (for large meshes, where dense n x n is too big)."""
+        import scipy.sparse as sp
+
+        p = (band.shape[0] - 1) // 2
+        n = band.shape[1]
+        offsets = np.arange(p, -p - 1, -1)  # row r of the band holds diagonal j - i = p - r
+        data = np.zeros_like(band)
+        for r, k in enumerate(offsets):  # dia_matrix wants data[r, j] = A[j - k, j]
+            data[r] = band[r]
+        return sp.dia_matrix((data, offsets), shape=(n, n)).tocsc()
 
     @cached_property
     def damping(self) -> np.ndarray:
         """Full damping matrix: band part plus modal damping (dense) when modal_ratio > 0."""
-        c = assembly.band_to_dense(self.damping_band)
+        c = self._dense(self.damping_band, copies=4.0 if self.config.damping.modal_ratio > 0 else 1.0)
         zeta = self.config.damping.modal_ratio
         if zeta > 0:
             from scipy.linalg import eigh
@@ -225,11 +273,90 @@ class Model:
         x0 = x[k] + (x[k + 1] - x[k]) * p[k] / (p[k] - p[k + 1])
         return float(x[-1] - x0)
 
+    # ------------------------------------------------------------------ buckling (REFERENCE §12)
+    @cached_property
+    def _lateral_pencil(self):
+        """Lateral stiffness in band storage as K(W0) = K_weight − W0·K_unit over the lateral DOFs
+        (with the config's lateral boundary conditions, also for a lateral=False model): K_weight
+        = Ke + Kg with the tension of the string's weight alone, K_unit = Kg of a unit tension
+        (Kg is linear in the tension, so this is exact)."""
+        cfg = self.config
+        fixed = boundary_fixed(cfg, self.n_nodes, lateral=True)
+        for name in ("u", "phi"):
+            fixed[:, NODE_DOFS.index(name)] = True
+        _, dofmap = _numbering(fixed, self.n_elements)
+        n = int((~fixed).sum())
+        p = assembly.half_bandwidth(dofmap)
+        props = self.mesh.props.copy()
+        weight = self.mesh.tension + cfg.bit.wob  # tension at W0 = 0
+        props[:, 7], props[:, 8] = weight[:-1], weight[1:]
+        lin = assembly.assemble_linear(props, dofmap, n, p)
+        k_weight = lin[LINEAR_MATRICES_INDEX["stiffness_elastic"]] + lin[LINEAR_MATRICES_INDEX["stiffness_geometric"]]
+        props[:, 7] = props[:, 8] = 1.0
+        k_unit = assembly.assemble_linear(props, dofmap, n, p)[LINEAR_MATRICES_INDEX["stiffness_geometric"]]
+        return k_weight, k_unit, p
+
+    def lateral_stable(self, wob: float) -> bool:
+        """True if the lateral stiffness at W0 = `wob` (N) is positive definite (not buckled)."""
+        k_weight, k_unit, p = self._lateral_pencil
+        if k_weight.shape[1] == 0:
+            return True
+        work = np.zeros((p + 1, k_weight.shape[1]))
+        return bool(assembly.band_cholesky(k_weight - wob * k_unit, p, work))
+
+    @cached_property
+    def buckling_wob(self) -> float:
+        """WOB (N) at which the lowest eigenvalue of the lateral stiffness with the static
+        tension reaches zero, found by bisection on positive definiteness (band Cholesky); 0 if
+        the string buckles under its own weight (mud denser than steel), inf if it never does."""
+        k_weight, _, _ = self._lateral_pencil
+        if k_weight.shape[1] == 0 or not self.lateral_stable(0.0):
+            return 0.0 if k_weight.shape[1] else math.inf
+        lo, hi = 0.0, max(1e3, abs(float(self.mesh.tension[0] + self.config.bit.wob)))
+        while self.lateral_stable(hi):
+            lo, hi = hi, 2.0 * hi
+            if hi > 1e15:
+                return math.inf
+        while hi - lo > BUCKLING_RTOL * hi:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self.lateral_stable(mid) else (lo, mid)
+        return 0.5 * (lo + hi)
+
+    @property
+    def buckled(self) -> bool:
+        """True if the string buckles under W0 and its weight (the model has no valid state)."""
+        return not self.lateral_stable(self.config.bit.wob)
+
+    def compression_start(self) -> str:
+        """Where the compressed part of the string begins at W0, in words (for messages)."""
+        x, p = self.mesh.node_x, self.mesh.tension
+        if p[-1] >= 0:
+            return "no part of the string is in compression"
+        if p[0] <= 0:
+            return f"the whole string is in compression (hook load {p[0] / 1e3:.0f} kN)"
+        height = self.neutral_point_height
+        depth = x[-1] - height
+        el = min(int(np.searchsorted(x, depth, side="right")) - 1, self.n_elements - 1)
+        name = self.config.sections[int(self.mesh.element_section[el])].name
+        return f"compression starts {height:.1f} m above the bit, in section {name!r}"
+
+    def check_buckling(self) -> None:
+        """Raise BucklingError (one line) if the string buckles at its W0: every analysis calls
+        this (modes, simulate, transient, stability; sweeps record such points as buckled)."""
+        if not self.buckled:
+            return
+        wob, crit = self.config.bit.wob, self.buckling_wob
+        raise BucklingError(
+            f"bit.wob = {wob:g} N: the string buckles (buckling WOB {crit / 1e3:.1f} kN for these "
+            f"sections, mud and boundary conditions; {self.compression_start()}); the model has "
+            f"no valid state past buckling: lower the WOB below {crit / 1e3:.1f} kN or use "
+            "stiffer collars")
+
     # ------------------------------------------------------------------ analyses
-    def modes(self, rpm: float | None = None, count: int | None = None):
+    def modes(self, rpm: float | None = None, count: int | None = None, solver: str = "auto"):
         from .modes import modes
 
-        return modes(self, rpm=rpm, count=count)
+        return modes(self, rpm=rpm, count=count, solver=solver)
 
     def campbell(self, rpm, count: int = 12, orders=(1.0,)):
         from .modes import campbell
@@ -240,6 +367,53 @@ class Model:
         kind = "" if self.lateral else " (axial and torsional only)"
         return (f"Model({self.config.title!r}: {self.n_elements} elements, {self.n_dof} free DOF{kind}, "
                 f"{self.config.total_length:g} m, hook load {self.hook_load / 1e3:.1f} kN)")
+
+
+LINEAR_MATRICES_INDEX = {name: k for k, name in enumerate(assembly.LINEAR_MATRICES)}
+
+
+def boundary_fixed(config: Config, n_nodes: int, lateral: bool = True) -> np.ndarray:
+    """(n_nodes, 6) mask of the DOFs held by the boundary conditions (REFERENCE §6)."""
+    fixed = np.zeros((n_nodes, 6), dtype=bool)
+    top, bit = config.top, config.bit
+    fixed[0, NODE_DOFS.index("u")] = True  # hook holds the string axially
+    fixed[0, NODE_DOFS.index("phi")] = True  # constant-speed table: relative twist 0
+    for name in LATERAL_FIXED[top.lateral]:
+        fixed[0, NODE_DOFS.index(name)] = True
+    for name in LATERAL_FIXED[bit.lateral]:
+        fixed[-1, NODE_DOFS.index(name)] = True
+    if bit.axial == "fixed":
+        fixed[-1, NODE_DOFS.index("u")] = True
+    if top.model == "drive":  # the top drive's own inertia carries the top twist (dsfem.control)
+        fixed[0, NODE_DOFS.index("phi")] = False
+    if not lateral:
+        for name in LATERAL_FIXED["clamped"]:
+            fixed[:, NODE_DOFS.index(name)] = True
+    return fixed
+
+
+def _numbering(fixed: np.ndarray, n_elements: int) -> tuple[np.ndarray, np.ndarray]:
+    """(free index of every global DOF, −1 if fixed; element dofmap over the free DOFs)."""
+    free_index = -np.ones(fixed.size, dtype=np.int64)
+    free_index[~fixed.ravel()] = np.arange(int((~fixed).sum()))
+    global_dofs = (6 * np.arange(n_elements)[:, None] + np.arange(12)[None, :]).astype(np.int64)
+    return free_index, free_index[global_dofs]
+
+
+def check_element_lengths(config: Config) -> None:
+    """Refuse neighbouring elements whose lengths differ by more than MAX_ELEMENT_LENGTH_RATIO,
+    naming the sections: past it the stiffness mixes terms too far apart for double precision."""
+    secs = config.sections
+    lengths = [s.length / s.elements for s in secs]
+    for a, b, la, lb in zip(secs[:-1], secs[1:], lengths[:-1], lengths[1:]):
+        ratio = max(la, lb) / min(la, lb)
+        if ratio > MAX_ELEMENT_LENGTH_RATIO:
+            short = a if la < lb else b
+            raise ConfigError(
+                f"sections {short.name!r}: its elements ({min(la, lb):.3g} m) and those of "
+                f"{(b if short is a else a).name!r} ({max(la, lb):.3g} m) differ by a factor "
+                f"{ratio:.3g} (at most {MAX_ELEMENT_LENGTH_RATIO:g}: the stiffness would be "
+                "round-off); change the section's length or the elements of either section")
 
 
 def build_mesh(config: Config) -> Mesh:

@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
+from .model import BucklingError  # noqa: F401  (raised by modes; kept importable from here)
+
 FAMILIES = ("axial", "lateral", "torsional")
 
 
@@ -117,9 +119,14 @@ def state_space(model, omega: float):
 
 def complex_modes(model, omega: float) -> ComplexModes:
     """Solve (λA + B) r = 0 with left vectors; keep Im λ > 0; normalise LᵀAR = I."""
+    from .model import check_dense_memory
+
+    check_dense_memory(2 * model.n_dof, DENSE_STATE_COPIES, "the dense state-space eigenproblem",
+                       "use fewer elements")
     A, B = state_space(model, omega)
     mu, vl, vr = sla.eig(B, A, left=True, right=True)  # B r = μ A r, μ = −λ
     lam = -mu
+    _require_finite(lam, "modes")
     keep = lam.imag > 1e-9 * max(1.0, np.abs(lam).max())
     lam, vl, vr = lam[keep], vl[:, keep], vr[:, keep]
     order = np.lexsort((lam.real, np.abs(lam.imag)))
@@ -132,13 +139,13 @@ def complex_modes(model, omega: float) -> ComplexModes:
 
 
 def _energy_fractions(model, shapes: np.ndarray) -> np.ndarray:
-    M = model.mass
+    M = model.sparse(model.mass_band)  # sparse: also for meshes too large for dense matrices
     fam = model.dof_family
     out = np.zeros((shapes.shape[1], 3))
     for k, name in enumerate(FAMILIES):
         idx = np.nonzero(fam == name)[0]
         sub = shapes[idx]
-        out[:, k] = np.real(np.einsum("im,ij,jm->m", sub.conj(), M[np.ix_(idx, idx)], sub))
+        out[:, k] = np.real(np.sum(sub.conj() * (M[idx][:, idx] @ sub), axis=0))
     total = out.sum(axis=1, keepdims=True)
     return out / np.where(total > 0, total, 1.0)
 
@@ -159,57 +166,100 @@ def _whirl(model, shapes: np.ndarray, omega: float) -> list[str | None]:
     return out
 
 
-class BucklingError(ValueError):
-    """K = Ke + Kg is not positive definite: the static state is not stable."""
+#: above this many free DOFs, modes() with a count uses the sparse shift-invert solver
+SPARSE_MIN_DOF = 1500
+#: the dense state-space eigenproblem holds about this many (2n x 2n) float64 arrays at once
+#: (A, B, the complex left and right vectors, LAPACK's work copies)
+DENSE_STATE_COPIES = 10.0
 
 
 def check_stable_statics(model) -> None:
-    """Raise BucklingError unless K is positive definite. With a top drive the string may turn
-    freely as a whole (a rigid-body torsional mode, ω = 0): K is checked with the top's
-    torsional DOF held."""
-    K, M = model.stiffness, model.mass
+    """Raise BucklingError (dsfem.model) if the string buckles at its W0, and a ValueError if the
+    rest of K is not positive definite either (a numerically singular model). With a top drive
+    the string may turn freely as a whole (a rigid-body torsional mode, ω = 0): K is checked with
+    the top's torsional DOF held."""
+    from .assembly import band_cholesky
+
+    model.check_buckling()
+    k = model.stiffness_band.copy()
+    p = model.half_bandwidth
     if model.has_top_drive:
-        keep = np.arange(model.n_dof) != model.top_torsion_dof
-        K, M = K[np.ix_(keep, keep)], M[np.ix_(keep, keep)]
-    try:
-        np.linalg.cholesky(K)
-    except np.linalg.LinAlgError:
-        w2 = sla.eigh(K, M, eigvals_only=True, subset_by_index=[0, 0])[0]
-        raise BucklingError(
-            f"bit.wob = {model.config.bit.wob:g} N: the static state is unstable (K = Ke + Kg has "
-            f"eigenvalue ω² = {w2:.3g}); the string buckles under W0 and its weight — lower the WOB "
-            "or use stiffer collars") from None
+        j = model.top_torsion_dof
+        for r in range(k.shape[0]):  # hold the DOF: unit diagonal, zero coupling
+            i = j + r - p
+            if 0 <= i < k.shape[1]:
+                k[r, i] = 0.0
+            k[r, j] = 0.0
+        k[p, j] = 1.0
+    if not band_cholesky(k, p, np.zeros((p + 1, k.shape[1]))):
+        raise ValueError("the stiffness matrix K = Ke + Kg is not positive definite though the "
+                         "lateral buckling check passed: the model is numerically singular; "
+                         "check the sections' lengths, diameters and elements")
 
 
-def modes(model, rpm: float | None = None, count: int | None = None) -> ModalResult:
+def _require_finite(values, what: str) -> None:
+    bad = int(np.count_nonzero(~np.isfinite(values)))
+    if bad:
+        raise ValueError(
+            f"{what}: {bad} of {np.size(values)} eigenvalues are not finite (the mass or stiffness "
+            "matrix is numerically singular: very different section sizes, or a section too short "
+            "or too thin for its elements); no modes can be trusted")
+
+
+def modes(model, rpm: float | None = None, count: int | None = None,
+          solver: str = "auto") -> ModalResult:
     """Natural frequencies and labelled modes at table speed `rpm` (default: the config's).
 
     At Ω = 0 without damping this is the symmetric generalized eigenproblem K x = ω² M x;
     otherwise the state-space problem with the gyroscopic (and damping) matrices.
+
+    solver: "dense" (LAPACK on the full matrices), "sparse" (ARPACK shift-invert on the band
+    matrices, the lowest `count` modes only) or "auto": sparse for meshes of more than
+    SPARSE_MIN_DOF DOF when `count` is given, else dense (refused with a one-line error if its
+    matrices would not fit in memory).
 
     With a top drive (top.model = "drive") these are the open-loop modes: the top drive's
     inertia at the top with its controller off, so the string can turn as a whole (listed as a
     0 Hz torsional mode in the undamped case; the state-space route keeps only oscillating modes).
     The closed loop is analysed by dsfem.stability.
     """
-    rpm = model.config.top.rpm if rpm is None else float(rpm)
+    from .model import check_dense_memory
+
+    rpm = model.config.top.rpm if rpm is None else _real(rpm, "rpm")
     if not np.isfinite(rpm) or rpm < 0:
         raise ValueError(f"rpm = {rpm}: must be a finite number >= 0")
-    if count is not None and count < 1:
-        raise ValueError(f"count = {count}: must be an integer >= 1")
+    if count is not None:
+        if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+            raise ValueError(f"count = {count!r}: must be an integer >= 1")
+        count = int(count)
+    if solver not in ("auto", "dense", "sparse"):
+        raise ValueError(f"solver = {solver!r}: must be 'auto', 'dense' or 'sparse'")
+    if solver == "sparse" and count is None:
+        raise ValueError("solver = 'sparse': needs a count (the lowest `count` modes)")
     omega = rpm * 2 * np.pi / 60
     n = model.n_dof
     check_stable_statics(model)
-    if omega == 0 and not model.damped:
-        w2, phi = sla.eigh(model.stiffness, model.mass)
-        freqs = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)  # a top drive's rigid-body mode: ±round-off
-        shapes = phi
-        zetas = np.zeros_like(freqs)
+    sparse = solver == "sparse" or (solver == "auto" and count is not None and n > SPARSE_MIN_DOF)
+    if sparse and 2 * count + 2 >= n:
+        sparse = False  # ARPACK needs k < n; a model this small is cheap dense anyway
+    gyro = not (omega == 0 and not model.damped)
+    if sparse:
+        freqs, shapes, zetas = _sparse_modes(model, omega, count, gyro)
     else:
-        cm = complex_modes(model, omega)
-        freqs = cm.frequencies_hz
-        shapes = cm.right[n:]  # displacement part of y = [ė; e]
-        zetas = cm.damping_ratios
+        check_dense_memory(2 * n if gyro else n, DENSE_STATE_COPIES if gyro else 5.0,
+                           "the dense eigenproblem", "ask for the lowest modes only (--count N, "
+                           "solved sparse) or use fewer elements")
+        if not gyro:
+            w2, phi = sla.eigh(model.stiffness, model.mass)
+            _require_finite(w2, "modes")
+            freqs = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)  # a top drive's rigid-body mode: ±round-off
+            shapes = phi
+            zetas = np.zeros_like(freqs)
+        else:
+            cm = complex_modes(model, omega)
+            freqs = cm.frequencies_hz
+            shapes = cm.right[n:]  # displacement part of y = [ė; e]
+            zetas = cm.damping_ratios
     if count is not None:
         freqs, shapes, zetas = freqs[:count], shapes[:, :count], zetas[:count]
     frac = _energy_fractions(model, shapes)
@@ -218,6 +268,51 @@ def modes(model, rpm: float | None = None, count: int | None = None) -> ModalRes
     whirl = [w if f == "lateral" else None for w, f in zip(whirl, families)]
     return ModalResult(rpm=rpm, dof=n, frequencies_hz=freqs, families=families, whirl=whirl,
                        shapes=shapes, damping_ratios=zetas, energy_fractions=frac, model=model)
+
+
+def _real(value, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name} = {value!r}: must be a number")
+    return float(value)
+
+
+def _sparse_modes(model, omega: float, count: int, gyro: bool):
+    """The lowest `count` modes by ARPACK shift-invert on the sparse (band) matrices."""
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import eigs, eigsh
+
+    n = model.n_dof
+    M, K = model.sparse(model.mass_band), model.sparse(model.stiffness_band)
+    # a shift just below zero: the lowest modes are nearest, and K − σM is regular even with a
+    # top drive's rigid-body mode
+    if not gyro:
+        k = min(count + 4, n - 2)
+        w2, phi = eigsh(K, k=k, M=M, sigma=-1.0, which="LM")
+        _require_finite(w2, "modes")
+        order = np.argsort(w2)
+        w2, phi = w2[order], phi[:, order]
+        return np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi), phi, np.zeros_like(w2)
+    C = omega * model.sparse(model.band("gyroscopic")) + model.sparse(model.damping_band)
+    if model.config.damping.modal_ratio > 0:
+        raise ValueError("modes: modal damping (damping.modal_ratio > 0) needs the dense solver; "
+                         "use fewer elements or Rayleigh / mud damping")
+    Z = sp.csc_matrix((n, n))
+    if model.has_top_drive:
+        I = sp.identity(n, format="csc")
+        A = sp.bmat([[M, Z], [Z, I]], format="csc")
+        B = sp.bmat([[C, K], [-I, Z]], format="csc")
+    else:
+        A = sp.bmat([[M, Z], [Z, K]], format="csc")
+        B = sp.bmat([[C, K], [-K, Z]], format="csc")
+    k = min(2 * count + 8, 2 * n - 2)
+    mu, vr = eigs(B, k=k, M=A, sigma=-1e-3, which="LM")  # B r = μ A r, μ = −λ
+    lam = -mu
+    _require_finite(lam, "modes")
+    keep = lam.imag > 1e-9 * max(1.0, np.abs(lam).max())
+    lam, vr = lam[keep], vr[:, keep]
+    order = np.lexsort((lam.real, np.abs(lam.imag)))
+    lam, vr = lam[order], vr[:, order]
+    return np.abs(lam.imag) / (2 * np.pi), vr[n:], -lam.real / np.abs(lam)
 
 
 def campbell(model, rpm, count: int = 12, orders=(1.0,)) -> CampbellResult:

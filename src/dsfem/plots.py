@@ -310,10 +310,12 @@ def plot_stability(result, ax=None):
     fig, ax = figure_and_axes(ax)
     W, R = np.meshgrid(result.rpm, result.wob / 1e3)
     g = result.growth_rate
-    lim = float(np.nanmax(np.abs(g))) or 1.0
-    mesh = ax.pcolormesh(W, R, g, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+    lim = (float(np.nanmax(np.abs(g))) if np.isfinite(g).any() else 0.0) or 1.0
+    mesh = ax.pcolormesh(W, R, np.ma.masked_invalid(g), cmap="RdBu_r", vmin=-lim, vmax=lim,
+                         shading="auto")
     fig.colorbar(mesh, ax=ax, label="growth rate of the least stable mode (1/s)")
     _stability_boundary(ax, result, linestyle="-")
+    _buckling_line(ax, getattr(result, "buckling_wob", np.inf), result.wob)
     ax.set_xlabel("rotary speed (rpm)")
     ax.set_ylabel("weight on bit W0 (kN)")
     ax.set_title(f"Linear stability of steady drilling, {result.controller.replace('_', ' ')}\n"
@@ -321,10 +323,19 @@ def plot_stability(result, ax=None):
     return fig
 
 
+def _buckling_line(ax, buckling_wob: float, wob) -> None:
+    """The buckling WOB as a horizontal line (kN) when it lies in the plotted range: past it
+    the string has no valid state (REFERENCE §12)."""
+    if np.isfinite(buckling_wob) and np.min(wob) <= buckling_wob <= np.max(wob) * 1.08:
+        ax.axhline(buckling_wob / 1e3, color="tab:orange", lw=2.0, ls=":",
+                   label=f"buckling WOB {buckling_wob / 1e3:.1f} kN")
+
+
 def _stability_boundary(ax, stab, label: str = "linear stability boundary", linestyle: str = "--"):
     """Contour growth rate = 0 of a StabilityMap (rpm on x, kN on y), if it crosses zero."""
     g = stab.growth_rate
-    if g.shape[0] > 1 and g.shape[1] > 1 and np.nanmin(g) < 0 < np.nanmax(g):
+    if (g.shape[0] > 1 and g.shape[1] > 1 and np.isfinite(g).any()
+            and np.nanmin(g) < 0 < np.nanmax(g)):
         R, W = np.meshgrid(stab.rpm, stab.wob / 1e3)
         ax.contour(R, W, g, levels=[0.0], colors="k", linewidths=2.0, linestyles=linestyle)
         ax.plot([], [], color="k", ls=linestyle, lw=2.0, label=label)
@@ -345,9 +356,14 @@ def plot_severity(res, ax=None):
     stick = np.nan_to_num(res.stick_fraction) > 0
     if stick.any():
         ax.plot(R[stick], W[stick], "o", mfc="none", mec="tab:cyan", ms=9, label="bit sticks")
-    bad = res.status != "ok"
+    bad = res.status == "error"
     if bad.any():
         ax.plot(R[bad], W[bad], "x", color="tab:red", ms=9, label="simulation failed")
+    buckled = res.status == "buckled"
+    if buckled.any():
+        ax.plot(R[buckled], W[buckled], "s", mfc="none", mec="tab:orange", ms=9,
+                label="buckled (outside the model)")
+    _buckling_line(ax, getattr(res, "buckling_wob", np.inf), res.wob)
     if not _stability_boundary(ax, res.boundary if res.boundary is not None else res.stability):
         state = "stable" if res.stability.stable.all() else "unstable"
         ax.plot([], [], " ", label=f"linearly {state} everywhere")
@@ -371,6 +387,8 @@ def plot_envelopes(rec, ax=None):
         if b is not None:
             ax.plot(b["rpm"], b["wob_n"] / 1e3, "*", color=c, ms=22 - 4 * k, mec="k", zorder=3 + k)
     ax.plot([], [], "*", color="w", mec="k", ms=12, label="recommended (max WOB x RPM)")
+    _buckling_line(ax, min(m.buckling_wob for m in rec.maps.values()),
+                   next(iter(rec.maps.values())).wob)
     ax.set_xlabel("rotary speed (rpm)")
     ax.set_ylabel("largest WOB free of stick-slip (kN)")
     m0 = next(iter(rec.maps.values()))

@@ -91,8 +91,11 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
     s = SweepSettings(**settings)
     cfg = point_config(config_from_dict(config), point["wob_n"], point["rpm"], point["controller"])
     # axial and torsional DOFs only: exact here, the lateral motion of stick-slip is identically
-    # zero (dsfem.model.Model), and 2x faster
-    result = simulate(Model(cfg, lateral=False), duration=s.duration_s, window_s=s.window_s,
+    # zero (dsfem.model.Model), and 2x faster. The buckling check still uses the lateral stiffness.
+    model = Model(cfg, lateral=False)
+    if model.buckled:  # outside the model: recorded as such, neither ok nor failed
+        raise engine.PointStatus("buckled", _buckling_message(model))
+    result = simulate(model, duration=s.duration_s, window_s=s.window_s,
                       dt_out=s.dt_out_s, start=s.start)
     resp = result.response
     if resp.status != 0:
@@ -111,6 +114,16 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in m.items()}
 
 
+def _buckling_message(model) -> str:
+    from .model import BucklingError
+
+    try:
+        model.check_buckling()
+    except BucklingError as err:
+        return str(err)
+    return ""
+
+
 def config_digest(config) -> str:
     text = json.dumps(config.to_dict(), sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -125,16 +138,21 @@ class SeverityMap:
     ssi: np.ndarray  # (nw, nr), NaN where a point failed
     stick_fraction: np.ndarray
     free: np.ndarray  # (nw, nr) bool: free of stick-slip (module docstring)
-    status: np.ndarray  # (nw, nr) "ok" | "error"
+    status: np.ndarray  # (nw, nr) "ok" | "error" | "buckled" (REFERENCE §12: outside the model)
     stability: object  # dsfem.stability.StabilityMap on the same grid
     boundary: object = None  # the same on a fine grid over the same range, to draw the boundary
     computed: int = 0
     skipped: int = 0
     wall_time_s: float = 0.0
+    buckling_wob: float = math.inf  # N, the string's buckling WOB (dsfem.model.Model.buckling_wob)
 
     @property
     def failed(self) -> int:
-        return int((self.status != "ok").sum())
+        return int((self.status == "error").sum())
+
+    @property
+    def buckled(self) -> int:
+        return int((self.status == "buckled").sum())
 
     def envelope(self) -> np.ndarray:
         """(nr,) largest WOB free of stick-slip from the bottom of the grid upwards; NaN if the
@@ -197,7 +215,7 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     res = SeverityMap(controller=controller, wob=wob, rpm=rpm, records=records, ssi=ssi,
                       stick_fraction=stick, free=free, status=status, stability=lin, boundary=fine,
                       computed=outcome.computed, skipped=outcome.skipped,
-                      wall_time_s=outcome.wall_time_s)
+                      wall_time_s=outcome.wall_time_s, buckling_wob=lin.buckling_wob)
     _write_severity(res, out, settings, ssi_max)
     return res
 
@@ -210,7 +228,8 @@ def _write_severity(res: SeverityMap, out: Path, settings: SweepSettings, ssi_ma
     plots.save(res.plot(), out / "ssi_map.png")
     summary = {
         "controller": res.controller, "points": int(res.ssi.size), "computed": res.computed,
-        "skipped": res.skipped, "failed": res.failed,
+        "skipped": res.skipped, "failed": res.failed, "buckled_points": res.buckled,
+        "buckling_wob_n": _json_wob(res.buckling_wob),
         "stick_slip_points": int(np.nansum(res.stick_fraction > 0)),
         "free_points": int(res.free.sum()), "ssi_max": ssi_max,
         "linearly_unstable_points": int((~res.stability.stable).sum()),
@@ -218,6 +237,10 @@ def _write_severity(res: SeverityMap, out: Path, settings: SweepSettings, ssi_ma
         "envelope": _envelope_rows(res.rpm, res.envelope()),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+
+
+def _json_wob(w: float) -> float | None:
+    return float(w) if math.isfinite(w) else None
 
 
 def _envelope_rows(rpm, env) -> list[dict]:
@@ -249,7 +272,7 @@ class Recommendation:
                 "free_of_stick_slip": f"simulation ok, stick_fraction = 0 and SSI < {self.ssi_max:g} "
                                       "in the metrics window, motor below its torque limit",
                 "envelope": "largest WOB at each RPM reached from the lowest grid WOB through "
-                            "free points only",
+                            "free points only (below the buckling WOB: a buckled point is not free)",
                 "rop_proxy": "WOB x RPM (linear drill-off model), in N rev/min",
                 "recommended": "the point inside the envelope with the largest ROP proxy",
             },
@@ -261,7 +284,10 @@ class Recommendation:
                 "linear_envelope": _envelope_rows(m.rpm, linear_envelope(m.stability)),
                 "recommended": self.best[name],
                 "free_points": int(m.free.sum()), "points": int(m.free.size), "failed": m.failed,
+                "buckled_points": m.buckled, "buckling_wob_n": _json_wob(m.buckling_wob),
             }
+        buckling = [m.buckling_wob for m in self.maps.values()]
+        out["buckling_wob_n"] = _json_wob(min(buckling)) if buckling else None
         ranked = [(b["rop_proxy"], n) for n, b in self.best.items() if b is not None]
         out["best_controller"] = max(ranked)[1] if ranked else None
         return out

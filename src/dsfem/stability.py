@@ -30,19 +30,28 @@ class StabilityMap:
     damping_ratio: np.ndarray  # (nw, nr) of the least stable mode (< 0: unstable)
     frequency_hz: np.ndarray  # (nw, nr) of the least stable mode
     controller: str = "constant_speed"
+    buckling_wob: float = np.inf  # N: past it the string buckles (REFERENCE §12)
+    buckled_wob: np.ndarray | None = None  # (nw,) bool: the string buckles at this WOB
+
+    @property
+    def buckled(self) -> np.ndarray:
+        """(nw, nr) True where the string buckles: no steady drilling there (growth rate NaN)."""
+        rows = np.zeros(self.wob.shape, bool) if self.buckled_wob is None else self.buckled_wob
+        return np.broadcast_to(np.asarray(rows, bool)[:, None], self.growth_rate.shape)
 
     @property
     def stable(self) -> np.ndarray:
-        return self.growth_rate < 1e-9  # neutral (undamped, zero bit damping) counts as stable
+        # neutral (undamped, zero bit damping) counts as stable; a buckled point is not stable
+        return self.growth_rate < 1e-9
 
     def to_csv(self, path) -> None:
         with open(path, "w") as fh:
-            fh.write("wob_n,rpm,growth_rate_1_s,damping_ratio,frequency_hz,stable\n")
+            fh.write("wob_n,rpm,growth_rate_1_s,damping_ratio,frequency_hz,stable,buckled\n")
             for i, w in enumerate(self.wob):
                 for j, r in enumerate(self.rpm):
                     fh.write(f"{w:.6g},{r:.6g},{self.growth_rate[i, j]:.8g},"
                              f"{self.damping_ratio[i, j]:.8g},{self.frequency_hz[i, j]:.8g},"
-                             f"{int(self.stable[i, j])}\n")
+                             f"{int(self.stable[i, j])},{int(self.buckled[i, j])}\n")
 
     def plot(self, ax=None):
         from .plots import plot_stability
@@ -54,11 +63,17 @@ def torsional_subsystem(model):
     """(M, K, C, bit index, top index) restricted to the torsional DOFs; top index −1 for the
     constant-speed table (top twist held), else the top drive's DOF (M includes J_td)."""
     idx = np.nonzero(model.dof_family == "torsional")[0]
-    sub = np.ix_(idx, idx)
-    C = model.damping[sub] if model.damped else np.zeros((idx.size, idx.size))
     bit = int(np.nonzero(idx == model.bit_torsion_dof)[0][0])
     top = int(np.nonzero(idx == model.top_torsion_dof)[0][0]) if model.has_top_drive else -1
-    return model.mass[sub], model.stiffness[sub], C, bit, top
+    if model.config.damping.modal_ratio > 0:  # modal damping couples all DOFs: dense
+        sub = np.ix_(idx, idx)
+        return model.mass[sub], model.stiffness[sub], model.damping[sub], bit, top
+
+    def block(band):  # sparse slicing: the full matrices of a large mesh need not fit in memory
+        return model.sparse(band)[idx][:, idx].toarray()
+
+    return (block(model.mass_band), block(model.stiffness_band), block(model.damping_band),
+            bit, top)
 
 
 def closed_loop(M, K, C, bit: int, bit_damping: float, top: int = -1, gains=None, gjl: float = 0.0):
@@ -115,7 +130,8 @@ def least_stable(A) -> tuple[float, float, float]:
 
 def stability_map(model, wob, rpm) -> StabilityMap:
     """Least stable mode of steady drilling at each (WOB, RPM), with the config's table or top
-    drive and controller (gains tuned as in dsfem.control)."""
+    drive and controller (gains tuned as in dsfem.control). Points at or past the buckling WOB
+    (dsfem.model.Model.buckling_wob) have no steady state: NaN, marked in `buckled`."""
     wob = np.asarray(wob, dtype=float)
     rpm = np.asarray(rpm, dtype=float)
     if wob.ndim != 1 or wob.size < 1 or np.any(~np.isfinite(wob)) or np.any(wob < 0):
@@ -125,9 +141,13 @@ def stability_map(model, wob, rpm) -> StabilityMap:
     if model.bit_torsion_dof < 0:
         raise ValueError("the bit's torsional DOF is fixed: nothing can stick")
     from .control import string_torque_coefficient, tune
+    from .model import check_dense_memory
 
     fr = model.config.bit.friction
     law, params = pack_law(fr.law, fr.as_dict())
+    idx_count = int(np.count_nonzero(model.dof_family == "torsional"))
+    check_dense_memory(2 * idx_count + 2, 6.0, "the linear stability eigenproblem",
+                       "use fewer elements")
     M, K, C, bit, top = torsional_subsystem(model)
     gains = tune(model) if top >= 0 else None
     # the bit damping c_b only changes the column of φ̇_bit in the acceleration rows:
@@ -138,12 +158,16 @@ def stability_map(model, wob, rpm) -> StabilityMap:
     unit[bit] = 1.0
     minv_bit = np.linalg.solve(M, unit)
     shape = (wob.size, rpm.size)
-    g, z, f = np.empty(shape), np.empty(shape), np.empty(shape)
+    g, z, f = np.full(shape, np.nan), np.full(shape, np.nan), np.full(shape, np.nan)
+    buckled = np.array([not model.lateral_stable(w) for w in wob])
     for i, w in enumerate(wob):
+        if buckled[i]:
+            continue
         for j, r in enumerate(rpm):
             cb = friction_slope(law, params, w, r * 2 * np.pi / 60)
             A = A0.copy()
             A[n:2 * n, n + bit] -= cb * minv_bit
             g[i, j], z[i, j], f[i, j] = least_stable(A)
     return StabilityMap(wob=wob, rpm=rpm, growth_rate=g, damping_ratio=z, frequency_hz=f,
-                        controller=gains.type if gains else "constant_speed")
+                        controller=gains.type if gains else "constant_speed",
+                        buckling_wob=model.buckling_wob, buckled_wob=buckled)

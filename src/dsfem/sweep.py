@@ -43,6 +43,7 @@ except ImportError:  # pragma: no cover - Windows
 
 __all__ = [
     "SERIAL",
+    "PointStatus",
     "SweepOutcome",
     "demo_task",
     "load_records",
@@ -59,13 +60,35 @@ MANIFEST = "sweep.json"
 POINTS_DIR = "points"
 
 _MANIFEST_FORMAT = 1
-_STATUSES = ("ok", "error")
+_STATUSES = ("ok", "error")  # plus the statuses tasks give through PointStatus
 _SAFE_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-+")
 #: keys longer than this are cut and completed with a hash, to stay well below NAME_MAX (255)
 _MAX_KEY_LEN = 180
 _TMP_SUFFIX = ".tmp"
 
 ProgressFn = Callable[[int, int, "dict | None"], Any]
+
+
+class PointStatus(Exception):
+    """Raised by a task for a point with a definite outcome that is not a set of metrics, e.g. a
+    point outside the model's domain. Its record gets ``status`` (a lower-case word other than
+    "ok" and "error") and the message as ``error``; it is finished (resume and --retry-failed
+    keep it) and does not count as failed."""
+
+    def __init__(self, status: str, message: str):
+        if not _valid_status(status) or status in _STATUSES:
+            raise ValueError(f"status = {status!r}: must be a lower-case word other than "
+                             f"{' and '.join(map(repr, _STATUSES))}")
+        super().__init__(status, message)
+        self.status, self.message = status, message
+
+    def __str__(self) -> str:
+        return self.message
+
+
+def _valid_status(status: Any) -> bool:
+    return isinstance(status, str) and 0 < len(status) <= 40 and all(
+        c.isascii() and (c.islower() or c == "_") for c in status)
 
 
 # --------------------------------------------------------------------------------------------
@@ -149,6 +172,8 @@ def _run_point(task: Callable[[dict], dict], point: dict) -> dict:
             raise TypeError(f"task returned {type(metrics).__name__}, expected a dict of metrics")
         metrics = json.loads(json.dumps(metrics, default=_json_default))
         status, error = "ok", ""
+    except PointStatus as exc:
+        metrics, status, error = {}, exc.status, " ".join(exc.message.split())
     except Exception as exc:  # noqa: BLE001 - a failing point is a result, not a crash
         if isinstance(exc.__cause__, KeyboardInterrupt):  # Ctrl-C inside compiled code
             raise KeyboardInterrupt from None
@@ -227,7 +252,7 @@ def _read_record(path: Path) -> dict | None:
     if (
         not isinstance(record, dict)
         or record.get("key") != path.name[: -len(".json")]
-        or record.get("status") not in _STATUSES
+        or not _valid_status(record.get("status"))
         or not isinstance(record.get("point"), dict)
         or not isinstance(record.get("metrics"), dict)
     ):
@@ -362,15 +387,22 @@ def _normalise_meta(meta: Any) -> dict:
         raise ValueError(f"meta: expected a JSON-serialisable dict ({_one_line(exc)})") from None
 
 
-def _meta_differences(old: dict, new: dict) -> str:
+def _meta_differences(old: Any, new: Any, prefix: str = "") -> str:
+    """The fields that differ, by their dotted path, with both values: nested dicts are compared
+    field by field so a long value never hides where the difference is."""
     parts = []
     for name in sorted(set(old) | set(new), key=str):
+        path = f"{prefix}{name}"
         if name not in new:
-            parts.append(f"{name}: missing now")
+            parts.append(f"{path}: missing now")
         elif name not in old:
-            parts.append(f"{name}: new")
+            parts.append(f"{path}: new")
+        elif isinstance(old[name], dict) and isinstance(new[name], dict):
+            inner = _meta_differences(old[name], new[name], prefix=f"{path}.")
+            if inner:
+                parts.append(inner)
         elif old[name] != new[name]:
-            parts.append(f"{name}: {_short(old[name])} -> {_short(new[name])}")
+            parts.append(f"{path}: {_short(old[name])} -> {_short(new[name])}")
     return "; ".join(parts)
 
 
@@ -452,7 +484,7 @@ def _scan_finished(points_dir: Path, keys: list[str], retry_failed: bool) -> dic
         if record is None:
             with contextlib.suppress(OSError):
                 path.unlink()
-        elif record["status"] == "ok" or not retry_failed:
+        elif record["status"] != "error" or not retry_failed:
             finished[key] = record
     return finished
 

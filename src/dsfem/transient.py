@@ -91,6 +91,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                   options: DynamicsOptions | None = None) -> TransientResult:
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration = {duration}: must be a finite number of seconds > 0")
+    model.check_buckling()  # past buckling the model has no valid state (REFERENCE §12)
     modes = tuple(int(k) for k in modes)
     e0, ed0, force = excitation(model, case, amplitude, excite_node)
     base = options or DynamicsOptions(bit=False)
