@@ -197,15 +197,47 @@ def test_bad_orders_and_out_path(tmp_path, capsys):
     assert "is not a directory" in error_line(capsys)
 
 
-def test_unexpected_exception_keeps_traceback(monkeypatch):
-    """A bug (not a ValueError/OSError) propagates with its traceback instead of exit 2."""
+@pytest.mark.parametrize("bug", [
+    lambda: {}["bug"],  # KeyError
+    lambda: np.zeros(3) + np.zeros(2),  # a ValueError from numpy, not a refusal by dsfem
+    lambda: int("x"),  # a ValueError from Python itself
+])
+def test_internal_error_is_short_exit_1_with_a_report_hint(monkeypatch, capsys, bug):
+    """A bug is not bad input: one line, exit 1, a hint to report it; --traceback shows it."""
 
     def broken(args):
-        raise KeyError("bug")
+        bug()
 
     monkeypatch.setitem(COMMANDS, "modes", Command("modes", "broken", _modes_arguments, broken))
-    with pytest.raises(KeyError):
-        main(["modes", str(PAPER)])
+    assert main(["modes", str(PAPER)]) == 1
+    captured = capsys.readouterr()
+    assert "Traceback" not in captured.err
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("dsfem: internal error: ")
+    assert "please report it" in lines[0]
+    with pytest.raises(Exception):
+        main(["--traceback", "modes", str(PAPER)])
+
+
+def test_value_error_raised_by_dsfem_is_input(monkeypatch, capsys):
+    """dsfem's API refuses bad arguments with ValueError: that is input (exit 2)."""
+    from dsfem.metrics import stick_slip_metrics
+
+    def refused(args):
+        stick_slip_metrics([0.0, 1.0], [1.0, 1.0], 1.0, [0.0, 0.0], window_s=1.0)
+
+    monkeypatch.setitem(COMMANDS, "modes", Command("modes", "refused", _modes_arguments, refused))
+    assert main(["modes", str(PAPER)]) == 2
+    assert "at least 3 samples" in error_line(capsys)
+
+
+def test_keyboard_interrupt_is_exit_130_without_traceback(monkeypatch, capsys):
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setitem(COMMANDS, "modes", Command("modes", "x", _modes_arguments, interrupted))
+    assert main(["modes", str(PAPER)]) == 130
+    assert capsys.readouterr().err.strip() == "dsfem: interrupted"
 
 # ----------------------------------------------------------------------------- parsers, misc
 

@@ -15,8 +15,11 @@ Adding a subcommand: write a function that adds its arguments to a parser and a 
         model = load_model(args.config)
         ...
 
-Bad user input raises ``CLIError`` (or any ValueError/ConfigError, or an OSError); ``main``
-turns it into one line ``dsfem: error: <message>`` on stderr and exit code 2, with no traceback.
+Bad user input raises ``CLIError`` (or another dsfem.config.InputError such as ConfigError, a
+ValueError raised on purpose by dsfem's API, or an OSError); ``main`` turns it into one line
+``dsfem: error: <message>`` on stderr and exit code 2, with no traceback. Anything else is a
+bug: one line ``dsfem: internal error: ...`` with a hint to report it, exit code 1. Ctrl-C
+exits with 130 (a simulation first writes what it computed).
 Validate everything before writing anything: ``check_output_dir`` early, ``make_output_dir``
 just before writing. Heavy modules are imported inside the runners so ``dsfem --version`` and
 config errors stay fast.
@@ -35,14 +38,17 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .config import InputError
 
 __all__ = ["main", "build_parser", "command", "COMMANDS", "CLIError", "parse_range",
            "parse_number", "parse_list", "load_model", "check_output_dir", "make_output_dir"]
 
 EXIT_USAGE = 2  # bad input: same code as argparse's own usage errors
+EXIT_INTERNAL = 1  # a bug: short message and a hint to report it
+EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT), as a shell reports it
 
 
-class CLIError(ValueError):
+class CLIError(InputError):
     """Bad command-line input. The message is a single line."""
 
     def __init__(self, message: str):
@@ -322,18 +328,40 @@ def _simulate(args, config_path, out):
         model = Model(model.config, lateral=False)
     result = simulate(model, duration=duration, modes=modes, window_s=window,
                       progress=terminal_progress(f"stick-slip ({args.model})"),
-                      start=getattr(args, "start", "rest"))
+                      start=getattr(args, "start", "rest"), on_interrupt="stop")
+    if result.response.message == "interrupted":
+        sys.stderr.write("\n" if sys.stderr.isatty() else "")
     if out is not None:
         make_output_dir(out)
-        result.write(out)
+        result.write(out, figures=result.response.message != "interrupted")
+    if result.response.message == "interrupted":
+        reached = result.response.stats["t_reached"]
+        print(f"dsfem: interrupted at t = {reached:.3g} s of {duration:g} s"
+              + (f"; the computed part is in {out}/ (timeseries.csv, summary.json with "
+                 "solver_status = \"interrupted\"; no figures)"
+                 if out is not None else ""), file=sys.stderr)
+        raise _Interrupted(model, result)
     return model, result
+
+
+class _Interrupted(Exception):
+    """A simulation stopped by Ctrl-C after writing what it computed (exit 130)."""
+
+    def __init__(self, model, result):
+        super().__init__("interrupted")
+        self.model, self.result = model, result
 
 
 @command("simulate", "self-excited stick-slip at the bit (Figs 12-16) and its metrics",
          _simulate_arguments)
 def run_simulate(args: argparse.Namespace) -> int:
     out = None if args.out is None else check_output_dir(args.out)
-    _, result = _simulate(args, args.config, out)
+    try:
+        _, result = _simulate(args, args.config, out)
+    except _Interrupted as stop:
+        if args.json:
+            print(json.dumps(stop.result.summary(), indent=2))
+        return EXIT_INTERRUPTED
     summary = result.summary()
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -674,8 +702,31 @@ def _one_line(err: BaseException) -> str:
     return " ".join(text.split("\n"))
 
 
+def _is_input_error(err: BaseException) -> bool:
+    """Bad input, not a bug: dsfem's input errors (ConfigError, CLIError, BucklingError, ...),
+    files that cannot be read or written, and ValueErrors that dsfem raises on purpose (a
+    `raise` statement in a dsfem module, which is how its API refuses bad arguments). A
+    ValueError from a library or from Python itself (numpy shapes, int("x")) is a bug."""
+    import linecache
+
+    from .config import InputError
+
+    if isinstance(err, (InputError, OSError)):
+        return True
+    if type(err) is not ValueError or err.__traceback__ is None:
+        return False
+    tb = err.__traceback__
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    filename = tb.tb_frame.f_code.co_filename
+    here = str(Path(__file__).resolve().parent)
+    return (str(Path(filename).resolve()).startswith(here)
+            and linecache.getline(filename, tb.tb_lineno).strip().startswith("raise "))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit code (0 ok, 2 bad input or usage)."""
+    """Run the CLI; returns the exit code: 0 ok, 2 bad input or usage (one line), 1 an internal
+    error (a bug: a short message and a hint to report it), 130 interrupted by Ctrl-C."""
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -685,11 +736,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         return exit_.code if isinstance(exit_.code, int) else EXIT_USAGE
     try:
         code = args.run(args)
-    except (ValueError, OSError) as err:  # ConfigError and CLIError are ValueErrors
+    except _Interrupted:  # the computed part is written, the message printed
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:
         if args.traceback:
             raise
-        print(f"dsfem: error: {_one_line(err)}", file=sys.stderr)
-        return EXIT_USAGE
+        print("dsfem: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Exception as err:  # noqa: BLE001 - every error ends in one line unless --traceback
+        if args.traceback:
+            raise
+        if _is_input_error(err):
+            print(f"dsfem: error: {_one_line(err)}", file=sys.stderr)
+            return EXIT_USAGE
+        print(f"dsfem: internal error: {type(err).__name__}: {_one_line(err)[:300]} (a bug in "
+              f"dsfem {__version__}: please report it with the command and the config; "
+              "--traceback shows where it happened)", file=sys.stderr)
+        return EXIT_INTERNAL
     return 0 if code is None else int(code)
 
 

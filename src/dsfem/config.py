@@ -23,12 +23,17 @@ from typing import Any
 import numpy as np
 
 __all__ = [
-    "ConfigError", "Material", "Environment", "Section", "Controller", "Top", "Friction",
+    "InputError", "ConfigError", "Material", "Environment", "Section", "Controller", "Top", "Friction",
     "Bit", "Damping", "Config", "load_config", "config_from_dict",
 ]
 
 
-class ConfigError(ValueError):
+class InputError(ValueError):
+    """Bad input from the user (a config, an option, a model outside its domain): the CLI
+    shows its one-line message and exits with code 2."""
+
+
+class ConfigError(InputError):
     """An invalid configuration. The message is always a single line."""
 
     def __init__(self, message: str):

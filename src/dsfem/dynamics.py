@@ -318,7 +318,8 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
     """Integrate from t_out[0] and write y at every t_out into the returned array.
 
     Returns (Y, stats, status): stats = [steps, rejected, rhs evaluations, last t reached,
-    last step size] (pass the last step size back as h0 to continue a run in chunks).
+    last step size, then the state at the last t reached] (to continue a run stopped by
+    max_steps: start again from that t and state with the last step size as h0).
     On failure the rows computed so far are kept; the rest are NaN.
     """
     m = y0.shape[0]
@@ -417,7 +418,9 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
         else:
             rejected += 1
             h *= max(0.2, 0.9 * err ** (-0.2))
-    stats = np.array([float(steps), float(rejected), float(nfev), t, h])
+    stats = np.empty(5 + m)
+    stats[0], stats[1], stats[2], stats[3], stats[4] = float(steps), float(rejected), float(nfev), t, h
+    stats[5:] = y
     return Y, stats, status
 
 

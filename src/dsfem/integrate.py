@@ -54,6 +54,38 @@ def _compiled(fn, *args):
     return out
 
 
+#: wall time a compiled chunk of the integration aims at before it returns to Python (progress,
+#: Ctrl-C); the step budget of each chunk is set from the steps per second of the one before
+CHUNK_WALL_S = 0.25
+FIRST_CHUNK_STEPS = 20
+MIN_CHUNK_STEPS, MAX_CHUNK_STEPS = 1, 10_000_000
+CHUNK_BYTES = 16 * 2**20
+#: Response.status of a run stopped by Ctrl-C (the dsfem.dynamics codes are 0-3)
+STATUS_INTERRUPTED = 4
+STATUS_TEXT = {**D.STATUS_TEXT, STATUS_INTERRUPTED: "interrupted"}
+
+
+class _sigint_flag:
+    """Context manager: while it is active (main thread only) Ctrl-C only sets a flag, which is
+    truthy once SIGINT arrived; the previous handler is restored on exit. Numba code must not
+    see a KeyboardInterrupt raised inside its callbacks (see _compiled)."""
+
+    def __enter__(self):
+        self.hits = []
+        self.previous = None
+        if threading.current_thread() is threading.main_thread():
+            self.previous = signal.signal(signal.SIGINT, lambda signum, frame: self.hits.append(1))
+        return self
+
+    def __bool__(self) -> bool:
+        return bool(self.hits)
+
+    def __exit__(self, *exc):
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
+        return False
+
+
 @dataclass(frozen=True)
 class DynamicsOptions:
     """Which physics is on. Defaults: everything the paper has (no damping unless configured)."""
@@ -278,13 +310,19 @@ class Dynamics:
 
     def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
             atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
-            scipy_method: str = "DOP853", progress=None, c0=None) -> Response:
+            scipy_method: str = "DOP853", progress=None, c0=None,
+            on_interrupt: str = "raise") -> Response:
         """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
         with a top drive from the controller states c0 (default zero: motor torque 0).
 
-        progress: None, or a callable(t_reached, t_end) called between chunks of the compiled
-        run (the run is split into about 50 chunks then; the step size carries over).
+        The compiled run ("fast") returns to Python about every CHUNK_WALL_S of wall time.
+        progress: None, or a callable(t_reached, t_end) called after each chunk.
+        on_interrupt: what Ctrl-C (SIGINT, main thread) does: "raise" KeyboardInterrupt once the
+        current chunk returns, or "stop": return the rows computed so far with
+        status = STATUS_INTERRUPTED and message "interrupted".
         """
+        if on_interrupt not in ("raise", "stop"):
+            raise ValueError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
         t = np.asarray(t, dtype=float)
         if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0) or not np.all(np.isfinite(t)):
             raise ValueError("t: must be at least two increasing, finite output times (s)")
@@ -296,8 +334,9 @@ class Dynamics:
                                     zero if ed0 is None else np.asarray(ed0, float), c0)
         start = time.perf_counter()
         if method == "fast":
-            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress)
-            message = D.STATUS_TEXT[int(status)]
+            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
+                                              on_interrupt)
+            message = STATUS_TEXT[int(status)]
         elif method == "scipy":
             from scipy.integrate import solve_ivp
 
@@ -319,29 +358,50 @@ class Dynamics:
                         q=Y if self.reduced else None,
                         control=Y[:, 2 * self.n:] if self.n_control else None)
 
-    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress):
+    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt):
+        """The compiled DOPRI5 in chunks that each return to Python after about CHUNK_WALL_S of
+        wall time: a step budget per chunk, adapted from the measured steps per second, so a
+        progress line moves and Ctrl-C is seen within a second however slow a step is. A chunk
+        stopped by its budget continues from the state and step size it reached."""
         max_step = float(min(max_step, 1e300))
-        if progress is None:
-            Y, st, status = _compiled(D.dopri5, self.sys, y0, t, rtol, atol, 0.0, max_step,
-                                      int(max_steps), self.ws)
-            return Y, {"steps": int(st[0]), "rejected": int(st[1]), "rhs_evaluations": int(st[2]),
-                       "t_reached": float(st[3])}, int(status)
-        Y = np.full((t.size, y0.size), np.nan)
-        bounds = np.unique(np.linspace(0, t.size - 1, min(51, t.size)).astype(int))
+        n_out, m = t.size, y0.size
+        Y = np.full((n_out, m), np.nan)
+        Y[0] = y0
+        # rows per chunk: at most ~50 chunks' worth (progress is seen), and the chunk's own
+        # output array (allocated by the compiled call) stays below CHUNK_BYTES
+        rows = max(1, min(-(-(n_out - 1) // 50), CHUNK_BYTES // (8 * m)))
         total = np.zeros(3)
-        h, y, status, reached = 0.0, y0, 0, float(t[0])
-        for a, b in zip(bounds[:-1], bounds[1:]):
-            Yc, st, status = _compiled(D.dopri5, self.sys, y, t[a:b + 1], rtol, atol, h, max_step,
-                                       int(max_steps - total[0]), self.ws)
-            Y[a:b + 1] = Yc
-            total += st[:3]
-            h, reached = float(st[4]), float(st[3])
-            progress(reached, float(t[-1]))
-            if status != 0:
-                break
-            y = Yc[-1].copy()
+        k, t_now, y, h, status = 0, float(t[0]), y0, 0.0, 0
+        budget = FIRST_CHUNK_STEPS
+        with _sigint_flag() as interrupted:
+            while k < n_out - 1:
+                t_chunk = np.concatenate(([t_now], t[k + 1:k + 1 + rows]))
+                budget = int(min(budget, max_steps - total[0]))
+                start = time.perf_counter()
+                Yc, st, status = D.dopri5(self.sys, y, t_chunk, rtol, atol, h, max_step,
+                                          budget, self.ws)
+                wall = time.perf_counter() - start
+                filled = np.isfinite(Yc[1:, 0])
+                got = int(filled.size if filled.all() else np.argmin(filled))
+                Y[k + 1:k + 1 + got] = Yc[1:1 + got]
+                k += got
+                total += st[:3]
+                t_now, h, y = float(st[3]), float(st[4]), st[5:].copy()
+                if progress is not None:
+                    progress(t_now, float(t[-1]))
+                if status == D.STATUS_MAX_STEPS and total[0] < max_steps:
+                    status = 0  # this chunk's budget, not the run's: go on
+                if status != 0:
+                    break
+                if interrupted:
+                    status = STATUS_INTERRUPTED
+                    break
+                rate = st[0] / wall if wall > 0 else np.inf
+                budget = int(min(MAX_CHUNK_STEPS, max(MIN_CHUNK_STEPS, CHUNK_WALL_S * rate)))
+        if status == STATUS_INTERRUPTED and on_interrupt == "raise":
+            raise KeyboardInterrupt
         return Y, {"steps": int(total[0]), "rejected": int(total[1]),
-                   "rhs_evaluations": int(total[2]), "t_reached": reached}, int(status)
+                   "rhs_evaluations": int(total[2]), "t_reached": t_now}, int(status)
 
     # ------------------------------------------------------------------------------ energy
     def energy(self, e: np.ndarray, ed: np.ndarray) -> float:

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from . import assembly
-from .config import Config, ConfigError, load_config
+from .config import Config, ConfigError, InputError, load_config
 
 NODE_DOFS = ("u", "v", "w", "theta_y", "theta_z", "phi")
 FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
@@ -33,7 +33,7 @@ MAX_ELEMENT_LENGTH_RATIO = 1e3
 BUCKLING_RTOL = 1e-7
 
 
-class MemoryLimitError(ValueError):
+class MemoryLimitError(InputError):
     """A dense computation would need more memory than this machine has available."""
 
 
@@ -65,7 +65,7 @@ def check_dense_memory(n: int, copies: float, what: str, instead: str) -> None:
             f"{have / 2**30:.1f} GiB are available; {instead}")
 
 
-class BucklingError(ValueError):
+class BucklingError(InputError):
     """The static state is not stable: the lateral stiffness Ke + Kg with the static tension is not
     positive definite (REFERENCE §12). Past buckling the model has no valid state."""
 

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from .control import string_torque_coefficient
-from .integrate import Dynamics, DynamicsOptions, Response
+from .integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from .metrics import stick_slip_metrics
 
 #: time-series columns written to timeseries.csv (name, unit, meaning)
@@ -66,8 +66,11 @@ class StickSlipResult:
             "model": self.model_kind,
             "dof": int(self.response.reduced_modes or self.response.n_dof),
             "wall_time_s": float(self.response.wall_time_s),
-            "duration_s": float(self.series["t_s"][-1] - self.series["t_s"][0]),
+            # the computed span: less than asked for when the run stopped early (interrupted)
+            "duration_s": float(self.series["t_s"][np.isfinite(self.series["bit_speed_rad_s"])][-1]
+                                - self.series["t_s"][0]),
             "solver_status": self.response.message,
+            "t_reached_s": float(self.response.stats.get("t_reached", self.series["t_s"][-1])),
             "solver_steps": self.response.stats.get("steps"),
             "start": self.start,
             "top": "drive" if self.gains is not None else "constant_speed",
@@ -84,13 +87,17 @@ class StickSlipResult:
 
         return plot_stick_slip(self, out_dir)
 
-    def write(self, out_dir) -> dict[str, Path]:
+    def write(self, out_dir, figures: bool = True) -> dict[str, Path]:
+        """timeseries.csv (the computed rows only), summary.json and, with `figures`, the
+        figures (an interrupted run skips them to stop at once)."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         paths = {"timeseries": out / "timeseries.csv", "summary": out / "summary.json"}
-        write_csv(paths["timeseries"], self.series, self.columns)
+        done = np.isfinite(self.series["bit_speed_rad_s"])
+        write_csv(paths["timeseries"], {k: v[done] for k, v in self.series.items()}, self.columns)
         paths["summary"].write_text(json.dumps(self.summary(), indent=2) + "\n")
-        paths.update(self.plot(out))
+        if figures:
+            paths.update(self.plot(out))
         return paths
 
 
@@ -122,9 +129,12 @@ def terminal_progress(label: str = "simulating"):
 
     def report(t_reached: float, t_end: float) -> None:
         frac = min(1.0, t_reached / t_end) if t_end > 0 else 1.0
+        wall = time.perf_counter() - start
+        rate = t_reached / wall if wall > 0 else 0.0  # simulated s per wall s
+        eta = f"{(t_end - t_reached) / rate:7.0f} s" if rate > 0 else "      ? s"
         bar = "#" * int(30 * frac)
-        sys.stderr.write(f"\r{label} [{bar:<30}] {100 * frac:5.1f}%  t = {t_reached:6.1f} s"
-                         f"  ({time.perf_counter() - start:5.1f} s wall)")
+        sys.stderr.write(f"\r{label} [{bar:<30}] {100 * frac:5.1f}%  t = {t_reached:8.3f} s"
+                         f"  {rate:9.3g} s/s  ETA {eta}  ({wall:6.1f} s wall) ")
         if frac >= 1.0:
             sys.stderr.write("\n")
         sys.stderr.flush()
@@ -135,13 +145,17 @@ def terminal_progress(label: str = "simulating"):
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = 0.01,
              window_s: float = 20.0, rtol: float = 1e-7, atol: float = 1e-9,
              options: DynamicsOptions | None = None, progress=None, method: str = "fast",
-             stick_threshold: float | None = None, start: str = "rest") -> StickSlipResult:
+             stick_threshold: float | None = None, start: str = "rest",
+             on_interrupt: str = "raise") -> StickSlipResult:
     """Run the bit-rock interaction.
 
     start = "rest": the paper's start, the static state turning rigidly at the table speed,
     untwisted (the bit torque then winds the string up; a top drive's motor starts at zero
     torque). start = "steady": steady drilling at W0 (Dynamics.steady_state), so that what
     follows shows whether steady drilling is stable: the WOB ripple kf x0 sin φ_b perturbs it.
+
+    on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
+    computed and summary()["solver_status"] is "interrupted" (dsfem.integrate.Dynamics.run).
     """
     if start not in ("rest", "steady"):
         raise ValueError(f"start = {start!r}: must be 'rest' or 'steady'")
@@ -161,10 +175,12 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         if dyn.reduced:
             c0 = None
     resp = dyn.run(t, e0=e0, ed0=ed0, c0=c0, method=method, rtol=rtol, atol=atol,
-                   progress=progress if duration >= 5 else None)
+                   progress=progress, on_interrupt=on_interrupt)
     series = stick_slip_series(model, dyn, resp)
     done = np.isfinite(series["bit_speed_rad_s"])
     if done.sum() < 3:
+        if resp.status == STATUS_INTERRUPTED:
+            raise KeyboardInterrupt  # nothing worth keeping was computed
         raise RuntimeError(f"the integration failed at the start ({resp.message})")
     metrics = stick_slip_metrics(series["t_s"][done], series["bit_speed_rad_s"][done],
                                  series["table_speed_rad_s"][done], series["tob_nm"][done],
