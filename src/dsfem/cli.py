@@ -98,15 +98,28 @@ def _finite(part: str, what: str, name: str, text: str) -> float:
     return value
 
 
-def parse_number(text: str, name: str, minimum: float = 0.0) -> float:
-    """One finite number >= ``minimum``; errors read ``--rpm -5: must be >= 0``."""
+def parse_number(text: str, name: str, minimum: float = 0.0, maximum: float = math.inf,
+                 positive: bool = False, unit: str = "") -> float:
+    """One finite number >= ``minimum`` (> 0 with ``positive``) and < ``maximum``; errors read
+    ``--rpm -5: must be >= 0`` or ``--duration -1: must be > 0 s``."""
     value = _finite(text.strip(), "value", name, text)
+    unit = f" {unit}" if unit else ""
+    if positive and not value > 0:
+        raise CLIError(f"{name} {text}: must be > 0{unit}")
     if value < minimum:
-        raise CLIError(f"{name} {text}: must be >= {_fmt(minimum)}")
+        raise CLIError(f"{name} {text}: must be >= {_fmt(minimum)}{unit}")
+    if value >= maximum:
+        raise CLIError(f"{name} {text}: must be < {_fmt(maximum)}{unit}")
     return value
 
 
-def parse_range(text: str, name: str, minimum: float = 0.0) -> np.ndarray:
+def parse_rpm(text: str, name: str = "--rpm") -> float:
+    from .config import MAX_RPM
+
+    return parse_number(text, name, maximum=MAX_RPM)
+
+
+def parse_range(text: str, name: str, minimum: float = 0.0, maximum: float = math.inf) -> np.ndarray:
     """``A:B:N`` -> N values from A to B inclusive (``np.linspace``), or ``A`` -> [A].
 
     Errors are one line naming the option, e.g. ``--rpm 200:0:5: A must not exceed B``.
@@ -132,7 +145,15 @@ def parse_range(text: str, name: str, minimum: float = 0.0) -> np.ndarray:
         raise CLIError(f"{name} {text}: expected A:B:N (N values from A to B) or a single value A")
     if values.min() < minimum:
         raise CLIError(f"{name} {text}: values must be >= {_fmt(minimum)}")
+    if values.max() >= maximum:
+        raise CLIError(f"{name} {text}: values must be < {_fmt(maximum)}")
     return values
+
+
+def parse_rpm_range(text: str, name: str = "--rpm") -> np.ndarray:
+    from .config import MAX_RPM
+
+    return parse_range(text, name, maximum=MAX_RPM)
 
 
 def parse_list(text: str, name: str, minimum: float = 0.0, strict: bool = True) -> tuple[float, ...]:
@@ -169,10 +190,26 @@ def load_model(path: str):
 
 
 def check_output_dir(path: str, name: str = "--out") -> Path:
-    """Fail early (before any computation) if ``path`` exists but is not a directory."""
+    """Fail early (before any computation) if ``path`` cannot become a writable directory: it
+    exists and is not a directory, or it (or, if missing, its nearest existing parent) does
+    not accept new entries. Probed by creating and removing a temporary directory, so nothing
+    is left behind and permissions are not guessed."""
+    import tempfile
+
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise CLIError(f"{name} {path}: exists and is not a directory")
+    parent = out
+    while not parent.exists():
+        if parent.parent == parent:
+            break
+        parent = parent.parent
+    if not parent.is_dir():
+        raise CLIError(f"{name} {path}: {parent} is not a directory")
+    try:
+        tempfile.TemporaryDirectory(dir=parent, prefix=".dsfem-probe-").cleanup()
+    except OSError as err:
+        raise CLIError(f"{name} {path}: cannot write there ({err.strerror or err})") from None
     return out
 
 
@@ -199,7 +236,7 @@ def _modes_arguments(parser: argparse.ArgumentParser) -> None:
 
 @command("modes", "natural frequencies and mode labels (family, whirl)", _modes_arguments)
 def run_modes(args: argparse.Namespace) -> int:
-    rpm = None if args.rpm is None else parse_number(args.rpm, "--rpm")
+    rpm = None if args.rpm is None else parse_rpm(args.rpm)
     count = check_count(args.count)
     model = load_model(args.config)
     result = model.modes(rpm=rpm, count=count)
@@ -229,7 +266,7 @@ def _campbell_arguments(parser: argparse.ArgumentParser) -> None:
 @command("campbell", "Campbell diagram: frequencies over a speed range (CSV + PNG)",
          _campbell_arguments)
 def run_campbell(args: argparse.Namespace) -> int:
-    rpm = parse_range(args.rpm, "--rpm")
+    rpm = parse_rpm_range(args.rpm)
     count = check_count(args.count)
     orders = parse_list(args.orders, "--orders")
     out = check_output_dir(args.out)
@@ -269,9 +306,12 @@ def _transient_arguments(parser: argparse.ArgumentParser) -> None:
 @command("transient", "transient response to lateral excitation, full vs reduced (Figs 3-11)",
          _transient_arguments)
 def run_transient_command(args: argparse.Namespace) -> int:
-    duration = parse_number(args.duration, "--duration")
-    if duration <= 0:
-        raise CLIError(f"--duration {args.duration}: must be > 0 s")
+    from .transient import DT_OUT
+
+    duration = parse_number(args.duration, "--duration", positive=True, unit="s")
+    if duration < DT_OUT:
+        raise CLIError(f"--duration {args.duration}: must be at least {DT_OUT:g} s (one output "
+                       "step of the time series)")
     modes = [check_count(k, "--modes") for k in args.modes]
     amplitude = None if args.amplitude is None else parse_number(args.amplitude, "--amplitude")
     out = check_output_dir(args.out)
@@ -313,10 +353,13 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
 def _simulate(args, config_path, out):
     from .stickslip import simulate, terminal_progress
 
-    duration = parse_number(args.duration, "--duration")
-    window = parse_number(args.window, "--window")
-    if duration <= 0 or window <= 0:
-        raise CLIError("--duration and --window: must be > 0 s")
+    from .stickslip import DT_OUT
+
+    duration = parse_number(args.duration, "--duration", positive=True, unit="s")
+    window = parse_number(args.window, "--window", positive=True, unit="s")
+    if duration < DT_OUT:
+        raise CLIError(f"--duration {args.duration}: must be at least {DT_OUT:g} s (one output "
+                       "step of the time series)")
     modes = check_count(args.modes, "--modes") if args.model == "reduced" else None
     if getattr(args, "no_lateral", False) and modes is not None:
         raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
@@ -421,7 +464,7 @@ def _controller_argument(parser: argparse.ArgumentParser) -> None:
 
 def _grid(args) -> tuple[np.ndarray, np.ndarray]:
     wob = parse_range(args.wob, "--wob")
-    rpm = parse_range(args.rpm, "--rpm")
+    rpm = parse_rpm_range(args.rpm)
     if np.any(rpm <= 0):
         raise CLIError(f"--rpm {args.rpm}: values must be > 0")
     return wob, rpm
@@ -509,10 +552,13 @@ def _sweep_arguments(parser: argparse.ArgumentParser) -> None:
 def _sweep_settings(args):
     from .severity import SweepSettings
 
-    duration = parse_number(args.duration, "--duration")
-    window = parse_number(args.window, "--window")
-    if duration <= 0 or window <= 0:
-        raise CLIError("--duration and --window: must be > 0 s")
+    from .stickslip import DT_OUT
+
+    duration = parse_number(args.duration, "--duration", positive=True, unit="s")
+    window = parse_number(args.window, "--window", positive=True, unit="s")
+    if duration < DT_OUT:
+        raise CLIError(f"--duration {args.duration}: must be at least {DT_OUT:g} s (one output "
+                       "step of the time series)")
     if window > duration:
         raise CLIError(f"--window {args.window}: must not exceed --duration {args.duration}")
     ssi_max = parse_number(args.ssi_max, "--ssi-max")
@@ -727,13 +773,16 @@ def _is_input_error(err: BaseException) -> bool:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit code: 0 ok, 2 bad input or usage (one line), 1 an internal
     error (a bug: a short message and a hint to report it), 130 interrupted by Ctrl-C."""
-    parser = build_parser()
     try:
+        parser = build_parser()
         args = parser.parse_args(argv)
     except SystemExit as exit_:  # --help, --version, usage errors (already printed)
         if exit_.code is None:
             return 0
         return exit_.code if isinstance(exit_.code, int) else EXIT_USAGE
+    except KeyboardInterrupt:  # while the modules load
+        print("dsfem: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     try:
         code = args.run(args)
     except _Interrupted:  # the computed part is written, the message printed

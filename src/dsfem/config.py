@@ -28,6 +28,10 @@ __all__ = [
 ]
 
 
+#: table speeds are bounded (rev/min, exclusive) so that Ω and Ω G never overflow
+MAX_RPM = 1e5
+
+
 class InputError(ValueError):
     """Bad input from the user (a config, an option, a model outside its domain): the CLI
     shows its one-line message and exits with code 2."""
@@ -276,7 +280,7 @@ _SECTION = {
 }
 _TOP = {
     "lateral": _LATERAL,
-    "rpm": _nonneg("rev/min", 0.0),
+    "rpm": _F("num", 0.0, 0.0, False, MAX_RPM, unit="rev/min"),
     "model": _choice("constant_speed", "drive", default="constant_speed"),
     "inertia": _pos("kg m^2", None),
     "torque_limit": _pos("N m", math.inf),
@@ -491,10 +495,14 @@ def config_from_dict(data: Mapping[str, Any], source: str | None = None) -> Conf
 
 def load_config(path: str | Path) -> Config:
     """Read and validate a TOML config file. Unreadable files and TOML syntax errors raise ConfigError."""
+    if not isinstance(path, (str, Path)):
+        raise TypeError(f"path: expected a file name (str or pathlib.Path), got {type(path).__name__}")
     path = Path(path)
     try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
+        raw = path.read_bytes()
+        if raw.startswith(b"\xef\xbb\xbf"):  # a UTF-8 byte-order mark (Windows editors): not TOML
+            raw = raw[3:]
+        data = tomllib.loads(raw.decode("utf-8"))
     except OSError as err:
         raise ConfigError(f"{path}: cannot read config file ({err.strerror or err})") from err
     except UnicodeDecodeError as err:

@@ -225,9 +225,14 @@ def modes(model, rpm: float | None = None, count: int | None = None,
     """
     from .model import check_dense_memory
 
+    from .config import MAX_RPM
+    from .model import Model
+
+    if not isinstance(model, Model):
+        raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     rpm = model.config.top.rpm if rpm is None else _real(rpm, "rpm")
-    if not np.isfinite(rpm) or rpm < 0:
-        raise ValueError(f"rpm = {rpm}: must be a finite number >= 0")
+    if not np.isfinite(rpm) or rpm < 0 or rpm >= MAX_RPM:
+        raise ValueError(f"rpm = {rpm}: must be a finite number >= 0 and < {MAX_RPM:g}")
     if count is not None:
         if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
             raise ValueError(f"count = {count!r}: must be an integer >= 1")
@@ -317,9 +322,16 @@ def _sparse_modes(model, omega: float, count: int, gyro: bool):
 
 def campbell(model, rpm, count: int = 12, orders=(1.0,)) -> CampbellResult:
     """Frequencies of the lowest `count` modes over the speeds `rpm`, with excitation orders."""
-    rpm = np.asarray(rpm, dtype=float)
-    if rpm.ndim != 1 or rpm.size < 1 or not np.all(np.isfinite(rpm)) or np.any(rpm < 0):
-        raise ValueError("rpm: must be a non-empty list of finite speeds >= 0 (rev/min)")
+    from .config import MAX_RPM
+
+    try:
+        rpm = np.asarray(rpm, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError("rpm: must be a non-empty list of finite speeds >= 0 (rev/min)") from None
+    if (rpm.ndim != 1 or rpm.size < 1 or not np.all(np.isfinite(rpm)) or np.any(rpm < 0)
+            or np.any(rpm >= MAX_RPM)):
+        raise ValueError(f"rpm: must be a non-empty list of finite speeds >= 0 and < {MAX_RPM:g} "
+                         "(rev/min)")
     res = [modes(model, rpm=r, count=count) for r in rpm]
     m = min(len(r.frequencies_hz) for r in res)
     return CampbellResult(

@@ -61,6 +61,9 @@ class SweepSettings:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ValueError(f"{name} = {v!r}: must be a finite number of seconds > 0")
+        if self.dt_out_s > self.duration_s:
+            raise ValueError(f"duration_s = {self.duration_s}: must be at least dt_out_s = "
+                             f"{self.dt_out_s} (the output step)")
         if self.window_s > self.duration_s:
             raise ValueError(f"window_s = {self.window_s}: must not exceed duration_s = {self.duration_s}")
         if self.start not in ("rest", "steady"):
@@ -68,8 +71,15 @@ class SweepSettings:
 
 
 def check_grid(wob, rpm) -> tuple[np.ndarray, np.ndarray]:
-    wob = np.atleast_1d(np.asarray(wob, dtype=float))
-    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    from .config import MAX_RPM
+
+    try:
+        wob = np.atleast_1d(np.asarray(wob, dtype=float))
+        rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError("wob, rpm: must be lists of numbers (N, rev/min)") from None
+    if rpm.size and np.all(np.isfinite(rpm)) and np.any(rpm >= MAX_RPM):
+        raise ValueError(f"rpm: speeds must be < {MAX_RPM:g} rev/min")
     if wob.ndim != 1 or wob.size < 1 or not np.all(np.isfinite(wob)) or np.any(wob < 0):
         raise ValueError("wob: must be one or more finite weights >= 0 N")
     if rpm.ndim != 1 or rpm.size < 1 or not np.all(np.isfinite(rpm)) or np.any(rpm <= 0):
@@ -178,6 +188,13 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     from .model import Model
     from .stability import stability_map
 
+    from .config import Config
+
+    if not isinstance(config, Config):
+        raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
+                        f"{type(config).__name__}")
+    if settings is not None and not isinstance(settings, SweepSettings):
+        raise TypeError(f"settings: expected SweepSettings, got {type(settings).__name__}")
     if controller not in ALL_CONTROLLERS:
         raise ValueError(f"controller = {controller!r}: must be one of {', '.join(ALL_CONTROLLERS)}")
     if not (math.isfinite(ssi_max) and ssi_max > 0):

@@ -132,8 +132,18 @@ def stability_map(model, wob, rpm) -> StabilityMap:
     """Least stable mode of steady drilling at each (WOB, RPM), with the config's table or top
     drive and controller (gains tuned as in dsfem.control). Points at or past the buckling WOB
     (dsfem.model.Model.buckling_wob) have no steady state: NaN, marked in `buckled`."""
-    wob = np.asarray(wob, dtype=float)
-    rpm = np.asarray(rpm, dtype=float)
+    from .config import MAX_RPM
+    from .model import Model
+
+    if not isinstance(model, Model):
+        raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
+    try:
+        wob = np.asarray(wob, dtype=float)
+        rpm = np.asarray(rpm, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError("wob, rpm: must be lists of numbers (N, rev/min)") from None
+    if rpm.size and np.all(np.isfinite(rpm)) and np.any(rpm >= MAX_RPM):
+        raise ValueError(f"rpm: speeds must be < {MAX_RPM:g} rev/min")
     if wob.ndim != 1 or wob.size < 1 or np.any(~np.isfinite(wob)) or np.any(wob < 0):
         raise ValueError("wob: must be one or more finite values >= 0 (N)")
     if rpm.ndim != 1 or rpm.size < 1 or np.any(~np.isfinite(rpm)) or np.any(rpm <= 0):

@@ -142,7 +142,21 @@ def terminal_progress(label: str = "simulating"):
     return report
 
 
-def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = 0.01,
+#: default output step of the time series, s
+DT_OUT = 0.01
+
+
+def _seconds(value, name: str) -> float:
+    """A finite number of seconds > 0 (TypeError for a value that is not a number at all)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}: expected a number of seconds, got {type(value).__name__}")
+    value = float(value)
+    if not (np.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value}: must be a finite number of seconds > 0")
+    return value
+
+
+def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = DT_OUT,
              window_s: float = 20.0, rtol: float = 1e-7, atol: float = 1e-9,
              options: DynamicsOptions | None = None, progress=None, method: str = "fast",
              stick_threshold: float | None = None, start: str = "rest",
@@ -157,12 +171,24 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
     computed and summary()["solver_status"] is "interrupted" (dsfem.integrate.Dynamics.run).
     """
+    from .model import Model
+
+    if not isinstance(model, Model):
+        raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     if start not in ("rest", "steady"):
         raise ValueError(f"start = {start!r}: must be 'rest' or 'steady'")
-    if not (np.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration = {duration}: must be a finite number of seconds > 0")
-    if not (np.isfinite(dt_out) and 0 < dt_out <= duration):
-        raise ValueError(f"dt_out = {dt_out}: must be > 0 and at most the duration")
+    duration = _seconds(duration, "duration")
+    dt_out = _seconds(dt_out, "dt_out")
+    window_s = _seconds(window_s, "window_s")  # checked before the run, not after it
+    if dt_out > duration:
+        raise ValueError(f"duration = {duration:g}: must be at least dt_out = {dt_out:g} s (the "
+                         "output step)")
+    if modes is not None and (isinstance(modes, bool) or not isinstance(modes, (int, np.integer))):
+        raise TypeError(f"modes: expected None or an integer, got {type(modes).__name__}")
+    if options is not None and not isinstance(options, DynamicsOptions):
+        raise TypeError(f"options: expected DynamicsOptions, got {type(options).__name__}")
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress: expected a callable(t_reached, t_end), got {type(progress).__name__}")
     if model.bit_torsion_dof < 0:
         raise ValueError("the bit's torsional DOF is fixed: stick-slip needs it free")
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,

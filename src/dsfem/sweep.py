@@ -594,6 +594,31 @@ def _check_scheduler(scheduler: str | None) -> None:
         raise ValueError(f"scheduler: cannot reach {scheduler} ({exc.strerror or exc})") from None
 
 
+@contextlib.contextmanager
+def _workers_ignore_sigint(start: Callable[[], Any]) -> Iterator[Any]:
+    """Enter the context manager that ``start()`` returns (a LocalCluster) with SIGINT blocked
+    while its worker processes are spawned: they inherit the blocked signal, so a Ctrl-C at a
+    terminal (sent to the whole process group) reaches only this process, which cancels the
+    work and closes the cluster, instead of killing every worker with a traceback. In this
+    process the signal stays pending and takes effect once the cluster is up."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "pthread_sigmask"):
+        with start() as cluster:
+            yield cluster
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        cluster = start()
+    except BaseException:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        raise
+    with cluster:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)  # a pending Ctrl-C raises here
+        yield cluster
+
+
 def _run_dask(
     task: Callable[[dict], dict],
     todo: list[tuple[str, dict]],
@@ -606,8 +631,7 @@ def _run_dask(
 
     with contextlib.ExitStack() as stack:
         if scheduler is None:
-            cluster = stack.enter_context(
-                LocalCluster(
+            cluster = stack.enter_context(_workers_ignore_sigint(lambda: LocalCluster(
                     n_workers=n_workers,
                     threads_per_worker=1,
                     processes=True,
@@ -619,7 +643,7 @@ def _run_dask(
                     scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                     silence_logs=logging.ERROR,
                 )
-            )
+            ))
             client = stack.enter_context(Client(cluster, set_as_default=False))
         else:
             client = stack.enter_context(Client(scheduler, set_as_default=False))

@@ -85,12 +85,24 @@ def excitation(model, case: str, amplitude: float | None = None, node: int = 10)
     return e0, ed0, force
 
 
-def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out: float = 0.005,
+#: default output step of the transient time series, s
+DT_OUT = 0.005
+
+
+def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out: float = DT_OUT,
                   amplitude: float | None = None, excite_node: int = 10, observe_node: int = 3,
                   rtol: float = 1e-8, atol: float = 1e-11, method: str = "fast",
                   options: DynamicsOptions | None = None) -> TransientResult:
-    if not (np.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration = {duration}: must be a finite number of seconds > 0")
+    from .model import Model
+    from .stickslip import _seconds
+
+    if not isinstance(model, Model):
+        raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
+    duration = _seconds(duration, "duration")
+    dt_out = _seconds(dt_out, "dt_out")
+    if dt_out > duration:
+        raise ValueError(f"duration = {duration:g}: must be at least dt_out = {dt_out:g} s (the "
+                         "output step)")
     model.check_buckling()  # past buckling the model has no valid state (REFERENCE §12)
     modes = tuple(int(k) for k in modes)
     e0, ed0, force = excitation(model, case, amplitude, excite_node)
