@@ -292,6 +292,8 @@ class Recommendation:
                             "free points only (below the buckling WOB: a buckled point is not free)",
                 "rop_proxy": "WOB x RPM (linear drill-off model), in N rev/min",
                 "recommended": "the point inside the envelope with the largest ROP proxy",
+                "best_controller": "the largest recommended ROP proxy; ties go to the controller "
+                                   "with more free points",
             },
             "controllers": {},
         }
@@ -305,8 +307,11 @@ class Recommendation:
             }
         buckling = [m.buckling_wob for m in self.maps.values()]
         out["buckling_wob_n"] = _json_wob(min(buckling)) if buckling else None
-        ranked = [(b["rop_proxy"], n) for n, b in self.best.items() if b is not None]
-        out["best_controller"] = max(ranked)[1] if ranked else None
+        # ties (e.g. several controllers reach the same buckling-limited point) go to the
+        # controller with more stick-slip-free points, then by name
+        ranked = [(b["rop_proxy"], int(self.maps[n].free.sum()), n)
+                  for n, b in self.best.items() if b is not None]
+        out["best_controller"] = max(ranked)[2] if ranked else None
         return out
 
     def plot(self):
