@@ -335,3 +335,17 @@ def test_window_is_checked_before_the_simulation(monkeypatch):
     monkeypatch.setattr(stickslip, "Dynamics", NoRun)
     with pytest.raises(ValueError, match="^window_s = -1.0: must be a finite number of seconds > 0"):
         stickslip.simulate(dsfem.load(PAPER), duration=1.0, window_s=-1)
+
+
+@pytest.mark.slow
+def test_modes_of_10000_elements_from_the_cli(tmp_path, capsys):
+    """The issue's case: 10 000 elements (60 000 DOF) used to end in _ArrayMemoryError; the
+    sparse solver answers (about 35 s on the standard machine)."""
+    cfg = tmp_path / "fine.toml"
+    cfg.write_text(paper_text(**{"elements = 18": "elements = 7500", "elements = 6": "elements = 2500"}))
+    assert cli.main(["modes", str(cfg), "--json"]) == 0
+    import json
+
+    data = json.loads(capsys.readouterr().out)
+    assert data["dof"] == 59996 and len(data["modes"]) == 12
+    assert data["modes"][0]["frequency_hz"] == pytest.approx(0.02326, rel=1e-3)

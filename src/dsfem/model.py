@@ -93,9 +93,7 @@ class Model:
         and have no lateral load, such as stick-slip of the vertical string: that subspace is
         invariant (the couplings are quadratic in the lateral motion), so the lateral DOFs would
         stay zero anyway (tests/test_stickslip.py compares both)."""
-        from .config import Config as _Config
-
-        if not isinstance(config, _Config):
+        if not isinstance(config, Config):
             raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
                             f"{type(config).__name__}")
         self.config = config

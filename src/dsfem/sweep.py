@@ -45,6 +45,7 @@ __all__ = [
     "SERIAL",
     "PointStatus",
     "SweepOutcome",
+    "dask_setup",
     "demo_task",
     "load_records",
     "point_key",
@@ -594,6 +595,18 @@ def _check_scheduler(scheduler: str | None) -> None:
         raise ValueError(f"scheduler: cannot reach {scheduler} ({exc.strerror or exc})") from None
 
 
+def dask_setup(worker: Any) -> None:
+    """Preload of the LocalCluster's workers (run in each worker process's main thread): ignore
+    SIGINT, which a terminal's Ctrl-C sends to the whole process group; the parent handles it.
+    Backs up _workers_ignore_sigint for a worker process spawned by a thread that did not
+    inherit the blocked signal."""
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 @contextlib.contextmanager
 def _workers_ignore_sigint(start: Callable[[], Any]) -> Iterator[Any]:
     """Enter the context manager that ``start()`` returns (a LocalCluster) with SIGINT blocked
@@ -642,6 +655,7 @@ def _run_dask(
                     # second cluster); a free loopback port keeps it quiet and off the network
                     scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                     silence_logs=logging.ERROR,
+                    preload=[__name__],  # dask_setup below: workers ignore Ctrl-C
                 )
             ))
             client = stack.enter_context(Client(cluster, set_as_default=False))
