@@ -158,3 +158,15 @@ def test_sweep_past_buckling_records_buckled_and_recommends_below(tmp_path):
     again = recommend(cfg, ["constant_speed"], wob, [240.0], tmp_path, settings,
                       scheduler="serial")
     assert again.maps["constant_speed"].computed == 0
+
+
+def test_cli_sweep_reports_buckled_points_apart(tmp_path, capsys):
+    args = ["sweep", str(PAPER), "--wob", "100e3:2e6:2", "--rpm", "240", "--duration", "2",
+            "--window", "1", "--scheduler", "serial", "--out", str(tmp_path)]
+    assert cli.main(args) == 0  # a buckled point is not a failure
+    out = capsys.readouterr().out
+    assert "2 points (2 computed, 0 already done, 0 failed)" in out
+    assert "buckled at 1 (W0 >= the buckling WOB 170.6 kN" in out
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["buckled_points"] == 1 and summary["failed"] == 0
+    assert summary["linearly_unstable_points"] <= 1  # the buckled point is not counted unstable

@@ -119,7 +119,8 @@ def parse_rpm(text: str, name: str = "--rpm") -> float:
     return parse_number(text, name, maximum=MAX_RPM)
 
 
-def parse_range(text: str, name: str, minimum: float = 0.0, maximum: float = math.inf) -> np.ndarray:
+def parse_range(text: str, name: str, minimum: float = 0.0,
+                maximum: float = math.inf) -> np.ndarray:
     """``A:B:N`` -> N values from A to B inclusive (``np.linspace``), or ``A`` -> [A].
 
     Errors are one line naming the option, e.g. ``--rpm 200:0:5: A must not exceed B``.
@@ -499,7 +500,8 @@ def run_stability(args: argparse.Namespace) -> int:
 
         print(tune(model).describe())
     print(f"{model!r}: {result.growth_rate.size} points, {n_unstable} unstable "
-          f"(steady drilling self-excites), {result.growth_rate.size - n_unstable - n_buckled} stable"
+          f"(steady drilling self-excites), "
+          f"{result.growth_rate.size - n_unstable - n_buckled} stable"
           + (f", {n_buckled} buckled (W0 >= {result.buckling_wob / 1e3:.1f} kN, outside the model)"
              if n_buckled else ""))
     if out is not None:
@@ -615,8 +617,12 @@ def run_sweep_command(args: argparse.Namespace) -> int:
     n = res.ssi.size
     print(f"{controller}: {n} points ({res.computed} computed, {res.skipped} already done, "
           f"{res.failed} failed) in {res.wall_time_s:.1f} s")
+    if res.buckled:
+        print(f"buckled at {res.buckled} (W0 >= the buckling WOB {res.buckling_wob / 1e3:.1f} kN: "
+              "outside the model, not simulated)")
     print(f"stick-slip at {int(np.nansum(res.stick_fraction > 0))}, free of stick-slip at "
-          f"{int(res.free.sum())}; linearly unstable at {int((~res.stability.stable).sum())}")
+          f"{int(res.free.sum())}; linearly unstable at "
+          f"{int((~res.stability.stable & ~res.stability.buckled).sum())}")
     for name in ("severity.csv", "ssi_map.png", "stability.csv", "summary.json"):
         print(out / name)
     return 1 if res.failed else 0
@@ -667,6 +673,9 @@ def run_recommend(args: argparse.Namespace) -> int:
         best = (f"recommended W0 = {b['wob_n'] / 1e3:.0f} kN at {b['rpm']:.0f} rpm (SSI {b['ssi']:.2f})"
                 if b else "no stick-slip-free point on this grid")
         print(f"{name:16s} free at {c['free_points']}/{c['points']} points; {best}")
+    if d.get("buckling_wob_n") is not None:
+        print(f"buckling WOB {d['buckling_wob_n'] / 1e3:.1f} kN: points at or above it are "
+              "recorded as buckled, envelopes stop below it")
     print(f"best: {d['best_controller']}")
     print(out / "recommendation.json")
     print(out / "envelopes.png")

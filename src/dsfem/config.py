@@ -23,7 +23,8 @@ from typing import Any
 import numpy as np
 
 __all__ = [
-    "InputError", "ConfigError", "Material", "Environment", "Section", "Controller", "Top", "Friction",
+    "InputError",
+    "ConfigError", "Material", "Environment", "Section", "Controller", "Top", "Friction",
     "Bit", "Damping", "Config", "load_config", "config_from_dict",
 ]
 
@@ -496,7 +497,8 @@ def config_from_dict(data: Mapping[str, Any], source: str | None = None) -> Conf
 def load_config(path: str | Path) -> Config:
     """Read and validate a TOML config file. Unreadable files and TOML syntax errors raise ConfigError."""
     if not isinstance(path, (str, Path)):
-        raise TypeError(f"path: expected a file name (str or pathlib.Path), got {type(path).__name__}")
+        raise TypeError("path: expected a file name (str or pathlib.Path), got "
+                        f"{type(path).__name__}")
     path = Path(path)
     try:
         raw = path.read_bytes()

@@ -89,9 +89,9 @@ def first_torsional_frequency(model) -> float:
         M, K = M[np.ix_(keep, keep)], K[np.ix_(keep, keep)]
     w2 = sla.eigh(K, M, eigvals_only=True, subset_by_index=[0, 0])
     if not (np.isfinite(w2[0]) and w2[0] > 0):  # tune() divides by it
-        raise ValueError(f"the lowest torsional eigenvalue with the top held is ω² = {w2[0]:.3g}: "
-                         "the torsional model is numerically singular (check the sections' "
-                         "lengths and elements); no controller can be tuned")
+        raise ValueError("the lowest torsional eigenvalue with the top held is "
+                         f"ω² = {w2[0]:.3g}: the torsional model is numerically singular "
+                         "(check the sections' lengths and elements); no controller can be tuned")
     return float(np.sqrt(w2[0]))
 
 

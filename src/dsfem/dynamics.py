@@ -419,7 +419,8 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
             rejected += 1
             h *= max(0.2, 0.9 * err ** (-0.2))
     stats = np.empty(5 + m)
-    stats[0], stats[1], stats[2], stats[3], stats[4] = float(steps), float(rejected), float(nfev), t, h
+    stats[0], stats[1], stats[2] = float(steps), float(rejected), float(nfev)
+    stats[3], stats[4] = t, h
     stats[5:] = y
     return Y, stats, status
 

@@ -209,7 +209,8 @@ class Model:
     @cached_property
     def damping(self) -> np.ndarray:
         """Full damping matrix: band part plus modal damping (dense) when modal_ratio > 0."""
-        c = self._dense(self.damping_band, copies=4.0 if self.config.damping.modal_ratio > 0 else 1.0)
+        modal = self.config.damping.modal_ratio > 0
+        c = self._dense(self.damping_band, copies=4.0 if modal else 1.0)
         zeta = self.config.damping.modal_ratio
         if zeta > 0:
             from scipy.linalg import eigh
@@ -274,7 +275,7 @@ class Model:
     # ------------------------------------------------------------------ buckling (REFERENCE §12)
     @cached_property
     def _lateral_pencil(self):
-        """Lateral stiffness in band storage as K(W0) = K_weight − W0·K_unit over the lateral DOFs
+        """Lateral stiffness in band storage, K(W0) = K_weight − W0·K_unit over the lateral DOFs
         (with the config's lateral boundary conditions, also for a lateral=False model): K_weight
         = Ke + Kg with the tension of the string's weight alone, K_unit = Kg of a unit tension
         (Kg is linear in the tension, so this is exact)."""
@@ -289,9 +290,11 @@ class Model:
         weight = self.mesh.tension + cfg.bit.wob  # tension at W0 = 0
         props[:, 7], props[:, 8] = weight[:-1], weight[1:]
         lin = assembly.assemble_linear(props, dofmap, n, p)
-        k_weight = lin[LINEAR_MATRICES_INDEX["stiffness_elastic"]] + lin[LINEAR_MATRICES_INDEX["stiffness_geometric"]]
+        elastic, geometric = (LINEAR_MATRICES_INDEX[k] for k in ("stiffness_elastic",
+                                                                 "stiffness_geometric"))
+        k_weight = lin[elastic] + lin[geometric]
         props[:, 7] = props[:, 8] = 1.0
-        k_unit = assembly.assemble_linear(props, dofmap, n, p)[LINEAR_MATRICES_INDEX["stiffness_geometric"]]
+        k_unit = assembly.assemble_linear(props, dofmap, n, p)[geometric]
         return k_weight, k_unit, p
 
     def lateral_stable(self, wob: float) -> bool:

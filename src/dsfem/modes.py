@@ -257,7 +257,8 @@ def modes(model, rpm: float | None = None, count: int | None = None,
         if not gyro:
             w2, phi = sla.eigh(model.stiffness, model.mass)
             _require_finite(w2, "modes")
-            freqs = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)  # a top drive's rigid-body mode: ±round-off
+            # a top drive's rigid-body mode: ω² = ±round-off
+            freqs = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
             shapes = phi
             zetas = np.zeros_like(freqs)
         else:

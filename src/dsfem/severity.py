@@ -249,7 +249,7 @@ def _write_severity(res: SeverityMap, out: Path, settings: SweepSettings, ssi_ma
         "buckling_wob_n": _json_wob(res.buckling_wob),
         "stick_slip_points": int(np.nansum(res.stick_fraction > 0)),
         "free_points": int(res.free.sum()), "ssi_max": ssi_max,
-        "linearly_unstable_points": int((~res.stability.stable).sum()),
+        "linearly_unstable_points": int((~res.stability.stable & ~res.stability.buckled).sum()),
         "settings": asdict(settings), "wall_time_s": res.wall_time_s,
         "envelope": _envelope_rows(res.rpm, res.envelope()),
     }

@@ -148,7 +148,8 @@ DT_OUT = 0.01
 
 def _seconds(value, name: str) -> float:
     """A finite number of seconds > 0 (TypeError for a value that is not a number at all)."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+    number = (int, float, np.integer, np.floating)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, number):
         raise TypeError(f"{name}: expected a number of seconds, got {type(value).__name__}")
     value = float(value)
     if not (np.isfinite(value) and value > 0):
@@ -188,7 +189,8 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     if options is not None and not isinstance(options, DynamicsOptions):
         raise TypeError(f"options: expected DynamicsOptions, got {type(options).__name__}")
     if progress is not None and not callable(progress):
-        raise TypeError(f"progress: expected a callable(t_reached, t_end), got {type(progress).__name__}")
+        raise TypeError("progress: expected a callable(t_reached, t_end), got "
+                        f"{type(progress).__name__}")
     if model.bit_torsion_dof < 0:
         raise ValueError("the bit's torsional DOF is fixed: stick-slip needs it free")
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,

@@ -617,7 +617,8 @@ def _workers_ignore_sigint(start: Callable[[], Any]) -> Iterator[Any]:
     import signal
     import threading
 
-    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "pthread_sigmask"):
+    if (threading.current_thread() is not threading.main_thread()
+            or not hasattr(signal, "pthread_sigmask")):
         with start() as cluster:
             yield cluster
         return
