@@ -340,7 +340,7 @@ def test_window_is_checked_before_the_simulation(monkeypatch):
 @pytest.mark.slow
 def test_modes_of_10000_elements_from_the_cli(tmp_path, capsys):
     """The issue's case: 10 000 elements (60 000 DOF) used to end in _ArrayMemoryError; the
-    sparse solver answers (about 35 s on the standard machine)."""
+    sparse solver answers (16 s for the whole CLI process on the standard machine)."""
     cfg = tmp_path / "fine.toml"
     cfg.write_text(paper_text(**{"elements = 18": "elements = 7500", "elements = 6": "elements = 2500"}))
     assert cli.main(["modes", str(cfg), "--json"]) == 0
