@@ -54,6 +54,10 @@ def _compiled(fn, *args):
     return out
 
 
+IMPLICIT_STATUS_TEXT = {**D.STATUS_TEXT,
+                        4: "stopped: Newton's iteration did not converge at the smallest step"}
+
+
 @dataclass(frozen=True)
 class DynamicsOptions:
     """Which physics is on. Defaults: everything the paper has (no damping unless configured)."""
@@ -277,7 +281,8 @@ class Dynamics:
 
     def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
             atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
-            scipy_method: str = "DOP853", progress=None, c0=None) -> Response:
+            scipy_method: str = "DOP853", progress=None, c0=None,
+            rho_inf: float = 0.6) -> Response:
         """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
         with a top drive from the controller states c0 (default zero: motor torque 0).
 
@@ -297,6 +302,15 @@ class Dynamics:
         if method == "fast":
             Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress)
             message = D.STATUS_TEXT[int(status)]
+        elif method == "implicit" and self.reduced:
+            # the reduced model is small and its step is set by the retained modes: DOPRI5
+            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress)
+            stats["integrator"] = "dopri5 (reduced model)"
+            message = D.STATUS_TEXT[int(status)]
+        elif method == "implicit":
+            Y, stats, status = self._run_implicit(y0, t, rtol, atol, max_step, max_steps,
+                                                  progress, rho_inf)
+            message = IMPLICIT_STATUS_TEXT[int(status)]
         elif method == "scipy":
             from scipy.integrate import solve_ivp
 
@@ -309,7 +323,7 @@ class Dynamics:
                      "t_reached": float(sol.t[-1]) if sol.t.size else float(t[0])}
             message = "ok" if sol.success else f"stopped: {sol.message}"
         else:
-            raise ValueError(f"method = {method!r}: must be 'fast' or 'scipy'")
+            raise ValueError(f"method = {method!r}: must be 'implicit', 'fast' or 'scipy'")
         wall = time.perf_counter() - start
         diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
@@ -341,6 +355,35 @@ class Dynamics:
             y = Yc[-1].copy()
         return Y, {"steps": int(total[0]), "rejected": int(total[1]),
                    "rhs_evaluations": int(total[2]), "t_reached": reached}, int(status)
+
+    def _run_implicit(self, y0, t, rtol, atol, max_step, max_steps, progress, rho_inf):
+        from . import implicit as I
+
+        if not (0.0 <= rho_inf <= 1.0):
+            raise ValueError(f"rho_inf = {rho_inf}: must be in [0, 1]")
+        max_step = float(min(max_step, 1e300))
+        aux = np.zeros(I.aux_size(self.n))
+        Y = np.full((t.size, y0.size), np.nan)
+        chunks = 50 if progress is not None else 1
+        bounds = np.unique(np.linspace(0, t.size - 1, min(chunks + 1, t.size)).astype(int))
+        total = np.zeros(7)
+        h, y, status, reached = 0.0, y0, 0, float(t[0])
+        for a, b in zip(bounds[:-1], bounds[1:]):
+            Yc, st, status = _compiled(I.generalized_alpha, self.sys, y, t[a:b + 1], rtol, atol,
+                                       h, max_step, int(max_steps - total[0]), self.ws,
+                                       float(rho_inf), aux)
+            Y[a:b + 1] = Yc
+            total[[0, 1, 2, 5, 6]] += st[[0, 1, 2, 5, 6]]
+            h, reached = float(st[4]), float(st[3])
+            if progress is not None:
+                progress(reached, float(t[-1]))
+            if status != 0:
+                break
+            y = Yc[-1].copy()
+        return Y, {"steps": int(total[0]), "rejected": int(total[1]),
+                   "rhs_evaluations": int(total[2]), "newton_iterations": int(total[5]),
+                   "newton_matrices": int(total[6]), "t_reached": reached,
+                   "integrator": f"generalized-alpha (rho_inf={rho_inf:g})"}, int(status)
 
     # ------------------------------------------------------------------------------ energy
     def energy(self, e: np.ndarray, ed: np.ndarray) -> float:

@@ -1,0 +1,443 @@
+"""Implicit integrator of the full second-order equations: generalized-α with banded Newton.
+
+Scheme: generalized-α of Chung & Hulbert (1993) in the form of Arnold & Brüls (2007), which
+enforces the equations of motion at t_{n+1} (so the nonlinear forces need no α-shifted
+evaluation) and carries a pseudo-acceleration a:
+
+    (1 − αm) a_{n+1} + αm a_n = (1 − αf) ë_{n+1} + αf ë_n
+    e_{n+1} = e_n + h ė_n + h² (½ − β) a_n + h² β a_{n+1}
+    ė_{n+1} = ė_n + h (1 − γ) a_n + h γ a_{n+1}
+    αm = (2ρ∞ − 1)/(ρ∞ + 1), αf = ρ∞/(ρ∞ + 1), γ = ½ − αm + αf, β = ¼ (γ + ½)²
+
+Second-order accurate, unconditionally stable for linear problems, with spectral radius ρ∞ as
+ωh → ∞ (ρ∞ = 1: no numerical dissipation, the trapezoidal rule; ρ∞ = 0: asymptotic
+annihilation). Modes the step resolves (ωh ≪ 1) keep their energy to O((ωh)²) per period.
+
+Unknown per step: ë_{n+1}. Residual r = (M0 + Mc(e)) ë − f(t, e, ė) with f from
+dynamics.physical_forces (the same forces as DOPRI5). Newton matrix (band, not symmetric):
+
+    S = M0 + Mc(e) + hγc·C_t + h²βc·K_t,   c = (1 − αf)/(1 − αm)
+    C_t = ΩG + C + dTOB/dω at the bit + kp at the top drive
+    K_t = K + ∂²U_nl/∂e² (generated axial-bending tangent) + ∂WOB/∂φ_b, ∂TOB/∂φ_b at the bit
+          + the torque-feedback term of the top drive
+
+Modified Newton, stated: S omits the derivatives of the inertia-coupling terms (Mc(e) ë and the
+coupling force, O(θy) and O(θ̇) relative to M0), the dense modal damping part (C_dense), and the
+controller states' dependence (they follow the trapezoidal rule inside the iteration). The
+iteration is checked: it must contract to the Newton tolerance within MAX_NEWTON iterations or
+the step is rejected and halved. The factorisation is a band LU without pivoting (S is M0 plus
+positive semidefinite symmetric terms plus a skew gyroscopic part and the small bit terms, so its
+pivots stay positive; a non-positive or non-finite pivot rejects the step).
+
+Karnopp stick: while the bit is inside the stick band and friction holds it (|hold| ≤ μs WOB),
+TOB is the hold torque of physical_forces, which makes the bit's acceleration zero; Newton's
+bit row is then replaced by ∂r_b/∂ë_b = 1/z_b (z = M0⁻¹ e_b), which is the exact derivative of
+the residual restricted to that branch, so the iteration does not chatter between branches.
+
+Error estimate (per step, weighted RMS with rtol, atol as DOPRI5): displacement
+h²|β − 1/6|·|ë_{n+1} − ë_n| (Zienkiewicz & Xie 1991), velocity h³/12·|ë⁗| from the second
+difference of ë over the last two steps. Step ratio 0.9·err^(−1/3), bounded to [0.2, 2].
+
+Chunks: the call takes max_steps and an aux array (pseudo-acceleration, last ë difference,
+last step) that it updates, and returns the last t and step size, so a caller can continue a run
+from the last row exactly where it stopped.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .assembly import (
+    _scatter_matrix,
+    band_cholesky_solve,
+    band_matvec_add,
+    gather,
+)
+from .bit import torque_on_bit, weight_on_bit
+from .dynamics import (
+    F_AXIAL_BENDING,
+    F_BIT,
+    F_BIT_PHI,
+    F_BIT_U,
+    F_DAMPED,
+    F_KARNOPP,
+    F_LAW,
+    F_MC_ACTIVE,
+    F_TOP,
+    F_TOP2,
+    M_DAMP,
+    M_GYRO,
+    M_MASS,
+    M_STIFF,
+    M_WORK,
+    N_DIAG,
+    P_FB,
+    P_GJL,
+    P_KF,
+    P_KP,
+    P_OMEGA,
+    P_TLIM,
+    P_W0,
+    P_X0,
+    _mass_solve,
+    physical_forces,
+)
+from .generated import axial_bending_tangent
+
+#: default spectral radius at ωh → ∞
+RHO_INF = 0.6
+MAX_NEWTON = 8
+#: Newton stops when the update of (e, ė) is below this fraction of the error tolerance
+NEWTON_TOL = 1e-3
+#: aux layout: [0:n] pseudo-acceleration a, [n:2n] last ë difference, [2n] last step, [2n+1]
+#: 1 when aux holds a valid history (0: start from a = ë0)
+STATUS_NEWTON = 4
+
+
+def aux_size(n: int) -> int:
+    return 2 * n + 2
+
+
+def parameters(rho_inf: float) -> tuple[float, float, float, float]:
+    """(αm, αf, γ, β) of generalized-α for spectral radius ρ∞ at infinity."""
+    am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
+    af = rho_inf / (rho_inf + 1.0)
+    gamma = 0.5 - am + af
+    beta = 0.25 * (gamma + 0.5) ** 2
+    return am, af, gamma, beta
+
+
+@njit(cache=True)
+def band_lu(ab, p):
+    """In-place LU (Doolittle, no pivoting) of a general band matrix, ab[p + i − j, j] = A[i, j].
+    Returns False on a non-positive or non-finite pivot."""
+    n = ab.shape[1]
+    for k in range(n):
+        piv = ab[p, k]
+        if not (piv > 0.0) or not np.isfinite(piv):
+            return False
+        hi = min(n, k + p + 1)
+        for i in range(k + 1, hi):
+            ab[p + i - k, k] /= piv
+        for j in range(k + 1, hi):
+            ukj = ab[p + k - j, j]
+            if ukj == 0.0:
+                continue
+            for i in range(k + 1, hi):
+                ab[p + i - j, j] -= ab[p + i - k, k] * ukj
+    return True
+
+
+@njit(cache=True)
+def band_lu_solve(ab, p, b):
+    """Solve A x = b in place with the factor of band_lu."""
+    n = b.shape[0]
+    for i in range(n):
+        s = b[i]
+        for k in range(max(0, i - p), i):
+            s -= ab[p + i - k, k] * b[k]
+        b[i] = s
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, min(n, i + p + 1)):
+            s -= ab[p + i - j, j] * b[j]
+        b[i] = s / ab[p, i]
+
+
+@njit(cache=True)
+def _add_band(dst, src, scale):
+    for r in range(dst.shape[0]):
+        for j in range(dst.shape[1]):
+            dst[r, j] += scale * src[r, j]
+
+
+@njit(cache=True)
+def _add_entry(ab, p, i, j, value):
+    if i >= 0 and j >= 0 and abs(i - j) <= p:
+        ab[p + i - j, j] += value
+
+
+@njit(cache=True)
+def newton_matrix(t, e, ed, sys, cg, ck, S, loc, buf, hold, motor):
+    """S = M0 + Mc + cg·C_t + ck·K_t (band) at the state (e, ė); Mc must be current in
+    mats[M_WORK] (physical_forces fills it), hold and motor are the hold and motor torques of
+    that call (diag[3], diag[4]). Returns 1 if the bit is stuck and held by Karnopp friction
+    (its row is then replaced, see the module docstring), else 0."""
+    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    n = e.shape[0]
+    p = (mats.shape[1] - 1) // 2
+    omega = fpar[P_OMEGA]
+    for r in range(S.shape[0]):
+        for j in range(n):
+            S[r, j] = mats[M_MASS, r, j] + ck * mats[M_STIFF, r, j]
+    if iflags[F_MC_ACTIVE] != 0:
+        _add_band(S, mats[M_WORK], 1.0)
+    if omega != 0.0:
+        _add_band(S, mats[M_GYRO], cg * omega)
+    if iflags[F_DAMPED] != 0:
+        _add_band(S, mats[M_DAMP], cg)
+    if iflags[F_AXIAL_BENDING] != 0:
+        for el in range(props.shape[0]):
+            gather(e, dofmap[el], loc)
+            bending = False
+            for a in (1, 2, 3, 4, 7, 8, 9, 10):
+                if loc[a] != 0.0:
+                    bending = True
+                    break
+            if not bending:
+                continue
+            axial_bending_tangent(props[el], loc, buf)
+            for a in range(12):
+                for b in range(12):
+                    buf[a, b] *= ck
+            _scatter_matrix(buf, dofmap[el], p, S)
+    top = iflags[F_TOP]
+    if top >= 0:
+        kp = fpar[P_KP]
+        # T_motor = sat(kp ε + ki z), ε = −φ̇_top − g (GJ/l (φ_top − φ_2) − T_lp); a saturated
+        # motor torque does not depend on the state
+        if abs(motor) < fpar[P_TLIM]:
+            _add_entry(S, p, top, top, cg * kp)
+            g = fpar[P_FB] * fpar[P_GJL]
+            if g != 0.0:
+                _add_entry(S, p, top, top, ck * kp * g)
+                _add_entry(S, p, top, iflags[F_TOP2], -ck * kp * g)
+    held = 0
+    bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
+    if iflags[F_BIT] != 0 and bphi >= 0:
+        phi_abs = omega * t + e[bphi]
+        wob = weight_on_bit(fpar[P_W0], fpar[P_KF], fpar[P_X0], phi_abs)
+        dwob = fpar[P_KF] * fpar[P_X0] * np.cos(phi_abs)
+        speed = omega + ed[bphi]
+        law = iflags[F_LAW]
+        karnopp_stuck = iflags[F_KARNOPP] != 0 and abs(speed) <= law_params[3]
+        if bu >= 0:
+            _add_entry(S, p, bu, bphi, ck * dwob)
+        if karnopp_stuck:
+            limit = law_params[0] * max(wob, 0.0)
+            if abs(hold) <= limit:
+                held = 1
+            else:  # breakaway: TOB = μs WOB sign(hold)
+                dw = law_params[0] * (1.0 if hold > 0 else -1.0) * (1.0 if wob > 0 else 0.0)
+                _add_entry(S, p, bphi, bphi, ck * dw * dwob)
+        else:
+            tob, slope = torque_on_bit(law, law_params, wob, speed, 0.0)
+            dw = 1e-6 * max(abs(wob), 1.0)
+            tp, _ = torque_on_bit(law, law_params, wob + dw, speed, 0.0)
+            tm, _ = torque_on_bit(law, law_params, wob - dw, speed, 0.0)
+            _add_entry(S, p, bphi, bphi, cg * slope + ck * (tp - tm) / (2.0 * dw) * dwob)
+        if held:
+            for j in range(max(0, bphi - p), min(n, bphi + p + 1)):
+                S[p + bphi - j, j] = 0.0
+            S[p, bphi] = 1.0 / vecs[2, bphi]
+    return held
+
+
+@njit(cache=True)
+def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, rho_inf, aux):
+    """Integrate the full model from t_out[0]; y = [e; ė; controller states].
+
+    Returns (Y, stats, status) like dynamics.dopri5: stats = [steps, rejected, force
+    evaluations, last t reached, last step size, Newton iterations, Newton matrices]. Status 4:
+    Newton failed at the smallest step. Rows computed before a failure are kept, the rest NaN.
+    aux (aux_size(n)) carries the scheme's history between chunks and is updated in place.
+    """
+    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    n = mats.shape[2]
+    p = (mats.shape[1] - 1) // 2
+    m = y0.shape[0]
+    nc = m - 2 * n
+    am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
+    af = rho_inf / (rho_inf + 1.0)
+    gamma = 0.5 - am + af
+    beta = 0.25 * (gamma + 0.5) ** 2
+    cfac = (1.0 - af) / (1.0 - am)
+    c_disp = abs(beta - 1.0 / 6.0)
+    n_out = t_out.shape[0]
+    Y = np.full((n_out, m), np.nan)
+    diag = np.zeros(N_DIAG)
+    e = y0[:n].copy()
+    ed = y0[n:2 * n].copy()
+    cs = y0[2 * n:].copy()
+    acc = np.zeros(n)
+    a = np.zeros(n)
+    dacc_old = np.zeros(n)
+    en = np.empty(n)
+    edn = np.empty(n)
+    csn = np.empty(max(nc, 1))
+    accn = np.empty(n)
+    an = np.empty(n)
+    f = np.empty(n)
+    r = np.empty(n)
+    crate = np.zeros(max(nc, 1))
+    crate_n = np.zeros(max(nc, 1))
+    S = np.empty((2 * p + 1, n))
+    loc = np.empty(12)
+    buf = np.empty((12, 12))
+    mbw = ws[21:21 + mats.shape[1]]
+    cw = ws[21 + mats.shape[1]:21 + mats.shape[1] + chol.shape[0]]
+    t = t_out[0]
+    t_end = t_out[-1]
+    Y[0] = y0
+    # ë0 from the equations of motion
+    physical_forces(t, e, ed, cs, sys, f, ws, diag)
+    _mass_solve(sys, e, f, acc, mbw, cw, ws)
+    for i in range(nc):
+        crate[i] = diag[6 + i]
+    nfev = 1
+    if aux[2 * n + 1] != 0.0:
+        for i in range(n):
+            a[i] = aux[i]
+            dacc_old[i] = aux[n + i]
+        h_old = aux[2 * n]
+    else:
+        for i in range(n):
+            a[i] = acc[i]
+        h_old = 0.0
+    h = h0
+    if h <= 0.0:
+        # the explicit heuristic (as dopri5), then the error test adapts it
+        d0 = 0.0
+        d1 = 0.0
+        for i in range(n):
+            sc = atol + rtol * abs(ed[i])
+            d0 += (ed[i] / sc) ** 2
+            d1 += (acc[i] / sc) ** 2
+        d0 = np.sqrt(d0 / n)
+        d1 = np.sqrt(d1 / n)
+        h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+        h = min(h, max_step, t_end - t)
+    steps = 0
+    rejected = 0
+    n_newton = 0
+    n_jac = 0
+    k_out = 1
+    status = 0
+    while k_out < n_out:
+        if steps >= max_steps:
+            status = 1
+            break
+        if h < 1e-14 * max(1.0, abs(t)):
+            status = 2
+            break
+        if t + h > t_end:
+            h = t_end - t
+        t_new = t + h
+        cg = h * gamma * cfac
+        ck = h * h * beta * cfac
+        # predictor: ë_{n+1} = ë_n
+        for i in range(n):
+            accn[i] = acc[i]
+        converged = False
+        for it in range(MAX_NEWTON):
+            for i in range(n):
+                an[i] = ((1.0 - af) * accn[i] + af * acc[i] - am * a[i]) / (1.0 - am)
+                en[i] = e[i] + h * ed[i] + h * h * ((0.5 - beta) * a[i] + beta * an[i])
+                edn[i] = ed[i] + h * ((1.0 - gamma) * a[i] + gamma * an[i])
+            for i in range(nc):
+                # controller states: trapezoidal rule on the rates of the current iterate
+                csn[i] = cs[i] + 0.5 * h * (crate[i] + crate_n[i]) if it > 0 else cs[i] + h * crate[i]
+            physical_forces(t_new, en, edn, csn[:nc], sys, f, ws, diag)
+            nfev += 1
+            for i in range(nc):
+                crate_n[i] = diag[6 + i]
+            for i in range(n):
+                r[i] = -f[i]
+            band_matvec_add(mats[M_MASS], accn, 1.0, r)
+            if iflags[F_MC_ACTIVE] != 0:
+                band_matvec_add(mats[M_WORK], accn, 1.0, r)
+            if it == 0:
+                newton_matrix(t_new, en, edn, sys, cg, ck, S, loc, buf, diag[3], diag[4])
+                n_jac += 1
+                if not band_lu(S, p):
+                    break
+            for i in range(n):
+                r[i] = -r[i]
+            band_lu_solve(S, p, r)
+            n_newton += 1
+            dn = 0.0
+            finite = True
+            for i in range(n):
+                d = r[i]
+                if not np.isfinite(d):
+                    finite = False
+                    break
+                accn[i] += d
+                sq = ck * d / (atol + rtol * abs(en[i]))
+                sv = cg * d / (atol + rtol * abs(edn[i]))
+                dn += sq * sq + sv * sv
+            if not finite:
+                break
+            dn = np.sqrt(dn / (2 * n))
+            if dn <= NEWTON_TOL:
+                converged = True
+                break
+        if not converged:
+            rejected += 1
+            if h < 1e-10 * max(1.0, abs(t)):
+                status = STATUS_NEWTON
+                break
+            h *= 0.25
+            continue
+        # final state from the converged ë_{n+1}
+        for i in range(n):
+            an[i] = ((1.0 - af) * accn[i] + af * acc[i] - am * a[i]) / (1.0 - am)
+            en[i] = e[i] + h * ed[i] + h * h * ((0.5 - beta) * a[i] + beta * an[i])
+            edn[i] = ed[i] + h * ((1.0 - gamma) * a[i] + gamma * an[i])
+        for i in range(nc):
+            csn[i] = cs[i] + 0.5 * h * (crate[i] + crate_n[i])
+        err = 0.0
+        for i in range(n):
+            da = accn[i] - acc[i]
+            ee = h * h * c_disp * da / (atol + rtol * max(abs(e[i]), abs(en[i])))
+            ev = 0.0
+            if h_old > 0.0:
+                d4 = (da / h - dacc_old[i] / h_old) * 2.0 / (h + h_old)
+                ev = h * h * h / 12.0 * d4 / (atol + rtol * max(abs(ed[i]), abs(edn[i])))
+            err += ee * ee + ev * ev
+        err = np.sqrt(err / (2 * n))
+        if not np.isfinite(err):
+            rejected += 1
+            h *= 0.25
+            continue
+        if err > 1.0:
+            rejected += 1
+            h *= max(0.2, 0.9 * err ** (-1.0 / 3.0))
+            continue
+        # accepted: cubic Hermite output for e (slopes ė) and for ė (slopes ë); linear for cs
+        while k_out < n_out and t_out[k_out] <= t_new + 1e-12 * abs(t_new):
+            s = (t_out[k_out] - t) / h
+            h00 = (1.0 + 2.0 * s) * (1.0 - s) ** 2
+            h10 = s * (1.0 - s) ** 2
+            h01 = s * s * (3.0 - 2.0 * s)
+            h11 = s * s * (s - 1.0)
+            for i in range(n):
+                Y[k_out, i] = h00 * e[i] + h10 * h * ed[i] + h01 * en[i] + h11 * h * edn[i]
+                Y[k_out, n + i] = h00 * ed[i] + h10 * h * acc[i] + h01 * edn[i] + h11 * h * accn[i]
+            for i in range(nc):
+                Y[k_out, 2 * n + i] = (1.0 - s) * cs[i] + s * csn[i]
+            k_out += 1
+        for i in range(n):
+            dacc_old[i] = accn[i] - acc[i]
+            e[i] = en[i]
+            ed[i] = edn[i]
+            acc[i] = accn[i]
+            a[i] = an[i]
+        for i in range(nc):
+            cs[i] = csn[i]
+            crate[i] = crate_n[i]
+        h_old = h
+        t = t_new
+        steps += 1
+        fac = 0.9 * err ** (-1.0 / 3.0) if err > 0.0 else 2.0
+        fac = min(2.0, max(0.2, fac))
+        h = min(h * fac, max_step)
+    for i in range(n):
+        aux[i] = a[i]
+        aux[n + i] = dacc_old[i]
+    aux[2 * n] = h_old
+    aux[2 * n + 1] = 1.0 if steps > 0 else aux[2 * n + 1]
+    stats = np.array([float(steps), float(rejected), float(nfev), t, h, float(n_newton),
+                      float(n_jac)])
+    return Y, stats, status
