@@ -86,8 +86,10 @@ from .dynamics import (
 from .generated import axial_bending_tangent
 
 #: default spectral radius at ωh → ∞
-RHO_INF = 0.6
+RHO_INF = 0.8
 MAX_NEWTON = 8
+#: iterations allowed with a Newton matrix kept from an earlier step before it is refreshed
+MAX_NEWTON_REUSED = 4
 #: Newton stops when the update of (e, ė) is below this fraction of the error tolerance
 NEWTON_TOL = 1e-3
 #: aux layout: [0:n] pseudo-acceleration a, [n:2n] last ë difference, [2n] last step, [2n+1]
@@ -109,40 +111,46 @@ def parameters(rho_inf: float) -> tuple[float, float, float, float]:
 
 
 @njit(cache=True)
-def band_lu(ab, p):
-    """In-place LU (Doolittle, no pivoting) of a general band matrix, ab[p + i − j, j] = A[i, j].
-    Returns False on a non-positive or non-finite pivot."""
+def band_lu(ab, p, lu):
+    """LU (Doolittle, no pivoting) of a general band matrix given as ab[p + i − j, j] = A[i, j],
+    written row-wise into lu[i, p + j − i] (rows are contiguous, which is what the elimination
+    and the solves stream through). Returns False on a non-positive or non-finite pivot."""
     n = ab.shape[1]
+    w = 2 * p + 1
+    for i in range(n):
+        for c in range(w):
+            j = i + c - p
+            lu[i, c] = ab[p + i - j, j] if 0 <= j < n else 0.0
     for k in range(n):
-        piv = ab[p, k]
+        piv = lu[k, p]
         if not (piv > 0.0) or not np.isfinite(piv):
             return False
         hi = min(n, k + p + 1)
         for i in range(k + 1, hi):
-            ab[p + i - k, k] /= piv
-        for j in range(k + 1, hi):
-            ukj = ab[p + k - j, j]
-            if ukj == 0.0:
+            l = lu[i, p + k - i] / piv
+            lu[i, p + k - i] = l
+            if l == 0.0:
                 continue
-            for i in range(k + 1, hi):
-                ab[p + i - j, j] -= ab[p + i - k, k] * ukj
+            off = k - i  # lu[i, p + j − i] -= l lu[k, p + j − k]
+            for c in range(p + 1, w):
+                lu[i, c + off] -= l * lu[k, c]
     return True
 
 
 @njit(cache=True)
-def band_lu_solve(ab, p, b):
-    """Solve A x = b in place with the factor of band_lu."""
+def band_lu_solve(lu, p, b):
+    """Solve A x = b in place with the row-wise factor of band_lu."""
     n = b.shape[0]
     for i in range(n):
         s = b[i]
         for k in range(max(0, i - p), i):
-            s -= ab[p + i - k, k] * b[k]
+            s -= lu[i, p + k - i] * b[k]
         b[i] = s
     for i in range(n - 1, -1, -1):
         s = b[i]
         for j in range(i + 1, min(n, i + p + 1)):
-            s -= ab[p + i - j, j] * b[j]
-        b[i] = s / ab[p, i]
+            s -= lu[i, p + j - i] * b[j]
+        b[i] = s / lu[i, p]
 
 
 @njit(cache=True)
@@ -273,6 +281,10 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     crate = np.zeros(max(nc, 1))
     crate_n = np.zeros(max(nc, 1))
     S = np.empty((2 * p + 1, n))
+    lu = np.empty((n, 2 * p + 1))
+    jac_h = 0.0  # step the factor lu was made for (0: none)
+    refresh = True
+    karnopp = iflags[F_KARNOPP] != 0
     loc = np.empty(12)
     buf = np.empty((12, 12))
     mbw = ws[21:21 + mats.shape[1]]
@@ -323,6 +335,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             break
         if t + h > t_end:
             h = t_end - t
+        if h != jac_h or karnopp:
+            refresh = True
         t_new = t + h
         cg = h * gamma * cfac
         ck = h * h * beta * cfac
@@ -330,7 +344,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         for i in range(n):
             accn[i] = acc[i]
         converged = False
-        for it in range(MAX_NEWTON):
+        fresh = refresh
+        for it in range(MAX_NEWTON if fresh else MAX_NEWTON_REUSED):
             for i in range(n):
                 an[i] = ((1.0 - af) * accn[i] + af * acc[i] - am * a[i]) / (1.0 - am)
                 en[i] = e[i] + h * ed[i] + h * h * ((0.5 - beta) * a[i] + beta * an[i])
@@ -347,14 +362,17 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             band_matvec_add(mats[M_MASS], accn, 1.0, r)
             if iflags[F_MC_ACTIVE] != 0:
                 band_matvec_add(mats[M_WORK], accn, 1.0, r)
-            if it == 0:
+            if it == 0 and refresh:
                 newton_matrix(t_new, en, edn, sys, cg, ck, S, loc, buf, diag[3], diag[4])
                 n_jac += 1
-                if not band_lu(S, p):
+                refresh = False
+                jac_h = h
+                if not band_lu(S, p, lu):
+                    jac_h = 0.0
                     break
             for i in range(n):
                 r[i] = -r[i]
-            band_lu_solve(S, p, r)
+            band_lu_solve(lu, p, r)
             n_newton += 1
             dn = 0.0
             finite = True
@@ -373,6 +391,9 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             if dn <= NEWTON_TOL:
                 converged = True
                 break
+        if not converged and not fresh:
+            refresh = True  # retry the step with a new Newton matrix
+            continue
         if not converged:
             rejected += 1
             if h < 1e-10 * max(1.0, abs(t)):
@@ -432,7 +453,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         steps += 1
         fac = 0.9 * err ** (-1.0 / 3.0) if err > 0.0 else 2.0
         fac = min(2.0, max(0.2, fac))
-        h = min(h * fac, max_step)
+        if fac < 1.0 or fac > 1.2:  # keep the factorised step unless it pays to change it
+            h = min(h * fac, max_step)
     for i in range(n):
         aux[i] = a[i]
         aux[n + i] = dacc_old[i]

@@ -282,7 +282,7 @@ class Dynamics:
     def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
             atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
             scipy_method: str = "DOP853", progress=None, c0=None,
-            rho_inf: float = 0.6) -> Response:
+            rho_inf: float = 0.8) -> Response:
         """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
         with a top drive from the controller states c0 (default zero: motor torque 0).
 
