@@ -282,7 +282,7 @@ class Dynamics:
     def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
             atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
             scipy_method: str = "DOP853", progress=None, c0=None,
-            rho_inf: float = 0.8) -> Response:
+            rho_inf: float = 0.8, first_step: float = 0.0) -> Response:
         """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
         with a top drive from the controller states c0 (default zero: motor torque 0).
 
@@ -309,7 +309,7 @@ class Dynamics:
             message = D.STATUS_TEXT[int(status)]
         elif method == "implicit":
             Y, stats, status = self._run_implicit(y0, t, rtol, atol, max_step, max_steps,
-                                                  progress, rho_inf)
+                                                  progress, rho_inf, first_step)
             message = IMPLICIT_STATUS_TEXT[int(status)]
         elif method == "scipy":
             from scipy.integrate import solve_ivp
@@ -356,7 +356,8 @@ class Dynamics:
         return Y, {"steps": int(total[0]), "rejected": int(total[1]),
                    "rhs_evaluations": int(total[2]), "t_reached": reached}, int(status)
 
-    def _run_implicit(self, y0, t, rtol, atol, max_step, max_steps, progress, rho_inf):
+    def _run_implicit(self, y0, t, rtol, atol, max_step, max_steps, progress, rho_inf,
+                      first_step=0.0):
         from . import implicit as I
 
         if not (0.0 <= rho_inf <= 1.0):
@@ -367,7 +368,7 @@ class Dynamics:
         chunks = 50 if progress is not None else 1
         bounds = np.unique(np.linspace(0, t.size - 1, min(chunks + 1, t.size)).astype(int))
         total = np.zeros(7)
-        h, y, status, reached = 0.0, y0, 0, float(t[0])
+        h, y, status, reached = float(first_step), y0, 0, float(t[0])
         for a, b in zip(bounds[:-1], bounds[1:]):
             Yc, st, status = _compiled(I.generalized_alpha, self.sys, y, t[a:b + 1], rtol, atol,
                                        h, max_step, int(max_steps - total[0]), self.ws,

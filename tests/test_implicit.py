@@ -1,0 +1,248 @@
+"""Generalized-α integrator (dsfem.implicit) against DOPRI5 and against its own theory.
+
+- Agreement with DOPRI5 at tight tolerance on a damped case with every coupling working
+  (whirl + stick-slip start): the state to 1e-6 of its peak, family by family.
+- Stick-slip metrics of both integrators agree on the paper's case and with the Karnopp law
+  through stick phases, and with a top drive.
+- Free vibration at Ω = 0, linear model, fixed step h: the energy of one mode decays per step as
+  ρ(ωh)², ρ the spectral radius of the Chung & Hulbert (1993) amplification matrix, built here
+  from the α-shifted form of their paper (not from dsfem's Arnold-Brüls form); ρ → ρ∞ as
+  ωh → ∞, and a resolved mode keeps its energy.
+- The band LU against a dense solve.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from dsfem import implicit as I
+from dsfem.config import config_from_dict, load_config
+from dsfem.integrate import Dynamics, DynamicsOptions
+from dsfem.model import Model
+from dsfem.stickslip import simulate
+from dsfem.transient import excitation
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER_TOML = ROOT / "examples" / "khulief2007.toml"
+
+
+
+def coarse(cfg):
+    data = cfg.to_dict()
+    data["sections"][0]["elements"] = 6
+    data["sections"][1]["elements"] = 2
+    return config_from_dict(data)
+
+
+@pytest.fixture(scope="module")
+def damped_small():
+    return Model(coarse(load_config(PAPER_TOML).with_damping(rayleigh_beta=1e-3)))
+
+
+def whirl(model):
+    e0, _, _ = excitation(model, "initial-displacement", 1000.0, node=4)
+    ed0 = np.zeros(model.n_dof)
+    ed0[model.dof(4, "w")] = 0.5
+    return e0, ed0
+
+
+def test_band_lu_matches_dense_solve():
+    rng = np.random.default_rng(11)
+    n, p = 60, 7
+    A = np.zeros((n, n))
+    for i in range(n):
+        for j in range(max(0, i - p), min(n, i + p + 1)):
+            A[i, j] = rng.standard_normal()
+    A += 4.0 * p * np.eye(n)  # positive pivots, as the Newton matrix has
+    ab = np.zeros((2 * p + 1, n))
+    for i in range(n):
+        for j in range(max(0, i - p), min(n, i + p + 1)):
+            ab[p + i - j, j] = A[i, j]
+    lu = np.zeros((n, 2 * p + 1))
+    assert I.band_lu(ab, p, lu)
+    b = rng.standard_normal(n)
+    x = b.copy()
+    I.band_lu_solve(lu, p, x)
+    assert np.allclose(x, np.linalg.solve(A, b), rtol=0, atol=1e-12 * np.abs(x).max())
+    ab[p, 3] = -1.0  # a non-positive pivot is refused, not divided by
+    assert not I.band_lu(ab, p, lu)
+
+
+def test_implicit_equals_dopri5_at_tight_tolerance(damped_small):
+    """Damped, all couplings, bit law on, whirl start: every family's state within 1e-6 of its
+    peak (the reference DOPRI5 at rtol 1e-12 is far more accurate than that)."""
+    model = damped_small
+    dyn = Dynamics(model)
+    e0, ed0 = whirl(model)
+    t = np.linspace(0.0, 1.0, 101)
+    ref = dyn.run(t, e0, ed0, method="fast", rtol=1e-12, atol=1e-14)
+    got = dyn.run(t, e0, ed0, method="implicit", rtol=1e-11, atol=1e-13)
+    assert ref.ok and got.ok, got.message
+    fam = np.concatenate([model.dof_family, model.dof_family])
+    rate = np.arange(2 * model.n_dof) >= model.n_dof
+    for name in ("axial", "lateral", "torsional"):
+        for is_rate in (False, True):
+            cols = (fam == name) & (rate == is_rate)
+            peak = np.abs(ref.y[:, cols]).max()
+            assert peak > 0.0, name
+            err = np.abs(got.y[:, cols] - ref.y[:, cols]).max() / peak
+            assert err < 1e-6, (name, is_rate, err)
+
+
+def test_implicit_steps_do_not_grow_with_the_mesh():
+    """The step is set by accuracy, not by the highest element mode: doubling the elements twice
+    leaves the step count within 10 % while DOPRI5's grows (damped paper case, 3 s)."""
+    base = load_config(PAPER_TOML).with_damping(rayleigh_beta=1e-3)
+    t = np.linspace(0.0, 3.0, 301)
+    steps = {}
+    for k in (1, 4):
+        data = base.to_dict()
+        for s in data["sections"]:
+            s["elements"] *= k
+        dyn = Dynamics(Model(config_from_dict(data), lateral=False))
+        for method in ("implicit", "fast"):
+            r = dyn.run(t, method=method, rtol=1e-6, atol=1e-8)
+            assert r.ok
+            steps[method, k] = r.stats["steps"]
+    assert abs(steps["implicit", 4] / steps["implicit", 1] - 1.0) < 0.1, steps
+    assert steps["fast", 4] > 2.0 * steps["fast", 1], steps
+
+
+def _metrics_agree(a, b, rel):
+    """Relative agreement; the stick fraction to 0.003 absolute (6 output samples of 10 ms in
+    a 20 s window: one stick phase starting or ending a few samples apart)."""
+    for key in ("peak_ratio", "ssi", "stick_fraction", "period_s"):
+        x, y = a.metrics[key], b.metrics[key]
+        if key == "stick_fraction":
+            assert abs(x - y) <= 0.003, (key, x, y)
+        elif np.isnan(x) or np.isnan(y):
+            assert np.isnan(x) and np.isnan(y), (key, x, y)
+        else:
+            assert abs(x - y) <= rel * abs(y), (key, x, y)
+
+
+@pytest.mark.slow
+def test_stick_slip_metrics_agree_on_the_paper_case():
+    """Axial-torsional paper case (undamped), 60 s, metrics over the last 20 s, both at rtol 1e-7
+    (DOPRI5's default): they agree to 1.5 %. The undamped case is not mesh-converged (the bit
+    pumps the highest modes, REFERENCE §11), so the 2nd-order scheme's numerical dissipation of
+    those modes moves its metrics with the tolerance (measured, 60 s: peak ratio 2.41 / 2.36 /
+    2.34 at rtol 1e-5 / 1e-6 / 1e-7 against DOPRI5's 2.32); this test pins the tight end. (At
+    30 s the limit cycle has not settled and the period detector returns 0.07-0.09 s.)"""
+    model = Model(load_config(PAPER_TOML), lateral=False)
+    a = simulate(model, duration=60.0, method="fast", rtol=1e-7, atol=1e-9)
+    b = simulate(model, duration=60.0, method="implicit", rtol=1e-7, atol=1e-9)
+    assert a.response.ok and b.response.ok
+    _metrics_agree(b, a, 0.015)
+
+
+def test_stick_slip_metrics_agree_on_the_damped_case():
+    """Damped paper string (rayleigh_beta = 1e-3), axial-torsional, 60 s: the implicit path at
+    rtol 1e-5 and DOPRI5 at 1e-7 give the same metrics to 0.1 %."""
+    model = Model(load_config(PAPER_TOML).with_damping(rayleigh_beta=1e-3), lateral=False)
+    a = simulate(model, duration=60.0, method="fast", rtol=1e-7, atol=1e-9)
+    b = simulate(model, duration=60.0, method="implicit", rtol=1e-5, atol=1e-7)
+    assert a.response.ok and b.response.ok
+    assert a.metrics["stick_fraction"] > 0.01
+    _metrics_agree(b, a, 1e-3)
+
+
+def test_karnopp_stick_phases_without_step_collapse():
+    """Karnopp law at 30 rpm sticks about 40 % of the time: the implicit run finishes with
+    accepted steps well above round-off, and its metrics follow DOPRI5's to 1 %."""
+    data = load_config(PAPER_TOML).with_damping(rayleigh_beta=1e-3).to_dict()
+    data["top"]["rpm"] = 30.0
+    data["bit"]["friction"] = {"law": "karnopp", "mu_static": 0.08, "mu_kinetic": 0.03,
+                               "stribeck_speed": 1.0, "stick_band": 1e-3}
+    model = Model(config_from_dict(data), lateral=False)
+    a = simulate(model, duration=20.0, method="fast")
+    b = simulate(model, duration=20.0, method="implicit", rtol=1e-6, atol=1e-8)
+    assert a.response.ok and b.response.ok, b.response.message
+    assert b.metrics["stick_fraction"] > 0.3
+    st = b.response.stats
+    assert st["rejected"] < 0.5 * st["steps"], st
+    assert 20.0 / st["steps"] > 1e-4  # mean step
+    _metrics_agree(b, a, 0.01)
+
+
+def test_top_drive_agrees_with_dopri5():
+    model = Model(load_config(ROOT / "examples" / "stiff_pi.toml"), lateral=False)
+    a = simulate(model, duration=10.0, method="fast")
+    b = simulate(model, duration=10.0, method="implicit", rtol=1e-7, atol=1e-9)
+    assert a.response.ok and b.response.ok
+    peak = np.abs(a.series["bit_speed_rad_s"]).max()
+    diff = np.abs(a.series["bit_speed_rad_s"] - b.series["bit_speed_rad_s"]).max()
+    assert diff < 1e-3 * peak, diff / peak
+    assert np.abs(a.series["motor_torque_nm"] - b.series["motor_torque_nm"]).max() < 1e-3 * np.abs(
+        a.series["motor_torque_nm"]).max()
+
+
+# -------------------------------------------------------------------- numerical dissipation
+
+
+def chung_hulbert_spectral_radius(omega_h, rho_inf):
+    """Spectral radius of generalized-α on ẍ + ω²x = 0, from Chung & Hulbert's (1993) α-shifted
+    form: (1 − αm) a_{n+1} + αm a_n + ω²[(1 − αf) x_{n+1} + αf x_n] = 0 with Newmark updates."""
+    am = (2 * rho_inf - 1) / (rho_inf + 1)
+    af = rho_inf / (rho_inf + 1)
+    g = 0.5 - am + af
+    b = 0.25 * (1 - am + af) ** 2
+    w2, h = omega_h**2, 1.0  # in units of the step
+    # unknowns (x, v, a)_{n+1}; rows: equation of motion, displacement update, velocity update
+    lhs = np.array([[(1 - af) * w2, 0.0, 1 - am],
+                    [1.0, 0.0, -b * h * h],
+                    [0.0, 1.0, -g * h]])
+    rhs = np.array([[-af * w2, 0.0, -am],
+                    [1.0, h, (0.5 - b) * h * h],
+                    [0.0, 1.0, (1 - g) * h]])
+    return max(abs(np.linalg.eigvals(np.linalg.solve(lhs, rhs))))
+
+
+@pytest.fixture(scope="module")
+def linear_free():
+    """Linear model at Ω = 0, bit law off, undamped: modes from the dense M, K."""
+    model = Model(coarse(load_config(PAPER_TOML)), lateral=False)
+    dyn = Dynamics(model, DynamicsOptions(inertia_coupling=False, axial_bending=False, bit=False,
+                                          rpm=0.0))
+    w2, phi = scipy.linalg.eigh(model.stiffness, model.mass)
+    return model, dyn, np.sqrt(w2), phi
+
+
+def spectral_radius_of_sequence(q):
+    """max |root| of the order-3 linear recurrence that a scalar series obeys exactly (the
+    scheme's state per mode is (e, ė, a): three roots), fitted by least squares."""
+    A = np.column_stack([q[2:-1], q[1:-2], q[:-3]])
+    c, *_ = np.linalg.lstsq(A, q[3:], rcond=None)
+    return max(abs(np.roots([1.0, -c[0], -c[1], -c[2]])))
+
+
+@pytest.mark.parametrize("omega_h", [0.05, 0.8, 3.0, 200.0])
+def test_numerical_damping_matches_the_spectral_radius(linear_free, omega_h):
+    """One mode of the linear string, fixed step h = ωh/ω (rtol so loose that the error test
+    never shrinks the step, first step = max_step = h): the modal coordinate follows the
+    scheme's amplification exactly, so the spectral radius fitted to it equals Chung &
+    Hulbert's ρ(ωh); its energy ½(q̇² + ω²q²) after N steps is ρ^(2N) to O((ωh)²)."""
+    model, dyn, omega, phi = linear_free
+    rho_inf = 0.8
+    mode = 1
+    w = omega[mode]
+    h = omega_h / w
+    n_steps = 120
+    t = h * np.arange(n_steps + 1)
+    e0 = phi[:, mode] * 1e-3 / np.abs(phi[:, mode]).max()
+    r = dyn.run(t, e0, None, method="implicit", rtol=1e6, atol=1e6, max_step=h, first_step=h,
+                rho_inf=rho_inf)
+    assert r.ok, r.message
+    assert r.stats["steps"] == n_steps and r.stats["rejected"] == 0
+    q = r.e @ (model.mass @ phi[:, mode])
+    qd = r.ed @ (model.mass @ phi[:, mode])
+    rho = chung_hulbert_spectral_radius(omega_h, rho_inf)
+    measured = spectral_radius_of_sequence(q / np.abs(q).max())
+    assert abs(measured - rho) < 1e-6 * rho, (omega_h, measured, rho)
+    if omega_h <= 1.0:
+        energy = 0.5 * (qd**2 + w**2 * q**2)
+        assert abs(energy[-1] / energy[0] - rho ** (2 * n_steps)) < 0.25 * omega_h**2
