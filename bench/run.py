@@ -272,13 +272,15 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
     model = dsfem.load(CASE)
     out = {"duration_s": duration, "baseline_span_s": span, "baseline_method": METHOD,
            "rtol": 1e-7, "atol": 1e-9, "reduced_modes": reduced_modes}
-    simulate(model, 0.05)  # warm-up
-    simulate(model, 0.05, modes=reduced_modes)
+    # DOPRI5 (method="fast") at its 1e-7 / 1e-9 as before the implicit default, so that this
+    # section stays comparable; section 6 measures the implicit path
+    simulate(model, 0.05, method="fast")  # warm-up
+    simulate(model, 0.05, modes=reduced_modes, method="fast")
     for label, modes in (("full", None), ("reduced12", reduced_modes)):
         integ, total, res = [], [], None
         for i in range(repeats):
             t0 = time.perf_counter()
-            res = simulate(model, duration, modes=modes)
+            res = simulate(model, duration, modes=modes, method="fast")
             total.append(time.perf_counter() - t0)
             integ.append(res.response.wall_time_s)
             if not res.response.ok:
@@ -302,11 +304,11 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
     from dsfem.model import Model
 
     small = Model(model.config, lateral=False)
-    simulate(small, 0.05)
+    simulate(small, 0.05, method="fast")
     walls, res = [], None
     for i in range(repeats):
         t0 = time.perf_counter()
-        res = simulate(small, duration)
+        res = simulate(small, duration, method="fast")
         walls.append(time.perf_counter() - t0)
     s_small = summary(walls)
     out["full_no_lateral"] = {
@@ -325,7 +327,7 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
         plain.rhs(0.0, plain.initial_state())  # warm-up
         dsf, dsf_res = [], None
         for i in range(max(3, repeats)):
-            dsf_res = simulate(model, span, modes=modes)
+            dsf_res = simulate(model, span, modes=modes, method="fast")
             dsf.append(dsf_res.response.wall_time_s)
         base, sol = [], None
         for i in range(baseline_repeats):
@@ -363,6 +365,122 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
         }
         if modes is None:
             out[label]["baseline"]["met_speedup"] = ratio(base_s["best"], dsf_s["best"]) >= 10.0
+    return out
+
+
+# ------------------------------------------------------------------------------------ 6. implicit
+DAMPED_CASE = ROOT / "examples" / "khulief2007_damped.toml"
+
+
+def _refined(config, k):
+    from dsfem.converge import refined
+
+    return refined(config, k)
+
+
+def bench_implicit(duration: float, levels: int, span: float, transient_s: float) -> dict:
+    """Issue 11's targets: generalized-α (the default) against DOPRI5 in the same run.
+
+    Damped example at k = 1, 2, 4, 8 times the elements (full model), undamped paper case at
+    k = 1, the plain baseline on the damped case, the whole `dsfem simulate` process, and the
+    transient. One repeat each (the long runs dominate the bench); steps are exact, times noisy.
+    """
+    import dsfem
+    from baseline import PlainFull
+    from dsfem.integrate import Dynamics, DynamicsOptions
+    from dsfem.model import Model
+    from dsfem.stickslip import simulate
+    from dsfem.transient import excitation
+
+    out = {"duration_s": duration, "damped_case": DAMPED_CASE.name, "levels": []}
+    damped = dsfem.load(DAMPED_CASE).config
+    for i in range(levels):
+        k = 2 ** i
+        model = Model(_refined(damped, k))
+        row = {"k": k, "dof": model.n_dof}
+        for method in ("implicit", "fast"):
+            simulate(model, 0.05, method=method)  # warm-up
+            res = simulate(model, duration, method=method)
+            if not res.response.ok:
+                raise RuntimeError(f"implicit bench k={k} {method}: {res.response.message}")
+            st = res.response.stats
+            row[method] = {"integration_s": res.response.wall_time_s, "steps": st["steps"],
+                           "rejected": st["rejected"], "force_evaluations": st["rhs_evaluations"],
+                           "peak_ratio": res.metrics["peak_ratio"],
+                           "period_s": res.metrics["period_s"]}
+            log(f"implicit bench damped k={k} ({model.n_dof} DOF) {method}: "
+                f"{res.response.wall_time_s:.2f} s, {st['steps']} steps")
+        row["speedup_implicit_vs_dopri5"] = ratio(row["fast"]["integration_s"],
+                                                  row["implicit"]["integration_s"])
+        row["real_time_factor_implicit"] = duration / row["implicit"]["integration_s"]
+        out["levels"].append(row)
+    lv = out["levels"]
+    growth = [ratio(b["implicit"]["integration_s"], a["implicit"]["integration_s"])
+              for a, b in zip(lv[:-1], lv[1:])]
+    out["implicit_time_growth_per_doubling"] = growth
+    out["met_growth_le_2.3"] = bool(growth) and max(growth) <= 2.3
+    out["met_real_time_100x_k1"] = lv[0]["real_time_factor_implicit"] >= 100.0
+    if levels >= 4:
+        out["met_real_time_20x_k8"] = lv[3]["real_time_factor_implicit"] >= 20.0
+
+    # plain baseline (RK45, dense NumPy) on the damped case, short span, against the implicit
+    model = Model(damped)
+    t = np.linspace(0.0, span, int(round(span / 0.01)) + 1)
+    plain = PlainFull(model)
+    plain.rhs(0.0, plain.initial_state())
+    sol, base_wall = plain.solve(t, rtol=1e-7, atol=1e-9)
+    imp = simulate(model, span)
+    out["baseline"] = {"span_s": span, "baseline_s": base_wall, "implicit_s": imp.response.wall_time_s,
+                       "speedup": ratio(base_wall, imp.response.wall_time_s)}
+    out["baseline"]["met_10x"] = out["baseline"]["speedup"] >= 10.0
+    log(f"implicit bench baseline {span:g} s: {base_wall:.1f} s vs implicit "
+        f"{imp.response.wall_time_s:.3f} s")
+
+    # undamped paper case, k = 1, both at their default tolerances
+    paper = dsfem.load(CASE)
+    und = {}
+    for method in ("implicit", "fast"):
+        simulate(paper, 0.05, method=method)
+        r = simulate(paper, duration, method=method)
+        und[method] = {"integration_s": r.response.wall_time_s, "steps": r.response.stats["steps"],
+                       "peak_ratio": r.metrics["peak_ratio"], "ssi": r.metrics["ssi"],
+                       "period_s": r.metrics["period_s"]}
+        log(f"implicit bench undamped paper {method}: {r.response.wall_time_s:.2f} s")
+    und["ratio_implicit_over_dopri5"] = ratio(und["implicit"]["integration_s"],
+                                              und["fast"]["integration_s"])
+    und["met_no_slower"] = und["ratio_implicit_over_dopri5"] <= 1.0
+    out["undamped_paper_k1"] = und
+
+    # the whole process, numba cache warm (one untimed run first)
+    cmd = [str(ROOT / ".venv" / "bin" / "dsfem"), "simulate", str(CASE), "--duration", "60", "--json"]
+    if not Path(cmd[0]).exists():
+        cmd = [sys.executable, "-m", "dsfem.cli"] + cmd[1:]
+    subprocess.run(cmd, capture_output=True, check=True)
+    walls = []
+    for _ in range(2):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, capture_output=True, check=True)
+        walls.append(time.perf_counter() - t0)
+    out["simulate_process_s"] = summary(walls)
+    out["met_process_le_2s"] = min(walls) <= 2.0
+
+    # transient: initial velocity, full 140 DOF, as run_transient (rtol 1e-8, atol 1e-11)
+    e0, ed0, force = excitation(paper, "initial-velocity")
+    opts = DynamicsOptions(bit=False, external_force=force)
+    dyn = Dynamics(paper, opts)
+    tt = np.linspace(0.0, transient_s, int(round(transient_s / DT_TRANSIENT)) + 1)
+    tr = {}
+    for method in ("implicit", "fast"):
+        dyn.run(tt[:3], e0, ed0, method=method)
+        r = dyn.run(tt, e0, ed0, method=method, rtol=RTOL_T, atol=ATOL_T)
+        tr[method] = {"s": r.wall_time_s, "steps": r.stats["steps"], "v3": r.e[:, paper.dof(3, "v")]}
+    peak = np.abs(tr["fast"]["v3"]).max()
+    out["transient"] = {"duration_s": transient_s,
+                        "implicit_s": tr["implicit"]["s"], "implicit_steps": tr["implicit"]["steps"],
+                        "fast_s": tr["fast"]["s"], "fast_steps": tr["fast"]["steps"],
+                        "real_time_factor_implicit": transient_s / tr["implicit"]["s"],
+                        "max_rel_diff_v_node3": float(np.abs(tr["implicit"]["v3"] - tr["fast"]["v3"]).max() / peak)}
+    out["transient"]["met_100x"] = out["transient"]["real_time_factor_implicit"] >= 100.0
     return out
 
 
@@ -546,6 +664,38 @@ def table(res: dict) -> str:
                  f"{x['stats']['steps']} steps; real-time factor {x['real_time_factor']:.1f}x, "
                  f"{x['speedup_vs_full']:.2f}x the 140-DOF run; SSI {x['ssi']:.3f} (140 DOF: {x['ssi_full']:.3f})")
         L.append("")
+    if "implicit" in res:
+        im = res["implicit"]
+        L.append(f"6. implicit integrator (generalized-alpha, default tolerances rtol 1e-5) vs DOPRI5 "
+                 f"(rtol 1e-7), {im['duration_s']:g} s, {im['damped_case']}, full model")
+        L.append("    k   DOF | implicit s   steps | DOPRI5 s    steps | DOPRI5/impl | impl x real time"
+                 " | peak ratio impl / DOPRI5")
+        for row in im["levels"]:
+            a, b = row["implicit"], row["fast"]
+            L.append(f"   {row['k']:2d} {row['dof']:5d} | {a['integration_s']:9.2f} {a['steps']:7d} | "
+                     f"{b['integration_s']:8.2f} {b['steps']:8d} | {row['speedup_implicit_vs_dopri5']:10.1f}x | "
+                     f"{row['real_time_factor_implicit']:15.1f}x | {a['peak_ratio']:.4f} / {b['peak_ratio']:.4f}")
+        L.append("   implicit time growth per doubling: "
+                 + ", ".join(f"{g:.2f}x" for g in im["implicit_time_growth_per_doubling"])
+                 + f"   aim <= 2.3x: {_yes(im['met_growth_le_2.3'])}")
+        L.append(f"   k=1 >= 100x real time: {_yes(im['met_real_time_100x_k1'])}"
+                 + (f"; k=8 >= 20x real time: {_yes(im['met_real_time_20x_k8'])}" if "met_real_time_20x_k8" in im else ""))
+        b = im["baseline"]
+        L.append(f"   plain baseline (RK45, dense NumPy), damped, {b['span_s']:g} s: {b['baseline_s']:.1f} s vs "
+                 f"implicit {b['implicit_s']:.3f} s = {b['speedup']:.0f}x   aim >= 10x: {_yes(b['met_10x'])}")
+        u = im["undamped_paper_k1"]
+        L.append(f"   undamped paper case k=1: implicit {u['implicit']['integration_s']:.2f} s ({u['implicit']['steps']} steps, "
+                 f"peak {u['implicit']['peak_ratio']:.3f}) vs DOPRI5 {u['fast']['integration_s']:.2f} s "
+                 f"({u['fast']['steps']} steps, peak {u['fast']['peak_ratio']:.3f}): ratio "
+                 f"{u['ratio_implicit_over_dopri5']:.2f}   aim <= 1: {_yes(u['met_no_slower'])}")
+        L.append(f"   dsfem simulate paper --duration 60 --json, whole process: {_t(im['simulate_process_s'])}"
+                 f"   aim <= 2 s: {_yes(im['met_process_le_2s'])}")
+        tr = im["transient"]
+        L.append(f"   transient initial velocity {tr['duration_s']:g} s (rtol 1e-8): implicit {tr['implicit_s']:.2f} s "
+                 f"({tr['implicit_steps']} steps) = {tr['real_time_factor_implicit']:.0f}x real time, DOPRI5 "
+                 f"{tr['fast_s']:.2f} s ({tr['fast_steps']} steps); max |dv| node 3 / peak "
+                 f"{tr['max_rel_diff_v_node3']:.1e}   aim >= 100x: {_yes(tr['met_100x'])}")
+        L.append("")
     if "sweep" in res:
         sw = res["sweep"]
         st = sw["settings"]
@@ -575,7 +725,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=None, help="repeats per measurement (default 3)")
     ap.add_argument("--baseline-span", type=float, default=None,
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
-    ap.add_argument("--only", nargs="+", choices=("derive", "modes", "transients", "stickslip", "sweep"),
+    ap.add_argument("--only", nargs="+",
+                    choices=("derive", "modes", "transients", "stickslip", "sweep", "implicit"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -583,7 +734,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
-    only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep"))
+    only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep", "implicit"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -600,6 +751,9 @@ def main(argv=None) -> int:
     if "sweep" in only:
         res["sweep"] = bench_sweep(repeats if not args.quick else 1, 4 if args.quick else 12,
                                    10.0 if args.quick else 30.0, (2, 4) if args.quick else (4, 8, 16, 32))
+    if "implicit" in only:
+        res["implicit"] = bench_implicit(10.0 if args.quick else T_STICKSLIP, 2 if args.quick else 4,
+                                         span, 5.0 if args.quick else T_TRANSIENT)
     res["machine"]["loadavg_end"] = list(os.getloadavg())
     res["total_wall_s"] = time.perf_counter() - start
     text = table(res)

@@ -115,7 +115,9 @@ def test_linear_closed_loop_matches_the_nonlinear_dynamics_at_small_amplitude(da
     kick = np.zeros(m.n_dof)
     kick[m.bit_torsion_dof] = 1e-4
     t = np.linspace(0.0, 8.0, 161)
-    r = dyn.run(t, e0=e0, ed0=ed0 + kick, c0=c0, rtol=1e-10, atol=1e-12)
+    # DOPRI5, the high-order reference: the check is of the linearisation, at 1e-4 of a kick that
+    # is 1e-5 of the state (the 2nd-order implicit path reaches 1.1e-4 here at rtol 1e-10)
+    r = dyn.run(t, e0=e0, ed0=ed0 + kick, c0=c0, rtol=1e-10, atol=1e-12, method="fast")
     assert r.ok
     M, K, C, bit, top = torsional_subsystem(m)
     law, params = pack_law(cfg.bit.friction.law, cfg.bit.friction.as_dict())
@@ -184,8 +186,8 @@ def test_axial_torsional_model_is_exact_for_stick_slip():
     cfg = dsfem.load(EXAMPLES / "torque_feedback.toml").config
     full, small = Model(cfg), Model(cfg, lateral=False)
     assert full.n_dof == 141 and small.n_dof == 49
-    a = simulate(full, 10.0, rtol=1e-10, atol=1e-12, window_s=5.0)
-    b = simulate(small, 10.0, rtol=1e-10, atol=1e-12, window_s=5.0)
+    a = simulate(full, 10.0, rtol=1e-10, atol=1e-12, window_s=5.0, method="fast")
+    b = simulate(small, 10.0, rtol=1e-10, atol=1e-12, window_s=5.0, method="fast")
     lateral = full.dof_family == "lateral"
     assert np.all(a.response.e[:, lateral] == 0.0) and np.all(a.response.ed[:, lateral] == 0.0)
     for col in ("bit_speed_rad_s", "tob_nm", "motor_torque_nm", "bit_axial_m"):

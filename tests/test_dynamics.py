@@ -1,6 +1,9 @@
 """Coupled nonlinear dynamics: rest state, conservation, weak-nonlinearity limits, reduction,
 integrator cross-checks and failure handling (REFERENCE §3-5).
 
+The physics checks integrate with DOPRI5 (method="fast"), the high-order reference, at tight
+tolerances; the default implicit path is checked against it in tests/test_implicit.py.
+
 Most checks run on a coarse version of the paper string (drill pipe 6 elements, collar 2: 9
 nodes, 44 free DOF; node 4 is the middle of the pipe), which has the same physics as the
 24-element paper mesh at a fraction of the cost. The paper mesh is used where its node numbering
@@ -204,7 +207,7 @@ def conservation_runs(small_model):
     out = {}
     for rpm, rtol in ((0.0, 1e-8), (0.0, 1e-10), (110.0, 1e-10)):
         dyn = Dynamics(small_model, DynamicsOptions(bit=False, rpm=rpm))
-        resp = dyn.run(t, e0, ed0, rtol=rtol, atol=1e-14)
+        resp = dyn.run(t, e0, ed0, method="fast", rtol=rtol, atol=1e-14)
         assert resp.ok, resp.message
         out[rpm, rtol] = (dyn, resp, energy_series(dyn, resp))
     return out
@@ -256,9 +259,9 @@ def lateral_runs(small_model):
     e0, ed0 = whirl_state(small_model)
     nonlinear = Dynamics(small_model, DynamicsOptions(bit=False))
     linear = Dynamics(small_model, DynamicsOptions(bit=False, **LINEAR))
-    runs = {"linear": linear.run(t, e0, ed0, rtol=1e-10, atol=1e-14)}
+    runs = {"linear": linear.run(t, e0, ed0, method="fast", rtol=1e-10, atol=1e-14)}
     for s in (1.0, 0.5, 0.1):
-        runs[s] = nonlinear.run(t, s * e0, s * ed0, rtol=1e-10, atol=1e-12)
+        runs[s] = nonlinear.run(t, s * e0, s * ed0, method="fast", rtol=1e-10, atol=1e-12)
     for r in runs.values():
         assert r.ok, r.message
     return runs
@@ -315,7 +318,7 @@ def test_planar_motion_does_not_twist(small_model):
     moves the bit axially."""
     e0, ed0, _ = excitation(small_model, "initial-displacement", WHIRL_FORCE_N, node=WHIRL_NODE)
     dyn = Dynamics(small_model, DynamicsOptions(bit=False, rpm=0.0))
-    r = dyn.run(np.linspace(0.0, 2.0, 201), e0, ed0, rtol=1e-8, atol=1e-12)
+    r = dyn.run(np.linspace(0.0, 2.0, 201), e0, ed0, method="fast", rtol=1e-8, atol=1e-12)
     assert r.ok
     m = small_model
     out_of_plane = np.tile(np.isin(m.dof_names, ["w", "theta_y", "phi"]), 2)
@@ -338,7 +341,7 @@ def transient_errors(paper_model):
     obs = m.dof(3, "v")
     cases = {case: excitation(m, case, None, 10)[:2]
              for case in ("initial-displacement", "initial-velocity")}
-    full = {case: Dynamics(m, opts).run(t, e0, ed0, rtol=1e-10, atol=1e-14).e[:, obs]
+    full = {case: Dynamics(m, opts).run(t, e0, ed0, method="fast", rtol=1e-10, atol=1e-14).e[:, obs]
             for case, (e0, ed0) in cases.items()}
     cm = complex_modes(m, Dynamics(m, opts).omega)
     errors, exact_errors, deviation = {}, {}, {}
@@ -346,7 +349,7 @@ def transient_errors(paper_model):
     for k in counts:
         dyn = Dynamics(m, opts, modes=k)
         for case, (e0, ed0) in cases.items():
-            r = dyn.run(t, e0, ed0, rtol=1e-10, atol=1e-14)
+            r = dyn.run(t, e0, ed0, method="fast", rtol=1e-10, atol=1e-14)
             assert r.ok, r.message
             ref = full[case]
             rms = np.sqrt(np.mean(ref**2))
@@ -416,7 +419,7 @@ def test_reduced_model_reproduces_a_retained_mode_exactly(small_model):
         exact = np.concatenate([exact[:, n:], exact[:, :n]], axis=1)  # rows [e; ė]
         size = np.abs(exact).max()
         for dyn in (reduced, full):
-            resp = dyn.run(t, np.real(r[n:]), np.real(r[:n]), rtol=1e-10, atol=1e-14 * size)
+            resp = dyn.run(t, np.real(r[n:]), np.real(r[:n]), method="fast", rtol=1e-10, atol=1e-14 * size)
             assert resp.ok
             err = np.abs(resp.y - exact).max() / size
             assert err < 1e-8, (j, dyn.reduced, err)
@@ -463,7 +466,7 @@ def test_fast_path_matches_scipy_reference(small_model, modes):
         assert np.abs(fast.diagnostics[:, col] - ref.diagnostics[:, col]).max() < 2e-7 * size
     # the run in chunks with a progress callback gives the same answer
     seen = []
-    chunked = dyn.run(t, e0, ed0, rtol=1e-10, atol=1e-13, progress=lambda a, b: seen.append((a, b)))
+    chunked = dyn.run(t, e0, ed0, method="fast", rtol=1e-10, atol=1e-13, progress=lambda a, b: seen.append((a, b)))
     assert chunked.ok
     assert len(seen) > 2 and all(b == t[-1] for _, b in seen)
     assert seen[-1][0] == pytest.approx(t[-1])
@@ -481,7 +484,7 @@ def test_step_limit_returns_partial_response(small_model, progress):
     dyn = Dynamics(small_model, DynamicsOptions())
     t = np.linspace(0.0, 5.0, 501)
     cb = (lambda a, b: None) if progress else None
-    r = dyn.run(t, max_steps=200, progress=cb)
+    r = dyn.run(t, max_steps=200, progress=cb, method="fast")
     assert not r.ok and r.status != 0
     assert "maximum number of steps" in r.message
     reached = r.stats["t_reached"]

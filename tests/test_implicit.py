@@ -181,6 +181,30 @@ def test_top_drive_agrees_with_dopri5():
         a.series["motor_torque_nm"]).max()
 
 
+@pytest.mark.parametrize("progress", [None, "callback"])
+def test_step_limit_and_chunks(damped_small, progress):
+    """max_steps reached: a message saying so, the rows before the stop finite, the rest NaN;
+    a run in chunks (progress callback) gives the rows of the run in one call."""
+    dyn = Dynamics(damped_small)
+    t = np.linspace(0.0, 2.0, 201)
+    cb = (lambda a, b: None) if progress else None
+    r = dyn.run(t, max_steps=2000, progress=cb, rtol=1e-8, atol=1e-10)
+    assert not r.ok and "maximum number of steps" in r.message
+    assert r.stats["steps"] == 2000
+    done = t <= r.stats["t_reached"]
+    assert 2 <= done.sum() < t.size
+    assert np.all(np.isfinite(r.y[done])) and np.all(np.isnan(r.y[~done]))
+    assert np.all(np.isnan(r.diagnostics[~done]))
+    whole = dyn.run(t, rtol=1e-8, atol=1e-10)
+    seen = []
+    chunked = dyn.run(t, rtol=1e-8, atol=1e-10, progress=lambda a, b: seen.append(a))
+    assert whole.ok and chunked.ok and len(seen) == 50
+    # the scheme's history (pseudo-acceleration, step) carries over: the same steps to a few %
+    assert abs(chunked.stats["steps"] / whole.stats["steps"] - 1.0) < 0.05
+    peak = np.abs(whole.y).max(axis=0).max()
+    assert np.abs(chunked.y - whole.y).max() < 1e-6 * peak
+
+
 # -------------------------------------------------------------------- numerical dissipation
 
 

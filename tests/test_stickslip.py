@@ -102,7 +102,10 @@ def paper_model(paper_config):
 
 @pytest.fixture(scope="module")
 def full_run(paper_model):
-    r = stickslip.simulate(paper_model, duration=DURATION_S, window_s=WINDOW_S)
+    # DOPRI5: the undamped paper case is not mesh-converged (REFERENCE §11) and the implicit
+    # default's dissipation of its highest modes moves the metrics by a few % (README,
+    # "Integrators"); the paper-figure checks and the reduced-vs-full comparison use DOPRI5
+    r = stickslip.simulate(paper_model, duration=DURATION_S, window_s=WINDOW_S, method="fast")
     assert r.response.ok, r.response.message
     return r
 

@@ -242,6 +242,22 @@ def run_campbell(args: argparse.Namespace) -> int:
     return 0
 
 
+# ----------------------------------------------------------------------------- integrator
+
+#: --integrator name -> Dynamics.run method
+INTEGRATORS = {"implicit": "implicit", "dopri5": "fast", "scipy": "scipy"}
+
+
+def add_integrator_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--integrator", choices=tuple(INTEGRATORS), default="implicit",
+                        help="implicit: generalized-alpha with banded Newton (default); dopri5: "
+                             "the explicit Dormand-Prince reference; scipy: solve_ivp DOP853")
+
+
+def integrator_method(args: argparse.Namespace) -> str:
+    return INTEGRATORS[getattr(args, "integrator", "implicit")]
+
+
 # ----------------------------------------------------------------------------- transient
 
 
@@ -258,6 +274,7 @@ def _transient_arguments(parser: argparse.ArgumentParser) -> None:
                         help="force (N) for initial-displacement/constant-force, velocity (m/s) for "
                              "initial-velocity (defaults: 100 N, 0.1 m/s)")
     parser.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    add_integrator_argument(parser)
 
 
 @command("transient", "transient response to lateral excitation, full vs reduced (Figs 3-11)",
@@ -272,7 +289,8 @@ def run_transient_command(args: argparse.Namespace) -> int:
     model = load_model(args.config)
     from .transient import run_transient
 
-    result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude)
+    result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
+                           method=integrator_method(args))
     make_output_dir(out)
     paths = result.write(out)
     print(json.dumps(result.summary(), indent=2))
@@ -302,6 +320,7 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-lateral", action="store_true",
                         help="hold the lateral DOFs (full model only): exact for stick-slip, whose "
                              "lateral motion is identically zero, and about 2x faster")
+    add_integrator_argument(parser)
 
 
 def _simulate(args, config_path, out):
@@ -322,7 +341,7 @@ def _simulate(args, config_path, out):
         model = Model(model.config, lateral=False)
     result = simulate(model, duration=duration, modes=modes, window_s=window,
                       progress=terminal_progress(f"stick-slip ({args.model})"),
-                      start=getattr(args, "start", "rest"))
+                      start=getattr(args, "start", "rest"), method=integrator_method(args))
     if out is not None:
         make_output_dir(out)
         result.write(out)
@@ -639,6 +658,57 @@ def run_all(args: argparse.Namespace) -> int:
     summary["wall_time_s"] = time.perf_counter() - start
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     print(f"\nwrote {out}/ (figures, time series, summary.json) in {summary['wall_time_s']:.0f} s")
+    return 0
+
+
+# ----------------------------------------------------------------------------- converge
+
+
+def _converge_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_argument(parser)
+    parser.add_argument("--levels", type=int, default=4, metavar="N",
+                        help="mesh levels: 1x, 2x, 4x, ... the elements of every section (default 4)")
+    parser.add_argument("--duration", default="60", metavar="S", help="stick-slip time, s (default 60)")
+    parser.add_argument("--window", default="20", metavar="S",
+                        help="metrics over the last S seconds (default 20)")
+    parser.add_argument("--tighten", default="10", metavar="F",
+                        help="integrator tolerance divided by F at each level (default 10)")
+    parser.add_argument("--json", action="store_true",
+                        help='print {"levels": [...], "verdict": ..., "reason": ...}')
+    parser.add_argument("--out", default=None, metavar="DIR", help="write convergence.json here")
+    parser.add_argument("--no-lateral", action="store_true",
+                        help="hold the lateral DOFs (exact for stick-slip, about 2x faster)")
+    add_integrator_argument(parser)
+
+
+@command("converge", "stick-slip metrics at 1x, 2x, 4x, 8x the elements: converged or not, and why",
+         _converge_arguments)
+def run_converge(args: argparse.Namespace) -> int:
+    levels = check_count(args.levels, "--levels")
+    duration = parse_number(args.duration, "--duration")
+    window = parse_number(args.window, "--window")
+    tighten = parse_number(args.tighten, "--tighten")
+    if duration <= 0 or window <= 0:
+        raise CLIError("--duration and --window: must be > 0 s")
+    if tighten < 1:
+        raise CLIError(f"--tighten {args.tighten}: must be >= 1")
+    out = None if args.out is None else check_output_dir(args.out)
+    model = load_model(args.config)
+    from .converge import converge
+
+    def progress(row):
+        print(f"dsfem converge: level {row['level']}: {row['dof']} DOF, rtol {row['rtol']:.0e}, "
+              f"{row['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
+
+    result = converge(model.config, levels=levels, duration=duration, window=window,
+                      method=integrator_method(args), tighten=tighten,
+                      lateral=not args.no_lateral, progress=progress)
+    data = result.to_dict()
+    if out is not None:
+        make_output_dir(out)
+        (out / "convergence.json").write_text(json.dumps(data, indent=2) + "\n")
+        (out / "convergence.txt").write_text(result.table() + "\n")
+    print(json.dumps(data, indent=2) if args.json else result.table())
     return 0
 
 

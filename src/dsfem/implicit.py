@@ -71,6 +71,7 @@ from .dynamics import (
     M_MASS,
     M_STIFF,
     M_WORK,
+    N_CONTROL,
     N_DIAG,
     P_FB,
     P_GJL,
@@ -93,12 +94,13 @@ MAX_NEWTON_REUSED = 4
 #: Newton stops when the update of (e, ė) is below this fraction of the error tolerance
 NEWTON_TOL = 1e-3
 #: aux layout: [0:n] pseudo-acceleration a, [n:2n] last ë difference, [2n] last step, [2n+1]
-#: 1 when aux holds a valid history (0: start from a = ë0)
+#: 1 when aux holds a valid history (0: start from a = ë0), then the controller states' last
+#: rate difference (N_CONTROL)
 STATUS_NEWTON = 4
 
 
 def aux_size(n: int) -> int:
-    return 2 * n + 2
+    return 2 * n + 2 + N_CONTROL
 
 
 def parameters(rho_inf: float) -> tuple[float, float, float, float]:
@@ -280,6 +282,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     r = np.empty(n)
     crate = np.zeros(max(nc, 1))
     crate_n = np.zeros(max(nc, 1))
+    drate_old = np.zeros(max(nc, 1))
     S = np.empty((2 * p + 1, n))
     lu = np.empty((n, 2 * p + 1))
     jac_h = 0.0  # step the factor lu was made for (0: none)
@@ -302,6 +305,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         for i in range(n):
             a[i] = aux[i]
             dacc_old[i] = aux[n + i]
+        for i in range(nc):
+            drate_old[i] = aux[2 * n + 2 + i]
         h_old = aux[2 * n]
     else:
         for i in range(n):
@@ -417,7 +422,13 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 d4 = (da / h - dacc_old[i] / h_old) * 2.0 / (h + h_old)
                 ev = h * h * h / 12.0 * d4 / (atol + rtol * max(abs(ed[i]), abs(edn[i])))
             err += ee * ee + ev * ev
-        err = np.sqrt(err / (2 * n))
+        for i in range(nc):  # controller states: trapezoidal rule, error h³/12 times rate''
+            dr = crate_n[i] - crate[i]
+            if h_old > 0.0:
+                d2 = (dr / h - drate_old[i] / h_old) * 2.0 / (h + h_old)
+                ec = h * h * h / 12.0 * d2 / (atol + rtol * max(abs(cs[i]), abs(csn[i])))
+                err += ec * ec
+        err = np.sqrt(err / (2 * n + nc))
         if not np.isfinite(err):
             rejected += 1
             h *= 0.25
@@ -446,6 +457,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             acc[i] = accn[i]
             a[i] = an[i]
         for i in range(nc):
+            drate_old[i] = crate_n[i] - crate[i]
             cs[i] = csn[i]
             crate[i] = crate_n[i]
         h_old = h
@@ -458,6 +470,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     for i in range(n):
         aux[i] = a[i]
         aux[n + i] = dacc_old[i]
+    for i in range(nc):
+        aux[2 * n + 2 + i] = drate_old[i]
     aux[2 * n] = h_old
     aux[2 * n + 1] = 1.0 if steps > 0 else aux[2 * n + 1]
     stats = np.array([float(steps), float(rejected), float(nfev), t, h, float(n_newton),

@@ -2,8 +2,10 @@
 
     sim = Dynamics(model, DynamicsOptions(...), modes=None)   # full order
     sim = Dynamics(model, opts, modes=8)                        # 8 complex modes retained
-    resp = sim.run(y0=None, t=np.linspace(0, 20, 2001), method="fast")   # or "scipy"
+    resp = sim.run(y0=None, t=np.linspace(0, 20, 2001))   # method="implicit" | "fast" | "scipy"
 
+`method="implicit"` (the default) is generalized-α with Newton on the banded effective matrix,
+all in numba (dsfem.implicit): its step is set by accuracy, not by the highest element mode.
 `method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.dopri5); `method="scipy"`
 is the reference: scipy.integrate.solve_ivp (DOP853 by default) on the same compiled
 right-hand side.
@@ -279,7 +281,7 @@ class Dynamics:
             c[1] = tob0  # the low-passed string torque has settled
         return e, np.zeros(self.n), c
 
-    def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
+    def run(self, t, e0=None, ed0=None, method: str = "implicit", rtol: float = 1e-8,
             atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
             scipy_method: str = "DOP853", progress=None, c0=None,
             rho_inf: float = 0.8, first_step: float = 0.0) -> Response:
@@ -288,6 +290,10 @@ class Dynamics:
 
         progress: None, or a callable(t_reached, t_end) called between chunks of the compiled
         run (the run is split into about 50 chunks then; the step size carries over).
+        method: "implicit" (generalized-α with banded Newton, dsfem.implicit; the reduced model
+        is integrated by DOPRI5 then), "fast" (DOPRI5 in numba) or "scipy" (solve_ivp).
+        rho_inf: generalized-α's spectral radius at ωh → ∞; first_step: its first step (0: an
+        estimate).
         """
         t = np.asarray(t, dtype=float)
         if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0) or not np.all(np.isfinite(t)):

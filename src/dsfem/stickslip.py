@@ -132,11 +132,20 @@ def terminal_progress(label: str = "simulating"):
     return report
 
 
+#: (rtol, atol) per integrator when simulate() is not given them
+DEFAULT_TOLERANCES = {"implicit": (1e-5, 1e-7), "fast": (1e-7, 1e-9), "scipy": (1e-7, 1e-9)}
+
+
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = 0.01,
-             window_s: float = 20.0, rtol: float = 1e-7, atol: float = 1e-9,
-             options: DynamicsOptions | None = None, progress=None, method: str = "fast",
+             window_s: float = 20.0, rtol: float | None = None, atol: float | None = None,
+             options: DynamicsOptions | None = None, progress=None, method: str = "implicit",
              stick_threshold: float | None = None, start: str = "rest") -> StickSlipResult:
     """Run the bit-rock interaction.
+
+    method: "implicit" (generalized-α, dsfem.implicit; default), "fast" (DOPRI5) or "scipy".
+    rtol, atol: None takes each method's default (DEFAULT_TOLERANCES): the 2nd-order implicit
+    scheme at 1e-5 / 1e-7 reproduces DOPRI5's metrics at 1e-7 / 1e-9 to 1e-4 on the damped
+    example (README, "Integrators").
 
     start = "rest": the paper's start, the static state turning rigidly at the table speed,
     untwisted (the bit torque then winds the string up; a top drive's motor starts at zero
@@ -151,6 +160,10 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         raise ValueError(f"dt_out = {dt_out}: must be > 0 and at most the duration")
     if model.bit_torsion_dof < 0:
         raise ValueError("the bit's torsional DOF is fixed: stick-slip needs it free")
+    if method not in DEFAULT_TOLERANCES:
+        raise ValueError(f"method = {method!r}: must be one of {', '.join(DEFAULT_TOLERANCES)}")
+    rtol = DEFAULT_TOLERANCES[method][0] if rtol is None else rtol
+    atol = DEFAULT_TOLERANCES[method][1] if atol is None else atol
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
                    families=("torsional", "axial") if modes is not None else None)
     n_out = int(round(duration / dt_out)) + 1

@@ -87,7 +87,7 @@ def excitation(model, case: str, amplitude: float | None = None, node: int = 10)
 
 def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out: float = 0.005,
                   amplitude: float | None = None, excite_node: int = 10, observe_node: int = 3,
-                  rtol: float = 1e-8, atol: float = 1e-11, method: str = "fast",
+                  rtol: float = 1e-8, atol: float = 1e-11, method: str = "implicit",
                   options: DynamicsOptions | None = None) -> TransientResult:
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration = {duration}: must be a finite number of seconds > 0")

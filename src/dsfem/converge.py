@@ -1,0 +1,180 @@
+"""Mesh convergence of the stick-slip answer (REFERENCE §11): `dsfem converge CONFIG`.
+
+The case runs at 1x, 2x, 4x, 8x ... the elements of every section (`levels` of them), with the
+integrator's tolerance tightened tenfold per level as well, so that numerical dissipation of the
+integrator cannot hide a mode the model leaves undamped. Each level gives the stick-slip metrics
+of dsfem.metrics over the last `window` seconds and the dominant frequency of the bit speed.
+
+Verdict: "converged" when every metric moved by less than 1 % between the last two levels (the
+stick fraction, itself a fraction of the window, by less than 0.01 of it), else "not
+converged", with the reasons visible in the rows: a frequency of the bit speed that rises with
+refinement (a mode the mesh resolves only as it is refined, left undamped by the model), or the
+metrics that moved, or an integration that stopped. Two frequencies are watched: the largest
+spectral peak (on the paper case it stays the 0.26 Hz limit cycle even at 8x, where a 13 Hz
+mode rides on it) and 1/period of the time-domain detector (0.26 -> 0.26 -> 0.47 -> 12.9 Hz
+there, measured).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import config_from_dict
+from .model import Model
+from .stickslip import DEFAULT_TOLERANCES, simulate
+
+#: metric keys of a level row that the verdict compares, relative change unless noted
+METRICS = ("peak_ratio", "ssi", "stick_fraction", "period_s", "tob_mean_nm",
+           "dominant_frequency_hz")
+THRESHOLD = 0.01
+
+
+def refined(config, factor: int):
+    """The config with every section's element count multiplied by factor."""
+    data = config.to_dict()
+    for s in data["sections"]:
+        s["elements"] = int(s["elements"]) * int(factor)
+    return config_from_dict(data, source=config.source)
+
+
+def dominant_frequency(t: np.ndarray, x: np.ndarray) -> float:
+    """Frequency (Hz) of the largest spectral peak of x (mean removed, Hann window), refined by
+    a parabola through the log magnitudes of the peak bin and its neighbours. NaN if x is flat."""
+    x = np.asarray(x, float) - np.mean(x)
+    if x.size < 8 or not np.any(x != 0.0):
+        return float("nan")
+    dt = float(t[1] - t[0])
+    spec = np.abs(np.fft.rfft(x * np.hanning(x.size)))
+    k = int(np.argmax(spec[1:])) + 1
+    shift = 0.0
+    if 1 <= k < spec.size - 1 and spec[k - 1] > 0 and spec[k + 1] > 0:
+        a, b, c = np.log(spec[k - 1]), np.log(spec[k]), np.log(spec[k + 1])
+        den = a - 2 * b + c
+        shift = 0.5 * (a - c) / den if den != 0 else 0.0
+    return float((k + shift) / (x.size * dt))
+
+
+def change(key: str, old: float, new: float) -> float:
+    """Change of a metric between two levels as the verdict measures it."""
+    if np.isnan(old) and np.isnan(new):
+        return 0.0
+    if np.isnan(old) or np.isnan(new):
+        return float("inf")
+    if key == "stick_fraction":
+        return abs(new - old)
+    scale = max(abs(old), abs(new))
+    return abs(new - old) / scale if scale > 0 else 0.0
+
+
+@dataclass
+class ConvergenceResult:
+    levels: list[dict]
+    verdict: str
+    reason: str
+    changes: dict
+
+    def to_dict(self) -> dict:
+        """JSON-ready: NaN and infinite numbers become None."""
+        def clean(v):
+            if isinstance(v, dict):
+                return {k: clean(x) for k, x in v.items()}
+            if isinstance(v, list):
+                return [clean(x) for x in v]
+            if isinstance(v, float) and not np.isfinite(v):
+                return None
+            return v
+
+        return clean({"levels": self.levels, "verdict": self.verdict, "reason": self.reason,
+                      "changes_last_two_levels": self.changes})
+
+    def table(self) -> str:
+        head = (f"{'level':>5} {'x':>3} {'elem':>5} {'DOF':>5} {'rtol':>7} {'peak':>7} {'SSI':>7} "
+                f"{'stick':>6} {'period s':>9} {'TOB mean':>9} {'f_dom Hz':>9} {'wall s':>7}")
+        lines = [head]
+        for r in self.levels:
+            lines.append(
+                f"{r['level']:>5} {r['factor']:>3} {r['elements']:>5} {r['dof']:>5} {r['rtol']:>7.0e} "
+                f"{r['peak_ratio']:>7.4f} {r['ssi']:>7.4f} {r['stick_fraction']:>6.3f} "
+                f"{r['period_s']:>9.4f} {r['tob_mean_nm']:>9.1f} {r['dominant_frequency_hz']:>9.4f} "
+                f"{r['wall_time_s']:>7.2f}" + ("" if r["status"] == "ok" else f"  {r['status']}"))
+        if self.changes:
+            lines.append("change between the last two levels: " + ", ".join(
+                f"{k} {v * 100:.3g} %" if k != "stick_fraction" else f"{k} {v:.3g}"
+                for k, v in self.changes.items()))
+        lines.append(f"verdict: {self.verdict}" + (f" ({self.reason})" if self.reason else ""))
+        return "\n".join(lines)
+
+
+def _verdict(rows: list[dict]) -> tuple[str, str, dict]:
+    failed = [r for r in rows if r["status"] != "ok"]
+    if len(rows) < 2:
+        return "not converged", "one level cannot show convergence: use --levels 2 or more", {}
+    a, b = rows[-2], rows[-1]
+    changes = {k: change(k, a[k], b[k]) for k in METRICS}
+    moved = [k for k in METRICS if changes[k] >= THRESHOLD]
+    reasons = []
+    if failed:
+        reasons.append("the integration stopped at level " + ", ".join(
+            f"{r['level']} ({r['status']})" for r in failed))
+    # two views of the frequency: the largest spectral peak (the limit cycle, even when a
+    # high-frequency mode rides on it) and 1/period of the time-domain period detector (which
+    # follows the oscillation that sets the bit speed's crossings)
+    for label, freq in (("dominant frequency of the bit speed",
+                         [r["dominant_frequency_hz"] for r in rows]),
+                        ("oscillation frequency of the bit speed (1/period)",
+                         [1.0 / r["period_s"] if r["period_s"] > 0 else float("nan")
+                          for r in rows])):
+        if all(np.isfinite(freq[-2:])) and freq[-1] > freq[-2] * (1 + THRESHOLD):
+            reasons.append(f"the {label} rises with refinement ("
+                           + " -> ".join(f"{f:.3g}" for f in freq)
+                           + " Hz): an unresolved high-frequency mode that the model leaves "
+                             "undamped")
+    if moved:
+        reasons.append("moved by 1 % or more between the last two levels: " + ", ".join(moved))
+    if not reasons:
+        return "converged", "", changes
+    return "not converged", "; ".join(reasons), changes
+
+
+def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20.0,
+             method: str = "implicit", rtol: float | None = None, atol: float | None = None,
+             tighten: float = 10.0, lateral: bool = True, progress=None) -> ConvergenceResult:
+    """Run the stick-slip case at 2**i times the elements, i = 0 .. levels-1, the tolerance
+    divided by tighten**i (from rtol, atol, default the method's), and judge convergence."""
+    if levels < 1:
+        raise ValueError(f"levels = {levels}: must be >= 1")
+    if not (np.isfinite(duration) and duration > 0 and np.isfinite(window) and window > 0):
+        raise ValueError("duration and window: must be > 0 s")
+    if not tighten >= 1.0:
+        raise ValueError(f"tighten = {tighten}: must be >= 1")
+    r0 = DEFAULT_TOLERANCES[method][0] if rtol is None else rtol
+    a0 = DEFAULT_TOLERANCES[method][1] if atol is None else atol
+    rows = []
+    for i in range(levels):
+        factor = 2 ** i
+        cfg = refined(config, factor)
+        model = Model(cfg, lateral=lateral)
+        rt, at = r0 / tighten ** i, a0 / tighten ** i
+        start = time.perf_counter()
+        res = simulate(model, duration=duration, window_s=window, method=method, rtol=rt, atol=at)
+        wall = time.perf_counter() - start
+        m = res.metrics
+        s = res.series
+        keep = (s["t_s"] >= s["t_s"][-1] - m["window_s"] - 1e-9) & np.isfinite(s["bit_speed_rad_s"])
+        row = {"level": i + 1, "factor": factor, "elements": sum(x.elements for x in cfg.sections),
+               "dof": model.n_dof, "rtol": rt, "atol": at,
+               "peak_ratio": float(m["peak_ratio"]), "ssi": float(m["ssi"]),
+               "stick_fraction": float(m["stick_fraction"]), "period_s": float(m["period_s"]),
+               "tob_mean_nm": float(m["tob_mean_nm"]),
+               "dominant_frequency_hz": dominant_frequency(s["t_s"][keep],
+                                                           s["bit_speed_rad_s"][keep]),
+               "wall_time_s": wall, "steps": res.response.stats.get("steps"),
+               "status": "ok" if res.response.ok else res.response.message}
+        rows.append(row)
+        if progress is not None:
+            progress(row)
+    verdict, reason, changes = _verdict(rows)
+    return ConvergenceResult(levels=rows, verdict=verdict, reason=reason, changes=changes)
