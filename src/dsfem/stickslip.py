@@ -162,8 +162,10 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         raise ValueError("the bit's torsional DOF is fixed: stick-slip needs it free")
     if method not in DEFAULT_TOLERANCES:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(DEFAULT_TOLERANCES)}")
-    rtol = DEFAULT_TOLERANCES[method][0] if rtol is None else rtol
-    atol = DEFAULT_TOLERANCES[method][1] if atol is None else atol
+    # a reduced model is integrated by DOPRI5 even with method "implicit": its tolerances then
+    tol = DEFAULT_TOLERANCES["fast" if method == "implicit" and modes is not None else method]
+    rtol = tol[0] if rtol is None else rtol
+    atol = tol[1] if atol is None else atol
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
                    families=("torsional", "axial") if modes is not None else None)
     n_out = int(round(duration / dt_out)) + 1
