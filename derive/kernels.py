@@ -63,6 +63,10 @@ def kernel_specs() -> list[KernelSpec]:
         KernelSpec("coupling_force", nl,
                    "Velocity-dependent force of the torsional-transverse inertia coupling (right-hand side).",
                    sd["coupling_force"], ("props", "e", "ed")),
+        KernelSpec("coupling_force_tangent_rate", nl,
+                   "Newton tangent ∂f_c/∂ė of the inertia-coupling force (dsfem.implicit); "
+                   "∂f_c/∂e ≡ 0.",
+                   sd["coupling_force_tangent_rate"], ("props", "e", "ed")),
         KernelSpec("axial_bending_energy", nl,
                    "Nonlinear axial-bending strain energy ∫½EAũ′(v′²+w′²)+⅛EA(v′²+w′²)² dx.",
                    sp.Matrix([[sd["axial_bending_energy"]]]), ("props", "e")),

@@ -283,6 +283,11 @@ def state_dependent_terms():
     mass_coupling = sp.hessian(L3, ed)  # = −2 Me(e)
     jac = sp.Matrix(12, 12, lambda i, j: sp.diff(L3, ed[i], e[j]))
     coupling_force = -(jac * ed - sp.Matrix([sp.diff(L3, q) for q in e])).applyfunc(sp.expand)
+    # Newton tangents of the coupling force (dsfem.implicit). ∂f_c/∂e vanishes identically: L3
+    # is linear in θy, so ∂L3/∂e and (∂²L3/∂ė∂e) ė depend on ė alone; only ∂f_c/∂ė is a kernel
+    if coupling_force.jacobian(e).applyfunc(sp.expand) != sp.zeros(12, 12):
+        raise AssertionError("coupling force depends on e: a state tangent kernel is needed")
+    coupling_force_tangent_rate = coupling_force.jacobian(ed).applyfunc(sp.expand)
 
     Nf = shape_functions()
     d = Nf["d"]
@@ -295,6 +300,7 @@ def state_dependent_terms():
         "L3": L3,
         "mass_coupling": mass_coupling,
         "coupling_force": coupling_force,
+        "coupling_force_tangent_rate": coupling_force_tangent_rate,
         "axial_bending_energy": U_nl,
         "axial_bending_force": axial_bending_force,
         "axial_bending_tangent": axial_bending_tangent,

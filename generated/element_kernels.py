@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 8478f6079a696033040e9a91c7a7e52c5ff29adf89336d153d8e8763cb667aa9
+# inputs sha256: 4e402c52a14d8ea5e0c46e1a17a181f13ebd5995e5ee515ee486901099f98ac6
 # sympy 1.14.0; 120 operations in 9 kernels
 """Constant element matrices and load vectors of the rotating 3D drill-string element.
 

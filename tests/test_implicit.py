@@ -270,3 +270,97 @@ def test_numerical_damping_matches_the_spectral_radius(linear_free, omega_h):
     if omega_h <= 1.0:
         energy = 0.5 * (qd**2 + w**2 * q**2)
         assert abs(energy[-1] / energy[0] - rho ** (2 * n_steps)) < 0.25 * omega_h**2
+
+
+# ------------------------------------------------------------------------- Newton tangents
+
+
+def test_generated_coupling_tangent_matches_finite_differences_of_the_force():
+    """coupling_force_tangent_rate (derive/ -> generated/) against central differences of the
+    generated coupling_force kernel in ė, and the force's independence of e (∂f_c/∂e ≡ 0, as
+    the derivation asserts); the SymPy comparison is in test_generated.py."""
+    from dsfem import generated as gen
+
+    rng = np.random.default_rng(7)
+    props = Model(load_config(PAPER_TOML)).mesh.props
+    for el in (0, props.shape[0] - 1):
+        pr = props[el]
+        e = 1e-2 * rng.standard_normal(12)
+        ed = 1e-1 * rng.standard_normal(12)
+        jac = np.empty((12, 12))
+        gen.coupling_force_tangent_rate(pr, e, ed, jac)
+        fp, fm, f0, f1 = np.empty(12), np.empty(12), np.empty(12), np.empty(12)
+        fd = np.empty((12, 12))
+        for j in range(12):
+            step = 1e-3 * max(1e-2, abs(ed[j]))
+            xp, xm = ed.copy(), ed.copy()
+            xp[j] += step
+            xm[j] -= step
+            gen.coupling_force(pr, e, xp, fp)
+            gen.coupling_force(pr, e, xm, fm)
+            fd[:, j] = (fp - fm) / (2 * step)
+        scale = np.abs(fd).max()
+        assert scale > 0
+        # quadratic in ė: central differences are exact up to round-off
+        assert np.abs(jac - fd).max() < 1e-7 * scale, el
+        gen.coupling_force(pr, e, ed, f0)
+        gen.coupling_force(pr, 3.0 * e + 0.1, ed, f1)
+        assert np.array_equal(f0, f1)
+
+
+def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
+    """S = ∂r/∂ë_{n+1} of r = (M0 + Mc(e)) ë − f(t, e, ė) with e = e* + ck ë, ė = ė* + cg ë, at a
+    whirl state with the paper bit law on (all couplings, gyroscopic, damping, bit slopes):
+    the band matrix of dsfem.implicit against central differences of the compiled forces."""
+    from dsfem import dynamics as D
+
+    model = damped_small
+    dyn = Dynamics(model)
+    n = model.n_dof
+    p = model.half_bandwidth
+    e0, ed0 = whirl(model)
+    e0 = e0 + 1e-3 * np.random.default_rng(3).standard_normal(n)  # some twist and stretch too
+    x0 = 0.3 * np.random.default_rng(4).standard_normal(n)
+    cg, ck, t = 2e-3, 3e-6, 0.37
+    f = np.empty(n)
+    diag = np.zeros(D.N_DIAG)
+    cs = np.zeros(0)
+
+    def residual(x):
+        e, ed = e0 + ck * x, ed0 + cg * x
+        D.physical_forces(t, e, ed, cs, dyn.sys, f, dyn.ws, diag)
+        r = -f.copy()
+        r += model.mass @ x
+        mc = dyn.sys[2][D.M_WORK]
+        if dyn.sys[5][D.F_MC_ACTIVE]:
+            from dsfem.assembly import band_to_dense
+            r += band_to_dense(mc) @ x
+        return r
+
+    residual(x0)  # fills Mc(e) for the Newton matrix
+    S = np.empty((2 * p + 1, n))
+    e, ed = e0 + ck * x0, ed0 + cg * x0
+    held = I.newton_matrix(t, e, ed, x0, dyn.sys, cg, ck, S, np.empty(12), np.empty((12, 12)),
+                           diag[3], diag[4], np.empty(12), np.empty(12), np.empty(12),
+                           np.empty((12, 12)))
+    assert held == 0
+    from dsfem.assembly import band_to_dense
+    dense = band_to_dense(S)
+    fd = np.empty((n, n))
+    for j in range(n):
+        step = 1e-4 * max(1.0, abs(x0[j]))
+        xp, xm = x0.copy(), x0.copy()
+        xp[j] += step
+        xm[j] -= step
+        fd[:, j] = (residual(xp) - residual(xm)) / (2 * step)
+    # compare the state-dependent part (everything but M0 + ck K + cg (ΩG + C)): Mc, the
+    # coupling tangents, the axial-bending tangent, the bit slopes
+    linear = model.mass + ck * model.stiffness + cg * (
+        dyn.omega * band_to_dense(model.band("gyroscopic")) + band_to_dense(model.damping_band))
+    part_fd, part = fd - linear, dense - linear
+    scale = np.abs(part_fd).max()
+    assert scale > 1e-6 * np.abs(fd).max()
+    err = np.abs(part - part_fd).max() / scale
+    # measured 5.4e-7 (central-difference truncation of the cubic terms); 1.3e-5 with the
+    # inertia-coupling tangents left out of S
+    assert err < 2e-6, err

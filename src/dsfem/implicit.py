@@ -21,9 +21,11 @@ dynamics.physical_forces (the same forces as DOPRI5). Newton matrix (band, not s
     K_t = K + ∂²U_nl/∂e² (generated axial-bending tangent) + ∂WOB/∂φ_b, ∂TOB/∂φ_b at the bit
           + the torque-feedback term of the top drive
 
-Modified Newton, stated: S omits the derivatives of the inertia-coupling terms (Mc(e) ë and the
-coupling force, O(θy) and O(θ̇) relative to M0), the dense modal damping part (C_dense), and the
-controller states' dependence (they follow the trapezoidal rule inside the iteration). The
+The inertia-coupling terms enter exactly: the generated tangent −∂f_c/∂ė (derive/ →
+coupling_force_tangent_rate; ∂f_c/∂e ≡ 0, checked in the derivation) and ∂(Mc(e) ë)/∂e as the
+columns Mc(unit θy) ë (Mc is linear in θy). Modified Newton, stated: S omits the dense modal damping part (C_dense), the
+controller states' dependence (they follow the trapezoidal rule inside the iteration), and the
+speed-dependence of the Karnopp hold torque outside the held branch. The
 iteration is checked: it must contract to the Newton tolerance within MAX_NEWTON iterations or
 the step is rejected and halved. The factorisation is a band LU without pivoting (S is M0 plus
 positive semidefinite symmetric terms plus a skew gyroscopic part and the small bit terms, so its
@@ -61,6 +63,7 @@ from .dynamics import (
     F_BIT_PHI,
     F_BIT_U,
     F_DAMPED,
+    F_INERTIA,
     F_KARNOPP,
     F_LAW,
     F_MC_ACTIVE,
@@ -84,7 +87,11 @@ from .dynamics import (
     _mass_solve,
     physical_forces,
 )
-from .generated import axial_bending_tangent
+from .generated import (
+    axial_bending_tangent,
+    coupling_force_tangent_rate,
+    mass_coupling,
+)
 
 #: default spectral radius at ωh → ∞
 RHO_INF = 0.8
@@ -169,8 +176,10 @@ def _add_entry(ab, p, i, j, value):
 
 
 @njit(cache=True)
-def newton_matrix(t, e, ed, sys, cg, ck, S, loc, buf, hold, motor):
-    """S = M0 + Mc + cg·C_t + ck·K_t (band) at the state (e, ė); Mc must be current in
+def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, loc_a, unit,
+                  buf2):
+    """S = M0 + Mc + cg·C_t + ck·K_t (band) at the state (e, ė) and acceleration acc (the
+    iterate ë, for ∂(Mc(e) ë)/∂e); Mc must be current in
     mats[M_WORK] (physical_forces fills it), hold and motor are the hold and motor torques of
     that call (diag[3], diag[4]). Returns 1 if the bit is stuck and held by Karnopp friction
     (its row is then replaced, see the module docstring), else 0."""
@@ -187,6 +196,40 @@ def newton_matrix(t, e, ed, sys, cg, ck, S, loc, buf, hold, motor):
         _add_band(S, mats[M_GYRO], cg * omega)
     if iflags[F_DAMPED] != 0:
         _add_band(S, mats[M_DAMP], cg)
+    if iflags[F_INERTIA] != 0:
+        # inertia coupling: r = (M0 + Mc(e)) ë − f_c(ė) − ...; ∂(Mc(e) ë)/∂e from Mc linear in θy
+        # (columns θy1, θy2: Mc(unit) ë) and the generated −∂f_c/∂ė
+        for el in range(props.shape[0]):
+            dofs = dofmap[el]
+            gather(e, dofs, loc)
+            gather(ed, dofs, loc_ed)
+            bending = False
+            for a in (1, 2, 3, 4, 7, 8, 9, 10):
+                if loc[a] != 0.0 or loc_ed[a] != 0.0:
+                    bending = True
+                    break
+            if not bending:
+                continue
+            gather(acc, dofs, loc_a)
+            for a in range(12):  # ∂f_c/∂e ≡ 0 (derive/symbolic.py): only the mass term here
+                for b in range(12):
+                    buf[a, b] = 0.0
+            for k in (3, 9):  # θy at both nodes (the only entries Mc depends on)
+                for a in range(12):
+                    unit[a] = 0.0
+                unit[k] = 1.0
+                mass_coupling(props[el], unit, buf2)
+                for a in range(12):
+                    s = 0.0
+                    for b in range(12):
+                        s += buf2[a, b] * loc_a[b]
+                    buf[a, k] += ck * s
+            _scatter_matrix(buf, dofs, p, S)
+            coupling_force_tangent_rate(props[el], loc, loc_ed, buf)
+            for a in range(12):
+                for b in range(12):
+                    buf[a, b] *= -cg
+            _scatter_matrix(buf, dofs, p, S)
     if iflags[F_AXIAL_BENDING] != 0:
         for el in range(props.shape[0]):
             gather(e, dofmap[el], loc)
@@ -289,7 +332,11 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
     loc = np.empty(12)
+    loc_ed = np.empty(12)
+    loc_a = np.empty(12)
+    unit = np.empty(12)
     buf = np.empty((12, 12))
+    buf2 = np.empty((12, 12))
     mbw = ws[21:21 + mats.shape[1]]
     cw = ws[21 + mats.shape[1]:21 + mats.shape[1] + chol.shape[0]]
     t = t_out[0]
@@ -368,7 +415,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             if iflags[F_MC_ACTIVE] != 0:
                 band_matvec_add(mats[M_WORK], accn, 1.0, r)
             if it == 0 and refresh:
-                newton_matrix(t_new, en, edn, sys, cg, ck, S, loc, buf, diag[3], diag[4])
+                newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[3], diag[4],
+                              loc_ed, loc_a, unit, buf2)
                 n_jac += 1
                 refresh = False
                 jac_h = h
