@@ -304,6 +304,9 @@ _D = np.array([-12715105075 / 11282082432, 0, 87487479700 / 32700410799, -106907
                701980252875 / 199316789632, -1453857185 / 822651844, 69997945 / 29380423])
 
 STATUS_OK, STATUS_MAX_STEPS, STATUS_STEP_UNDERFLOW, STATUS_NONFINITE = 0, 1, 2, 3
+#: index in dopri5's returned stats where the state reached begins (after steps, rejected, rhs
+#: evaluations, t reached, last step size)
+STATS_STATE = 5
 STATUS_TEXT = {
     STATUS_OK: "ok",
     STATUS_MAX_STEPS: "stopped: the maximum number of steps was reached",
@@ -418,10 +421,10 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
         else:
             rejected += 1
             h *= max(0.2, 0.9 * err ** (-0.2))
-    stats = np.empty(5 + m)
+    stats = np.empty(STATS_STATE + m)
     stats[0], stats[1], stats[2] = float(steps), float(rejected), float(nfev)
     stats[3], stats[4] = t, h
-    stats[5:] = y
+    stats[STATS_STATE:] = y
     return Y, stats, status
 
 

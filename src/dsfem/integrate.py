@@ -2,8 +2,10 @@
 
     sim = Dynamics(model, DynamicsOptions(...), modes=None)   # full order
     sim = Dynamics(model, opts, modes=8)                        # 8 complex modes retained
-    resp = sim.run(y0=None, t=np.linspace(0, 20, 2001), method="fast")   # or "scipy"
+    resp = sim.run(y0=None, t=np.linspace(0, 20, 2001))   # method="implicit" | "fast" | "scipy"
 
+`method="implicit"` (the default) is generalized-α with Newton on the banded effective matrix,
+all in numba (dsfem.implicit): its step is set by accuracy, not by the highest element mode.
 `method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.dopri5); `method="scipy"`
 is the reference: scipy.integrate.solve_ivp (DOP853 by default) on the same compiled
 right-hand side.
@@ -19,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import dynamics as D
+from . import implicit as I
 from .assembly import (
     axial_bending_energy_total,
     band_cholesky,
@@ -60,9 +63,10 @@ CHUNK_WALL_S = 0.25
 FIRST_CHUNK_STEPS = 20
 MIN_CHUNK_STEPS, MAX_CHUNK_STEPS = 1, 10_000_000
 CHUNK_BYTES = 16 * 2**20
-#: Response.status of a run stopped by Ctrl-C (the dsfem.dynamics codes are 0-3)
-STATUS_INTERRUPTED = 4
-STATUS_TEXT = {**D.STATUS_TEXT, STATUS_INTERRUPTED: "interrupted"}
+#: Response.status of a run stopped by Ctrl-C (dsfem.dynamics codes 0-3, dsfem.implicit's 4)
+STATUS_INTERRUPTED = 5
+STATUS_TEXT = {**D.STATUS_TEXT, I.STATUS_NEWTON: "stopped: Newton's iteration did not converge at "
+               "the smallest step", STATUS_INTERRUPTED: "interrupted"}
 
 
 class _sigint_flag:
@@ -308,15 +312,19 @@ class Dynamics:
             c[1] = tob0  # the low-passed string torque has settled
         return e, np.zeros(self.n), c
 
-    def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
+    def run(self, t, e0=None, ed0=None, method: str = "implicit", rtol: float = 1e-8,
             atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
             scipy_method: str = "DOP853", progress=None, c0=None,
-            on_interrupt: str = "raise") -> Response:
+            rho_inf: float = 0.8, first_step: float = 0.0, on_interrupt: str = "raise") -> Response:
         """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
         with a top drive from the controller states c0 (default zero: motor torque 0).
 
-        The compiled run ("fast") returns to Python about every CHUNK_WALL_S of wall time.
-        progress: None, or a callable(t_reached, t_end) called after each chunk.
+        method: "implicit" (generalized-α with banded Newton, dsfem.implicit; the reduced model
+        is integrated by DOPRI5 then), "fast" (DOPRI5 in numba) or "scipy" (solve_ivp).
+        rho_inf: generalized-α's spectral radius at ωh → ∞; first_step: its first step (0: an
+        estimate).
+        The compiled runs ("implicit", "fast") return to Python about every CHUNK_WALL_S of wall
+        time. progress: None, or a callable(t_reached, t_end) called after each chunk.
         on_interrupt: what Ctrl-C (SIGINT, main thread) does: "raise" KeyboardInterrupt once the
         current chunk returns, or "stop": return the rows computed so far with
         status = STATUS_INTERRUPTED and message "interrupted".
@@ -337,6 +345,16 @@ class Dynamics:
             Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
                                               on_interrupt)
             message = STATUS_TEXT[int(status)]
+        elif method == "implicit" and self.reduced:
+            # the reduced model is small and its step is set by the retained modes: DOPRI5
+            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
+                                              on_interrupt)
+            stats["integrator"] = "dopri5 (reduced model)"
+            message = STATUS_TEXT[int(status)]
+        elif method == "implicit":
+            Y, stats, status = self._run_implicit(y0, t, rtol, atol, max_step, max_steps,
+                                                  progress, rho_inf, first_step, on_interrupt)
+            message = STATUS_TEXT[int(status)]
         elif method == "scipy":
             from scipy.integrate import solve_ivp
 
@@ -349,7 +367,7 @@ class Dynamics:
                      "t_reached": float(sol.t[-1]) if sol.t.size else float(t[0])}
             message = "ok" if sol.success else f"stopped: {sol.message}"
         else:
-            raise ValueError(f"method = {method!r}: must be 'fast' or 'scipy'")
+            raise ValueError(f"method = {method!r}: must be 'implicit', 'fast' or 'scipy'")
         wall = time.perf_counter() - start
         diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
@@ -359,34 +377,68 @@ class Dynamics:
                         control=Y[:, 2 * self.n:] if self.n_control else None)
 
     def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt):
-        """The compiled DOPRI5 in chunks that each return to Python after about CHUNK_WALL_S of
-        wall time: a step budget per chunk, adapted from the measured steps per second, so a
-        progress line moves and Ctrl-C is seen within a second however slow a step is. A chunk
-        stopped by its budget continues from the state and step size it reached."""
+        """The compiled DOPRI5, in chunks (see _run_chunked)."""
         max_step = float(min(max_step, 1e300))
+
+        def chunk(y, t_chunk, h, budget):
+            return D.dopri5(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws)
+
+        Y, total, t_now, status = self._run_chunked(chunk, y0, t, 0.0, max_steps, progress,
+                                                    on_interrupt, D.STATS_STATE, 3)
+        return Y, {"steps": int(total[0]), "rejected": int(total[1]),
+                   "rhs_evaluations": int(total[2]), "t_reached": t_now}, int(status)
+
+    def _run_implicit(self, y0, t, rtol, atol, max_step, max_steps, progress, rho_inf,
+                      first_step=0.0, on_interrupt="raise"):
+        """The compiled generalized-α (dsfem.implicit), in chunks (see _run_chunked); its
+        history (previous step, the α-acceleration) carries over between chunks in `aux`."""
+        if not (0.0 <= rho_inf <= 1.0):
+            raise ValueError(f"rho_inf = {rho_inf}: must be in [0, 1]")
+        max_step = float(min(max_step, 1e300))
+        aux = np.zeros(I.aux_size(self.n))
+
+        def chunk(y, t_chunk, h, budget):
+            return I.generalized_alpha(self.sys, y, t_chunk, rtol, atol, h, max_step, budget,
+                                       self.ws, float(rho_inf), aux)
+
+        Y, total, t_now, status = self._run_chunked(chunk, y0, t, float(first_step), max_steps,
+                                                    progress, on_interrupt, I.STATS_STATE, 7)
+        return Y, {"steps": int(total[0]), "rejected": int(total[1]),
+                   "rhs_evaluations": int(total[2]), "newton_iterations": int(total[5]),
+                   "newton_matrices": int(total[6]), "t_reached": t_now,
+                   "integrator": f"generalized-alpha (rho_inf={rho_inf:g})"}, int(status)
+
+    @staticmethod
+    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at, n_counts):
+        """Run a compiled integrator `chunk(y, t_chunk, h, budget) -> (Y, stats, status)` in
+        chunks that each return to Python after about CHUNK_WALL_S of wall time: a step budget
+        per chunk, adapted from the measured steps per second, so a progress line moves and
+        Ctrl-C is seen within a second however slow a step is. A chunk stopped by its budget
+        continues from the state (stats[state_at:]) and step size (stats[4]) it reached.
+        stats[0] counts steps; stats[:n_counts] except t (3) and h (4) are summed."""
         n_out, m = t.size, y0.size
         Y = np.full((n_out, m), np.nan)
         Y[0] = y0
         # rows per chunk: at most ~50 chunks' worth (progress is seen), and the chunk's own
         # output array (allocated by the compiled call) stays below CHUNK_BYTES
         rows = max(1, min(-(-(n_out - 1) // 50), CHUNK_BYTES // (8 * m)))
-        total = np.zeros(3)
-        k, t_now, y, h, status = 0, float(t[0]), y0, 0.0, 0
+        total = np.zeros(n_counts)
+        summed = [i for i in range(n_counts) if i not in (3, 4)]
+        k, t_now, y, h, status = 0, float(t[0]), y0, float(h0), 0
         budget = FIRST_CHUNK_STEPS
         with _sigint_flag() as interrupted:
             while k < n_out - 1:
                 t_chunk = np.concatenate(([t_now], t[k + 1:k + 1 + rows]))
                 budget = int(min(budget, max_steps - total[0]))
                 start = time.perf_counter()
-                Yc, st, status = D.dopri5(self.sys, y, t_chunk, rtol, atol, h, max_step,
-                                          budget, self.ws)
+                Yc, st, status = chunk(y, t_chunk, h, budget)
                 wall = time.perf_counter() - start
                 filled = np.isfinite(Yc[1:, 0])
                 got = int(filled.size if filled.all() else np.argmin(filled))
                 Y[k + 1:k + 1 + got] = Yc[1:1 + got]
                 k += got
-                total += st[:3]
-                t_now, h, y = float(st[3]), float(st[4]), st[5:].copy()
+                total[summed] += st[summed]
+                t_now, h, y = float(st[3]), float(st[4]), st[state_at:].copy()
                 if progress is not None:
                     progress(t_now, float(t[-1]))
                 if status == D.STATUS_MAX_STEPS and total[0] < max_steps:
@@ -400,8 +452,7 @@ class Dynamics:
                 budget = int(min(MAX_CHUNK_STEPS, max(MIN_CHUNK_STEPS, CHUNK_WALL_S * rate)))
         if status == STATUS_INTERRUPTED and on_interrupt == "raise":
             raise KeyboardInterrupt
-        return Y, {"steps": int(total[0]), "rejected": int(total[1]),
-                   "rhs_evaluations": int(total[2]), "t_reached": t_now}, int(status)
+        return Y, total, t_now, status
 
     # ------------------------------------------------------------------------------ energy
     def energy(self, e: np.ndarray, ed: np.ndarray) -> float:

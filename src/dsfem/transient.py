@@ -91,7 +91,7 @@ DT_OUT = 0.005
 
 def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out: float = DT_OUT,
                   amplitude: float | None = None, excite_node: int = 10, observe_node: int = 3,
-                  rtol: float = 1e-8, atol: float = 1e-11, method: str = "fast",
+                  rtol: float = 1e-8, atol: float = 1e-11, method: str = "implicit",
                   options: DynamicsOptions | None = None) -> TransientResult:
     from .model import Model
     from .stickslip import _seconds
