@@ -109,7 +109,10 @@ def full_run(paper_model):
 
 @pytest.fixture(scope="module")
 def reduced_run(paper_model):
-    r = stickslip.simulate(paper_model, duration=DURATION_S, window_s=WINDOW_S, modes=REDUCED_MODES)
+    # the plain modal truncation (no residual static modes): what the claims below are about;
+    # the static correction is measured on the damped case in tests/test_reduction.py
+    r = stickslip.simulate(paper_model, duration=DURATION_S, window_s=WINDOW_S, modes=REDUCED_MODES,
+                           static_correction=False)
     assert r.response.ok, r.response.message
     return r
 
@@ -280,7 +283,8 @@ def test_reduced_model_reproduces_full_metrics(full_run, reduced_run):
 def test_reduced_model_metrics_for_other_mode_counts(full_run, paper_model, modes):
     """The robust metrics stay within a few per cent for 8-20 modes too (measured: mean TOB
     within 0.1 %, mean bit speed 0.3 %, peak ratio 1.7 %, SSI 2.9 %, period_s 1.3 %)."""
-    r = stickslip.simulate(paper_model, duration=DURATION_S, window_s=WINDOW_S, modes=modes)
+    r = stickslip.simulate(paper_model, duration=DURATION_S, window_s=WINDOW_S, modes=modes,
+                           static_correction=False)
     full, red = full_run.metrics, r.metrics
     assert red["regime"] == "stick-slip"
     for key, rel in (("period_s", 0.02), ("bit_speed_mean_rad_s", 0.01), ("tob_mean_nm", 0.01),

@@ -251,13 +251,48 @@ def _transient_arguments(parser: argparse.ArgumentParser) -> None:
     add_config_argument(parser)
     parser.add_argument("--case", required=True, choices=CASES,
                         help="lateral excitation at node 10 (the paper's §4.1-4.2)")
-    parser.add_argument("--modes", type=int, nargs="+", default=[5, 8], metavar="N",
-                        help="retained complex modes of each reduced model (default: 5 8)")
+    parser.add_argument("--modes", nargs="+", default=["5", "8"], metavar="N",
+                        help="retained complex modes of each reduced model (default: 5 8), or "
+                             "'auto': the fewest whose RMS error at node 3 is within --tolerance")
+    _reduction_arguments(parser)
     parser.add_argument("--duration", default="10", metavar="S", help="simulated time, s (default 10)")
     parser.add_argument("--amplitude", default=None, metavar="X",
                         help="force (N) for initial-displacement/constant-force, velocity (m/s) for "
                              "initial-velocity (defaults: 100 N, 0.1 m/s)")
     parser.add_argument("--out", required=True, metavar="DIR", help="output directory")
+
+
+def _reduction_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--tolerance", default="0.02", metavar="X",
+                        help="with --modes auto: the largest relative error accepted (default 0.02)")
+    parser.add_argument("--no-static-correction", action="store_true",
+                        help="reduced models without the residual static modes (the plain modal "
+                             "truncation)")
+
+
+def parse_modes(values, allow_many: bool):
+    """'auto' or mode counts >= 1 from --modes."""
+    values = [values] if isinstance(values, (str, int)) else list(values)
+    if any(str(v) == "auto" for v in values):
+        if len(values) != 1:
+            raise CLIError("--modes auto: give it alone, not with counts")
+        return "auto"
+    counts = []
+    for v in values:
+        try:
+            counts.append(check_count(int(v), "--modes"))
+        except ValueError:
+            raise CLIError(f"--modes {v}: must be an integer >= 1 or 'auto'") from None
+    if not allow_many and len(counts) != 1:
+        raise CLIError("--modes: one count")
+    return counts if allow_many else counts[0]
+
+
+def parse_tolerance(text) -> float:
+    tol = parse_number(text, "--tolerance")
+    if not tol > 0:
+        raise CLIError(f"--tolerance {text}: must be > 0")
+    return tol
 
 
 @command("transient", "transient response to lateral excitation, full vs reduced (Figs 3-11)",
@@ -266,13 +301,21 @@ def run_transient_command(args: argparse.Namespace) -> int:
     duration = parse_number(args.duration, "--duration")
     if duration <= 0:
         raise CLIError(f"--duration {args.duration}: must be > 0 s")
-    modes = [check_count(k, "--modes") for k in args.modes]
+    modes = parse_modes(args.modes, allow_many=True)
+    tolerance = parse_tolerance(args.tolerance)
     amplitude = None if args.amplitude is None else parse_number(args.amplitude, "--amplitude")
     out = check_output_dir(args.out)
     model = load_model(args.config)
     from .transient import run_transient
 
-    result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude)
+    try:
+        result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
+                               static_correction=not args.no_static_correction,
+                               tolerance=tolerance)
+    except ValueError as exc:
+        if str(exc).startswith("--modes auto"):
+            raise CLIError(str(exc)) from None
+        raise
     make_output_dir(out)
     paths = result.write(out)
     print(json.dumps(result.summary(), indent=2))
@@ -289,8 +332,11 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", default="60", metavar="S", help="simulated time, s (default 60)")
     parser.add_argument("--model", choices=("full", "reduced"), default="full",
                         help="full order, or reduced to --modes torsional+axial modes (default full)")
-    parser.add_argument("--modes", type=int, default=12, metavar="N",
-                        help="retained modes of the reduced model (default 12)")
+    parser.add_argument("--modes", default="12", metavar="N",
+                        help="retained modes of the reduced model (default 12), or 'auto': the "
+                             "fewest whose stick-slip metrics are within --tolerance of the full "
+                             "model's on a check run of min(duration, 30 s) (implies --model reduced)")
+    _reduction_arguments(parser)
     parser.add_argument("--window", default="20", metavar="S",
                         help="metrics over the last S seconds (default 20)")
     parser.add_argument("--out", default=None, metavar="DIR",
@@ -311,7 +357,11 @@ def _simulate(args, config_path, out):
     window = parse_number(args.window, "--window")
     if duration <= 0 or window <= 0:
         raise CLIError("--duration and --window: must be > 0 s")
-    modes = check_count(args.modes, "--modes") if args.model == "reduced" else None
+    modes = parse_modes(args.modes, allow_many=False)
+    if modes != "auto" and args.model != "reduced":
+        modes = None
+    static_correction = not getattr(args, "no_static_correction", False)
+    tolerance = parse_tolerance(getattr(args, "tolerance", "0.02"))
     if getattr(args, "no_lateral", False) and modes is not None:
         raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
                        "torsional and axial modes already)")
@@ -320,9 +370,22 @@ def _simulate(args, config_path, out):
         from .model import Model
 
         model = Model(model.config, lateral=False)
+    selection = None
+    if modes == "auto":
+        from .stickslip import select_modes
+
+        check = min(duration, 30.0)
+        try:
+            selection = select_modes(model, tolerance=tolerance, check_s=check,
+                                     window_s=min(window, check / 3), start=getattr(args, "start", "rest"),
+                                     static_correction=static_correction)
+        except ValueError as exc:
+            raise CLIError(str(exc)) from None
+        modes = selection["modes"]
     result = simulate(model, duration=duration, modes=modes, window_s=window,
-                      progress=terminal_progress(f"stick-slip ({args.model})"),
-                      start=getattr(args, "start", "rest"))
+                      progress=terminal_progress(f"stick-slip ({'full' if modes is None else 'reduced'})"),
+                      start=getattr(args, "start", "rest"), static_correction=static_correction)
+    result.reduction = selection
     if out is not None:
         make_output_dir(out)
         result.write(out)

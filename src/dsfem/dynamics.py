@@ -16,6 +16,16 @@ the integrator state (full model only).
 Reduced model (REFERENCE §4): y = [ė; e] ≈ 2 Re(R q) with k retained complex modes (Im λ > 0;
 their conjugates are implied), q̇ = Λ q + L1ᵀ (f_nonlinear − Mc(e) ë), L1 the velocity rows of L.
 
+The reduced right-hand side (_reduced_local) costs what the nonlinearity costs: the constant
+forces are projected once at set-up (row n of L1 holds L1ᵀ(f_static + f_ext)), the bit law reads
+the bit's two modal rows and projects its forces back with two rows of L1 (O(k) for k modes);
+only when the basis carries bending are e and ė rebuilt, the elements with lateral state visited
+and their forces projected once, with the Mc(e) ë term iterated in modal space. The Karnopp
+hold torque is the one that makes the reduced model's own bit acceleration zero,
+2 Re(R1_b q̇) = 0, i.e. TOB = a_b / c_b with a_b the bit acceleration without TOB and
+c_b = 2 Re(R1_b · L1_b) the bit's modal compliance (the full model's M0⁻¹ form, applied to the
+rebuilt state, holds the full model's bit instead, which the reduced model does not have).
+
 Accelerations: (M0 + Mc) ë = f is solved by a fixed-point iteration on the prefactored band
 Cholesky of M0, ë ← M0⁻¹(f − Mc ë). Mc is O(θy) ≪ M0, so this converges in a few sweeps; if it
 does not within MAX_FIXED_POINT sweeps, M0 + Mc is factorised directly. Either way the result
@@ -47,8 +57,13 @@ MAX_FIXED_POINT = 30
 
 # iflags layout
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
- F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2) = range(13)
-N_IFLAGS = 13  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+ F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION) = range(15)
+N_IFLAGS = 15  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+# F_REDUCED: 0 full model; REDUCED_LOCAL the reduced model whose right-hand side visits only the
+# DOFs where forces act (_reduced_local); REDUCED_FULL_PROJECTION the reference that rebuilds
+# every physical DOF and projects the whole force vector (kept to test the first against).
+# F_RED_LATERAL / F_RED_TORSION: the reduced basis has bending / torsional rows (not all zero).
+REDUCED_LOCAL, REDUCED_FULL_PROJECTION = 1, 2
 # F_TOP: the top's torsional DOF when a top drive turns the string (−1: constant-speed table);
 # F_TOP2: the torsional DOF of the node below it (the top element's torque is the string torque)
 # fpar layout: table / set-point speed, bit law, and the top-drive controller (dsfem.control)
@@ -213,6 +228,9 @@ def rhs(t, y, sys, out, ws, diag):
     """ẏ for the full (y = [e; ė]) or reduced (y = [Re q; Im q]) model; with a top drive the
     N_CONTROL controller states follow (full model only)."""
     props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    if iflags[F_REDUCED] == REDUCED_LOCAL:  # before any array view is taken (they cost)
+        _reduced_local(t, y, sys, out, ws, diag)
+        return
     n = mats.shape[2]
     e = ws[17]
     ed = ws[18]
@@ -282,10 +300,133 @@ def rhs(t, y, sys, out, ws, diag):
         band_matvec_add(mc, acc, -1.0, g)
 
 
+@njit(cache=True)
+def _reduced_local(t, y, sys, out, ws, diag):
+    """ẏ of the reduced model from the modal rows of the DOFs where forces act (see the module
+    docstring); equal to the full projection (REDUCED_FULL_PROJECTION) to round-off."""
+    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    n = mats.shape[2]
+    k = lam.shape[0]
+    p = (mats.shape[1] - 1) // 2
+    omega = fpar[P_OMEGA]
+    # linear modal dynamics and the constant forces, projected once (row n of L1)
+    for j in range(k):
+        qr, qi = y[j], y[k + j]
+        out[j] = lam[j].real * qr - lam[j].imag * qi + L1[n, j].real
+        out[k + j] = lam[j].real * qi + lam[j].imag * qr + L1[n, j].imag
+    inertia = iflags[F_INERTIA] != 0 and iflags[F_RED_TORSION] != 0
+    # array views cost reference counting (~0.1 µs each here): taken only where needed
+    if iflags[F_MC_ACTIVE] != 0:
+        mats[M_WORK, :, :] = 0.0
+    iflags[F_MC_ACTIVE] = 0
+    # lateral couplings: they vanish without bending, so only a basis with bending rows needs
+    # them; the inertia coupling (torsion x bending) also needs torsional rows to project on
+    if iflags[F_RED_LATERAL] != 0 and (inertia or iflags[F_AXIAL_BENDING] != 0):
+        e = ws[17]
+        ed = ws[18]
+        f = ws[19]
+        for i in range(n):
+            sv = 0.0
+            sd = 0.0
+            for j in range(k):
+                qr, qi = y[j], y[k + j]
+                sv += R[i, j].real * qr - R[i, j].imag * qi
+                sd += R[n + i, j].real * qr - R[n + i, j].imag * qi
+            ed[i] = 2.0 * sv
+            e[i] = 2.0 * sd
+            f[i] = 0.0
+        if add_state_terms(props, dofmap, p, e, ed, inertia, iflags[F_AXIAL_BENDING] != 0,
+                           mats[M_WORK], f,
+                           ws[1, :12], ws[2, :12], ws[3:15, :12], ws[15, :12]):
+            iflags[F_MC_ACTIVE] = 1
+        for i in range(n):
+            fi = f[i]
+            if fi != 0.0:
+                for j in range(k):
+                    out[j] += L1[i, j].real * fi
+                    out[k + j] += L1[i, j].imag * fi
+    # bit law: the bit's modal rows only
+    bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
+    phi_b = 0.0
+    rate_b = 0.0
+    if bphi >= 0:
+        for j in range(k):
+            qr, qi = y[j], y[k + j]
+            rate_b += R[bphi, j].real * qr - R[bphi, j].imag * qi
+            phi_b += R[n + bphi, j].real * qr - R[n + bphi, j].imag * qi
+        rate_b *= 2.0
+        phi_b *= 2.0
+    wob = fpar[P_W0]
+    tob = 0.0
+    hold = 0.0
+    bit_speed = omega + rate_b
+    if iflags[F_BIT] != 0:
+        wob = weight_on_bit(fpar[P_W0], fpar[P_KF], fpar[P_X0], omega * t + phi_b)
+    if bu >= 0:
+        for j in range(k):
+            out[j] -= L1[bu, j].real * wob
+            out[k + j] -= L1[bu, j].imag * wob
+    if iflags[F_BIT] != 0 and bphi >= 0:
+        if iflags[F_KARNOPP] != 0:
+            # TOB that makes the reduced bit acceleration 2 Re(R1_b q̇) zero (Mc ë left out, as
+            # in the full model's hold torque)
+            acc_b = 0.0
+            compliance = 0.0
+            for j in range(k):
+                acc_b += R[bphi, j].real * out[j] - R[bphi, j].imag * out[k + j]
+                compliance += R[bphi, j].real * L1[bphi, j].real - R[bphi, j].imag * L1[bphi, j].imag
+            hold = acc_b / compliance if compliance > 0.0 else 0.0
+        tob, _ = torque_on_bit(iflags[F_LAW], law_params, wob, bit_speed, hold)
+        for j in range(k):
+            out[j] -= L1[bphi, j].real * tob
+            out[k + j] -= L1[bphi, j].imag * tob
+    diag[0] = wob
+    diag[1] = tob
+    diag[2] = bit_speed
+    diag[3] = hold
+    if iflags[F_MC_ACTIVE] == 0:
+        return
+    # q̇ = z0 − L1ᵀ Mc ë, ë = 2 Re(R1 q̇): fixed point in modal space (Mc ≪ M0)
+    base = 21 + mats.shape[1] + chol.shape[0]
+    mc = mats[M_WORK]
+    acc = ws[20]
+    g = ws[base]
+    z0r = ws[base + 1]
+    z0i = ws[16]
+    for j in range(k):
+        z0r[j] = out[j]
+        z0i[j] = out[k + j]
+    for sweep in range(MAX_FIXED_POINT):
+        for i in range(n):
+            s = 0.0
+            for j in range(k):
+                s += R[i, j].real * out[j] - R[i, j].imag * out[k + j]
+            acc[i] = 2.0 * s
+            g[i] = 0.0
+        band_matvec_add(mc, acc, 1.0, g)
+        diff = 0.0
+        scale = 1e-300
+        for j in range(k):
+            ar = z0r[j]
+            ai = z0i[j]
+            for i in range(n):
+                gi = g[i]
+                if gi != 0.0:
+                    ar -= L1[i, j].real * gi
+                    ai -= L1[i, j].imag * gi
+            diff = max(diff, abs(ar - out[j]), abs(ai - out[k + j]))
+            scale = max(scale, abs(ar), abs(ai))
+            out[j] = ar
+            out[k + j] = ai
+        if diff <= 1e-14 * scale:
+            break
+
+
 def workspace(n: int, p: int) -> np.ndarray:
     """Scratch rows used by rhs. Layout: 0 mass-solve temp; 1-2 local e, ė; 3-14 local 12x12;
     15 local vector; 16 hold-torque temp; 17-20 e, ė, f, ë; then the band of M0 + Mc (2p+1 rows),
-    its Cholesky factor (p+1 rows), and two rows for the reduced model's fixed point."""
+    its Cholesky factor (p+1 rows), and two rows for the reduced model's fixed point (of width
+    max(n, 2k) for k modes)."""
     return np.zeros((23 + (2 * p + 1) + (p + 1), max(n, 12)))
 
 

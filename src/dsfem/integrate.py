@@ -17,6 +17,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg as sla
 
 from . import dynamics as D
 from .assembly import (
@@ -67,13 +68,24 @@ class DynamicsOptions:
 
 @dataclass
 class ReducedBasis:
-    """k retained complex modes (Im λ > 0), right/left vectors with LᵀAR = I."""
+    """k complex modes (Im λ > 0), right/left vectors with LᵀAR = I.
+
+    Without a static correction these are the `retained` lowest modes of the model. With one
+    (reduced_basis(..., load_patterns=...)) they are the complex modes of the model's Galerkin
+    projection on span{retained mode shapes, K⁻¹ b for each load pattern b}: the retained
+    eigenvalues and shapes are kept exactly, and `static_vectors` pseudo-modes (plus, when a
+    whirl pair is split, its partner) carry the truncated modes' static flexibility. A real
+    (overdamped) eigenvalue is stored as a mode with a real shape and half its left vector, so
+    that 2 Re(R q) still rebuilds it.
+    """
 
     eigenvalues: np.ndarray  # (k,)
     right: np.ndarray  # (2n, k), rows [velocities; displacements]
     left: np.ndarray  # (2n, k)
     families: list[str]
     A: np.ndarray = field(repr=False)  # state-space A of REFERENCE §4
+    retained: int = 0  # modes asked for (k without a static correction)
+    static_vectors: int = 0  # load patterns whose static shape was added
 
     @property
     def k(self) -> int:
@@ -87,8 +99,45 @@ class ReducedBasis:
         return 2.0 * np.real(self.right @ q)
 
 
-def reduced_basis(model, omega: float, count: int, families=None) -> ReducedBasis:
-    """The `count` lowest modes, optionally only of the given families (e.g. torsional, axial)."""
+def _family_blocks_decoupled(model) -> bool:
+    """True when M, K, G and C couple no two families (axial, lateral, torsional): then every
+    non-degenerate mode lives in one family and its other rows are zero but for round-off."""
+    fam = model.dof_family
+    off = fam[:, None] != fam[None, :]
+    for mat in (model.mass, model.stiffness, model.gyroscopic, model.damping):
+        scale = np.abs(mat).max()
+        if scale > 0 and np.abs(mat[off]).max() > 1e-12 * scale:
+            return False
+    return True
+
+
+def _clean_families(model, right, left, A, families):
+    """Zero the round-off rows of each mode outside its family (when the families decouple) and
+    keep each lᵀAr (1, or ½ for a real mode): the reduced model then sees exactly zero lateral state in a
+    torsional-axial basis, so its local right-hand side skips the lateral couplings exactly."""
+    if not _family_blocks_decoupled(model):
+        return right, left
+    fam2 = np.tile(model.dof_family, 2)
+    right, left = right.copy(), left.copy()
+    for j, f in enumerate(families):
+        other = fam2 != f
+        before = left[:, j] @ (A @ right[:, j])
+        for vec in (right[:, j], left[:, j]):
+            size = np.abs(vec).max()
+            if size > 0 and np.abs(vec[other]).max() <= 1e-8 * size:
+                vec[other] = 0.0
+        left[:, j] *= before / (left[:, j] @ (A @ right[:, j]))
+    return right, left
+
+
+def reduced_basis(model, omega: float, count: int, families=None,
+                  load_patterns=None) -> ReducedBasis:
+    """The `count` lowest modes, optionally only of the given families (e.g. torsional, axial).
+
+    load_patterns: force vectors b (n each) whose static response K⁻¹ b must be represented
+    exactly (static, residual-flexibility correction): each adds the part of K⁻¹ b outside the
+    retained shapes to the basis (REFERENCE §4; see ReducedBasis).
+    """
     from .modes import FAMILIES, _energy_fractions, complex_modes
 
     if count < 1:
@@ -102,8 +151,84 @@ def reduced_basis(model, omega: float, count: int, families=None) -> ReducedBasi
         raise ValueError(f"modes = {count}: the model has only {len(idx)} modes"
                          + (f" of families {', '.join(families)}" if families else ""))
     idx = np.array(idx[:count])
-    return ReducedBasis(cm.eigenvalues[idx], cm.right[:, idx], cm.left[:, idx],
-                        [fam[i] for i in idx], cm.A)
+    fams = [fam[i] for i in idx]
+    right, left = _clean_families(model, cm.right[:, idx], cm.left[:, idx], cm.A, fams)
+    basis = ReducedBasis(cm.eigenvalues[idx], right, left, fams, cm.A, retained=count)
+    if load_patterns is not None and len(load_patterns):
+        basis = _static_correction(model, cm, basis, np.asarray(load_patterns, float).reshape(-1, n))
+    return basis
+
+
+def _static_correction(model, cm, basis: ReducedBasis, patterns: np.ndarray) -> ReducedBasis:
+    """Add residual static modes: state-space Petrov-Galerkin on span{retained modes, P[0; d],
+    P[d; 0]} for each static shape d = K⁻¹ b, P the projector that removes the retained modes
+    (P y = y − 2 Re(R Lᵀ A y)).
+
+    The static state y* = [0; d] lies in the span, so the reduced statics are exact; the extra
+    vectors are A-orthogonal to the retained left vectors and the test vectors to the retained
+    right ones, so the retained modes (eigenvalues and shapes) stay exactly as they were and the
+    extra block is a small separate pencil (2 states per pattern: an oscillator whose
+    frequency is the static shape's, after the retained modes are taken out)."""
+    from .modes import FAMILIES, _energy_fractions
+
+    n = model.n_dof
+    A, B = cm.A, cm.B
+    Rk, Lk = basis.right, basis.left
+    static = np.linalg.solve(model.stiffness, patterns.T)  # n x s
+    raw = []
+    for d in static.T:
+        if np.any(d != 0.0):
+            z = np.zeros(n)
+            raw += [np.concatenate([z, d]), np.concatenate([d, z])]  # [0; d] first: the statics
+    if not raw:
+        return basis
+    raw = np.array(raw).T  # 2n x 2s
+    V, W = raw.copy(), raw.copy()
+    for _ in range(2):  # twice: one pass leaves cancellation errors of the large K block
+        V -= 2.0 * np.real(Rk @ (Lk.T @ (A @ V)))
+        W -= 2.0 * np.real(Lk @ (Rk.T @ (A.T @ W)))
+    # drop directions already carried by the retained modes (e.g. when every mode is kept)
+    # keep only new directions: not carried by the retained modes (e.g. when every mode is
+    # kept) nor by an earlier pattern (e.g. an extra pattern parallel to the external force)
+    keep, ortho = [], []
+    for j in range(V.shape[1]):
+        v = V[:, j] / np.linalg.norm(raw[:, j])
+        size = np.linalg.norm(v)
+        for _ in range(2):
+            for o in ortho:
+                v = v - o * (o @ v)
+        if np.linalg.norm(v) > 1e-8 * max(size, 1e-300) and size > 1e-8:
+            keep.append(j)
+            ortho.append(v / np.linalg.norm(v))
+    if not keep:
+        return basis
+    V, W = V[:, keep], W[:, keep]
+    A_s, B_s = W.T @ A @ V, W.T @ B @ V
+    mu, vl, vr = sla.eig(B_s, A_s, left=True, right=True)
+    lam = -mu
+    tol = 1e-9 * max(1.0, np.abs(lam).max())
+    real = np.abs(lam.imag) <= tol
+    idx = np.nonzero((lam.imag > tol) | real)[0]
+    lam, vl, vr, real = lam[idx], vl[:, idx], vr[:, idx], real[idx]
+    l_s = vl.conj()
+    for j in np.nonzero(real)[0]:  # real shapes and left vectors for a real eigenvalue
+        lam[j] = lam[j].real
+        for vec in (vr[:, j], l_s[:, j]):
+            big = vec[np.argmax(np.abs(vec))]
+            vec /= big / abs(big)
+            vec.imag = 0.0
+    l_s = l_s / np.einsum("im,ij,jm->m", l_s, A_s, vr)
+    l_s[:, real] *= 0.5  # y = 2 Re(r q) rebuilds a real mode too
+    if np.any(lam.real > 1e-9 * np.abs(lam).max()):
+        raise RuntimeError("static correction: the residual modes are unstable "
+                           f"(eigenvalues {lam}); use static_correction=False")
+    right_s, left_s = V @ vr, W @ l_s
+    frac = _energy_fractions(model, right_s[n:])
+    fams_s = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
+    right_s, left_s = _clean_families(model, right_s, left_s, A, fams_s)
+    return ReducedBasis(np.concatenate([basis.eigenvalues, lam]), np.hstack([Rk, right_s]),
+                        np.hstack([Lk, left_s]), basis.families + fams_s, A,
+                        retained=basis.retained, static_vectors=int(lam.size))
 
 
 @dataclass
@@ -120,6 +245,7 @@ class Response:
     reduced_modes: int | None = None
     q: np.ndarray | None = None  # modal coordinates for reduced models
     control: np.ndarray | None = None  # (nt, 2) top-drive controller states: ∫ε dt, T_lp
+    static_modes: int = 0  # residual static modes added to the reduced_modes retained ones
 
     @property
     def ok(self) -> bool:
@@ -138,7 +264,17 @@ class Dynamics:
     """The equations of motion of a model, ready to integrate."""
 
     def __init__(self, model, options: DynamicsOptions | None = None, modes: int | None = None,
-                 families=None):
+                 families=None, static_correction: bool = True, load_patterns=None,
+                 reduced_rhs: str = "local"):
+        """modes: None for the full model, else the number of retained complex modes.
+
+        Reduced models only: static_correction adds, for each force the model projects that is
+        not constant (the external force, the bit's WOB and TOB when the bit law is on) and for
+        each extra vector of load_patterns, the residual static mode of ReducedBasis, so that a
+        constant or slowly varying force is exact at steady state whatever the mode count.
+        reduced_rhs: "local" (the cost follows the nonlinearity) or "full_projection" (rebuild
+        every DOF and project the whole force: the reference the first is tested against).
+        """
         self.model = model
         self.options = options = options or DynamicsOptions()
         cfg = model.config
@@ -206,12 +342,34 @@ class Dynamics:
         R = np.zeros((0, 0), dtype=np.complex128)
         L1 = np.zeros((0, 0), dtype=np.complex128)
         if modes is not None:
-            self.basis = reduced_basis(model, self.omega, modes, families)
-            iflags[D.F_REDUCED] = 1
+            if reduced_rhs not in ("local", "full_projection"):
+                raise ValueError(f"reduced_rhs = {reduced_rhs!r}: must be 'local' or 'full_projection'")
+            patterns = []
+            if static_correction:
+                if options.external_force is not None and np.any(vecs[D.V_EXT] != 0.0):
+                    patterns.append(vecs[D.V_EXT].copy())
+                for dof in ((bu, bphi) if options.bit else ()):
+                    if dof >= 0:
+                        patterns.append(np.eye(n)[dof])
+                for b in (load_patterns if load_patterns is not None else ()):
+                    b = np.asarray(b, dtype=float)
+                    if b.shape != (n,) or not np.all(np.isfinite(b)):
+                        raise ValueError(f"load_patterns: each must be {n} finite values (one per free DOF)")
+                    patterns.append(b)
+            self.basis = reduced_basis(model, self.omega, modes, families,
+                                       load_patterns=patterns or None)
+            iflags[D.F_REDUCED] = D.REDUCED_LOCAL if reduced_rhs == "local" else D.REDUCED_FULL_PROJECTION
             lam = self.basis.eigenvalues.astype(np.complex128)
             R = np.ascontiguousarray(self.basis.right)
-            # Lᵀ[Q; 0] = L1ᵀ Q with L1 the velocity rows of L
-            L1 = np.ascontiguousarray(self.basis.left[:n])
+            # Lᵀ[Q; 0] = L1ᵀ Q with L1 the velocity rows of L; row n: the constant forces,
+            # projected once (used by the local right-hand side)
+            L1 = np.zeros((n + 1, self.basis.k), dtype=np.complex128)
+            L1[:n] = self.basis.left[:n]
+            L1[n] = self.basis.left[:n].T @ (vecs[D.V_STATIC] + vecs[D.V_EXT])
+            shapes = np.abs(self.basis.right).max(axis=1)
+            shapes = np.maximum(shapes[:n], shapes[n:])
+            iflags[D.F_RED_LATERAL] = int(np.any(shapes[model.dof_family == "lateral"] != 0.0))
+            iflags[D.F_RED_TORSION] = int(np.any(shapes[model.dof_family == "torsional"] != 0.0))
         self.sys = (model.mesh.props, model.dofmap, mats, chol, vecs, iflags, fpar, law_params,
                     lam, R, L1, c_dense)
         self.ws = D.workspace(n, p)
@@ -314,7 +472,8 @@ class Dynamics:
         diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
                         status=int(status), message=message, wall_time_s=wall, n_dof=self.n,
-                        reduced_modes=self.basis.k if self.reduced else None,
+                        reduced_modes=self.basis.retained if self.reduced else None,
+                        static_modes=self.basis.static_vectors if self.reduced else 0,
                         q=Y if self.reduced else None,
                         control=Y[:, 2 * self.n:] if self.n_control else None)
 

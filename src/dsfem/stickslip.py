@@ -55,6 +55,7 @@ class StickSlipResult:
     model_kind: str = "full"
     gains: object = None  # dsfem.control.ControllerGains with a top drive
     start: str = "rest"
+    reduction: dict | None = None  # how --modes auto chose the count (select_modes)
 
     @property
     def columns(self):
@@ -72,6 +73,13 @@ class StickSlipResult:
             "start": self.start,
             "top": "drive" if self.gains is not None else "constant_speed",
         })
+        if self.response.reduced_modes is not None:
+            out["modes"] = int(self.response.reduced_modes)
+            out["static_modes"] = int(self.response.static_modes)
+            out["reduction_error"] = None
+        if self.reduction is not None:
+            out["reduction_error"] = _json_number(self.reduction["error"])
+            out["mode_selection"] = self.reduction
         if self.gains is not None:
             out["controller"] = self.gains.to_dict()
             motor = self.series["motor_torque_nm"]
@@ -135,13 +143,17 @@ def terminal_progress(label: str = "simulating"):
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = 0.01,
              window_s: float = 20.0, rtol: float = 1e-7, atol: float = 1e-9,
              options: DynamicsOptions | None = None, progress=None, method: str = "fast",
-             stick_threshold: float | None = None, start: str = "rest") -> StickSlipResult:
+             stick_threshold: float | None = None, start: str = "rest",
+             static_correction: bool = True) -> StickSlipResult:
     """Run the bit-rock interaction.
 
     start = "rest": the paper's start, the static state turning rigidly at the table speed,
     untwisted (the bit torque then winds the string up; a top drive's motor starts at zero
     torque). start = "steady": steady drilling at W0 (Dynamics.steady_state), so that what
     follows shows whether steady drilling is stable: the WOB ripple kf x0 sin φ_b perturbs it.
+
+    static_correction (reduced models): add the residual static modes of the bit's WOB and TOB
+    (dsfem.integrate.ReducedBasis), so that the bit's static twist and stretch are exact.
     """
     if start not in ("rest", "steady"):
         raise ValueError(f"start = {start!r}: must be 'rest' or 'steady'")
@@ -152,7 +164,8 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     if model.bit_torsion_dof < 0:
         raise ValueError("the bit's torsional DOF is fixed: stick-slip needs it free")
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
-                   families=("torsional", "axial") if modes is not None else None)
+                   families=("torsional", "axial") if modes is not None else None,
+                   static_correction=static_correction)
     n_out = int(round(duration / dt_out)) + 1
     t = np.linspace(0.0, duration, n_out)
     e0 = ed0 = c0 = None
@@ -173,6 +186,62 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     return StickSlipResult(series=series, metrics=metrics, response=resp,
                            model_kind="full" if modes is None else "reduced", gains=dyn.gains,
                            start=start)
+
+
+#: metrics compared by select_modes, and the smallest magnitude each is measured against (an
+#: SSI near 0, steady drilling, is compared on the scale 0.1 of a torsional oscillation)
+SELECTION_METRICS = (("peak_ratio", 0.0), ("ssi", 0.1), ("period_s", 0.0), ("tob_mean_nm", 0.0))
+
+
+def reduction_error(full: dict, reduced: dict) -> tuple[float, dict]:
+    """Largest relative difference of SELECTION_METRICS, reduced against full, and each one.
+    A metric that one model has and the other has not (no period found) counts as error 1."""
+    each = {}
+    for key, floor in SELECTION_METRICS:
+        a, b = full.get(key), reduced.get(key)
+        a_ok = a is not None and np.isfinite(a)
+        b_ok = b is not None and np.isfinite(b)
+        if not a_ok and not b_ok:
+            continue
+        each[key] = (abs(b - a) / max(abs(a), floor) if a_ok and b_ok and max(abs(a), floor) > 0
+                     else (0.0 if a_ok and b_ok and a == b else 1.0))
+    return (max(each.values()) if each else 0.0), each
+
+
+def select_modes(model, tolerance: float = 0.02, check_s: float = 30.0, window_s: float = 10.0,
+                 max_modes: int = 40, start: str = "rest", options: DynamicsOptions | None = None,
+                 static_correction: bool = True, progress=None) -> dict:
+    """The fewest torsional + axial modes whose stick-slip metrics stay within `tolerance` of the
+    full model's on a check run of `check_s` seconds (metrics over its last `window_s`).
+
+    Criterion: the largest relative difference of peak ratio, SSI, period and mean TOB
+    (reduction_error). Counts are tried upwards from 1, so the count returned is within the
+    tolerance and the one below it (reported as error_one_fewer) is not, or it is 1. Raises
+    ValueError when no count up to max_modes is within the tolerance (use the full model).
+    """
+    if not (np.isfinite(tolerance) and tolerance > 0):
+        raise ValueError(f"tolerance = {tolerance}: must be a finite number > 0")
+    full = simulate(model, duration=check_s, window_s=window_s, start=start, options=options)
+    available = int(np.sum(np.isin(model.modes().families, ("torsional", "axial"))))
+    tried = []
+    for k in range(1, min(max_modes, available) + 1):
+        red = simulate(model, duration=check_s, modes=k, window_s=window_s, start=start,
+                       options=options, static_correction=static_correction)
+        err, each = reduction_error(full.metrics, red.metrics) if red.response.ok else (np.inf, {})
+        tried.append({"modes": k, "error": float(err), "metrics": each})
+        if progress is not None:
+            progress(k, err)
+        if err <= tolerance:
+            return {"modes": k, "error": float(err), "tolerance": float(tolerance),
+                    "error_one_fewer": tried[-2]["error"] if k > 1 else None,
+                    "check_run_s": float(check_s), "check_window_s": float(window_s),
+                    "criterion": "max relative difference of " + ", ".join(
+                        m for m, _ in SELECTION_METRICS) + " against the full model",
+                    "static_correction": bool(static_correction), "tried": tried}
+    best = min(tried, key=lambda x: x["error"]) if tried else None
+    raise ValueError(f"--modes auto: no count up to {len(tried)} modes is within tolerance "
+                     f"{tolerance:g} of the full model on a {check_s:g} s check run (best "
+                     f"{best['error']:.3g} at {best['modes']} modes); use the full model")
 
 
 def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndarray]:

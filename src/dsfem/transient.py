@@ -85,14 +85,36 @@ def excitation(model, case: str, amplitude: float | None = None, node: int = 10)
     return e0, ed0, force
 
 
+def _rms_error(v, ref) -> float:
+    rms_ref = float(np.sqrt(np.mean(ref**2)))
+    return float(np.sqrt(np.mean((v - ref) ** 2)) / rms_ref) if rms_ref > 0 else float("nan")
+
+
 def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out: float = 0.005,
                   amplitude: float | None = None, excite_node: int = 10, observe_node: int = 3,
                   rtol: float = 1e-8, atol: float = 1e-11, method: str = "fast",
-                  options: DynamicsOptions | None = None) -> TransientResult:
+                  options: DynamicsOptions | None = None, static_correction: bool = True,
+                  tolerance: float = 0.02, max_modes: int = 80) -> TransientResult:
+    """Full model against reduced ones with each count of `modes`, or modes="auto": the fewest
+    modes whose RMS error at the observed node (against the full run, which is computed anyway)
+    is within `tolerance`, tried upwards from 1 (so one fewer is not), up to max_modes.
+
+    static_correction: the reduced models carry the residual static mode of the excitation's
+    load pattern (a unit lateral force at excite_node: the shape of the initial deflection, of
+    the impulse and of the constant force), see dsfem.integrate.ReducedBasis.
+    """
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration = {duration}: must be a finite number of seconds > 0")
-    modes = tuple(int(k) for k in modes)
+    auto = isinstance(modes, str)
+    if auto and modes != "auto":
+        raise ValueError(f"modes = {modes!r}: must be counts or 'auto'")
+    if auto and not (np.isfinite(tolerance) and tolerance > 0):
+        raise ValueError(f"tolerance = {tolerance}: must be a finite number > 0")
+    modes = () if auto else tuple(int(k) for k in modes)
     e0, ed0, force = excitation(model, case, amplitude, excite_node)
+    pattern = np.zeros(model.n_dof)
+    pattern[model.dof(excite_node, "v")] = 1.0
+    patterns = [pattern] if static_correction else None
     base = options or DynamicsOptions(bit=False)
     opts = DynamicsOptions(inertia_coupling=base.inertia_coupling, axial_bending=base.axial_bending,
                            bit=base.bit, rpm=base.rpm, external_force=force)
@@ -101,6 +123,29 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     obs = model.dof(observe_node, "v")
     bit_u, bit_phi = model.bit_axial_dof, model.bit_torsion_dof
     series = {"t_s": t, "lateral_full_m": full.e[:, obs]}
+    ref = full.e[:, obs]
+    selection = None
+    if auto:
+        tried = []
+        for k in range(1, max_modes + 1):
+            try:
+                red = Dynamics(model, opts, modes=k, static_correction=static_correction,
+                               load_patterns=patterns)
+            except ValueError:  # more modes than the model has
+                break
+            err = _rms_error(red.run(t, e0, ed0, method=method, rtol=rtol, atol=atol).e[:, obs], ref)
+            tried.append({"modes": k, "error": err})
+            if err <= tolerance:
+                selection = {"modes": k, "error": err, "tolerance": float(tolerance),
+                             "error_one_fewer": tried[-2]["error"] if k > 1 else None,
+                             "criterion": f"RMS error of v at node {observe_node} against the "
+                                          "full model, this run", "tried": tried}
+                break
+        if selection is None:
+            best = min(tried, key=lambda x: x["error"])
+            raise ValueError(f"--modes auto: no count up to {len(tried)} modes is within tolerance "
+                             f"{tolerance:g} (best {best['error']:.3g} at {best['modes']} modes)")
+        modes = (selection["modes"],)
     summary = {"case": case, "modes": list(modes), "duration_s": duration,
                "excite_node": excite_node, "observe_node": observe_node,
                "amplitude": float(np.abs(e0).max() if case == "initial-displacement" else
@@ -109,16 +154,21 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                                   "initial-velocity": "m/s", "constant-force": "N"}[case],
                "full": {"dof": model.n_dof, "status": full.message, "wall_time_s": full.wall_time_s,
                         "steps": full.stats.get("steps")},
-               "rms_error_reduced_vs_full": {}, "reduced": {}}
-    ref = full.e[:, obs]
-    rms_ref = float(np.sqrt(np.mean(ref**2)))
+               "rms_error_reduced_vs_full": {}, "reduced": {},
+               "static_correction": bool(static_correction)}
     for k in modes:
-        red = Dynamics(model, opts, modes=k).run(t, e0, ed0, method=method, rtol=rtol, atol=atol)
+        red = Dynamics(model, opts, modes=k, static_correction=static_correction,
+                       load_patterns=patterns).run(t, e0, ed0, method=method, rtol=rtol, atol=atol)
         v = red.e[:, obs]
         series[f"lateral_reduced{k}_m"] = v
-        err = float(np.sqrt(np.mean((v - ref) ** 2)) / rms_ref) if rms_ref > 0 else float("nan")
+        err = _rms_error(v, ref)
         summary["rms_error_reduced_vs_full"][str(k)] = _json_number(err)
-        summary["reduced"][str(k)] = {"status": red.message, "wall_time_s": red.wall_time_s}
+        summary["reduced"][str(k)] = {"status": red.message, "wall_time_s": red.wall_time_s,
+                                      "static_modes": red.static_modes,
+                                      "steps": red.stats.get("steps")}
+    if selection is not None:
+        summary["reduction_error"] = _json_number(selection["error"])
+        summary["mode_selection"] = selection
     series["axial_full_m"] = full.e[:, bit_u] if bit_u >= 0 else np.zeros_like(t)
     series["torsion_full_rad"] = full.e[:, bit_phi] if bit_phi >= 0 else np.zeros_like(t)
     series["lateral_excited_node_m"] = full.e[:, model.dof(excite_node, "v")]
