@@ -14,6 +14,7 @@ from __future__ import annotations
 import signal
 import threading
 import time
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -130,6 +131,9 @@ def _clean_families(model, right, left, A, families):
     return right, left
 
 
+_COMPLEX_MODES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
 def reduced_basis(model, omega: float, count: int, families=None,
                   load_patterns=None) -> ReducedBasis:
     """The `count` lowest modes, optionally only of the given families (e.g. torsional, axial).
@@ -142,7 +146,12 @@ def reduced_basis(model, omega: float, count: int, families=None,
 
     if count < 1:
         raise ValueError(f"modes = {count}: must be an integer >= 1")
-    cm = complex_modes(model, omega)
+    # one eigen-solution per model and speed: --modes auto builds many bases of one model
+    per_model = _COMPLEX_MODES.setdefault(model, {})
+    if float(omega) not in per_model:
+        per_model.clear()
+        per_model[float(omega)] = complex_modes(model, omega)
+    cm = per_model[float(omega)]
     n = model.n_dof
     frac = _energy_fractions(model, cm.right[n:])
     fam = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
