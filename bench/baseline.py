@@ -28,7 +28,8 @@ Right-hand side (full order, REFERENCE §3-5), in dense NumPy:
 Unlike dsfem, the baseline does not skip elements whose bending coordinates are all zero (the
 kernels then return zeros): it evaluates every element on every call, as a plain script would.
 
-The reduced baseline (``PlainReduced``) uses dsfem's modal basis (set-up, not timed) and the
+The reduced baseline (``PlainReduced``) uses dsfem's modal basis (set-up, not timed; with the
+residual static modes of the bit forces, as dsfem's reduced stick-slip model) and the
 same plain force evaluation: q̇ = Λq + L1ᵀ(f_nl − Mc ë), e, ė = 2 Re(R q), solved directly as
 a real 2k x 2k system when Mc ≠ 0.
 """
@@ -151,8 +152,11 @@ class PlainReduced(_PlainForces):
         super().__init__(model, **kw)
         from dsfem.integrate import reduced_basis
 
-        basis = reduced_basis(model, self.omega, modes, families)
+        # the basis dsfem's reduced stick-slip model uses: retained modes plus the residual
+        # static modes of the bit's WOB and TOB (dsfem.integrate.Dynamics, static_correction)
         n = self.n
+        patterns = [np.eye(n)[d] for d in (self.bu, self.bphi) if d >= 0]
+        basis = reduced_basis(model, self.omega, modes, families, load_patterns=patterns)
         self.k = basis.k
         self.lam = basis.eigenvalues
         self.R1, self.R2 = basis.right[:n], basis.right[n:]  # velocity, displacement rows

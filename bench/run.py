@@ -366,6 +366,136 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
     return out
 
 
+# ------------------------------------------------------------------------------------ reduced models
+DAMPED_CASE = ROOT / "examples" / "khulief2007_damped.toml"
+METRIC_KEYS = ("peak_ratio", "ssi", "period_s", "tob_mean_nm")
+
+
+def _rhs_cost(dyn, y, n_calls: int = 20000) -> float:
+    """Microseconds per compiled right-hand-side call, in a compiled loop (no dispatch)."""
+    from numba import njit
+
+    from dsfem import dynamics as D
+
+    @njit
+    def loop(sys, y, out, ws, diag, count):
+        for i in range(count):
+            D.rhs(1e-3 * i, y, sys, out, ws, diag)
+
+    out, diag = np.empty_like(y), np.zeros(D.N_DIAG)
+    loop(dyn.sys, y, out, dyn.ws, diag, 10)
+    best = np.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        loop(dyn.sys, y, out, dyn.ws, diag, n_calls)
+        best = min(best, (time.perf_counter() - t0) / n_calls * 1e6)
+    return best
+
+
+def bench_reduced(repeats: int, duration_ss: float, duration_tr: float) -> dict:
+    """Issue 12: what the reduced models cost and how close they stay to the full model."""
+    import dsfem
+    from dsfem.integrate import Dynamics, DynamicsOptions
+    from dsfem.stickslip import reduction_error, simulate
+    from dsfem.transient import excitation, run_transient
+
+    out = {"stickslip": {}, "rhs_us": {}, "transient": {}, "transient_rms": {}, "integrators": {}}
+    # --- stick-slip, damped case (the 1 % target) and the paper's undamped case
+    for case_name, path in (("damped", DAMPED_CASE), ("paper", CASE)):
+        model = dsfem.load(path)
+        runs, full_best = {}, np.nan
+        for label, modes, sc in (("full", None, True), ("reduced12", 12, True),
+                                 ("reduced12_no_static", 12, False)):
+            simulate(model, 0.05, modes=modes, static_correction=sc)  # warm-up
+            integ, total, res = [], [], None
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                res = simulate(model, duration_ss, modes=modes, static_correction=sc)
+                total.append(time.perf_counter() - t0)
+                integ.append(res.response.wall_time_s)
+            if not res.response.ok:
+                raise RuntimeError(f"reduced bench {case_name} {label}: {res.response.message}")
+            runs[label] = res
+            s_int = summary(integ)
+            entry = {"integration_s": s_int, "simulate_call_s": summary(total),
+                     "stats": res.response.stats,
+                     "real_time_factor_integration": duration_ss / s_int["best"],
+                     "us_per_rhs_in_run": 1e6 * s_int["best"] / res.response.stats["rhs_evaluations"],
+                     "metrics": {k: res.metrics.get(k) for k in METRIC_KEYS},
+                     "static_modes": res.response.static_modes}
+            if modes is not None:
+                err, each = reduction_error(runs["full"].metrics, res.metrics)
+                entry.update({"reduction_error": err, "metric_errors": each,
+                              "met_1_percent": err <= 0.01,
+                              "met_10000x": duration_ss / s_int["best"] >= 10_000.0,
+                              "speedup_vs_full_integration": ratio(full_best, s_int["best"])})
+            else:
+                full_best = s_int["best"]
+            out["stickslip"].setdefault(case_name, {})[label] = entry
+            log(f"reduced bench, stick-slip {case_name} {label}: integration {s_int['best']:.3f} s, "
+                f"{res.response.stats['steps']} steps")
+    # --- right-hand-side cost, local vs full projection, same state (from the damped run)
+    model = dsfem.load(DAMPED_CASE)
+    for label, kw, fam, opts in (
+            ("stickslip12", {}, ("torsional", "axial"), DynamicsOptions()),
+            ("transient8", {"load_patterns": [np.eye(model.n_dof)[model.dof(10, "v")]]}, None,
+             DynamicsOptions(bit=False))):
+        local = Dynamics(model, opts, modes=12 if fam else 8, families=fam, **kw)
+        ref = Dynamics(model, opts, modes=12 if fam else 8, families=fam,
+                       reduced_rhs="full_projection", **kw)
+        e0, ed0 = (np.zeros(model.n_dof), np.zeros(model.n_dof)) if fam else excitation(model, "initial-velocity")[:2]
+        y = local.run(np.linspace(0.0, 2.0, 3), e0, ed0).q[-1]
+        a, b = _rhs_cost(local, y), _rhs_cost(ref, y)
+        out["rhs_us"][label] = {"local": a, "full_projection": b, "ratio": ratio(b, a)}
+        log(f"reduced bench, RHS {label}: local {a:.2f} us, full projection {b:.2f} us")
+    # --- transient, 8 modes, 20 s (the section 3 set-up) with and without the static mode
+    paper = dsfem.load(CASE)
+    e0, ed0, force = excitation(paper, "initial-velocity")
+    opts = DynamicsOptions(inertia_coupling=True, axial_bending=True, bit=False, external_force=force)
+    t = np.linspace(0.0, duration_tr, int(round(duration_tr / DT_TRANSIENT)) + 1)
+    pattern = np.zeros(paper.n_dof)
+    pattern[paper.dof(10, "v")] = 1.0
+    for label, sc in (("reduced8_static", True), ("reduced8_no_static", False)):
+        dyn = Dynamics(paper, opts, modes=8, static_correction=sc, load_patterns=[pattern])
+        dyn.run(t[:3], e0, ed0, rtol=RTOL_T, atol=ATOL_T)
+        walls, r = [], None
+        for _ in range(max(10, 3 * repeats)):
+            r = dyn.run(t, e0, ed0, rtol=RTOL_T, atol=ATOL_T)
+            walls.append(r.wall_time_s)
+        w = summary(walls)
+        out["transient"][label] = {"fast_s": w, "stats": r.stats,
+                                   "real_time_factor": duration_tr / w["best"],
+                                   "us_per_rhs": 1e6 * w["best"] / r.stats["rhs_evaluations"],
+                                   "met_10000x": duration_tr / w["best"] >= 10_000.0}
+        log(f"reduced bench, transient {label}: {w['best'] * 1e3:.1f} ms, {r.stats['steps']} steps")
+    # --- transient RMS error at node 3, 10 s (as `make run`), 5 and 8 modes, with/without
+    for case in ("initial-displacement", "initial-velocity", "constant-force"):
+        for sc in (False, True):
+            s_ = run_transient(paper, case, modes=(5, 8), duration=10.0, static_correction=sc).summary()
+            out["transient_rms"][f"{case}/{'static' if sc else 'plain'}"] = s_["rms_error_reduced_vs_full"]
+    # --- which integrator: DOPRI5 steps against the tolerance, and SciPy's implicit methods on
+    # the same compiled reduced right-hand side (counts; their Python loop is not comparable in time)
+    model = dsfem.load(DAMPED_CASE)
+    dyn = Dynamics(model, DynamicsOptions(), modes=12, families=("torsional", "axial"))
+    tt = np.linspace(0.0, duration_ss, int(round(duration_ss / 0.01)) + 1)
+    for rtol in (1e-5, 1e-7, 1e-9):
+        r = dyn.run(tt, rtol=rtol, atol=rtol * 1e-2)
+        out["integrators"][f"dopri5_rtol{rtol:g}"] = {"steps": r.stats["steps"],
+                                                      "rhs_evaluations": r.stats["rhs_evaluations"],
+                                                      "wall_s": r.wall_time_s}
+    from scipy.integrate import solve_ivp
+
+    y0 = np.zeros(dyn.state_size)
+    for method in ("Radau", "LSODA"):
+        t0 = time.perf_counter()
+        sol = solve_ivp(dyn.rhs, (0.0, duration_ss), y0, method=method, t_eval=tt, rtol=1e-7, atol=1e-9)
+        out["integrators"][f"scipy_{method}_rtol1e-07"] = {
+            "rhs_evaluations": int(sol.nfev), "jacobians": int(sol.njev), "lu": int(sol.nlu),
+            "wall_s": time.perf_counter() - t0, "ok": bool(sol.success)}
+        log(f"reduced bench, scipy {method}: {sol.nfev} RHS, {sol.njev} Jacobians")
+    return out
+
+
 # ------------------------------------------------------------------------------------ sweeps
 SWEEP_CASE = ROOT / "examples" / "torque_feedback.toml"
 
@@ -546,6 +676,34 @@ def table(res: dict) -> str:
                  f"{x['stats']['steps']} steps; real-time factor {x['real_time_factor']:.1f}x, "
                  f"{x['speedup_vs_full']:.2f}x the 140-DOF run; SSI {x['ssi']:.3f} (140 DOF: {x['ssi_full']:.3f})")
         L.append("")
+    if "reduced" in res:
+        rd = res["reduced"]
+        L.append("6. reduced models (issue 12): integration only, best of repeats; errors = max relative "
+                 "difference of peak ratio, SSI, period, mean TOB against the full model")
+        for case_name, runs in rd["stickslip"].items():
+            for label, x in runs.items():
+                st = x["stats"]
+                err = (f"; error {x['reduction_error']:.2e} (1 %: {_yes(x['met_1_percent'])})"
+                       if "reduction_error" in x else "")
+                sp = (f", {x['speedup_vs_full_integration']:.1f}x the full model"
+                      if "speedup_vs_full_integration" in x else "")
+                L.append(f"   stick-slip {case_name:6s} {label:20s} {x['integration_s']['best']:8.3f} s  "
+                         f"{st['steps']} steps, {st['rhs_evaluations']} RHS, {x['us_per_rhs_in_run']:.2f} us/RHS, "
+                         f"{x['real_time_factor_integration']:.0f}x real time{sp}{err}")
+        for label, x in rd["rhs_us"].items():
+            L.append(f"   RHS {label}: local {x['local']:.2f} us, full projection {x['full_projection']:.2f} us "
+                     f"({x['ratio']:.1f}x)")
+        for label, x in rd["transient"].items():
+            L.append(f"   transient 20 s {label}: {x['fast_s']['best'] * 1e3:.1f} ms, {x['stats']['steps']} steps, "
+                     f"{x['us_per_rhs']:.2f} us/RHS, {x['real_time_factor']:.0f}x real time "
+                     f"(aim 10 000x: {_yes(x['met_10000x'])})")
+        for label, x in rd["transient_rms"].items():
+            L.append(f"   transient RMS error node 3, 10 s, {label}: "
+                     + ", ".join(f"{k} modes {v:.3f}" for k, v in x.items()))
+        for label, x in rd["integrators"].items():
+            L.append(f"   integrator {label}: " + ", ".join(f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}"
+                                                        for k, v in x.items()))
+        L.append("")
     if "sweep" in res:
         sw = res["sweep"]
         st = sw["settings"]
@@ -575,7 +733,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=None, help="repeats per measurement (default 3)")
     ap.add_argument("--baseline-span", type=float, default=None,
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
-    ap.add_argument("--only", nargs="+", choices=("derive", "modes", "transients", "stickslip", "sweep"),
+    ap.add_argument("--only", nargs="+", choices=("derive", "modes", "transients", "stickslip", "sweep",
+                                                 "reduced"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -583,7 +742,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
-    only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep"))
+    only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep", "reduced"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -597,6 +756,9 @@ def main(argv=None) -> int:
     if "stickslip" in only:
         res["stickslip"] = bench_stickslip(repeats, 10.0 if args.quick else T_STICKSLIP, span,
                                            1 if args.quick else 2)
+    if "reduced" in only:
+        res["reduced"] = bench_reduced(repeats, 10.0 if args.quick else T_STICKSLIP,
+                                       5.0 if args.quick else T_TRANSIENT)
     if "sweep" in only:
         res["sweep"] = bench_sweep(repeats if not args.quick else 1, 4 if args.quick else 12,
                                    10.0 if args.quick else 30.0, (2, 4) if args.quick else (4, 8, 16, 32))

@@ -219,7 +219,7 @@ def test_damped_stick_slip_reduced_matches_full(damped_model):
 
 def test_simulate_modes_auto(damped_model, capsys):
     """dsfem simulate --modes auto --tolerance 0.005: the count it reports is within the
-    tolerance of the full model on its check run (30 s, last 10 s), one fewer is not; both
+    tolerance of the full model on its check run (30 s, last 15 s), one fewer is not; both
     re-measured here independently."""
     tol = 0.005
     assert main(["simulate", str(DAMPED_TOML), "--modes", "auto", "--tolerance", str(tol),
@@ -229,14 +229,14 @@ def test_simulate_modes_auto(damped_model, capsys):
     assert summary["model"] == "reduced" and summary["dof"] == k
     assert summary["reduction_error"] <= tol
     sel = summary["mode_selection"]
-    assert sel["modes"] == k and sel["check_run_s"] == 30.0 and sel["check_window_s"] == 10.0
-    full = simulate(damped_model, 30.0, window_s=10.0)
-    err_k, _ = reduction_error(full.metrics, simulate(damped_model, 30.0, modes=k, window_s=10.0).metrics)
+    assert sel["modes"] == k and sel["check_run_s"] == 30.0 and sel["check_window_s"] == 15.0
+    full = simulate(damped_model, 30.0, window_s=15.0)
+    err_k, _ = reduction_error(full.metrics, simulate(damped_model, 30.0, modes=k, window_s=15.0).metrics)
     assert err_k == pytest.approx(summary["reduction_error"], rel=1e-9)
     assert err_k <= tol
     assert k > 1  # at this tolerance the minimum count is not enough
     err_fewer, _ = reduction_error(full.metrics,
-                                   simulate(damped_model, 30.0, modes=k - 1, window_s=10.0).metrics)
+                                   simulate(damped_model, 30.0, modes=k - 1, window_s=15.0).metrics)
     assert err_fewer > tol
     assert err_fewer == pytest.approx(sel["error_one_fewer"], rel=1e-9)
 

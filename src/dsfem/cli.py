@@ -335,7 +335,8 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--modes", default="12", metavar="N",
                         help="retained modes of the reduced model (default 12), or 'auto': the "
                              "fewest whose stick-slip metrics are within --tolerance of the full "
-                             "model's on a check run of min(duration, 30 s) (implies --model reduced)")
+                             "model's on a check run of min(duration, 40 s), metrics over its "
+                             "last min(window, half of it) (implies --model reduced)")
     _reduction_arguments(parser)
     parser.add_argument("--window", default="20", metavar="S",
                         help="metrics over the last S seconds (default 20)")
@@ -374,10 +375,10 @@ def _simulate(args, config_path, out):
     if modes == "auto":
         from .stickslip import select_modes
 
-        check = min(duration, 30.0)
+        check = min(duration, 40.0)  # the start-up ringing is over by ~15 s (tests/test_stickslip.py)
         try:
             selection = select_modes(model, tolerance=tolerance, check_s=check,
-                                     window_s=min(window, check / 3), start=getattr(args, "start", "rest"),
+                                     window_s=min(window, check / 2), start=getattr(args, "start", "rest"),
                                      static_correction=static_correction)
         except ValueError as exc:
             raise CLIError(str(exc)) from None

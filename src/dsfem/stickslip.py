@@ -208,7 +208,7 @@ def reduction_error(full: dict, reduced: dict) -> tuple[float, dict]:
     return (max(each.values()) if each else 0.0), each
 
 
-def select_modes(model, tolerance: float = 0.02, check_s: float = 30.0, window_s: float = 10.0,
+def select_modes(model, tolerance: float = 0.02, check_s: float = 40.0, window_s: float = 20.0,
                  max_modes: int = 40, start: str = "rest", options: DynamicsOptions | None = None,
                  static_correction: bool = True, progress=None) -> dict:
     """The fewest torsional + axial modes whose stick-slip metrics stay within `tolerance` of the
