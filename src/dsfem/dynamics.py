@@ -301,6 +301,40 @@ def rhs(t, y, sys, out, ws, diag):
 
 
 @njit(cache=True)
+def _reduced_lateral(y, sys, out, ws, inertia):
+    """out += L1ᵀ (coupling forces) for a basis with bending rows: rebuild e, ė, visit the
+    elements with lateral state (the skip rule of add_state_terms), project once. Kept apart
+    from _reduced_local so that the bit-only path carries none of its array views."""
+    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    n = mats.shape[2]
+    k = lam.shape[0]
+    p = (mats.shape[1] - 1) // 2
+    e = ws[17]
+    ed = ws[18]
+    f = ws[19]
+    for i in range(n):
+        sv = 0.0
+        sd = 0.0
+        for j in range(k):
+            qr, qi = y[j], y[k + j]
+            sv += R[i, j].real * qr - R[i, j].imag * qi
+            sd += R[n + i, j].real * qr - R[n + i, j].imag * qi
+        ed[i] = 2.0 * sv
+        e[i] = 2.0 * sd
+        f[i] = 0.0
+    if add_state_terms(props, dofmap, p, e, ed, inertia, iflags[F_AXIAL_BENDING] != 0,
+                       mats[M_WORK], f,
+                       ws[1, :12], ws[2, :12], ws[3:15, :12], ws[15, :12]):
+        iflags[F_MC_ACTIVE] = 1
+    for i in range(n):
+        fi = f[i]
+        if fi != 0.0:
+            for j in range(k):
+                out[j] += L1[i, j].real * fi
+                out[k + j] += L1[i, j].imag * fi
+
+
+@njit(cache=True)
 def _reduced_local(t, y, sys, out, ws, diag):
     """ẏ of the reduced model from the modal rows of the DOFs where forces act (see the module
     docstring); equal to the full projection (REDUCED_FULL_PROJECTION) to round-off."""
@@ -322,29 +356,7 @@ def _reduced_local(t, y, sys, out, ws, diag):
     # lateral couplings: they vanish without bending, so only a basis with bending rows needs
     # them; the inertia coupling (torsion x bending) also needs torsional rows to project on
     if iflags[F_RED_LATERAL] != 0 and (inertia or iflags[F_AXIAL_BENDING] != 0):
-        e = ws[17]
-        ed = ws[18]
-        f = ws[19]
-        for i in range(n):
-            sv = 0.0
-            sd = 0.0
-            for j in range(k):
-                qr, qi = y[j], y[k + j]
-                sv += R[i, j].real * qr - R[i, j].imag * qi
-                sd += R[n + i, j].real * qr - R[n + i, j].imag * qi
-            ed[i] = 2.0 * sv
-            e[i] = 2.0 * sd
-            f[i] = 0.0
-        if add_state_terms(props, dofmap, p, e, ed, inertia, iflags[F_AXIAL_BENDING] != 0,
-                           mats[M_WORK], f,
-                           ws[1, :12], ws[2, :12], ws[3:15, :12], ws[15, :12]):
-            iflags[F_MC_ACTIVE] = 1
-        for i in range(n):
-            fi = f[i]
-            if fi != 0.0:
-                for j in range(k):
-                    out[j] += L1[i, j].real * fi
-                    out[k + j] += L1[i, j].imag * fi
+        _reduced_lateral(y, sys, out, ws, inertia)
     # bit law: the bit's modal rows only
     bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
     phi_b = 0.0
