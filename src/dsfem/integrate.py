@@ -72,12 +72,11 @@ class ReducedBasis:
     """k complex modes (Im λ > 0), right/left vectors with LᵀAR = I.
 
     Without a static correction these are the `retained` lowest modes of the model. With one
-    (reduced_basis(..., load_patterns=...)) they are the complex modes of the model's Galerkin
-    projection on span{retained mode shapes, K⁻¹ b for each load pattern b}: the retained
-    eigenvalues and shapes are kept exactly, and `static_vectors` pseudo-modes (plus, when a
-    whirl pair is split, its partner) carry the truncated modes' static flexibility. A real
-    (overdamped) eigenvalue is stored as a mode with a real shape and half its left vector, so
-    that 2 Re(R q) still rebuilds it.
+    (reduced_basis(..., load_patterns=...), see _static_correction) the retained modes come
+    first, unchanged, followed by `static_vectors` residual static modes (one oscillator per
+    load pattern, or two real modes if it is overdamped) that carry the truncated modes' static
+    flexibility. A real eigenvalue is stored as a mode with a real shape and half its left
+    vector, so that 2 Re(R q) still rebuilds it.
     """
 
     eigenvalues: np.ndarray  # (k,)
@@ -86,7 +85,7 @@ class ReducedBasis:
     families: list[str]
     A: np.ndarray = field(repr=False)  # state-space A of REFERENCE §4
     retained: int = 0  # modes asked for (k without a static correction)
-    static_vectors: int = 0  # load patterns whose static shape was added
+    static_vectors: int = 0  # modes added by the static correction
 
     @property
     def k(self) -> int:
@@ -196,7 +195,6 @@ def _static_correction(model, cm, basis: ReducedBasis, patterns: np.ndarray) -> 
     for _ in range(2):  # twice: one pass leaves cancellation errors of the large K block
         V -= 2.0 * np.real(Rk @ (Lk.T @ (A @ V)))
         W -= 2.0 * np.real(Lk @ (Rk.T @ (A.T @ W)))
-    # drop directions already carried by the retained modes (e.g. when every mode is kept)
     # keep only new directions: not carried by the retained modes (e.g. when every mode is
     # kept) nor by an earlier pattern (e.g. an extra pattern parallel to the external force)
     keep, ortho = [], []
