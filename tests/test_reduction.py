@@ -67,7 +67,8 @@ def test_local_rhs_equals_full_projection_stick_slip(paper_model, modes):
     stick-slip (the bit sticks and slips) and random states."""
     opts = DynamicsOptions()
     local = Dynamics(paper_model, opts, modes=modes, families=STICK_SLIP)
-    ref = Dynamics(paper_model, opts, modes=modes, families=STICK_SLIP, reduced_rhs="full_projection")
+    ref = Dynamics(paper_model, opts, modes=modes, families=STICK_SLIP,
+                   reduced_rhs="full_projection")
     assert local.basis.static_vectors == 2  # WOB and TOB patterns
     assert local.sys[5][D.F_RED_LATERAL] == 0  # nothing lateral to visit
     t = np.linspace(0.0, 6.0, 61)
@@ -231,7 +232,8 @@ def test_simulate_modes_auto(damped_model, capsys):
     sel = summary["mode_selection"]
     assert sel["modes"] == k and sel["check_run_s"] == 30.0 and sel["check_window_s"] == 15.0
     full = simulate(damped_model, 30.0, window_s=15.0)
-    err_k, _ = reduction_error(full.metrics, simulate(damped_model, 30.0, modes=k, window_s=15.0).metrics)
+    err_k, _ = reduction_error(full.metrics,
+                               simulate(damped_model, 30.0, modes=k, window_s=15.0).metrics)
     assert err_k == pytest.approx(summary["reduction_error"], rel=1e-9)
     assert err_k <= tol
     assert k > 1  # at this tolerance the minimum count is not enough
@@ -257,7 +259,8 @@ def test_transient_modes_auto(paper_model, tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, word", [
-    (["transient", str(PAPER_TOML), "--case", "constant-force", "--modes", "auto", "3"], "--modes auto"),
+    (["transient", str(PAPER_TOML), "--case", "constant-force", "--modes", "auto", "3"],
+     "--modes auto"),
     (["simulate", str(DAMPED_TOML), "--modes", "0"], "--modes"),
     (["simulate", str(DAMPED_TOML), "--modes", "x"], "--modes"),
     (["simulate", str(DAMPED_TOML), "--modes", "auto", "--tolerance", "0"], "--tolerance"),

@@ -264,7 +264,8 @@ def _transient_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _reduction_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tolerance", default="0.02", metavar="X",
-                        help="with --modes auto: the largest relative error accepted (default 0.02)")
+                        help="with --modes auto: the largest relative error accepted "
+                             "(default 0.02)")
     parser.add_argument("--no-static-correction", action="store_true",
                         help="reduced models without the residual static modes (the plain modal "
                              "truncation)")
@@ -309,8 +310,8 @@ def run_transient_command(args: argparse.Namespace) -> int:
     from .transient import run_transient
 
     try:
-        result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
-                               static_correction=not args.no_static_correction,
+        result = run_transient(model, args.case, modes=modes, duration=duration,
+                               amplitude=amplitude, static_correction=not args.no_static_correction,
                                tolerance=tolerance)
     except ValueError as exc:
         if str(exc).startswith("--modes auto"):
@@ -375,16 +376,18 @@ def _simulate(args, config_path, out):
     if modes == "auto":
         from .stickslip import select_modes
 
-        check = min(duration, 40.0)  # the start-up ringing is over by ~15 s (tests/test_stickslip.py)
+        check = min(duration, 40.0)  # start-up ringing is over by ~15 s (tests/test_stickslip.py)
         try:
             selection = select_modes(model, tolerance=tolerance, check_s=check,
-                                     window_s=min(window, check / 2), start=getattr(args, "start", "rest"),
+                                     window_s=min(window, check / 2),
+                                     start=getattr(args, "start", "rest"),
                                      static_correction=static_correction)
         except ValueError as exc:
             raise CLIError(str(exc)) from None
         modes = selection["modes"]
     result = simulate(model, duration=duration, modes=modes, window_s=window,
-                      progress=terminal_progress(f"stick-slip ({'full' if modes is None else 'reduced'})"),
+                      progress=terminal_progress(
+                          f"stick-slip ({'full' if modes is None else 'reduced'})"),
                       start=getattr(args, "start", "rest"), static_correction=static_correction)
     result.reduction = selection
     if out is not None:

@@ -341,7 +341,6 @@ def _reduced_local(t, y, sys, out, ws, diag):
     props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
     n = mats.shape[2]
     k = lam.shape[0]
-    p = (mats.shape[1] - 1) // 2
     omega = fpar[P_OMEGA]
     # linear modal dynamics and the constant forces, projected once (row n of L1)
     for j in range(k):
@@ -386,7 +385,8 @@ def _reduced_local(t, y, sys, out, ws, diag):
             compliance = 0.0
             for j in range(k):
                 acc_b += R[bphi, j].real * out[j] - R[bphi, j].imag * out[k + j]
-                compliance += R[bphi, j].real * L1[bphi, j].real - R[bphi, j].imag * L1[bphi, j].imag
+                compliance += (R[bphi, j].real * L1[bphi, j].real
+                               - R[bphi, j].imag * L1[bphi, j].imag)
             hold = acc_b / compliance if compliance > 0.0 else 0.0
         tob, _ = torque_on_bit(iflags[F_LAW], law_params, wob, bit_speed, hold)
         for j in range(k):

@@ -113,8 +113,9 @@ def _family_blocks_decoupled(model) -> bool:
 
 def _clean_families(model, right, left, A, families):
     """Zero the round-off rows of each mode outside its family (when the families decouple) and
-    keep each lᵀAr (1, or ½ for a real mode): the reduced model then sees exactly zero lateral state in a
-    torsional-axial basis, so its local right-hand side skips the lateral couplings exactly."""
+    keep each lᵀAr (1, or ½ for a real mode): the reduced model then sees exactly zero lateral
+    state in a torsional-axial basis, so its local right-hand side skips the lateral couplings
+    exactly."""
     if not _family_blocks_decoupled(model):
         return right, left
     fam2 = np.tile(model.dof_family, 2)
@@ -163,7 +164,8 @@ def reduced_basis(model, omega: float, count: int, families=None,
     right, left = _clean_families(model, cm.right[:, idx], cm.left[:, idx], cm.A, fams)
     basis = ReducedBasis(cm.eigenvalues[idx], right, left, fams, cm.A, retained=count)
     if load_patterns is not None and len(load_patterns):
-        basis = _static_correction(model, cm, basis, np.asarray(load_patterns, float).reshape(-1, n))
+        basis = _static_correction(model, cm, basis,
+                                   np.asarray(load_patterns, float).reshape(-1, n))
     return basis
 
 
@@ -350,7 +352,8 @@ class Dynamics:
         L1 = np.zeros((0, 0), dtype=np.complex128)
         if modes is not None:
             if reduced_rhs not in ("local", "full_projection"):
-                raise ValueError(f"reduced_rhs = {reduced_rhs!r}: must be 'local' or 'full_projection'")
+                raise ValueError(f"reduced_rhs = {reduced_rhs!r}: must be 'local' or "
+                                 "'full_projection'")
             patterns = []
             if static_correction:
                 if options.external_force is not None and np.any(vecs[D.V_EXT] != 0.0):
@@ -361,11 +364,13 @@ class Dynamics:
                 for b in (load_patterns if load_patterns is not None else ()):
                     b = np.asarray(b, dtype=float)
                     if b.shape != (n,) or not np.all(np.isfinite(b)):
-                        raise ValueError(f"load_patterns: each must be {n} finite values (one per free DOF)")
+                        raise ValueError(f"load_patterns: each must be {n} finite values "
+                                         "(one per free DOF)")
                     patterns.append(b)
             self.basis = reduced_basis(model, self.omega, modes, families,
                                        load_patterns=patterns or None)
-            iflags[D.F_REDUCED] = D.REDUCED_LOCAL if reduced_rhs == "local" else D.REDUCED_FULL_PROJECTION
+            iflags[D.F_REDUCED] = (D.REDUCED_LOCAL if reduced_rhs == "local"
+                                   else D.REDUCED_FULL_PROJECTION)
             lam = self.basis.eigenvalues.astype(np.complex128)
             R = np.ascontiguousarray(self.basis.right)
             # Lᵀ[Q; 0] = L1ᵀ Q with L1 the velocity rows of L; row n: the constant forces,

@@ -133,7 +133,8 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                                load_patterns=patterns)
             except ValueError:  # more modes than the model has
                 break
-            err = _rms_error(red.run(t, e0, ed0, method=method, rtol=rtol, atol=atol).e[:, obs], ref)
+            v = red.run(t, e0, ed0, method=method, rtol=rtol, atol=atol).e[:, obs]
+            err = _rms_error(v, ref)
             tried.append({"modes": k, "error": err})
             if err <= tolerance:
                 selection = {"modes": k, "error": err, "tolerance": float(tolerance),
