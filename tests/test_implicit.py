@@ -199,7 +199,7 @@ def test_step_limit_and_chunks(damped_small, progress):
     seen = []
     chunked = dyn.run(t, rtol=1e-8, atol=1e-10, progress=lambda a, b: seen.append(a))
     # every run returns to Python at least once per fiftieth of its output rows (and more often
-    # when a chunk's wall-time step budget runs out: dsfem.integrate.CHUNK_WALL_S)
+    # when a chunk's step budget runs out: dsfem.integrate.CHUNK_WORK)
     assert whole.ok and chunked.ok and len(seen) >= 50
     # the scheme's history (pseudo-acceleration, step) carries over: the same steps to a few %
     assert abs(chunked.stats["steps"] / whole.stats["steps"] - 1.0) < 0.05

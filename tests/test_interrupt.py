@@ -1,8 +1,7 @@
 """Long runs that show progress and stop on Ctrl-C (issue 9, part 2).
 
-The compiled integration returns to Python after about CHUNK_WALL_S of wall time (a step
-budget per chunk, adapted from the measured steps per second), continues from the state it
-reached, shows a progress line on a terminal, and on Ctrl-C stops, keeps what it computed and
+The compiled integration returns to Python after a step budget per chunk (CHUNK_WORK //
+state size, a fraction of a second), continues from the state it reached, shows a progress line on a terminal, and on Ctrl-C stops, keeps what it computed and
 reports solver_status = "interrupted" (exit 130 from the CLI, no traceback).
 """
 
@@ -44,17 +43,18 @@ def small_model():
 
 
 def test_chunks_stopped_by_their_step_budget_continue_exactly(small_model, monkeypatch):
-    """A budget of 50 steps per chunk stops between output times; continuing from the state
-    and step size reached gives the answer of a run in long chunks (each restart only forgets
-    the step-size controller's memory of the last error, so the step count differs a little)."""
+    """DOPRI5: a budget of 50 steps per chunk stops between output times; continuing from the
+    state and step size reached gives the answer of a run in long chunks (each restart only
+    forgets the step-size controller's memory of the last error, so the step count differs a
+    little)."""
     dyn = Dynamics(small_model, DynamicsOptions())
     t = np.linspace(0.0, 3.0, 301)
-    ref = dyn.run(t, rtol=1e-9, atol=1e-12)
+    ref = dyn.run(t, method="fast", rtol=1e-9, atol=1e-12)
     calls = []
-    monkeypatch.setattr(integrate, "CHUNK_WALL_S", 0.0)  # every chunk gets the minimum budget
+    monkeypatch.setattr(integrate, "CHUNK_WORK", 0)  # every chunk gets the minimum budget
     monkeypatch.setattr(integrate, "MIN_CHUNK_STEPS", 50)
-    monkeypatch.setattr(integrate, "FIRST_CHUNK_STEPS", 50)
-    short = dyn.run(t, rtol=1e-9, atol=1e-12, progress=lambda a, b: calls.append(a))
+    short = dyn.run(t, method="fast", rtol=1e-9, atol=1e-12,
+                    progress=lambda a, b: calls.append(a))
     assert ref.ok and short.ok
     assert len(calls) >= short.stats["steps"] / 50 > 50  # many chunks, most ended mid-interval
     assert short.stats["steps"] == pytest.approx(ref.stats["steps"], rel=0.05)
@@ -62,8 +62,37 @@ def test_chunks_stopped_by_their_step_budget_continue_exactly(small_model, monke
     assert np.abs(short.y - ref.y).max() < 1e-6 * scale
 
 
+def test_implicit_chunks_continue_within_the_schemes_own_error(small_model, monkeypatch):
+    """Generalized-α: its history (previous step, α-acceleration) carries over between chunks,
+    but each chunk starts a fresh Newton matrix, so the iterates differ within the Newton
+    tolerance. Continuing in 50-step chunks must stay well inside the scheme's own error against
+    a tight DOPRI5 reference (it adds nothing the integrator's accuracy does not already allow)."""
+    dyn = Dynamics(small_model, DynamicsOptions())
+    t = np.linspace(0.0, 3.0, 301)
+    exact = dyn.run(t, method="fast", rtol=1e-11, atol=1e-13)
+    ref = dyn.run(t, method="implicit", rtol=1e-7, atol=1e-9)
+    monkeypatch.setattr(integrate, "CHUNK_WORK", 0)
+    monkeypatch.setattr(integrate, "MIN_CHUNK_STEPS", 50)
+    short = dyn.run(t, method="implicit", rtol=1e-7, atol=1e-9)
+    assert exact.ok and ref.ok and short.ok
+    own_error = np.abs(ref.y - exact.y).max()
+    assert np.abs(short.y - ref.y).max() < 0.1 * own_error
+
+
+@pytest.mark.parametrize("method", ["implicit", "fast"])
+def test_chunked_runs_are_reproducible(small_model, method):
+    """The chunks end where the problem's step budget says, never where the wall clock does: the
+    same run twice, with and without a progress callback, gives the same numbers bit for bit."""
+    dyn = Dynamics(small_model, DynamicsOptions())
+    t = np.linspace(0.0, 3.0, 301)
+    a = dyn.run(t, method=method, rtol=1e-7, atol=1e-9)
+    b = dyn.run(t, method=method, rtol=1e-7, atol=1e-9, progress=lambda *_: time.sleep(0.001))
+    assert a.ok and b.ok and a.stats["steps"] == b.stats["steps"]
+    assert np.array_equal(a.y, b.y)
+
+
 def test_compiled_run_returns_to_python_about_every_half_second():
-    """A run of several wall seconds calls progress every ~0.25 s, well under a second."""
+    """A run of several wall seconds calls progress every fraction of a second, well under one."""
     model = Model(config_from_dict(_toml_dict(refined_paper_text(4))), lateral=False)
     dyn = Dynamics(model, DynamicsOptions())
     stamps = []
