@@ -26,15 +26,18 @@ from sympy.printing.pycode import PythonCodePrinter
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+import contact as C  # noqa: E402
 import kernels as K  # noqa: E402
 import symbolic as S  # noqa: E402
 
 ROOT = HERE.parent
 TEMPLATE = "kernels.py.j2"
-GENERATOR_SOURCES = ("symbolic.py", "kernels.py", "generate.py")
+CONTACT_TEMPLATE = "contact_kernels.py.j2"
+GENERATOR_SOURCES = ("symbolic.py", "kernels.py", "generate.py", "contact.py")
 MODULE_DOCS = {
     "element_kernels": "Constant element matrices and load vectors of the rotating 3D drill-string element.",
     "state_kernels": "State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.",
+    "contact_kernels": "Node-to-wall contact of the string in the borehole (REFERENCE §12, derive/contact.py).",
 }
 
 
@@ -77,6 +80,9 @@ def _input_names():
 def print_kernel(spec: K.KernelSpec) -> dict:
     """Print one kernel: unpack lines, CSE temporaries and stores, as strings."""
     props, state, rates = _input_names()
+    if spec.arguments:  # a node kernel with its own argument symbols
+        table = {name: {s: f"{name}[{i}]" for i, s in enumerate(syms)} for name, syms in spec.arguments}
+        props, state, rates = table["props"], table.get("e", {}), table.get("ed", {})
     allowed = dict(props)
     if "e" in spec.inputs:
         allowed.update(state)
@@ -90,7 +96,7 @@ def print_kernel(spec: K.KernelSpec) -> dict:
             if spec.symmetric and j < i:
                 continue
             slots.append((i, j))
-            exprs.append(sp.expand(spec.expr[i, j]))
+            exprs.append(sp.expand(spec.expr[i, j]) if spec.expand else spec.expr[i, j])
     free = set().union(*[x.free_symbols for x in exprs])
     missing = sorted((str(s) for s in free if s not in allowed), key=str)
     if missing:  # PyDy's rule: refuse to generate code for a symbol no argument provides
@@ -144,10 +150,22 @@ def _environment():
 def render_all() -> dict[str, str]:
     """Return {relative file name: text} for everything in generated/."""
     printed = [print_kernel(s) for s in K.kernel_specs()]
+    contact = [print_kernel(s) for s in K.contact_kernel_specs()]
     digest = input_hash()
     env = _environment()
     template = env.get_template(TEMPLATE)
     files = {}
+    files["contact_kernels.py"] = env.get_template(CONTACT_TEMPLATE).render(
+        derivation="derive/contact.py, derive/kernels.py",
+        template=f"derive/templates/{CONTACT_TEMPLATE}",
+        input_hash=digest,
+        sympy_version=sp.__version__,
+        total_ops=sum(k["ops"] for k in contact),
+        kernels=contact,
+        module_doc=MODULE_DOCS["contact_kernels"],
+        prop_names=repr(C.CONTACT_PROP_NAMES),
+        dof_names=repr(C.CONTACT_DOF_NAMES),
+    )
     for module in sorted({p["module"] for p in printed}):
         ks = [p for p in printed if p["module"] == module]
         files[f"{module}.py"] = template.render(
@@ -170,6 +188,11 @@ def render_all() -> dict[str, str]:
         "kernels": [
             {k: p[k] for k in ("name", "module", "inputs", "shape", "ops")} for p in printed
         ],
+        "contact_prop_names": list(C.CONTACT_PROP_NAMES),
+        "contact_dof_names": list(C.CONTACT_DOF_NAMES),
+        "contact_kernels": [
+            {k: p[k] for k in ("name", "module", "inputs", "shape", "ops")} for p in contact
+        ],
     }
     files["manifest.json"] = json.dumps(manifest, indent=2, sort_keys=True) + "\n"
     names = ", ".join(p["name"] for p in printed)
@@ -182,6 +205,7 @@ def render_all() -> dict[str, str]:
             for m in sorted({p["module"] for p in printed})
         )
         + f"from .element_kernels import DOF_NAMES, PROP_NAMES  # noqa: F401\n\n# kernels: {names}\n"
+        + "# contact kernels (node, not element): dsfem.generated.contact_kernels\n"
     )
     return files
 

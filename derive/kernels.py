@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+import contact as C
 import symbolic as S
 
 
@@ -22,6 +23,11 @@ class KernelSpec:
     expr: sp.Matrix  # 12x12, 12x1 or 1x1
     inputs: tuple[str, ...]  # subset of ("props", "e", "ed"), in signature order
     symmetric: bool = False
+    #: the symbols behind each input name, when not the element's (PROPS, e, ed): node kernels
+    arguments: tuple[tuple[str, tuple[sp.Symbol, ...]], ...] = ()
+    #: expand before CSE; False keeps differences such as the penetration r − r_c intact
+    #: (expanded, k(r − r_c)²/2s becomes k(r² − 2 r r_c + r_c²)/2s: cancellation near contact)
+    expand: bool = True
 
     @property
     def shape(self):
@@ -70,4 +76,29 @@ def kernel_specs() -> list[KernelSpec]:
                    sd["axial_bending_force"], ("props", "e")),
         KernelSpec("axial_bending_tangent", nl, "Tangent stiffness ∂²U_nl/∂e² of the axial-bending coupling.",
                    sd["axial_bending_tangent"], ("props", "e"), True),
+        KernelSpec("lateral_load_unit", lin,
+                   "Consistent nodal load of a unit lateral load per unit length along v (low side).",
+                   C.lateral_load_unit(), ("props",)),
+    ]
+
+
+def contact_kernel_specs() -> list[KernelSpec]:
+    """Node-to-wall contact kernels (derive/contact.py): props = CONTACT_PROPS, e = (v, w, φ) of
+    the node, ed = their rates."""
+    law = C.contact_law()
+    mod = "contact_kernels"
+    args = (("props", C.CONTACT_PROPS), ("e", tuple(C.q)), ("ed", tuple(C.qd)))
+    return [
+        KernelSpec("contact_force", mod,
+                   "Generalised wall-contact force on (v, w, φ): penalty normal force with damping, "
+                   "regularised Coulomb friction and its torque.",
+                   law["force"], ("props", "e", "ed"), arguments=args, expand=False),
+        KernelSpec("contact_stiffness", mod, "Tangent ∂Q/∂(v, w, φ) of the contact force.",
+                   law["stiffness"], ("props", "e", "ed"), arguments=args, expand=False),
+        KernelSpec("contact_damping", mod, "Tangent ∂Q/∂(v̇, ẇ, φ̇) of the contact force.",
+                   law["damping"], ("props", "e", "ed"), arguments=args, expand=False),
+        KernelSpec("contact_energy", mod, "Elastic energy of the penalty normal force, ∫N_el dδ.",
+                   sp.Matrix([[law["energy"]]]), ("props", "e"), arguments=args, expand=False),
+        KernelSpec("contact_normal_force", mod, "Normal force N ≥ 0 (the side force of this node).",
+                   sp.Matrix([[law["normal_force"]]]), ("props", "e", "ed"), arguments=args, expand=False),
     ]

@@ -1,8 +1,8 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 8478f6079a696033040e9a91c7a7e52c5ff29adf89336d153d8e8763cb667aa9
-# sympy 1.14.0; 120 operations in 9 kernels
+# inputs sha256: b010de39b44175d1525e7a2ca7bcb100ce2f883f4a9f86bf52b31c15e780ae97
+# sympy 1.14.0; 124 operations in 10 kernels
 """Constant element matrices and load vectors of the rotating 3D drill-string element.
 
 Kernel contract: inputs are flat float64 arrays; `props` is ordered as PROP_NAMES, `e` and `ed`
@@ -823,4 +823,27 @@ def prestress_force(props, out):
     out[8] = 0.0
     out[9] = 0.0
     out[10] = 0.0
+    out[11] = 0.0
+
+
+@njit(cache=True)
+def lateral_load_unit(props, out):
+    """Consistent nodal load of a unit lateral load per unit length along v (low side).
+
+    out: (12,); 4 operations after CSE.
+    """
+    l = props[0]
+    t0 = (0.5)*l
+    t1 = (0.08333333333333333)*(l*l)
+    out[0] = 0.0
+    out[1] = t0
+    out[2] = 0.0
+    out[3] = 0.0
+    out[4] = t1
+    out[5] = 0.0
+    out[6] = 0.0
+    out[7] = t0
+    out[8] = 0.0
+    out[9] = 0.0
+    out[10] = -t1
     out[11] = 0.0

@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 8478f6079a696033040e9a91c7a7e52c5ff29adf89336d153d8e8763cb667aa9
+# inputs sha256: b010de39b44175d1525e7a2ca7bcb100ce2f883f4a9f86bf52b31c15e780ae97
 # sympy 1.14.0; 2502 operations in 5 kernels
 """State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.
 

@@ -220,9 +220,13 @@ def test_generated_headers(rendered):
         head = text.splitlines()[:6]
         assert head[0] == "# GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`."
         assert f"# inputs sha256: {digest}" in head
-        if name != "__init__.py":
+        if name == "contact_kernels.py":  # node kernels: their own derivation and template
+            assert "# derivation: derive/contact.py, derive/kernels.py" in head
+            assert "# template:   derive/templates/contact_kernels.py.j2" in head
+        elif name != "__init__.py":
             assert "# derivation: derive/symbolic.py, derive/kernels.py" in head
             assert "# template:   derive/templates/kernels.py.j2" in head
+        if name != "__init__.py":
             assert any(line.startswith(f"# sympy {sp.__version__};") and "operations" in line for line in head)
     assert sp.__version__ == "1.14.0"  # pinned (pyproject): generated/ depends on it byte for byte
 

@@ -25,6 +25,7 @@ import numpy as np
 __all__ = [
     "ConfigError", "Material", "Environment", "Section", "Controller", "Top", "Friction",
     "Bit", "Damping", "Config", "load_config", "config_from_dict",
+    "Contact", "Wellbore", "Stabilizer",
 ]
 
 
@@ -59,6 +60,8 @@ class Section:
     inner_diameter: float   # m
     elements: int
     material: Material      # resolved: the section's own table merged over [material]
+    hole_diameter: float | None = None  # m; None: no borehole wall along this section
+    imbalance: float = 0.0  # kg m, mass eccentricity turning with the string (dynamics)
 
     @property
     def area(self) -> float:
@@ -140,6 +143,43 @@ class Damping:
 
 
 @dataclass(frozen=True)
+class Contact:
+    """Node-to-wall contact law (REFERENCE §12; derive/contact.py)."""
+
+    stiffness: float        # N/m per contact node (penalty)
+    damping: float          # N s/m, radial, only while in contact
+    friction: float         # wall Coulomb coefficient μ
+    regularisation_speed: float  # m/s, sliding speed over which friction reaches μ N (tanh)
+
+
+@dataclass(frozen=True)
+class Wellbore:
+    inclination_deg: float = 0.0  # straight hole, 0 = vertical
+    contact: Contact = Contact(1e8, 0.0, 0.3, 0.01)  # = the _CONTACT defaults
+
+    @property
+    def inclination(self) -> float:
+        """Inclination α in rad."""
+        return math.radians(self.inclination_deg)
+
+    @property
+    def axial_gravity_share(self) -> float:
+        """cos α: the share of gravity along the hole axis (exactly 1.0 when vertical)."""
+        return 1.0 if self.inclination_deg == 0.0 else math.cos(self.inclination)
+
+    @property
+    def lateral_gravity_share(self) -> float:
+        """sin α: the share of gravity across the hole, towards the low side."""
+        return 0.0 if self.inclination_deg == 0.0 else math.sin(self.inclination)
+
+
+@dataclass(frozen=True)
+class Stabilizer:
+    distance_from_bit: float  # m
+    diameter: float           # m, blade diameter
+
+
+@dataclass(frozen=True)
 class Config:
     title: str
     material: Material | None   # the [material] table; None if every section has its own
@@ -148,7 +188,14 @@ class Config:
     top: Top
     bit: Bit
     damping: Damping
+    wellbore: Wellbore = Wellbore()  # default: vertical hole, no wall unless a section has one
+    stabilizers: tuple[Stabilizer, ...] = ()
     source: str | None = None   # file the config came from, if any
+
+    @property
+    def has_wall(self) -> bool:
+        """True if any section has a hole_diameter (a borehole wall to touch)."""
+        return any(s.hole_diameter is not None for s in self.sections)
 
     @property
     def total_length(self) -> float:
@@ -196,12 +243,21 @@ class Config:
                 del table["material"]
             else:
                 table["material"] = _table_of(s.material)
+            if table.get("imbalance") == 0.0:
+                del table["imbalance"]  # the default: keeps the dict of a wall-less config as it was
             sections.append(table)
         out: dict[str, Any] = {"title": self.title}
         if self.material is not None:
             out["material"] = _table_of(self.material)
         out |= {"environment": _table_of(self.environment), "sections": sections,
                 "top": top, "bit": bit, "damping": _table_of(self.damping)}
+        if self.wellbore != Wellbore():
+            wellbore = _table_of(self.wellbore)
+            if "contact" in wellbore:
+                wellbore["contact"] = _table_of(wellbore["contact"])
+            out["wellbore"] = wellbore
+        if self.stabilizers:
+            out["stabilizers"] = [_table_of(s) for s in self.stabilizers]
         return out
 
 
@@ -268,6 +324,8 @@ _SECTION = {
     "outer_diameter": _pos("m"),
     "inner_diameter": _nonneg("m"),
     "elements": _F("int", lo=1),
+    "hole_diameter": _pos("m", None),
+    "imbalance": _nonneg("kg m", 0.0),
 }
 _TOP = {
     "lateral": _LATERAL,
@@ -316,7 +374,16 @@ _DAMPING = {
     "mud_lateral": _nonneg("N s/m^2", 0.0),
     "mud_torsional": _nonneg("N m s/rad per m", 0.0),
 }
-_TOP_LEVEL = ("title", "material", "environment", "sections", "top", "bit", "damping")
+_TOP_LEVEL = ("title", "material", "environment", "sections", "top", "bit", "damping",
+              "wellbore", "stabilizers")
+_WELLBORE = {"inclination_deg": _nonneg("deg", 0.0)}  # and <= 90, checked in _borehole
+_CONTACT = {  # defaults: a stiff steel-on-rock penalty, undamped, open-hole friction
+    "stiffness": _pos("N/m", 1e8),
+    "damping": _nonneg("N s/m", 0.0),
+    "friction": _nonneg("", 0.3),
+    "regularisation_speed": _pos("m/s", 0.01),
+}
+_STABILIZER = {"distance_from_bit": _nonneg("m"), "diameter": _pos("m")}
 
 
 # ----------------------------------------------------------------------------- checking
@@ -434,6 +501,11 @@ def _build(data: Any) -> tuple:
                 f"unless every section has its own [sections.material]; {path} has none")
         else:
             material = base
+        hole = geometry["hole_diameter"]
+        if hole is not None and hole <= geometry["outer_diameter"]:
+            raise ConfigError(
+                f"{path}.hole_diameter = {_show(raw['hole_diameter'])}: must be > outer_diameter "
+                f"({_num(geometry['outer_diameter'])} m)")
         sections.append(Section(**geometry, material=material))
 
     environment = Environment(**_fields(_table(data, "environment", ""), _ENVIRONMENT, "environment"))
@@ -469,8 +541,47 @@ def _build(data: Any) -> tuple:
             f"({_num(params['mu_static'])} m)")
 
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
+    wellbore, stabilizers = _borehole(data, sections)
     return (title, base, environment, tuple(sections), Top(**top, controller=controller),
-            Bit(**bit, friction=Friction(law, tuple(params.items()))), damping)
+            Bit(**bit, friction=Friction(law, tuple(params.items()))), damping, wellbore, stabilizers)
+
+
+def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[Stabilizer, ...]]:
+    """[wellbore], [wellbore.contact] and [[stabilizers]] (REFERENCE §12)."""
+    table = _table(data, "wellbore", "")
+    inclination = _fields(table, _WELLBORE, "wellbore", subtables=("contact",))["inclination_deg"]
+    if inclination > 90.0:
+        raise ConfigError(f"wellbore.inclination_deg = {_show(table['inclination_deg'])}: must be a number >= 0 and <= 90")
+    contact = Contact(**_fields(_table(table, "contact", "wellbore"), _CONTACT, "wellbore.contact"))
+    raw = data.get("stabilizers", [])
+    if not isinstance(raw, (list, tuple)):
+        raise ConfigError(f"stabilizers = {_show(raw)}: must be an array of [[stabilizers]] tables")
+    length = sum(s.length for s in sections)
+    stabilizers = []
+    for i, entry in enumerate(raw):
+        path = f"stabilizers[{i}]"
+        if not isinstance(entry, Mapping):
+            raise ConfigError(f"{path} = {_show(entry)}: must be a table")
+        stab = Stabilizer(**_fields(entry, _STABILIZER, path))
+        if stab.distance_from_bit > length:
+            raise ConfigError(f"{path}.distance_from_bit = {_show(entry['distance_from_bit'])}: must be "
+                              f">= 0 and <= the string length ({_num(length)} m)")
+        depth, below = length - stab.distance_from_bit, 0.0
+        section = sections[-1]
+        for s in reversed(sections):  # the section the stabilizer sits in, counted from the bit
+            section = s
+            if stab.distance_from_bit <= below + s.length:
+                break
+            below += s.length
+        if section.hole_diameter is None:
+            raise ConfigError(f"{path}: section {section.name!r} at {_num(depth)} m depth has no "
+                              "hole_diameter (a stabilizer needs a wall)")
+        if not section.outer_diameter < stab.diameter < section.hole_diameter:
+            raise ConfigError(
+                f"{path}.diameter = {_show(entry['diameter'])}: must be > the section's outer_diameter "
+                f"({_num(section.outer_diameter)} m) and < its hole_diameter ({_num(section.hole_diameter)} m)")
+        stabilizers.append(stab)
+    return Wellbore(inclination, contact), tuple(stabilizers)
 
 
 def config_from_dict(data: Mapping[str, Any], source: str | None = None) -> Config:

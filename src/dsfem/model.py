@@ -249,6 +249,7 @@ def build_mesh(config: Config) -> Mesh:
     element, so the nodal values define it exactly.
     """
     g, rho_mud = config.environment.gravity, config.environment.mud_density
+    g *= config.wellbore.axial_gravity_share  # cos α: only gravity along the hole loads P (REFERENCE §12)
     rows, sec_index, lengths, load = [], [], [], []
     for k, s in enumerate(config.sections):
         m = s.material
