@@ -1,0 +1,265 @@
+"""The borehole around the string: per-node wall clearance, stabilizers, the lateral gravity load
+of an inclined hole, and the assembly of the generated contact kernels (REFERENCE §12).
+
+    hole = Borehole(model)            # geometry and contact properties of every node
+    hole.lateral_load                 # consistent load of w sin α per unit length, towards +v
+    hole.add_contact(x, xd, force, stiffness_band)   # compiled node loop, see add_contact
+
+Frame: the hole is a straight cylinder around the undeformed string axis; the low side of an
+inclined hole is +v (Y). A node touches the wall when its radial position √(v² + w²) exceeds its
+clearance r_c = (hole − OD)/2 (at a node shared by two sections, the smaller one), or at a
+stabilizer r_c = (hole − blade diameter)/2 with contact radius the blade radius.
+
+**Decision (stabilizers):** a stabilizer acts at the mesh node nearest to it (snapped, not
+inserted, so the mesh, and with it every result without a hole, stays as it was); the snap
+distance is reported, and a stabilizer that would land on a node the boundary conditions hold
+laterally is refused (it would do nothing): refine the section so a node sits near it.
+
+**Decision (onset):** the penalty force rises quadratically over ONSET_WIDTH of penetration
+before it turns linear (derive/contact.py): C¹ in the penetration, so Newton converges.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numba import njit
+
+from .config import ConfigError
+from .generated import lateral_load_unit
+from .generated.contact_kernels import (
+    PROP_NAMES as CONTACT_PROP_NAMES,
+)
+from .generated.contact_kernels import (
+    contact_energy,
+    contact_force,
+    contact_normal_force,
+    contact_stiffness,
+)
+
+#: penetration over which the penalty force turns from quadratic to linear, m
+ONSET_WIDTH = 1e-4
+_P = {name: k for k, name in enumerate(CONTACT_PROP_NAMES)}
+_V, _W, _PHI = 1, 2, 5  # positions of v, w, φ among a node's six coordinates
+
+
+@dataclass(frozen=True)
+class StabilizerPlacement:
+    distance_from_bit: float  # m, as configured
+    diameter: float           # m
+    node: int                 # paper node number it acts at
+    snapped_by: float         # m, node depth − stabilizer depth
+
+    def to_dict(self) -> dict:
+        return {"distance_from_bit_m": self.distance_from_bit, "diameter_m": self.diameter,
+                "node": self.node, "snapped_by_m": self.snapped_by}
+
+
+def buoyed_weight_per_length(config) -> np.ndarray:
+    """w per section (N/m): ρ A g (1 − ρ_mud/ρ), the whole weight, before the split by α."""
+    g, rho_mud = config.environment.gravity, config.environment.mud_density
+    return np.array([s.material.density * s.area * g * (1.0 - rho_mud / s.material.density)
+                     for s in config.sections])
+
+
+class Borehole:
+    """Wall geometry and contact properties at the nodes of a Model (built from its config)."""
+
+    def __init__(self, model, omega: float | None = None):
+        """omega: table speed Ω in the contact props (rad/s; default the config's, 0 for a
+        string at rest)."""
+        self.model = model
+        cfg = model.config
+        n = model.n_nodes
+        clearance = np.full(n, np.inf)
+        radius = np.zeros(n)
+        for el, k in enumerate(model.mesh.element_section):
+            s = cfg.sections[int(k)]
+            if s.hole_diameter is None:
+                continue
+            rc = 0.5 * (s.hole_diameter - s.outer_diameter)
+            for node in (el, el + 1):
+                if rc < clearance[node]:
+                    clearance[node], radius[node] = rc, 0.5 * s.outer_diameter
+        placements = []
+        length = cfg.total_length
+        for stab in cfg.stabilizers:
+            depth = length - stab.distance_from_bit
+            node = int(np.argmin(np.abs(model.mesh.node_x - depth)))
+            if model.fixed[node, _V] and model.fixed[node, _W]:
+                raise ConfigError(
+                    f"stabilizer at {stab.distance_from_bit:g} m from the bit: the nearest node "
+                    f"({model.mesh.node_x[node]:g} m deep) is held laterally by the boundary "
+                    "conditions, so the stabilizer would do nothing; give that section more elements")
+            if any(p.node == node + 1 for p in placements):
+                raise ConfigError(f"stabilizer at {stab.distance_from_bit:g} m from the bit: "
+                                  f"node {node + 1} already carries a stabilizer; give that section more elements")
+            hole = 2 * clearance[node] + 2 * radius[node]
+            clearance[node], radius[node] = 0.5 * (hole - stab.diameter), 0.5 * stab.diameter
+            placements.append(StabilizerPlacement(stab.distance_from_bit, stab.diameter, node + 1,
+                                                  float(model.mesh.node_x[node] - depth)))
+        self.clearance = clearance
+        self.contact_radius = radius
+        self.stabilizers = tuple(placements)
+        self.active = np.isfinite(clearance)
+        c = cfg.wellbore.contact
+        props = np.zeros((n, len(CONTACT_PROP_NAMES)))
+        props[:, _P["stiffness"]] = c.stiffness
+        props[:, _P["damping"]] = c.damping
+        props[:, _P["friction"]] = c.friction
+        props[:, _P["regularisation_speed"]] = c.regularisation_speed
+        props[:, _P["clearance"]] = np.where(self.active, clearance, 1.0)
+        props[:, _P["outer_radius"]] = radius
+        props[:, _P["onset_width"]] = ONSET_WIDTH
+        props[:, _P["Omega"]] = model.omega if omega is None else omega
+        self.node_props = props
+        idx = np.arange(n) * 6
+        self.node_dofs = np.stack([model.free_index[idx + _V], model.free_index[idx + _W],
+                                   model.free_index[idx + _PHI]], axis=1).astype(np.int64)
+
+    @property
+    def has_wall(self) -> bool:
+        return bool(self.active.any())
+
+    def with_speed(self, omega: float) -> np.ndarray:
+        """Node props with the table speed Ω (rad/s) in place of the config's."""
+        props = self.node_props.copy()
+        props[:, _P["Omega"]] = omega
+        return props
+
+    @cached_property
+    def tributary_length(self) -> np.ndarray:
+        """Half of the lengths of the elements at each node (m): side force per length = N / this."""
+        lengths = np.diff(self.model.mesh.node_x)
+        out = np.zeros(self.model.n_nodes)
+        out[:-1] += 0.5 * lengths
+        out[1:] += 0.5 * lengths
+        return out
+
+    @cached_property
+    def lateral_load(self) -> np.ndarray:
+        """Consistent load (free DOFs) of w sin α per unit length towards the low side (+v)."""
+        model = self.model
+        cfg = model.config
+        share = cfg.wellbore.lateral_gravity_share
+        w = buoyed_weight_per_length(cfg)[model.mesh.element_section] * share
+        return _assemble_lateral_load(model.mesh.props, w, model.dofmap, model.n_dof)
+
+    # ------------------------------------------------------------------ compiled node loops
+    def add_contact(self, x, xd, force, stiffness_band=None, props=None) -> None:
+        """force += Q(x, ẋ) (generalised contact forces), stiffness_band −= ∂Q/∂x if given."""
+        ab = np.zeros((1, 1)) if stiffness_band is None else stiffness_band
+        _add_contact(self.node_props if props is None else props, self.node_dofs, self.active, x, xd,
+                     force, ab, stiffness_band is not None)
+
+    def energy(self, x) -> float:
+        return float(_contact_energy(self.node_props, self.node_dofs, self.active, x))
+
+    def normal_force(self, x, xd=None, props=None) -> np.ndarray:
+        """Normal (side) force at each node, N (0 where no wall or out of contact)."""
+        xd = np.zeros_like(x) if xd is None else xd
+        return _normal_forces(self.node_props if props is None else props, self.node_dofs,
+                              self.active, x, xd)
+
+    def radial_position(self, x) -> np.ndarray:
+        """√(v² + w²) at each node, m."""
+        v = np.where(self.node_dofs[:, 0] >= 0, x[np.maximum(self.node_dofs[:, 0], 0)], 0.0)
+        w = np.where(self.node_dofs[:, 1] >= 0, x[np.maximum(self.node_dofs[:, 1], 0)], 0.0)
+        return np.hypot(v, w)
+
+    def node_lateral(self, x) -> tuple[np.ndarray, np.ndarray]:
+        v = np.where(self.node_dofs[:, 0] >= 0, x[np.maximum(self.node_dofs[:, 0], 0)], 0.0)
+        w = np.where(self.node_dofs[:, 1] >= 0, x[np.maximum(self.node_dofs[:, 1], 0)], 0.0)
+        return v, w
+
+
+@njit(cache=True)
+def _assemble_lateral_load(props, intensity, dofmap, n):
+    out = np.zeros(n)
+    buf = np.empty(12)
+    for el in range(props.shape[0]):
+        lateral_load_unit(props[el], buf)
+        for a in range(12):
+            i = dofmap[el, a]
+            if i >= 0:
+                out[i] += intensity[el] * buf[a]
+    return out
+
+
+@njit(cache=True)
+def _gather3(x, dofs, out):
+    for a in range(3):
+        out[a] = x[dofs[a]] if dofs[a] >= 0 else 0.0
+
+
+@njit(cache=True)
+def _in_contact(props, loc):
+    return math.sqrt(loc[0] * loc[0] + loc[1] * loc[1]) > props[4]  # props[4]: clearance
+
+
+@njit(cache=True)
+def _add_contact(node_props, node_dofs, active, x, xd, force, ab, tangent):
+    """Scatter the contact force (and −∂Q/∂x into the band ab, half-bandwidth from its shape)."""
+    p = (ab.shape[0] - 1) // 2
+    e = np.empty(3)
+    ed = np.empty(3)
+    f = np.empty(3)
+    k = np.empty((3, 3))
+    for node in range(node_props.shape[0]):
+        if not active[node]:
+            continue
+        dofs = node_dofs[node]
+        _gather3(x, dofs, e)
+        if not _in_contact(node_props[node], e):  # exactly zero force: the kernel is not needed
+            continue
+        _gather3(xd, dofs, ed)
+        contact_force(node_props[node], e, ed, f)
+        for a in range(3):
+            if dofs[a] >= 0:
+                force[dofs[a]] += f[a]
+        if tangent:
+            contact_stiffness(node_props[node], e, ed, k)
+            for a in range(3):
+                i = dofs[a]
+                if i < 0:
+                    continue
+                for b in range(3):
+                    j = dofs[b]
+                    if j >= 0:
+                        ab[p + i - j, j] -= k[a, b]
+
+
+@njit(cache=True)
+def _contact_energy(node_props, node_dofs, active, x):
+    e = np.empty(3)
+    out = np.empty(1)
+    total = 0.0
+    for node in range(node_props.shape[0]):
+        if not active[node]:
+            continue
+        _gather3(x, node_dofs[node], e)
+        if _in_contact(node_props[node], e):
+            contact_energy(node_props[node], e, out)
+            total += out[0]
+    return total
+
+
+@njit(cache=True)
+def _normal_forces(node_props, node_dofs, active, x, xd):
+    n = node_props.shape[0]
+    out = np.zeros(n)
+    e = np.empty(3)
+    ed = np.empty(3)
+    buf = np.empty(1)
+    for node in range(n):
+        if not active[node]:
+            continue
+        _gather3(x, node_dofs[node], e)
+        if _in_contact(node_props[node], e):
+            _gather3(xd, node_dofs[node], ed)
+            contact_normal_force(node_props[node], e, ed, buf)
+            out[node] = buf[0]
+    return out
