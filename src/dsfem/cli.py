@@ -677,6 +677,28 @@ def run_all(args: argparse.Namespace) -> int:
     return 0
 
 
+# ----------------------------------------------------------------------------- static
+
+
+def _static_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_argument(parser)
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON object (profile arrays under \"profile\") to stdout")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="write static.json, static.csv and static.png here")
+
+
+@command("static", "static state at rest with or without a borehole: tension, side force, lateral "
+         "position, hook load, neutral point, buckling WOB", _static_arguments)
+def run_static(args: argparse.Namespace) -> int:
+    out = None if args.out is None else check_output_dir(args.out)
+    model = load_model(args.config)
+    from .statics import write_static
+
+    write_static(model, out=out, json_stdout=args.json)
+    return 0
+
+
 # ----------------------------------------------------------------------------- report
 
 

@@ -357,12 +357,9 @@ class StaticState:
         }
 
     def plot(self, fig=None):
-        import matplotlib
+        from .plots import _pyplot
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig = fig or plt.figure(figsize=(11, 6))
+        fig = fig or _pyplot().figure(figsize=(11, 6))
         axes = fig.subplots(1, 3, sharey=True)
         x = self.node_x
         axes[0].plot(self.tension / 1e3, x)
@@ -382,7 +379,7 @@ class StaticState:
         axes[2].legend(fontsize=8)
         axes[0].invert_yaxis()
         b = "none" if self.buckling_wob is None else f"{self.buckling_wob / 1e3:.1f} kN"
-        fig.suptitle(f"{self.model.config.title}: static state at WOB {self.wob / 1e3:.1f} kN, "
+        fig.suptitle(f"{self.model.config.title}\nstatic state at WOB {self.wob / 1e3:.1f} kN, "
                      f"inclination {self.model.config.wellbore.inclination_deg:g}°, buckling WOB {b}")
         fig.tight_layout()
         return fig
@@ -397,3 +394,46 @@ def static_state(model: Model, buckling: bool = True, wob_step: float | None = N
     x, stable = _continue(sys_, wob, escape=True, wob_step=wob_step)
     crit = buckling_wob(sys_) if buckling else None
     return StaticState(model, x, wob, stable, crit, sys_.hole)
+
+
+def write_static(model: Model, out=None, json_stdout: bool = False) -> StaticState:
+    """The `dsfem static` command: solve, then print a summary (or the JSON) and write files."""
+    import json
+    import sys
+
+    state = static_state(model)
+    data = state.to_dict()
+    if json_stdout:
+        print(json.dumps(data, indent=2))
+    else:
+        b = data["buckling_wob_n"]
+        wall = "borehole wall" if data["wall"] else "no wall"
+        print(f"{model!r}, {wall}, inclination {data['inclination_deg']:g} deg")
+        print(f"hook load {data['hook_load_n'] / 1e3:.1f} kN, neutral point "
+              f"{data['neutral_point_above_bit_m']:.1f} m above the bit, WOB {data['wob_n'] / 1e3:.1f} kN")
+        print("buckling WOB: " + ("none found" if b is None else f"{b / 1e3:.1f} kN"
+                                  + (" (lying string, sinusoidal)" if data["wall"] and data["inclination_deg"] > 0
+                                     else "")))
+        print(f"nodes on the wall {data['nodes_in_contact']}, largest side force "
+              f"{data['max_side_force_n_per_m']:.1f} N/m, largest lateral position "
+              f"{1e3 * data['max_lateral_m']:.1f} mm")
+        for s in data["stabilizers"]:
+            print(f"stabilizer {s['distance_from_bit_m']:g} m from the bit at node {s['node']} "
+                  f"(snapped by {s['snapped_by_m']:+.2f} m)")
+    if out is not None:
+        from pathlib import Path
+
+        from . import plots
+
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "static.json").write_text(json.dumps(data, indent=2) + "\n")
+        prof = data["profile"]
+        keys = list(prof)
+        lines = [",".join(keys)]
+        for i in range(len(prof["x_m"])):
+            lines.append(",".join("" if prof[k][i] is None else repr(float(prof[k][i])) for k in keys))
+        (out / "static.csv").write_text("\n".join(lines) + "\n")
+        plots.save(state.plot(), out / "static.png")
+        print(f"wrote {out}/static.json, static.csv, static.png", file=sys.stderr if json_stdout else sys.stdout)
+    return state
