@@ -43,6 +43,7 @@ run: $(STAMP)
 	  $(VENV)/bin/dsfem simulate examples/$$c.toml --duration $(DURATION) --out results/control/$$c || exit 1; \
 	  $(VENV)/bin/dsfem stability examples/$$c.toml --wob 0:250e3:50 --rpm 20:220:50 --out results/control/$$c || exit 1; \
 	done
+	$(VENV)/bin/dsfem static examples/inclined_well.toml --out results/inclined_well
 	$(VENV)/bin/dsfem report results
 
 bench: $(STAMP)

@@ -349,6 +349,7 @@ class StaticState:
                 "x_m": self.node_x.tolist(),
                 "tension_n": self.tension.tolist(),
                 "side_force_n_per_m": self.side_force_per_length.tolist(),
+                "contact_force_n": self.normal_force.tolist(),  # per node (a stabilizer: a point force)
                 "lateral_m": self.lateral.tolist(),
                 "lateral_v_m": v.tolist(),
                 "lateral_w_m": w.tolist(),
