@@ -244,7 +244,7 @@ class Config:
             else:
                 table["material"] = _table_of(s.material)
             if table.get("imbalance") == 0.0:
-                del table["imbalance"]  # the default: keeps the dict of a wall-less config as it was
+                del table["imbalance"]  # the default: a wall-less config's dict stays as it was
             sections.append(table)
         out: dict[str, Any] = {"title": self.title}
         if self.material is not None:
@@ -543,7 +543,8 @@ def _build(data: Any) -> tuple:
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
     wellbore, stabilizers = _borehole(data, sections)
     return (title, base, environment, tuple(sections), Top(**top, controller=controller),
-            Bit(**bit, friction=Friction(law, tuple(params.items()))), damping, wellbore, stabilizers)
+            Bit(**bit, friction=Friction(law, tuple(params.items()))), damping, wellbore,
+            stabilizers)
 
 
 def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[Stabilizer, ...]]:
@@ -551,7 +552,8 @@ def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[S
     table = _table(data, "wellbore", "")
     inclination = _fields(table, _WELLBORE, "wellbore", subtables=("contact",))["inclination_deg"]
     if inclination > 90.0:
-        raise ConfigError(f"wellbore.inclination_deg = {_show(table['inclination_deg'])}: must be a number >= 0 and <= 90")
+        raise ConfigError(f"wellbore.inclination_deg = {_show(table['inclination_deg'])}: "
+                          "must be a number >= 0 and <= 90")
     contact = Contact(**_fields(_table(table, "contact", "wellbore"), _CONTACT, "wellbore.contact"))
     raw = data.get("stabilizers", [])
     if not isinstance(raw, (list, tuple)):
@@ -564,8 +566,8 @@ def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[S
             raise ConfigError(f"{path} = {_show(entry)}: must be a table")
         stab = Stabilizer(**_fields(entry, _STABILIZER, path))
         if stab.distance_from_bit > length:
-            raise ConfigError(f"{path}.distance_from_bit = {_show(entry['distance_from_bit'])}: must be "
-                              f">= 0 and <= the string length ({_num(length)} m)")
+            raise ConfigError(f"{path}.distance_from_bit = {_show(entry['distance_from_bit'])}: "
+                              f"must be >= 0 and <= the string length ({_num(length)} m)")
         depth, below = length - stab.distance_from_bit, 0.0
         section = sections[-1]
         for s in reversed(sections):  # the section the stabilizer sits in, counted from the bit
@@ -578,8 +580,9 @@ def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[S
                               "hole_diameter (a stabilizer needs a wall)")
         if not section.outer_diameter < stab.diameter < section.hole_diameter:
             raise ConfigError(
-                f"{path}.diameter = {_show(entry['diameter'])}: must be > the section's outer_diameter "
-                f"({_num(section.outer_diameter)} m) and < its hole_diameter ({_num(section.hole_diameter)} m)")
+                f"{path}.diameter = {_show(entry['diameter'])}: must be > the section's "
+                f"outer_diameter ({_num(section.outer_diameter)} m) and < its hole_diameter "
+                f"({_num(section.hole_diameter)} m)")
         stabilizers.append(stab)
     return Wellbore(inclination, contact), tuple(stabilizers)
 

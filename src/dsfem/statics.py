@@ -418,6 +418,9 @@ def write_static(model: Model, out=None, json_stdout: bool = False) -> StaticSta
         print(f"nodes on the wall {data['nodes_in_contact']}, largest side force "
               f"{data['max_side_force_n_per_m']:.1f} N/m, largest lateral position "
               f"{1e3 * data['max_lateral_m']:.1f} mm")
+        if not data["wall"] and data["inclination_deg"] > 0:
+            print("no wall: the inclined string hangs free under w sin α (linear, small-deflection "
+                  "model); give the sections a hole_diameter")
         for s in data["stabilizers"]:
             print(f"stabilizer {s['distance_from_bit_m']:g} m from the bit at node {s['node']} "
                   f"(snapped by {s['snapped_by_m']:+.2f} m)")
