@@ -224,3 +224,28 @@ def test_static_cli_json_and_files(tmp_path, capsys):
     assert json.loads((tmp_path / "static.json").read_text()) == data
     assert (tmp_path / "static.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (tmp_path / "static.csv").read_text().splitlines()[0].startswith("x_m,tension_n")
+
+
+def test_newton_tangent_is_the_derivative_of_the_assembled_residual():
+    """The band tangent Newton uses (K − ∂Q/∂x, generated contact stiffness scattered per node)
+    equals central differences of the assembled residual at the lying state, on the DOFs of
+    nodes in contact."""
+    import dsfem.statics as S
+    from dsfem import assembly
+
+    model = Model(load_config(INCLINED))
+    sys_ = S._system(model)
+    x, stable = S._continue(sys_, model.config.bit.wob)
+    assert stable
+    prob = S._Problem(sys_, 1.0, model.config.bit.wob)
+    H = assembly.band_to_dense(prob.gradient(x, hessian=True)[1])
+    on_wall = np.nonzero(sys_.hole.normal_force(x) > 0)[0]
+    dofs = [d for node in on_wall[::7] for d in sys_.hole.node_dofs[node][:2] if d >= 0]
+    assert len(dofs) >= 10
+    for j in dofs:
+        h = 1e-8
+        xp, xm = x.copy(), x.copy()
+        xp[j] += h
+        xm[j] -= h
+        fd = (prob.gradient(xp)[0] - prob.gradient(xm)[0]) / (2 * h)
+        assert np.allclose(fd, H[:, j], rtol=1e-5, atol=1e-6 * np.max(np.abs(H[:, j])))
