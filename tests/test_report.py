@@ -18,7 +18,7 @@ import dsfem
 from dsfem.cli import main
 from dsfem.modes import BucklingError, check_stable_statics
 from dsfem.model import Model
-from dsfem.report import build_report, buckling_wob
+from dsfem.report import build_report
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 PAPER = EXAMPLES / "khulief2007.toml"
@@ -128,7 +128,9 @@ def _source_value(root: Path, rel: str, key: str):
     if rel.endswith(".csv"):  # counts of a stability map, recomputed here
         with (root / rel).open() as fh:
             rows = list(csv.DictReader(fh))
+        # a buckled point has no steady state (NaN growth): neither stable nor unstable
         return {"points": len(rows),
+                "buckled_points": sum(r["buckled"] == "1" for r in rows),
                 "unstable_points": sum(float(r["growth_rate_1_s"]) >= 1e-9 for r in rows)}[key]
     data = json.loads((root / rel).read_text())
     for part in key.split("."):
@@ -254,12 +256,30 @@ def test_report_command_errors(tmp_path, capsys):
 # ----------------------------------------------------------------------------- buckling WOB
 
 
+def _buckling_wob_by_eigenproblem(model) -> float:
+    """Independent reference: K_g is linear in the tension P(x) = weight below x − W0, so
+    K(W0) = K(0) − W0·G with G the geometric stiffness of a unit uniform compression, and the
+    buckling WOB is 1/μ_max of G x = μ K(0) x on the lateral DOFs (one dense eigenproblem)."""
+    import scipy.linalg as sla
+
+    config = model.config
+    unloaded = Model(config.with_bit(wob=0.0), lateral=True)
+    unit = Model(config.with_bit(wob=1.0), lateral=True)
+    lateral = unloaded.dof_family == "lateral"
+    sub = np.ix_(lateral, lateral)
+    k0 = unloaded.stiffness[sub]
+    mu = sla.eigh(k0 - unit.stiffness[sub], k0, eigvals_only=True)
+    return 1.0 / float(mu.max())
+
+
 def test_buckling_wob_of_the_paper_string_brackets_the_stability_check():
-    """REFERENCE §12: about 170.5 kN with the bit held laterally; just below it the static state
-    is stable, just above it check_stable_statics refuses it."""
+    """REFERENCE §12: about 170.5 kN with the bit held laterally. The model's bisection agrees
+    with the generalized eigenproblem; just below it the static state is stable, just above it
+    check_stable_statics refuses it."""
     model = dsfem.load(PAPER)
-    w = buckling_wob(model)
+    w = model.buckling_wob
     assert w == pytest.approx(170.5e3, rel=2e-3)
+    assert w == pytest.approx(_buckling_wob_by_eigenproblem(model), rel=1e-4)
     check_stable_statics(Model(model.config.with_bit(wob=0.999 * w)))
     with pytest.raises(BucklingError):
         check_stable_statics(Model(model.config.with_bit(wob=1.001 * w)))

@@ -183,11 +183,10 @@ def test_sinusoidal_buckling_converges_to_dawson_paslay(elements, tol):
 
 
 def test_without_a_wall_the_buckling_wob_is_the_free_one():
-    from dsfem.report import buckling_wob as free_buckling
-
+    """Against the model's own check (its pencil Ke + Kg(W) on the lateral DOFs alone)."""
     model = Model(load_config(PAPER))
     state = static_state(model)
-    assert state.buckling_wob == pytest.approx(free_buckling(model), rel=1e-4)
+    assert state.buckling_wob == pytest.approx(model.buckling_wob, rel=1e-4)
     assert state.buckling_wob == pytest.approx(170.5e3, rel=2e-3)  # REFERENCE §12
     assert state.to_dict()["nodes_in_contact"] == 0 and np.all(state.x == 0.0)
 

@@ -15,8 +15,11 @@ Adding a subcommand: write a function that adds its arguments to a parser and a 
         model = load_model(args.config)
         ...
 
-Bad user input raises ``CLIError`` (or any ValueError/ConfigError, or an OSError); ``main``
-turns it into one line ``dsfem: error: <message>`` on stderr and exit code 2, with no traceback.
+Bad user input raises ``CLIError`` (or another dsfem.config.InputError such as ConfigError, a
+ValueError raised on purpose by dsfem's API, or an OSError); ``main`` turns it into one line
+``dsfem: error: <message>`` on stderr and exit code 2, with no traceback. Anything else is a
+bug: one line ``dsfem: internal error: ...`` with a hint to report it, exit code 1. Ctrl-C
+exits with 130 (a simulation first writes what it computed).
 Validate everything before writing anything: ``check_output_dir`` early, ``make_output_dir``
 just before writing. Heavy modules are imported inside the runners so ``dsfem --version`` and
 config errors stay fast.
@@ -35,14 +38,17 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .config import InputError
 
 __all__ = ["main", "build_parser", "command", "COMMANDS", "CLIError", "parse_range",
            "parse_number", "parse_list", "load_model", "check_output_dir", "make_output_dir"]
 
 EXIT_USAGE = 2  # bad input: same code as argparse's own usage errors
+EXIT_INTERNAL = 1  # a bug: short message and a hint to report it
+EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT), as a shell reports it
 
 
-class CLIError(ValueError):
+class CLIError(InputError):
     """Bad command-line input. The message is a single line."""
 
     def __init__(self, message: str):
@@ -92,15 +98,29 @@ def _finite(part: str, what: str, name: str, text: str) -> float:
     return value
 
 
-def parse_number(text: str, name: str, minimum: float = 0.0) -> float:
-    """One finite number >= ``minimum``; errors read ``--rpm -5: must be >= 0``."""
+def parse_number(text: str, name: str, minimum: float = 0.0, maximum: float = math.inf,
+                 positive: bool = False, unit: str = "") -> float:
+    """One finite number >= ``minimum`` (> 0 with ``positive``) and < ``maximum``; errors read
+    ``--rpm -5: must be >= 0`` or ``--duration -1: must be > 0 s``."""
     value = _finite(text.strip(), "value", name, text)
+    unit = f" {unit}" if unit else ""
+    if positive and not value > 0:
+        raise CLIError(f"{name} {text}: must be > 0{unit}")
     if value < minimum:
-        raise CLIError(f"{name} {text}: must be >= {_fmt(minimum)}")
+        raise CLIError(f"{name} {text}: must be >= {_fmt(minimum)}{unit}")
+    if value >= maximum:
+        raise CLIError(f"{name} {text}: must be < {_fmt(maximum)}{unit}")
     return value
 
 
-def parse_range(text: str, name: str, minimum: float = 0.0) -> np.ndarray:
+def parse_rpm(text: str, name: str = "--rpm") -> float:
+    from .config import MAX_RPM
+
+    return parse_number(text, name, maximum=MAX_RPM)
+
+
+def parse_range(text: str, name: str, minimum: float = 0.0,
+                maximum: float = math.inf) -> np.ndarray:
     """``A:B:N`` -> N values from A to B inclusive (``np.linspace``), or ``A`` -> [A].
 
     Errors are one line naming the option, e.g. ``--rpm 200:0:5: A must not exceed B``.
@@ -126,7 +146,15 @@ def parse_range(text: str, name: str, minimum: float = 0.0) -> np.ndarray:
         raise CLIError(f"{name} {text}: expected A:B:N (N values from A to B) or a single value A")
     if values.min() < minimum:
         raise CLIError(f"{name} {text}: values must be >= {_fmt(minimum)}")
+    if values.max() >= maximum:
+        raise CLIError(f"{name} {text}: values must be < {_fmt(maximum)}")
     return values
+
+
+def parse_rpm_range(text: str, name: str = "--rpm") -> np.ndarray:
+    from .config import MAX_RPM
+
+    return parse_range(text, name, maximum=MAX_RPM)
 
 
 def parse_list(text: str, name: str, minimum: float = 0.0, strict: bool = True) -> tuple[float, ...]:
@@ -163,10 +191,26 @@ def load_model(path: str):
 
 
 def check_output_dir(path: str, name: str = "--out") -> Path:
-    """Fail early (before any computation) if ``path`` exists but is not a directory."""
+    """Fail early (before any computation) if ``path`` cannot become a writable directory: it
+    exists and is not a directory, or it (or, if missing, its nearest existing parent) does
+    not accept new entries. Probed by creating and removing a temporary directory, so nothing
+    is left behind and permissions are not guessed."""
+    import tempfile
+
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise CLIError(f"{name} {path}: exists and is not a directory")
+    parent = out
+    while not parent.exists():
+        if parent.parent == parent:
+            break
+        parent = parent.parent
+    if not parent.is_dir():
+        raise CLIError(f"{name} {path}: {parent} is not a directory")
+    try:
+        tempfile.TemporaryDirectory(dir=parent, prefix=".dsfem-probe-").cleanup()
+    except OSError as err:
+        raise CLIError(f"{name} {path}: cannot write there ({err.strerror or err})") from None
     return out
 
 
@@ -193,7 +237,7 @@ def _modes_arguments(parser: argparse.ArgumentParser) -> None:
 
 @command("modes", "natural frequencies and mode labels (family, whirl)", _modes_arguments)
 def run_modes(args: argparse.Namespace) -> int:
-    rpm = None if args.rpm is None else parse_number(args.rpm, "--rpm")
+    rpm = None if args.rpm is None else parse_rpm(args.rpm)
     count = check_count(args.count)
     model = load_model(args.config)
     result = model.modes(rpm=rpm, count=count)
@@ -229,7 +273,7 @@ def _campbell_arguments(parser: argparse.ArgumentParser) -> None:
 @command("campbell", "Campbell diagram and critical speeds over a speed range (CSV + PNG + JSON)",
          _campbell_arguments)
 def run_campbell(args: argparse.Namespace) -> int:
-    rpm = parse_range(args.rpm, "--rpm")
+    rpm = parse_rpm_range(args.rpm)
     count = None if args.count is None else check_count(args.count)
     orders = parse_list(args.orders, "--orders")
     fmax = None if args.fmax is None else parse_number(args.fmax, "--fmax")
@@ -264,6 +308,22 @@ def write_campbell(result, out: Path, fig=None) -> list[Path]:
     return paths
 
 
+# ----------------------------------------------------------------------------- integrator
+
+#: --integrator name -> Dynamics.run method
+INTEGRATORS = {"implicit": "implicit", "dopri5": "fast", "scipy": "scipy"}
+
+
+def add_integrator_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--integrator", choices=tuple(INTEGRATORS), default="implicit",
+                        help="implicit: generalized-alpha with banded Newton (default); dopri5: "
+                             "the explicit Dormand-Prince reference; scipy: solve_ivp DOP853")
+
+
+def integrator_method(args: argparse.Namespace) -> str:
+    return INTEGRATORS[getattr(args, "integrator", "implicit")]
+
+
 # ----------------------------------------------------------------------------- transient
 
 
@@ -280,21 +340,26 @@ def _transient_arguments(parser: argparse.ArgumentParser) -> None:
                         help="force (N) for initial-displacement/constant-force, velocity (m/s) for "
                              "initial-velocity (defaults: 100 N, 0.1 m/s)")
     parser.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    add_integrator_argument(parser)
 
 
 @command("transient", "transient response to lateral excitation, full vs reduced (Figs 3-11)",
          _transient_arguments)
 def run_transient_command(args: argparse.Namespace) -> int:
-    duration = parse_number(args.duration, "--duration")
-    if duration <= 0:
-        raise CLIError(f"--duration {args.duration}: must be > 0 s")
+    from .transient import DT_OUT
+
+    duration = parse_number(args.duration, "--duration", positive=True, unit="s")
+    if duration < DT_OUT:
+        raise CLIError(f"--duration {args.duration}: must be at least {DT_OUT:g} s (one output "
+                       "step of the time series)")
     modes = [check_count(k, "--modes") for k in args.modes]
     amplitude = None if args.amplitude is None else parse_number(args.amplitude, "--amplitude")
     out = check_output_dir(args.out)
     model = load_model(args.config)
     from .transient import run_transient
 
-    result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude)
+    result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
+                           method=integrator_method(args))
     make_output_dir(out)
     paths = result.write(out)
     print(json.dumps(result.summary(), indent=2))
@@ -324,15 +389,19 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-lateral", action="store_true",
                         help="hold the lateral DOFs (full model only): exact for stick-slip, whose "
                              "lateral motion is identically zero, and about 2x faster")
+    add_integrator_argument(parser)
 
 
 def _simulate(args, config_path, out):
     from .stickslip import simulate, terminal_progress
 
-    duration = parse_number(args.duration, "--duration")
-    window = parse_number(args.window, "--window")
-    if duration <= 0 or window <= 0:
-        raise CLIError("--duration and --window: must be > 0 s")
+    from .stickslip import DT_OUT
+
+    duration = parse_number(args.duration, "--duration", positive=True, unit="s")
+    window = parse_number(args.window, "--window", positive=True, unit="s")
+    if duration < DT_OUT:
+        raise CLIError(f"--duration {args.duration}: must be at least {DT_OUT:g} s (one output "
+                       "step of the time series)")
     modes = check_count(args.modes, "--modes") if args.model == "reduced" else None
     if getattr(args, "no_lateral", False) and modes is not None:
         raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
@@ -344,18 +413,41 @@ def _simulate(args, config_path, out):
         model = Model(model.config, lateral=False)
     result = simulate(model, duration=duration, modes=modes, window_s=window,
                       progress=terminal_progress(f"stick-slip ({args.model})"),
-                      start=getattr(args, "start", "rest"))
+                      start=getattr(args, "start", "rest"), on_interrupt="stop",
+                      method=integrator_method(args))
+    if result.response.message == "interrupted":
+        sys.stderr.write("\n" if sys.stderr.isatty() else "")
     if out is not None:
         make_output_dir(out)
-        result.write(out)
+        result.write(out, figures=result.response.message != "interrupted")
+    if result.response.message == "interrupted":
+        reached = result.response.stats["t_reached"]
+        print(f"dsfem: interrupted at t = {reached:.3g} s of {duration:g} s"
+              + (f"; the computed part is in {out}/ (timeseries.csv, summary.json with "
+                 "solver_status = \"interrupted\"; no figures)"
+                 if out is not None else ""), file=sys.stderr)
+        raise _Interrupted(model, result)
     return model, result
+
+
+class _Interrupted(Exception):
+    """A simulation stopped by Ctrl-C after writing what it computed (exit 130)."""
+
+    def __init__(self, model, result):
+        super().__init__("interrupted")
+        self.model, self.result = model, result
 
 
 @command("simulate", "self-excited stick-slip at the bit (Figs 12-16) and its metrics",
          _simulate_arguments)
 def run_simulate(args: argparse.Namespace) -> int:
     out = None if args.out is None else check_output_dir(args.out)
-    _, result = _simulate(args, args.config, out)
+    try:
+        _, result = _simulate(args, args.config, out)
+    except _Interrupted as stop:
+        if args.json:
+            print(json.dumps(stop.result.summary(), indent=2))
+        return EXIT_INTERRUPTED
     summary = result.summary()
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -415,7 +507,7 @@ def _controller_argument(parser: argparse.ArgumentParser) -> None:
 
 def _grid(args) -> tuple[np.ndarray, np.ndarray]:
     wob = parse_range(args.wob, "--wob")
-    rpm = parse_range(args.rpm, "--rpm")
+    rpm = parse_rpm_range(args.rpm)
     if np.any(rpm <= 0):
         raise CLIError(f"--rpm {args.rpm}: values must be > 0")
     return wob, rpm
@@ -439,13 +531,21 @@ def run_stability(args: argparse.Namespace) -> int:
 
         model = Model(with_controller(model.config, args.controller))
     result = stability_map(model, wob, rpm)
-    n_unstable = int((~result.stable).sum())
+    if result.buckled.all():  # nothing to map: refuse as simulate does
+        from .model import Model
+
+        Model(model.config.with_bit(wob=float(wob[0]))).check_buckling()
+    n_buckled = int(result.buckled.sum())
+    n_unstable = int((~result.stable).sum()) - n_buckled
     if model.has_top_drive:
         from .control import tune
 
         print(tune(model).describe())
     print(f"{model!r}: {result.growth_rate.size} points, {n_unstable} unstable "
-          f"(steady drilling self-excites), {result.growth_rate.size - n_unstable} stable")
+          f"(steady drilling self-excites), "
+          f"{result.growth_rate.size - n_unstable - n_buckled} stable"
+          + (f", {n_buckled} buckled (W0 >= {result.buckling_wob / 1e3:.1f} kN, outside the model)"
+             if n_buckled else ""))
     if out is not None:
         from . import plots
 
@@ -496,10 +596,13 @@ def _sweep_arguments(parser: argparse.ArgumentParser) -> None:
 def _sweep_settings(args):
     from .severity import SweepSettings
 
-    duration = parse_number(args.duration, "--duration")
-    window = parse_number(args.window, "--window")
-    if duration <= 0 or window <= 0:
-        raise CLIError("--duration and --window: must be > 0 s")
+    from .stickslip import DT_OUT
+
+    duration = parse_number(args.duration, "--duration", positive=True, unit="s")
+    window = parse_number(args.window, "--window", positive=True, unit="s")
+    if duration < DT_OUT:
+        raise CLIError(f"--duration {args.duration}: must be at least {DT_OUT:g} s (one output "
+                       "step of the time series)")
     if window > duration:
         raise CLIError(f"--window {args.window}: must not exceed --duration {args.duration}")
     ssi_max = parse_number(args.ssi_max, "--ssi-max")
@@ -556,8 +659,12 @@ def run_sweep_command(args: argparse.Namespace) -> int:
     n = res.ssi.size
     print(f"{controller}: {n} points ({res.computed} computed, {res.skipped} already done, "
           f"{res.failed} failed) in {res.wall_time_s:.1f} s")
+    if res.buckled:
+        print(f"buckled at {res.buckled} (W0 >= the buckling WOB {res.buckling_wob / 1e3:.1f} kN: "
+              "outside the model, not simulated)")
     print(f"stick-slip at {int(np.nansum(res.stick_fraction > 0))}, free of stick-slip at "
-          f"{int(res.free.sum())}; linearly unstable at {int((~res.stability.stable).sum())}")
+          f"{int(res.free.sum())}; linearly unstable at "
+          f"{int((~res.stability.stable & ~res.stability.buckled).sum())}")
     for name in ("severity.csv", "ssi_map.png", "stability.csv", "summary.json"):
         print(out / name)
     return 1 if res.failed else 0
@@ -608,6 +715,9 @@ def run_recommend(args: argparse.Namespace) -> int:
         best = (f"recommended W0 = {b['wob_n'] / 1e3:.0f} kN at {b['rpm']:.0f} rpm (SSI {b['ssi']:.2f})"
                 if b else "no stick-slip-free point on this grid")
         print(f"{name:16s} free at {c['free_points']}/{c['points']} points; {best}")
+    if d.get("buckling_wob_n") is not None:
+        print(f"buckling WOB {d['buckling_wob_n'] / 1e3:.1f} kN: points at or above it are "
+              "recorded as buckled, envelopes stop below it")
     print(f"best: {d['best_controller']}")
     print(out / "recommendation.json")
     print(out / "envelopes.png")
@@ -645,7 +755,7 @@ def run_all(args: argparse.Namespace) -> int:
     print("torsional and axial critical speeds (rpm): " + ", ".join(
         f"{c['mode']} {c['order']:g}× {c['rpm']:.1f}" for c in camp.critical_speeds()
         if c["family"] != "lateral"))
-    from .report import buckling_wob, write_report
+    from .report import write_report
 
     cfg = model.config
     summary = {"model": repr(model), "title": cfg.title, "dof": model.n_dof,
@@ -655,7 +765,7 @@ def run_all(args: argparse.Namespace) -> int:
                             for s in cfg.sections],
                "wob_n": cfg.bit.wob, "rpm": cfg.top.rpm, "hook_load_n": model.hook_load,
                "neutral_point_above_bit_m": model.neutral_point_height,
-               "buckling_wob_n": buckling_wob(model),
+               "buckling_wob_n": (model.buckling_wob if math.isfinite(model.buckling_wob) else None),
                "modes": modes.to_dict()["modes"][:12], "transients": {}, "stick_slip": {}}
     for case in CASES:
         tr = run_transient(model, case, modes=(5, 8), duration=10.0)
@@ -719,6 +829,57 @@ def run_report(args: argparse.Namespace) -> int:
     return 0
 
 
+# ----------------------------------------------------------------------------- converge
+
+
+def _converge_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_argument(parser)
+    parser.add_argument("--levels", type=int, default=4, metavar="N",
+                        help="mesh levels: 1x, 2x, 4x, ... the elements of every section (default 4)")
+    parser.add_argument("--duration", default="60", metavar="S", help="stick-slip time, s (default 60)")
+    parser.add_argument("--window", default="20", metavar="S",
+                        help="metrics over the last S seconds (default 20)")
+    parser.add_argument("--tighten", default="10", metavar="F",
+                        help="integrator tolerance divided by F at each level (default 10)")
+    parser.add_argument("--json", action="store_true",
+                        help='print {"levels": [...], "verdict": ..., "reason": ...}')
+    parser.add_argument("--out", default=None, metavar="DIR", help="write convergence.json here")
+    parser.add_argument("--no-lateral", action="store_true",
+                        help="hold the lateral DOFs (exact for stick-slip, about 2x faster)")
+    add_integrator_argument(parser)
+
+
+@command("converge", "stick-slip metrics at 1x, 2x, 4x, 8x the elements: converged or not, and why",
+         _converge_arguments)
+def run_converge(args: argparse.Namespace) -> int:
+    levels = check_count(args.levels, "--levels")
+    duration = parse_number(args.duration, "--duration")
+    window = parse_number(args.window, "--window")
+    tighten = parse_number(args.tighten, "--tighten")
+    if duration <= 0 or window <= 0:
+        raise CLIError("--duration and --window: must be > 0 s")
+    if tighten < 1:
+        raise CLIError(f"--tighten {args.tighten}: must be >= 1")
+    out = None if args.out is None else check_output_dir(args.out)
+    model = load_model(args.config)
+    from .converge import converge
+
+    def progress(row):
+        print(f"dsfem converge: level {row['level']}: {row['dof']} DOF, rtol {row['rtol']:.0e}, "
+              f"{row['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
+
+    result = converge(model.config, levels=levels, duration=duration, window=window,
+                      method=integrator_method(args), tighten=tighten,
+                      lateral=not args.no_lateral, progress=progress)
+    data = result.to_dict()
+    if out is not None:
+        make_output_dir(out)
+        (out / "convergence.json").write_text(json.dumps(data, indent=2) + "\n")
+        (out / "convergence.txt").write_text(result.table() + "\n")
+    print(json.dumps(data, indent=2) if args.json else result.table())
+    return 0
+
+
 # ----------------------------------------------------------------------------- entry point
 
 
@@ -744,22 +905,60 @@ def _one_line(err: BaseException) -> str:
     return " ".join(text.split("\n"))
 
 
+def _is_input_error(err: BaseException) -> bool:
+    """Bad input, not a bug: dsfem's input errors (ConfigError, CLIError, BucklingError, ...),
+    files that cannot be read or written, and ValueErrors that dsfem raises on purpose (a
+    `raise` statement in a dsfem module, which is how its API refuses bad arguments). A
+    ValueError from a library or from Python itself (numpy shapes, int("x")) is a bug."""
+    import linecache
+
+    from .config import InputError
+
+    if isinstance(err, (InputError, OSError)):
+        return True
+    if type(err) is not ValueError or err.__traceback__ is None:
+        return False
+    tb = err.__traceback__
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    filename = tb.tb_frame.f_code.co_filename
+    here = str(Path(__file__).resolve().parent)
+    return (str(Path(filename).resolve()).startswith(here)
+            and linecache.getline(filename, tb.tb_lineno).strip().startswith("raise "))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit code (0 ok, 2 bad input or usage)."""
-    parser = build_parser()
+    """Run the CLI; returns the exit code: 0 ok, 2 bad input or usage (one line), 1 an internal
+    error (a bug: a short message and a hint to report it), 130 interrupted by Ctrl-C."""
     try:
+        parser = build_parser()
         args = parser.parse_args(argv)
     except SystemExit as exit_:  # --help, --version, usage errors (already printed)
         if exit_.code is None:
             return 0
         return exit_.code if isinstance(exit_.code, int) else EXIT_USAGE
+    except KeyboardInterrupt:  # while the modules load
+        print("dsfem: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     try:
         code = args.run(args)
-    except (ValueError, OSError) as err:  # ConfigError and CLIError are ValueErrors
+    except _Interrupted:  # the computed part is written, the message printed
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:
         if args.traceback:
             raise
-        print(f"dsfem: error: {_one_line(err)}", file=sys.stderr)
-        return EXIT_USAGE
+        print("dsfem: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Exception as err:  # noqa: BLE001 - every error ends in one line unless --traceback
+        if args.traceback:
+            raise
+        if _is_input_error(err):
+            print(f"dsfem: error: {_one_line(err)}", file=sys.stderr)
+            return EXIT_USAGE
+        print(f"dsfem: internal error: {type(err).__name__}: {_one_line(err)[:300]} (a bug in "
+              f"dsfem {__version__}: please report it with the command and the config; "
+              "--traceback shows where it happened)", file=sys.stderr)
+        return EXIT_INTERNAL
     return 0 if code is None else int(code)
 
 

@@ -304,6 +304,9 @@ _D = np.array([-12715105075 / 11282082432, 0, 87487479700 / 32700410799, -106907
                701980252875 / 199316789632, -1453857185 / 822651844, 69997945 / 29380423])
 
 STATUS_OK, STATUS_MAX_STEPS, STATUS_STEP_UNDERFLOW, STATUS_NONFINITE = 0, 1, 2, 3
+#: index in dopri5's returned stats where the state reached begins (after steps, rejected, rhs
+#: evaluations, t reached, last step size)
+STATS_STATE = 5
 STATUS_TEXT = {
     STATUS_OK: "ok",
     STATUS_MAX_STEPS: "stopped: the maximum number of steps was reached",
@@ -318,7 +321,8 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
     """Integrate from t_out[0] and write y at every t_out into the returned array.
 
     Returns (Y, stats, status): stats = [steps, rejected, rhs evaluations, last t reached,
-    last step size] (pass the last step size back as h0 to continue a run in chunks).
+    last step size, then the state at the last t reached] (to continue a run stopped by
+    max_steps: start again from that t and state with the last step size as h0).
     On failure the rows computed so far are kept; the rest are NaN.
     """
     m = y0.shape[0]
@@ -417,7 +421,10 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
         else:
             rejected += 1
             h *= max(0.2, 0.9 * err ** (-0.2))
-    stats = np.array([float(steps), float(rejected), float(nfev), t, h])
+    stats = np.empty(STATS_STATE + m)
+    stats[0], stats[1], stats[2] = float(steps), float(rejected), float(nfev)
+    stats[3], stats[4] = t, h
+    stats[STATS_STATE:] = y
     return Y, stats, status
 
 

@@ -2,8 +2,10 @@
 
     sim = Dynamics(model, DynamicsOptions(...), modes=None)   # full order
     sim = Dynamics(model, opts, modes=8)                        # 8 complex modes retained
-    resp = sim.run(y0=None, t=np.linspace(0, 20, 2001), method="fast")   # or "scipy"
+    resp = sim.run(y0=None, t=np.linspace(0, 20, 2001))   # method="implicit" | "fast" | "scipy"
 
+`method="implicit"` (the default) is generalized-α with Newton on the banded effective matrix,
+all in numba (dsfem.implicit): its step is set by accuracy, not by the highest element mode.
 `method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.dopri5); `method="scipy"`
 is the reference: scipy.integrate.solve_ivp (DOP853 by default) on the same compiled
 right-hand side.
@@ -19,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import dynamics as D
+from . import implicit as I
 from .assembly import (
     axial_bending_energy_total,
     band_cholesky,
@@ -52,6 +55,39 @@ def _compiled(fn, *args):
         elif previous != signal.SIG_IGN:
             raise KeyboardInterrupt
     return out
+
+
+#: wall time a compiled chunk of the integration aims at before it returns to Python (progress,
+#: Ctrl-C); the step budget of each chunk is set from the steps per second of the one before
+CHUNK_WALL_S = 0.25
+FIRST_CHUNK_STEPS = 20
+MIN_CHUNK_STEPS, MAX_CHUNK_STEPS = 1, 10_000_000
+CHUNK_BYTES = 16 * 2**20
+#: Response.status of a run stopped by Ctrl-C (dsfem.dynamics codes 0-3, dsfem.implicit's 4)
+STATUS_INTERRUPTED = 5
+STATUS_TEXT = {**D.STATUS_TEXT, I.STATUS_NEWTON: "stopped: Newton's iteration did not converge at "
+               "the smallest step", STATUS_INTERRUPTED: "interrupted"}
+
+
+class _sigint_flag:
+    """Context manager: while it is active (main thread only) Ctrl-C only sets a flag, which is
+    truthy once SIGINT arrived; the previous handler is restored on exit. Numba code must not
+    see a KeyboardInterrupt raised inside its callbacks (see _compiled)."""
+
+    def __enter__(self):
+        self.hits = []
+        self.previous = None
+        if threading.current_thread() is threading.main_thread():
+            self.previous = signal.signal(signal.SIGINT, lambda signum, frame: self.hits.append(1))
+        return self
+
+    def __bool__(self) -> bool:
+        return bool(self.hits)
+
+    def __exit__(self, *exc):
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
+        return False
 
 
 @dataclass(frozen=True)
@@ -139,6 +175,7 @@ class Dynamics:
 
     def __init__(self, model, options: DynamicsOptions | None = None, modes: int | None = None,
                  families=None):
+        model.check_buckling()  # past buckling the model has no valid state (REFERENCE §12)
         self.model = model
         self.options = options = options or DynamicsOptions()
         cfg = model.config
@@ -275,15 +312,25 @@ class Dynamics:
             c[1] = tob0  # the low-passed string torque has settled
         return e, np.zeros(self.n), c
 
-    def run(self, t, e0=None, ed0=None, method: str = "fast", rtol: float = 1e-8,
+    def run(self, t, e0=None, ed0=None, method: str = "implicit", rtol: float = 1e-8,
             atol: float = 1e-10, max_step: float = np.inf, max_steps: int = 50_000_000,
-            scipy_method: str = "DOP853", progress=None, c0=None) -> Response:
+            scipy_method: str = "DOP853", progress=None, c0=None,
+            rho_inf: float = 0.8, first_step: float = 0.0, on_interrupt: str = "raise") -> Response:
         """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
         with a top drive from the controller states c0 (default zero: motor torque 0).
 
-        progress: None, or a callable(t_reached, t_end) called between chunks of the compiled
-        run (the run is split into about 50 chunks then; the step size carries over).
+        method: "implicit" (generalized-α with banded Newton, dsfem.implicit; the reduced model
+        is integrated by DOPRI5 then), "fast" (DOPRI5 in numba) or "scipy" (solve_ivp).
+        rho_inf: generalized-α's spectral radius at ωh → ∞; first_step: its first step (0: an
+        estimate).
+        The compiled runs ("implicit", "fast") return to Python about every CHUNK_WALL_S of wall
+        time. progress: None, or a callable(t_reached, t_end) called after each chunk.
+        on_interrupt: what Ctrl-C (SIGINT, main thread) does: "raise" KeyboardInterrupt once the
+        current chunk returns, or "stop": return the rows computed so far with
+        status = STATUS_INTERRUPTED and message "interrupted".
         """
+        if on_interrupt not in ("raise", "stop"):
+            raise ValueError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
         t = np.asarray(t, dtype=float)
         if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0) or not np.all(np.isfinite(t)):
             raise ValueError("t: must be at least two increasing, finite output times (s)")
@@ -295,8 +342,19 @@ class Dynamics:
                                     zero if ed0 is None else np.asarray(ed0, float), c0)
         start = time.perf_counter()
         if method == "fast":
-            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress)
-            message = D.STATUS_TEXT[int(status)]
+            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
+                                              on_interrupt)
+            message = STATUS_TEXT[int(status)]
+        elif method == "implicit" and self.reduced:
+            # the reduced model is small and its step is set by the retained modes: DOPRI5
+            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
+                                              on_interrupt)
+            stats["integrator"] = "dopri5 (reduced model)"
+            message = STATUS_TEXT[int(status)]
+        elif method == "implicit":
+            Y, stats, status = self._run_implicit(y0, t, rtol, atol, max_step, max_steps,
+                                                  progress, rho_inf, first_step, on_interrupt)
+            message = STATUS_TEXT[int(status)]
         elif method == "scipy":
             from scipy.integrate import solve_ivp
 
@@ -309,7 +367,7 @@ class Dynamics:
                      "t_reached": float(sol.t[-1]) if sol.t.size else float(t[0])}
             message = "ok" if sol.success else f"stopped: {sol.message}"
         else:
-            raise ValueError(f"method = {method!r}: must be 'fast' or 'scipy'")
+            raise ValueError(f"method = {method!r}: must be 'implicit', 'fast' or 'scipy'")
         wall = time.perf_counter() - start
         diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
@@ -318,29 +376,83 @@ class Dynamics:
                         q=Y if self.reduced else None,
                         control=Y[:, 2 * self.n:] if self.n_control else None)
 
-    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress):
+    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt):
+        """The compiled DOPRI5, in chunks (see _run_chunked)."""
         max_step = float(min(max_step, 1e300))
-        if progress is None:
-            Y, st, status = _compiled(D.dopri5, self.sys, y0, t, rtol, atol, 0.0, max_step,
-                                      int(max_steps), self.ws)
-            return Y, {"steps": int(st[0]), "rejected": int(st[1]), "rhs_evaluations": int(st[2]),
-                       "t_reached": float(st[3])}, int(status)
-        Y = np.full((t.size, y0.size), np.nan)
-        bounds = np.unique(np.linspace(0, t.size - 1, min(51, t.size)).astype(int))
-        total = np.zeros(3)
-        h, y, status, reached = 0.0, y0, 0, float(t[0])
-        for a, b in zip(bounds[:-1], bounds[1:]):
-            Yc, st, status = _compiled(D.dopri5, self.sys, y, t[a:b + 1], rtol, atol, h, max_step,
-                                       int(max_steps - total[0]), self.ws)
-            Y[a:b + 1] = Yc
-            total += st[:3]
-            h, reached = float(st[4]), float(st[3])
-            progress(reached, float(t[-1]))
-            if status != 0:
-                break
-            y = Yc[-1].copy()
+
+        def chunk(y, t_chunk, h, budget):
+            return D.dopri5(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws)
+
+        Y, total, t_now, status = self._run_chunked(chunk, y0, t, 0.0, max_steps, progress,
+                                                    on_interrupt, D.STATS_STATE, 3)
         return Y, {"steps": int(total[0]), "rejected": int(total[1]),
-                   "rhs_evaluations": int(total[2]), "t_reached": reached}, int(status)
+                   "rhs_evaluations": int(total[2]), "t_reached": t_now}, int(status)
+
+    def _run_implicit(self, y0, t, rtol, atol, max_step, max_steps, progress, rho_inf,
+                      first_step=0.0, on_interrupt="raise"):
+        """The compiled generalized-α (dsfem.implicit), in chunks (see _run_chunked); its
+        history (previous step, the α-acceleration) carries over between chunks in `aux`."""
+        if not (0.0 <= rho_inf <= 1.0):
+            raise ValueError(f"rho_inf = {rho_inf}: must be in [0, 1]")
+        max_step = float(min(max_step, 1e300))
+        aux = np.zeros(I.aux_size(self.n))
+
+        def chunk(y, t_chunk, h, budget):
+            return I.generalized_alpha(self.sys, y, t_chunk, rtol, atol, h, max_step, budget,
+                                       self.ws, float(rho_inf), aux)
+
+        Y, total, t_now, status = self._run_chunked(chunk, y0, t, float(first_step), max_steps,
+                                                    progress, on_interrupt, I.STATS_STATE, 7)
+        return Y, {"steps": int(total[0]), "rejected": int(total[1]),
+                   "rhs_evaluations": int(total[2]), "newton_iterations": int(total[5]),
+                   "newton_matrices": int(total[6]), "t_reached": t_now,
+                   "integrator": f"generalized-alpha (rho_inf={rho_inf:g})"}, int(status)
+
+    @staticmethod
+    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at, n_counts):
+        """Run a compiled integrator `chunk(y, t_chunk, h, budget) -> (Y, stats, status)` in
+        chunks that each return to Python after about CHUNK_WALL_S of wall time: a step budget
+        per chunk, adapted from the measured steps per second, so a progress line moves and
+        Ctrl-C is seen within a second however slow a step is. A chunk stopped by its budget
+        continues from the state (stats[state_at:]) and step size (stats[4]) it reached.
+        stats[0] counts steps; stats[:n_counts] except t (3) and h (4) are summed."""
+        n_out, m = t.size, y0.size
+        Y = np.full((n_out, m), np.nan)
+        Y[0] = y0
+        # rows per chunk: at most ~50 chunks' worth (progress is seen), and the chunk's own
+        # output array (allocated by the compiled call) stays below CHUNK_BYTES
+        rows = max(1, min(-(-(n_out - 1) // 50), CHUNK_BYTES // (8 * m)))
+        total = np.zeros(n_counts)
+        summed = [i for i in range(n_counts) if i not in (3, 4)]
+        k, t_now, y, h, status = 0, float(t[0]), y0, float(h0), 0
+        budget = FIRST_CHUNK_STEPS
+        with _sigint_flag() as interrupted:
+            while k < n_out - 1:
+                t_chunk = np.concatenate(([t_now], t[k + 1:k + 1 + rows]))
+                budget = int(min(budget, max_steps - total[0]))
+                start = time.perf_counter()
+                Yc, st, status = chunk(y, t_chunk, h, budget)
+                wall = time.perf_counter() - start
+                filled = np.isfinite(Yc[1:, 0])
+                got = int(filled.size if filled.all() else np.argmin(filled))
+                Y[k + 1:k + 1 + got] = Yc[1:1 + got]
+                k += got
+                total[summed] += st[summed]
+                t_now, h, y = float(st[3]), float(st[4]), st[state_at:].copy()
+                if progress is not None:
+                    progress(t_now, float(t[-1]))
+                if status == D.STATUS_MAX_STEPS and total[0] < max_steps:
+                    status = 0  # this chunk's budget, not the run's: go on
+                if status != 0:
+                    break
+                if interrupted:
+                    status = STATUS_INTERRUPTED
+                    break
+                rate = st[0] / wall if wall > 0 else np.inf
+                budget = int(min(MAX_CHUNK_STEPS, max(MIN_CHUNK_STEPS, CHUNK_WALL_S * rate)))
+        if status == STATUS_INTERRUPTED and on_interrupt == "raise":
+            raise KeyboardInterrupt
+        return Y, total, t_now, status
 
     # ------------------------------------------------------------------------------ energy
     def energy(self, e: np.ndarray, ed: np.ndarray) -> float:

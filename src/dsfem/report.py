@@ -33,8 +33,9 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .config import InputError
 
-__all__ = ["write_report", "build_report", "buckling_wob", "NoResultsError"]
+__all__ = ["write_report", "build_report", "NoResultsError"]
 
 REPORT_NAME = "report.html"
 #: critical speeds within this share of the operating speed are highlighted
@@ -42,39 +43,8 @@ NEAR_OPERATING = 0.10
 RPM_PER_RAD_S = 30.0 / math.pi
 
 
-class NoResultsError(ValueError):
+class NoResultsError(InputError):
     """The folder holds nothing a report could show."""
-
-
-# ----------------------------------------------------------------------------- buckling WOB
-
-
-def buckling_wob(model) -> float | None:
-    """Weight on bit (N) at which the lateral stiffness K_e + K_g first loses positive
-    definiteness (REFERENCE §12, no borehole wall); None if no WOB buckles the string.
-
-    K_g is linear in the tension P(x) = weight below x − W0, so K(W0) = K(0) − W0·G with G the
-    geometric stiffness of a unit uniform compression: the answer is 1/μ_max of G x = μ K(0) x
-    on the lateral DOFs. Kept here, isolated, until the model carries its own buckling check."""
-    from .model import Model
-
-    config = model.config
-    unloaded = Model(config.with_bit(wob=0.0), lateral=True)
-    unit = Model(config.with_bit(wob=1.0), lateral=True)
-    lateral = unloaded.dof_family == "lateral"
-    if not lateral.any():
-        return None
-    sub = np.ix_(lateral, lateral)
-    k0 = unloaded.stiffness[sub]
-    g = k0 - unit.stiffness[sub]
-    import scipy.linalg as sla
-
-    try:
-        mu = sla.eigh(g, k0, eigvals_only=True)
-    except np.linalg.LinAlgError:  # K(0) not positive definite: a free lateral rigid-body motion
-        return None
-    top = float(mu.max())
-    return 1.0 / top if top > 0 else None
 
 
 # ----------------------------------------------------------------------------- reading
@@ -97,7 +67,9 @@ def _read_csv(path: Path) -> list[dict]:
 
 def stability_counts(rows: list[dict]) -> dict:
     """Points and linearly unstable points of a stability.csv (as quoted on the page)."""
-    return {"points": len(rows), "unstable_points": sum(r.get("stable") == "0" for r in rows)}
+    buckled = [r.get("buckled") == "1" for r in rows]
+    return {"points": len(rows), "buckled_points": sum(buckled),
+            "unstable_points": sum(r.get("stable") == "0" and not b for r, b in zip(rows, buckled))}
 
 
 def _lookup(data, key: str):
@@ -489,7 +461,9 @@ def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
         counts = stability_counts(_read_csv(page.root / rel))
         if counts["points"]:
             stab.append(page.num(rel, "unstable_points", "d", value=counts["unstable_points"])
-                        + " of " + page.num(rel, "points", "d", value=counts["points"]))
+                        + " of " + page.num(rel, "points", "d", value=counts["points"])
+                        + " (" + page.num(rel, "buckled_points", "d", value=counts["buckled_points"])
+                        + " buckled, outside the model)")
         else:
             stab.append('<span class="na">n/a</span>')
     rows.append(["linearly unstable map points"] + stab)

@@ -61,6 +61,9 @@ class SweepSettings:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ValueError(f"{name} = {v!r}: must be a finite number of seconds > 0")
+        if self.dt_out_s > self.duration_s:
+            raise ValueError(f"duration_s = {self.duration_s}: must be at least dt_out_s = "
+                             f"{self.dt_out_s} (the output step)")
         if self.window_s > self.duration_s:
             raise ValueError(f"window_s = {self.window_s}: must not exceed duration_s = {self.duration_s}")
         if self.start not in ("rest", "steady"):
@@ -68,8 +71,15 @@ class SweepSettings:
 
 
 def check_grid(wob, rpm) -> tuple[np.ndarray, np.ndarray]:
-    wob = np.atleast_1d(np.asarray(wob, dtype=float))
-    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    from .config import MAX_RPM
+
+    try:
+        wob = np.atleast_1d(np.asarray(wob, dtype=float))
+        rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError("wob, rpm: must be lists of numbers (N, rev/min)") from None
+    if rpm.size and np.all(np.isfinite(rpm)) and np.any(rpm >= MAX_RPM):
+        raise ValueError(f"rpm: speeds must be < {MAX_RPM:g} rev/min")
     if wob.ndim != 1 or wob.size < 1 or not np.all(np.isfinite(wob)) or np.any(wob < 0):
         raise ValueError("wob: must be one or more finite weights >= 0 N")
     if rpm.ndim != 1 or rpm.size < 1 or not np.all(np.isfinite(rpm)) or np.any(rpm <= 0):
@@ -91,8 +101,11 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
     s = SweepSettings(**settings)
     cfg = point_config(config_from_dict(config), point["wob_n"], point["rpm"], point["controller"])
     # axial and torsional DOFs only: exact here, the lateral motion of stick-slip is identically
-    # zero (dsfem.model.Model), and 2x faster
-    result = simulate(Model(cfg, lateral=False), duration=s.duration_s, window_s=s.window_s,
+    # zero (dsfem.model.Model), and 2x faster. The buckling check still uses the lateral stiffness.
+    model = Model(cfg, lateral=False)
+    if model.buckled:  # outside the model: recorded as such, neither ok nor failed
+        raise engine.PointStatus("buckled", _buckling_message(model))
+    result = simulate(model, duration=s.duration_s, window_s=s.window_s,
                       dt_out=s.dt_out_s, start=s.start)
     resp = result.response
     if resp.status != 0:
@@ -111,6 +124,16 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in m.items()}
 
 
+def _buckling_message(model) -> str:
+    from .model import BucklingError
+
+    try:
+        model.check_buckling()
+    except BucklingError as err:
+        return str(err)
+    return ""
+
+
 def config_digest(config) -> str:
     text = json.dumps(config.to_dict(), sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -125,16 +148,21 @@ class SeverityMap:
     ssi: np.ndarray  # (nw, nr), NaN where a point failed
     stick_fraction: np.ndarray
     free: np.ndarray  # (nw, nr) bool: free of stick-slip (module docstring)
-    status: np.ndarray  # (nw, nr) "ok" | "error"
+    status: np.ndarray  # (nw, nr) "ok" | "error" | "buckled" (REFERENCE §12: outside the model)
     stability: object  # dsfem.stability.StabilityMap on the same grid
     boundary: object = None  # the same on a fine grid over the same range, to draw the boundary
     computed: int = 0
     skipped: int = 0
     wall_time_s: float = 0.0
+    buckling_wob: float = math.inf  # N, the string's buckling WOB (dsfem.model.Model.buckling_wob)
 
     @property
     def failed(self) -> int:
-        return int((self.status != "ok").sum())
+        return int((self.status == "error").sum())
+
+    @property
+    def buckled(self) -> int:
+        return int((self.status == "buckled").sum())
 
     def envelope(self) -> np.ndarray:
         """(nr,) largest WOB free of stick-slip from the bottom of the grid upwards; NaN if the
@@ -160,6 +188,13 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     from .model import Model
     from .stability import stability_map
 
+    from .config import Config
+
+    if not isinstance(config, Config):
+        raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
+                        f"{type(config).__name__}")
+    if settings is not None and not isinstance(settings, SweepSettings):
+        raise TypeError(f"settings: expected SweepSettings, got {type(settings).__name__}")
     if controller not in ALL_CONTROLLERS:
         raise ValueError(f"controller = {controller!r}: must be one of {', '.join(ALL_CONTROLLERS)}")
     if not (math.isfinite(ssi_max) and ssi_max > 0):
@@ -197,7 +232,7 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     res = SeverityMap(controller=controller, wob=wob, rpm=rpm, records=records, ssi=ssi,
                       stick_fraction=stick, free=free, status=status, stability=lin, boundary=fine,
                       computed=outcome.computed, skipped=outcome.skipped,
-                      wall_time_s=outcome.wall_time_s)
+                      wall_time_s=outcome.wall_time_s, buckling_wob=lin.buckling_wob)
     _write_severity(res, out, settings, ssi_max)
     return res
 
@@ -210,14 +245,19 @@ def _write_severity(res: SeverityMap, out: Path, settings: SweepSettings, ssi_ma
     plots.save(res.plot(), out / "ssi_map.png")
     summary = {
         "controller": res.controller, "points": int(res.ssi.size), "computed": res.computed,
-        "skipped": res.skipped, "failed": res.failed,
+        "skipped": res.skipped, "failed": res.failed, "buckled_points": res.buckled,
+        "buckling_wob_n": _json_wob(res.buckling_wob),
         "stick_slip_points": int(np.nansum(res.stick_fraction > 0)),
         "free_points": int(res.free.sum()), "ssi_max": ssi_max,
-        "linearly_unstable_points": int((~res.stability.stable).sum()),
+        "linearly_unstable_points": int((~res.stability.stable & ~res.stability.buckled).sum()),
         "settings": asdict(settings), "wall_time_s": res.wall_time_s,
         "envelope": _envelope_rows(res.rpm, res.envelope()),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+
+
+def _json_wob(w: float) -> float | None:
+    return float(w) if math.isfinite(w) else None
 
 
 def _envelope_rows(rpm, env) -> list[dict]:
@@ -249,9 +289,11 @@ class Recommendation:
                 "free_of_stick_slip": f"simulation ok, stick_fraction = 0 and SSI < {self.ssi_max:g} "
                                       "in the metrics window, motor below its torque limit",
                 "envelope": "largest WOB at each RPM reached from the lowest grid WOB through "
-                            "free points only",
+                            "free points only (below the buckling WOB: a buckled point is not free)",
                 "rop_proxy": "WOB x RPM (linear drill-off model), in N rev/min",
                 "recommended": "the point inside the envelope with the largest ROP proxy",
+                "best_controller": "the largest recommended ROP proxy; ties go to the controller "
+                                   "with more free points",
             },
             "controllers": {},
         }
@@ -261,9 +303,15 @@ class Recommendation:
                 "linear_envelope": _envelope_rows(m.rpm, linear_envelope(m.stability)),
                 "recommended": self.best[name],
                 "free_points": int(m.free.sum()), "points": int(m.free.size), "failed": m.failed,
+                "buckled_points": m.buckled, "buckling_wob_n": _json_wob(m.buckling_wob),
             }
-        ranked = [(b["rop_proxy"], n) for n, b in self.best.items() if b is not None]
-        out["best_controller"] = max(ranked)[1] if ranked else None
+        buckling = [m.buckling_wob for m in self.maps.values()]
+        out["buckling_wob_n"] = _json_wob(min(buckling)) if buckling else None
+        # ties (e.g. several controllers reach the same buckling-limited point) go to the
+        # controller with more stick-slip-free points, then by name
+        ranked = [(b["rop_proxy"], int(self.maps[n].free.sum()), n)
+                  for n, b in self.best.items() if b is not None]
+        out["best_controller"] = max(ranked)[2] if ranked else None
         return out
 
     def plot(self):

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from .control import string_torque_coefficient
-from .integrate import Dynamics, DynamicsOptions, Response
+from .integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from .metrics import stick_slip_metrics
 
 #: time-series columns written to timeseries.csv (name, unit, meaning)
@@ -66,8 +66,11 @@ class StickSlipResult:
             "model": self.model_kind,
             "dof": int(self.response.reduced_modes or self.response.n_dof),
             "wall_time_s": float(self.response.wall_time_s),
-            "duration_s": float(self.series["t_s"][-1] - self.series["t_s"][0]),
+            # the computed span: less than asked for when the run stopped early (interrupted)
+            "duration_s": float(self.series["t_s"][np.isfinite(self.series["bit_speed_rad_s"])][-1]
+                                - self.series["t_s"][0]),
             "solver_status": self.response.message,
+            "t_reached_s": float(self.response.stats.get("t_reached", self.series["t_s"][-1])),
             "solver_steps": self.response.stats.get("steps"),
             "start": self.start,
             "top": "drive" if self.gains is not None else "constant_speed",
@@ -84,13 +87,17 @@ class StickSlipResult:
 
         return plot_stick_slip(self, out_dir)
 
-    def write(self, out_dir) -> dict[str, Path]:
+    def write(self, out_dir, figures: bool = True) -> dict[str, Path]:
+        """timeseries.csv (the computed rows only), summary.json and, with `figures`, the
+        figures (an interrupted run skips them to stop at once)."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         paths = {"timeseries": out / "timeseries.csv", "summary": out / "summary.json"}
-        write_csv(paths["timeseries"], self.series, self.columns)
+        done = np.isfinite(self.series["bit_speed_rad_s"])
+        write_csv(paths["timeseries"], {k: v[done] for k, v in self.series.items()}, self.columns)
         paths["summary"].write_text(json.dumps(self.summary(), indent=2) + "\n")
-        paths.update(self.plot(out))
+        if figures:
+            paths.update(self.plot(out))
         return paths
 
 
@@ -122,9 +129,12 @@ def terminal_progress(label: str = "simulating"):
 
     def report(t_reached: float, t_end: float) -> None:
         frac = min(1.0, t_reached / t_end) if t_end > 0 else 1.0
+        wall = time.perf_counter() - start
+        rate = t_reached / wall if wall > 0 else 0.0  # simulated s per wall s
+        eta = f"{(t_end - t_reached) / rate:7.0f} s" if rate > 0 else "      ? s"
         bar = "#" * int(30 * frac)
-        sys.stderr.write(f"\r{label} [{bar:<30}] {100 * frac:5.1f}%  t = {t_reached:6.1f} s"
-                         f"  ({time.perf_counter() - start:5.1f} s wall)")
+        sys.stderr.write(f"\r{label} [{bar:<30}] {100 * frac:5.1f}%  t = {t_reached:8.3f} s"
+                         f"  {rate:9.3g} s/s  ETA {eta}  ({wall:6.1f} s wall) ")
         if frac >= 1.0:
             sys.stderr.write("\n")
         sys.stderr.flush()
@@ -132,25 +142,70 @@ def terminal_progress(label: str = "simulating"):
     return report
 
 
-def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = 0.01,
-             window_s: float = 20.0, rtol: float = 1e-7, atol: float = 1e-9,
-             options: DynamicsOptions | None = None, progress=None, method: str = "fast",
-             stick_threshold: float | None = None, start: str = "rest") -> StickSlipResult:
+#: default output step of the time series, s
+DT_OUT = 0.01
+#: (rtol, atol) per integrator when simulate() is not given them
+DEFAULT_TOLERANCES = {"implicit": (1e-5, 1e-7), "fast": (1e-7, 1e-9), "scipy": (1e-7, 1e-9)}
+
+
+def _seconds(value, name: str) -> float:
+    """A finite number of seconds > 0 (TypeError for a value that is not a number at all)."""
+    number = (int, float, np.integer, np.floating)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, number):
+        raise TypeError(f"{name}: expected a number of seconds, got {type(value).__name__}")
+    value = float(value)
+    if not (np.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value}: must be a finite number of seconds > 0")
+    return value
+
+
+def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = DT_OUT,
+             window_s: float = 20.0, rtol: float | None = None, atol: float | None = None,
+             options: DynamicsOptions | None = None, progress=None, method: str = "implicit",
+             stick_threshold: float | None = None, start: str = "rest",
+             on_interrupt: str = "raise") -> StickSlipResult:
     """Run the bit-rock interaction.
+
+    method: "implicit" (generalized-α, dsfem.implicit; default), "fast" (DOPRI5) or "scipy".
+    rtol, atol: None takes each method's default (DEFAULT_TOLERANCES): the 2nd-order implicit
+    scheme at 1e-5 / 1e-7 reproduces DOPRI5's metrics at 1e-7 / 1e-9 to 1e-4 on the damped
+    example (README, "Integrators").
 
     start = "rest": the paper's start, the static state turning rigidly at the table speed,
     untwisted (the bit torque then winds the string up; a top drive's motor starts at zero
     torque). start = "steady": steady drilling at W0 (Dynamics.steady_state), so that what
     follows shows whether steady drilling is stable: the WOB ripple kf x0 sin φ_b perturbs it.
+
+    on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
+    computed and summary()["solver_status"] is "interrupted" (dsfem.integrate.Dynamics.run).
     """
+    from .model import Model
+
+    if not isinstance(model, Model):
+        raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     if start not in ("rest", "steady"):
         raise ValueError(f"start = {start!r}: must be 'rest' or 'steady'")
-    if not (np.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration = {duration}: must be a finite number of seconds > 0")
-    if not (np.isfinite(dt_out) and 0 < dt_out <= duration):
-        raise ValueError(f"dt_out = {dt_out}: must be > 0 and at most the duration")
+    duration = _seconds(duration, "duration")
+    dt_out = _seconds(dt_out, "dt_out")
+    window_s = _seconds(window_s, "window_s")  # checked before the run, not after it
+    if dt_out > duration:
+        raise ValueError(f"duration = {duration:g}: must be at least dt_out = {dt_out:g} s (the "
+                         "output step)")
+    if modes is not None and (isinstance(modes, bool) or not isinstance(modes, (int, np.integer))):
+        raise TypeError(f"modes: expected None or an integer, got {type(modes).__name__}")
+    if options is not None and not isinstance(options, DynamicsOptions):
+        raise TypeError(f"options: expected DynamicsOptions, got {type(options).__name__}")
+    if progress is not None and not callable(progress):
+        raise TypeError("progress: expected a callable(t_reached, t_end), got "
+                        f"{type(progress).__name__}")
     if model.bit_torsion_dof < 0:
         raise ValueError("the bit's torsional DOF is fixed: stick-slip needs it free")
+    if method not in DEFAULT_TOLERANCES:
+        raise ValueError(f"method = {method!r}: must be one of {', '.join(DEFAULT_TOLERANCES)}")
+    # a reduced model is integrated by DOPRI5 even with method "implicit": its tolerances then
+    tol = DEFAULT_TOLERANCES["fast" if method == "implicit" and modes is not None else method]
+    rtol = tol[0] if rtol is None else rtol
+    atol = tol[1] if atol is None else atol
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
                    families=("torsional", "axial") if modes is not None else None)
     n_out = int(round(duration / dt_out)) + 1
@@ -161,10 +216,12 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         if dyn.reduced:
             c0 = None
     resp = dyn.run(t, e0=e0, ed0=ed0, c0=c0, method=method, rtol=rtol, atol=atol,
-                   progress=progress if duration >= 5 else None)
+                   progress=progress, on_interrupt=on_interrupt)
     series = stick_slip_series(model, dyn, resp)
     done = np.isfinite(series["bit_speed_rad_s"])
     if done.sum() < 3:
+        if resp.status == STATUS_INTERRUPTED:
+            raise KeyboardInterrupt  # nothing worth keeping was computed
         raise RuntimeError(f"the integration failed at the start ({resp.message})")
     metrics = stick_slip_metrics(series["t_s"][done], series["bit_speed_rad_s"][done],
                                  series["table_speed_rad_s"][done], series["tob_nm"][done],

@@ -43,7 +43,9 @@ except ImportError:  # pragma: no cover - Windows
 
 __all__ = [
     "SERIAL",
+    "PointStatus",
     "SweepOutcome",
+    "dask_setup",
     "demo_task",
     "load_records",
     "point_key",
@@ -59,13 +61,35 @@ MANIFEST = "sweep.json"
 POINTS_DIR = "points"
 
 _MANIFEST_FORMAT = 1
-_STATUSES = ("ok", "error")
+_STATUSES = ("ok", "error")  # plus the statuses tasks give through PointStatus
 _SAFE_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-+")
 #: keys longer than this are cut and completed with a hash, to stay well below NAME_MAX (255)
 _MAX_KEY_LEN = 180
 _TMP_SUFFIX = ".tmp"
 
 ProgressFn = Callable[[int, int, "dict | None"], Any]
+
+
+class PointStatus(Exception):
+    """Raised by a task for a point with a definite outcome that is not a set of metrics, e.g. a
+    point outside the model's domain. Its record gets ``status`` (a lower-case word other than
+    "ok" and "error") and the message as ``error``; it is finished (resume and --retry-failed
+    keep it) and does not count as failed."""
+
+    def __init__(self, status: str, message: str):
+        if not _valid_status(status) or status in _STATUSES:
+            raise ValueError(f"status = {status!r}: must be a lower-case word other than "
+                             f"{' and '.join(map(repr, _STATUSES))}")
+        super().__init__(status, message)
+        self.status, self.message = status, message
+
+    def __str__(self) -> str:
+        return self.message
+
+
+def _valid_status(status: Any) -> bool:
+    return isinstance(status, str) and 0 < len(status) <= 40 and all(
+        c.isascii() and (c.islower() or c == "_") for c in status)
 
 
 # --------------------------------------------------------------------------------------------
@@ -149,6 +173,8 @@ def _run_point(task: Callable[[dict], dict], point: dict) -> dict:
             raise TypeError(f"task returned {type(metrics).__name__}, expected a dict of metrics")
         metrics = json.loads(json.dumps(metrics, default=_json_default))
         status, error = "ok", ""
+    except PointStatus as exc:
+        metrics, status, error = {}, exc.status, " ".join(exc.message.split())
     except Exception as exc:  # noqa: BLE001 - a failing point is a result, not a crash
         if isinstance(exc.__cause__, KeyboardInterrupt):  # Ctrl-C inside compiled code
             raise KeyboardInterrupt from None
@@ -227,7 +253,7 @@ def _read_record(path: Path) -> dict | None:
     if (
         not isinstance(record, dict)
         or record.get("key") != path.name[: -len(".json")]
-        or record.get("status") not in _STATUSES
+        or not _valid_status(record.get("status"))
         or not isinstance(record.get("point"), dict)
         or not isinstance(record.get("metrics"), dict)
     ):
@@ -362,15 +388,22 @@ def _normalise_meta(meta: Any) -> dict:
         raise ValueError(f"meta: expected a JSON-serialisable dict ({_one_line(exc)})") from None
 
 
-def _meta_differences(old: dict, new: dict) -> str:
+def _meta_differences(old: Any, new: Any, prefix: str = "") -> str:
+    """The fields that differ, by their dotted path, with both values: nested dicts are compared
+    field by field so a long value never hides where the difference is."""
     parts = []
     for name in sorted(set(old) | set(new), key=str):
+        path = f"{prefix}{name}"
         if name not in new:
-            parts.append(f"{name}: missing now")
+            parts.append(f"{path}: missing now")
         elif name not in old:
-            parts.append(f"{name}: new")
+            parts.append(f"{path}: new")
+        elif isinstance(old[name], dict) and isinstance(new[name], dict):
+            inner = _meta_differences(old[name], new[name], prefix=f"{path}.")
+            if inner:
+                parts.append(inner)
         elif old[name] != new[name]:
-            parts.append(f"{name}: {_short(old[name])} -> {_short(new[name])}")
+            parts.append(f"{path}: {_short(old[name])} -> {_short(new[name])}")
     return "; ".join(parts)
 
 
@@ -452,7 +485,7 @@ def _scan_finished(points_dir: Path, keys: list[str], retry_failed: bool) -> dic
         if record is None:
             with contextlib.suppress(OSError):
                 path.unlink()
-        elif record["status"] == "ok" or not retry_failed:
+        elif record["status"] != "error" or not retry_failed:
             finished[key] = record
     return finished
 
@@ -562,6 +595,44 @@ def _check_scheduler(scheduler: str | None) -> None:
         raise ValueError(f"scheduler: cannot reach {scheduler} ({exc.strerror or exc})") from None
 
 
+def dask_setup(worker: Any) -> None:
+    """Preload of the LocalCluster's workers (run in each worker process's main thread): ignore
+    SIGINT, which a terminal's Ctrl-C sends to the whole process group; the parent handles it.
+    Backs up _workers_ignore_sigint for a worker process spawned by a thread that did not
+    inherit the blocked signal."""
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+@contextlib.contextmanager
+def _workers_ignore_sigint(start: Callable[[], Any]) -> Iterator[Any]:
+    """Enter the context manager that ``start()`` returns (a LocalCluster) with SIGINT blocked
+    while its worker processes are spawned: they inherit the blocked signal, so a Ctrl-C at a
+    terminal (sent to the whole process group) reaches only this process, which cancels the
+    work and closes the cluster, instead of killing every worker with a traceback. In this
+    process the signal stays pending and takes effect once the cluster is up."""
+    import signal
+    import threading
+
+    if (threading.current_thread() is not threading.main_thread()
+            or not hasattr(signal, "pthread_sigmask")):
+        with start() as cluster:
+            yield cluster
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        cluster = start()
+    except BaseException:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        raise
+    with cluster:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)  # a pending Ctrl-C raises here
+        yield cluster
+
+
 def _run_dask(
     task: Callable[[dict], dict],
     todo: list[tuple[str, dict]],
@@ -574,8 +645,7 @@ def _run_dask(
 
     with contextlib.ExitStack() as stack:
         if scheduler is None:
-            cluster = stack.enter_context(
-                LocalCluster(
+            cluster = stack.enter_context(_workers_ignore_sigint(lambda: LocalCluster(
                     n_workers=n_workers,
                     threads_per_worker=1,
                     processes=True,
@@ -586,8 +656,9 @@ def _run_dask(
                     # second cluster); a free loopback port keeps it quiet and off the network
                     scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                     silence_logs=logging.ERROR,
+                    preload=[__name__],  # dask_setup below: workers ignore Ctrl-C
                 )
-            )
+            ))
             client = stack.enter_context(Client(cluster, set_as_default=False))
         else:
             client = stack.enter_context(Client(scheduler, set_as_default=False))
