@@ -1,8 +1,8 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 4e402c52a14d8ea5e0c46e1a17a181f13ebd5995e5ee515ee486901099f98ac6
-# sympy 1.14.0; 120 operations in 9 kernels
+# inputs sha256: 812d641ec9abd5287887ed15ae57f75dd1892ce8222d0a4a1ecf88aff95619d3
+# sympy 1.14.0; 124 operations in 10 kernels
 """Constant element matrices and load vectors of the rotating 3D drill-string element.
 
 Kernel contract: inputs are flat float64 arrays; `props` is ordered as PROP_NAMES, `e` and `ed`
@@ -823,4 +823,27 @@ def prestress_force(props, out):
     out[8] = 0.0
     out[9] = 0.0
     out[10] = 0.0
+    out[11] = 0.0
+
+
+@njit(cache=True)
+def lateral_load_unit(props, out):
+    """Consistent nodal load of a unit lateral load per unit length along v (low side).
+
+    out: (12,); 4 operations after CSE.
+    """
+    l = props[0]
+    t0 = (0.5)*l
+    t1 = (0.08333333333333333)*(l*l)
+    out[0] = 0.0
+    out[1] = t0
+    out[2] = 0.0
+    out[3] = 0.0
+    out[4] = t1
+    out[5] = 0.0
+    out[6] = 0.0
+    out[7] = t0
+    out[8] = 0.0
+    out[9] = 0.0
+    out[10] = -t1
     out[11] = 0.0

@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 4e402c52a14d8ea5e0c46e1a17a181f13ebd5995e5ee515ee486901099f98ac6
+# inputs sha256: 812d641ec9abd5287887ed15ae57f75dd1892ce8222d0a4a1ecf88aff95619d3
 # sympy 1.14.0; 2604 operations in 6 kernels
 """State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.
 
