@@ -224,6 +224,21 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
 
 
 @njit(cache=True)
+def modal_to_physical(R, y, k, n, e, ed):
+    """e, ė = 2 Re(R q) from y = [Re q; Im q] (k modes; R rows 0..n-1 velocities, n..2n-1
+    displacements)."""
+    for i in range(n):
+        sv = 0.0
+        sd = 0.0
+        for j in range(k):
+            qr, qi = y[j], y[k + j]
+            sv += R[i, j].real * qr - R[i, j].imag * qi
+            sd += R[n + i, j].real * qr - R[n + i, j].imag * qi
+        ed[i] = 2.0 * sv
+        e[i] = 2.0 * sd
+
+
+@njit(cache=True)
 def rhs(t, y, sys, out, ws, diag):
     """ẏ for the full (y = [e; ė]) or reduced (y = [Re q; Im q]) model; with a top drive the
     N_CONTROL controller states follow (full model only)."""
@@ -253,15 +268,7 @@ def rhs(t, y, sys, out, ws, diag):
         return
     k = lam.shape[0]
     # y_phys = 2 Re(R q):  R rows 0..n-1 are velocities, n..2n-1 displacements
-    for i in range(n):
-        sv = 0.0
-        sd = 0.0
-        for j in range(k):
-            qr, qi = y[j], y[k + j]
-            sv += R[i, j].real * qr - R[i, j].imag * qi
-            sd += R[n + i, j].real * qr - R[n + i, j].imag * qi
-        ed[i] = 2.0 * sv
-        e[i] = 2.0 * sd
+    modal_to_physical(R, y, k, n, e, ed)
     physical_forces(t, e, ed, y[2 * k:], sys, f, ws, diag)
     # q̇ = Λq + L1ᵀ(f − Mc ë), ë = 2 Re(R1 q̇): fixed point (Mc ≪ M0); Mc = 0 without bending
     mc = mats[M_WORK]
@@ -312,15 +319,8 @@ def _reduced_lateral(y, sys, out, ws, inertia):
     e = ws[17]
     ed = ws[18]
     f = ws[19]
+    modal_to_physical(R, y, k, n, e, ed)
     for i in range(n):
-        sv = 0.0
-        sd = 0.0
-        for j in range(k):
-            qr, qi = y[j], y[k + j]
-            sv += R[i, j].real * qr - R[i, j].imag * qi
-            sd += R[n + i, j].real * qr - R[n + i, j].imag * qi
-        ed[i] = 2.0 * sv
-        e[i] = 2.0 * sd
         f[i] = 0.0
     if add_state_terms(props, dofmap, p, e, ed, inertia, iflags[F_AXIAL_BENDING] != 0,
                        mats[M_WORK], f,
@@ -508,13 +508,13 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
     rejected = 0
     err_old = 1e-4
     k_out = 1
-    status = 0
+    status = STATUS_OK
     while k_out < n_out:
         if steps >= max_steps:
-            status = 1
+            status = STATUS_MAX_STEPS
             break
         if h < 1e-14 * max(1.0, abs(t)):
-            status = 2
+            status = STATUS_STEP_UNDERFLOW
             break
         if t + h > t_end:
             h = t_end - t
@@ -541,7 +541,7 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
         err = np.sqrt(err / m)
         if not finite or not np.isfinite(err):
             if h < 1e-10:
-                status = 3
+                status = STATUS_NONFINITE
                 break
             h *= 0.25
             rejected += 1

@@ -58,6 +58,9 @@ from .assembly import (
 )
 from .bit import torque_on_bit, weight_on_bit
 from .dynamics import (
+    STATUS_MAX_STEPS,
+    STATUS_OK,
+    STATUS_STEP_UNDERFLOW,
     F_AXIAL_BENDING,
     F_BIT,
     F_BIT_PHI,
@@ -382,13 +385,13 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     n_newton = 0
     n_jac = 0
     k_out = 1
-    status = 0
+    status = STATUS_OK
     while k_out < n_out:
         if steps >= max_steps:
-            status = 1
+            status = STATUS_MAX_STEPS
             break
         if h < 1e-14 * max(1.0, abs(t)):
-            status = 2
+            status = STATUS_STEP_UNDERFLOW
             break
         if t + h > t_end:
             h = t_end - t
