@@ -481,6 +481,7 @@ def bench_implicit(duration: float, levels: int, span: float, transient_s: float
                         "real_time_factor_implicit": transient_s / tr["implicit"]["s"],
                         "max_rel_diff_v_node3": float(np.abs(tr["implicit"]["v3"] - tr["fast"]["v3"]).max() / peak)}
     out["transient"]["met_100x"] = out["transient"]["real_time_factor_implicit"] >= 100.0
+    return out
 
 
 # ------------------------------------------------------------------------------------ reduced models
