@@ -184,3 +184,37 @@ def test_sigint_stress_simulate_at_a_terminal_stops_within_2_s(tmp_path):
     assert rows.shape[0] >= 10 and np.all(np.isfinite(rows))
     assert rows[-1, 0] == pytest.approx(summary["duration_s"])
     assert rows[-1, 0] <= summary["t_reached_s"] + 1e-9
+
+
+def test_transient_interrupted_writes_the_computed_part(tmp_path, monkeypatch, capsys):
+    """dsfem transient: Ctrl-C during the full run writes timeseries.csv and summary.json with
+    solver_status = "interrupted" (no figures, no reduced runs) and exits 130 in one line."""
+    from dsfem.cli import main
+
+    original = Dynamics.run
+    chunks = []
+
+    def run_with_sigint(self, t, *args, **kwargs):
+        def progress(reached, end):
+            chunks.append(reached)
+            if len(chunks) == 3:
+                os.kill(os.getpid(), signal.SIGINT)
+
+        kwargs["progress"] = progress
+        return original(self, t, *args, **kwargs)
+
+    monkeypatch.setattr(Dynamics, "run", run_with_sigint)
+    out = tmp_path / "tr"
+    rc = main(["transient", str(PAPER), "--case", "initial-velocity", "--duration", "20",
+               "--out", str(out)])
+    assert rc == 130
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert len(err) == 1 and "interrupted" in err[0] and "Traceback" not in err[0]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["solver_status"] == "interrupted" and summary["modes"] == []
+    assert 0.0 < summary["t_reached_s"] < 20.0
+    assert not list(out.glob("*.png"))
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    values = [line.split(",") for line in rows if line and line[0].isdigit()]
+    finite = [r for r in values if r[1] not in ("nan", "")]
+    assert 2 <= len(finite) < len(values)

@@ -397,10 +397,19 @@ def run_transient_command(args: argparse.Namespace) -> int:
 
     result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
                            method=integrator_method(args),
-                           static_correction=not args.no_static_correction, tolerance=tolerance)
+                           static_correction=not args.no_static_correction, tolerance=tolerance,
+                           on_interrupt="stop")
+    stopped = result.summary()["solver_status"] == "interrupted"
     make_output_dir(out)
-    paths = result.write(out)
+    paths = result.write(out, figures=not stopped)
     print(json.dumps(result.summary(), indent=2))
+    if stopped:
+        sys.stderr.write("\n" if sys.stderr.isatty() else "")
+        print(f"dsfem: interrupted (the full model reached t = "
+              f"{result.summary()['t_reached_s']:.3g} s of "
+              f"{duration:g} s; the computed part is in {out}/ (timeseries.csv, summary.json "
+              "with solver_status = \"interrupted\"; no figures)", file=sys.stderr)
+        return EXIT_INTERRUPTED
     for p in paths.values():
         print(p, file=sys.stderr)
     return 0

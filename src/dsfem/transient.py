@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .integrate import Dynamics, DynamicsOptions
+from .integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
 from .stickslip import _json_number, write_csv
 
 CASES = ("initial-displacement", "initial-velocity", "constant-force")
@@ -54,13 +54,15 @@ class TransientResult:
                  ("lateral_excited_node_m", "m", f"v at node {self.excite_node}, full order")]
         return cols
 
-    def write(self, out_dir) -> dict[str, Path]:
+    def write(self, out_dir, figures: bool = True) -> dict[str, Path]:
+        """timeseries.csv, summary.json and (figures=True) the figures."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         paths = {"timeseries": out / "timeseries.csv", "summary": out / "summary.json"}
         write_csv(paths["timeseries"], self.series, self.columns())
         paths["summary"].write_text(json.dumps(self.summary(), indent=2) + "\n")
-        paths.update(self.plot(out))
+        if figures:
+            paths.update(self.plot(out))
         return paths
 
 
@@ -98,7 +100,8 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                   amplitude: float | None = None, excite_node: int = 10, observe_node: int = 3,
                   rtol: float = 1e-8, atol: float = 1e-11, method: str = "implicit",
                   options: DynamicsOptions | None = None, static_correction: bool = True,
-                  tolerance: float = 0.02, max_modes: int = 80) -> TransientResult:
+                  tolerance: float = 0.02, max_modes: int = 80,
+                  on_interrupt: str = "raise") -> TransientResult:
     """Full model against reduced ones with each count of `modes`, or modes="auto": the fewest
     modes whose RMS error at the observed node (against the full run, which is computed anyway)
     is within `tolerance`, tried upwards from 1 (so one fewer is not), up to max_modes.
@@ -106,7 +109,13 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     static_correction: the reduced models carry the residual static mode of the excitation's
     load pattern (a unit lateral force at excite_node: the shape of the initial deflection, of
     the impulse and of the constant force), see dsfem.integrate.ReducedBasis.
+
+    on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
+    computed (the full run's rows so far; reduced runs only if the full one finished, up to the
+    one interrupted) and summary()["solver_status"] is "interrupted".
     """
+    if on_interrupt not in ("raise", "stop"):
+        raise ValueError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
     from .model import Model
     from .stickslip import _seconds
 
@@ -132,7 +141,11 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     opts = DynamicsOptions(inertia_coupling=base.inertia_coupling, axial_bending=base.axial_bending,
                            bit=base.bit, rpm=base.rpm, external_force=force)
     t = np.linspace(0.0, duration, int(round(duration / dt_out)) + 1)
-    full = Dynamics(model, opts).run(t, e0, ed0, method=method, rtol=rtol, atol=atol)
+    full = Dynamics(model, opts).run(t, e0, ed0, method=method, rtol=rtol, atol=atol,
+                                     on_interrupt=on_interrupt)
+    interrupted = full.status == STATUS_INTERRUPTED
+    if interrupted:
+        modes, auto = (), False  # what follows needs the whole full run
     obs = model.dof(observe_node, "v")
     bit_u, bit_phi = model.bit_axial_dof, model.bit_torsion_dof
     series = {"t_s": t, "lateral_full_m": full.e[:, obs]}
@@ -146,7 +159,12 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                                load_patterns=patterns)
             except ValueError:  # more modes than the model has
                 break
-            v = red.run(t, e0, ed0, method=method, rtol=rtol, atol=atol).e[:, obs]
+            run = red.run(t, e0, ed0, method=method, rtol=rtol, atol=atol,
+                          on_interrupt=on_interrupt)
+            if run.status == STATUS_INTERRUPTED:
+                interrupted = True
+                break
+            v = run.e[:, obs]
             err = _rms_error(v, ref)
             tried.append({"modes": k, "error": err})
             if err <= tolerance:
@@ -155,11 +173,14 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                              "criterion": f"RMS error of v at node {observe_node} against the "
                                           "full model, this run", "tried": tried}
                 break
-        if selection is None:
+        if selection is None and interrupted:
+            modes = ()
+        elif selection is None:
             best = min(tried, key=lambda x: x["error"])
             raise ValueError(f"--modes auto: no count up to {len(tried)} modes is within tolerance "
                              f"{tolerance:g} (best {best['error']:.3g} at {best['modes']} modes)")
-        modes = (selection["modes"],)
+        else:
+            modes = (selection["modes"],)
     summary = {"case": case, "modes": list(modes), "duration_s": duration,
                "excite_node": excite_node, "observe_node": observe_node,
                "amplitude": float(np.abs(e0).max() if case == "initial-displacement" else
@@ -170,9 +191,17 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                         "steps": full.stats.get("steps")},
                "rms_error_reduced_vs_full": {}, "reduced": {},
                "static_correction": bool(static_correction)}
+    done_modes = []
     for k in modes:
+        if interrupted:
+            break
         red = Dynamics(model, opts, modes=k, static_correction=static_correction,
-                       load_patterns=patterns).run(t, e0, ed0, method=method, rtol=rtol, atol=atol)
+                       load_patterns=patterns).run(t, e0, ed0, method=method, rtol=rtol, atol=atol,
+                                                   on_interrupt=on_interrupt)
+        if red.status == STATUS_INTERRUPTED:
+            interrupted = True
+            break
+        done_modes.append(k)
         v = red.e[:, obs]
         series[f"lateral_reduced{k}_m"] = v
         err = _rms_error(v, ref)
@@ -189,5 +218,10 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     summary["peak_lateral_m"] = float(np.nanmax(np.abs(ref)))
     summary["peak_axial_m"] = float(np.nanmax(np.abs(series["axial_full_m"])))
     summary["peak_torsion_rad"] = float(np.nanmax(np.abs(series["torsion_full_rad"])))
-    return TransientResult(case=case, series=series, reduced_modes=modes, observe_node=observe_node,
+    summary["modes"] = list(done_modes)
+    summary["solver_status"] = "interrupted" if interrupted else "ok"
+    if interrupted:
+        summary["t_reached_s"] = float(full.stats["t_reached"])
+    return TransientResult(case=case, series=series, reduced_modes=tuple(done_modes),
+                           observe_node=observe_node,
                            excite_node=excite_node, summary_data=summary)
