@@ -372,12 +372,6 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
 DAMPED_CASE = ROOT / "examples" / "khulief2007_damped.toml"
 
 
-def _refined(config, k):
-    from dsfem.converge import refined
-
-    return refined(config, k)
-
-
 def bench_implicit(duration: float, levels: int, span: float, transient_s: float) -> dict:
     """Issue 11's targets: generalized-α (the default) against DOPRI5 in the same run.
 
@@ -387,6 +381,7 @@ def bench_implicit(duration: float, levels: int, span: float, transient_s: float
     """
     import dsfem
     from baseline import PlainFull
+    from dsfem.converge import refined
     from dsfem.integrate import Dynamics, DynamicsOptions
     from dsfem.model import Model
     from dsfem.stickslip import simulate
@@ -396,7 +391,7 @@ def bench_implicit(duration: float, levels: int, span: float, transient_s: float
     damped = dsfem.load(DAMPED_CASE).config
     for i in range(levels):
         k = 2 ** i
-        model = Model(_refined(damped, k))
+        model = Model(refined(damped, k))
         row = {"k": k, "dof": model.n_dof}
         for method in ("implicit", "fast"):
             simulate(model, 0.05, method=method)  # warm-up
@@ -485,7 +480,6 @@ def bench_implicit(duration: float, levels: int, span: float, transient_s: float
 
 
 # ------------------------------------------------------------------------------------ reduced models
-DAMPED_CASE = ROOT / "examples" / "khulief2007_damped.toml"
 METRIC_KEYS = ("peak_ratio", "ssi", "period_s", "tob_mean_nm")
 
 

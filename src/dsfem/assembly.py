@@ -119,6 +119,16 @@ _BENDING_LOCAL = (1, 2, 3, 4, 7, 8, 9, 10)
 
 
 @njit(cache=True)
+def has_bending(local):
+    """True if any bending coordinate of an element's local vector is non-zero: the skip rule of
+    the state-dependent terms, which vanish identically without bending."""
+    for a in _BENDING_LOCAL:
+        if local[a] != 0.0:
+            return True
+    return False
+
+
+@njit(cache=True)
 def gather(x, dofs, local):
     for a in range(12):
         i = dofs[a]
@@ -142,12 +152,7 @@ def add_state_terms(props, dofmap, p, e, ed, inertia_coupling, axial_bending, ma
         dofs = dofmap[el]
         gather(e, dofs, loc_e)
         gather(ed, dofs, loc_ed)
-        bending = False
-        for a in _BENDING_LOCAL:
-            if loc_e[a] != 0.0 or loc_ed[a] != 0.0:
-                bending = True
-                break
-        if not bending:
+        if not (has_bending(loc_e) or has_bending(loc_ed)):
             continue
         if inertia_coupling:
             added = True

@@ -123,16 +123,28 @@ def _paper(params, wob, omega):
     return mu_k * wob * f, mu_k * wob * df
 
 
+#: positions of the Karnopp law's parameters in its packed array (the order of _LAWS)
+KARNOPP_MU_S, KARNOPP_MU_C, KARNOPP_STRIBECK, KARNOPP_BAND = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def karnopp_holds(params, wob, omega, hold_torque):
+    """True while the Karnopp bit is stuck (|ω| inside the stick band) and static friction can
+    supply the torque that holds it (|hold| ≤ μs·WOB)."""
+    return (abs(omega) <= params[KARNOPP_BAND]
+            and abs(hold_torque) <= params[KARNOPP_MU_S] * max(wob, 0.0))
+
+
 @njit(cache=True)
 def _karnopp(params, wob, omega, hold_torque):
-    mu_s, mu_c, v_s, band = params[0], params[1], params[2], params[3]
+    mu_s, mu_c = params[KARNOPP_MU_S], params[KARNOPP_MU_C]
+    v_s, band = params[KARNOPP_STRIBECK], params[KARNOPP_BAND]
     contact = max(wob, 0.0)  # a lifted bit (WOB < 0) carries no friction
     speed = abs(omega)
     if speed <= band:  # stuck: friction supplies whatever holds the bit, up to breakaway
-        limit = mu_s * contact
-        if abs(hold_torque) <= limit:
+        if karnopp_holds(params, wob, omega, hold_torque):
             return hold_torque, 0.0
-        return math.copysign(limit, hold_torque), 0.0
+        return math.copysign(mu_s * contact, hold_torque), 0.0
     decay = math.exp(-speed / v_s)
     sgn = 1.0 if omega > 0.0 else -1.0
     tob = contact * sgn * (mu_c + (mu_s - mu_c) * decay)

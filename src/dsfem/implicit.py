@@ -55,12 +55,10 @@ from .assembly import (
     band_cholesky_solve,
     band_matvec_add,
     gather,
+    has_bending,
 )
-from .bit import torque_on_bit, weight_on_bit
+from .bit import karnopp_holds, torque_on_bit, weight_on_bit
 from .dynamics import (
-    STATUS_MAX_STEPS,
-    STATUS_OK,
-    STATUS_STEP_UNDERFLOW,
     F_AXIAL_BENDING,
     F_BIT,
     F_BIT_PHI,
@@ -87,6 +85,10 @@ from .dynamics import (
     P_TLIM,
     P_W0,
     P_X0,
+    STATUS_MAX_STEPS,
+    STATUS_OK,
+    STATUS_STEP_UNDERFLOW,
+    V_ZBIT,
     _mass_solve,
     physical_forces,
 )
@@ -117,6 +119,7 @@ def aux_size(n: int) -> int:
     return 2 * n + 2 + N_CONTROL
 
 
+@njit(cache=True)
 def parameters(rho_inf: float) -> tuple[float, float, float, float]:
     """(αm, αf, γ, β) of generalized-α for spectral radius ρ∞ at infinity."""
     am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
@@ -210,12 +213,7 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
             dofs = dofmap[el]
             gather(e, dofs, loc)
             gather(ed, dofs, loc_ed)
-            bending = False
-            for a in (1, 2, 3, 4, 7, 8, 9, 10):
-                if loc[a] != 0.0 or loc_ed[a] != 0.0:
-                    bending = True
-                    break
-            if not bending:
+            if not (has_bending(loc) or has_bending(loc_ed)):
                 continue
             gather(acc, dofs, loc_a)
             for a in range(12):  # ∂f_c/∂e ≡ 0 (derive/symbolic.py): only the mass term here
@@ -240,12 +238,7 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
     if iflags[F_AXIAL_BENDING] != 0:
         for el in range(props.shape[0]):
             gather(e, dofmap[el], loc)
-            bending = False
-            for a in (1, 2, 3, 4, 7, 8, 9, 10):
-                if loc[a] != 0.0:
-                    bending = True
-                    break
-            if not bending:
+            if not has_bending(loc):
                 continue
             axial_bending_tangent(props[el], loc, buf)
             for a in range(12):
@@ -271,26 +264,22 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
         dwob = fpar[P_KF] * fpar[P_X0] * np.cos(phi_abs)
         speed = omega + ed[bphi]
         law = iflags[F_LAW]
-        karnopp_stuck = iflags[F_KARNOPP] != 0 and abs(speed) <= law_params[3]
         if bu >= 0:
             _add_entry(S, p, bu, bphi, ck * dwob)
-        if karnopp_stuck:
-            limit = law_params[0] * max(wob, 0.0)
-            if abs(hold) <= limit:
-                held = 1
-            else:  # breakaway: TOB = μs WOB sign(hold)
-                dw = law_params[0] * (1.0 if hold > 0 else -1.0) * (1.0 if wob > 0 else 0.0)
-                _add_entry(S, p, bphi, bphi, ck * dw * dwob)
+        if iflags[F_KARNOPP] != 0 and karnopp_holds(law_params, wob, speed, hold):
+            held = 1
         else:
-            tob, slope = torque_on_bit(law, law_params, wob, speed, 0.0)
+            # slipping, or a stuck Karnopp bit breaking away (TOB = μs WOB sign(hold), slope 0):
+            # the law's own speed slope and its WOB derivative (central difference)
+            tob, slope = torque_on_bit(law, law_params, wob, speed, hold)
             dw = 1e-6 * max(abs(wob), 1.0)
-            tp, _ = torque_on_bit(law, law_params, wob + dw, speed, 0.0)
-            tm, _ = torque_on_bit(law, law_params, wob - dw, speed, 0.0)
+            tp, _ = torque_on_bit(law, law_params, wob + dw, speed, hold)
+            tm, _ = torque_on_bit(law, law_params, wob - dw, speed, hold)
             _add_entry(S, p, bphi, bphi, cg * slope + ck * (tp - tm) / (2.0 * dw) * dwob)
         if held:
             for j in range(max(0, bphi - p), min(n, bphi + p + 1)):
                 S[p + bphi - j, j] = 0.0
-            S[p, bphi] = 1.0 / vecs[2, bphi]
+            S[p, bphi] = 1.0 / vecs[V_ZBIT, bphi]
     return held
 
 
@@ -309,10 +298,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     p = (mats.shape[1] - 1) // 2
     m = y0.shape[0]
     nc = m - 2 * n
-    am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
-    af = rho_inf / (rho_inf + 1.0)
-    gamma = 0.5 - am + af
-    beta = 0.25 * (gamma + 0.5) ** 2
+    am, af, gamma, beta = parameters(rho_inf)
     cfac = (1.0 - af) / (1.0 - am)
     c_disp = abs(beta - 1.0 / 6.0)
     n_out = t_out.shape[0]

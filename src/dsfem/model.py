@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from . import assembly
+from .generated import PROP_NAMES
 from .config import Config, ConfigError, InputError, load_config
 
 NODE_DOFS = ("u", "v", "w", "theta_y", "theta_z", "phi")
@@ -288,14 +289,18 @@ class Model:
         p = assembly.half_bandwidth(dofmap)
         props = self.mesh.props.copy()
         weight = self.mesh.tension + cfg.bit.wob  # tension at W0 = 0
-        props[:, 7], props[:, 8] = weight[:-1], weight[1:]
+        props[:, PROP_TENSION_1], props[:, PROP_TENSION_2] = weight[:-1], weight[1:]
         lin = assembly.assemble_linear(props, dofmap, n, p)
-        elastic, geometric = (LINEAR_MATRICES_INDEX[k] for k in ("stiffness_elastic",
-                                                                 "stiffness_geometric"))
-        k_weight = lin[elastic] + lin[geometric]
-        props[:, 7] = props[:, 8] = 1.0
-        k_unit = assembly.assemble_linear(props, dofmap, n, p)[geometric]
-        return k_weight, k_unit, p
+        k_weight = (lin[LINEAR_MATRICES_INDEX["stiffness_elastic"]]
+                    + lin[LINEAR_MATRICES_INDEX["stiffness_geometric"]])
+        return k_weight, unit_tension_geometric_band(props, dofmap, n, p), p
+
+    @cached_property
+    def geometric_stiffness_unit_band(self) -> np.ndarray:
+        """Kg of a unit uniform tension on this model's free DOFs (band): K(W) = K(W0) − (W −
+        W0)·this, since a change of WOB shifts the tension uniformly."""
+        return unit_tension_geometric_band(self.mesh.props, self.dofmap, self.n_dof,
+                                           self.half_bandwidth)
 
     def lateral_stable(self, wob: float) -> bool:
         """True if the lateral stiffness at W0 = `wob` (N) is positive definite (not buckled)."""
@@ -371,6 +376,16 @@ class Model:
 
 
 LINEAR_MATRICES_INDEX = {name: k for k, name in enumerate(assembly.LINEAR_MATRICES)}
+#: columns of the kernel props holding an element's end tensions (generated contract)
+PROP_TENSION_1, PROP_TENSION_2 = PROP_NAMES.index("P1"), PROP_NAMES.index("P2")
+
+
+def unit_tension_geometric_band(props: np.ndarray, dofmap: np.ndarray, n: int, p: int) -> np.ndarray:
+    """Kg of a unit uniform tension (band): Kg is linear in the tension, so the geometric
+    stiffness of any uniform change of tension ΔP is ΔP times this."""
+    props = props.copy()
+    props[:, PROP_TENSION_1] = props[:, PROP_TENSION_2] = 1.0
+    return assembly.assemble_linear(props, dofmap, n, p)[LINEAR_MATRICES_INDEX["stiffness_geometric"]]
 
 
 def boundary_fixed(config: Config, n_nodes: int, lateral: bool = True) -> np.ndarray:
@@ -444,7 +459,7 @@ def build_mesh(config: Config) -> Mesh:
     # tension from the bit up: P(L) = −W0, dP/dx = −w
     below = np.concatenate([np.cumsum((load * lengths)[::-1])[::-1], [0.0]])
     tension = below - config.bit.wob
-    props[:, 7] = tension[:-1]
-    props[:, 8] = tension[1:]
+    props[:, PROP_TENSION_1] = tension[:-1]
+    props[:, PROP_TENSION_2] = tension[1:]
     return Mesh(node_x=node_x, element_section=np.array(sec_index), props=props,
                 load_intensity=load, tension=tension)

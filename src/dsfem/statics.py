@@ -68,10 +68,7 @@ class _System:
 
 def _system(model: Model) -> _System:
     hole = Borehole(model, omega=0.0)  # at rest: the wall's sliding speed is zero
-    props = model.mesh.props.copy()
-    props[:, 7] = props[:, 8] = 1.0
-    geometric = assembly.LINEAR_MATRICES.index("stiffness_geometric")
-    k_unit = assembly.assemble_linear(props, model.dofmap, model.n_dof, model.half_bandwidth)[geometric]
+    k_unit = model.geometric_stiffness_unit_band
     p = model.half_bandwidth
     scale = np.abs(model.band("stiffness_elastic")[p]).copy()
     lengths = np.diff(model.mesh.node_x)
