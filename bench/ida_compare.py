@@ -1,4 +1,4 @@
-"""Generalized-α (dsfem.implicit) against SUNDIALS IDA (scikit-sundae, band solver) on the damped
+"""Generalized-α (dsfem.dynamics.implicit) against SUNDIALS IDA (scikit-sundae, band solver) on the damped
 example: same compiled forces, same tolerances, steps and wall time at k = 1, 2, 4, 8 times the
 paper's elements. Run: .venv/bin/python bench/ida_compare.py [--duration S] [--levels N]
 (needs `pip install scikit-sundae`; not a dependency of dsfem).
@@ -22,11 +22,11 @@ from numba import njit
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from dsfem import dynamics as D  # noqa: E402
-from dsfem.assembly import band_matvec_add  # noqa: E402
-from dsfem.config import config_from_dict, load_config  # noqa: E402
-from dsfem.integrate import Dynamics  # noqa: E402
-from dsfem.model import Model  # noqa: E402
+from dsfem.dynamics import rhs as D
+from dsfem.model.assembly import band_matvec_add  # noqa: E402
+from dsfem.model.config import config_from_dict, load_config  # noqa: E402
+from dsfem.dynamics.integrate import Dynamics  # noqa: E402
+from dsfem.model.drillstring import Model  # noqa: E402
 
 
 @njit

@@ -146,13 +146,13 @@ def bench_derive(repeats: int) -> dict:
 
 
 # ------------------------------------------------------------------------------------ 2. modes
-MODES_SNIPPET = f"import dsfem; dsfem.load({str(CASE)!r}).modes(rpm=110)"
+MODES_SNIPPET = f"import dsfem; dsfem.modes(dsfem.load({str(CASE)!r}), rpm=110)"
 WARM_SNIPPET = f"""
 import json, time, dsfem
-dsfem.load({str(CASE)!r}).modes(rpm=110)
+dsfem.modes(dsfem.load({str(CASE)!r}), rpm=110)
 w = []
 for _ in range({{n}}):
-    t0 = time.perf_counter(); dsfem.load({str(CASE)!r}).modes(rpm=110); w.append(time.perf_counter() - t0)
+    t0 = time.perf_counter(); dsfem.modes(dsfem.load({str(CASE)!r}), rpm=110); w.append(time.perf_counter() - t0)
 print(json.dumps(w))
 """
 
@@ -180,13 +180,13 @@ def bench_modes(repeats: int, cold_repeats: int) -> dict:
             env = dict(os.environ, NUMBA_CACHE_DIR=cache)
             empty.append(_subprocess_wall(MODES_SNIPPET, env))
         log(f"modes cold start, empty NUMBA_CACHE_DIR {i + 1}/{cold_repeats}: {empty[-1]:.1f} s")
-    dsfem.load(CASE).modes(rpm=110)  # warm this process
+    dsfem.modes(dsfem.load(CASE), rpm=110)  # warm this process
     warm, warm_modes_only = [], []
     for _ in range(max(5, repeats)):
         t0 = time.perf_counter()
         model = dsfem.load(CASE)
         t1 = time.perf_counter()
-        model.modes(rpm=110)
+        dsfem.modes(model, rpm=110)
         t2 = time.perf_counter()
         warm.append(t2 - t0)
         warm_modes_only.append(t2 - t1)
@@ -214,12 +214,12 @@ def bench_modes(repeats: int, cold_repeats: int) -> dict:
 # ------------------------------------------------------------------------------------ 3. transients
 def bench_transients(repeats: int, duration: float) -> dict:
     import dsfem
-    from dsfem.integrate import Dynamics, DynamicsOptions
-    from dsfem.transient import excitation
+    from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+    from dsfem.analysis.transient import excitation
 
     model = dsfem.load(CASE)
     e0, ed0, force = excitation(model, "initial-velocity")
-    # as dsfem.transient.run_transient: both couplings on, bit law off, constant force (zero here)
+    # as dsfem.analysis.transient.run_transient: both couplings on, bit law off, constant force (zero here)
     opts = DynamicsOptions(inertia_coupling=True, axial_bending=True, bit=False, external_force=force)
     t = np.linspace(0.0, duration, int(round(duration / DT_TRANSIENT)) + 1)
     obs = model.dof(3, "v")
@@ -266,8 +266,8 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
                     reduced_modes: int = 12) -> dict:
     import dsfem
     from baseline import METHOD, PlainFull, PlainReduced
-    from dsfem.integrate import Dynamics
-    from dsfem.stickslip import simulate
+    from dsfem.dynamics.integrate import Dynamics
+    from dsfem.analysis.stickslip import simulate
 
     model = dsfem.load(CASE)
     out = {"duration_s": duration, "baseline_span_s": span, "baseline_method": METHOD,
@@ -301,7 +301,7 @@ def bench_stickslip(repeats: int, duration: float, span: float, baseline_repeats
             out[label]["met_real_time_factor"] = duration / total_s["best"] >= 100.0
 
     # --- the axial-torsional model (lateral DOFs held; exact for stick-slip), same 60 s
-    from dsfem.model import Model
+    from dsfem.model.drillstring import Model
 
     small = Model(model.config, lateral=False)
     simulate(small, 0.05, method="fast")
@@ -381,11 +381,11 @@ def bench_implicit(duration: float, levels: int, span: float, transient_s: float
     """
     import dsfem
     from baseline import PlainFull
-    from dsfem.converge import refined
-    from dsfem.integrate import Dynamics, DynamicsOptions
-    from dsfem.model import Model
-    from dsfem.stickslip import simulate
-    from dsfem.transient import excitation
+    from dsfem.analysis.converge import refined
+    from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+    from dsfem.model.drillstring import Model
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.analysis.transient import excitation
 
     out = {"duration_s": duration, "damped_case": DAMPED_CASE.name, "levels": []}
     damped = dsfem.load(DAMPED_CASE).config
@@ -487,7 +487,7 @@ def _rhs_cost(dyn, y, n_calls: int = 20000) -> float:
     """Microseconds per compiled right-hand-side call, in a compiled loop (no dispatch)."""
     from numba import njit
 
-    from dsfem import dynamics as D
+    from dsfem.dynamics import rhs as D
 
     @njit
     def loop(sys, y, out, ws, diag, count):
@@ -507,9 +507,9 @@ def _rhs_cost(dyn, y, n_calls: int = 20000) -> float:
 def bench_reduced(repeats: int, duration_ss: float, duration_tr: float) -> dict:
     """Issue 12: what the reduced models cost and how close they stay to the full model."""
     import dsfem
-    from dsfem.integrate import Dynamics, DynamicsOptions
-    from dsfem.stickslip import reduction_error, simulate
-    from dsfem.transient import excitation, run_transient
+    from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+    from dsfem.analysis.stickslip import reduction_error, simulate
+    from dsfem.analysis.transient import excitation, run_transient
 
     out = {"stickslip": {}, "rhs_us": {}, "transient": {}, "transient_rms": {}, "integrators": {}}
     # --- stick-slip, damped case (the 1 % target) and the paper's undamped case
@@ -627,11 +627,11 @@ def bench_sweep(repeats: int, points: int, duration: float, scaling: tuple[int, 
     import dsfem
     from distributed import Client, LocalCluster
 
-    from dsfem import sweep as engine
-    from dsfem.control import with_controller
-    from dsfem.model import Model
-    from dsfem.severity import SweepSettings, point_task
-    from dsfem.stability import stability_map
+    from dsfem.io import sweep as engine
+    from dsfem.laws.control import with_controller
+    from dsfem.model.drillstring import Model
+    from dsfem.analysis.severity import SweepSettings, point_task
+    from dsfem.analysis.stability import stability_map
 
     out = {}
     cfg = dsfem.load(SWEEP_CASE).config

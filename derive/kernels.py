@@ -70,7 +70,7 @@ def kernel_specs() -> list[KernelSpec]:
                    "Velocity-dependent force of the torsional-transverse inertia coupling (right-hand side).",
                    sd["coupling_force"], ("props", "e", "ed")),
         KernelSpec("coupling_force_tangent_rate", nl,
-                   "Newton tangent ∂f_c/∂ė of the inertia-coupling force (dsfem.implicit); "
+                   "Newton tangent ∂f_c/∂ė of the inertia-coupling force (dsfem.dynamics.implicit); "
                    "∂f_c/∂e ≡ 0.",
                    sd["coupling_force_tangent_rate"], ("props", "e", "ed")),
         KernelSpec("axial_bending_energy", nl,

@@ -283,7 +283,7 @@ def state_dependent_terms():
     mass_coupling = sp.hessian(L3, ed)  # = −2 Me(e)
     jac = sp.Matrix(12, 12, lambda i, j: sp.diff(L3, ed[i], e[j]))
     coupling_force = -(jac * ed - sp.Matrix([sp.diff(L3, q) for q in e])).applyfunc(sp.expand)
-    # Newton tangents of the coupling force (dsfem.implicit). ∂f_c/∂e vanishes identically: L3
+    # Newton tangents of the coupling force (dsfem.dynamics.implicit). ∂f_c/∂e vanishes identically: L3
     # is linear in θy, so ∂L3/∂e and (∂²L3/∂ė∂e) ė depend on ė alone; only ∂f_c/∂ė is a kernel
     if coupling_force.jacobian(e).applyfunc(sp.expand) != sp.zeros(12, 12):
         raise AssertionError("coupling force depends on e: a state tangent kernel is needed")

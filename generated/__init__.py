@@ -1,5 +1,5 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
-# inputs sha256: 812d641ec9abd5287887ed15ae57f75dd1892ce8222d0a4a1ecf88aff95619d3
+# inputs sha256: b4a0547ad79e812d1e3e8a39cfce72520b339e82b49381482277a6760ddde5eb
 """Generated numba element kernels (see manifest.json and derive/)."""
 
 from .element_kernels import mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force, lateral_load_unit  # noqa: F401

@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/contact.py, derive/kernels.py
 # template:   derive/templates/contact_kernels.py.j2
-# inputs sha256: 812d641ec9abd5287887ed15ae57f75dd1892ce8222d0a4a1ecf88aff95619d3
+# inputs sha256: b4a0547ad79e812d1e3e8a39cfce72520b339e82b49381482277a6760ddde5eb
 # sympy 1.14.0; 382 operations in 5 kernels
 """Node-to-wall contact of the string in the borehole (REFERENCE §12, derive/contact.py).
 

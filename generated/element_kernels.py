@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 812d641ec9abd5287887ed15ae57f75dd1892ce8222d0a4a1ecf88aff95619d3
+# inputs sha256: b4a0547ad79e812d1e3e8a39cfce72520b339e82b49381482277a6760ddde5eb
 # sympy 1.14.0; 124 operations in 10 kernels
 """Constant element matrices and load vectors of the rotating 3D drill-string element.
 

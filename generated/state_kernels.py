@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 812d641ec9abd5287887ed15ae57f75dd1892ce8222d0a4a1ecf88aff95619d3
+# inputs sha256: b4a0547ad79e812d1e3e8a39cfce72520b339e82b49381482277a6760ddde5eb
 # sympy 1.14.0; 2604 operations in 6 kernels
 """State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.
 
@@ -188,7 +188,7 @@ def coupling_force(props, e, ed, out):
 
 @njit(cache=True)
 def coupling_force_tangent_rate(props, e, ed, out):
-    """Newton tangent ∂f_c/∂ė of the inertia-coupling force (dsfem.implicit); ∂f_c/∂e ≡ 0.
+    """Newton tangent ∂f_c/∂ė of the inertia-coupling force (dsfem.dynamics.implicit); ∂f_c/∂e ≡ 0.
 
     out: (12, 12); 102 operations after CSE.
     """

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from dsfem.bit import (
+from dsfem.laws.bit import (
     LAW_DETOURNAY,
     LAW_KARNOPP,
     LAW_PAPER,

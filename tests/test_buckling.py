@@ -15,18 +15,12 @@ import scipy.linalg as sla
 
 import dsfem
 from dsfem import cli
-from dsfem.model import BucklingError, Model
-from dsfem.severity import SweepSettings, recommend
-from dsfem.stability import stability_map
+from dsfem.model.drillstring import BucklingError, Model
+from dsfem.analysis.severity import SweepSettings, recommend
+from dsfem.analysis.stability import stability_map
+from conftest import EXAMPLES, PAPER
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-PAPER = EXAMPLES / "khulief2007.toml"
 TF = EXAMPLES / "torque_feedback.toml"
-
-
-@pytest.fixture(scope="module")
-def paper():
-    return dsfem.load(PAPER)
 
 
 def lowest_lateral_eigenvalue(config, wob):

@@ -1,4 +1,4 @@
-"""Campbell diagram (dsfem.modes.campbell): frequency window, mode branches, critical speeds,
+"""Campbell diagram (dsfem.analysis.modes.campbell): frequency window, mode branches, critical speeds,
 the CLI's files and JSON, and the figure."""
 
 import csv
@@ -10,20 +10,16 @@ import pytest
 
 import dsfem
 from dsfem.cli import main
-from dsfem.modes import campbell
+from dsfem.analysis.modes import campbell
+from dsfem.analysis import modes as modal
+from conftest import PAPER
 
-PAPER = Path(__file__).resolve().parents[1] / "examples" / "khulief2007.toml"
 SPEEDS = np.linspace(0.0, 200.0, 21)
 
 
 @pytest.fixture(scope="module")
-def model():
-    return dsfem.load(PAPER)
-
-
-@pytest.fixture(scope="module")
-def diagram(model):
-    return model.campbell(SPEEDS, orders=(1, 3))
+def diagram(paper):
+    return modal.campbell(paper, SPEEDS, orders=(1, 3))
 
 
 def test_first_torsional_mode_meets_1x_at_16_3_rpm(diagram):
@@ -37,11 +33,11 @@ def test_first_torsional_mode_meets_1x_at_16_3_rpm(diagram):
     assert c["rad_s"] == pytest.approx(c["rpm"] * np.pi / 30, rel=1e-12)
 
 
-def test_window_holds_every_mode_below_the_top_excitation(model, diagram):
+def test_window_holds_every_mode_below_the_top_excitation(paper, diagram):
     """Default window: 3× at 200 rpm = 10 Hz, + 10 %. Every mode of the full eigenproblem below
     it is a branch, torsional and axial included (the issue's 0.27, 0.64, 1.61, 2.74, 3.14 Hz)."""
     assert diagram.fmax_hz == pytest.approx(1.1 * 3 * 200 / 60)
-    top = model.modes(rpm=200.0)
+    top = modal.modes(paper, rpm=200.0)
     inside = np.sort(top.frequencies_hz[top.frequencies_hz <= diagram.fmax_hz])
     at_top = np.sort([b.frequencies_hz[-1] for b in diagram.branches])
     np.testing.assert_allclose(at_top, inside, rtol=1e-12)
@@ -90,29 +86,29 @@ def test_torsional_and_axial_critical_speeds_are_60_f_over_order(diagram):
         assert listed[key] == pytest.approx(r, rel=1e-9)
 
 
-def test_lateral_critical_speeds_lie_on_their_mode(model, diagram):
+def test_lateral_critical_speeds_lie_on_their_mode(paper, diagram):
     """At a listed lateral critical speed, the eigenproblem solved there puts that mode on the
     order line (interpolation error of the 10 rpm grid, far below the line width)."""
     lateral = [c for c in diagram.critical_speeds() if c["family"] == "lateral"]
     assert len(lateral) > 50
     for c in lateral[::25]:
-        again = campbell(model, [c["rpm"]], orders=diagram.orders, fmax_hz=diagram.fmax_hz)
+        again = campbell(paper, [c["rpm"]], orders=diagram.orders, fmax_hz=diagram.fmax_hz)
         f = {b.name: b.frequencies_hz[0] for b in again.branches}[c["mode"]]
         assert f == pytest.approx(c["order"] * c["rpm"] / 60.0, abs=1e-5)
         assert f == pytest.approx(c["frequency_hz"], abs=1e-5)
 
 
-def test_count_and_fmax_narrow_the_window(model):
-    c = model.campbell([0.0, 100.0], count=5, orders=(1,))
+def test_count_and_fmax_narrow_the_window(paper):
+    c = modal.campbell(paper, [0.0, 100.0], count=5, orders=(1,))
     assert len(c.branches) == 5 and c.frequencies_hz.shape == (2, 5)
-    np.testing.assert_allclose(c.frequencies_hz[1], model.modes(rpm=100, count=5).frequencies_hz,
+    np.testing.assert_allclose(c.frequencies_hz[1], modal.modes(paper, rpm=100, count=5).frequencies_hz,
                                rtol=1e-12)
-    narrow = model.campbell([0.0, 100.0], orders=(1,), fmax_hz=0.3)
+    narrow = modal.campbell(paper, [0.0, 100.0], orders=(1,), fmax_hz=0.3)
     assert narrow.fmax_hz == 0.3
     assert max(np.nanmin(b.frequencies_hz) for b in narrow.branches) <= 0.3
     assert "T1" in {b.name for b in narrow.branches}
     with pytest.raises(ValueError, match="orders"):
-        model.campbell([0.0, 100.0], orders=(0,))
+        modal.campbell(paper, [0.0, 100.0], orders=(0,))
 
 
 def test_cli_writes_critical_speeds_csv_and_json(tmp_path, capsys):
@@ -144,7 +140,7 @@ def test_cli_campbell_needs_out_or_json(capsys):
 def test_figure_colours_families_and_marks_every_crossing(diagram):
     from matplotlib.colors import to_hex
 
-    from dsfem.plots import FAMILY_COLOR, _pyplot
+    from dsfem.io.plots import FAMILY_COLOR, _pyplot
 
     fig = diagram.plot()
     ax = fig.axes[0]
@@ -167,14 +163,14 @@ def test_figure_colours_families_and_marks_every_crossing(diagram):
 def test_free_top_drive_rigid_rotation_is_not_a_branch():
     """Undamped with a top drive, 0 rpm gives a 0 Hz rigid-body rotation (eigh, round-off) that
     the state-space route at speed does not: it must not shift the torsional branches."""
-    from dsfem.model import Model
+    from dsfem.model.drillstring import Model
 
     drive = dsfem.load(PAPER.with_name("soft_speed.toml")).config.with_damping(rayleigh_beta=0.0)
     model = Model(drive)
     assert model.has_top_drive and not model.damped
-    still = model.modes(rpm=0)
+    still = modal.modes(model, rpm=0)
     assert still.families[0] == "torsional" and still.frequencies_hz[0] < 1e-5
-    c = model.campbell([0.0, 100.0, 200.0], orders=(1,))
+    c = modal.campbell(model, [0.0, 100.0, 200.0], orders=(1,))
     torsional = [b for b in c.branches if b.family == "torsional"]
     assert torsional and torsional[0].frequencies_hz[0] > 0.1
     for b in torsional:

@@ -12,9 +12,8 @@ import pytest
 
 from dsfem import __version__
 from dsfem.cli import COMMANDS, CLIError, Command, _modes_arguments, main, parse_list, parse_range
+from conftest import EXAMPLES, PAPER
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-PAPER = EXAMPLES / "khulief2007.toml"
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 FAMILIES = {"axial", "lateral", "torsional"}
 
@@ -223,7 +222,7 @@ def test_internal_error_is_short_exit_1_with_a_report_hint(monkeypatch, capsys, 
 
 def test_value_error_raised_by_dsfem_is_input(monkeypatch, capsys):
     """dsfem's API refuses bad arguments with ValueError: that is input (exit 2)."""
-    from dsfem.metrics import stick_slip_metrics
+    from dsfem.analysis.metrics import stick_slip_metrics
 
     def refused(args):
         stick_slip_metrics([0.0, 1.0], [1.0, 1.0], 1.0, [0.0, 0.0], window_s=1.0)

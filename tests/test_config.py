@@ -8,12 +8,11 @@ from pathlib import Path
 
 import pytest
 
-from dsfem.config import (
+from dsfem.model.config import (
     Config, ConfigError, Controller, Friction, Material, config_from_dict, load_config,
 )
+from conftest import EXAMPLES, PAPER
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-PAPER = EXAMPLES / "khulief2007.toml"
 
 
 @pytest.fixture

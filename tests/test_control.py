@@ -10,27 +10,22 @@ import pytest
 import scipy.linalg as sla
 
 import dsfem
-from dsfem.bit import friction_slope, pack_law, torque_on_bit
-from dsfem.config import ConfigError
-from dsfem.control import (
+from dsfem.laws.bit import friction_slope, pack_law, torque_on_bit
+from dsfem.model.config import ConfigError
+from dsfem.laws.control import (
     CONTROLLERS,
     STIFF_FACTOR,
     string_torque_coefficient,
     tune,
     with_controller,
 )
-from dsfem.integrate import Dynamics
-from dsfem.model import Model
-from dsfem.stability import closed_loop, stability_map, torsional_subsystem
-from dsfem.stickslip import simulate
+from dsfem.dynamics.integrate import Dynamics
+from dsfem.model.drillstring import Model
+from dsfem.analysis.stability import closed_loop, stability_map, torsional_subsystem
+from dsfem.analysis.stickslip import simulate
+from dsfem.analysis import modes as modal
+from conftest import EXAMPLES, PAPER
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-PAPER = EXAMPLES / "khulief2007.toml"
-
-
-@pytest.fixture(scope="module")
-def paper():
-    return dsfem.load(PAPER)
 
 
 @pytest.fixture(scope="module")
@@ -42,12 +37,12 @@ def damped(paper):
 # ------------------------------------------------------------------------------ tuning
 def test_tuned_gains_follow_the_stated_rules(paper):
     s = paper.config.sections[0]
-    # ζ = J √(Gρ) from the section's diameters, independently of dsfem.control
+    # ζ = J √(Gρ) from the section's diameters, independently of dsfem.laws.control
     J = math.pi / 32 * (s.outer_diameter**4 - s.inner_diameter**4)
     zeta = J * math.sqrt(s.material.shear_modulus * s.material.density)
     assert zeta == pytest.approx(431.1, abs=0.1)
     # ω_s: the first torsional mode of the constant-speed string (tests/test_modes_analytic.py)
-    modes = paper.modes(count=40)
+    modes = modal.modes(paper, count=40)
     f1 = modes.frequencies_hz[[f == "torsional" for f in modes.families]][0]
     ws = 2 * math.pi * f1
     for kind in CONTROLLERS:
@@ -90,16 +85,16 @@ def test_open_loop_modes_with_a_top_drive(paper):
     """Controller off: a 0 Hz rigid-body rotation, torsional modes between the free-top and the
     held-top string; J_td → ∞ gives back the paper's held top; lateral and axial unchanged; the
     state-space route (110 rpm) agrees with the symmetric one (0 rpm) for torsion."""
-    held = paper.modes(rpm=0, count=60)
+    held = modal.modes(paper, rpm=0, count=60)
     drive = Model(with_controller(paper.config, "soft"))
-    m0 = drive.modes(rpm=0, count=61)
+    m0 = modal.modes(drive, rpm=0, count=61)
     t0 = _torsional(m0)
     assert t0[0] < 1e-5 and _torsional(held)[0] < t0[1]
-    assert _torsional(drive.modes(rpm=110, count=60))[0] == pytest.approx(t0[1], rel=1e-9)
+    assert _torsional(modal.modes(drive, rpm=110, count=60))[0] == pytest.approx(t0[1], rel=1e-9)
     others = lambda m: np.array([f for f, fam in zip(m.frequencies_hz, m.families) if fam != "torsional"])  # noqa: E731
     np.testing.assert_allclose(others(m0)[:40], others(held)[:40], rtol=1e-9)
     heavy = Model(paper.config.with_top(model="drive", inertia=1e9, controller={"type": "soft"}))
-    assert _torsional(heavy.modes(rpm=0, count=61))[1] == pytest.approx(_torsional(held)[0], rel=1e-5)
+    assert _torsional(modal.modes(heavy, rpm=0, count=61))[1] == pytest.approx(_torsional(held)[0], rel=1e-5)
 
 
 # ------------------------------------------------------------ closed loop vs nonlinear
@@ -107,7 +102,7 @@ def test_open_loop_modes_with_a_top_drive(paper):
 def test_linear_closed_loop_matches_the_nonlinear_dynamics_at_small_amplitude(damped, controller):
     """From steady drilling (constant WOB: kf = 0) perturbed by 1e-4 rad/s at the bit, the full
     nonlinear model (friction law, top drive, controller states in numba) and exp(A t) x0 of the
-    linearised closed loop of dsfem.stability give the same bit speed to 1e-4 of its peak."""
+    linearised closed loop of dsfem.analysis.stability give the same bit speed to 1e-4 of its peak."""
     cfg = damped.with_bit(formation_stiffness=0.0, wob=150e3).with_top(rpm=50)
     m = Model(with_controller(cfg, controller))
     dyn = Dynamics(m)

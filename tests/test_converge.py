@@ -13,12 +13,10 @@ import numpy as np
 import pytest
 
 from dsfem.cli import main
-from dsfem.config import load_config
-from dsfem.converge import _verdict, change, converge, dominant_frequency, refined
+from dsfem.model.config import load_config
+from dsfem.analysis.converge import _verdict, change, converge, dominant_frequency, refined
+from conftest import ROOT, PAPER, DAMPED
 
-ROOT = Path(__file__).resolve().parents[1]
-PAPER = ROOT / "examples" / "khulief2007.toml"
-DAMPED = ROOT / "examples" / "khulief2007_damped.toml"
 
 
 def test_refined_multiplies_every_section():

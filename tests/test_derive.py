@@ -15,7 +15,8 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT  # noqa: E402
+
 sys.path.insert(0, str(ROOT / "derive"))
 
 import generate  # noqa: E402

@@ -26,14 +26,14 @@ import numpy as np
 import pytest
 
 from dsfem import generated as gen
-from dsfem.assembly import axial_bending_energy_total, band_to_dense
-from dsfem.config import config_from_dict, load_config
-from dsfem.integrate import Dynamics, DynamicsOptions
-from dsfem.model import Model
-from dsfem.modes import complex_modes
-from dsfem.transient import excitation
+from dsfem.model.assembly import axial_bending_energy_total, band_to_dense
+from dsfem.model.config import config_from_dict, load_config
+from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+from dsfem.model.drillstring import Model
+from dsfem.analysis.modes import complex_modes
+from dsfem.analysis.transient import excitation
+from conftest import PAPER as PAPER_TOML
 
-PAPER_TOML = Path(__file__).resolve().parents[1] / "examples" / "khulief2007.toml"
 
 # Table 1 (REFERENCE §7), restated so that the weight scale does not come from dsfem
 RHO, GRAV, W0 = 7850.0, 9.81, 100e3
@@ -48,11 +48,6 @@ WHIRL_NODE, WHIRL_FORCE_N, WHIRL_SPEED_M_S = 4, 1000.0, 0.5
 
 
 # ------------------------------------------------------------------------------------ models
-
-
-@pytest.fixture(scope="module")
-def paper_model():
-    return Model(load_config(PAPER_TOML))
 
 
 @pytest.fixture(scope="module")
@@ -90,10 +85,10 @@ def energy_series(dyn, resp):
 # ------------------------------------------------------------------------- static rest state
 
 
-def test_static_state_is_a_rest_state(paper_model, small_model):
+def test_static_state_is_a_rest_state(paper, small_model):
     """e = ė = 0 with the bit law off (constant W0) and every coupling on is an equilibrium:
     gravity, prestress and W0 balance to round-off, and the right-hand side vanishes."""
-    for model in (paper_model, small_model):
+    for model in (paper, small_model):
         grav, _ = model.static_loads
         # the loads are not trivially zero: gravity on the free DOFs is of the order of the weight
         assert 0.5 * TOTAL_WEIGHT < np.abs(grav).sum() < 1.5 * TOTAL_WEIGHT
@@ -115,7 +110,7 @@ def test_static_state_is_a_rest_state(paper_model, small_model):
             assert np.abs(acc).max() < 1e-9, (model.n_dof, modes, np.abs(acc).max())
 
 
-def test_static_tension_counted_once(paper_model):
+def test_static_tension_counted_once(paper):
     """The Jacobian of the full right-hand side at the static state is −M⁻¹(Ke + Kg) w.r.t. e and
     −M⁻¹ΩG w.r.t. ė: the nonlinear internal forces add no linear stiffness there.
 
@@ -126,7 +121,7 @@ def test_static_tension_counted_once(paper_model):
     against that scale. Central differences cancel the quadratic terms exactly; the cubic ones
     leave O(h²).
     """
-    model = paper_model
+    model = paper
     n = model.n_dof
     dyn = Dynamics(model, DynamicsOptions(bit=False))  # all couplings on, 110 rpm
     M, K = model.mass, model.stiffness
@@ -158,7 +153,7 @@ def test_static_tension_counted_once(paper_model):
     assert err_ed < 1e-6, err_ed
 
 
-def test_axial_bending_kernel_has_no_linear_part(paper_model):
+def test_axial_bending_kernel_has_no_linear_part(paper):
     """The generated element force of the nonlinear axial-bending coupling is zero with zero
     gradient at e = 0 for every element (tension, compression, pipe and collar), although the
     element carries its static tension P1, P2 in its props; its energy has no quadratic part."""
@@ -166,7 +161,7 @@ def test_axial_bending_kernel_has_no_linear_part(paper_model):
     tangent = np.empty((12, 12))
     kg = np.empty((12, 12))
     rng = np.random.default_rng(7)
-    for props in paper_model.mesh.props:
+    for props in paper.mesh.props:
         zero = np.zeros(12)
         gen.axial_bending_force(props, zero, out)
         assert np.all(out == 0.0)
@@ -330,11 +325,11 @@ def test_planar_motion_does_not_twist(small_model):
 
 
 @pytest.fixture(scope="module")
-def transient_errors(paper_model):
+def transient_errors(paper):
     """Linear paper model (couplings and bit law off, 110 rpm), 10 s: RMS error of the reduced
     lateral response v at node 3 against the full model, excitation at node 10, and the same error
     of the exact modal truncation (closed-form, from the complex modes)."""
-    m = paper_model
+    m = paper
     n = m.n_dof
     opts = DynamicsOptions(bit=False, **LINEAR)
     t = np.linspace(0.0, 10.0, 1001)

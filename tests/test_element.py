@@ -17,7 +17,8 @@ import sympy as sp
 
 from dsfem import generated as gen
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT  # noqa: E402
+
 sys.path.insert(0, str(ROOT / "derive"))
 
 import symbolic as S  # noqa: E402

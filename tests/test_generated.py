@@ -19,7 +19,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT  # noqa: E402
+
 sys.path.insert(0, str(ROOT / "derive"))
 
 import kernels as K  # noqa: E402

@@ -1,4 +1,4 @@
-"""Generalized-α integrator (dsfem.implicit) against DOPRI5 and against its own theory.
+"""Generalized-α integrator (dsfem.dynamics.implicit) against DOPRI5 and against its own theory.
 
 - Agreement with DOPRI5 at tight tolerance on a damped case with every coupling working
   (whirl + stick-slip start): the state to 1e-6 of its peak, family by family.
@@ -19,15 +19,14 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from dsfem import implicit as I
-from dsfem.config import config_from_dict, load_config
-from dsfem.integrate import Dynamics, DynamicsOptions
-from dsfem.model import Model
-from dsfem.stickslip import simulate
-from dsfem.transient import excitation
+from dsfem.dynamics import implicit as I
+from dsfem.model.config import config_from_dict, load_config
+from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+from dsfem.model.drillstring import Model
+from dsfem.analysis.stickslip import simulate
+from dsfem.analysis.transient import excitation
+from conftest import ROOT, PAPER as PAPER_TOML
 
-ROOT = Path(__file__).resolve().parents[1]
-PAPER_TOML = ROOT / "examples" / "khulief2007.toml"
 
 
 
@@ -199,7 +198,7 @@ def test_step_limit_and_chunks(damped_small, progress):
     seen = []
     chunked = dyn.run(t, rtol=1e-8, atol=1e-10, progress=lambda a, b: seen.append(a))
     # every run returns to Python at least once per fiftieth of its output rows (and more often
-    # when a chunk's step budget runs out: dsfem.integrate.CHUNK_WORK)
+    # when a chunk's step budget runs out: dsfem.dynamics.integrate.CHUNK_WORK)
     assert whole.ok and chunked.ok and len(seen) >= 50
     # the scheme's history (pseudo-acceleration, step) carries over: the same steps to a few %
     assert abs(chunked.stats["steps"] / whole.stats["steps"] - 1.0) < 0.05
@@ -313,8 +312,8 @@ def test_generated_coupling_tangent_matches_finite_differences_of_the_force():
 def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
     """S = ∂r/∂ë_{n+1} of r = (M0 + Mc(e)) ë − f(t, e, ė) with e = e* + ck ë, ė = ė* + cg ë, at a
     whirl state with the paper bit law on (all couplings, gyroscopic, damping, bit slopes):
-    the band matrix of dsfem.implicit against central differences of the compiled forces."""
-    from dsfem import dynamics as D
+    the band matrix of dsfem.dynamics.implicit against central differences of the compiled forces."""
+    from dsfem.dynamics import rhs as D
 
     model = damped_small
     dyn = Dynamics(model)
@@ -335,7 +334,7 @@ def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
         r += model.mass @ x
         mc = dyn.sys[2][D.M_WORK]
         if dyn.sys[5][D.F_MC_ACTIVE]:
-            from dsfem.assembly import band_to_dense
+            from dsfem.model.assembly import band_to_dense
             r += band_to_dense(mc) @ x
         return r
 
@@ -346,7 +345,7 @@ def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
                            diag[3], diag[4], np.empty(12), np.empty(12), np.empty(12),
                            np.empty((12, 12)))
     assert held == 0
-    from dsfem.assembly import band_to_dense
+    from dsfem.model.assembly import band_to_dense
     dense = band_to_dense(S)
     fd = np.empty((n, n))
     for j in range(n):

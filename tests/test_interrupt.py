@@ -18,12 +18,12 @@ import numpy as np
 import pytest
 
 import dsfem
-from dsfem import integrate
-from dsfem.config import config_from_dict
-from dsfem.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
-from dsfem.model import Model
+from dsfem.dynamics import integrate
+from dsfem.model.config import config_from_dict
+from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
+from dsfem.model.drillstring import Model
+from conftest import PAPER
 
-PAPER = Path(__file__).resolve().parents[1] / "examples" / "khulief2007.toml"
 
 
 def refined_paper_text(factor: int) -> str:

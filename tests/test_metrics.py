@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from dsfem.metrics import stick_slip_metrics
+from dsfem.analysis.metrics import stick_slip_metrics
 
 TABLE = 110.0 * 2.0 * math.pi / 60.0  # 11.52 rad/s
 

@@ -28,11 +28,12 @@ import pytest
 import scipy.linalg as sla
 from scipy.optimize import brentq
 
-from dsfem import assembly
-from dsfem.config import config_from_dict
-from dsfem.model import Model
+from dsfem.model import assembly
+from dsfem.model.config import config_from_dict
+from dsfem.model.drillstring import Model
+from dsfem.analysis import modes as modal
+from conftest import PAPER as PAPER_TOML
 
-PAPER_TOML = Path(__file__).resolve().parents[1] / "examples" / "khulief2007.toml"
 
 # Table 1 (REFERENCE §7), restated here so that the references do not read dsfem's config.
 RHO, E, G_SHEAR, GRAV = 7850.0, 210e9, 76.923e9, 9.81
@@ -176,7 +177,7 @@ def test_paper_case_has_140_free_dof():
     assert counts == {"u": 24, "v": 23, "w": 23, "theta_y": 23, "theta_z": 23, "phi": 24}
     assert m.dof(1, "u") == m.dof(1, "phi") == m.dof(25, "v") == -1
     assert m.dof(25, "u") >= 0 and m.dof(25, "phi") >= 0
-    res = m.modes(rpm=0)
+    res = modal.modes(m, rpm=0)
     assert res.dof == 140 and res.frequencies_hz.shape == (140,)
 
 
@@ -184,7 +185,7 @@ def test_paper_case_families_are_sensible():
     """Torsional and axial labels pick the analytic rod/shaft modes; lateral modes come in
     degenerate (v, w) pairs at rpm 0; the lowest 40 modes hold every family."""
     m = paper_model()
-    res = m.modes(rpm=0, count=40)
+    res = modal.modes(m, rpm=0, count=40)
     fams = np.array(res.families)
     assert set(fams) == {"axial", "lateral", "torsional"}
     assert np.all(res.energy_fractions.max(axis=1) > 0.99)  # families do not mix at rpm 0
@@ -234,7 +235,7 @@ def test_paper_case_lowest_mode_is_lateral_below_rayleigh_bound():
         num += quad(lambda x: E * i * w2(x) ** 2 + tension(x) * w1(x) ** 2, lo, hi, limit=200)[0]
         den += quad(lambda x: RHO * a * w(x) ** 2, lo, hi, limit=200)[0]
     bound = math.sqrt(num / den) / (2 * math.pi)
-    res = m.modes(rpm=0, count=4)
+    res = modal.modes(m, rpm=0, count=4)
     assert res.families[:2] == ["lateral", "lateral"]
     assert res.frequencies_hz[0] <= 1.02 * bound
 
@@ -248,7 +249,7 @@ def _rod_check(model_coarse, model_fine, fam, s1, s2, wave_speed):
     exact = k * wave_speed / (2 * math.pi)
     errors = []
     for m in (model_coarse, model_fine):
-        f = family(m.modes(rpm=0), fam)[:3]
+        f = family(modal.modes(m, rpm=0), fam)[:3]
         err = f / exact - 1
         refine = m.n_elements / model_coarse.n_elements
         h_max = max(PIPE["length"] / 18, COLLAR["length"] / 6) / refine
@@ -352,7 +353,7 @@ def test_rotary_inertia_lowers_frequencies_by_the_rayleigh_correction(bc):
         # the first-order formula, within its second-order term 3x²/8 (x = (nπr/L)²)
         second_order = 3 / 8 * (2 * first_order) ** 2
         assert np.all(np.abs(drop - first_order) <= second_order + 3 * np.abs(e_eb))
-    res = model.modes(rpm=0, count=4)
+    res = modal.modes(model, rpm=0, count=4)
     assert res.families == ["lateral"] * 4
     np.testing.assert_allclose(res.frequencies_hz[0::2], f_r, rtol=1e-10)
     np.testing.assert_allclose(res.frequencies_hz[1::2], f_r, rtol=1e-10)
@@ -382,7 +383,7 @@ def test_buckling_load_is_detected():
     fscale, _, length = beam_constants()
     p_cr = math.pi**2 * E * second_moment(BEAM["od"], BEAM["id"]) / length**2
     with pytest.raises((RuntimeError, ValueError), match="buckl"):
-        beam_model(16, "pinned", "pinned", wob=1.02 * p_cr).modes(rpm=0, count=2)
+        modal.modes(beam_model(16, "pinned", "pinned", wob=1.02 * p_cr), rpm=0, count=2)
     f = lateral_plane_frequencies(beam_model(16, "pinned", "pinned", wob=0.98 * p_cr), rotary=False)
     assert f[0] == pytest.approx(math.pi**2 * fscale * math.sqrt(0.02), rel=0.01)
 
@@ -430,8 +431,8 @@ def test_tension_raises_the_lowest_lateral_frequencies():
     bare = paper_model(gravity=0.0, wob=0.0)
     assert np.abs(bare.band("stiffness_geometric")).max() == 0.0
     assert np.abs(bare.static_residual()).max() == 0.0
-    f_loaded = family(loaded.modes(rpm=0, count=40), "lateral")[:6]
-    f_bare = family(bare.modes(rpm=0, count=40), "lateral")[:6]
+    f_loaded = family(modal.modes(loaded, rpm=0, count=40), "lateral")[:6]
+    f_bare = family(modal.modes(bare, rpm=0, count=40), "lateral")[:6]
     assert np.all(f_loaded > 1.05 * f_bare), (f_loaded, f_bare)
 
 
@@ -444,9 +445,9 @@ def test_whirl_labels_and_split_in_the_paper_case():
     share ~1e-5); torsional and axial frequencies do not depend on Ω (G couples only the
     lateral planes, REFERENCE §3)."""
     m = paper_model()
-    still = m.modes(rpm=0, count=40)
+    still = modal.modes(m, rpm=0, count=40)
     assert all(w is None for w in still.whirl)
-    spun = m.modes(rpm=110, count=40)
+    spun = modal.modes(m, rpm=110, count=40)
     fams = np.array(spun.families)
     assert all(w is None for w, f in zip(spun.whirl, fams) if f != "lateral")
     lat = np.nonzero(fams == "lateral")[0]
@@ -472,8 +473,8 @@ def test_gyroscopic_split_of_a_spinning_pinned_beam_is_analytic():
     rpm = 3000.0
     omega = rpm * math.pi / 30
     model = beam_model(16, "pinned", "pinned")
-    still = model.modes(rpm=0, count=4).frequencies_hz
-    spun = model.modes(rpm=rpm, count=4)
+    still = modal.modes(model, rpm=0, count=4).frequencies_hz
+    spun = modal.modes(model, rpm=rpm, count=4)
     assert spun.families == ["lateral"] * 4
     assert spun.whirl == ["backward", "forward"] * 2
     for n in (1, 2):
@@ -491,7 +492,7 @@ def test_campbell_shapes_and_continuity():
     |dω/dΩ| ≤ |g| ≤ 2s, hence |Δf| ≤ 2 s_max Δrpm/60 Hz for every sorted mode index."""
     m = paper_model()
     speeds = [0.0, 100.0, 200.0]
-    c = m.campbell(rpm=speeds, count=8)
+    c = modal.campbell(m, rpm=speeds, count=8)
     np.testing.assert_array_equal(c.rpm, speeds)
     assert c.frequencies_hz.shape == (3, 8)
     assert len(c.families) == len(c.whirl) == 3
@@ -501,9 +502,9 @@ def test_campbell_shapes_and_continuity():
         assert all((w is not None) == (f == "lateral") for f, w in zip(row_f, row_w))
     assert np.all(np.diff(c.frequencies_hz, axis=1) >= 0)  # sorted at each speed
     for i, rpm in enumerate(speeds):
-        np.testing.assert_allclose(c.frequencies_hz[i], m.modes(rpm=rpm, count=8).frequencies_hz,
+        np.testing.assert_allclose(c.frequencies_hz[i], modal.modes(m, rpm=rpm, count=8).frequencies_hz,
                                    rtol=1e-12)
-    still = m.modes(rpm=0, count=12)
+    still = modal.modes(m, rpm=0, count=12)
     mr = assembly.band_to_dense(m.band("mass_rotary"))
     phi = still.shapes
     share = np.einsum("im,ij,jm->m", phi, mr, phi) / np.einsum("im,ij,jm->m", phi, m.mass, phi)

@@ -16,23 +16,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dsfem import dynamics as D
+from dsfem.dynamics import rhs as D
 from dsfem.cli import main
-from dsfem.config import config_from_dict, load_config
-from dsfem.integrate import Dynamics, DynamicsOptions, reduced_basis
-from dsfem.model import Model
-from dsfem.stickslip import reduction_error, simulate
-from dsfem.transient import excitation, run_transient
+from dsfem.model.config import config_from_dict, load_config
+from dsfem.dynamics.integrate import Dynamics, DynamicsOptions, reduced_basis
+from dsfem.model.drillstring import Model
+from dsfem.analysis.stickslip import reduction_error, simulate
+from dsfem.analysis.transient import excitation, run_transient
+from conftest import EXAMPLES
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 PAPER_TOML = EXAMPLES / "khulief2007.toml"
 DAMPED_TOML = EXAMPLES / "khulief2007_damped.toml"
 STICK_SLIP = ("torsional", "axial")
-
-
-@pytest.fixture(scope="module")
-def paper_model():
-    return Model(load_config(PAPER_TOML))
 
 
 @pytest.fixture(scope="module")
@@ -62,12 +57,12 @@ def assert_same_rhs(local, ref, t, states):
 
 
 @pytest.mark.parametrize("modes", [1, 12])
-def test_local_rhs_equals_full_projection_stick_slip(paper_model, modes):
+def test_local_rhs_equals_full_projection_stick_slip(paper, modes):
     """Paper bit law, torsional + axial basis with its static modes: states along 6 s of
     stick-slip (the bit sticks and slips) and random states."""
     opts = DynamicsOptions()
-    local = Dynamics(paper_model, opts, modes=modes, families=STICK_SLIP)
-    ref = Dynamics(paper_model, opts, modes=modes, families=STICK_SLIP,
+    local = Dynamics(paper, opts, modes=modes, families=STICK_SLIP)
+    ref = Dynamics(paper, opts, modes=modes, families=STICK_SLIP,
                    reduced_rhs="full_projection")
     assert local.basis.static_vectors == 2  # WOB and TOB patterns
     assert local.sys[5][D.F_RED_LATERAL] == 0  # nothing lateral to visit
@@ -81,16 +76,16 @@ def test_local_rhs_equals_full_projection_stick_slip(paper_model, modes):
 
 
 @pytest.mark.parametrize("case, modes", [("constant-force", 8), ("initial-velocity", 5)])
-def test_local_rhs_equals_full_projection_transient(paper_model, case, modes):
+def test_local_rhs_equals_full_projection_transient(paper, case, modes):
     """Transient set-up (both couplings on, bit law off), lateral basis with the excitation's
     static mode: the local path rebuilds the string for the axial-bending force but skips the
     inertia coupling, whose projection on a basis without torsional rows is exactly zero."""
-    e0, ed0, force = excitation(paper_model, case)
-    pattern = np.zeros(paper_model.n_dof)
-    pattern[paper_model.dof(10, "v")] = 1.0
+    e0, ed0, force = excitation(paper, case)
+    pattern = np.zeros(paper.n_dof)
+    pattern[paper.dof(10, "v")] = 1.0
     opts = DynamicsOptions(bit=False, external_force=force)
-    local = Dynamics(paper_model, opts, modes=modes, load_patterns=[pattern])
-    ref = Dynamics(paper_model, opts, modes=modes, load_patterns=[pattern],
+    local = Dynamics(paper, opts, modes=modes, load_patterns=[pattern])
+    ref = Dynamics(paper, opts, modes=modes, load_patterns=[pattern],
                    reduced_rhs="full_projection")
     assert (local.sys[5][D.F_RED_LATERAL], local.sys[5][D.F_RED_TORSION]) == (1, 0)
     t = np.linspace(0.0, 5.0, 26)
@@ -148,17 +143,17 @@ def test_karnopp_hold_stops_the_reduced_bit():
 # --------------------------------------------------------------------- static correction
 
 
-def test_static_modes_keep_the_retained_modes(paper_model):
+def test_static_modes_keep_the_retained_modes(paper):
     """The residual static modes are added beside the retained modes, which keep their
     eigenvalues and shapes, and the enlarged basis stays biorthonormal (LᵀAR = I, ½ for a real
     mode)."""
     omega = 110 * 2 * np.pi / 60
-    n = paper_model.n_dof
-    for families, dofs in ((STICK_SLIP, (paper_model.bit_axial_dof, paper_model.bit_torsion_dof)),
-                           (None, (paper_model.dof(10, "v"),))):
-        plain = reduced_basis(paper_model, omega, 5, families)
+    n = paper.n_dof
+    for families, dofs in ((STICK_SLIP, (paper.bit_axial_dof, paper.bit_torsion_dof)),
+                           (None, (paper.dof(10, "v"),))):
+        plain = reduced_basis(paper, omega, 5, families)
         patterns = [np.eye(n)[d] for d in dofs]
-        aug = reduced_basis(paper_model, omega, 5, families, load_patterns=patterns)
+        aug = reduced_basis(paper, omega, 5, families, load_patterns=patterns)
         assert aug.k == 5 + len(dofs) and aug.static_vectors == len(dofs) and aug.retained == 5
         assert np.array_equal(aug.eigenvalues[:5], plain.eigenvalues)
         assert np.array_equal(aug.right[:, :5], plain.right)
@@ -174,11 +169,11 @@ def test_static_modes_keep_the_retained_modes(paper_model):
 
 @pytest.mark.parametrize("modes", [1, 2, 5])
 @pytest.mark.parametrize("load", ["lateral", "torsional"])
-def test_static_correction_settles_on_the_full_static_solution(paper_model, modes, load):
+def test_static_correction_settles_on_the_full_static_solution(paper, modes, load):
     """Constant force from rest, linear model (couplings and bit law off), mass-proportional
     damping α = 0.3 /s (every mode decays at least at α/2): after 250 s the reduced state is
     K⁻¹F to 1e-8 relative at any mode count; without the static correction it is not."""
-    cfg = paper_model.config.with_damping(rayleigh_alpha=0.3)
+    cfg = paper.config.with_damping(rayleigh_alpha=0.3)
     m = Model(cfg)
     n = m.n_dof
     force = np.zeros(n)
@@ -243,7 +238,7 @@ def test_simulate_modes_auto(damped_model, capsys):
     assert err_fewer == pytest.approx(sel["error_one_fewer"], rel=1e-9)
 
 
-def test_transient_modes_auto(paper_model, tmp_path, capsys):
+def test_transient_modes_auto(paper, tmp_path, capsys):
     """dsfem transient --modes auto: RMS error at node 3 within the tolerance, one fewer not."""
     tol = 0.25
     assert main(["transient", str(PAPER_TOML), "--case", "constant-force", "--modes", "auto",
@@ -252,7 +247,7 @@ def test_transient_modes_auto(paper_model, tmp_path, capsys):
     capsys.readouterr()
     (k,) = summary["modes"]
     assert summary["reduction_error"] <= tol
-    check = run_transient(paper_model, "constant-force", modes=(k - 1, k) if k > 1 else (k,),
+    check = run_transient(paper, "constant-force", modes=(k - 1, k) if k > 1 else (k,),
                           duration=5.0).summary()["rms_error_reduced_vs_full"]
     assert check[str(k)] == pytest.approx(summary["reduction_error"], rel=1e-9)
     assert k == 1 or check[str(k - 1)] > tol

@@ -1,4 +1,4 @@
-"""The results page (dsfem.report, `dsfem run` / `dsfem report DIR`): it parses, every figure is
+"""The results page (dsfem.io.report, `dsfem run` / `dsfem report DIR`): it parses, every figure is
 embedded, every number it quotes equals its source, and a headless browser draws it."""
 
 import base64
@@ -16,12 +16,11 @@ import pytest
 
 import dsfem
 from dsfem.cli import main
-from dsfem.modes import BucklingError, check_stable_statics
-from dsfem.model import Model
-from dsfem.report import build_report
+from dsfem.analysis.modes import BucklingError, check_stable_statics
+from dsfem.model.drillstring import Model
+from dsfem.io.report import build_report
+from conftest import EXAMPLES, PAPER
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-PAPER = EXAMPLES / "khulief2007.toml"
 VOID = {"meta", "img", "br", "hr", "link", "input", "source", "wbr", "col", "area", "base"}
 
 
@@ -319,8 +318,8 @@ def test_headless_chromium_draws_the_page(results, tmp_path):
 def test_speed_figures_carry_rpm_and_torque_is_in_kNm(tmp_path):
     """Every speed axis of the stick-slip and top-drive figures has a rev/min axis beside rad/s
     that maps 1 rad/s to 30/π rpm; torque axes are in kN·m with the data in kN·m."""
-    from dsfem.plots import _pyplot
-    from dsfem.stickslip import simulate
+    from dsfem.io.plots import _pyplot
+    from dsfem.analysis.stickslip import simulate
 
     cfg = coarse(EXAMPLES / "soft_speed.toml", tmp_path / "soft.toml")
     res = simulate(dsfem.load(cfg), duration=2.0, window_s=1.0)

@@ -18,13 +18,13 @@ import numpy as np
 import pytest
 
 import dsfem
-from dsfem import cli, model as model_module
-from dsfem.config import ConfigError, config_from_dict, load_config
-from dsfem.model import MemoryLimitError, Model
+from dsfem import cli
+from dsfem.model import drillstring as model_module
+from dsfem.model.config import ConfigError, config_from_dict, load_config
+from dsfem.model.drillstring import MemoryLimitError, Model
+from dsfem.analysis import modes as modal
+from conftest import ROOT, EXAMPLES, PAPER
 
-ROOT = Path(__file__).resolve().parents[1]
-EXAMPLES = ROOT / "examples"
-PAPER = EXAMPLES / "khulief2007.toml"
 TF = EXAMPLES / "torque_feedback.toml"
 
 
@@ -70,14 +70,14 @@ def test_modes_of_a_large_mesh_use_the_sparse_solver_and_stay_right(monkeypatch)
     assert big.n_dof > 10_000
     monkeypatch.setattr(scipy.linalg, "eig", no_dense)
     monkeypatch.setattr(scipy.linalg, "eigh", no_dense)
-    res = big.modes(rpm=0, count=30)
+    res = modal.modes(big, rpm=0, count=30)
     kt = two_section_roots(polar_moment(**PIPE), polar_moment(**COLLAR), PIPE["length"],
                            COLLAR["length"], 1)
     f_t = kt[0] * math.sqrt(G_SHEAR / RHO) / (2 * math.pi)
     tors = res.frequencies_hz[np.array(res.families) == "torsional"]
     assert tors[0] == pytest.approx(f_t, rel=1e-6)
     assert np.all(np.diff(res.frequencies_hz) >= -1e-12)
-    spinning = big.modes(count=12)  # 110 rpm: gyroscopic state space, still sparse
+    spinning = modal.modes(big, count=12)  # 110 rpm: gyroscopic state space, still sparse
     assert set(spinning.whirl[:12]) == {"forward", "backward"}
     np.testing.assert_allclose(spinning.frequencies_hz[0::2], res.frequencies_hz[0:12:2], rtol=1e-3)
 
@@ -85,7 +85,7 @@ def test_modes_of_a_large_mesh_use_the_sparse_solver_and_stay_right(monkeypatch)
 def test_sparse_and_dense_modes_agree_on_the_paper_mesh():
     m = dsfem.load(PAPER)
     for rpm in (0.0, 110.0):
-        d, s = m.modes(rpm=rpm, count=12, solver="dense"), m.modes(rpm=rpm, count=12, solver="sparse")
+        d, s = modal.modes(m, rpm=rpm, count=12, solver="dense"), modal.modes(m, rpm=rpm, count=12, solver="sparse")
         np.testing.assert_allclose(s.frequencies_hz, d.frequencies_hz, rtol=1e-9)
         assert s.families == d.families and s.whirl == d.whirl
 
@@ -97,7 +97,7 @@ def test_dense_problem_too_large_for_memory_is_refused_in_one_line(tmp_path, mon
     m = dsfem.load(PAPER)
     with pytest.raises(MemoryLimitError, match=r"needs about .* GiB of memory, .* GiB are available; "
                                                r"ask for the lowest modes only"):
-        m.modes(count=None)
+        modal.modes(m, count=None)
     out = tmp_path / "out"
     assert cli.main(["transient", str(PAPER), "--case", "initial-velocity", "--duration", "0.1",
                      "--out", str(out)]) == 2
@@ -135,7 +135,7 @@ def test_non_finite_eigenvalues_are_an_error_not_an_empty_table(tmp_path, capsys
 
 
 def test_rpm_zero_is_not_stick_slip():
-    from dsfem.stickslip import simulate
+    from dsfem.analysis.stickslip import simulate
 
     cfg = dsfem.load(PAPER).config.with_top(rpm=0.0)
     res = simulate(Model(cfg, lateral=False), duration=2.0, window_s=1.0)
@@ -179,7 +179,7 @@ def test_element_length_ratio_limit():
     with pytest.raises(ConfigError, match="sections 'drill collar'.*factor 5.56e\\+03"):
         Model(config_from_dict(d))
     d["sections"][1]["elements"] = 1  # 0.06 m: ratio 926, within the limit
-    Model(config_from_dict(d)).modes(count=3)
+    modal.modes(Model(config_from_dict(d)), count=3)
 
 
 # ----------------------------------------------------------------------------- tracebacks
@@ -226,7 +226,7 @@ def test_changed_window_on_resume_names_the_field_and_both_values(tmp_path, caps
 
 
 def test_meta_differences_are_not_cut():
-    from dsfem.sweep import _meta_differences
+    from dsfem.io.sweep import _meta_differences
 
     old = {"settings": {"duration_s": 60.0, "dt_out_s": 0.01, "start": "rest", "window_s": 20.0},
            "config_sha256": "a" * 16}
@@ -295,10 +295,10 @@ def test_utf8_byte_order_mark_is_accepted(tmp_path):
 
 
 def test_api_argument_types_are_named():
-    from dsfem.severity import severity_sweep
-    from dsfem.stability import stability_map
-    from dsfem.stickslip import simulate
-    from dsfem.transient import run_transient
+    from dsfem.analysis.severity import severity_sweep
+    from dsfem.analysis.stability import stability_map
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.analysis.transient import run_transient
 
     m = dsfem.load(PAPER)
     with pytest.raises(TypeError, match="^config: expected a dsfem Config"):
@@ -314,11 +314,11 @@ def test_api_argument_types_are_named():
     with pytest.raises(ValueError, match="^wob, rpm: must be lists of numbers"):
         stability_map(m, ["a"], [60.0])
     with pytest.raises(TypeError, match="^model: expected a dsfem Model"):
-        m.config and dsfem.modes.modes(m.config)
+        m.config and dsfem.analysis.modes.modes(m.config)
     with pytest.raises(ValueError, match="^rpm = 'fast': must be a number"):
-        m.modes(rpm="fast")
+        modal.modes(m, rpm="fast")
     with pytest.raises(ValueError, match="^count = 2.5: must be an integer"):
-        m.modes(count=2.5)
+        modal.modes(m, count=2.5)
     with pytest.raises(TypeError, match="^config: expected a dsfem Config"):
         severity_sweep(m.config.to_dict(), [1e5], [60.0], "stiff", "unused")
     with pytest.raises(TypeError, match="^model: expected a dsfem Model"):
@@ -326,7 +326,7 @@ def test_api_argument_types_are_named():
 
 
 def test_window_is_checked_before_the_simulation(monkeypatch):
-    from dsfem import stickslip
+    from dsfem.analysis import stickslip
 
     class NoRun:
         def __init__(self, *a, **k):

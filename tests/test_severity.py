@@ -11,16 +11,16 @@ import pytest
 
 import dsfem
 from dsfem import cli
-from dsfem.severity import (
+from dsfem.analysis.severity import (
     SeverityMap,
     SweepSettings,
     check_grid,
     recommend,
     severity_sweep,
 )
-from dsfem.stability import StabilityMap
+from dsfem.analysis.stability import StabilityMap
+from conftest import EXAMPLES
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 TF = EXAMPLES / "torque_feedback.toml"
 
 
@@ -79,7 +79,7 @@ def test_envelope_stops_at_the_first_stick_slip_from_below():
     m = _fake_map([[1, 0], [1, 0], [0, 1]])
     env = m.envelope()
     assert env[0] == 100e3 and math.isnan(env[1])
-    from dsfem.severity import _best_point
+    from dsfem.analysis.severity import _best_point
 
     best = _best_point(m)
     assert (best["wob_n"], best["rpm"]) == (100e3, 60.0)

@@ -25,12 +25,11 @@ import numpy as np
 import pytest
 
 from dsfem.cli import main
-from dsfem.config import ConfigError, Wellbore, config_from_dict, load_config
-from dsfem.model import Model
-from dsfem.statics import static_state
+from dsfem.model.config import ConfigError, Wellbore, config_from_dict, load_config
+from dsfem.model.drillstring import Model
+from dsfem.analysis.statics import static_state
+from conftest import EXAMPLES, PAPER
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-PAPER = EXAMPLES / "khulief2007.toml"
 INCLINED = EXAMPLES / "inclined_well.toml"
 G = 9.81
 
@@ -118,7 +117,7 @@ def test_section_hole_and_imbalance_are_validated():
 
 
 def test_stabilizer_snaps_to_the_nearest_node_and_refuses_a_held_one():
-    from dsfem.borehole import Borehole
+    from dsfem.model.borehole import Borehole
 
     data = load_config(INCLINED).to_dict()
     data["stabilizers"] = [{"distance_from_bit": 11.0, "diameter": 0.308}]  # collar nodes every 5 m
@@ -229,8 +228,8 @@ def test_newton_tangent_is_the_derivative_of_the_assembled_residual():
     """The band tangent Newton uses (K − ∂Q/∂x, generated contact stiffness scattered per node)
     equals central differences of the assembled residual at the lying state, on the DOFs of
     nodes in contact."""
-    import dsfem.statics as S
-    from dsfem import assembly
+    import dsfem.analysis.statics as S
+    from dsfem.model import assembly
 
     model = Model(load_config(INCLINED))
     sys_ = S._system(model)

@@ -23,11 +23,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dsfem import stickslip
-from dsfem.config import load_config
-from dsfem.model import Model
+from dsfem.analysis import stickslip
+from dsfem.model.config import load_config
+from dsfem.model.drillstring import Model
+from conftest import PAPER as PAPER_TOML
 
-PAPER_TOML = Path(__file__).resolve().parents[1] / "examples" / "khulief2007.toml"
 DURATION_S, WINDOW_S = 60.0, 20.0
 REDUCED_MODES = 16
 # paper values (REFERENCE §5), restated here

@@ -1,4 +1,4 @@
-"""Sweep engine (dsfem.sweep): Dask and serial runs, failure records, interrupt and resume."""
+"""Sweep engine (dsfem.io.sweep): Dask and serial runs, failure records, interrupt and resume."""
 
 import csv
 import json
@@ -15,7 +15,7 @@ import pytest
 
 distributed = pytest.importorskip("distributed")
 
-from dsfem.sweep import (  # noqa: E402
+from dsfem.io.sweep import (  # noqa: E402
     SERIAL,
     SweepOutcome,
     demo_task,
@@ -172,7 +172,7 @@ def test_keyboard_interrupt_keeps_finished_points_and_resume_skips_them(tmp_path
 _CHILD = textwrap.dedent(
     """
     import sys
-    from dsfem.sweep import demo_task, run_sweep
+    from dsfem.io.sweep import demo_task, run_sweep
     scheduler = None if sys.argv[2] == "local" else sys.argv[2]
     points = [{"x": float(i), "sleep": 0.25} for i in range(8)]
     run_sweep(demo_task, points, sys.argv[1], meta={"m": 1}, scheduler=scheduler, n_workers=2)

@@ -1,21 +1,42 @@
 """dsfem: finite-element drill-string vibration (Khulief, Al-Sulaiman & Bashmal 2007 and beyond).
 
-The heavy modules (numba kernels, assembly) are imported lazily so that ``import dsfem`` and the
-config validation stay fast.
+The package is layered; each layer imports only the ones below it (tests/test_layers.py):
+
+    dsfem.io        files and figures: result formats, plots, the sweep engine, the HTML report
+    dsfem.model     config, mesh and assembly, static state, buckling, borehole, eigenproblems
+    dsfem.laws      bit-rock friction laws and top-drive control
+    dsfem.dynamics  the compiled system, its integrators and reduced modal models
+    dsfem.analysis  modes, stability, transients, stick-slip, statics, severity maps, convergence
+    dsfem.cli       the ``dsfem`` command: parses arguments, calls one analysis, writes its result
+
+The names below are loaded on first use, so that ``import dsfem`` and ``dsfem --help`` stay
+fast (numba and the kernels load with the first model).
+
+    model = dsfem.load("examples/khulief2007.toml")
+    dsfem.modes(model, rpm=110, count=12).plot()
 """
+
+import importlib
 
 __version__ = "0.1.0"
 
-__all__ = ["load", "ConfigError", "__version__"]
+#: public name -> the module that defines it
+_API = {
+    "load": "dsfem.model.drillstring",
+    "Model": "dsfem.model.drillstring",
+    "ConfigError": "dsfem.errors",
+    "InputError": "dsfem.errors",
+    "modes": "dsfem.analysis.modes",
+    "campbell": "dsfem.analysis.modes",
+    "simulate": "dsfem.analysis.stickslip",
+    "run_transient": "dsfem.analysis.transient",
+    "stability_map": "dsfem.analysis.stability",
+}
+
+__all__ = [*_API, "__version__"]
 
 
 def __getattr__(name):
-    if name == "load":
-        from .model import load
-
-        return load
-    if name == "ConfigError":
-        from .config import ConfigError
-
-        return ConfigError
+    if name in _API:
+        return getattr(importlib.import_module(_API[name]), name)
     raise AttributeError(f"module 'dsfem' has no attribute {name!r}")

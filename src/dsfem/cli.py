@@ -15,7 +15,7 @@ Adding a subcommand: write a function that adds its arguments to a parser and a 
         model = load_model(args.config)
         ...
 
-Bad user input raises ``CLIError`` (or another dsfem.config.InputError such as ConfigError, a
+Bad user input raises ``CLIError`` (or another dsfem.model.config.InputError such as ConfigError, a
 ValueError raised on purpose by dsfem's API, or an OSError); ``main`` turns it into one line
 ``dsfem: error: <message>`` on stderr and exit code 2, with no traceback. Anything else is a
 bug: one line ``dsfem: internal error: ...`` with a hint to report it, exit code 1. Ctrl-C
@@ -37,8 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from .config import InputError
+from dsfem import __version__
+from dsfem.model.config import InputError
 
 __all__ = ["main", "build_parser", "command", "COMMANDS", "CLIError", "parse_range",
            "parse_number", "parse_list", "load_model", "check_output_dir", "make_output_dir"]
@@ -114,7 +114,7 @@ def parse_number(text: str, name: str, minimum: float = 0.0, maximum: float = ma
 
 
 def parse_rpm(text: str, name: str = "--rpm") -> float:
-    from .config import MAX_RPM
+    from dsfem.model.config import MAX_RPM
 
     return parse_number(text, name, maximum=MAX_RPM)
 
@@ -152,7 +152,7 @@ def parse_range(text: str, name: str, minimum: float = 0.0,
 
 
 def parse_rpm_range(text: str, name: str = "--rpm") -> np.ndarray:
-    from .config import MAX_RPM
+    from dsfem.model.config import MAX_RPM
 
     return parse_range(text, name, maximum=MAX_RPM)
 
@@ -185,7 +185,7 @@ def add_config_argument(parser: argparse.ArgumentParser) -> None:
 
 def load_model(path: str):
     """Validated Model from a config file; unreadable/invalid files raise ConfigError."""
-    from .model import load
+    from dsfem.model.drillstring import load
 
     return load(path)
 
@@ -240,7 +240,9 @@ def run_modes(args: argparse.Namespace) -> int:
     rpm = None if args.rpm is None else parse_rpm(args.rpm)
     count = check_count(args.count)
     model = load_model(args.config)
-    result = model.modes(rpm=rpm, count=count)
+    from dsfem.analysis.modes import modes
+
+    result = modes(model, rpm=rpm, count=count)
     if args.json:
         print(json.dumps(result.to_dict()))
     else:
@@ -283,7 +285,9 @@ def run_campbell(args: argparse.Namespace) -> int:
         raise CLIError("give --out DIR (files) or --json (stdout), or both")
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
-    result = model.campbell(rpm, count=count, orders=orders, fmax_hz=fmax)
+    from dsfem.analysis.modes import campbell
+
+    result = campbell(model, rpm, count=count, orders=orders, fmax_hz=fmax)
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
     if out is not None:
@@ -297,7 +301,7 @@ def run_campbell(args: argparse.Namespace) -> int:
 
 def write_campbell(result, out: Path, fig=None) -> list[Path]:
     """campbell.csv (one column per mode), critical_speeds.csv, campbell.json, campbell.png."""
-    from . import plots
+    from dsfem.io import plots
 
     paths = [out / "campbell.csv", out / "critical_speeds.csv", out / "campbell.json",
              out / "campbell.png"]
@@ -328,7 +332,7 @@ def integrator_method(args: argparse.Namespace) -> str:
 
 
 def _transient_arguments(parser: argparse.ArgumentParser) -> None:
-    from .transient import CASES
+    from dsfem.analysis.transient import CASES
 
     add_config_argument(parser)
     parser.add_argument("--case", required=True, choices=CASES,
@@ -382,7 +386,7 @@ def parse_tolerance(text) -> float:
 @command("transient", "transient response to lateral excitation, full vs reduced (Figs 3-11)",
          _transient_arguments)
 def run_transient_command(args: argparse.Namespace) -> int:
-    from .transient import DT_OUT
+    from dsfem.analysis.transient import DT_OUT
 
     duration = parse_number(args.duration, "--duration", positive=True, unit="s")
     if duration < DT_OUT:
@@ -393,7 +397,7 @@ def run_transient_command(args: argparse.Namespace) -> int:
     amplitude = None if args.amplitude is None else parse_number(args.amplitude, "--amplitude")
     out = check_output_dir(args.out)
     model = load_model(args.config)
-    from .transient import run_transient
+    from dsfem.analysis.transient import run_transient
 
     result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
                            method=integrator_method(args),
@@ -444,9 +448,9 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _simulate(args, config_path, out):
-    from .stickslip import simulate, terminal_progress
+    from dsfem.analysis.stickslip import simulate, terminal_progress
 
-    from .stickslip import DT_OUT
+    from dsfem.analysis.stickslip import DT_OUT
 
     duration = parse_number(args.duration, "--duration", positive=True, unit="s")
     window = parse_number(args.window, "--window", positive=True, unit="s")
@@ -463,12 +467,12 @@ def _simulate(args, config_path, out):
                        "torsional and axial modes already)")
     model = load_model(config_path)
     if getattr(args, "no_lateral", False):
-        from .model import Model
+        from dsfem.model.drillstring import Model
 
         model = Model(model.config, lateral=False)
     selection = None
     if modes == "auto":
-        from .stickslip import select_modes
+        from dsfem.analysis.stickslip import select_modes
 
         check = min(duration, 40.0)  # start-up ringing is over by ~15 s (tests/test_stickslip.py)
         try:
@@ -568,11 +572,11 @@ def _stability_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _controller_argument(parser: argparse.ArgumentParser) -> None:
-    from .severity import ALL_CONTROLLERS
+    from dsfem.analysis.severity import ALL_CONTROLLERS
 
     parser.add_argument("--controller", choices=ALL_CONTROLLERS, default=None,
                         help="turn the string with this top-drive controller (gains tuned, "
-                             "see dsfem.control) instead of the config's top (default: the config's)")
+                             "see dsfem.laws.control) instead of the config's top (default: the config's)")
 
 
 def _grid(args) -> tuple[np.ndarray, np.ndarray]:
@@ -593,22 +597,22 @@ def run_stability(args: argparse.Namespace) -> int:
     wob, rpm = _grid(args)
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
-    from .stability import stability_map
+    from dsfem.analysis.stability import stability_map
 
     if args.controller is not None:
-        from .control import with_controller
-        from .model import Model
+        from dsfem.laws.control import with_controller
+        from dsfem.model.drillstring import Model
 
         model = Model(with_controller(model.config, args.controller))
     result = stability_map(model, wob, rpm)
     if result.buckled.all():  # nothing to map: refuse as simulate does
-        from .model import Model
+        from dsfem.model.drillstring import Model
 
         Model(model.config.with_bit(wob=float(wob[0]))).check_buckling()
     n_buckled = int(result.buckled.sum())
     n_unstable = int((~result.stable).sum()) - n_buckled
     if model.has_top_drive:
-        from .control import tune
+        from dsfem.laws.control import tune
 
         print(tune(model).describe())
     print(f"{model!r}: {result.growth_rate.size} points, {n_unstable} unstable "
@@ -617,7 +621,7 @@ def run_stability(args: argparse.Namespace) -> int:
           + (f", {n_buckled} buckled (W0 >= {result.buckling_wob / 1e3:.1f} kN, outside the model)"
              if n_buckled else ""))
     if out is not None:
-        from . import plots
+        from dsfem.io import plots
 
         fig = result.plot()
         make_output_dir(out)
@@ -664,9 +668,9 @@ def _sweep_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _sweep_settings(args):
-    from .severity import SweepSettings
+    from dsfem.analysis.severity import SweepSettings
 
-    from .stickslip import DT_OUT
+    from dsfem.analysis.stickslip import DT_OUT
 
     duration = parse_number(args.duration, "--duration", positive=True, unit="s")
     window = parse_number(args.window, "--window", positive=True, unit="s")
@@ -715,7 +719,7 @@ def run_sweep_command(args: argparse.Namespace) -> int:
     out = check_output_dir(args.out)
     model = load_model(args.config)
     controller = args.controller or _controller_of(model.config)
-    from .severity import severity_sweep
+    from dsfem.analysis.severity import severity_sweep
 
     try:  # the sweep creates `out` once its inputs and the scheduler have been checked
         res = severity_sweep(model.config, wob, rpm, controller, out, settings,
@@ -752,7 +756,7 @@ def _recommend_arguments(parser: argparse.ArgumentParser) -> None:
 @command("recommend", "stick-slip envelope per controller and a recommended operating point",
          _recommend_arguments)
 def run_recommend(args: argparse.Namespace) -> int:
-    from .severity import ALL_CONTROLLERS, recommend
+    from dsfem.analysis.severity import ALL_CONTROLLERS, recommend
 
     wob, rpm = _grid(args)
     settings, ssi_max = _sweep_settings(args)
@@ -812,20 +816,22 @@ def run_all(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     model = load_model(args.config)
     make_output_dir(out)
-    from . import plots
-    from .transient import CASES, run_transient
+    from dsfem.io import plots
+    from dsfem.analysis.transient import CASES, run_transient
 
-    modes = model.modes(count=24)
+    from dsfem.analysis import modes as modal
+
+    modes = modal.modes(model, count=24)
     (out / "modes.json").write_text(json.dumps(modes.to_dict(), indent=2) + "\n")
     plots.save(modes.plot(count=6), out / "mode_shapes.png")
-    camp = model.campbell(np.linspace(0, 200, 41), orders=(1.0, 3.0))
+    camp = modal.campbell(model, np.linspace(0, 200, 41), orders=(1.0, 3.0))
     write_campbell(camp, out)
     print(f"{model!r}")
     print(modes.table())
     print("torsional and axial critical speeds (rpm): " + ", ".join(
         f"{c['mode']} {c['order']:g}× {c['rpm']:.1f}" for c in camp.critical_speeds()
         if c["family"] != "lateral"))
-    from .report import write_report
+    from dsfem.io.report import write_report
 
     cfg = model.config
     summary = {"model": repr(model), "title": cfg.title, "dof": model.n_dof,
@@ -873,7 +879,7 @@ def _static_arguments(parser: argparse.ArgumentParser) -> None:
 def run_static(args: argparse.Namespace) -> int:
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
-    from .statics import write_static
+    from dsfem.analysis.statics import write_static
 
     write_static(model, out=out, json_stdout=args.json)
     return 0
@@ -891,7 +897,7 @@ def _report_arguments(parser: argparse.ArgumentParser) -> None:
 @command("report", "one self-contained HTML page (figures embedded) from a results folder",
          _report_arguments)
 def run_report(args: argparse.Namespace) -> int:
-    from .report import write_report
+    from dsfem.io.report import write_report
 
     if not Path(args.dir).is_dir():
         raise CLIError(f"{args.dir}: not a directory")
@@ -932,7 +938,7 @@ def run_converge(args: argparse.Namespace) -> int:
         raise CLIError(f"--tighten {args.tighten}: must be >= 1")
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
-    from .converge import converge
+    from dsfem.analysis.converge import converge
 
     def progress(row):
         print(f"dsfem converge: level {row['level']}: {row['dof']} DOF, rtol {row['rtol']:.0e}, "
@@ -982,7 +988,7 @@ def _is_input_error(err: BaseException) -> bool:
     ValueError from a library or from Python itself (numpy shapes, int("x")) is a bug."""
     import linecache
 
-    from .config import InputError
+    from dsfem.model.config import InputError
 
     if isinstance(err, (InputError, OSError)):
         return True

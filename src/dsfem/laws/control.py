@@ -36,6 +36,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import scipy.linalg as sla
+from dsfem.model.subsystems import string_torque_coefficient, torsional_subsystem  # noqa: F401
 
 CONTROLLERS = ("stiff", "soft", "torque_feedback")
 STIFF_FACTOR = 20.0  # kp = STIFF_FACTOR ζ for the stiff speed loops
@@ -81,8 +82,6 @@ def pipe_impedance(model) -> float:
 
 def first_torsional_frequency(model) -> float:
     """ω_s (rad/s): the lowest torsional natural frequency with the top held, no top drive."""
-    from .stability import torsional_subsystem
-
     M, K, _, _, top = torsional_subsystem(model)
     if top >= 0:  # drop the top DOF (it carries J_td): what is left is the string, top held
         keep = np.arange(M.shape[0]) != top
@@ -116,12 +115,6 @@ def tune(model) -> ControllerGains:
                            filter_time_s=tau, impedance=zeta, stick_slip_frequency=ws,
                            inertia=float(top.inertia), torque_limit=float(top.torque_limit),
                            kp_tuned=ctrl.kp is None, ki_tuned=ctrl.ki is None)
-
-
-def string_torque_coefficient(model) -> float:
-    """GJ/l of the top element: T_string = GJ/l (φ_top − φ_2)."""
-    p = model.mesh.props[0]
-    return float(p[6] * p[4] / p[0])
 
 
 #: default top-drive inertia (kg m^2) when a sweep or recommendation asks for a controller on a

@@ -5,8 +5,8 @@
     resp = sim.run(y0=None, t=np.linspace(0, 20, 2001))   # method="implicit" | "fast" | "scipy"
 
 `method="implicit"` (the default) is generalized-α with Newton on the banded effective matrix,
-all in numba (dsfem.implicit): its step is set by accuracy, not by the highest element mode.
-`method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.dopri5); `method="scipy"`
+all in numba (dsfem.dynamics.implicit): its step is set by accuracy, not by the highest element mode.
+`method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.rhs.dopri5); `method="scipy"`
 is the reference: scipy.integrate.solve_ivp (DOP853 by default) on the same compiled
 right-hand side.
 """
@@ -20,18 +20,22 @@ import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.integrate import solve_ivp
 import scipy.linalg as sla
 
-from . import dynamics as D
-from . import implicit as I
-from .assembly import (
+from dsfem.dynamics import rhs as D
+from dsfem.dynamics import implicit as I
+from dsfem.model.assembly import (
     axial_bending_energy_total,
     band_cholesky,
     band_cholesky_solve,
     band_to_dense,
     mass_coupling_band,
 )
-from .bit import LAW_KARNOPP, pack_law
+from dsfem.laws.bit import LAW_KARNOPP, pack_law
+from dsfem.model.eigen import FAMILIES, complex_modes, energy_fractions
+from dsfem.laws.control import string_torque_coefficient, tune
+from dsfem.laws.bit import torque_on_bit
 
 
 def _compiled(fn, *args):
@@ -67,7 +71,7 @@ def _compiled(fn, *args):
 CHUNK_WORK = 600_000
 MIN_CHUNK_STEPS, MAX_CHUNK_STEPS = 1, 10_000_000
 CHUNK_BYTES = 16 * 2**20
-#: Response.status of a run stopped by Ctrl-C (dsfem.dynamics codes 0-3, dsfem.implicit's 4)
+#: Response.status of a run stopped by Ctrl-C (dsfem.dynamics.rhs codes 0-3, dsfem.dynamics.implicit's 4)
 STATUS_INTERRUPTED = 5
 STATUS_TEXT = {**D.STATUS_TEXT, I.STATUS_NEWTON: "stopped: Newton's iteration did not converge at "
                "the smallest step", STATUS_INTERRUPTED: "interrupted"}
@@ -180,8 +184,6 @@ def reduced_basis(model, omega: float, count: int, families=None,
     exactly (static, residual-flexibility correction): each adds the part of K⁻¹ b outside the
     retained shapes to the basis (REFERENCE §4; see ReducedBasis).
     """
-    from .modes import FAMILIES, _energy_fractions, complex_modes
-
     if count < 1:
         raise ValueError(f"modes = {count}: must be an integer >= 1")
     # one eigen-solution per model and speed: --modes auto builds many bases of one model
@@ -191,7 +193,7 @@ def reduced_basis(model, omega: float, count: int, families=None,
         per_model[float(omega)] = complex_modes(model, omega)
     cm = per_model[float(omega)]
     n = model.n_dof
-    frac = _energy_fractions(model, cm.right[n:])
+    frac = energy_fractions(model, cm.right[n:])
     fam = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
     idx = [i for i, f in enumerate(fam) if families is None or f in families]
     if count > len(idx):
@@ -217,8 +219,6 @@ def _static_correction(model, cm, basis: ReducedBasis, patterns: np.ndarray) -> 
     right ones, so the retained modes (eigenvalues and shapes) stay exactly as they were and the
     extra block is a small separate pencil (2 states per pattern: an oscillator whose
     frequency is the static shape's, after the retained modes are taken out)."""
-    from .modes import FAMILIES, _energy_fractions
-
     n = model.n_dof
     A, B = cm.A, cm.B
     Rk, Lk = basis.right, basis.left
@@ -270,7 +270,7 @@ def _static_correction(model, cm, basis: ReducedBasis, patterns: np.ndarray) -> 
         raise RuntimeError("static correction: the residual modes are unstable "
                            f"(eigenvalues {lam}); use static_correction=False")
     right_s, left_s = V @ vr, W @ l_s
-    frac = _energy_fractions(model, right_s[n:])
+    frac = energy_fractions(model, right_s[n:])
     fams_s = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
     right_s, left_s = _clean_families(model, right_s, left_s, A, fams_s)
     return ReducedBasis(np.concatenate([basis.eigenvalues, lam]), np.hstack([Rk, right_s]),
@@ -378,8 +378,6 @@ class Dynamics:
         iflags[D.F_TOP] = model.top_torsion_dof
         iflags[D.F_TOP2] = model.dof(2, "phi")
         if model.has_top_drive:
-            from .control import string_torque_coefficient, tune
-
             self.gains = g = tune(model)
             fpar[D.P_KP], fpar[D.P_KI], fpar[D.P_FB] = g.kp, g.ki, g.feedback_gain
             fpar[D.P_TLIM], fpar[D.P_TAUF] = min(g.torque_limit, 1e300), g.filter_time_s
@@ -464,9 +462,7 @@ class Dynamics:
         """(e, ė, c) of steady drilling at W0 and the set-point speed: the string turning rigidly
         at Ω, twisted by the steady TOB0 = TOB(W0, Ω) that the table or motor supplies
         (with a top drive its angle is the reference, φ_top = 0, and the integrator holds
-        ki ∫ε = TOB0). Start here to see whether steady drilling is stable (dsfem.stability)."""
-        from .bit import torque_on_bit
-
+        ki ∫ε = TOB0). Start here to see whether steady drilling is stable (dsfem.analysis.stability)."""
         m = self.model
         props, dofmap, mats, chol, vecs, iflags, fpar, law_params, *_ = self.sys
         e = np.zeros(self.n)
@@ -491,7 +487,7 @@ class Dynamics:
         """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
         with a top drive from the controller states c0 (default zero: motor torque 0).
 
-        method: "implicit" (generalized-α with banded Newton, dsfem.implicit; the reduced model
+        method: "implicit" (generalized-α with banded Newton, dsfem.dynamics.implicit; the reduced model
         is integrated by DOPRI5 then), "fast" (DOPRI5 in numba) or "scipy" (solve_ivp).
         rho_inf: generalized-α's spectral radius at ωh → ∞; first_step: its first step (0: an
         estimate).
@@ -528,8 +524,6 @@ class Dynamics:
                                                   progress, rho_inf, first_step, on_interrupt)
             message = STATUS_TEXT[int(status)]
         elif method == "scipy":
-            from scipy.integrate import solve_ivp
-
             sol = solve_ivp(self.rhs, (t[0], t[-1]), y0, method=scipy_method, t_eval=t, rtol=rtol,
                             atol=atol, max_step=max_step)
             Y = np.full((t.size, y0.size), np.nan)
@@ -563,7 +557,7 @@ class Dynamics:
 
     def _run_implicit(self, y0, t, rtol, atol, max_step, max_steps, progress, rho_inf,
                       first_step=0.0, on_interrupt="raise"):
-        """The compiled generalized-α (dsfem.implicit), in chunks (see _run_chunked); its
+        """The compiled generalized-α (dsfem.dynamics.implicit), in chunks (see _run_chunked); its
         history (previous step, the α-acceleration) carries over between chunks in `aux`."""
         if not (0.0 <= rho_inf <= 1.0):
             raise ValueError(f"rho_inf = {rho_inf}: must be in [0, 1]")

@@ -5,8 +5,8 @@ Every function returns the matplotlib Figure; pass ``ax`` to draw into an existi
 Figures are drawn with the non-interactive Agg backend and never shown; ``save(fig, path)``
 writes a PNG and closes the figure.
 
-    fig = model.modes(rpm=0).plot(count=6)      # -> plot_mode_shapes
-    save(model.campbell([0, 60, 120]).plot(), "campbell.png")
+    fig = dsfem.modes(model, rpm=0).plot(count=6)      # -> plot_mode_shapes
+    save(dsfem.campbell(model, [0, 60, 120]).plot(), "campbell.png")
 """
 
 from __future__ import annotations

@@ -22,6 +22,8 @@ from typing import Any
 
 import numpy as np
 
+from dsfem.errors import ConfigError, InputError  # noqa: F401  (raised here; importable from here)
+
 __all__ = [
     "InputError",
     "ConfigError", "Material", "Environment", "Section", "Controller", "Top", "Friction",
@@ -32,18 +34,6 @@ __all__ = [
 
 #: table speeds are bounded (rev/min, exclusive) so that Ω and Ω G never overflow
 MAX_RPM = 1e5
-
-
-class InputError(ValueError):
-    """Bad input from the user (a config, an option, a model outside its domain): the CLI
-    shows its one-line message and exits with code 2."""
-
-
-class ConfigError(InputError):
-    """An invalid configuration. The message is always a single line."""
-
-    def __init__(self, message: str):
-        super().__init__(" ".join(str(message).splitlines()))
 
 
 # ----------------------------------------------------------------------------- dataclasses

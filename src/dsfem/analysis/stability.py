@@ -9,7 +9,7 @@ Lateral and axial motion do not enter at linear order about this state (the kf·
 a forcing, not a change of stability), so each map point is a small eigenproblem.
 
 With a top drive (``[top] model = "drive"``) the top's torsional DOF, the top drive's inertia
-and the controller's states join the linear system (dsfem.control): the closed loop.
+and the controller's states join the linear system (dsfem.laws.control): the closed loop.
 """
 
 from __future__ import annotations
@@ -19,7 +19,14 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from .bit import friction_slope, pack_law
+from dsfem.laws.bit import friction_slope, pack_law
+from dsfem.model.subsystems import torsional_subsystem  # noqa: F401  (part of this module's API)
+from dsfem.io.plots import plot_stability
+from dsfem.model.config import MAX_RPM
+from dsfem.model.drillstring import Model
+from dsfem.laws.control import tune
+from dsfem.model.subsystems import string_torque_coefficient
+from dsfem.model.drillstring import check_dense_memory
 
 
 @dataclass
@@ -54,33 +61,14 @@ class StabilityMap:
                              f"{int(self.stable[i, j])},{int(self.buckled[i, j])}\n")
 
     def plot(self, ax=None):
-        from .plots import plot_stability
-
         return plot_stability(self, ax=ax)
-
-
-def torsional_subsystem(model):
-    """(M, K, C, bit index, top index) restricted to the torsional DOFs; top index −1 for the
-    constant-speed table (top twist held), else the top drive's DOF (M includes J_td)."""
-    idx = np.nonzero(model.dof_family == "torsional")[0]
-    bit = int(np.nonzero(idx == model.bit_torsion_dof)[0][0])
-    top = int(np.nonzero(idx == model.top_torsion_dof)[0][0]) if model.has_top_drive else -1
-    if model.config.damping.modal_ratio > 0:  # modal damping couples all DOFs: dense
-        sub = np.ix_(idx, idx)
-        return model.mass[sub], model.stiffness[sub], model.damping[sub], bit, top
-
-    def block(band):  # sparse slicing: the full matrices of a large mesh need not fit in memory
-        return model.sparse(band)[idx][:, idx].toarray()
-
-    return (block(model.mass_band), block(model.stiffness_band), block(model.damping_band),
-            bit, top)
 
 
 def closed_loop(M, K, C, bit: int, bit_damping: float, top: int = -1, gains=None, gjl: float = 0.0):
     """State matrix of the linearised torsional system, x = [φ; φ̇] plus, with a top drive,
     the controller's integrator ∫ε dt (when ki > 0) and torque low-pass T_lp (torque feedback).
 
-    Top drive (dsfem.control): ε = −φ̇_top − g (T_s − T_lp), T_s = gjl (φ_top − φ_2),
+    Top drive (dsfem.laws.control): ε = −φ̇_top − g (T_s − T_lp), T_s = gjl (φ_top − φ_2),
     T_motor = kp ε + ki ∫ε dt on the top DOF; the torque limit is not active about steady drilling
     (it is a large-signal effect)."""
     n = M.shape[0]
@@ -130,11 +118,8 @@ def least_stable(A) -> tuple[float, float, float]:
 
 def stability_map(model, wob, rpm) -> StabilityMap:
     """Least stable mode of steady drilling at each (WOB, RPM), with the config's table or top
-    drive and controller (gains tuned as in dsfem.control). Points at or past the buckling WOB
-    (dsfem.model.Model.buckling_wob) have no steady state: NaN, marked in `buckled`."""
-    from .config import MAX_RPM
-    from .model import Model
-
+    drive and controller (gains tuned as in dsfem.laws.control). Points at or past the buckling WOB
+    (dsfem.model.drillstring.Model.buckling_wob) have no steady state: NaN, marked in `buckled`."""
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     try:
@@ -150,9 +135,6 @@ def stability_map(model, wob, rpm) -> StabilityMap:
         raise ValueError("rpm: must be one or more finite speeds > 0 (rev/min)")
     if model.bit_torsion_dof < 0:
         raise ValueError("the bit's torsional DOF is fixed: nothing can stick")
-    from .control import string_torque_coefficient, tune
-    from .model import check_dense_memory
-
     fr = model.config.bit.friction
     law, params = pack_law(fr.law, fr.as_dict())
     idx_count = int(np.count_nonzero(model.dof_family == "torsional"))

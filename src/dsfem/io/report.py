@@ -1,6 +1,6 @@
 """One self-contained HTML page for a results folder: ``dsfem report DIR`` -> DIR/report.html.
 
-    from dsfem.report import write_report
+    from dsfem.io.report import write_report
     write_report("results")          # what `dsfem run` calls last, and `dsfem report results`
 
 The page reads only what the folder holds (JSON summaries, CSV tables and PNG figures written by
@@ -32,8 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from .config import InputError
+from dsfem import __version__
+from dsfem.errors import InputError
 
 __all__ = ["write_report", "build_report", "NoResultsError"]
 

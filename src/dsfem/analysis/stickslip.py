@@ -1,8 +1,8 @@
 """Self-excited stick-slip at the bit (the paper's §2.2 and §4.3, Figs 12-16).
 
-    result = dsfem.stickslip.simulate(model, duration=60.0)           # full order
-    result = dsfem.stickslip.simulate(model, duration=60.0, modes=12)  # reduced
-    result.metrics        # SSI, stick fraction, period, TOB statistics (dsfem.metrics)
+    result = dsfem.analysis.stickslip.simulate(model, duration=60.0)           # full order
+    result = dsfem.analysis.stickslip.simulate(model, duration=60.0, modes=12)  # reduced
+    result.metrics        # SSI, stick fraction, period, TOB statistics (dsfem.analysis.metrics)
     result.write("results/")
 
 Start (the paper: "the initial bit speed is 110 rpm, same as the rotary speed"): the static
@@ -24,9 +24,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .control import string_torque_coefficient
-from .integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
-from .metrics import stick_slip_metrics
+from dsfem.laws.control import string_torque_coefficient
+from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
+from dsfem.analysis.metrics import stick_slip_metrics
+from dsfem.io.plots import plot_stick_slip
+from dsfem.model.drillstring import Model
+from dsfem.analysis.modes import modes as modal_analysis
 
 #: time-series columns written to timeseries.csv (name, unit, meaning)
 COLUMNS = (
@@ -53,7 +56,7 @@ class StickSlipResult:
     metrics: dict
     response: Response = field(repr=False)
     model_kind: str = "full"
-    gains: object = None  # dsfem.control.ControllerGains with a top drive
+    gains: object = None  # dsfem.laws.control.ControllerGains with a top drive
     start: str = "rest"
     reduction: dict | None = None  # how --modes auto chose the count (select_modes)
 
@@ -91,8 +94,6 @@ class StickSlipResult:
         return out
 
     def plot(self, out_dir=None) -> dict:
-        from .plots import plot_stick_slip
-
         return plot_stick_slip(self, out_dir)
 
     def write(self, out_dir, figures: bool = True) -> dict[str, Path]:
@@ -174,7 +175,7 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
              on_interrupt: str = "raise", static_correction: bool = True) -> StickSlipResult:
     """Run the bit-rock interaction.
 
-    method: "implicit" (generalized-α, dsfem.implicit; default), "fast" (DOPRI5) or "scipy".
+    method: "implicit" (generalized-α, dsfem.dynamics.implicit; default), "fast" (DOPRI5) or "scipy".
     rtol, atol: None takes each method's default (DEFAULT_TOLERANCES): the 2nd-order implicit
     scheme at 1e-5 / 1e-7 reproduces DOPRI5's metrics at 1e-7 / 1e-9 to 1e-4 on the damped
     example (README, "Integrators").
@@ -185,13 +186,11 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     follows shows whether steady drilling is stable: the WOB ripple kf x0 sin φ_b perturbs it.
 
     on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
-    computed and summary()["solver_status"] is "interrupted" (dsfem.integrate.Dynamics.run).
+    computed and summary()["solver_status"] is "interrupted" (dsfem.dynamics.integrate.Dynamics.run).
 
     static_correction (reduced models): add the residual static modes of the bit's WOB and TOB
-    (dsfem.integrate.ReducedBasis), so that the bit's static twist and stretch are exact.
+    (dsfem.dynamics.integrate.ReducedBasis), so that the bit's static twist and stretch are exact.
     """
-    from .model import Model
-
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     if start not in ("rest", "steady"):
@@ -281,7 +280,7 @@ def select_modes(model, tolerance: float = 0.02, check_s: float = 40.0, window_s
     # difference measured is the reduction's, not the integrators'
     full = simulate(model, duration=check_s, window_s=window_s, start=start, options=options,
                     method="fast")
-    available = int(np.sum(np.isin(model.modes().families, ("torsional", "axial"))))
+    available = int(np.sum(np.isin(modal_analysis(model).families, ("torsional", "axial"))))
     tried = []
     for k in range(1, min(max_modes, available) + 1):
         red = simulate(model, duration=check_s, modes=k, window_s=window_s, start=start,

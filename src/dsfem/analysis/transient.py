@@ -19,8 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
-from .stickslip import _json_number, write_csv
+from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
+from dsfem.analysis.stickslip import _json_number, write_csv
+from dsfem.io.plots import plot_transient
+from dsfem.model.drillstring import Model
+from dsfem.analysis.stickslip import _seconds
 
 CASES = ("initial-displacement", "initial-velocity", "constant-force")
 DEFAULT_FORCE_N = 100.0  # N: about 5 cm static deflection at node 10 of the paper string
@@ -40,8 +43,6 @@ class TransientResult:
         return self.summary_data
 
     def plot(self, out_dir=None) -> dict:
-        from .plots import plot_transient
-
         return plot_transient(self, out_dir)
 
     def columns(self):
@@ -108,7 +109,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
 
     static_correction: the reduced models carry the residual static mode of the excitation's
     load pattern (a unit lateral force at excite_node: the shape of the initial deflection, of
-    the impulse and of the constant force), see dsfem.integrate.ReducedBasis.
+    the impulse and of the constant force), see dsfem.dynamics.integrate.ReducedBasis.
 
     on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
     computed (the full run's rows so far; reduced runs only if the full one finished, up to the
@@ -116,9 +117,6 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     """
     if on_interrupt not in ("raise", "stop"):
         raise ValueError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
-    from .model import Model
-    from .stickslip import _seconds
-
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     duration = _seconds(duration, "duration")

@@ -9,7 +9,7 @@ the nonlinear axial-bending internal force, f_static = gravity − prestress (ze
 the static state is a rest state), f_bit = −WOB on the bit's axial DOF (W0 included, so that
 it balances f_static) and −TOB on its torsional DOF.
 
-With a top drive (dsfem.control) the top's torsional DOF is free, J_td is part of M0, the
+With a top drive (dsfem.laws.control) the top's torsional DOF is free, J_td is part of M0, the
 motor torque of top_drive() acts on that DOF and the controller's N_CONTROL states follow e, ė in
 the integrator state (full model only).
 
@@ -45,13 +45,13 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .assembly import (
+from dsfem.model.assembly import (
     add_state_terms,
     band_cholesky,
     band_cholesky_solve,
     band_matvec_add,
 )
-from .bit import torque_on_bit, weight_on_bit
+from dsfem.laws.bit import torque_on_bit, weight_on_bit
 
 MAX_FIXED_POINT = 30
 
@@ -66,7 +66,7 @@ N_IFLAGS = 15  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
 REDUCED_LOCAL, REDUCED_FULL_PROJECTION = 1, 2
 # F_TOP: the top's torsional DOF when a top drive turns the string (−1: constant-speed table);
 # F_TOP2: the torsional DOF of the node below it (the top element's torque is the string torque)
-# fpar layout: table / set-point speed, bit law, and the top-drive controller (dsfem.control)
+# fpar layout: table / set-point speed, bit law, and the top-drive controller (dsfem.laws.control)
 (P_OMEGA, P_W0, P_KF, P_X0, P_KP, P_KI, P_FB, P_TLIM, P_TAUF, P_GJL) = range(10)
 N_FPAR = 10
 #: controller states appended to the integrator state with a top drive: ∫ speed error dt (rad)

@@ -28,12 +28,12 @@ from functools import cached_property
 import numpy as np
 from numba import njit
 
-from .config import ConfigError
-from .generated import lateral_load_unit
-from .generated.contact_kernels import (
+from dsfem.model.config import ConfigError
+from dsfem.generated import lateral_load_unit
+from dsfem.generated.contact_kernels import (
     PROP_NAMES as CONTACT_PROP_NAMES,
 )
-from .generated.contact_kernels import (
+from dsfem.generated.contact_kernels import (
     contact_energy,
     contact_force,
     contact_normal_force,

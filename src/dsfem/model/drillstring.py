@@ -2,7 +2,7 @@
 
     model = dsfem.load("examples/khulief2007.toml")
     model.n_dof                 # 140 free DOF for the paper case
-    model.modes(rpm=110)        # modal analysis (dsfem.modes)
+    dsfem.modes(model, rpm=110) # modal analysis (dsfem.analysis.modes)
 
 Nodes are numbered as in the paper: 1 at the rotary table, n_elements + 1 at the bit. Each node
 has the six coordinates u, v, w, θy, θz, φ (REFERENCE §1); u is measured from the static
@@ -17,10 +17,11 @@ from functools import cached_property
 from pathlib import Path
 
 import numpy as np
+from scipy.linalg import eigh
 
-from . import assembly
-from .generated import PROP_NAMES
-from .config import Config, ConfigError, InputError, load_config
+from dsfem.model import assembly
+from dsfem.generated import PROP_NAMES
+from dsfem.model.config import Config, ConfigError, InputError, load_config
 
 NODE_DOFS = ("u", "v", "w", "theta_y", "theta_z", "phi")
 FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
@@ -214,8 +215,6 @@ class Model:
         c = self._dense(self.damping_band, copies=4.0 if modal else 1.0)
         zeta = self.config.damping.modal_ratio
         if zeta > 0:
-            from scipy.linalg import eigh
-
             w2, phi = eigh(self.stiffness, self.mass)
             mphi = self.mass @ phi  # mass-normalised modes: C = M Φ diag(2ζω) Φᵀ M
             c = c + (mphi * (2 * zeta * np.sqrt(np.maximum(w2, 0.0)))) @ mphi.T
@@ -358,17 +357,6 @@ class Model:
             f"no valid state past buckling: lower the WOB below {crit / 1e3:.1f} kN or use "
             "stiffer collars")
 
-    # ------------------------------------------------------------------ analyses
-    def modes(self, rpm: float | None = None, count: int | None = None, solver: str = "auto"):
-        from .modes import modes
-
-        return modes(self, rpm=rpm, count=count, solver=solver)
-
-    def campbell(self, rpm, count: int | None = None, orders=(1.0,), fmax_hz: float | None = None):
-        from .modes import campbell
-
-        return campbell(self, rpm=rpm, count=count, orders=orders, fmax_hz=fmax_hz)
-
     def __repr__(self) -> str:
         kind = "" if self.lateral else " (axial and torsional only)"
         return (f"Model({self.config.title!r}: {self.n_elements} elements, {self.n_dof} free DOF{kind}, "
@@ -400,7 +388,7 @@ def boundary_fixed(config: Config, n_nodes: int, lateral: bool = True) -> np.nda
         fixed[-1, NODE_DOFS.index(name)] = True
     if bit.axial == "fixed":
         fixed[-1, NODE_DOFS.index("u")] = True
-    if top.model == "drive":  # the top drive's own inertia carries the top twist (dsfem.control)
+    if top.model == "drive":  # the top drive's own inertia carries the top twist (dsfem.laws.control)
         fixed[0, NODE_DOFS.index("phi")] = False
     if not lateral:
         for name in LATERAL_FIXED["clamped"]:

@@ -50,15 +50,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .assembly import (
+from dsfem.model.assembly import (
     _scatter_matrix,
     band_cholesky_solve,
     band_matvec_add,
     gather,
     has_bending,
 )
-from .bit import karnopp_holds, torque_on_bit, weight_on_bit
-from .dynamics import (
+from dsfem.laws.bit import karnopp_holds, torque_on_bit, weight_on_bit
+from dsfem.dynamics.rhs import (
     F_AXIAL_BENDING,
     F_BIT,
     F_BIT_PHI,
@@ -92,7 +92,7 @@ from .dynamics import (
     _mass_solve,
     physical_forces,
 )
-from .generated import (
+from dsfem.generated import (
     axial_bending_tangent,
     coupling_force_tangent_rate,
     mass_coupling,
@@ -517,7 +517,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     aux[2 * n] = h_old
     aux[2 * n + 1] = 1.0 if steps > 0 else aux[2 * n + 1]
     # the state reached follows the counters, so a chunk stopped by its step budget mid-interval
-    # can continue from it (dsfem.integrate)
+    # can continue from it (dsfem.dynamics.integrate)
     stats = np.empty(STATS_STATE + m)
     stats[0], stats[1], stats[2] = float(steps), float(rejected), float(nfev)
     stats[3], stats[4], stats[5], stats[6] = t, h, float(n_newton), float(n_jac)

@@ -16,29 +16,15 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
-from .model import BucklingError  # noqa: F401  (raised by modes; kept importable from here)
+from dsfem.io.plots import plot_campbell, plot_mode_shapes
+from dsfem.model.config import MAX_RPM
+from dsfem.model.drillstring import BucklingError  # noqa: F401  (raised by modes; kept importable from here)
+from dsfem.model.drillstring import Model, check_dense_memory
+from dsfem.model.eigen import (DENSE_STATE_COPIES, FAMILIES, ComplexModes, check_stable_statics,  # noqa: F401
+                               complex_modes, energy_fractions, require_finite, state_space,
+                               whirl_directions)
+from dsfem.model.drillstring import Model
 
-FAMILIES = ("axial", "lateral", "torsional")
-
-
-@dataclass
-class ComplexModes:
-    """Modes of the state-space problem with Im λ > 0, sorted by |Im λ|."""
-
-    eigenvalues: np.ndarray  # (m,) complex λ (rad/s)
-    right: np.ndarray  # (2n, m) R
-    left: np.ndarray  # (2n, m) L, with Lᵀ A R = I
-    A: np.ndarray
-    B: np.ndarray
-
-    @property
-    def frequencies_hz(self) -> np.ndarray:
-        return np.abs(self.eigenvalues.imag) / (2 * np.pi)
-
-    @property
-    def damping_ratios(self) -> np.ndarray:
-        lam = self.eigenvalues
-        return -lam.real / np.abs(lam)
 
 
 @dataclass
@@ -72,8 +58,6 @@ class ModalResult:
 
     def plot(self, count: int = 6, ax=None):
         """Mode shapes of the first `count` modes along the string (dominant component)."""
-        from .plots import plot_mode_shapes
-
         return plot_mode_shapes(self, count=count, ax=ax)
 
 
@@ -162,116 +146,11 @@ class CampbellResult:
                          f"{c['mode']},{c['family']},{c['whirl'] or ''}\n")
 
     def plot(self, ax=None):
-        from .plots import plot_campbell
-
         return plot_campbell(self, ax=ax)
-
-
-def state_space(model, omega: float):
-    """(A, B) of REFERENCE §4 at table speed `omega` (rad/s), damping included."""
-    M, K, G = model.mass, model.stiffness, model.gyroscopic
-    n = M.shape[0]
-    Z = np.zeros((n, n))
-    C = omega * G + (model.damping if model.damped else 0.0)
-    if model.has_top_drive:
-        # K is singular (the string turns freely as a whole): [[M, 0], [0, K]] would make the
-        # pencil singular, so the second row is the plain kinematic identity λ e − ė = 0 instead
-        I = np.eye(n)
-        return np.block([[M, Z], [Z, I]]), np.block([[C, K], [-I, Z]])
-    A = np.block([[M, Z], [Z, K]])
-    B = np.block([[C, K], [-K, Z]])
-    return A, B
-
-
-def complex_modes(model, omega: float) -> ComplexModes:
-    """Solve (λA + B) r = 0 with left vectors; keep Im λ > 0; normalise LᵀAR = I."""
-    from .model import check_dense_memory
-
-    check_dense_memory(2 * model.n_dof, DENSE_STATE_COPIES, "the dense state-space eigenproblem",
-                       "use fewer elements")
-    A, B = state_space(model, omega)
-    mu, vl, vr = sla.eig(B, A, left=True, right=True)  # B r = μ A r, μ = −λ
-    lam = -mu
-    _require_finite(lam, "modes")
-    keep = lam.imag > 1e-9 * max(1.0, np.abs(lam).max())
-    lam, vl, vr = lam[keep], vl[:, keep], vr[:, keep]
-    order = np.lexsort((lam.real, np.abs(lam.imag)))
-    lam, vl, vr = lam[order], vl[:, order], vr[:, order]
-    # scipy's left vectors satisfy vlᴴ (B − μA) = 0, i.e. Lᵀ = vlᴴ. Normalise lᵀ A r = 1 per mode.
-    L = vl.conj()
-    scale = np.einsum("im,ij,jm->m", L, A, vr)
-    L = L / scale
-    return ComplexModes(eigenvalues=lam, right=vr, left=L, A=A, B=B)
-
-
-def _energy_fractions(model, shapes: np.ndarray) -> np.ndarray:
-    M = model.sparse(model.mass_band)  # sparse: also for meshes too large for dense matrices
-    fam = model.dof_family
-    out = np.zeros((shapes.shape[1], 3))
-    for k, name in enumerate(FAMILIES):
-        idx = np.nonzero(fam == name)[0]
-        sub = shapes[idx]
-        out[:, k] = np.real(np.sum(sub.conj() * (M[idx][:, idx] @ sub), axis=0))
-    total = out.sum(axis=1, keepdims=True)
-    return out / np.where(total > 0, total, 1.0)
-
-
-def _whirl(model, shapes: np.ndarray, omega: float) -> list[str | None]:
-    """Forward if the lateral orbits turn with the spin (+X, from Y towards Z)."""
-    v = shapes[model.dof_names == "v"]
-    w = shapes[model.dof_names == "w"]
-    # mean angular momentum of the orbit ∝ −Im(conj(v̂) ŵ) for time dependence e^{+iωt}
-    h = -np.imag(np.sum(v.conj() * w, axis=0))
-    scale = np.sum(np.abs(v) ** 2 + np.abs(w) ** 2, axis=0)
-    out = []
-    for hk, sk in zip(h, scale):
-        if omega <= 0 or sk == 0 or abs(hk) < 1e-6 * sk:
-            out.append(None)
-        else:
-            out.append("forward" if hk * np.sign(omega) > 0 else "backward")
-    return out
 
 
 #: above this many free DOFs, modes() with a count uses the sparse shift-invert solver
 SPARSE_MIN_DOF = 1500
-#: the dense state-space eigenproblem holds about this many (2n x 2n) float64 arrays at once
-#: (A, B, the complex left and right vectors, LAPACK's work copies)
-DENSE_STATE_COPIES = 10.0
-
-
-def check_stable_statics(model) -> None:
-    """Raise BucklingError (dsfem.model) if the string buckles at its W0, and a ValueError if the
-    rest of K is not positive definite either (a numerically singular model). With a top drive
-    the string may turn freely as a whole (a rigid-body torsional mode, ω = 0): K is checked with
-    the top's torsional DOF held."""
-    from .assembly import band_cholesky
-
-    model.check_buckling()
-    k = model.stiffness_band.copy()
-    p = model.half_bandwidth
-    if model.has_top_drive:
-        j = model.top_torsion_dof
-        for r in range(k.shape[0]):  # hold the DOF: unit diagonal, zero coupling
-            i = j + r - p
-            if 0 <= i < k.shape[1]:
-                k[r, i] = 0.0
-            k[r, j] = 0.0
-        k[p, j] = 1.0
-    if not band_cholesky(k, p, np.zeros((p + 1, k.shape[1]))):
-        raise ValueError("the stiffness matrix K = Ke + Kg is not positive definite though the "
-                         "lateral buckling check passed: the model is numerically singular; "
-                         "check the sections' lengths, diameters and elements")
-
-
-def _require_finite(values, what: str) -> None:
-    bad = int(np.count_nonzero(~np.isfinite(values)))
-    if bad:
-        raise ValueError(
-            f"{what}: {bad} of {np.size(values)} eigenvalues are not finite (the mass or stiffness "
-            "matrix is numerically singular: very different section sizes, or a section too short "
-            "or too thin for its elements); no modes can be trusted")
-
-
 def modes(model, rpm: float | None = None, count: int | None = None,
           solver: str = "auto") -> ModalResult:
     """Natural frequencies and labelled modes at table speed `rpm` (default: the config's).
@@ -287,12 +166,8 @@ def modes(model, rpm: float | None = None, count: int | None = None,
     With a top drive (top.model = "drive") these are the open-loop modes: the top drive's
     inertia at the top with its controller off, so the string can turn as a whole (listed as a
     0 Hz torsional mode in the undamped case; the state-space route keeps only oscillating modes).
-    The closed loop is analysed by dsfem.stability.
+    The closed loop is analysed by dsfem.analysis.stability.
     """
-    from .model import check_dense_memory
-
-    from .config import MAX_RPM
-    from .model import Model
 
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
@@ -322,7 +197,7 @@ def modes(model, rpm: float | None = None, count: int | None = None,
                            "solved sparse) or use fewer elements")
         if not gyro:
             w2, phi = sla.eigh(model.stiffness, model.mass)
-            _require_finite(w2, "modes")
+            require_finite(w2, "modes")
             # a top drive's rigid-body mode: ω² = ±round-off
             freqs = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
             shapes = phi
@@ -334,9 +209,9 @@ def modes(model, rpm: float | None = None, count: int | None = None,
             zetas = cm.damping_ratios
     if count is not None:
         freqs, shapes, zetas = freqs[:count], shapes[:, :count], zetas[:count]
-    frac = _energy_fractions(model, shapes)
+    frac = energy_fractions(model, shapes)
     families = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
-    whirl = _whirl(model, shapes, omega)
+    whirl = whirl_directions(model, shapes, omega)
     whirl = [w if f == "lateral" else None for w, f in zip(whirl, families)]
     return ModalResult(rpm=rpm, dof=n, frequencies_hz=freqs, families=families, whirl=whirl,
                        shapes=shapes, damping_ratios=zetas, energy_fractions=frac, model=model)
@@ -360,7 +235,7 @@ def _sparse_modes(model, omega: float, count: int, gyro: bool):
     if not gyro:
         k = min(count + 4, n - 2)
         w2, phi = eigsh(K, k=k, M=M, sigma=-1.0, which="LM")
-        _require_finite(w2, "modes")
+        require_finite(w2, "modes")
         order = np.argsort(w2)
         w2, phi = w2[order], phi[:, order]
         return np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi), phi, np.zeros_like(w2)
@@ -379,7 +254,7 @@ def _sparse_modes(model, omega: float, count: int, gyro: bool):
     k = min(2 * count + 8, 2 * n - 2)
     mu, vr = eigs(B, k=k, M=A, sigma=-1e-3, which="LM")  # B r = μ A r, μ = −λ
     lam = -mu
-    _require_finite(lam, "modes")
+    require_finite(lam, "modes")
     keep = lam.imag > 1e-9 * max(1.0, np.abs(lam).max())
     lam, vr = lam[keep], vr[:, keep]
     order = np.lexsort((lam.real, np.abs(lam.imag)))
@@ -429,7 +304,6 @@ def campbell(model, rpm, count: int | None = None, orders=(1.0,), fmax_hz: float
     top speed plus `margin` (10 %); every mode that enters it is kept (all families), followed
     across the speeds as a branch. `count` keeps only the lowest `count` branches. With a top
     speed of 0 and no `fmax_hz` the window holds the lowest 12 modes (or `count`)."""
-    from .config import MAX_RPM
 
     try:
         rpm = np.asarray(rpm, dtype=float)

@@ -1,6 +1,6 @@
 """Static state of the string at rest, with or without a borehole wall (REFERENCE §12).
 
-    state = dsfem.statics.static_state(model)      # at the config's W0
+    state = dsfem.analysis.statics.static_state(model)      # at the config's W0
     state.to_dict()["profile"]["side_force_n_per_m"]
     state.plot()
 
@@ -34,10 +34,15 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import solve_banded
+from scipy.linalg import eig_banded
 
-from . import assembly
-from .borehole import Borehole
-from .model import Model
+from dsfem.model import assembly
+from dsfem.model.borehole import Borehole
+from dsfem.model.drillstring import Model
+from dsfem.model.borehole import buoyed_weight_per_length
+from dsfem.io.plots import _pyplot
+from dsfem.io import plots
 
 #: Newton stops when the largest residual is below this share of the largest nodal weight
 FORCE_RTOL = 1e-9
@@ -72,8 +77,6 @@ def _system(model: Model) -> _System:
     p = model.half_bandwidth
     scale = np.abs(model.band("stiffness_elastic")[p]).copy()
     lengths = np.diff(model.mesh.node_x)
-    from .borehole import buoyed_weight_per_length
-
     w = buoyed_weight_per_length(model.config)[model.mesh.element_section]
     weight = float(np.max(np.abs(w) * lengths)) if len(lengths) else 1.0
     tol = FORCE_RTOL * max(weight, abs(model.config.bit.wob), 1.0)
@@ -115,8 +118,6 @@ class _Problem:
 
 
 def _lowest_mode(H, p):
-    from scipy.linalg import eig_banded
-
     lower = np.zeros((p + 1, H.shape[1]))
     for k in range(p + 1):  # lower form: lower[k, j] = A[j + k, j]
         lower[k, : H.shape[1] - k] = H[p + k, : H.shape[1] - k]
@@ -209,8 +210,6 @@ def _follow(prob: _Problem, x: np.ndarray, max_newton: int = MAX_NEWTON) -> tupl
     """Newton on the equilibrium equations (not on Π), damped by a line search on |g|²: it
     converges to the equilibrium nearest x whether it is a minimum or a saddle, which is what a
     stability check along a branch needs (stable = the tangent is positive definite there)."""
-    from scipy.linalg import solve_banded
-
     s = prob.s
     p = s.model.half_bandwidth
     for it in range(max_newton):
@@ -355,8 +354,6 @@ class StaticState:
         }
 
     def plot(self, fig=None):
-        from .plots import _pyplot
-
         fig = fig or _pyplot().figure(figsize=(11, 6))
         axes = fig.subplots(1, 3, sharey=True)
         x = self.node_x
@@ -423,8 +420,6 @@ def write_static(model: Model, out=None, json_stdout: bool = False) -> StaticSta
                   f"(snapped by {s['snapped_by_m']:+.2f} m)")
     if out is not None:
         from pathlib import Path
-
-        from . import plots
 
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)

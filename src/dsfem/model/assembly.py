@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .generated import (
+from dsfem.generated import (
     axial_bending_energy,
     axial_bending_force,
     axial_bending_tangent,

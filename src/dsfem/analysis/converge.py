@@ -3,7 +3,7 @@
 The case runs at 1x, 2x, 4x, 8x ... the elements of every section (`levels` of them), with the
 integrator's tolerance tightened tenfold per level as well, so that numerical dissipation of the
 integrator cannot hide a mode the model leaves undamped. Each level gives the stick-slip metrics
-of dsfem.metrics over the last `window` seconds and the dominant frequency of the bit speed.
+of dsfem.analysis.metrics over the last `window` seconds and the dominant frequency of the bit speed.
 
 Verdict: "converged" when every metric moved by less than 1 % between the last two levels (the
 stick fraction, itself a fraction of the window, by less than 0.01 of it), else "not
@@ -22,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import config_from_dict
-from .model import Model
-from .stickslip import DEFAULT_TOLERANCES, simulate
+from dsfem.model.config import config_from_dict
+from dsfem.model.drillstring import Model
+from dsfem.analysis.stickslip import DEFAULT_TOLERANCES, simulate
 
 #: metric keys of a level row that the verdict compares, relative change unless noted
 METRICS = ("peak_ratio", "ssi", "stick_fraction", "period_s", "tob_mean_nm",

@@ -3,11 +3,11 @@
     res = severity_sweep(config, wob, rpm, "soft", "out/soft")     # each point a simulation
     rec = recommend(config, ["stiff", "soft", "torque_feedback"], wob, rpm, "out/recommend")
 
-Each (WOB, RPM) point is an independent nonlinear simulation (dsfem.stickslip.simulate, all
+Each (WOB, RPM) point is an independent nonlinear simulation (dsfem.analysis.stickslip.simulate, all
 axial and torsional DOFs; the lateral ones are left out because stick-slip of the vertical
-string never moves them, see dsfem.model.Model) run on Dask distributed through dsfem.sweep: durable per-point records, resume, failures
+string never moves them, see dsfem.model.drillstring.Model) run on Dask distributed through dsfem.io.sweep: durable per-point records, resume, failures
 recorded. The map of SSI is drawn with the linear stability boundary of the same controller
-(dsfem.stability) on it.
+(dsfem.analysis.stability) on it.
 
 Recommendation criterion (the issue leaves the proxy open; this is the choice):
 - a point is *free of stick-slip* when its simulation finished, the bit never dropped below the
@@ -30,9 +30,18 @@ from pathlib import Path
 
 import numpy as np
 
-from . import sweep as engine
-from .config import config_from_dict
-from .control import CONTROLLERS, with_controller
+from dsfem.io import sweep as engine
+from dsfem.model.config import config_from_dict
+from dsfem.laws.control import CONTROLLERS, with_controller
+from dsfem.model.config import MAX_RPM
+from dsfem.model.drillstring import Model
+from dsfem.analysis.stickslip import simulate
+from dsfem.model.drillstring import BucklingError
+from dsfem.io.plots import plot_severity
+from dsfem.analysis.stability import stability_map
+from dsfem.model.config import Config
+from dsfem.io import plots
+from dsfem.io.plots import plot_envelopes
 
 ALL_CONTROLLERS = ("constant_speed",) + CONTROLLERS
 BOUNDARY_GRID = 60  # the linear stability boundary on the SSI map: 60 x 60 eigenproblems (~2 s)
@@ -71,8 +80,6 @@ class SweepSettings:
 
 
 def check_grid(wob, rpm) -> tuple[np.ndarray, np.ndarray]:
-    from .config import MAX_RPM
-
     try:
         wob = np.atleast_1d(np.asarray(wob, dtype=float))
         rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
@@ -95,13 +102,10 @@ def point_config(config, wob: float, rpm: float, controller: str):
 
 def point_task(point: dict, config: dict, settings: dict) -> dict:
     """One sweep point: simulate and return its metrics (runs on a Dask worker)."""
-    from .model import Model
-    from .stickslip import simulate
-
     s = SweepSettings(**settings)
     cfg = point_config(config_from_dict(config), point["wob_n"], point["rpm"], point["controller"])
     # axial and torsional DOFs only: exact here, the lateral motion of stick-slip is identically
-    # zero (dsfem.model.Model), and 2x faster. The buckling check still uses the lateral stiffness.
+    # zero (dsfem.model.drillstring.Model), and 2x faster. The buckling check still uses the lateral stiffness.
     model = Model(cfg, lateral=False)
     if model.buckled:  # outside the model: recorded as such, neither ok nor failed
         raise engine.PointStatus("buckled", _buckling_message(model))
@@ -125,8 +129,6 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
 
 
 def _buckling_message(model) -> str:
-    from .model import BucklingError
-
     try:
         model.check_buckling()
     except BucklingError as err:
@@ -149,12 +151,12 @@ class SeverityMap:
     stick_fraction: np.ndarray
     free: np.ndarray  # (nw, nr) bool: free of stick-slip (module docstring)
     status: np.ndarray  # (nw, nr) "ok" | "error" | "buckled" (REFERENCE §12: outside the model)
-    stability: object  # dsfem.stability.StabilityMap on the same grid
+    stability: object  # dsfem.analysis.stability.StabilityMap on the same grid
     boundary: object = None  # the same on a fine grid over the same range, to draw the boundary
     computed: int = 0
     skipped: int = 0
     wall_time_s: float = 0.0
-    buckling_wob: float = math.inf  # N, the string's buckling WOB (dsfem.model.Model.buckling_wob)
+    buckling_wob: float = math.inf  # N, the string's buckling WOB (dsfem.model.drillstring.Model.buckling_wob)
 
     @property
     def failed(self) -> int:
@@ -170,8 +172,6 @@ class SeverityMap:
         return bottom_up_envelope(self.wob, self.free)
 
     def plot(self, ax=None):
-        from .plots import plot_severity
-
         return plot_severity(self, ax=ax)
 
 
@@ -185,11 +185,6 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
                    *, scheduler: str | None = None, n_workers: int = 2, progress=None,
                    retry_failed: bool = False, ssi_max: float = 0.5) -> SeverityMap:
     """Simulate every (WOB, RPM) with `controller`; write records, CSV, map and summary."""
-    from .model import Model
-    from .stability import stability_map
-
-    from .config import Config
-
     if not isinstance(config, Config):
         raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
                         f"{type(config).__name__}")
@@ -238,8 +233,6 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
 
 
 def _write_severity(res: SeverityMap, out: Path, settings: SweepSettings, ssi_max: float) -> None:
-    from . import plots
-
     engine.write_records_csv(res.records, out / "severity.csv", METRIC_COLUMNS)
     res.stability.to_csv(out / "stability.csv")
     plots.save(res.plot(), out / "ssi_map.png")
@@ -315,8 +308,6 @@ class Recommendation:
         return out
 
     def plot(self):
-        from .plots import plot_envelopes
-
         return plot_envelopes(self)
 
 
@@ -339,8 +330,6 @@ def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | 
         maps[c] = m
         best[c] = _best_point(m)
     rec = Recommendation(maps=maps, best=best, ssi_max=ssi_max)
-    from . import plots
-
     (out / "recommendation.json").write_text(json.dumps(rec.to_dict(), indent=2) + "\n")
     plots.save(rec.plot(), out / "envelopes.png")
     return rec

@@ -1,0 +1,142 @@
+"""Eigenproblems of the assembled string that the layers above share (REFERENCE §4): the
+state-space pencil, its complex modes with left vectors, the kinetic-energy family of a mode
+shape and its whirl direction, and the check that the static state is stable.
+
+State space, y = [ė; e]:  A ẏ + B y = 0,  A = [[M, 0], [0, K]], B = [[ΩG + C, K], [−K, 0]]
+(with a top drive, whose free rigid-body rotation makes K singular: A = [[M, 0], [0, I]],
+B = [[ΩG + C, K], [−I, 0]]). Right and left eigenvectors of (λA + B) r = 0 are normalised so
+that LᵀAR = I. The labelled modal analysis and the Campbell diagram are dsfem.analysis.modes;
+the reduced modal models of dsfem.dynamics use the complex modes from here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from dsfem.model.assembly import band_cholesky
+from dsfem.model.drillstring import check_dense_memory
+
+#: the families a mode is labelled with, in the column order of energy_fractions
+FAMILIES = ("axial", "lateral", "torsional")
+
+
+@dataclass
+class ComplexModes:
+    """Modes of the state-space problem with Im λ > 0, sorted by |Im λ|."""
+
+    eigenvalues: np.ndarray  # (m,) complex λ (rad/s)
+    right: np.ndarray  # (2n, m) R
+    left: np.ndarray  # (2n, m) L, with Lᵀ A R = I
+    A: np.ndarray
+    B: np.ndarray
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        return np.abs(self.eigenvalues.imag) / (2 * np.pi)
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        lam = self.eigenvalues
+        return -lam.real / np.abs(lam)
+
+
+def state_space(model, omega: float):
+    """(A, B) of REFERENCE §4 at table speed `omega` (rad/s), damping included."""
+    M, K, G = model.mass, model.stiffness, model.gyroscopic
+    n = M.shape[0]
+    Z = np.zeros((n, n))
+    C = omega * G + (model.damping if model.damped else 0.0)
+    if model.has_top_drive:
+        # K is singular (the string turns freely as a whole): [[M, 0], [0, K]] would make the
+        # pencil singular, so the second row is the plain kinematic identity λ e − ė = 0 instead
+        I = np.eye(n)
+        return np.block([[M, Z], [Z, I]]), np.block([[C, K], [-I, Z]])
+    A = np.block([[M, Z], [Z, K]])
+    B = np.block([[C, K], [-K, Z]])
+    return A, B
+
+
+def complex_modes(model, omega: float) -> ComplexModes:
+    """Solve (λA + B) r = 0 with left vectors; keep Im λ > 0; normalise LᵀAR = I."""
+    check_dense_memory(2 * model.n_dof, DENSE_STATE_COPIES, "the dense state-space eigenproblem",
+                       "use fewer elements")
+    A, B = state_space(model, omega)
+    mu, vl, vr = sla.eig(B, A, left=True, right=True)  # B r = μ A r, μ = −λ
+    lam = -mu
+    require_finite(lam, "modes")
+    keep = lam.imag > 1e-9 * max(1.0, np.abs(lam).max())
+    lam, vl, vr = lam[keep], vl[:, keep], vr[:, keep]
+    order = np.lexsort((lam.real, np.abs(lam.imag)))
+    lam, vl, vr = lam[order], vl[:, order], vr[:, order]
+    # scipy's left vectors satisfy vlᴴ (B − μA) = 0, i.e. Lᵀ = vlᴴ. Normalise lᵀ A r = 1 per mode.
+    L = vl.conj()
+    scale = np.einsum("im,ij,jm->m", L, A, vr)
+    L = L / scale
+    return ComplexModes(eigenvalues=lam, right=vr, left=L, A=A, B=B)
+
+
+def energy_fractions(model, shapes: np.ndarray) -> np.ndarray:
+    M = model.sparse(model.mass_band)  # sparse: also for meshes too large for dense matrices
+    fam = model.dof_family
+    out = np.zeros((shapes.shape[1], 3))
+    for k, name in enumerate(FAMILIES):
+        idx = np.nonzero(fam == name)[0]
+        sub = shapes[idx]
+        out[:, k] = np.real(np.sum(sub.conj() * (M[idx][:, idx] @ sub), axis=0))
+    total = out.sum(axis=1, keepdims=True)
+    return out / np.where(total > 0, total, 1.0)
+
+
+def whirl_directions(model, shapes: np.ndarray, omega: float) -> list[str | None]:
+    """Forward if the lateral orbits turn with the spin (+X, from Y towards Z)."""
+    v = shapes[model.dof_names == "v"]
+    w = shapes[model.dof_names == "w"]
+    # mean angular momentum of the orbit ∝ −Im(conj(v̂) ŵ) for time dependence e^{+iωt}
+    h = -np.imag(np.sum(v.conj() * w, axis=0))
+    scale = np.sum(np.abs(v) ** 2 + np.abs(w) ** 2, axis=0)
+    out = []
+    for hk, sk in zip(h, scale):
+        if omega <= 0 or sk == 0 or abs(hk) < 1e-6 * sk:
+            out.append(None)
+        else:
+            out.append("forward" if hk * np.sign(omega) > 0 else "backward")
+    return out
+
+
+#: the dense state-space eigenproblem holds about this many (2n x 2n) float64 arrays at once
+#: (A, B, the complex left and right vectors, LAPACK's work copies)
+DENSE_STATE_COPIES = 10.0
+
+
+def check_stable_statics(model) -> None:
+    """Raise BucklingError (dsfem.model.drillstring) if the string buckles at its W0, and a ValueError if the
+    rest of K is not positive definite either (a numerically singular model). With a top drive
+    the string may turn freely as a whole (a rigid-body torsional mode, ω = 0): K is checked with
+    the top's torsional DOF held."""
+    model.check_buckling()
+    k = model.stiffness_band.copy()
+    p = model.half_bandwidth
+    if model.has_top_drive:
+        j = model.top_torsion_dof
+        for r in range(k.shape[0]):  # hold the DOF: unit diagonal, zero coupling
+            i = j + r - p
+            if 0 <= i < k.shape[1]:
+                k[r, i] = 0.0
+            k[r, j] = 0.0
+        k[p, j] = 1.0
+    if not band_cholesky(k, p, np.zeros((p + 1, k.shape[1]))):
+        raise ValueError("the stiffness matrix K = Ke + Kg is not positive definite though the "
+                         "lateral buckling check passed: the model is numerically singular; "
+                         "check the sections' lengths, diameters and elements")
+
+
+def require_finite(values, what: str) -> None:
+    bad = int(np.count_nonzero(~np.isfinite(values)))
+    if bad:
+        raise ValueError(
+            f"{what}: {bad} of {np.size(values)} eigenvalues are not finite (the mass or stiffness "
+            "matrix is numerically singular: very different section sizes, or a section too short "
+            "or too thin for its elements); no modes can be trusted")
