@@ -1,0 +1,119 @@
+"""Lateral vibration of a node inside the hole: whirl and wall shocks (REFERENCE §12).
+
+    w = classify_whirl(t, v, w, spin=omega)        # -> Whirl(kind, frequency_hz, ...)
+    s = shock_metrics(t, normal_force)              # contact fraction, impacts, peak force
+
+Whirl from the full spectrum of the orbit. With z(t) = v(t) + i w(t) (v, w the lateral
+displacements; +X along the string, the spin Ω > 0 turns from Y towards Z), a circular orbit
+z = r e^{iωt} whirls forward (with the spin) when ω > 0 and backward when ω < 0: the two sides of
+the spectrum of z separate the two senses, which the spectrum of v or w alone cannot. The mean
+(the static offset, a string lying on the low side) is removed first.
+
+Classification, over the window given:
+- ``none``: the orbit's RMS radius about its mean is below NONE_FRACTION of the radial
+  clearance (or NONE_ABSOLUTE metres without a wall): the node does not whirl;
+- ``forward`` / ``backward``: the strongest spectral line carries at least DOMINANT_SHARE of the
+  orbit's energy (its line and the two bins either side, to allow for leakage), on the positive /
+  negative side; ``frequency_hz`` is its frequency, signed (+ forward, − backward);
+- ``chaotic``: no line dominates: the energy is spread over frequencies (impacts, broadband
+  motion) or split between the two senses (a planar vibration is a forward and a backward
+  circle of one size); ``frequency_hz`` is then the strongest line's, for information.
+
+Decision: DOMINANT_SHARE = 0.6 (a line holding well over half of the orbit's energy decides its
+sense, so a planar vibration, half and half, never does; the cut-off is a convention, as in the
+full-spectrum plots of rotordynamics). The frequency resolution is 1/window: a window of 20 s resolves 0.05 Hz.
+
+Shocks from the normal force history N(t) of a node: ``contact_fraction`` (share of the time in
+contact), ``max_contact_force_n``, ``impacts_per_s`` (onsets of contact, a rise from N = 0 to
+N > 0, per second of window).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+WHIRL_KINDS = ("none", "forward", "backward", "chaotic")
+#: the orbit does not move if its RMS radius is below this share of the radial clearance
+NONE_FRACTION = 1e-3
+#: ... or below this (m) where the node has no wall
+NONE_ABSOLUTE = 1e-6
+#: share of the orbit's energy the strongest line needs to decide the whirl's sense
+DOMINANT_SHARE = 0.6
+#: bins either side of a line counted with it (spectral leakage of a non-periodic window)
+LINE_HALF_WIDTH = 2
+
+
+@dataclass(frozen=True)
+class Whirl:
+    """The whirl of one node over a window: ``kind`` (one of WHIRL_KINDS), ``frequency_hz``
+    (signed: + forward, − backward; 0 for ``none``), ``dominant_share`` (energy share of the
+    strongest line), ``forward_share`` (energy share of the positive side), ``rms_radius_m``
+    (orbit about its mean)."""
+
+    kind: str
+    frequency_hz: float
+    dominant_share: float
+    forward_share: float
+    rms_radius_m: float
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def classify_whirl(t, v, w, clearance: float | None = None) -> Whirl:
+    """Whirl of a node from its orbit (v, w) sampled at the uniform times t (s, m)."""
+    t = np.asarray(t, float)
+    z = np.asarray(v, float) + 1j * np.asarray(w, float)
+    if t.ndim != 1 or t.shape != z.shape or t.size < 8:
+        raise ValueError("classify_whirl: t, v and w must be 1-D arrays of one length >= 8")
+    dt = np.diff(t)
+    if not np.allclose(dt, dt[0], rtol=1e-6, atol=0.0) or dt[0] <= 0:
+        raise ValueError("classify_whirl: t must be uniformly spaced and increasing")
+    z = z - z.mean()
+    rms = float(np.sqrt(np.mean(np.abs(z) ** 2)))
+    small = NONE_ABSOLUTE if clearance is None or not np.isfinite(clearance) else NONE_FRACTION * clearance
+    if rms <= small:
+        return Whirl("none", 0.0, 0.0, 0.0, rms)
+    # Hann window: the leakage of a non-periodic orbit stays within a few bins of its line
+    spectrum = np.fft.fft(z * np.hanning(z.size))
+    freq = np.fft.fftfreq(z.size, d=dt[0])
+    power = np.abs(spectrum) ** 2
+    total = power.sum()
+    k = int(np.argmax(power))
+    lo, hi = max(0, k - LINE_HALF_WIDTH), min(z.size, k + LINE_HALF_WIDTH + 1)
+    share = float(power[lo:hi].sum() / total)
+    forward = float(power[freq > 0].sum() / total)
+    f = float(freq[k])
+    if share >= DOMINANT_SHARE and f != 0.0:
+        kind = "forward" if f > 0 else "backward"
+    else:
+        kind = "chaotic"
+    return Whirl(kind, f, share, forward, rms)
+
+
+@dataclass(frozen=True)
+class Shocks:
+    """Wall contact of one node over a window: ``contact_fraction`` (0..1),
+    ``max_contact_force_n`` (N), ``impacts_per_s`` (onsets of contact per second)."""
+
+    contact_fraction: float
+    max_contact_force_n: float
+    impacts_per_s: float
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def shock_metrics(t, normal_force) -> Shocks:
+    """Contact metrics from a node's normal (side) force N(t) ≥ 0 at the times t."""
+    t = np.asarray(t, float)
+    n = np.asarray(normal_force, float)
+    if t.ndim != 1 or t.shape != n.shape or t.size < 2:
+        raise ValueError("shock_metrics: t and normal_force must be 1-D arrays of one length >= 2")
+    touching = n > 0.0
+    onsets = int(np.count_nonzero(touching[1:] & ~touching[:-1]))
+    span = float(t[-1] - t[0])
+    return Shocks(float(np.mean(touching)), float(n.max(initial=0.0)),
+                  onsets / span if span > 0 else 0.0)
