@@ -43,6 +43,7 @@ from dsfem.generated.contact_kernels import (
 #: penetration over which the penalty force turns from quadratic to linear, m
 ONSET_WIDTH = 1e-4
 _P = {name: k for k, name in enumerate(CONTACT_PROP_NAMES)}
+CLEARANCE = _P["clearance"]
 _V, _W, _PHI = 1, 2, 5  # positions of v, w, φ among a node's six coordinates
 
 
@@ -190,14 +191,15 @@ def _assemble_lateral_load(props, intensity, dofmap, n):
 
 
 @njit(cache=True)
-def _gather3(x, dofs, out):
+def gather3(x, dofs, out):
     for a in range(3):
         out[a] = x[dofs[a]] if dofs[a] >= 0 else 0.0
 
 
 @njit(cache=True)
-def _in_contact(props, loc):
-    return math.sqrt(loc[0] * loc[0] + loc[1] * loc[1]) > props[4]  # props[4]: clearance
+def in_contact(props, loc):
+    """True if the node at loc = (v, w, φ) is beyond the clearance (node props)."""
+    return math.sqrt(loc[0] * loc[0] + loc[1] * loc[1]) > props[CLEARANCE]
 
 
 @njit(cache=True)
@@ -212,10 +214,10 @@ def _add_contact(node_props, node_dofs, active, x, xd, force, ab, tangent):
         if not active[node]:
             continue
         dofs = node_dofs[node]
-        _gather3(x, dofs, e)
-        if not _in_contact(node_props[node], e):  # exactly zero force: the kernel is not needed
+        gather3(x, dofs, e)
+        if not in_contact(node_props[node], e):  # exactly zero force: the kernel is not needed
             continue
-        _gather3(xd, dofs, ed)
+        gather3(xd, dofs, ed)
         contact_force(node_props[node], e, ed, f)
         for a in range(3):
             if dofs[a] >= 0:
@@ -240,8 +242,8 @@ def _contact_energy(node_props, node_dofs, active, x):
     for node in range(node_props.shape[0]):
         if not active[node]:
             continue
-        _gather3(x, node_dofs[node], e)
-        if _in_contact(node_props[node], e):
+        gather3(x, node_dofs[node], e)
+        if in_contact(node_props[node], e):
             contact_energy(node_props[node], e, out)
             total += out[0]
     return total
@@ -257,9 +259,9 @@ def _normal_forces(node_props, node_dofs, active, x, xd):
     for node in range(n):
         if not active[node]:
             continue
-        _gather3(x, node_dofs[node], e)
-        if _in_contact(node_props[node], e):
-            _gather3(xd, node_dofs[node], ed)
+        gather3(x, node_dofs[node], e)
+        if in_contact(node_props[node], e):
+            gather3(xd, node_dofs[node], ed)
             contact_normal_force(node_props[node], e, ed, buf)
             out[node] = buf[0]
     return out
