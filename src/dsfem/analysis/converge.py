@@ -24,6 +24,7 @@ import numpy as np
 
 from dsfem.model.config import config_from_dict
 from dsfem.model.drillstring import Model
+from dsfem.model.options import check_times
 from dsfem.analysis.stickslip import DEFAULT_TOLERANCES, simulate
 
 #: metric keys of a level row that the verdict compares, relative change unless noted
@@ -146,8 +147,7 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
     divided by tighten**i (from rtol, atol, default the method's), and judge convergence."""
     if levels < 1:
         raise ValueError(f"levels = {levels}: must be >= 1")
-    if not (np.isfinite(duration) and duration > 0 and np.isfinite(window) and window > 0):
-        raise ValueError("duration and window: must be > 0 s")
+    check_times(duration, window, names=("duration", "window", "dt_out"))
     if not tighten >= 1.0:
         raise ValueError(f"tighten = {tighten}: must be >= 1")
     r0 = DEFAULT_TOLERANCES[method][0] if rtol is None else rtol

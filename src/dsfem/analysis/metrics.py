@@ -6,6 +6,8 @@ not depend on how densely an adaptive integrator happened to sample each part of
 
 import numpy as np
 
+from dsfem.model.options import check_times
+
 #: Default stick threshold, rad/s (about 1 rpm): the bit counts as stuck while |omega| is below it.
 #: Small against the table speed (11.5 rad/s at 110 rpm) and large against the numerical creep of
 #: a regularised (continuous) friction law, which never stops the bit exactly.
@@ -86,9 +88,7 @@ def stick_slip_metrics(t, bit_speed, table_speed, tob, window_s=20.0, stick_thre
     table = np.full(n, float(table)) if table.ndim == 0 else _series("table_speed", table, n)
     if not np.all(np.isfinite(table)):
         raise ValueError("table_speed: contains non-finite values")
-    window_s = float(window_s)
-    if not (np.isfinite(window_s) and window_s > 0.0):
-        raise ValueError(f"window_s: must be finite and > 0, got {window_s!r}")
+    _, window_s, _ = check_times(window=float(window_s))
     threshold = DEFAULT_STICK_THRESHOLD if stick_threshold is None else float(stick_threshold)
     if not (np.isfinite(threshold) and threshold > 0.0):
         raise ValueError(f"stick_threshold: must be finite and > 0, got {threshold!r}")

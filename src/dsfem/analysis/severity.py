@@ -32,8 +32,8 @@ import numpy as np
 
 from dsfem.io import sweep as engine
 from dsfem.model.config import config_from_dict
-from dsfem.laws.control import CONTROLLERS, with_controller
-from dsfem.model.config import MAX_RPM
+from dsfem.laws.control import with_controller
+from dsfem.model.options import ALL_CONTROLLERS, check_grid as _check_grid, check_start, check_times
 from dsfem.model.drillstring import Model
 from dsfem.analysis.stickslip import simulate
 from dsfem.model.drillstring import BucklingError
@@ -43,7 +43,6 @@ from dsfem.model.config import Config
 from dsfem.io import plots
 from dsfem.io.plots import plot_envelopes
 
-ALL_CONTROLLERS = ("constant_speed",) + CONTROLLERS
 BOUNDARY_GRID = 60  # the linear stability boundary on the SSI map: 60 x 60 eigenproblems (~2 s)
 
 #: per-point metrics written to the CSV (after wob_n, rpm, controller, status, error)
@@ -66,33 +65,14 @@ class SweepSettings:
     dt_out_s: float = 0.01
 
     def __post_init__(self):
-        for name in ("duration_s", "window_s", "dt_out_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"{name} = {v!r}: must be a finite number of seconds > 0")
-        if self.dt_out_s > self.duration_s:
-            raise ValueError(f"duration_s = {self.duration_s}: must be at least dt_out_s = "
-                             f"{self.dt_out_s} (the output step)")
-        if self.window_s > self.duration_s:
-            raise ValueError(f"window_s = {self.window_s}: must not exceed duration_s = {self.duration_s}")
-        if self.start not in ("rest", "steady"):
-            raise ValueError(f"start = {self.start!r}: must be 'rest' or 'steady'")
+        check_times(self.duration_s, self.window_s, self.dt_out_s, window_within_duration=True,
+                    names=("duration_s", "window_s", "dt_out_s"))
+        check_start(self.start)
 
 
 def check_grid(wob, rpm) -> tuple[np.ndarray, np.ndarray]:
-    try:
-        wob = np.atleast_1d(np.asarray(wob, dtype=float))
-        rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
-    except (TypeError, ValueError):
-        raise ValueError("wob, rpm: must be lists of numbers (N, rev/min)") from None
-    if rpm.size and np.all(np.isfinite(rpm)) and np.any(rpm >= MAX_RPM):
-        raise ValueError(f"rpm: speeds must be < {MAX_RPM:g} rev/min")
-    if wob.ndim != 1 or wob.size < 1 or not np.all(np.isfinite(wob)) or np.any(wob < 0):
-        raise ValueError("wob: must be one or more finite weights >= 0 N")
-    if rpm.ndim != 1 or rpm.size < 1 or not np.all(np.isfinite(rpm)) or np.any(rpm <= 0):
-        raise ValueError("rpm: must be one or more finite speeds > 0 rev/min")
-    if np.unique(wob).size != wob.size or np.unique(rpm).size != rpm.size:
-        raise ValueError("wob, rpm: values must not repeat")
+    """The sweep's grid (dsfem.model.options.check_grid, no repeats), sorted."""
+    wob, rpm = _check_grid(wob, rpm, unique=True)
     return np.sort(wob), np.sort(rpm)
 
 

@@ -22,7 +22,7 @@ import scipy.linalg as sla
 from dsfem.laws.bit import friction_slope, pack_law
 from dsfem.model.subsystems import torsional_subsystem  # noqa: F401  (part of this module's API)
 from dsfem.io.plots import plot_stability
-from dsfem.model.config import MAX_RPM
+from dsfem.model.options import check_grid
 from dsfem.model.drillstring import Model
 from dsfem.laws.control import tune
 from dsfem.model.subsystems import string_torque_coefficient
@@ -122,17 +122,7 @@ def stability_map(model, wob, rpm) -> StabilityMap:
     (dsfem.model.drillstring.Model.buckling_wob) have no steady state: NaN, marked in `buckled`."""
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
-    try:
-        wob = np.asarray(wob, dtype=float)
-        rpm = np.asarray(rpm, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError("wob, rpm: must be lists of numbers (N, rev/min)") from None
-    if rpm.size and np.all(np.isfinite(rpm)) and np.any(rpm >= MAX_RPM):
-        raise ValueError(f"rpm: speeds must be < {MAX_RPM:g} rev/min")
-    if wob.ndim != 1 or wob.size < 1 or np.any(~np.isfinite(wob)) or np.any(wob < 0):
-        raise ValueError("wob: must be one or more finite values >= 0 (N)")
-    if rpm.ndim != 1 or rpm.size < 1 or np.any(~np.isfinite(rpm)) or np.any(rpm <= 0):
-        raise ValueError("rpm: must be one or more finite speeds > 0 (rev/min)")
+    wob, rpm = check_grid(wob, rpm)
     if model.bit_torsion_dof < 0:
         raise ValueError("the bit's torsional DOF is fixed: nothing can stick")
     fr = model.config.bit.friction

@@ -29,6 +29,7 @@ from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptio
 from dsfem.analysis.metrics import stick_slip_metrics
 from dsfem.io.plots import plot_stick_slip
 from dsfem.model.drillstring import Model
+from dsfem.model.options import check_start, check_times
 from dsfem.analysis.modes import modes as modal_analysis
 
 #: time-series columns written to timeseries.csv (name, unit, meaning)
@@ -157,17 +158,6 @@ DT_OUT = 0.01
 DEFAULT_TOLERANCES = {"implicit": (1e-5, 1e-7), "fast": (1e-7, 1e-9), "scipy": (1e-7, 1e-9)}
 
 
-def _seconds(value, name: str) -> float:
-    """A finite number of seconds > 0 (TypeError for a value that is not a number at all)."""
-    number = (int, float, np.integer, np.floating)
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, number):
-        raise TypeError(f"{name}: expected a number of seconds, got {type(value).__name__}")
-    value = float(value)
-    if not (np.isfinite(value) and value > 0):
-        raise ValueError(f"{name} = {value}: must be a finite number of seconds > 0")
-    return value
-
-
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = DT_OUT,
              window_s: float = 20.0, rtol: float | None = None, atol: float | None = None,
              options: DynamicsOptions | None = None, progress=None, method: str = "implicit",
@@ -193,14 +183,9 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     """
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
-    if start not in ("rest", "steady"):
-        raise ValueError(f"start = {start!r}: must be 'rest' or 'steady'")
-    duration = _seconds(duration, "duration")
-    dt_out = _seconds(dt_out, "dt_out")
-    window_s = _seconds(window_s, "window_s")  # checked before the run, not after it
-    if dt_out > duration:
-        raise ValueError(f"duration = {duration:g}: must be at least dt_out = {dt_out:g} s (the "
-                         "output step)")
+    check_start(start)
+    # the window is checked before the run, not after it
+    duration, window_s, dt_out = check_times(duration, window_s, dt_out)
     if modes is not None and (isinstance(modes, bool) or not isinstance(modes, (int, np.integer))):
         raise TypeError(f"modes: expected None or an integer, got {type(modes).__name__}")
     if options is not None and not isinstance(options, DynamicsOptions):

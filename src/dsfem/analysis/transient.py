@@ -23,9 +23,8 @@ from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptio
 from dsfem.analysis.stickslip import _json_number, write_csv
 from dsfem.io.plots import plot_transient
 from dsfem.model.drillstring import Model
-from dsfem.analysis.stickslip import _seconds
+from dsfem.model.options import TRANSIENT_CASES as CASES, check_times
 
-CASES = ("initial-displacement", "initial-velocity", "constant-force")
 DEFAULT_FORCE_N = 100.0  # N: about 5 cm static deflection at node 10 of the paper string
 DEFAULT_VELOCITY_M_S = 0.1
 
@@ -119,11 +118,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
         raise ValueError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
-    duration = _seconds(duration, "duration")
-    dt_out = _seconds(dt_out, "dt_out")
-    if dt_out > duration:
-        raise ValueError(f"duration = {duration:g}: must be at least dt_out = {dt_out:g} s (the "
-                         "output step)")
+    duration, _, dt_out = check_times(duration, dt_out=dt_out)
     model.check_buckling()  # past buckling the model has no valid state (REFERENCE §12)
     auto = isinstance(modes, str)
     if auto and modes != "auto":

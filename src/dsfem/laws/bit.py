@@ -1,19 +1,11 @@
 """Bit-rock interaction: weight on bit and torque-on-bit laws (REFERENCE §5).
 
 The laws are evaluated inside the numba-compiled time integrator, so each one is selected by an
-integer id and reads its constants from a float64 array whose layout is fixed per law:
-
-=========  ===  =====================================================================
-law        id   params (index order)
-=========  ===  =====================================================================
-paper      0    mu_k, alpha1, alpha2
-karnopp    1    mu_static, mu_kinetic, stribeck_speed, stick_band
-detournay  2    bit_radius, intrinsic_energy, friction_coefficient, contact_factor,
-                bit_constant, rate_of_penetration, max_depth_of_cut, regularization_speed
-=========  ===  =====================================================================
-
-Build the pair with :func:`pack_law`; it fills defaults and validates ranges. Units are SI:
-speeds in rad/s, torques in N m, forces in N, lengths in m, energies in Pa (J/m^3).
+integer id and reads its constants from a float64 array whose layout is fixed per law; the
+table of laws (name, id, parameters in array order with defaults, bounds and units) is
+dsfem.model.options.FRICTION_LAWS. Build the pair with :func:`pack_law`; it fills defaults and
+validates ranges. Units are SI: speeds in rad/s, torques in N m, forces in N, lengths in m,
+energies in Pa (J/m^3).
 
 Sign convention: ``omega`` is the absolute bit speed (table speed plus torsional rate of the
 bit), positive in the drilling direction; a positive TOB opposes a positive ``omega``.
@@ -24,73 +16,55 @@ import math
 import numpy as np
 from numba import njit
 
-LAW_PAPER = 0
-LAW_KARNOPP = 1
-LAW_DETOURNAY = 2
+from dsfem.model.options import FRICTION_LAWS, bound_violation
 
-# name -> (id, ((param, default, lower bound, lower bound allowed), ...)) in array order.
-_LAWS = {
-    "paper": (LAW_PAPER, (
-        ("mu_k", 0.04, 0.0, False),
-        ("alpha1", 2.0, 0.0, True),
-        ("alpha2", 1.0, 0.0, True),
-    )),
-    "karnopp": (LAW_KARNOPP, (
-        ("mu_static", 0.06, 0.0, False),
-        ("mu_kinetic", 0.04, 0.0, False),
-        ("stribeck_speed", 1.0, 0.0, False),
-        ("stick_band", 1e-3, 0.0, False),
-    )),
-    "detournay": (LAW_DETOURNAY, (
-        ("bit_radius", 0.108, 0.0, False),
-        ("intrinsic_energy", 60e6, 0.0, False),
-        ("friction_coefficient", 0.6, 0.0, False),
-        ("contact_factor", 1.0, 0.0, False),
-        ("bit_constant", 0.6, 0.0, False),
-        ("rate_of_penetration", 0.01, 0.0, False),
-        ("max_depth_of_cut", 0.005, 0.0, False),
-        ("regularization_speed", 0.1, 0.0, False),
-    )),
-}
-_LAW_NAMES = {law_id: name for name, (law_id, _) in _LAWS.items()}
+LAW_PAPER = FRICTION_LAWS["paper"].law_id
+LAW_KARNOPP = FRICTION_LAWS["karnopp"].law_id
+LAW_DETOURNAY = FRICTION_LAWS["detournay"].law_id
+_LAW_NAMES = {law.law_id: name for name, law in FRICTION_LAWS.items()}
+
+
+def _law(law):
+    """The FRICTION_LAWS entry of ``law`` (name or id)."""
+    name = _LAW_NAMES.get(law, law) if isinstance(law, (int, np.integer)) else str(law).strip().lower()
+    if name not in FRICTION_LAWS:
+        raise ValueError(f"unknown bit law {law!r}; allowed: {', '.join(FRICTION_LAWS)}")
+    return FRICTION_LAWS[name]
 
 
 def param_names(law):
     """Parameter names of ``law`` (name or id) in array order."""
-    name = _LAW_NAMES.get(law, law) if isinstance(law, (int, np.integer)) else str(law).lower()
-    if name not in _LAWS:
-        raise ValueError(f"unknown bit law {law!r}; allowed: {', '.join(_LAWS)}")
-    return tuple(p[0] for p in _LAWS[name][1])
+    return _law(law).names
 
 
 def pack_law(law: str, params: dict | None = None) -> tuple[int, np.ndarray]:
     """Return ``(law_id, params_array)`` for the integrator; missing names take the defaults.
 
     Raises ValueError for an unknown law or parameter name, a non-finite value, a value out of
-    its range (all must be > 0, except the paper's alpha1, alpha2 >= 0), and for Karnopp a
-    kinetic coefficient above the static one (the Stribeck curve must decay).
+    its range (dsfem.model.options.FRICTION_LAWS: all must be > 0, except the paper's alpha1,
+    alpha2 >= 0), and for Karnopp a kinetic coefficient above the static one (the Stribeck
+    curve must decay: options.PARAMETER_BOUNDS).
     """
-    name = str(law).strip().lower()
-    if name not in _LAWS:
-        raise ValueError(f"unknown bit law {law!r}; allowed: {', '.join(_LAWS)}")
-    law_id, spec = _LAWS[name]
+    spec = _law(str(law))
+    name = spec.name
     given = dict(params or {})
-    allowed = [p[0] for p in spec]
+    allowed = list(spec.names)
     unknown = sorted(set(given) - set(allowed))
     if unknown:
         raise ValueError(f"unknown parameter(s) {unknown} for bit law {name!r}; allowed: {allowed}")
-    values = []
-    for pname, default, low, low_ok in spec:
-        value = float(given.get(pname, default))
-        bound = f">= {low:g}" if low_ok else f"> {low:g}"
-        if not math.isfinite(value) or value < low or (value == low and not low_ok):
-            raise ValueError(f"bit law {name!r}: {pname} = {value!r} out of range; must be finite and {bound}")
-        values.append(value)
-    if law_id == LAW_KARNOPP and values[1] > values[0]:
-        raise ValueError(
-            f"bit law 'karnopp': mu_kinetic = {values[1]!r} out of range; must be in (0, mu_static = {values[0]!r}]"
-        )
-    return law_id, np.array(values, dtype=np.float64)
+    values = {}
+    for p in spec.params:
+        value = float(given.get(p.name, p.default))
+        bound = f"> {p.lo:g}" if p.lo_open else f">= {p.lo:g}"
+        if not math.isfinite(value) or value < p.lo or (value == p.lo and p.lo_open):
+            raise ValueError(f"bit law {name!r}: {p.name} = {value!r} out of range; must be finite and {bound}")
+        values[p.name] = value
+    broken = bound_violation(name, values)
+    if broken is not None:
+        low, high = broken
+        raise ValueError(f"bit law {name!r}: {low} = {values[low]!r} out of range; must be in "
+                         f"(0, {high} = {values[high]!r}]")
+    return spec.law_id, np.array(list(values.values()), dtype=np.float64)
 
 
 def describe_law(law_id, params) -> dict:
@@ -123,8 +97,10 @@ def _paper(params, wob, omega):
     return mu_k * wob * f, mu_k * wob * df
 
 
-#: positions of the Karnopp law's parameters in its packed array (the order of _LAWS)
-KARNOPP_MU_S, KARNOPP_MU_C, KARNOPP_STRIBECK, KARNOPP_BAND = 0, 1, 2, 3
+#: positions of the Karnopp law's parameters in its packed array (the order of FRICTION_LAWS)
+KARNOPP_MU_S, KARNOPP_MU_C, KARNOPP_STRIBECK, KARNOPP_BAND = (
+    FRICTION_LAWS["karnopp"].names.index(n)
+    for n in ("mu_static", "mu_kinetic", "stribeck_speed", "stick_band"))
 
 
 @njit(cache=True)

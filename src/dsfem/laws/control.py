@@ -38,7 +38,8 @@ import numpy as np
 import scipy.linalg as sla
 from dsfem.model.subsystems import string_torque_coefficient, torsional_subsystem  # noqa: F401
 
-CONTROLLERS = ("stiff", "soft", "torque_feedback")
+from dsfem.model.options import CONTROLLERS  # noqa: F401  (the controllers' names; importable from here)
+
 STIFF_FACTOR = 20.0  # kp = STIFF_FACTOR ζ for the stiff speed loops
 FILTER_PERIODS = 5.0  # torque-feedback high-pass time constant τ = FILTER_PERIODS / ω_s
 

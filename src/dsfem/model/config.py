@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from dsfem.errors import ConfigError, InputError  # noqa: F401  (raised here; importable from here)
+from dsfem.model.options import CONTROLLERS, FRICTION_LAWS, MAX_RPM, bound_violation
 
 __all__ = [
     "InputError",
@@ -30,10 +31,6 @@ __all__ = [
     "Bit", "Damping", "Config", "load_config", "config_from_dict",
     "Contact", "Wellbore", "Stabilizer",
 ]
-
-
-#: table speeds are bounded (rev/min, exclusive) so that Ω and Ω G never overflow
-MAX_RPM = 1e5
 
 
 # ----------------------------------------------------------------------------- dataclasses
@@ -335,7 +332,7 @@ _TOP = {
     "torque_limit": _pos("N m", math.inf),
 }
 _CONTROLLER = {
-    "type": _choice("stiff", "soft", "torque_feedback", default="stiff"),
+    "type": _choice(*CONTROLLERS, default=CONTROLLERS[0]),
     "kp": _nonneg("N m s/rad", None),
     "ki": _nonneg("N m/rad", None),
 }
@@ -346,25 +343,10 @@ _BIT = {
     "formation_stiffness": _nonneg("N/m", 0.0),
     "depth_of_cut": _nonneg("m", 0.0),
 }
-_FRICTION_LAW = _choice("paper", "karnopp", "detournay", default="paper")
-_FRICTION = {  # REFERENCE §5
-    "paper": {"mu_k": _pos("m", 0.04), "alpha1": _nonneg("s/rad", 2.0), "alpha2": _pos("s^2/rad^2", 1.0)},
-    "karnopp": {
-        "mu_static": _pos("m", 0.06),
-        "mu_kinetic": _pos("m", 0.04),
-        "stribeck_speed": _pos("rad/s", 1.0),
-        "stick_band": _pos("rad/s", 1e-3),
-    },
-    "detournay": {
-        "bit_radius": _pos("m", 0.108),
-        "intrinsic_energy": _pos("Pa", 60e6),
-        "friction_coefficient": _pos("", 0.6),
-        "contact_factor": _pos("", 1.0),
-        "bit_constant": _pos("", 0.6),
-        "rate_of_penetration": _pos("m/s", 0.01),
-        "max_depth_of_cut": _pos("m", 0.005),
-        "regularization_speed": _pos("rad/s", 0.1),
-    },
+_FRICTION_LAW = _choice(*FRICTION_LAWS, default="paper")
+_FRICTION = {  # REFERENCE §5; the table is dsfem.model.options.FRICTION_LAWS
+    law.name: {p.name: _F("num", p.default, p.lo, p.lo_open, unit=p.unit) for p in law.params}
+    for law in FRICTION_LAWS.values()
 }
 _DAMPING = {
     "rayleigh_alpha": _nonneg("1/s", 0.0),
@@ -535,10 +517,12 @@ def _build(data: Any) -> tuple:
             owner = next((f' ({key} belongs to law "{o}")' for o, s in _FRICTION.items() if key in s), "")
             raise ConfigError(f"bit.friction.{key}: unknown key (allowed: {', '.join(sorted(schema))}){owner}")
     params = {key: _field(friction_table, key, spec, "bit.friction") for key, spec in schema.items()}
-    if law == "karnopp" and params["mu_kinetic"] > params["mu_static"]:
+    broken = bound_violation(law, params)
+    if broken is not None:
+        name, upper = broken
         raise ConfigError(
-            f"bit.friction.mu_kinetic = {_show(params['mu_kinetic'])}: must be > 0 and <= mu_static "
-            f"({_num(params['mu_static'])} m)")
+            f"bit.friction.{name} = {_show(params[name])}: must be {schema[name].describe()} "
+            f"and <= {upper} ({_num(params[upper])} {schema[upper].unit})")
 
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
     wellbore, stabilizers = _borehole(data, sections)
