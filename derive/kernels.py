@@ -2,7 +2,7 @@
 
 A spec names the kernel, its inputs (always `props`, optionally the local state `e`, `ed`), and
 its output: a 12x12 matrix (symmetric or not) or a 12-vector or a scalar written to `out[0]`.
-The print stage (codegen.py) only sees these specs; templates only see strings.
+The print stage (generate.py) only sees these specs; templates only see strings.
 """
 
 from __future__ import annotations
