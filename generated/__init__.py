@@ -1,5 +1,5 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
-# inputs sha256: b4a0547ad79e812d1e3e8a39cfce72520b339e82b49381482277a6760ddde5eb
+# inputs sha256: 332a3e1d55b7393e8f6d6d00e728030a4a0e7a99fd5f60de6385e5a9ef1ec960
 """Generated numba element kernels (see manifest.json and derive/)."""
 
 from .element_kernels import mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force, lateral_load_unit  # noqa: F401

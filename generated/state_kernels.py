@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: b4a0547ad79e812d1e3e8a39cfce72520b339e82b49381482277a6760ddde5eb
+# inputs sha256: 332a3e1d55b7393e8f6d6d00e728030a4a0e7a99fd5f60de6385e5a9ef1ec960
 # sympy 1.14.0; 2604 operations in 6 kernels
 """State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.
 
