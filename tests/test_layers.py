@@ -7,6 +7,7 @@ module is checked as soon as it exists."""
 from __future__ import annotations
 
 import ast
+import subprocess
 import sys
 from pathlib import Path
 
@@ -107,3 +108,13 @@ def test_the_check_catches_an_upward_import(tmp_path, monkeypatch):
     assert _layer("dsfem.model.drillstring") < LAYERS.index("analysis")
     tree = ast.parse("def f():\n    from ..io import plots\n")
     assert list(_imports(tree, "dsfem.analysis.modes")) == [("dsfem.io", 2, True)]
+
+
+def test_cli_help_and_version_do_not_load_numba():
+    code = ("import sys; from dsfem.cli import main\n"
+            "for argv in (['--version'], ['--help'], ['simulate', '--help'], ['sweep', '--help']):\n"
+            "    try:\n        main(argv)\n    except SystemExit:\n        pass\n"
+            "heavy = [m for m in ('numba', 'dsfem.generated', 'scipy', 'matplotlib', 'dask') if m in sys.modules]\n"
+            "print('HEAVY', heavy)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "HEAVY []" in out.stdout, out.stdout[-500:]

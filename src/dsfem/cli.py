@@ -21,8 +21,11 @@ ValueError raised on purpose by dsfem's API, or an OSError); ``main`` turns it i
 bug: one line ``dsfem: internal error: ...`` with a hint to report it, exit code 1. Ctrl-C
 exits with 130 (a simulation first writes what it computed).
 Validate everything before writing anything: ``check_output_dir`` early, ``make_output_dir``
-just before writing. Heavy modules are imported inside the runners so ``dsfem --version`` and
-config errors stay fast.
+just before writing. Building the parser imports only numba-free modules (dsfem.model.config and
+the option tables of dsfem.model.options); each runner imports its analysis when it runs, so
+``dsfem --version`` and ``dsfem CMD --help`` never load numba, scipy, matplotlib or dask. The CLI
+only parses: the checks of ranges, grids and times are the analyses' own (options.check_grid,
+options.check_times), whose RangeError becomes the ``--option`` message here.
 """
 
 from __future__ import annotations
@@ -38,7 +41,9 @@ from pathlib import Path
 import numpy as np
 
 from dsfem import __version__
-from dsfem.model.config import InputError
+from dsfem.model.config import MAX_RPM, InputError
+from dsfem.model.options import (ALL_CONTROLLERS, START_MODES, TRANSIENT_CASES, RangeError,
+                                 check_grid, check_times)
 
 __all__ = ["main", "build_parser", "command", "COMMANDS", "CLIError", "parse_range",
            "parse_number", "parse_list", "load_model", "check_output_dir", "make_output_dir"]
@@ -114,8 +119,6 @@ def parse_number(text: str, name: str, minimum: float = 0.0, maximum: float = ma
 
 
 def parse_rpm(text: str, name: str = "--rpm") -> float:
-    from dsfem.model.config import MAX_RPM
-
     return parse_number(text, name, maximum=MAX_RPM)
 
 
@@ -152,8 +155,6 @@ def parse_range(text: str, name: str, minimum: float = 0.0,
 
 
 def parse_rpm_range(text: str, name: str = "--rpm") -> np.ndarray:
-    from dsfem.model.config import MAX_RPM
-
     return parse_range(text, name, maximum=MAX_RPM)
 
 
@@ -177,6 +178,29 @@ def check_count(value: int, name: str = "--count") -> int:
     if value < 1:
         raise CLIError(f"{name} {value}: must be an integer >= 1")
     return value
+
+
+def parse_times(duration: str, window: str | None = None, *, dt_out: float | None = None,
+                window_within_duration: bool = False) -> tuple[float, float | None]:
+    """--duration and --window (texts; window optional) in seconds, checked by the analyses'
+    options.check_times against the output step ``dt_out``; its RangeError becomes one line
+    naming the option, e.g. ``--duration 0: must be > 0 s``."""
+    options = {"duration": ("--duration", duration), "window_s": ("--window", window)}
+    values = [None if text is None else _finite(text.strip(), "value", flag, text)
+              for flag, text in options.values()]
+    try:
+        seconds, window_s, _ = check_times(*values, dt_out,
+                                           window_within_duration=window_within_duration)
+    except RangeError as err:
+        flag, text = options[err.field]
+        if err.rule == "at least":  # the output step: not an option of the CLI
+            rule = f"must be at least {err.bound:g} s (one output step of the time series)"
+        elif err.rule == "at most":
+            rule = f"must not exceed --duration {duration}"
+        else:
+            rule = "must be > 0 s"
+        raise CLIError(f"{flag} {text}: {rule}") from None
+    return seconds, window_s
 
 
 def add_config_argument(parser: argparse.ArgumentParser) -> None:
@@ -301,15 +325,9 @@ def run_campbell(args: argparse.Namespace) -> int:
 
 def write_campbell(result, out: Path, fig=None) -> list[Path]:
     """campbell.csv (one column per mode), critical_speeds.csv, campbell.json, campbell.png."""
-    from dsfem.io import plots
+    from dsfem.analysis.paper import write_campbell
 
-    paths = [out / "campbell.csv", out / "critical_speeds.csv", out / "campbell.json",
-             out / "campbell.png"]
-    result.to_csv(paths[0])
-    result.critical_speeds_to_csv(paths[1])
-    paths[2].write_text(json.dumps(result.to_dict(), indent=2) + "\n")
-    plots.save(result.plot() if fig is None else fig, paths[3])
-    return paths
+    return write_campbell(result, out, fig)
 
 
 # ----------------------------------------------------------------------------- integrator
@@ -325,17 +343,19 @@ def add_integrator_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def integrator_method(args: argparse.Namespace) -> str:
-    return INTEGRATORS[getattr(args, "integrator", "implicit")]
+    return INTEGRATORS[args.integrator]
+
+
+def add_start_argument(parser: argparse.ArgumentParser, help: str) -> None:
+    parser.add_argument("--start", choices=tuple(START_MODES), default="rest", help=help)
 
 
 # ----------------------------------------------------------------------------- transient
 
 
 def _transient_arguments(parser: argparse.ArgumentParser) -> None:
-    from dsfem.analysis.transient import CASES
-
     add_config_argument(parser)
-    parser.add_argument("--case", required=True, choices=CASES,
+    parser.add_argument("--case", required=True, choices=TRANSIENT_CASES,
                         help="lateral excitation at node 10 (the paper's §4.1-4.2)")
     parser.add_argument("--modes", nargs="+", default=["5", "8"], metavar="N",
                         help="retained complex modes of each reduced model (default: 5 8), or "
@@ -388,10 +408,7 @@ def parse_tolerance(text) -> float:
 def run_transient_command(args: argparse.Namespace) -> int:
     from dsfem.analysis.transient import DT_OUT
 
-    duration = parse_number(args.duration, "--duration", positive=True, unit="s")
-    if duration < DT_OUT:
-        raise CLIError(f"--duration {args.duration}: must be at least {DT_OUT:g} s (one output "
-                       "step of the time series)")
+    duration, _ = parse_times(args.duration, dt_out=DT_OUT)
     modes = parse_modes(args.modes, allow_many=True)
     tolerance = parse_tolerance(args.tolerance)
     amplitude = None if args.amplitude is None else parse_number(args.amplitude, "--amplitude")
@@ -438,47 +455,27 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default=None, metavar="DIR",
                         help="write figures, timeseries.csv and summary.json here")
     parser.add_argument("--json", action="store_true", help="print summary.json to stdout")
-    parser.add_argument("--start", choices=("rest", "steady"), default="rest",
-                        help="rest: the paper's start, turning untwisted at the table speed; "
-                             "steady: steady drilling at W0 (default rest)")
+    add_start_argument(parser, "; ".join(f"{k}: {v}" for k, v in START_MODES.items())
+                       + " (default rest)")
     parser.add_argument("--no-lateral", action="store_true",
                         help="hold the lateral DOFs (full model only): exact for stick-slip, whose "
                              "lateral motion is identically zero, and about 2x faster")
     add_integrator_argument(parser)
 
 
-def _simulate(args, config_path, out):
-    from dsfem.analysis.stickslip import simulate, terminal_progress
+def _simulate(model, out: Path | None, *, duration: float, window: float, modes, start: str,
+              tolerance: float, static_correction: bool, method: str):
+    """Run (and with ``out`` write) one stick-slip simulation; ``modes``: None (full model), a
+    count, or "auto" (select_modes on a check run). Ctrl-C: writes the computed part, prints
+    the message and raises _Interrupted."""
+    from dsfem.analysis.stickslip import select_modes, simulate, terminal_progress
 
-    from dsfem.analysis.stickslip import DT_OUT
-
-    duration = parse_number(args.duration, "--duration", positive=True, unit="s")
-    window = parse_number(args.window, "--window", positive=True, unit="s")
-    if duration < DT_OUT:
-        raise CLIError(f"--duration {args.duration}: must be at least {DT_OUT:g} s (one output "
-                       "step of the time series)")
-    modes = parse_modes(args.modes, allow_many=False)
-    if modes != "auto" and args.model != "reduced":
-        modes = None
-    static_correction = not getattr(args, "no_static_correction", False)
-    tolerance = parse_tolerance(getattr(args, "tolerance", "0.02"))
-    if getattr(args, "no_lateral", False) and modes is not None:
-        raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
-                       "torsional and axial modes already)")
-    model = load_model(config_path)
-    if getattr(args, "no_lateral", False):
-        from dsfem.model.drillstring import Model
-
-        model = Model(model.config, lateral=False)
     selection = None
     if modes == "auto":
-        from dsfem.analysis.stickslip import select_modes
-
         check = min(duration, 40.0)  # start-up ringing is over by ~15 s (tests/test_stickslip.py)
         try:
             selection = select_modes(model, tolerance=tolerance, check_s=check,
-                                     window_s=min(window, check / 2),
-                                     start=getattr(args, "start", "rest"),
+                                     window_s=min(window, check / 2), start=start,
                                      static_correction=static_correction)
         except ValueError as exc:
             raise CLIError(str(exc)) from None
@@ -486,78 +483,73 @@ def _simulate(args, config_path, out):
     result = simulate(model, duration=duration, modes=modes, window_s=window,
                       progress=terminal_progress(
                           f"stick-slip ({'full' if modes is None else 'reduced'})"),
-                      start=getattr(args, "start", "rest"), on_interrupt="stop",
-                      method=integrator_method(args), static_correction=static_correction)
+                      start=start, on_interrupt="stop", method=method,
+                      static_correction=static_correction)
     result.reduction = selection
-    if result.response.message == "interrupted":
-        sys.stderr.write("\n" if sys.stderr.isatty() else "")
+    stopped = result.response.message == "interrupted"
     if out is not None:
         make_output_dir(out)
-        result.write(out, figures=result.response.message != "interrupted")
-    if result.response.message == "interrupted":
-        reached = result.response.stats["t_reached"]
-        print(f"dsfem: interrupted at t = {reached:.3g} s of {duration:g} s"
-              + (f"; the computed part is in {out}/ (timeseries.csv, summary.json with "
-                 "solver_status = \"interrupted\"; no figures)"
-                 if out is not None else ""), file=sys.stderr)
-        raise _Interrupted(model, result)
-    return model, result
+        result.write(out, figures=not stopped)
+    if stopped:
+        _say_interrupted(result, duration, out)
+        raise _Interrupted(result)
+    return result
+
+
+def _say_interrupted(result, duration: float, out: Path | None) -> None:
+    sys.stderr.write("\n" if sys.stderr.isatty() else "")
+    reached = result.response.stats["t_reached"]
+    print(f"dsfem: interrupted at t = {reached:.3g} s of {duration:g} s"
+          + (f"; the computed part is in {out}/ (timeseries.csv, summary.json with "
+             "solver_status = \"interrupted\"; no figures)"
+             if out is not None else ""), file=sys.stderr)
 
 
 class _Interrupted(Exception):
     """A simulation stopped by Ctrl-C after writing what it computed (exit 130)."""
 
-    def __init__(self, model, result):
+    def __init__(self, result):
         super().__init__("interrupted")
-        self.model, self.result = model, result
+        self.result = result
 
 
 @command("simulate", "self-excited stick-slip at the bit (Figs 12-16) and its metrics",
          _simulate_arguments)
 def run_simulate(args: argparse.Namespace) -> int:
+    from dsfem.analysis.stickslip import DT_OUT
+
     out = None if args.out is None else check_output_dir(args.out)
+    duration, window = parse_times(args.duration, args.window, dt_out=DT_OUT)
+    modes = parse_modes(args.modes, allow_many=False)
+    if modes != "auto" and args.model != "reduced":
+        modes = None
+    tolerance = parse_tolerance(args.tolerance)
+    if args.no_lateral and modes is not None:
+        raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
+                       "torsional and axial modes already)")
+    model = load_model(args.config)
+    if args.no_lateral:
+        from dsfem.model.drillstring import Model
+
+        model = Model(model.config, lateral=False)
     try:
-        _, result = _simulate(args, args.config, out)
+        result = _simulate(model, out, duration=duration, window=window, modes=modes,
+                           start=args.start, tolerance=tolerance,
+                           static_correction=not args.no_static_correction,
+                           method=integrator_method(args))
     except _Interrupted as stop:
         if args.json:
             print(json.dumps(stop.result.summary(), indent=2))
         return EXIT_INTERRUPTED
+    from dsfem.analysis.stickslip import summary_text
+
     summary = result.summary()
-    if args.json:
-        print(json.dumps(summary, indent=2))
-    else:
-        print(_summary_text(summary))
+    print(json.dumps(summary, indent=2) if args.json else summary_text(summary))
     if result.response.status != 0:
         print(f"dsfem: warning: {result.response.message}; metrics cover the computed part",
               file=sys.stderr)
         return 1
     return 0
-
-
-def _summary_text(s: dict) -> str:
-    def num(key, unit="", fmt=".3f"):
-        v = s.get(key)
-        return "n/a" if v is None else f"{v:{fmt}}{unit}"
-
-    lines = []
-    if s.get("controller"):
-        c = s["controller"]
-        lines.append(f"top drive, {c['type']} control: kp {c['kp']:.4g} N m s/rad, ki {c['ki']:.4g} N m/rad"
-                     f" ({'tuned' if c['kp_tuned'] or c['ki_tuned'] else 'given'}); "
-                     f"peak motor torque {num('motor_torque_max_nm', ' N m', '.0f')}")
-    return "\n".join(lines + [
-        f"model {s['model']} ({s['dof']} DOF), {s['duration_s']:g} s simulated in {s['wall_time_s']:.2f} s, "
-        f"{s.get('start', 'rest')} start",
-        f"regime over the last {num('window_s', ' s', '.1f')}: {s['regime']}",
-        f"table speed {num('table_speed_rad_s', ' rad/s')}; bit speed {num('bit_speed_min_rad_s')} .. "
-        f"{num('bit_speed_max_rad_s')} rad/s, mean {num('bit_speed_mean_rad_s', ' rad/s')}",
-        f"peak bit / table speed {num('peak_ratio', '', '.2f')}; SSI {num('ssi', '', '.2f')} "
-        f"(peak-to-peak {num('ssi_peak_to_peak', '', '.2f')})",
-        f"stick fraction {num('stick_fraction', '', '.3f')} (|ω| < {num('stick_threshold_rad_s', ' rad/s', 'g')});"
-        f" period {num('period_s', ' s', '.2f')}",
-        f"TOB mean {num('tob_mean_nm', ' N m', '.0f')}, min {num('tob_min_nm', '', '.0f')}, "
-        f"max {num('tob_max_nm', ' N m', '.0f')}",
-    ])
 
 
 # ----------------------------------------------------------------------------- stability
@@ -572,19 +564,20 @@ def _stability_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _controller_argument(parser: argparse.ArgumentParser) -> None:
-    from dsfem.analysis.severity import ALL_CONTROLLERS
-
     parser.add_argument("--controller", choices=ALL_CONTROLLERS, default=None,
                         help="turn the string with this top-drive controller (gains tuned, "
                              "see dsfem.laws.control) instead of the config's top (default: the config's)")
 
 
 def _grid(args) -> tuple[np.ndarray, np.ndarray]:
-    wob = parse_range(args.wob, "--wob")
-    rpm = parse_rpm_range(args.rpm)
-    if np.any(rpm <= 0):
-        raise CLIError(f"--rpm {args.rpm}: values must be > 0")
-    return wob, rpm
+    """--wob and --rpm ranges, checked by the analyses' options.check_grid."""
+    texts = {"wob": ("--wob", args.wob), "rpm": ("--rpm", args.rpm)}
+    wob, rpm = (parse_range(text, flag, minimum=-math.inf) for flag, text in texts.values())
+    try:
+        return check_grid(wob, rpm)
+    except RangeError as err:
+        flag, text = texts[err.field]
+        raise CLIError(f"{flag} {text}: {str(err).partition(': ')[2]}") from None
 
 
 def _controller_of(config) -> str:
@@ -647,8 +640,7 @@ def _sweep_common_arguments(parser: argparse.ArgumentParser, wob: str | None, rp
                         help="simulated time per point, s (default 60)")
     parser.add_argument("--window", default="20", metavar="S",
                         help="metrics over the last S seconds of each point (default 20)")
-    parser.add_argument("--start", choices=("rest", "steady"), default="rest",
-                        help="start of each simulation (see simulate; default rest)")
+    add_start_argument(parser, "start of each simulation (see simulate; default rest)")
     parser.add_argument("--ssi-max", default="0.5", metavar="X",
                         help="SSI below which a point without sticking counts as free of stick-slip (default 0.5)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
@@ -670,15 +662,8 @@ def _sweep_arguments(parser: argparse.ArgumentParser) -> None:
 def _sweep_settings(args):
     from dsfem.analysis.severity import SweepSettings
 
-    from dsfem.analysis.stickslip import DT_OUT
-
-    duration = parse_number(args.duration, "--duration", positive=True, unit="s")
-    window = parse_number(args.window, "--window", positive=True, unit="s")
-    if duration < DT_OUT:
-        raise CLIError(f"--duration {args.duration}: must be at least {DT_OUT:g} s (one output "
-                       "step of the time series)")
-    if window > duration:
-        raise CLIError(f"--window {args.window}: must not exceed --duration {args.duration}")
+    duration, window = parse_times(args.duration, args.window, dt_out=SweepSettings.dt_out_s,
+                                   window_within_duration=True)
     ssi_max = parse_number(args.ssi_max, "--ssi-max")
     if ssi_max <= 0:
         raise CLIError(f"--ssi-max {args.ssi_max}: must be > 0")
@@ -756,7 +741,7 @@ def _recommend_arguments(parser: argparse.ArgumentParser) -> None:
 @command("recommend", "stick-slip envelope per controller and a recommended operating point",
          _recommend_arguments)
 def run_recommend(args: argparse.Namespace) -> int:
-    from dsfem.analysis.severity import ALL_CONTROLLERS, recommend
+    from dsfem.analysis.severity import recommend
 
     wob, rpm = _grid(args)
     settings, ssi_max = _sweep_settings(args)
@@ -810,54 +795,20 @@ def _run_arguments(parser: argparse.ArgumentParser) -> None:
 @command("run", "the whole paper case: modes, Campbell, transients, stick-slip (full and reduced)",
          _run_arguments)
 def run_all(args: argparse.Namespace) -> int:
-    import time
+    from dsfem.analysis.stickslip import DT_OUT
 
     out = check_output_dir(args.out)
-    start = time.perf_counter()
+    duration, window = parse_times(args.duration, "20", dt_out=DT_OUT)
     model = load_model(args.config)
     make_output_dir(out)
-    from dsfem.io import plots
-    from dsfem.analysis.transient import CASES, run_transient
+    from dsfem.analysis.paper import StickSlipInterrupted, run_paper_case
 
-    from dsfem.analysis import modes as modal
-
-    modes = modal.modes(model, count=24)
-    (out / "modes.json").write_text(json.dumps(modes.to_dict(), indent=2) + "\n")
-    plots.save(modes.plot(count=6), out / "mode_shapes.png")
-    camp = modal.campbell(model, np.linspace(0, 200, 41), orders=(1.0, 3.0))
-    write_campbell(camp, out)
-    print(f"{model!r}")
-    print(modes.table())
-    print("torsional and axial critical speeds (rpm): " + ", ".join(
-        f"{c['mode']} {c['order']:g}× {c['rpm']:.1f}" for c in camp.critical_speeds()
-        if c["family"] != "lateral"))
-    from dsfem.io.report import write_report
-
-    cfg = model.config
-    summary = {"model": repr(model), "title": cfg.title, "dof": model.n_dof,
-               "elements": model.n_elements,
-               "sections": [{"name": s.name, "length_m": s.length, "outer_diameter_m": s.outer_diameter,
-                             "inner_diameter_m": s.inner_diameter, "elements": s.elements}
-                            for s in cfg.sections],
-               "wob_n": cfg.bit.wob, "rpm": cfg.top.rpm, "hook_load_n": model.hook_load,
-               "neutral_point_above_bit_m": model.neutral_point_height,
-               "buckling_wob_n": (model.buckling_wob if math.isfinite(model.buckling_wob) else None),
-               "modes": modes.to_dict()["modes"][:12], "transients": {}, "stick_slip": {}}
-    for case in CASES:
-        tr = run_transient(model, case, modes=(5, 8), duration=10.0)
-        tr.write(out / f"transient_{case}")
-        summary["transients"][case] = tr.summary()
-        print(f"transient {case}: RMS error at node 3, reduced vs full: "
-              + ", ".join(f"{k} modes {v:.3f}" for k, v in tr.summary()["rms_error_reduced_vs_full"].items()))
-    for kind in ("full", "reduced"):
-        ns = argparse.Namespace(duration=args.duration, window="20", model=kind, modes=12)
-        _, res = _simulate(ns, args.config, out / f"stickslip_{kind}")
-        summary["stick_slip"][kind] = res.summary()
-        print(f"\nstick-slip, {kind} model")
-        print(_summary_text(res.summary()))
-    summary["wall_time_s"] = time.perf_counter() - start
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    report = write_report(out)
+    try:
+        summary, report = run_paper_case(model, out, duration=duration, window=window,
+                                         reduced_modes=12, echo=print)
+    except StickSlipInterrupted as stop:
+        _say_interrupted(stop.result, stop.duration, stop.out)
+        return EXIT_INTERRUPTED
     print(f"\nwrote {out}/ (figures, time series, summary.json) in {summary['wall_time_s']:.0f} s")
     print(f"report: {report}")
     return 0
@@ -929,11 +880,10 @@ def _converge_arguments(parser: argparse.ArgumentParser) -> None:
          _converge_arguments)
 def run_converge(args: argparse.Namespace) -> int:
     levels = check_count(args.levels, "--levels")
-    duration = parse_number(args.duration, "--duration")
-    window = parse_number(args.window, "--window")
+    from dsfem.analysis.stickslip import DT_OUT
+
+    duration, window = parse_times(args.duration, args.window, dt_out=DT_OUT)
     tighten = parse_number(args.tighten, "--tighten")
-    if duration <= 0 or window <= 0:
-        raise CLIError("--duration and --window: must be > 0 s")
     if tighten < 1:
         raise CLIError(f"--tighten {args.tighten}: must be >= 1")
     out = None if args.out is None else check_output_dir(args.out)

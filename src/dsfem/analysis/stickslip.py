@@ -313,3 +313,30 @@ def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndar
         series["motor_torque_nm"] = resp.diagnostics[:, 4]
         series["top_drive_speed_rpm"] = series["table_speed_rad_s"] * 60 / (2 * np.pi)
     return series
+
+
+def summary_text(s: dict) -> str:
+    """The lines dsfem simulate prints for a summary() (also the paper case's stick-slip part)."""
+    def num(key, unit="", fmt=".3f"):
+        v = s.get(key)
+        return "n/a" if v is None else f"{v:{fmt}}{unit}"
+
+    lines = []
+    if s.get("controller"):
+        c = s["controller"]
+        lines.append(f"top drive, {c['type']} control: kp {c['kp']:.4g} N m s/rad, ki {c['ki']:.4g} N m/rad"
+                     f" ({'tuned' if c['kp_tuned'] or c['ki_tuned'] else 'given'}); "
+                     f"peak motor torque {num('motor_torque_max_nm', ' N m', '.0f')}")
+    return "\n".join(lines + [
+        f"model {s['model']} ({s['dof']} DOF), {s['duration_s']:g} s simulated in {s['wall_time_s']:.2f} s, "
+        f"{s.get('start', 'rest')} start",
+        f"regime over the last {num('window_s', ' s', '.1f')}: {s['regime']}",
+        f"table speed {num('table_speed_rad_s', ' rad/s')}; bit speed {num('bit_speed_min_rad_s')} .. "
+        f"{num('bit_speed_max_rad_s')} rad/s, mean {num('bit_speed_mean_rad_s', ' rad/s')}",
+        f"peak bit / table speed {num('peak_ratio', '', '.2f')}; SSI {num('ssi', '', '.2f')} "
+        f"(peak-to-peak {num('ssi_peak_to_peak', '', '.2f')})",
+        f"stick fraction {num('stick_fraction', '', '.3f')} (|ω| < {num('stick_threshold_rad_s', ' rad/s', 'g')});"
+        f" period {num('period_s', ' s', '.2f')}",
+        f"TOB mean {num('tob_mean_nm', ' N m', '.0f')}, min {num('tob_min_nm', '', '.0f')}, "
+        f"max {num('tob_max_nm', ' N m', '.0f')}",
+    ])

@@ -1,0 +1,109 @@
+"""The whole paper case (Khulief, Al-Sulaiman & Bashmal 2007), as ``make run`` / ``dsfem run``
+computes it: modes and mode shapes, the Campbell diagram, the three lateral transients (full
+against 5 and 8 modes), stick-slip of the full model and of a reduced one, summary.json and the
+HTML report, all written into one folder.
+
+    summary = run_paper_case(dsfem.load("examples/khulief2007.toml"), "results", duration=60.0)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from dsfem.analysis import modes as modal
+from dsfem.analysis.stickslip import StickSlipResult, simulate, summary_text, terminal_progress
+from dsfem.analysis.transient import CASES, run_transient
+from dsfem.io import plots
+from dsfem.io.report import write_report
+from dsfem.model.drillstring import Model
+
+#: the paper case's fixed choices
+MODE_COUNT = 24            # modes computed (modes.json); the summary keeps the lowest 12
+CAMPBELL_RPM = np.linspace(0, 200, 41)
+CAMPBELL_ORDERS = (1.0, 3.0)
+TRANSIENT_MODES = (5, 8)
+TRANSIENT_DURATION_S = 10.0
+
+
+class StickSlipInterrupted(Exception):
+    """Ctrl-C during a stick-slip run of the paper case: what it computed is written to
+    ``out`` (timeseries.csv, summary.json, no figures)."""
+
+    def __init__(self, result: StickSlipResult, duration: float, out: Path):
+        super().__init__("interrupted")
+        self.result, self.duration, self.out = result, duration, out
+
+
+def write_campbell(result, out: Path, fig=None) -> list[Path]:
+    """campbell.csv (one column per mode), critical_speeds.csv, campbell.json, campbell.png."""
+    paths = [out / "campbell.csv", out / "critical_speeds.csv", out / "campbell.json",
+             out / "campbell.png"]
+    result.to_csv(paths[0])
+    result.critical_speeds_to_csv(paths[1])
+    paths[2].write_text(json.dumps(result.to_dict(), indent=2) + "\n")
+    plots.save(result.plot() if fig is None else fig, paths[3])
+    return paths
+
+
+def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float = 20.0,
+                   reduced_modes: int = 12, echo: Callable[[str], None] | None = None,
+                   ) -> tuple[dict, Path]:
+    """Compute the paper case into ``out_dir`` (created); return summary.json's content and the
+    path of the HTML report.
+
+    duration, window: stick-slip time and the window of its metrics, s. reduced_modes: the
+    torsional+axial modes of the reduced stick-slip model. echo: called with each line of the
+    progress text (the CLI prints them). Ctrl-C in a stick-slip run raises
+    StickSlipInterrupted once the computed part is written."""
+    if not isinstance(model, Model):
+        raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
+    say = echo or (lambda text: None)
+    start = time.perf_counter()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    modes = modal.modes(model, count=MODE_COUNT)
+    (out / "modes.json").write_text(json.dumps(modes.to_dict(), indent=2) + "\n")
+    plots.save(modes.plot(count=6), out / "mode_shapes.png")
+    camp = modal.campbell(model, CAMPBELL_RPM, orders=CAMPBELL_ORDERS)
+    write_campbell(camp, out)
+    say(f"{model!r}")
+    say(modes.table())
+    say("torsional and axial critical speeds (rpm): " + ", ".join(
+        f"{c['mode']} {c['order']:g}× {c['rpm']:.1f}" for c in camp.critical_speeds()
+        if c["family"] != "lateral"))
+    cfg = model.config
+    summary = {"model": repr(model), "title": cfg.title, "dof": model.n_dof,
+               "elements": model.n_elements,
+               "sections": [{"name": s.name, "length_m": s.length, "outer_diameter_m": s.outer_diameter,
+                             "inner_diameter_m": s.inner_diameter, "elements": s.elements}
+                            for s in cfg.sections],
+               "wob_n": cfg.bit.wob, "rpm": cfg.top.rpm, "hook_load_n": model.hook_load,
+               "neutral_point_above_bit_m": model.neutral_point_height,
+               "buckling_wob_n": (model.buckling_wob if math.isfinite(model.buckling_wob) else None),
+               "modes": modes.to_dict()["modes"][:12], "transients": {}, "stick_slip": {}}
+    for case in CASES:
+        tr = run_transient(model, case, modes=TRANSIENT_MODES, duration=TRANSIENT_DURATION_S)
+        tr.write(out / f"transient_{case}")
+        summary["transients"][case] = tr.summary()
+        say(f"transient {case}: RMS error at node 3, reduced vs full: "
+            + ", ".join(f"{k} modes {v:.3f}" for k, v in tr.summary()["rms_error_reduced_vs_full"].items()))
+    for kind in ("full", "reduced"):
+        res = simulate(model, duration=duration, modes=None if kind == "full" else reduced_modes,
+                       window_s=window, progress=terminal_progress(f"stick-slip ({kind})"),
+                       on_interrupt="stop")
+        stopped = res.response.message == "interrupted"
+        res.write(out / f"stickslip_{kind}", figures=not stopped)
+        if stopped:
+            raise StickSlipInterrupted(res, duration, out / f"stickslip_{kind}")
+        summary["stick_slip"][kind] = res.summary()
+        say(f"\nstick-slip, {kind} model")
+        say(summary_text(res.summary()))
+    summary["wall_time_s"] = time.perf_counter() - start
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return summary, write_report(out)
