@@ -257,3 +257,58 @@ def test_input_untouched_and_result_frozen(paper_dict):
     assert paper_dict == before
     with pytest.raises(dataclasses.FrozenInstanceError):
         cfg.top.rpm = 1.0
+
+
+# ----------------------------------------------------------------------------- one table per fact
+
+
+def _friction_bounds():
+    from dsfem.model.options import FRICTION_LAWS
+
+    return [(law.name, p) for law in FRICTION_LAWS.values() for p in law.params]
+
+
+def test_config_and_kernels_read_one_friction_table():
+    """Defaults, parameter order and law ids of the config and of pack_law are the table's."""
+    from dsfem.laws.bit import pack_law, param_names
+    from dsfem.model.options import FRICTION_LAWS
+
+    for name, law in FRICTION_LAWS.items():
+        friction = config_from_dict({**MINIMAL, "bit": {"friction": {"law": name}}}).bit.friction
+        law_id, packed = pack_law(name, friction.as_dict())
+        assert law_id == law.law_id and param_names(law_id) == law.names == tuple(friction.as_dict())
+        assert list(packed) == [p.default for p in law.params] == list(friction.as_dict().values())
+
+
+@pytest.mark.parametrize("law,param", _friction_bounds(), ids=lambda x: getattr(x, "name", x))
+def test_config_and_kernels_agree_on_each_lower_bound(law, param):
+    """At its lower bound a parameter is valid for both or for neither (the paper's alpha2 >= 0,
+    as the kernel always accepted; the config asked > 0 before the table was shared)."""
+    from dsfem.laws.bit import pack_law
+
+    def accepted(check):
+        try:
+            check()
+        except ValueError:
+            return False
+        return True
+
+    table = {"law": law, param.name: param.lo}
+    by_config = accepted(lambda: config_from_dict({**MINIMAL, "bit": {"friction": table}}))
+    by_kernel = accepted(lambda: pack_law(law, {param.name: param.lo}))
+    assert by_config == by_kernel == (not param.lo_open)
+
+
+def test_karnopp_rule_is_one_check():
+    from dsfem.model.options import bound_violation
+
+    assert bound_violation("karnopp", {"mu_static": 0.06, "mu_kinetic": 0.1}) == ("mu_kinetic", "mu_static")
+    assert bound_violation("karnopp", {"mu_static": 0.06, "mu_kinetic": 0.06}) is None
+    assert bound_violation("paper", {"mu_k": 0.04, "alpha1": 2.0, "alpha2": 1.0}) is None
+
+
+def test_controller_types_are_the_control_laws():
+    from dsfem.laws.control import CONTROLLERS
+    from dsfem.model.config import _CONTROLLER
+
+    assert _CONTROLLER["type"].choices == CONTROLLERS

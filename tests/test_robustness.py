@@ -349,3 +349,53 @@ def test_modes_of_10000_elements_from_the_cli(tmp_path, capsys):
     data = json.loads(capsys.readouterr().out)
     assert data["dof"] == 59996 and len(data["modes"]) == 12
     assert data["modes"][0]["frequency_hz"] == pytest.approx(0.02326, rel=1e-3)
+
+
+# ----------------------------------------------------------------------------- one check per rule
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"duration": -1.0}, "duration = -1.0: must be a finite number of seconds > 0"),
+    ({"duration": 5.0, "dt_out": 10.0}, "duration = 5: must be at least dt_out = 10 s (the output step)"),
+    ({"duration": 5.0, "window": 10.0, "window_within_duration": True},
+     "window_s = 10: must not exceed duration = 5 s"),
+    ({"window": math.nan}, "window_s = nan: must be a finite number of seconds > 0"),
+])
+def test_check_times_names_the_field_and_its_range(kwargs, message):
+    from dsfem.model.options import RangeError, check_times
+
+    with pytest.raises(RangeError) as err:
+        check_times(**kwargs)
+    assert str(err.value) == message and isinstance(err.value, ValueError)
+    assert check_times(5.0, 10.0, 0.01) == (5.0, 10.0, 0.01)  # a window may exceed by default
+
+
+def test_the_analyses_share_the_time_check():
+    from dsfem.analysis.converge import converge
+    from dsfem.analysis.metrics import stick_slip_metrics
+    from dsfem.analysis.severity import SweepSettings
+    from dsfem.model.options import RangeError
+
+    with pytest.raises(RangeError, match="^window = -1.0: must be a finite number of seconds > 0"):
+        converge(dsfem.load(PAPER).config, duration=1.0, window=-1.0)
+    with pytest.raises(RangeError, match="^window_s = -1.0"):
+        stick_slip_metrics(np.arange(4.0), np.ones(4), 1.0, np.zeros(4), window_s=-1.0)
+    with pytest.raises(RangeError, match="^window_s = 10: must not exceed duration_s = 5 s"):
+        SweepSettings(duration_s=5.0, window_s=10.0)
+
+
+@pytest.mark.parametrize("command, args, message", [
+    ("converge", ["--duration", "0"], "--duration 0: must be > 0 s"),
+    ("converge", ["--window=-2"], "--window -2: must be > 0 s"),
+    ("transient", ["--case", "initial-velocity", "--duration", "0.001", "--out", "unused"],
+     "--duration 0.001: must be at least 0.005 s (one output step of the time series)"),
+    ("run", ["--duration", "0.001", "--out", "unused"],
+     "--duration 0.001: must be at least 0.01 s (one output step of the time series)"),
+    ("stability", ["--wob", "1e5", "--rpm", "0:100:3"], "--rpm 0:100:3: values must be > 0 rev/min"),
+    ("stability", ["--wob=-1", "--rpm", "60"], "--wob -1: values must be >= 0 N"),
+    ("stability", ["--wob", "1e5", "--rpm", "1e308"], "--rpm 1e308: values must be < 100000 rev/min"),
+])
+def test_cli_words_the_analysis_checks_for_its_options(capsys, command, args, message):
+    assert cli.main([command, str(PAPER), *args]) == 2
+    assert one_error_line(capsys) == f"dsfem: error: {message}"
+    assert not Path("unused").exists()
