@@ -399,3 +399,14 @@ def test_cli_words_the_analysis_checks_for_its_options(capsys, command, args, me
     assert cli.main([command, str(PAPER), *args]) == 2
     assert one_error_line(capsys) == f"dsfem: error: {message}"
     assert not Path("unused").exists()
+
+
+def test_paper_case_checks_its_arguments_before_the_work(tmp_path):
+    from dsfem.analysis.paper import run_paper_case
+    from dsfem.model.options import RangeError
+
+    with pytest.raises(TypeError, match="^model: expected a dsfem Model"):
+        run_paper_case(str(PAPER), tmp_path / "out")
+    with pytest.raises(RangeError, match="^duration = 0.001: must be at least dt_out = 0.01 s"):
+        run_paper_case(dsfem.load(PAPER), tmp_path / "out", duration=0.001)
+    assert not (tmp_path / "out").exists()

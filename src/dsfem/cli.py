@@ -798,14 +798,13 @@ def run_all(args: argparse.Namespace) -> int:
     from dsfem.analysis.stickslip import DT_OUT
 
     out = check_output_dir(args.out)
-    duration, window = parse_times(args.duration, "20", dt_out=DT_OUT)
+    duration, _ = parse_times(args.duration, dt_out=DT_OUT)
     model = load_model(args.config)
     make_output_dir(out)
     from dsfem.analysis.paper import StickSlipInterrupted, run_paper_case
 
     try:
-        summary, report = run_paper_case(model, out, duration=duration, window=window,
-                                         reduced_modes=12, echo=print)
+        summary, report = run_paper_case(model, out, duration=duration, echo=print)
     except StickSlipInterrupted as stop:
         _say_interrupted(stop.result, stop.duration, stop.out)
         return EXIT_INTERRUPTED

@@ -17,11 +17,13 @@ from pathlib import Path
 import numpy as np
 
 from dsfem.analysis import modes as modal
-from dsfem.analysis.stickslip import StickSlipResult, simulate, summary_text, terminal_progress
+from dsfem.analysis.stickslip import (DT_OUT, StickSlipResult, simulate, summary_text,
+                                      terminal_progress)
 from dsfem.analysis.transient import CASES, run_transient
 from dsfem.io import plots
 from dsfem.io.report import write_report
 from dsfem.model.drillstring import Model
+from dsfem.model.options import check_times
 
 #: the paper case's fixed choices
 MODE_COUNT = 24            # modes computed (modes.json); the summary keeps the lowest 12
@@ -63,6 +65,7 @@ def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float 
     StickSlipInterrupted once the computed part is written."""
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
+    duration, window, _ = check_times(duration, window, DT_OUT)  # before hours of work
     say = echo or (lambda text: None)
     start = time.perf_counter()
     out = Path(out_dir)
