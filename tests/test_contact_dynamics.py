@@ -120,3 +120,25 @@ def test_imbalance_force_turns_with_the_string(well):
     add_imbalance_forces(imb, hole.node_dofs, model.omega, 0.5 * np.pi / model.omega, zero, zero, f1)
     assert f0[dv] == pytest.approx(imb[node] * model.omega**2) and abs(f0[dw]) < 1e-12 * f0[dv]
     assert f1[dw] == pytest.approx(imb[node] * model.omega**2) and abs(f1[dv]) < 1e-9 * f1[dw]
+
+
+def test_output_nodes_are_validated_and_follow_refinement():
+    from dsfem.analysis.converge import refined
+    from dsfem.model.config import ConfigError
+
+    data = load_config(EXAMPLES / "inclined_well.toml").to_dict()
+    data["output"] = {"nodes": [185, 180]}
+    cfg = config_from_dict(data)
+    assert cfg.output.nodes == (185, 180) and config_from_dict(cfg.to_dict()) == cfg
+    fine = refined(cfg, 2)
+    model, fine_model = Model(cfg), Model(fine)
+    for a, b in zip(cfg.output.nodes, fine.output.nodes):  # the same place on the string
+        assert fine_model.mesh.node_x[b - 1] == pytest.approx(model.mesh.node_x[a - 1])
+    for bad in ([0], [186], [3, 3], [], [1.5], "x"):
+        data["output"] = {"nodes": bad}
+        with pytest.raises(ConfigError, match=r"output\.nodes = .*: must be a non-empty array of "
+                                              r"distinct node numbers from 1 \(top\) to 185 \(bit\)"):
+            config_from_dict(data)
+    data["output"] = {"node": [1]}
+    with pytest.raises(ConfigError, match=r"output\.node: unknown key \(allowed: nodes\)"):
+        config_from_dict(data)

@@ -34,10 +34,13 @@ THRESHOLD = 0.01
 
 
 def refined(config, factor: int):
-    """The config with every section's element count multiplied by factor."""
+    """The config with every section's element count multiplied by factor. Monitored nodes
+    ([output] nodes) keep their place on the string: node k becomes factor (k − 1) + 1."""
     data = config.to_dict()
     for s in data["sections"]:
         s["elements"] = int(s["elements"]) * int(factor)
+    if "output" in data:
+        data["output"]["nodes"] = [int(factor) * (k - 1) + 1 for k in data["output"]["nodes"]]
     return config_from_dict(data, source=config.source)
 
 

@@ -177,6 +177,15 @@ class Stabilizer:
 
 
 @dataclass(frozen=True)
+class Output:
+    """[output]: what the dynamics report beyond the bit. ``nodes``: paper node numbers
+    (1 = top, n_elements + 1 = bit) whose orbit, whirl and wall contact are summarised; None =
+    the default (the stabilizers and the lowest laterally free node of the string)."""
+
+    nodes: tuple[int, ...] | None = None
+
+
+@dataclass(frozen=True)
 class Config:
     title: str
     material: Material | None   # the [material] table; None if every section has its own
@@ -187,6 +196,7 @@ class Config:
     damping: Damping
     wellbore: Wellbore = Wellbore()  # default: vertical hole, no wall unless a section has one
     stabilizers: tuple[Stabilizer, ...] = ()
+    output: Output = Output()
     source: str | None = None   # file the config came from, if any
 
     @property
@@ -255,6 +265,8 @@ class Config:
             out["wellbore"] = wellbore
         if self.stabilizers:
             out["stabilizers"] = [_table_of(s) for s in self.stabilizers]
+        if self.output.nodes is not None:
+            out["output"] = {"nodes": list(self.output.nodes)}
         return out
 
 
@@ -357,7 +369,7 @@ _DAMPING = {
     "mud_torsional": _nonneg("N m s/rad per m", 0.0),
 }
 _TOP_LEVEL = ("title", "material", "environment", "sections", "top", "bit", "damping",
-              "wellbore", "stabilizers")
+              "wellbore", "stabilizers", "output")
 _WELLBORE = {"inclination_deg": _nonneg("deg", 0.0)}  # and <= 90, checked in _borehole
 _CONTACT = {  # defaults: a stiff steel-on-rock penalty, undamped, open-hole friction
     "stiffness": _pos("N/m", 1e8),
@@ -526,9 +538,28 @@ def _build(data: Any) -> tuple:
 
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
     wellbore, stabilizers = _borehole(data, sections)
+    output = _output(data, sum(s.elements for s in sections) + 1)
     return (title, base, environment, tuple(sections), Top(**top, controller=controller),
             Bit(**bit, friction=Friction(law, tuple(params.items()))), damping, wellbore,
-            stabilizers)
+            stabilizers, output)
+
+
+def _output(data: Mapping, n_nodes: int) -> Output:
+    """[output] nodes = [...]: distinct paper node numbers 1..n_nodes."""
+    table = _table(data, "output", "")
+    for key in table:
+        if key != "nodes":
+            raise ConfigError(f"output.{key}: unknown key (allowed: nodes)")
+    if "nodes" not in table:
+        return Output()
+    raw = table["nodes"]
+    ok = (isinstance(raw, (list, tuple)) and raw
+          and all(isinstance(k, int) and not isinstance(k, bool) and 1 <= k <= n_nodes for k in raw)
+          and len(set(raw)) == len(raw))
+    if not ok:
+        raise ConfigError(f"output.nodes = {_show(raw)}: must be a non-empty array of distinct "
+                          f"node numbers from 1 (top) to {n_nodes} (bit)")
+    return Output(tuple(raw))
 
 
 def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[Stabilizer, ...]]:
