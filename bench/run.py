@@ -46,6 +46,8 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from dsfem.io.results import json_default  # noqa: E402
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 CASE = ROOT / "examples" / "khulief2007.toml"
@@ -916,23 +918,9 @@ def main(argv=None) -> int:
     print(text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     res["table"] = text
-    args.out.write_text(json.dumps(res, indent=2, default=_json_default) + "\n")
+    args.out.write_text(json.dumps(res, indent=2, default=json_default) + "\n")
     print(f"\nwrote {args.out.relative_to(ROOT) if args.out.is_relative_to(ROOT) else args.out}")
     return 0
-
-
-def _json_default(o):
-    if isinstance(o, (np.integer,)):
-        return int(o)
-    if isinstance(o, (np.floating,)):
-        return float(o)
-    if isinstance(o, np.bool_):
-        return bool(o)
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON serialisable: {type(o)}")
 
 
 if __name__ == "__main__":

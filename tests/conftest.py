@@ -7,6 +7,7 @@ changes a model (the compiled system keeps scratch state) cannot leak it into an
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import pytest
@@ -25,3 +26,16 @@ def paper():
     import dsfem
 
     return dsfem.load(PAPER)
+
+
+def demo_task(point: dict) -> dict:
+    """Toy sweep task (tests/test_sweep_engine.py): ``value = 2 x + y``; sleeps ``point["sleep"]``
+    s; raises if ``point["fail"]``. Dask workers import it by module path (``conftest``): a
+    LocalCluster's spawned workers inherit this process's sys.path, which holds tests/."""
+    x = point["x"]
+    sleep = point.get("sleep", 0.0)
+    if sleep:
+        time.sleep(sleep)
+    if point.get("fail"):
+        raise RuntimeError(f"demo failure at x={x}")
+    return {"value": x * 2.0 + point.get("y", 0.0)}

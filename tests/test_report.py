@@ -323,7 +323,7 @@ def test_speed_figures_carry_rpm_and_torque_is_in_kNm(tmp_path):
 
     cfg = coarse(EXAMPLES / "soft_speed.toml", tmp_path / "soft.toml")
     res = simulate(dsfem.load(cfg), duration=2.0, window_s=1.0)
-    figs = res.plot()
+    figs = res.figures()
     speed_axes = 0
     for name, fig in figs.items():
         fig.canvas.draw()

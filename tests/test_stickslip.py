@@ -303,7 +303,7 @@ def test_write_outputs(full_run, tmp_path):
     paths = full_run.write(tmp_path)
     names = [c[0] for c in stickslip.COLUMNS]
     csv = tmp_path / "timeseries.csv"
-    assert paths["timeseries"] == csv
+    assert paths[0] == csv and paths[1] == tmp_path / "timeseries.columns.txt"
     header = csv.read_text().splitlines()[0]
     assert header.split(",") == names
     assert names[:5] == ["t_s", "table_speed_rad_s", "speed_200m_above_bit_rad_s",
@@ -318,7 +318,7 @@ def test_write_outputs(full_run, tmp_path):
         assert f"{name} [{unit}]" in doc
 
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert paths["summary"] == tmp_path / "summary.json"
+    assert paths[2] == tmp_path / "summary.json"
     assert SUMMARY_KEYS <= set(summary), SUMMARY_KEYS - set(summary)
     for key in SUMMARY_KEYS - {"model", "dof", "wall_time_s"}:
         assert summary[key] == pytest.approx(full_run.metrics[key], rel=1e-12), key
@@ -326,7 +326,7 @@ def test_write_outputs(full_run, tmp_path):
     assert summary["window_s"] == pytest.approx(WINDOW_S)
     assert summary["wall_time_s"] > 0
 
-    figures = {k: v for k, v in paths.items() if k not in ("timeseries", "summary")}
+    figures = {p.stem: p for p in paths[3:]}
     assert {"fig12_table_speed", "fig13_speed_200m_above_bit", "fig14_bit_speed",
             "fig15_torque_on_bit", "fig16_phase_plane"} <= set(figures)
     for path in figures.values():

@@ -15,10 +15,10 @@ import pytest
 
 distributed = pytest.importorskip("distributed")
 
+from conftest import ROOT, demo_task  # noqa: E402
 from dsfem.io.sweep import (  # noqa: E402
     SERIAL,
     SweepOutcome,
-    demo_task,
     load_records,
     point_key,
     run_sweep,
@@ -172,7 +172,9 @@ def test_keyboard_interrupt_keeps_finished_points_and_resume_skips_them(tmp_path
 _CHILD = textwrap.dedent(
     """
     import sys
-    from dsfem.io.sweep import demo_task, run_sweep
+    sys.path.insert(0, sys.argv[3])  # tests/, for conftest.demo_task (here and on the workers)
+    from conftest import demo_task
+    from dsfem.io.sweep import run_sweep
     scheduler = None if sys.argv[2] == "local" else sys.argv[2]
     points = [{"x": float(i), "sleep": 0.25} for i in range(8)]
     run_sweep(demo_task, points, sys.argv[1], meta={"m": 1}, scheduler=scheduler, n_workers=2)
@@ -185,7 +187,7 @@ def test_sigint_to_a_sweep_process_then_resume(mode, cluster_address, tmp_path):
     out = tmp_path / "run"
     # own session, so SIGINT can go to the whole process group, as Ctrl-C in a terminal does
     proc = subprocess.Popen(
-        [sys.executable, "-c", _CHILD, str(out), mode],
+        [sys.executable, "-c", _CHILD, str(out), mode, str(ROOT / "tests")],
         cwd=tmp_path,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,

@@ -291,25 +291,15 @@ def run_campbell(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
     if out is not None:
-        fig = result.plot()
         make_output_dir(out)
-        paths = write_campbell(result, out, fig)
-        for p in paths:
+        for p in result.write(out):
             print(p, file=sys.stderr if args.json else sys.stdout)
     return 0
 
 
-def write_campbell(result, out: Path, fig=None) -> list[Path]:
-    """campbell.csv (one column per mode), critical_speeds.csv, campbell.json, campbell.png."""
-    from dsfem.io import plots
-
-    paths = [out / "campbell.csv", out / "critical_speeds.csv", out / "campbell.json",
-             out / "campbell.png"]
-    result.to_csv(paths[0])
-    result.critical_speeds_to_csv(paths[1])
-    paths[2].write_text(json.dumps(result.to_dict(), indent=2) + "\n")
-    plots.save(result.plot() if fig is None else fig, paths[3])
-    return paths
+def write_campbell(result, out: Path) -> list[Path]:
+    """campbell.csv, critical_speeds.csv, campbell.json, campbell.png: CampbellResult.write."""
+    return result.write(out)
 
 
 # ----------------------------------------------------------------------------- integrator
@@ -414,7 +404,7 @@ def run_transient_command(args: argparse.Namespace) -> int:
               f"{duration:g} s; the computed part is in {out}/ (timeseries.csv, summary.json "
               "with solver_status = \"interrupted\"; no figures)", file=sys.stderr)
         return EXIT_INTERRUPTED
-    for p in paths.values():
+    for p in paths:
         print(p, file=sys.stderr)
     return 0
 
@@ -448,7 +438,8 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _simulate(args, config_path, out):
-    from dsfem.analysis.stickslip import simulate, terminal_progress
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.io.results import terminal_progress
 
     from dsfem.analysis.stickslip import DT_OUT
 
@@ -621,14 +612,9 @@ def run_stability(args: argparse.Namespace) -> int:
           + (f", {n_buckled} buckled (W0 >= {result.buckling_wob / 1e3:.1f} kN, outside the model)"
              if n_buckled else ""))
     if out is not None:
-        from dsfem.io import plots
-
-        fig = result.plot()
         make_output_dir(out)
-        result.to_csv(out / "stability.csv")
-        plots.save(fig, out / "stability.png")
-        print(out / "stability.csv")
-        print(out / "stability.png")
+        for p in result.write(out):
+            print(p)
     return 0
 
 
@@ -688,27 +674,9 @@ def _sweep_settings(args):
 
 def sweep_progress(label: str):
     """Progress of a sweep: a bar on a terminal, a line per tenth of the points otherwise."""
-    import os
-    import time
+    from dsfem.io.results import count_progress
 
-    tty = sys.stderr.isatty() and not os.environ.get("CI")
-    start = time.perf_counter()
-    last = [-1]
-
-    def report(done: int, total: int, record=None) -> None:
-        frac = done / total if total else 1.0
-        if tty:
-            bar = "#" * int(30 * frac)
-            sys.stderr.write(f"\r{label} [{bar:<30}] {done}/{total} points"
-                             f"  ({time.perf_counter() - start:6.1f} s)")
-            if done >= total:
-                sys.stderr.write("\n")
-        elif int(10 * frac) > last[0]:
-            last[0] = int(10 * frac)
-            sys.stderr.write(f"{label}: {done}/{total} points ({time.perf_counter() - start:.1f} s)\n")
-        sys.stderr.flush()
-
-    return report
+    return count_progress(label, "points")
 
 
 @command("sweep", "stick-slip severity over WOB x rpm: one simulation per point on Dask, resumable",
@@ -947,12 +915,10 @@ def run_converge(args: argparse.Namespace) -> int:
     result = converge(model.config, levels=levels, duration=duration, window=window,
                       method=integrator_method(args), tighten=tighten,
                       lateral=not args.no_lateral, progress=progress)
-    data = result.to_dict()
     if out is not None:
         make_output_dir(out)
-        (out / "convergence.json").write_text(json.dumps(data, indent=2) + "\n")
-        (out / "convergence.txt").write_text(result.table() + "\n")
-    print(json.dumps(data, indent=2) if args.json else result.table())
+        result.write(out)
+    print(json.dumps(result.to_dict(), indent=2) if args.json else result.table())
     return 0
 
 

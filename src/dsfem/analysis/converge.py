@@ -19,8 +19,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+
+from dsfem.io.plots import plot_convergence
+from dsfem.io.results import Result, json_ready, output_dir, write_json
 
 from dsfem.model.config import config_from_dict
 from dsfem.model.drillstring import Model
@@ -69,26 +73,73 @@ def change(key: str, old: float, new: float) -> float:
     return abs(new - old) / scale if scale > 0 else 0.0
 
 
+#: keys of one level row (ConvergenceResult.levels, convergence.json)
+LEVEL_COLUMNS = {
+    "level": ("-", "1-based mesh level"),
+    "factor": ("-", "elements of every section multiplied by this (2**(level-1))"),
+    "elements": ("-", "elements of the whole string"),
+    "dof": ("-", "free degrees of freedom"),
+    "rtol": ("-", "relative tolerance of the integrator at this level"),
+    "atol": ("-", "absolute tolerance of the integrator at this level"),
+    "peak_ratio": ("-", "peak bit speed / table speed over the window"),
+    "ssi": ("-", "stick-slip index (ω_max − ω_min) / (2 ω_mean)"),
+    "stick_fraction": ("-", "share of the window the bit sticks"),
+    "period_s": ("s", "stick-slip period (time-domain detector)"),
+    "tob_mean_nm": ("N m", "mean torque on bit"),
+    "dominant_frequency_hz": ("Hz", "largest spectral peak of the bit speed"),
+    "wall_time_s": ("s", "wall time of the level's simulation"),
+    "steps": ("-", "integrator steps"),
+    "status": ("-", "'ok' or the integrator's message"),
+}
+
+
 @dataclass
-class ConvergenceResult:
+class ConvergenceResult(Result):
+    """The stick-slip metrics at each mesh level and the verdict (converge).
+
+    levels: one dict per level (LEVEL_COLUMNS); verdict: "converged" or "not converged";
+    reason: why not (empty when converged); changes: {metric: change between the last two
+    levels} as the verdict measures it (relative, the stick fraction absolute).
+
+    write(dir) writes convergence.json (to_dict) and convergence.txt (table()); plot() draws
+    each metric relative to the finest level against the DOF.
+    """
+
     levels: list[dict]
     verdict: str
     reason: str
     changes: dict
 
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{key: (unit, meaning)} of one level row."""
+        return dict(LEVEL_COLUMNS)
+
     def to_dict(self) -> dict:
         """JSON-ready: NaN and infinite numbers become None."""
-        def clean(v):
-            if isinstance(v, dict):
-                return {k: clean(x) for k, x in v.items()}
-            if isinstance(v, list):
-                return [clean(x) for x in v]
-            if isinstance(v, float) and not np.isfinite(v):
-                return None
-            return v
+        return json_ready({"levels": self.levels, "verdict": self.verdict, "reason": self.reason,
+                           "changes_last_two_levels": self.changes})
 
-        return clean({"levels": self.levels, "verdict": self.verdict, "reason": self.reason,
-                      "changes_last_two_levels": self.changes})
+    def summary(self) -> dict:
+        """The verdict, its reason, the changes and the finest level's DOF."""
+        return json_ready({"verdict": self.verdict, "reason": self.reason,
+                           "levels": len(self.levels),
+                           "finest_dof": self.levels[-1]["dof"] if self.levels else None,
+                           "changes_last_two_levels": self.changes})
+
+    def plot(self, ax=None):
+        """Each compared metric relative to its finest-level value against the DOF."""
+        return plot_convergence(self.levels, METRICS, ax=ax)
+
+    def figures(self) -> dict:
+        return {"convergence": self.plot()}
+
+    def write(self, out_dir) -> list[Path]:
+        """convergence.json and convergence.txt (``dsfem converge --out``)."""
+        out = output_dir(out_dir)
+        path = out / "convergence.txt"
+        path.write_text(self.table() + "\n")
+        return [write_json(out / "convergence.json", self.to_dict()), path]
 
     def table(self) -> str:
         head = (f"{'level':>5} {'x':>3} {'elem':>5} {'DOF':>5} {'rtol':>7} {'peak':>7} {'SSI':>7} "

@@ -12,23 +12,47 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
 
 from dsfem.io.plots import plot_campbell, plot_mode_shapes
+from dsfem.io.results import Result, output_dir, write_json
 from dsfem.model.config import MAX_RPM
 from dsfem.model.drillstring import BucklingError  # noqa: F401  (raised by modes; kept importable from here)
 from dsfem.model.drillstring import Model, check_dense_memory
 from dsfem.model.eigen import (DENSE_STATE_COPIES, FAMILIES, ComplexModes, check_stable_statics,  # noqa: F401
                                complex_modes, energy_fractions, require_finite, state_space,
                                whirl_directions)
-from dsfem.model.drillstring import Model
 
+
+
+#: keys of one mode of ModalResult.to_dict()["modes"]
+MODE_COLUMNS = {
+    "index": ("-", "mode number, lowest frequency first (1-based)"),
+    "frequency_hz": ("Hz", "natural frequency (damped: of the oscillation, |Im λ| / 2π)"),
+    "family": ("-", "axial, lateral or torsional: the family holding most of the kinetic energy"),
+    "whirl": ("-", "lateral modes at Ω > 0: forward or backward whirl; otherwise null"),
+}
 
 
 @dataclass
-class ModalResult:
+class ModalResult(Result):
+    """The modes of one model at one table speed (dsfem.analysis.modes.modes).
+
+    rpm: table speed (rev/min); dof: free DOFs of the model; frequencies_hz (m,): natural
+    frequencies, lowest first (Hz); families (m): "axial" / "lateral" / "torsional" by kinetic
+    energy; whirl (m): "forward" / "backward" for lateral modes at Ω > 0, else None;
+    shapes (n, m): displacement part of the mode shapes on the free DOFs (real at Ω = 0 without
+    damping, complex otherwise); damping_ratios (m,): modal damping ratio ζ (0 undamped);
+    energy_fractions (m, 3): kinetic energy share axial / lateral / torsional; model: the Model
+    (the mesh for the mode-shape figure).
+
+    to_dict() (``dsfem modes --json``, modes.json) lists each mode with MODE_COLUMNS; write(dir)
+    writes modes.json and mode_shapes.png.
+    """
+
     rpm: float
     dof: int
     frequencies_hz: np.ndarray
@@ -56,9 +80,22 @@ class ModalResult:
             lines.append(f"{i + 1:>3} {f:>10.4f} {fam:<10} {w or '-':<8} {z:>8.4f}")
         return "\n".join(lines)
 
-    def plot(self, count: int = 6, ax=None):
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{key: (unit, meaning)} of one mode in to_dict()["modes"]."""
+        return dict(MODE_COLUMNS)
+
+    def plot(self, ax=None, count: int = 6):
         """Mode shapes of the first `count` modes along the string (dominant component)."""
         return plot_mode_shapes(self, count=count, ax=ax)
+
+    def figures(self) -> dict:
+        return {"mode_shapes": self.plot()}
+
+    def write(self, out_dir) -> list[Path]:
+        """modes.json (to_dict) and mode_shapes.png (the first 6 modes)."""
+        out = output_dir(out_dir)
+        return [write_json(out / "modes.json", self.to_dict())] + self._save_figures(out)
 
 
 @dataclass
@@ -82,7 +119,20 @@ class Branch:
 
 
 @dataclass
-class CampbellResult:
+class CampbellResult(Result):
+    """Modes over a range of table speeds, followed as branches (dsfem.analysis.modes.campbell).
+
+    rpm (k,): the speeds (rev/min); frequencies_hz (k, m): the modes of the window at each
+    speed, sorted (Hz), with their families and whirl (k lists of m); orders: the excitation
+    orders, lines f = order·rpm/60; branches: every mode of the window followed across the
+    speeds (Branch: family, whirl, number, frequencies_hz, NaN where the mode does not exist);
+    fmax_hz: top of the frequency window (Hz).
+
+    write(dir) writes campbell.csv (columns: one row per speed), critical_speeds.csv
+    (CRITICAL_SPEED_COLUMNS, one row per crossing of an order line with a mode), campbell.json
+    (to_dict) and campbell.png.
+    """
+
     rpm: np.ndarray  # (k,)
     frequencies_hz: np.ndarray  # (k, m) the modes of the window, sorted at each speed
     families: list[list[str]]
@@ -137,16 +187,50 @@ class CampbellResult:
                 row = [f"{r:.6g}"] + [f"{b.frequencies_hz[i]:.8g}" for b in self.branches]
                 fh.write(",".join(row) + "\n")
 
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{name: (unit, meaning)} of campbell.csv: the speed, then one column per branch."""
+        cols = {"rpm": ("rev/min", "table speed")}
+        for b in self.branches:
+            kind = f"{b.family}, {b.whirl} whirl" if b.whirl else b.family
+            cols[b.column] = ("Hz", f"frequency of mode {b.name} ({kind}); empty where it does "
+                                    "not exist")
+        return cols
+
     def critical_speeds_to_csv(self, path) -> None:
-        keys = ("rpm", "rad_s", "frequency_hz", "order", "mode", "family", "whirl")
+        """critical_speeds.csv: one row per crossing, CRITICAL_SPEED_COLUMNS."""
         with open(path, "w") as fh:
-            fh.write(",".join(keys) + "\n")
+            fh.write(",".join(CRITICAL_SPEED_COLUMNS) + "\n")
             for c in self.critical_speeds():
                 fh.write(f"{c['rpm']:.6f},{c['rad_s']:.6f},{c['frequency_hz']:.6f},{c['order']:g},"
                          f"{c['mode']},{c['family']},{c['whirl'] or ''}\n")
 
     def plot(self, ax=None):
+        """The Campbell diagram (dsfem.io.plots.plot_campbell)."""
         return plot_campbell(self, ax=ax)
+
+    def figures(self) -> dict:
+        return {"campbell": self.plot()}
+
+    def write(self, out_dir) -> list[Path]:
+        """campbell.csv, critical_speeds.csv, campbell.json, campbell.png (``dsfem campbell``)."""
+        out = output_dir(out_dir)
+        paths = [out / "campbell.csv", out / "critical_speeds.csv"]
+        self.to_csv(paths[0])
+        self.critical_speeds_to_csv(paths[1])
+        return paths + [write_json(out / "campbell.json", self.to_dict())] + self._save_figures(out)
+
+
+#: columns of critical_speeds.csv (CampbellResult.critical_speeds() entries)
+CRITICAL_SPEED_COLUMNS = {
+    "rpm": ("rev/min", "table speed of the crossing"),
+    "rad_s": ("rad/s", "the same speed in rad/s"),
+    "frequency_hz": ("Hz", "frequency at the crossing, order · rpm / 60"),
+    "order": ("-", "excitation order"),
+    "mode": ("-", "mode branch: T1 torsional, A2 axial, L3F / L3B lateral forward / backward"),
+    "family": ("-", "axial, lateral or torsional"),
+    "whirl": ("-", "forward / backward for lateral modes, else empty"),
+}
 
 
 #: above this many free DOFs, modes() with a count uses the sparse shift-invert solver

@@ -40,20 +40,42 @@ from dsfem.model.drillstring import BucklingError
 from dsfem.io.plots import plot_severity
 from dsfem.analysis.stability import stability_map
 from dsfem.model.config import Config
-from dsfem.io import plots
 from dsfem.io.plots import plot_envelopes
+from dsfem.io.results import Result, json_ready, output_dir, write_json
 
 ALL_CONTROLLERS = ("constant_speed",) + CONTROLLERS
 BOUNDARY_GRID = 60  # the linear stability boundary on the SSI map: 60 x 60 eigenproblems (~2 s)
 
+#: columns of severity.csv, one row per point: the point, its status, then METRIC_COLUMNS
+SEVERITY_COLUMNS = {
+    "controller": ("-", "top-drive controller (constant_speed: rotary table)"),
+    "rpm": ("rev/min", "table speed"),
+    "wob_n": ("N", "weight on bit W0"),
+    "status": ("-", "ok, error (the simulation failed) or buckled (outside the model)"),
+    "error": ("-", "why the point failed or is buckled"),
+    "ssi": ("-", "stick-slip index (ω_max − ω_min) / (2 ω_mean) over the window"),
+    "ssi_peak_to_peak": ("-", "SSI from the peak-to-peak bit speed"),
+    "stick_fraction": ("-", "share of the window the bit sticks"),
+    "stick_slip": ("-", "whether the bit sticks in the window"),
+    "regime": ("-", "stick-slip, oscillating, steady, ... (dsfem.analysis.metrics)"),
+    "peak_ratio": ("-", "peak bit speed / table speed"),
+    "bit_speed_min_rad_s": ("rad/s", "lowest bit speed"),
+    "bit_speed_max_rad_s": ("rad/s", "highest bit speed"),
+    "bit_speed_mean_rad_s": ("rad/s", "mean bit speed"),
+    "period_s": ("s", "stick-slip period"),
+    "tob_mean_nm": ("N m", "mean torque on bit"),
+    "tob_min_nm": ("N m", "lowest torque on bit"),
+    "tob_max_nm": ("N m", "highest torque on bit"),
+    "surface_torque_mean_nm": ("N m", "mean string torque at the top"),
+    "surface_torque_range_nm": ("N m", "range of the string torque at the top"),
+    "motor_torque_max_nm": ("N m", "peak top-drive motor torque (empty for a rotary table)"),
+    "torque_limited": ("-", "the motor reached its torque limit"),
+    "window_s": ("s", "length of the metrics window"),
+    "solver_status": ("-", "the integrator's message"),
+    "wall_time_s": ("s", "wall time of the point's simulation"),
+}
 #: per-point metrics written to the CSV (after wob_n, rpm, controller, status, error)
-METRIC_COLUMNS = [
-    "ssi", "ssi_peak_to_peak", "stick_fraction", "stick_slip", "regime", "peak_ratio",
-    "bit_speed_min_rad_s", "bit_speed_max_rad_s", "bit_speed_mean_rad_s", "period_s",
-    "tob_mean_nm", "tob_min_nm", "tob_max_nm", "surface_torque_mean_nm",
-    "surface_torque_range_nm", "motor_torque_max_nm", "torque_limited", "window_s",
-    "solver_status", "wall_time_s",
-]
+METRIC_COLUMNS = list(SEVERITY_COLUMNS)[5:]
 
 
 @dataclass(frozen=True)
@@ -142,7 +164,22 @@ def config_digest(config) -> str:
 
 
 @dataclass
-class SeverityMap:
+class SeverityMap(Result):
+    """Stick-slip severity over a WOB x rpm grid for one controller (severity_sweep).
+
+    controller: the top's controller; wob (nw,) N and rpm (nr,) rev/min: the grid; records:
+    the sweep engine's record of every point (row-major, WOB outer), with its metrics; ssi,
+    stick_fraction (nw, nr): NaN where a point failed or buckled; free (nw, nr): free of
+    stick-slip (module docstring); status (nw, nr): "ok" | "error" | "buckled"; stability: the
+    linear StabilityMap on the same grid, boundary: the same on a fine grid (for the drawn
+    boundary); computed, skipped: points run now and found done; wall_time_s: of the sweep;
+    buckling_wob: the string's buckling WOB (N); settings, ssi_max: how the points were
+    simulated and judged.
+
+    summary() is summary.json; write(dir) writes severity.csv (SEVERITY_COLUMNS),
+    stability.csv, ssi_map.png and summary.json.
+    """
+
     controller: str
     wob: np.ndarray  # (nw,) N
     rpm: np.ndarray  # (nr,) rev/min
@@ -157,6 +194,13 @@ class SeverityMap:
     skipped: int = 0
     wall_time_s: float = 0.0
     buckling_wob: float = math.inf  # N, the string's buckling WOB (dsfem.model.drillstring.Model.buckling_wob)
+    settings: SweepSettings | None = None
+    ssi_max: float = 0.5
+
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{name: (unit, meaning)} of severity.csv."""
+        return dict(SEVERITY_COLUMNS)
 
     @property
     def failed(self) -> int:
@@ -172,7 +216,39 @@ class SeverityMap:
         return bottom_up_envelope(self.wob, self.free)
 
     def plot(self, ax=None):
+        """The SSI map with the linear stability boundary (plots.plot_severity)."""
         return plot_severity(self, ax=ax)
+
+    def figures(self) -> dict:
+        return {"ssi_map": self.plot()}
+
+    def summary(self) -> dict:
+        """summary.json: point counts, the criterion's ssi_max, the settings, the envelope."""
+        return {
+            "controller": self.controller, "points": int(self.ssi.size), "computed": self.computed,
+            "skipped": self.skipped, "failed": self.failed, "buckled_points": self.buckled,
+            "buckling_wob_n": _json_wob(self.buckling_wob),
+            "stick_slip_points": int(np.nansum(self.stick_fraction > 0)),
+            "free_points": int(self.free.sum()), "ssi_max": self.ssi_max,
+            "linearly_unstable_points": int((~self.stability.stable & ~self.stability.buckled).sum()),
+            "settings": asdict(self.settings or SweepSettings()), "wall_time_s": self.wall_time_s,
+            "envelope": _envelope_rows(self.rpm, self.envelope()),
+        }
+
+    def to_dict(self) -> dict:
+        """summary() and the grids (rows: WOB, columns: rpm; NaN as null) and the records."""
+        return {**self.summary(), **json_ready({
+            "wob_n": self.wob, "rpm": self.rpm, "ssi": self.ssi,
+            "stick_fraction": self.stick_fraction, "free": self.free,
+            "status": self.status.tolist(), "records": self.records})}
+
+    def write(self, out_dir) -> list[Path]:
+        """severity.csv, stability.csv, ssi_map.png and summary.json."""
+        out = output_dir(out_dir)
+        engine.write_records_csv(self.records, out / "severity.csv", METRIC_COLUMNS)
+        self.stability.to_csv(out / "stability.csv")
+        paths = [out / "severity.csv", out / "stability.csv"] + self._save_figures(out)
+        return paths + [write_json(out / "summary.json", self.summary())]
 
 
 def _is_free(metrics: dict, ssi_max: float) -> bool:
@@ -227,26 +303,10 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     res = SeverityMap(controller=controller, wob=wob, rpm=rpm, records=records, ssi=ssi,
                       stick_fraction=stick, free=free, status=status, stability=lin, boundary=fine,
                       computed=outcome.computed, skipped=outcome.skipped,
-                      wall_time_s=outcome.wall_time_s, buckling_wob=lin.buckling_wob)
-    _write_severity(res, out, settings, ssi_max)
+                      wall_time_s=outcome.wall_time_s, buckling_wob=lin.buckling_wob,
+                      settings=settings, ssi_max=ssi_max)
+    res.write(out)
     return res
-
-
-def _write_severity(res: SeverityMap, out: Path, settings: SweepSettings, ssi_max: float) -> None:
-    engine.write_records_csv(res.records, out / "severity.csv", METRIC_COLUMNS)
-    res.stability.to_csv(out / "stability.csv")
-    plots.save(res.plot(), out / "ssi_map.png")
-    summary = {
-        "controller": res.controller, "points": int(res.ssi.size), "computed": res.computed,
-        "skipped": res.skipped, "failed": res.failed, "buckled_points": res.buckled,
-        "buckling_wob_n": _json_wob(res.buckling_wob),
-        "stick_slip_points": int(np.nansum(res.stick_fraction > 0)),
-        "free_points": int(res.free.sum()), "ssi_max": ssi_max,
-        "linearly_unstable_points": int((~res.stability.stable & ~res.stability.buckled).sum()),
-        "settings": asdict(settings), "wall_time_s": res.wall_time_s,
-        "envelope": _envelope_rows(res.rpm, res.envelope()),
-    }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
 
 def _json_wob(w: float) -> float | None:
@@ -271,7 +331,18 @@ def linear_envelope(stab) -> np.ndarray:
 
 
 @dataclass
-class Recommendation:
+class Recommendation(Result):
+    """The stick-slip envelopes of several controllers and the recommended points (recommend).
+
+    maps: {controller: SeverityMap} on the same grid; best: per controller the recommended
+    point (wob_n N, rpm rev/min, rop_proxy N rev/min, ssi, bit_speed_min_rad_s,
+    surface_torque_mean_nm) or None; ssi_max: the SSI below which a point is free.
+
+    to_dict() is recommendation.json (criterion, per controller RECOMMENDATION_COLUMNS, best
+    controller); write(dir) writes recommendation.json and envelopes.png (each map writes its
+    own folder as it is swept).
+    """
+
     maps: dict[str, SeverityMap]
     best: dict[str, dict | None]  # per controller: wob_n, rpm, rop_proxy, ssi, ...
     ssi_max: float
@@ -307,8 +378,41 @@ class Recommendation:
         out["best_controller"] = max(ranked)[2] if ranked else None
         return out
 
-    def plot(self):
-        return plot_envelopes(self)
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{key: (unit, meaning)} of one controller in to_dict()["controllers"]."""
+        return dict(RECOMMENDATION_COLUMNS)
+
+    def summary(self) -> dict:
+        """The best controller and each controller's recommended point."""
+        d = self.to_dict()
+        return {"best_controller": d["best_controller"], "buckling_wob_n": d["buckling_wob_n"],
+                "recommended": {n: c["recommended"] for n, c in d["controllers"].items()}}
+
+    def plot(self, ax=None):
+        """The envelopes per controller with the recommended points (plots.plot_envelopes)."""
+        return plot_envelopes(self, ax=ax)
+
+    def figures(self) -> dict:
+        return {"envelopes": self.plot()}
+
+    def write(self, out_dir) -> list[Path]:
+        """recommendation.json and envelopes.png."""
+        out = output_dir(out_dir)
+        return [write_json(out / "recommendation.json", self.to_dict())] + self._save_figures(out)
+
+
+#: keys of one controller in Recommendation.to_dict()["controllers"]
+RECOMMENDATION_COLUMNS = {
+    "envelope": ("N", "per rpm the largest WOB free of stick-slip from the bottom of the grid"),
+    "linear_envelope": ("N", "the same for linear stability"),
+    "recommended": ("-", "the recommended point (wob_n, rpm, rop_proxy, ssi, ...) or null"),
+    "free_points": ("-", "points free of stick-slip"),
+    "points": ("-", "points of the grid"),
+    "failed": ("-", "points whose simulation failed"),
+    "buckled_points": ("-", "points at or past the buckling WOB"),
+    "buckling_wob_n": ("N", "the string's buckling WOB (null: none)"),
+}
 
 
 def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | None = None, *,
@@ -330,8 +434,7 @@ def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | 
         maps[c] = m
         best[c] = _best_point(m)
     rec = Recommendation(maps=maps, best=best, ssi_max=ssi_max)
-    (out / "recommendation.json").write_text(json.dumps(rec.to_dict(), indent=2) + "\n")
-    plots.save(rec.plot(), out / "envelopes.png")
+    rec.write(out)
     return rec
 
 

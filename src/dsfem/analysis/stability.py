@@ -15,6 +15,7 @@ and the controller's states join the linear system (dsfem.laws.control): the clo
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
@@ -22,6 +23,7 @@ import scipy.linalg as sla
 from dsfem.laws.bit import friction_slope, pack_law
 from dsfem.model.subsystems import torsional_subsystem  # noqa: F401  (part of this module's API)
 from dsfem.io.plots import plot_stability
+from dsfem.io.results import Result, json_ready, output_dir
 from dsfem.model.config import MAX_RPM
 from dsfem.model.drillstring import Model
 from dsfem.laws.control import tune
@@ -29,8 +31,31 @@ from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.model.drillstring import check_dense_memory
 
 
+#: columns of stability.csv, one row per (WOB, rpm) point
+STABILITY_COLUMNS = {
+    "wob_n": ("N", "weight on bit W0"),
+    "rpm": ("rev/min", "table speed"),
+    "growth_rate_1_s": ("1/s", "max Re λ of the linearised torsional system (> 0: unstable)"),
+    "damping_ratio": ("-", "damping ratio of the least stable mode (< 0: unstable)"),
+    "frequency_hz": ("Hz", "frequency of the least stable mode"),
+    "stable": ("0/1", "1 where steady drilling is linearly stable"),
+    "buckled": ("0/1", "1 where the string buckles at this WOB (no steady state: NaN values)"),
+}
+
+
 @dataclass
-class StabilityMap:
+class StabilityMap(Result):
+    """Linear stability of steady drilling over a WOB x rpm grid (stability_map).
+
+    wob (nw,): weights on bit (N); rpm (nr,): table speeds (rev/min); growth_rate (nw, nr):
+    max Re λ of the least stable mode (1/s, > 0: steady drilling self-excites); damping_ratio
+    and frequency_hz (nw, nr) of that mode; controller: the top's controller
+    ("constant_speed" for a rotary table); buckling_wob: the string's buckling WOB (N);
+    buckled_wob (nw,): True at a WOB at or past it (those rows are NaN).
+
+    write(dir) writes stability.csv (STABILITY_COLUMNS) and stability.png.
+    """
+
     wob: np.ndarray  # (nw,) N
     rpm: np.ndarray  # (nr,) rev/min
     growth_rate: np.ndarray  # (nw, nr) max Re λ, 1/s (> 0: steady drilling unstable)
@@ -51,9 +76,31 @@ class StabilityMap:
         # neutral (undamped, zero bit damping) counts as stable; a buckled point is not stable
         return self.growth_rate < 1e-9
 
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{name: (unit, meaning)} of stability.csv."""
+        return dict(STABILITY_COLUMNS)
+
+    def summary(self) -> dict:
+        """Counts of stable, unstable and buckled points, the controller and the buckling WOB."""
+        n_buckled = int(self.buckled.sum())
+        n_unstable = int((~self.stable).sum()) - n_buckled
+        return json_ready({"controller": self.controller, "points": int(self.growth_rate.size),
+                           "unstable_points": n_unstable, "buckled_points": n_buckled,
+                           "stable_points": int(self.growth_rate.size) - n_unstable - n_buckled,
+                           "buckling_wob_n": float(self.buckling_wob)})
+
+    def to_dict(self) -> dict:
+        """summary() and the grids (rows: WOB, columns: rpm; NaN as null)."""
+        return {**self.summary(), **json_ready({
+            "wob_n": self.wob, "rpm": self.rpm, "growth_rate_1_s": self.growth_rate,
+            "damping_ratio": self.damping_ratio, "frequency_hz": self.frequency_hz,
+            "stable": self.stable, "buckled": self.buckled})}
+
     def to_csv(self, path) -> None:
+        """stability.csv: one row per point, STABILITY_COLUMNS."""
         with open(path, "w") as fh:
-            fh.write("wob_n,rpm,growth_rate_1_s,damping_ratio,frequency_hz,stable,buckled\n")
+            fh.write(",".join(STABILITY_COLUMNS) + "\n")
             for i, w in enumerate(self.wob):
                 for j, r in enumerate(self.rpm):
                     fh.write(f"{w:.6g},{r:.6g},{self.growth_rate[i, j]:.8g},"
@@ -61,7 +108,17 @@ class StabilityMap:
                              f"{int(self.stable[i, j])},{int(self.buckled[i, j])}\n")
 
     def plot(self, ax=None):
+        """Growth rate over WOB x rpm with the stability boundary (plots.plot_stability)."""
         return plot_stability(self, ax=ax)
+
+    def figures(self) -> dict:
+        return {"stability": self.plot()}
+
+    def write(self, out_dir) -> list[Path]:
+        """stability.csv and stability.png (``dsfem stability --out``)."""
+        out = output_dir(out_dir)
+        self.to_csv(out / "stability.csv")
+        return [out / "stability.csv"] + self._save_figures(out)
 
 
 def closed_loop(M, K, C, bit: int, bit_damping: float, top: int = -1, gains=None, gjl: float = 0.0):

@@ -30,8 +30,11 @@ coupling (second order in the lateral deflection, small against the clearance), 
 
 from __future__ import annotations
 
+import json
 import math
+import sys
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from scipy.linalg import solve_banded
@@ -42,7 +45,7 @@ from dsfem.model.borehole import Borehole
 from dsfem.model.drillstring import Model
 from dsfem.model.borehole import buoyed_weight_per_length
 from dsfem.io.plots import _pyplot
-from dsfem.io import plots
+from dsfem.io.results import Result, output_dir, write_json
 
 #: Newton stops when the largest residual is below this share of the largest nodal weight
 FORCE_RTOL = 1e-9
@@ -293,8 +296,34 @@ def buckling_wob(sys_: _System, w_max: float = 1e9) -> float | None:
     return 0.5 * (lo + hi)
 
 
+#: keys of StaticState.to_dict()["profile"] and columns of static.csv, one row per node
+PROFILE_COLUMNS = {
+    "x_m": ("m", "depth of the node below the table"),
+    "tension_n": ("N", "static tension (negative: compression)"),
+    "side_force_n_per_m": ("N/m", "wall contact force per length of string"),
+    "contact_force_n": ("N", "wall contact force at the node (a stabilizer: a point force)"),
+    "lateral_m": ("m", "radial distance of the node from the hole axis"),
+    "lateral_v_m": ("m", "lateral displacement v (towards the low side positive)"),
+    "lateral_w_m": ("m", "lateral displacement w"),
+    "clearance_m": ("m", "radial clearance to the wall (empty where there is no wall)"),
+}
+
+
 @dataclass
-class StaticState:
+class StaticState(Result):
+    """The static equilibrium of the string at rest at the config's W0 (static_state).
+
+    model: the Model; x: free-DOF displacement from the straight hanging string (m, rad);
+    wob: the weight on bit (N); stable: whether the equilibrium is stable (the tangent positive
+    definite); buckling_wob: the WOB at which the string buckles (N; None if not computed or
+    none found); hole: the Borehole (wall, clearance, stabilizers, contact law). The profile
+    along the string (tension, side force, lateral position) is in the properties and in
+    to_dict()["profile"] (PROFILE_COLUMNS).
+
+    summary() is to_dict() without the profile; write(dir) writes static.json, static.csv
+    (the profile) and static.png.
+    """
+
     model: Model
     x: np.ndarray                 # free-DOF displacement from the straight hanging string
     wob: float
@@ -322,7 +351,17 @@ class StaticState:
     def lateral(self):
         return self.hole.radial_position(self.x)
 
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{name: (unit, meaning)} of the profile (static.csv)."""
+        return dict(PROFILE_COLUMNS)
+
+    def summary(self) -> dict:
+        """to_dict() without the profile along the string."""
+        return {k: v for k, v in self.to_dict().items() if k != "profile"}
+
     def to_dict(self) -> dict:
+        """static.json: the state's scalars, the stabilizers and the profile (PROFILE_COLUMNS)."""
         m = self.model
         cfg = m.config
         v, w = self.hole.node_lateral(self.x)
@@ -353,9 +392,17 @@ class StaticState:
             },
         }
 
-    def plot(self, fig=None):
-        fig = fig or _pyplot().figure(figsize=(11, 6))
-        axes = fig.subplots(1, 3, sharey=True)
+    def plot(self, ax=None, fig=None):
+        """Tension, side force and lateral position against depth: three panels side by side
+        in a new figure (ax=None), in ``fig``, or in the three axes ``ax``."""
+        if ax is not None:
+            axes = list(ax)
+            if len(axes) != 3:
+                raise ValueError(f"StaticState.plot: ax must be three axes, got {len(axes)}")
+            fig = axes[0].figure
+        else:
+            fig = fig or _pyplot().figure(figsize=(11, 6))
+            axes = fig.subplots(1, 3, sharey=True)
         x = self.node_x
         axes[0].plot(self.tension / 1e3, x)
         axes[0].axvline(0.0, color="0.6", lw=0.8)
@@ -379,6 +426,21 @@ class StaticState:
         fig.tight_layout()
         return fig
 
+    def figures(self) -> dict:
+        return {"static": self.plot()}
+
+    def write(self, out_dir) -> list[Path]:
+        """static.json (to_dict), static.csv (the profile, full precision) and static.png."""
+        out = output_dir(out_dir)
+        data = self.to_dict()
+        prof = data["profile"]
+        keys = list(prof)
+        lines = [",".join(keys)]
+        for i in range(len(prof["x_m"])):
+            lines.append(",".join("" if prof[k][i] is None else repr(float(prof[k][i])) for k in keys))
+        (out / "static.csv").write_text("\n".join(lines) + "\n")
+        return [write_json(out / "static.json", data), out / "static.csv"] + self._save_figures(out)
+
 
 def static_state(model: Model, buckling: bool = True, wob_step: float | None = None) -> StaticState:
     """Equilibrium at the config's W0 by continuation from the hanging string (module doc)."""
@@ -393,9 +455,6 @@ def static_state(model: Model, buckling: bool = True, wob_step: float | None = N
 
 def write_static(model: Model, out=None, json_stdout: bool = False) -> StaticState:
     """The `dsfem static` command: solve, then print a summary (or the JSON) and write files."""
-    import json
-    import sys
-
     state = static_state(model)
     data = state.to_dict()
     if json_stdout:
@@ -419,17 +478,6 @@ def write_static(model: Model, out=None, json_stdout: bool = False) -> StaticSta
             print(f"stabilizer {s['distance_from_bit_m']:g} m from the bit at node {s['node']} "
                   f"(snapped by {s['snapped_by_m']:+.2f} m)")
     if out is not None:
-        from pathlib import Path
-
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "static.json").write_text(json.dumps(data, indent=2) + "\n")
-        prof = data["profile"]
-        keys = list(prof)
-        lines = [",".join(keys)]
-        for i in range(len(prof["x_m"])):
-            lines.append(",".join("" if prof[k][i] is None else repr(float(prof[k][i])) for k in keys))
-        (out / "static.csv").write_text("\n".join(lines) + "\n")
-        plots.save(state.plot(), out / "static.png")
+        state.write(out)
         print(f"wrote {out}/static.json, static.csv, static.png", file=sys.stderr if json_stdout else sys.stdout)
     return state

@@ -16,9 +16,6 @@ carry no energy (they stay exactly zero in the full model too).
 
 from __future__ import annotations
 
-import json
-import sys
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -27,7 +24,9 @@ import numpy as np
 from dsfem.laws.control import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.analysis.metrics import stick_slip_metrics
-from dsfem.io.plots import plot_stick_slip
+from dsfem.io.plots import plot_stick_slip, stick_slip_panels
+from dsfem.io.results import Result, json_number, json_ready
+from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model
 from dsfem.analysis.modes import modes as modal_analysis
 
@@ -51,7 +50,22 @@ DRIVE_COLUMNS = (
 
 
 @dataclass
-class StickSlipResult:
+class StickSlipResult(Result):
+    """One stick-slip simulation (simulate): time series, metrics and how it was computed.
+
+    series: {column: (nt,) array} sampled every dt_out, the columns of ``columns`` (COLUMNS, and
+    DRIVE_COLUMNS with a top drive; NaN after the time reached if the run stopped early);
+    metrics: the stick-slip metrics over the last window (dsfem.analysis.metrics: SSI, stick
+    fraction, period, TOB statistics, regime); response: the integrator's Response; model_kind:
+    "full" or "reduced"; gains: the top drive's ControllerGains (None for a rotary table);
+    start: "rest" or "steady"; reduction: how --modes auto chose the count (select_modes).
+
+    summary() is summary.json (metrics, model, solver status and time reached, controller);
+    to_dict() adds the computed rows of the series; write(dir) writes timeseries.csv (with
+    timeseries.columns.txt), summary.json and the figures (figures(): Figs 12-16 analogues,
+    the axial bit motion and, with a top drive, its speed and torques).
+    """
+
     series: dict[str, np.ndarray]
     metrics: dict
     response: Response = field(repr=False)
@@ -61,11 +75,14 @@ class StickSlipResult:
     reduction: dict | None = None  # how --modes auto chose the count (select_modes)
 
     @property
-    def columns(self):
-        return COLUMNS + (DRIVE_COLUMNS if self.gains is not None else ())
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{name: (unit, meaning)} of the series (timeseries.csv)."""
+        cols = COLUMNS + (DRIVE_COLUMNS if self.gains is not None else ())
+        return {n: (u, m) for n, u, m in cols}
 
     def summary(self) -> dict:
-        out = {k: _json_number(v) for k, v in self.metrics.items()}
+        """summary.json: JSON-ready metrics and run facts (NaN and inf as null)."""
+        out = {k: json_number(v) for k, v in self.metrics.items()}
         out.update({
             "model": self.model_kind,
             "dof": int(self.response.reduced_modes or self.response.n_dof),
@@ -84,71 +101,35 @@ class StickSlipResult:
             out["static_modes"] = int(self.response.static_modes)
             out["reduction_error"] = None
         if self.reduction is not None:
-            out["reduction_error"] = _json_number(self.reduction["error"])
+            out["reduction_error"] = json_number(self.reduction["error"])
             out["mode_selection"] = self.reduction
         if self.gains is not None:
             out["controller"] = self.gains.to_dict()
             motor = self.series["motor_torque_nm"]
             done = np.isfinite(motor)
-            out["motor_torque_max_nm"] = _json_number(np.abs(motor[done]).max()) if done.any() else None
+            out["motor_torque_max_nm"] = json_number(np.abs(motor[done]).max()) if done.any() else None
         return out
 
-    def plot(self, out_dir=None) -> dict:
-        return plot_stick_slip(self, out_dir)
-
-    def write(self, out_dir, figures: bool = True) -> dict[str, Path]:
-        """timeseries.csv (the computed rows only), summary.json and, with `figures`, the
-        figures (an interrupted run skips them to stop at once)."""
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        paths = {"timeseries": out / "timeseries.csv", "summary": out / "summary.json"}
+    def _computed(self) -> dict[str, np.ndarray]:
         done = np.isfinite(self.series["bit_speed_rad_s"])
-        write_csv(paths["timeseries"], {k: v[done] for k, v in self.series.items()}, self.columns)
-        paths["summary"].write_text(json.dumps(self.summary(), indent=2) + "\n")
-        if figures:
-            paths.update(self.plot(out))
-        return paths
+        return {k: v[done] for k, v in self.series.items()}
 
+    def to_dict(self) -> dict:
+        """summary() and the computed rows of the series ({column: list})."""
+        return {**self.summary(), "series": json_ready(self._computed())}
 
-def _json_number(v):
-    if isinstance(v, (bool, np.bool_)):
-        return bool(v)
-    if isinstance(v, (int, float, np.floating, np.integer)):
-        v = float(v)
-        return v if np.isfinite(v) else None
-    return v
+    def plot(self, ax=None):
+        """The bit speed against the table's over the metrics window (cf. Fig. 14)."""
+        return stick_slip_panels(self)["fig14_bit_speed"](ax)
 
+    def figures(self) -> dict:
+        """{name: Figure}: Figs 12-16 analogues, the axial bit motion, the top drive's."""
+        return plot_stick_slip(self)
 
-def write_csv(path: Path, series: dict, columns) -> None:
-    names = [c[0] for c in columns]
-    data = np.column_stack([series[n] for n in names])
-    header = ",".join(names)
-    doc = "; ".join(f"{n} [{u}]: {m}" for n, u, m in columns)
-    np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.9g")
-    path.with_suffix(".columns.txt").write_text(doc.replace("; ", "\n") + "\n")
-
-
-def terminal_progress(label: str = "simulating"):
-    """A one-line progress bar on an interactive terminal; None (silent) otherwise or in CI."""
-    import os
-
-    if not sys.stderr.isatty() or os.environ.get("CI"):
-        return None
-    start = time.perf_counter()
-
-    def report(t_reached: float, t_end: float) -> None:
-        frac = min(1.0, t_reached / t_end) if t_end > 0 else 1.0
-        wall = time.perf_counter() - start
-        rate = t_reached / wall if wall > 0 else 0.0  # simulated s per wall s
-        eta = f"{(t_end - t_reached) / rate:7.0f} s" if rate > 0 else "      ? s"
-        bar = "#" * int(30 * frac)
-        sys.stderr.write(f"\r{label} [{bar:<30}] {100 * frac:5.1f}%  t = {t_reached:8.3f} s"
-                         f"  {rate:9.3g} s/s  ETA {eta}  ({wall:6.1f} s wall) ")
-        if frac >= 1.0:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-    return report
+    def write(self, out_dir, figures: bool = True) -> list[Path]:
+        """timeseries.csv (the computed rows only) with timeseries.columns.txt, summary.json and,
+        with `figures`, the figures as <name>.png (an interrupted run skips them to stop at once)."""
+        return self._write_time_series(out_dir, self._computed(), figures)
 
 
 #: default output step of the time series, s

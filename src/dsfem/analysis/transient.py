@@ -13,15 +13,14 @@ paper's choice: "the first five modes"), which for this string are all lateral.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
-from dsfem.analysis.stickslip import _json_number, write_csv
-from dsfem.io.plots import plot_transient
+from dsfem.io.plots import plot_transient, transient_panels
+from dsfem.io.results import Result, json_number, json_ready
 from dsfem.model.drillstring import Model
 from dsfem.analysis.stickslip import _seconds
 
@@ -31,7 +30,20 @@ DEFAULT_VELOCITY_M_S = 0.1
 
 
 @dataclass
-class TransientResult:
+class TransientResult(Result):
+    """The response to one lateral excitation, full order against reduced (run_transient).
+
+    case: one of CASES; series: {column: (nt,) array} with the columns of ``columns`` (the
+    lateral displacement v at observe_node, full and per reduced model, the axial and torsional
+    response at the bit and v at excite_node); reduced_modes: the mode counts of the reduced
+    models run; observe_node, excite_node: paper node numbers; summary_data: what summary()
+    returns (summary.json: case, amplitude, solver facts, the RMS error of each reduced model
+    against the full one at observe_node, peaks, solver_status).
+
+    write(dir) writes timeseries.csv (with timeseries.columns.txt), summary.json and the figures
+    (figures(): lateral_node, the main one, axial_response, torsional_response).
+    """
+
     case: str
     series: dict[str, np.ndarray]
     reduced_modes: tuple[int, ...]
@@ -40,12 +52,23 @@ class TransientResult:
     summary_data: dict = field(default_factory=dict)
 
     def summary(self) -> dict:
+        """summary.json (see the class docstring)."""
         return self.summary_data
 
-    def plot(self, out_dir=None) -> dict:
-        return plot_transient(self, out_dir)
+    def to_dict(self) -> dict:
+        """summary() and the series ({column: list}, NaN as null)."""
+        return {**self.summary(), "series": json_ready(self.series)}
 
-    def columns(self):
+    def plot(self, ax=None):
+        """Lateral response at the observed node, full against each reduced model."""
+        return transient_panels(self)["lateral_node"](ax)
+
+    def figures(self) -> dict:
+        return plot_transient(self)
+
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{name: (unit, meaning)} of the series (timeseries.csv)."""
         cols = [("t_s", "s", "time"),
                 ("lateral_full_m", "m", f"lateral displacement v at node {self.observe_node}, full order")]
         cols += [(f"lateral_reduced{k}_m", "m", f"v at node {self.observe_node}, reduced, {k} modes")
@@ -53,18 +76,12 @@ class TransientResult:
         cols += [("axial_full_m", "m", "axial bit displacement u, full order"),
                  ("torsion_full_rad", "rad", "bit twist φ relative to the table, full order"),
                  ("lateral_excited_node_m", "m", f"v at node {self.excite_node}, full order")]
-        return cols
+        return {n: (u, m) for n, u, m in cols}
 
-    def write(self, out_dir, figures: bool = True) -> dict[str, Path]:
-        """timeseries.csv, summary.json and (figures=True) the figures."""
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        paths = {"timeseries": out / "timeseries.csv", "summary": out / "summary.json"}
-        write_csv(paths["timeseries"], self.series, self.columns())
-        paths["summary"].write_text(json.dumps(self.summary(), indent=2) + "\n")
-        if figures:
-            paths.update(self.plot(out))
-        return paths
+    def write(self, out_dir, figures: bool = True) -> list[Path]:
+        """timeseries.csv with timeseries.columns.txt, summary.json and (figures=True) the
+        figures as <name>.png."""
+        return self._write_time_series(out_dir, self.series, figures)
 
 
 def excitation(model, case: str, amplitude: float | None = None, node: int = 10):
@@ -203,12 +220,12 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
         v = red.e[:, obs]
         series[f"lateral_reduced{k}_m"] = v
         err = _rms_error(v, ref)
-        summary["rms_error_reduced_vs_full"][str(k)] = _json_number(err)
+        summary["rms_error_reduced_vs_full"][str(k)] = json_number(err)
         summary["reduced"][str(k)] = {"status": red.message, "wall_time_s": red.wall_time_s,
                                       "static_modes": red.static_modes,
                                       "steps": red.stats.get("steps")}
     if selection is not None:
-        summary["reduction_error"] = _json_number(selection["error"])
+        summary["reduction_error"] = json_number(selection["error"])
         summary["mode_selection"] = selection
     series["axial_full_m"] = full.e[:, bit_u] if bit_u >= 0 else np.zeros_like(t)
     series["torsion_full_rad"] = full.e[:, bit_phi] if bit_phi >= 0 else np.zeros_like(t)

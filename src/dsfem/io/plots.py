@@ -18,7 +18,8 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["figure_and_axes", "save", "time_series_figure", "plot_mode_shapes", "plot_campbell",
-           "plot_stick_slip", "plot_transient", "plot_stability", "plot_severity", "plot_envelopes"]
+           "plot_stick_slip", "plot_transient", "plot_stability", "plot_severity", "plot_envelopes",
+           "plot_convergence", "stick_slip_panels", "transient_panels"]
 
 DPI = 120
 FAMILY_COLOR = {"axial": "tab:blue", "lateral": "tab:orange", "torsional": "tab:green"}
@@ -308,85 +309,119 @@ def _largest_whirl_split(result) -> float | None:
 # ----------------------------------------------------------------------------- time responses
 
 
-def plot_stick_slip(result, out_dir=None) -> dict:
-    """Analogues of the paper's Figs 12-16 plus the axial bit motion. Returns {name: Figure}
-    or, with ``out_dir``, {name: path} of the PNGs written there."""
+def _save_all(figs: dict, out_dir) -> dict:
+    return {name: save(f, Path(out_dir) / f"{name}.png") for name, f in figs.items()}
+
+
+def stick_slip_panels(result) -> dict:
+    """{name: draw(ax=None) -> Figure} of the stick-slip figures (plot_stick_slip), drawn only
+    when called: a result's plot() draws its main one alone."""
     s = result.series
     t = s["t_s"]
     window = result.metrics.get("window_s", 20.0)
     last = t >= t[-1] - window
-    figs = {
-        "fig12_table_speed": time_series_figure(
-            t, {"table": s["table_speed_rad_s"]}, "angular speed (rad/s)",
-            "Angular speed at the rotary table (cf. Fig. 12)"),
-        "fig13_speed_200m_above_bit": time_series_figure(
-            t, {"200 m above the bit": s["speed_200m_above_bit_rad_s"]}, "angular speed (rad/s)",
+
+    def speed(series, title, time_mask=slice(None)):
+        def draw(ax=None):
+            fig = time_series_figure(t[time_mask], {k: v[time_mask] for k, v in series.items()},
+                                     "angular speed (rad/s)", title, ax=ax)
+            _secondary_speed_axis(fig.axes[0] if ax is None else ax, "rad/s")
+            return fig
+        return draw
+
+    def phase_plane(ax=None):
+        fig, ax = figure_and_axes(ax)
+        ax.plot(s["bit_twist_rad"][last], s["bit_speed_rad_s"][last], linewidth=0.8)
+        ax.set_xlabel("bit angle relative to the table (rad)")
+        ax.set_ylabel("bit speed (rad/s)")
+        _secondary_speed_axis(ax, "rad/s")
+        ax.set_title(f"Phase plane of the bit, last {window:g} s (cf. Fig. 16)")
+        ax.grid(True, alpha=0.3)
+        return fig
+
+    panels = {
+        "fig12_table_speed": speed({"table": s["table_speed_rad_s"]},
+                                   "Angular speed at the rotary table (cf. Fig. 12)"),
+        "fig13_speed_200m_above_bit": speed(
+            {"200 m above the bit": s["speed_200m_above_bit_rad_s"]},
             "Angular speed 200 m above the bit (cf. Fig. 13)"),
-        "fig14_bit_speed": time_series_figure(
-            t[last], {"bit": s["bit_speed_rad_s"][last], "table": s["table_speed_rad_s"][last]},
-            "angular speed (rad/s)", f"Bit speed, last {window:g} s (cf. Fig. 14)"),
-        "fig15_torque_on_bit": time_series_figure(
-            t, {"TOB": s["tob_nm"] / 1e3}, "torque on bit (kN·m)", "Torque on bit (cf. Fig. 15)"),
-        "bit_axial_motion": time_series_figure(
+        "fig14_bit_speed": speed({"bit": s["bit_speed_rad_s"], "table": s["table_speed_rad_s"]},
+                                 f"Bit speed, last {window:g} s (cf. Fig. 14)", last),
+        "fig15_torque_on_bit": lambda ax=None: time_series_figure(
+            t, {"TOB": s["tob_nm"] / 1e3}, "torque on bit (kN·m)", "Torque on bit (cf. Fig. 15)",
+            ax=ax),
+        "bit_axial_motion": lambda ax=None: time_series_figure(
             t, {"bit": 1e3 * s["bit_axial_m"]}, "axial displacement (mm)",
-            "Axial bit motion about the static state"),
+            "Axial bit motion about the static state", ax=ax),
+        "fig16_phase_plane": phase_plane,
     }
-    for name in ("fig12_table_speed", "fig13_speed_200m_above_bit", "fig14_bit_speed"):
-        _secondary_speed_axis(figs[name].axes[0], "rad/s")
-    fig, ax = figure_and_axes()
-    ax.plot(s["bit_twist_rad"][last], s["bit_speed_rad_s"][last], linewidth=0.8)
-    ax.set_xlabel("bit angle relative to the table (rad)")
-    ax.set_ylabel("bit speed (rad/s)")
-    _secondary_speed_axis(ax, "rad/s")
-    ax.set_title(f"Phase plane of the bit, last {window:g} s (cf. Fig. 16)")
-    ax.grid(True, alpha=0.3)
-    figs["fig16_phase_plane"] = fig
     if "motor_torque_nm" in s:  # a top drive: what the controller does
+        panels["top_drive"] = lambda ax=None: _top_drive_figure(result, ax)
+    return panels
+
+
+def _top_drive_figure(result, ax=None):
+    """Top-drive speed over the bit's, and motor, string and bit torques (two stacked axes;
+    ``ax``: a pair of axes to draw into)."""
+    s = result.series
+    t = s["t_s"]
+    if ax is None:
         fig, (a1, a2) = _pyplot().subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
-        a1.plot(t, s["table_speed_rad_s"], label="top drive", linewidth=0.9)
-        a1.plot(t, s["bit_speed_rad_s"], label="bit", linewidth=0.7, alpha=0.8)
-        a1.set_ylabel("angular speed (rad/s)")
-        _secondary_speed_axis(a1, "rad/s")
-        a1.legend(fontsize=8)
-        a2.plot(t, s["motor_torque_nm"] / 1e3, label="motor", linewidth=0.9)
-        a2.plot(t, s["surface_torque_nm"] / 1e3, label="string at the top", linewidth=0.7)
-        a2.plot(t, s["tob_nm"] / 1e3, label="on bit", linewidth=0.7, alpha=0.8)
-        a2.set_ylabel("torque (kN·m)")
-        a2.set_xlabel("time (s)")
-        a2.legend(fontsize=8)
-        for a in (a1, a2):
-            a.grid(True, alpha=0.3)
-        gains = getattr(result, "gains", None)
-        a1.set_title("Top drive" + (f": {gains.type.replace('_', ' ')} control" if gains else ""))
-        figs["top_drive"] = fig
-    if out_dir is None:
-        return figs
-    return {name: save(f, Path(out_dir) / f"{name}.png") for name, f in figs.items()}
+    else:
+        a1, a2 = ax
+        fig = a1.figure
+    a1.plot(t, s["table_speed_rad_s"], label="top drive", linewidth=0.9)
+    a1.plot(t, s["bit_speed_rad_s"], label="bit", linewidth=0.7, alpha=0.8)
+    a1.set_ylabel("angular speed (rad/s)")
+    _secondary_speed_axis(a1, "rad/s")
+    a1.legend(fontsize=8)
+    a2.plot(t, s["motor_torque_nm"] / 1e3, label="motor", linewidth=0.9)
+    a2.plot(t, s["surface_torque_nm"] / 1e3, label="string at the top", linewidth=0.7)
+    a2.plot(t, s["tob_nm"] / 1e3, label="on bit", linewidth=0.7, alpha=0.8)
+    a2.set_ylabel("torque (kN·m)")
+    a2.set_xlabel("time (s)")
+    a2.legend(fontsize=8)
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3)
+    gains = getattr(result, "gains", None)
+    a1.set_title("Top drive" + (f": {gains.type.replace('_', ' ')} control" if gains else ""))
+    return fig
 
 
-def plot_transient(result, out_dir=None) -> dict:
-    """Lateral response at the observed node, full vs each reduced model (cf. Figs 3-5), and
-    the axial and torsional responses caused by the lateral excitation (cf. Figs 6-11)."""
+def plot_stick_slip(result, out_dir=None) -> dict:
+    """Analogues of the paper's Figs 12-16 plus the axial bit motion. Returns {name: Figure}
+    or, with ``out_dir``, {name: path} of the PNGs written there."""
+    figs = {name: draw() for name, draw in stick_slip_panels(result).items()}
+    return figs if out_dir is None else _save_all(figs, out_dir)
+
+
+def transient_panels(result) -> dict:
+    """{name: draw(ax=None) -> Figure} of the transient figures (plot_transient)."""
     s = result.series
     t = s["t_s"]
     node = result.observe_node
     lateral = {"full order": 1e3 * s["lateral_full_m"]}
     for k in result.reduced_modes:
         lateral[f"reduced, {k} modes"] = 1e3 * s[f"lateral_reduced{k}_m"]
-    figs = {
-        "lateral_node": time_series_figure(
+    return {
+        "lateral_node": lambda ax=None: time_series_figure(
             t, lateral, f"lateral displacement v at node {node} (mm)",
-            f"Transient lateral response at node {node}: {result.case} (cf. Figs 3-5)"),
-        "axial_response": time_series_figure(
+            f"Transient lateral response at node {node}: {result.case} (cf. Figs 3-5)", ax=ax),
+        "axial_response": lambda ax=None: time_series_figure(
             t, {"full order": 1e6 * s["axial_full_m"]}, "axial bit displacement (µm)",
-            f"Axial response to lateral {result.case} (cf. Figs 6-8)"),
-        "torsional_response": time_series_figure(
+            f"Axial response to lateral {result.case} (cf. Figs 6-8)", ax=ax),
+        "torsional_response": lambda ax=None: time_series_figure(
             t, {"full order": 1e6 * s["torsion_full_rad"]}, "bit twist φ (µrad)",
-            f"Torsional response to lateral {result.case} (cf. Figs 9-11)"),
+            f"Torsional response to lateral {result.case} (cf. Figs 9-11)", ax=ax),
     }
-    if out_dir is None:
-        return figs
-    return {name: save(f, Path(out_dir) / f"{name}.png") for name, f in figs.items()}
+
+
+def plot_transient(result, out_dir=None) -> dict:
+    """Lateral response at the observed node, full vs each reduced model (cf. Figs 3-5), and
+    the axial and torsional responses caused by the lateral excitation (cf. Figs 6-11).
+    Returns {name: Figure} or, with ``out_dir``, {name: path} of the PNGs written there."""
+    figs = {name: draw() for name, draw in transient_panels(result).items()}
+    return figs if out_dir is None else _save_all(figs, out_dir)
 
 
 def plot_stability(result, ax=None):
@@ -479,4 +514,26 @@ def plot_envelopes(rec, ax=None):
     ax.set_ylim(0, m0.wob.max() / 1e3 * 1.08)
     ax.set_title(f"Stick-slip envelopes (free: no sticking and SSI < {rec.ssi_max:g})")
     ax.legend(fontsize=8)
+    return fig
+
+
+def plot_convergence(levels, metrics, ax=None):
+    """Mesh convergence: each metric of the level rows (dicts with ``dof`` and the metric keys)
+    relative to its value at the finest level, against the number of DOF."""
+    fig, ax = figure_and_axes(ax)
+    dof = np.array([r["dof"] for r in levels], dtype=float)
+    for key in metrics:
+        v = np.array([np.nan if r.get(key) is None else r[key] for r in levels], dtype=float)
+        ref = v[-1] if v.size else np.nan
+        if not np.isfinite(ref) or ref == 0:
+            continue
+        ax.plot(dof, v / ref, "o-", label=key)
+    ax.axhline(1.0, color="0.6", linewidth=0.8)
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("degrees of freedom")
+    ax.set_ylabel("metric / its value at the finest level")
+    ax.set_title("Mesh convergence of the stick-slip metrics")
+    ax.grid(True, alpha=0.3)
+    if ax.lines[1:]:
+        ax.legend(loc="best", fontsize="small")
     return fig

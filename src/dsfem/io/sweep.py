@@ -36,6 +36,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from dsfem.io.results import json_default
+
 try:  # POSIX advisory lock against two sweeps writing the same folder at once
     import fcntl
 except ImportError:  # pragma: no cover - Windows
@@ -46,7 +48,6 @@ __all__ = [
     "PointStatus",
     "SweepOutcome",
     "dask_setup",
-    "demo_task",
     "load_records",
     "point_key",
     "run_sweep",
@@ -137,15 +138,6 @@ def _now_iso() -> str:
     return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="microseconds")
 
 
-def _json_default(obj: Any) -> Any:
-    """Turn NumPy scalars and arrays (or anything with ``tolist``/``item``) into JSON values."""
-    for attr in ("tolist", "item"):
-        method = getattr(obj, attr, None)
-        if callable(method):
-            return method()
-    raise TypeError(f"{type(obj).__name__} is not JSON serialisable")
-
-
 def _one_line(exc: BaseException) -> str:
     text = " ".join(str(exc).split())
     if len(text) > 2000:
@@ -171,7 +163,7 @@ def _run_point(task: Callable[[dict], dict], point: dict) -> dict:
         metrics = task(dict(point))
         if not isinstance(metrics, dict):
             raise TypeError(f"task returned {type(metrics).__name__}, expected a dict of metrics")
-        metrics = json.loads(json.dumps(metrics, default=_json_default))
+        metrics = json.loads(json.dumps(metrics, default=json_default))
         status, error = "ok", ""
     except PointStatus as exc:
         metrics, status, error = {}, exc.status, " ".join(exc.message.split())
@@ -239,7 +231,7 @@ def _atomic_write_text(path: Path, text: str, *, newline: str | None = None) -> 
 
 
 def _write_record(points_dir: Path, record: dict) -> None:
-    text = json.dumps(record, indent=1, sort_keys=True, default=_json_default) + "\n"
+    text = json.dumps(record, indent=1, sort_keys=True, default=json_default) + "\n"
     _atomic_write_text(points_dir / f"{record['key']}.json", text)
 
 
@@ -383,7 +375,7 @@ def _normalise_meta(meta: Any) -> dict:
             f"meta: expected a JSON-serialisable dict or None, got {type(meta).__name__}"
         )
     try:
-        return json.loads(json.dumps(meta, sort_keys=True, default=_json_default))
+        return json.loads(json.dumps(meta, sort_keys=True, default=json_default))
     except (TypeError, ValueError) as exc:
         raise ValueError(f"meta: expected a JSON-serialisable dict ({_one_line(exc)})") from None
 
@@ -682,18 +674,3 @@ def _run_dask(
                 record = _lost_record(point, exc)
             fut.release()
             finish(record)
-
-
-# --------------------------------------------------------------------------------------------
-# demo task for tests and benchmarks (importable by workers)
-
-
-def demo_task(point: dict) -> dict:
-    """Toy task: ``value = 2 x + y``; sleeps ``point["sleep"]`` s; raises if ``point["fail"]``."""
-    x = point["x"]
-    sleep = point.get("sleep", 0.0)
-    if sleep:
-        time.sleep(sleep)
-    if point.get("fail"):
-        raise RuntimeError(f"demo failure at x={x}")
-    return {"value": x * 2.0 + point.get("y", 0.0)}

@@ -1,0 +1,240 @@
+"""The shape every analysis result has, and the helpers that write results: JSON, CSV, progress.
+
+Every analysis (dsfem.analysis.*) returns an object following the ``Result`` contract:
+
+    result.to_dict()        # everything worth keeping, JSON-ready (NaN and ±inf become None)
+    result.summary()        # the short part: scalars and small dicts (what summary.json holds)
+    result.plot(ax=None)    # -> matplotlib Figure; ax=None draws a new figure
+    result.figures()        # -> {name: Figure}: every figure the result draws (the main one first)
+    result.write(dir)       # -> [Path]: its CSV / JSON / PNG files, written into dir
+    result.columns          # {name: (unit, meaning)} of its table (CSV columns or row keys)
+
+A result with several figures (stick-slip, transients) draws its main one with ``plot`` and
+all of them with ``figures``; a result that draws several panels in one figure (the statics
+profile) makes its own figure when ``ax`` is None. ``write`` writes the files the CLI writes, and
+nothing else, so a results folder is the same whichever way it was made.
+
+This module is the bottom of the package (stdlib, numpy, dsfem.errors, dsfem.io.plots): the
+analyses use it, it knows none of them.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dsfem.io import plots
+
+__all__ = ["Result", "json_default", "json_number", "json_ready", "dumps", "write_json",
+           "write_csv", "columns_dict", "terminal_progress", "count_progress"]
+
+
+# ----------------------------------------------------------------------------- JSON
+
+
+def json_default(obj: Any) -> Any:
+    """``json.dumps(..., default=json_default)``: NumPy scalars and arrays (anything with
+    ``tolist`` or ``item``) become Python values, paths become strings. Values are kept as they
+    are (a NaN stays NaN); use json_ready for documents that must be strict JSON."""
+    for attr in ("tolist", "item"):
+        method = getattr(obj, attr, None)
+        if callable(method):
+            return method()
+    if isinstance(obj, os.PathLike):
+        return os.fspath(obj)
+    raise TypeError(f"{type(obj).__name__} is not JSON serialisable")
+
+
+def json_number(v: Any) -> Any:
+    """A number as a JSON value: bools stay bools, other numbers become floats, NaN and ±inf
+    become None (JSON has no such numbers); anything else is returned unchanged."""
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, float, np.floating, np.integer)):
+        v = float(v)
+        return v if math.isfinite(v) else None
+    return v
+
+
+def json_ready(value: Any) -> Any:
+    """``value`` with every nested dict, list, tuple and NumPy array made of JSON values: NumPy
+    scalars become Python ones and a non-finite float becomes None. Python ints stay ints."""
+    if isinstance(value, Mapping):
+        return {k: json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_ready(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return json_ready(value.tolist())
+    if isinstance(value, (np.generic,)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    return value
+
+
+def dumps(data: Any) -> str:
+    """The JSON text dsfem writes: two-space indents and a final newline."""
+    return json.dumps(data, indent=2, default=json_default) + "\n"
+
+
+def write_json(path: str | os.PathLike, data: Any) -> Path:
+    """Write ``data`` as dumps() does; returns the path."""
+    path = Path(path)
+    path.write_text(dumps(data))
+    return path
+
+
+# ----------------------------------------------------------------------------- CSV
+
+
+def columns_dict(columns) -> dict[str, tuple[str, str]]:
+    """{name: (unit, meaning)} from (name, unit, meaning) triples or such a dict."""
+    if isinstance(columns, Mapping):
+        return {n: (u, m) for n, (u, m) in columns.items()}
+    return {n: (u, m) for n, u, m in columns}
+
+
+def write_csv(path: str | os.PathLike, series: Mapping[str, np.ndarray], columns) -> list[Path]:
+    """A time-series CSV: one column per entry of ``columns`` ({name: (unit, meaning)} or
+    (name, unit, meaning) triples) taken from ``series``, and beside it ``<stem>.columns.txt``
+    with one line ``name [unit]: meaning`` per column. Returns both paths."""
+    path = Path(path)
+    cols = columns_dict(columns)
+    names = list(cols)
+    data = np.column_stack([series[n] for n in names])
+    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.9g")
+    doc = path.with_suffix(".columns.txt")
+    doc.write_text("".join(f"{n} [{u}]: {m}\n" for n, (u, m) in cols.items()))
+    return [path, doc]
+
+
+# ----------------------------------------------------------------------------- progress
+
+
+def _interactive() -> bool:
+    return sys.stderr.isatty() and not os.environ.get("CI")
+
+
+def _bar(label: str, frac: float, text: str) -> None:
+    """Redraw the one-line bar ``label [####    ] text`` on stderr (a newline once complete)."""
+    sys.stderr.write(f"\r{label} [{'#' * int(30 * frac):<30}] {text}")
+    if frac >= 1.0:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def terminal_progress(label: str = "simulating"):
+    """``progress(t_reached, t_end)`` for a time integration: a one-line bar with the simulated
+    time, its rate (simulated s per wall s) and the time left, on an interactive terminal;
+    None (silent) otherwise or in CI."""
+    if not _interactive():
+        return None
+    start = time.perf_counter()
+
+    def report(t_reached: float, t_end: float) -> None:
+        frac = min(1.0, t_reached / t_end) if t_end > 0 else 1.0
+        wall = time.perf_counter() - start
+        rate = t_reached / wall if wall > 0 else 0.0  # simulated s per wall s
+        eta = f"{(t_end - t_reached) / rate:7.0f} s" if rate > 0 else "      ? s"
+        _bar(label, frac, f"{100 * frac:5.1f}%  t = {t_reached:8.3f} s  {rate:9.3g} s/s  "
+                          f"ETA {eta}  ({wall:6.1f} s wall) ")
+
+    return report
+
+
+def count_progress(label: str, unit: str = "points"):
+    """``progress(done, total, record=None)`` for work counted in items (a sweep's points): the
+    bar on an interactive terminal, otherwise a line per tenth of the items."""
+    tty = _interactive()
+    start = time.perf_counter()
+    last = [-1]
+
+    def report(done: int, total: int, record=None) -> None:
+        frac = done / total if total else 1.0
+        wall = time.perf_counter() - start
+        if tty:
+            _bar(label, frac, f"{done}/{total} {unit}  ({wall:6.1f} s)")
+        elif int(10 * frac) > last[0]:
+            last[0] = int(10 * frac)
+            sys.stderr.write(f"{label}: {done}/{total} {unit} ({wall:.1f} s)\n")
+            sys.stderr.flush()
+
+    return report
+
+
+# ----------------------------------------------------------------------------- the contract
+
+
+class Result:
+    """Base of the analysis results: the contract of this module's docstring.
+
+    A subclass provides ``to_dict`` and ``columns`` and draws with ``figures`` (or ``plot``);
+    the defaults here derive the rest: ``summary`` is ``to_dict`` (override it when the full
+    document is large), ``plot`` the first of ``figures``, and ``figures`` ``{name: plot()}``.
+    ``write`` has no default: each result names its own files."""
+
+    #: name of the figure ``plot`` draws when a result has only one (and its file name)
+    figure_name: str = "figure"
+
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        """{name: (unit, meaning)} of the result's table (a CSV's columns, or a row's keys)."""
+        raise NotImplementedError
+
+    def to_dict(self) -> dict:
+        """Everything worth keeping as a JSON-ready dict."""
+        raise NotImplementedError
+
+    def summary(self) -> dict:
+        """The short JSON-ready dict: scalars and small lists."""
+        return self.to_dict()
+
+    def plot(self, ax=None):
+        """The main figure (a matplotlib Figure); ``ax``: draw into this axes instead."""
+        if ax is not None:
+            raise TypeError(f"{type(self).__name__}.plot: draws a figure of its own (ax=None)")
+        return next(iter(self.figures().values()))
+
+    def figures(self) -> dict:
+        """{name: Figure} of every figure the result draws, the main one first."""
+        return {self.figure_name: self.plot()}
+
+    def write(self, out_dir) -> list[Path]:
+        """Write the result's files into ``out_dir`` (created if missing); returns their paths."""
+        raise NotImplementedError
+
+    def _write_time_series(self, out_dir, series: Mapping, figures: bool) -> list[Path]:
+        """The files of a time-domain result: timeseries.csv (``series`` by ``columns``) with
+        timeseries.columns.txt, summary.json (``summary()``) and, with ``figures``, every
+        figure as <name>.png."""
+        out = output_dir(out_dir)
+        paths = write_csv(out / "timeseries.csv", series, self.columns)
+        paths.append(write_json(out / "summary.json", self.summary()))
+        return paths + (self._save_figures(out) if figures else [])
+
+    def _save_figures(self, out: Path, figures: Mapping | None = None) -> list[Path]:
+        """Save ``figures`` (default: all of them) as ``out/<name>.png``; returns the paths."""
+        figures = self.figures() if figures is None else figures
+        return [plots.save(fig, out / f"{name}.png") for name, fig in figures.items()]
+
+
+def output_dir(out_dir) -> Path:
+    """``out_dir`` as a Path, created if missing."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def table_rows(rows: Sequence[Sequence[Any]]) -> str:
+    """Comma-separated lines with a final newline (cells already formatted)."""
+    return "".join(",".join(str(c) for c in row) + "\n" for row in rows)
