@@ -110,6 +110,9 @@ class ConvergenceResult(Result):
     reason: str
     changes: dict
 
+    #: `dsfem converge --out` writes the JSON and the table only, as before plot() existed
+    writes_figures = False
+
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
         """{key: (unit, meaning)} of one level row."""

@@ -280,6 +280,20 @@ def _static_correction(model, cm, basis: ReducedBasis, patterns: np.ndarray) -> 
 
 @dataclass
 class Response:
+    """What Dynamics.run returns: the motion at the output times and how the solver did.
+
+    t (nt,): output times (s); y (nt, 2n): the physical state [e; ė] on the free DOFs at each
+    time (m, rad; m/s, rad/s; reconstructed from the modal coordinates q for reduced models;
+    NaN after the time reached when the run stopped early); diagnostics (nt, 6): WOB (N), TOB
+    (N m), absolute bit speed (rad/s), hold torque (N m), motor torque (N m) and string torque
+    at the top (N m), the last two NaN without a top drive; stats: solver counters (steps,
+    t_reached, ...); status, message: 0 / "ok" or why it stopped (e.g. "interrupted");
+    wall_time_s: of the run; n_dof: free DOFs; reduced_modes, static_modes: retained and
+    residual static modes of a reduced model (None, 0 for the full one); q (nt, k): modal
+    coordinates of a reduced model; control (nt, 2): the top-drive controller's states ∫ε dt
+    and T_lp. A plain container of the dynamics layer, not an analysis result.
+    """
+
     t: np.ndarray
     y: np.ndarray  # physical state [e; ė] per row (reconstructed for reduced models)
     diagnostics: np.ndarray  # (nt, 6): WOB, TOB, bit speed (absolute), hold torque, motor

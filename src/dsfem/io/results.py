@@ -185,6 +185,9 @@ class Result:
 
     #: name of the figure ``plot`` draws when a result has only one (and its file name)
     figure_name: str = "figure"
+    #: whether write() saves figures() as <name>.png (a result whose files predate its figure
+    #: keeps its file set)
+    writes_figures: bool = True
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:

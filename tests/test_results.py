@@ -1,0 +1,183 @@
+"""Every analysis result follows one protocol (dsfem.io.results.Result): a docstring saying
+what it holds, to_dict() and summary() JSON-ready, plot(ax=None) -> Figure, figures() ->
+{name: Figure}, write(dir) -> the paths it wrote, and columns {name: (unit, meaning)} that are
+the columns (or keys) of what it writes. On a coarse paper string, so the whole module takes
+seconds."""
+
+from __future__ import annotations
+
+import csv
+import inspect
+import json
+
+import numpy as np
+import pytest
+
+import dsfem
+from conftest import EXAMPLES, PAPER
+from dsfem.analysis import converge, modes, severity, stability, statics, stickslip, transient
+from dsfem.dynamics.integrate import Response
+from dsfem.io import results as io_results
+from dsfem.io.plots import _pyplot
+from dsfem.io.results import Result
+
+ANALYSES = (modes, stability, stickslip, transient, statics, severity, converge)
+
+
+def _coarse(src, dst):
+    text = src.read_text()
+    dst.write_text(text.replace("elements = 6", "elements = 3").replace("elements = 18", "elements = 12"))
+    return dst
+
+
+@pytest.fixture(scope="module")
+def made(tmp_path_factory):
+    """One result of every class, each with the CSV (or JSON) whose columns it documents:
+    {class name: (result, file name or None, how to read its column names)}."""
+    root = tmp_path_factory.mktemp("results")
+    cfg_path = _coarse(PAPER, root / "coarse.toml")
+    model = dsfem.load(cfg_path)
+    config = model.config
+    settings = severity.SweepSettings(duration_s=0.5, window_s=0.25)
+    sweep = severity.severity_sweep(config, [50e3], [60.0, 120.0], "constant_speed",
+                                    root / "sweep", settings, scheduler="serial")
+    rec = severity.recommend(config, ["constant_speed"], [50e3], [60.0, 120.0], root / "rec",
+                             settings, scheduler="serial")
+    out = {
+        "ModalResult": modes.modes(model, count=6),
+        "CampbellResult": modes.campbell(model, [0.0, 60.0, 120.0], count=4),
+        "StabilityMap": stability.stability_map(model, [50e3, 100e3], [60.0, 120.0]),
+        "StickSlipResult": stickslip.simulate(dsfem.load(_coarse(EXAMPLES / "soft_speed.toml",
+                                                                 root / "soft.toml")),
+                                              duration=0.5, window_s=0.25),
+        "TransientResult": transient.run_transient(model, "initial-velocity", modes=(3,),
+                                                   duration=0.05),
+        "StaticState": statics.static_state(model),
+        "ConvergenceResult": converge.converge(config, levels=2, duration=0.3, window=0.2,
+                                               lateral=False),
+        "SeverityMap": sweep,
+        "Recommendation": rec,
+    }
+    return out
+
+
+def _result_classes():
+    found = {}
+    for module in ANALYSES:
+        for obj in vars(module).values():
+            if (inspect.isclass(obj) and issubclass(obj, Result) and obj is not Result
+                    and obj.__module__ == module.__name__):
+                found[obj.__name__] = obj
+    return found
+
+
+def test_every_result_class_is_covered(made):
+    assert set(_result_classes()) == set(made)
+
+
+@pytest.mark.parametrize("cls", [*_result_classes().values(), Response], ids=lambda c: c.__name__)
+def test_docstring_says_what_it_holds(cls):
+    doc = inspect.getdoc(cls) or ""
+    # not the dataclass's generated signature: a text of its own
+    assert doc and not doc.startswith(f"{cls.__name__}("), cls
+    assert len(doc.split()) >= 20, f"{cls.__name__}: a short docstring: {doc!r}"
+
+
+@pytest.mark.parametrize("name", sorted(_result_classes()))
+def test_protocol(made, name, tmp_path):
+    from matplotlib.figure import Figure
+
+    res = made[name]
+    assert isinstance(res, Result)
+    # JSON-ready: strict JSON, no NaN or infinity
+    json.dumps(res.to_dict(), allow_nan=False)
+    summary = res.summary()
+    assert isinstance(summary, dict) and summary
+    json.dumps(summary, allow_nan=False)
+    # columns: the same kind of member everywhere
+    cols = res.columns
+    assert isinstance(cols, dict) and cols
+    for key, value in cols.items():
+        assert isinstance(key, str) and len(value) == 2 and all(isinstance(v, str) for v in value), (key, value)
+        assert value[1], key  # a meaning for every column
+    plt = _pyplot()
+    fig = res.plot()
+    assert isinstance(fig, Figure)
+    figs = res.figures()
+    assert figs and all(isinstance(f, Figure) for f in figs.values())
+    # the main figure is one of them (same title on its first axes)
+    titles = [f.axes[0].get_title() for f in figs.values()]
+    assert fig.axes[0].get_title() in titles
+    plt.close("all")
+    paths = res.write(tmp_path / "out")
+    assert paths and all(p.exists() and p.parent == tmp_path / "out" for p in paths), paths
+    assert len(set(paths)) == len(paths)
+    written = sorted(p.name for p in (tmp_path / "out").iterdir())
+    assert sorted(p.name for p in paths) == written  # every file written is returned
+    if res.writes_figures:
+        assert {f"{n}.png" for n in figs} <= set(written)
+
+
+def _csv_header(path):
+    with open(path, newline="") as fh:
+        return next(csv.reader(fh))
+
+
+#: which file of write() each result's columns describe, and how to read its names
+DOCUMENTED = {
+    "CampbellResult": lambda d, r: _csv_header(d / "campbell.csv"),
+    "StabilityMap": lambda d, r: _csv_header(d / "stability.csv"),
+    "StickSlipResult": lambda d, r: _csv_header(d / "timeseries.csv"),
+    "TransientResult": lambda d, r: _csv_header(d / "timeseries.csv"),
+    "StaticState": lambda d, r: _csv_header(d / "static.csv"),
+    "SeverityMap": lambda d, r: _csv_header(d / "severity.csv"),
+    "ModalResult": lambda d, r: list(json.loads((d / "modes.json").read_text())["modes"][0]),
+    "ConvergenceResult": lambda d, r: list(json.loads((d / "convergence.json").read_text())["levels"][0]),
+    "Recommendation": lambda d, r: list(next(iter(json.loads(
+        (d / "recommendation.json").read_text())["controllers"].values()))),
+}
+
+
+@pytest.mark.parametrize("name", sorted(DOCUMENTED))
+def test_columns_are_what_is_written(made, name, tmp_path):
+    res = made[name]
+    res.write(tmp_path)
+    _pyplot().close("all")
+    assert DOCUMENTED[name](tmp_path, res) == list(res.columns)
+
+
+@pytest.mark.parametrize("name", ["ModalResult", "CampbellResult", "StabilityMap", "StickSlipResult",
+                                  "TransientResult", "ConvergenceResult", "SeverityMap",
+                                  "Recommendation"])
+def test_plot_into_given_axes(made, name):
+    fig, ax = _pyplot().subplots()
+    assert made[name].plot(ax=ax) is fig
+    assert ax.has_data()
+    _pyplot().close("all")
+
+
+def test_static_state_draws_its_panels_into_three_axes(made):
+    fig, axes = _pyplot().subplots(1, 3)
+    assert made["StaticState"].plot(ax=axes) is fig
+    assert all(a.has_data() for a in axes)
+    with pytest.raises(ValueError, match="three axes"):
+        made["StaticState"].plot(ax=axes[:2])
+    _pyplot().close("all")
+
+
+def test_json_helpers():
+    from pathlib import Path
+
+    doc = {"a": np.float64(1.5), "b": [np.nan, np.inf, 2], "c": np.arange(3), "d": (np.bool_(True),),
+           "e": Path("x/y")}
+    assert io_results.json_ready(doc) == {"a": 1.5, "b": [None, None, 2], "c": [0, 1, 2],
+                                          "d": [True], "e": "x/y"}
+    # the encoder keeps values as they are (a NaN stays NaN, as the sweep records had it)
+    loaded = json.loads(json.dumps(doc, default=io_results.json_default))
+    assert loaded["a"] == 1.5 and loaded["c"] == [0, 1, 2] and loaded["d"] == [True]
+    assert loaded["e"] == "x/y" and np.isnan(loaded["b"][0]) and loaded["b"][1:] == [np.inf, 2]
+    assert io_results.json_number(np.float32(np.nan)) is None
+    assert io_results.json_number(np.bool_(False)) is False
+    assert io_results.json_number(3) == 3.0 and io_results.json_number("x") == "x"
+    with pytest.raises(TypeError):
+        io_results.json_default(object())
