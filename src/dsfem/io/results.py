@@ -25,7 +25,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -34,7 +34,7 @@ import numpy as np
 from dsfem.io import plots
 
 __all__ = ["Result", "json_default", "json_number", "json_ready", "dumps", "write_json",
-           "write_csv", "columns_dict", "terminal_progress", "count_progress"]
+           "write_csv", "output_dir", "terminal_progress", "count_progress"]
 
 
 # ----------------------------------------------------------------------------- JSON
@@ -97,7 +97,7 @@ def write_json(path: str | os.PathLike, data: Any) -> Path:
 # ----------------------------------------------------------------------------- CSV
 
 
-def columns_dict(columns) -> dict[str, tuple[str, str]]:
+def _columns_dict(columns) -> dict[str, tuple[str, str]]:
     """{name: (unit, meaning)} from (name, unit, meaning) triples or such a dict."""
     if isinstance(columns, Mapping):
         return {n: (u, m) for n, (u, m) in columns.items()}
@@ -109,7 +109,7 @@ def write_csv(path: str | os.PathLike, series: Mapping[str, np.ndarray], columns
     (name, unit, meaning) triples) taken from ``series``, and beside it ``<stem>.columns.txt``
     with one line ``name [unit]: meaning`` per column. Returns both paths."""
     path = Path(path)
-    cols = columns_dict(columns)
+    cols = _columns_dict(columns)
     names = list(cols)
     data = np.column_stack([series[n] for n in names])
     np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.9g")
@@ -172,19 +172,23 @@ def count_progress(label: str, unit: str = "points"):
     return report
 
 
+def output_dir(out_dir) -> Path:
+    """``out_dir`` as a Path, created if missing."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
 # ----------------------------------------------------------------------------- the contract
 
 
 class Result:
     """Base of the analysis results: the contract of this module's docstring.
 
-    A subclass provides ``to_dict`` and ``columns`` and draws with ``figures`` (or ``plot``);
-    the defaults here derive the rest: ``summary`` is ``to_dict`` (override it when the full
-    document is large), ``plot`` the first of ``figures``, and ``figures`` ``{name: plot()}``.
-    ``write`` has no default: each result names its own files."""
+    A subclass provides ``columns``, ``to_dict``, ``plot``, ``figures`` and ``write`` (each
+    result names its own files); ``summary`` defaults to ``to_dict`` (override it when the full
+    document is large). The helpers below write the files most results share."""
 
-    #: name of the figure ``plot`` draws when a result has only one (and its file name)
-    figure_name: str = "figure"
     #: whether write() saves figures() as <name>.png (a result whose files predate its figure
     #: keeps its file set)
     writes_figures: bool = True
@@ -204,13 +208,12 @@ class Result:
 
     def plot(self, ax=None):
         """The main figure (a matplotlib Figure); ``ax``: draw into this axes instead."""
-        if ax is not None:
-            raise TypeError(f"{type(self).__name__}.plot: draws a figure of its own (ax=None)")
-        return next(iter(self.figures().values()))
+        raise NotImplementedError
 
     def figures(self) -> dict:
-        """{name: Figure} of every figure the result draws, the main one first."""
-        return {self.figure_name: self.plot()}
+        """{name: Figure} of every figure the result draws, the main one first; write() saves
+        each as <name>.png."""
+        raise NotImplementedError
 
     def write(self, out_dir) -> list[Path]:
         """Write the result's files into ``out_dir`` (created if missing); returns their paths."""
@@ -225,19 +228,6 @@ class Result:
         paths.append(write_json(out / "summary.json", self.summary()))
         return paths + (self._save_figures(out) if figures else [])
 
-    def _save_figures(self, out: Path, figures: Mapping | None = None) -> list[Path]:
-        """Save ``figures`` (default: all of them) as ``out/<name>.png``; returns the paths."""
-        figures = self.figures() if figures is None else figures
-        return [plots.save(fig, out / f"{name}.png") for name, fig in figures.items()]
-
-
-def output_dir(out_dir) -> Path:
-    """``out_dir`` as a Path, created if missing."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    return out
-
-
-def table_rows(rows: Sequence[Sequence[Any]]) -> str:
-    """Comma-separated lines with a final newline (cells already formatted)."""
-    return "".join(",".join(str(c) for c in row) + "\n" for row in rows)
+    def _save_figures(self, out: Path) -> list[Path]:
+        """Save every figure as ``out/<name>.png``; returns the paths."""
+        return [plots.save(fig, out / f"{name}.png") for name, fig in self.figures().items()]
