@@ -18,7 +18,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from dsfem.io.plots import plot_campbell, plot_mode_shapes
-from dsfem.io.results import Result, output_dir, write_json
+from dsfem.io.results import Result, json_number, output_dir, write_json
 from dsfem.model.config import MAX_RPM
 from dsfem.model.drillstring import BucklingError  # noqa: F401  (raised by modes; kept importable from here)
 from dsfem.model.drillstring import Model, check_dense_memory
@@ -172,8 +172,8 @@ class CampbellResult(Result):
             "orders": list(self.orders),
             "fmax_hz": float(self.fmax_hz),
             "modes": [{"mode": b.name, "family": b.family, "whirl": b.whirl,
-                       "frequency_min_hz": _finite_or_none(np.nanmin(b.frequencies_hz)),
-                       "frequency_max_hz": _finite_or_none(np.nanmax(b.frequencies_hz))}
+                       "frequency_min_hz": json_number(np.nanmin(b.frequencies_hz)),
+                       "frequency_max_hz": json_number(np.nanmax(b.frequencies_hz))}
                       for b in self.branches],
             "critical_speeds": self.critical_speeds(),
         }
@@ -348,11 +348,6 @@ def _sparse_modes(model, omega: float, count: int, gyro: bool):
 
 #: margin above the highest excitation frequency in the default Campbell window
 CAMPBELL_MARGIN = 0.10
-
-
-def _finite_or_none(x):
-    x = float(x)
-    return x if np.isfinite(x) else None
 
 
 def _branch_values(result: ModalResult) -> dict[tuple[str, str | None], np.ndarray]:

@@ -41,7 +41,7 @@ from dsfem.io.plots import plot_severity
 from dsfem.analysis.stability import stability_map
 from dsfem.model.config import Config
 from dsfem.io.plots import plot_envelopes
-from dsfem.io.results import Result, json_ready, output_dir, write_json
+from dsfem.io.results import Result, json_number, json_ready, output_dir, write_json
 
 ALL_CONTROLLERS = ("constant_speed",) + CONTROLLERS
 BOUNDARY_GRID = 60  # the linear stability boundary on the SSI map: 60 x 60 eigenproblems (~2 s)
@@ -147,7 +147,7 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
                                and m["motor_torque_max_nm"] >= result.gains.torque_limit * (1 - 1e-9))
     m["solver_status"] = resp.message
     m["wall_time_s"] = float(resp.wall_time_s)
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in m.items()}
+    return json_ready(m)
 
 
 def _buckling_message(model) -> str:
@@ -227,7 +227,7 @@ class SeverityMap(Result):
         return {
             "controller": self.controller, "points": int(self.ssi.size), "computed": self.computed,
             "skipped": self.skipped, "failed": self.failed, "buckled_points": self.buckled,
-            "buckling_wob_n": _json_wob(self.buckling_wob),
+            "buckling_wob_n": json_number(self.buckling_wob),
             "stick_slip_points": int(np.nansum(self.stick_fraction > 0)),
             "free_points": int(self.free.sum()), "ssi_max": self.ssi_max,
             "linearly_unstable_points": int((~self.stability.stable & ~self.stability.buckled).sum()),
@@ -309,10 +309,6 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     return res
 
 
-def _json_wob(w: float) -> float | None:
-    return float(w) if math.isfinite(w) else None
-
-
 def _envelope_rows(rpm, env) -> list[dict]:
     return [{"rpm": float(r), "max_wob_n": None if np.isnan(w) else float(w)} for r, w in zip(rpm, env)]
 
@@ -367,10 +363,10 @@ class Recommendation(Result):
                 "linear_envelope": _envelope_rows(m.rpm, linear_envelope(m.stability)),
                 "recommended": self.best[name],
                 "free_points": int(m.free.sum()), "points": int(m.free.size), "failed": m.failed,
-                "buckled_points": m.buckled, "buckling_wob_n": _json_wob(m.buckling_wob),
+                "buckled_points": m.buckled, "buckling_wob_n": json_number(m.buckling_wob),
             }
         buckling = [m.buckling_wob for m in self.maps.values()]
-        out["buckling_wob_n"] = _json_wob(min(buckling)) if buckling else None
+        out["buckling_wob_n"] = json_number(min(buckling)) if buckling else None
         # ties (e.g. several controllers reach the same buckling-limited point) go to the
         # controller with more stick-slip-free points, then by name
         ranked = [(b["rop_proxy"], int(self.maps[n].free.sum()), n)
