@@ -181,3 +181,29 @@ def test_json_helpers():
     assert io_results.json_number(3) == 3.0 and io_results.json_number("x") == "x"
     with pytest.raises(TypeError):
         io_results.json_default(object())
+
+
+def test_progress_bars(monkeypatch, capsys):
+    """One bar for simulations and sweeps: silent (simulations) or a line per tenth (sweeps)
+    off a terminal, the redrawn bar on one."""
+    monkeypatch.delenv("CI", raising=False)
+    monkeypatch.setattr("sys.stderr.isatty", lambda: False)
+    assert io_results.terminal_progress("x") is None
+    report = io_results.count_progress("sweep (soft)")
+    for done in range(21):
+        report(done, 20)
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 11 and lines[0].startswith("sweep (soft): 0/20 points (")
+    assert lines[-1].startswith("sweep (soft): 20/20 points (")
+    monkeypatch.setattr("sys.stderr.isatty", lambda: True)
+    sim = io_results.terminal_progress("stick-slip (full)")
+    sim(5.0, 10.0)
+    sim(10.0, 10.0)
+    err = capsys.readouterr().err
+    assert err.startswith("\rstick-slip (full) [" + "#" * 15 + " " * 15 + "]  50.0%  t =    5.000 s")
+    assert err.endswith(" s wall) \n") and err.count("\r") == 2
+    bar = io_results.count_progress("sweep")
+    bar(3, 4)
+    assert capsys.readouterr().err.startswith("\rsweep [" + "#" * 22 + " " * 8 + "] 3/4 points  (")
+    monkeypatch.setenv("CI", "1")
+    assert io_results.terminal_progress() is None
