@@ -20,7 +20,6 @@ from dsfem.analysis import modes as modal
 from dsfem.analysis.stickslip import (DT_OUT, StickSlipResult, simulate, summary_text,
                                       terminal_progress)
 from dsfem.analysis.transient import CASES, run_transient
-from dsfem.io import plots
 from dsfem.io.report import write_report
 from dsfem.model.drillstring import Model
 from dsfem.model.options import check_times
@@ -42,17 +41,6 @@ class StickSlipInterrupted(Exception):
         self.result, self.duration, self.out = result, duration, out
 
 
-def write_campbell(result, out: Path, fig=None) -> list[Path]:
-    """campbell.csv (one column per mode), critical_speeds.csv, campbell.json, campbell.png."""
-    paths = [out / "campbell.csv", out / "critical_speeds.csv", out / "campbell.json",
-             out / "campbell.png"]
-    result.to_csv(paths[0])
-    result.critical_speeds_to_csv(paths[1])
-    paths[2].write_text(json.dumps(result.to_dict(), indent=2) + "\n")
-    plots.save(result.plot() if fig is None else fig, paths[3])
-    return paths
-
-
 def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float = 20.0,
                    reduced_modes: int = 12, echo: Callable[[str], None] | None = None,
                    ) -> tuple[dict, Path]:
@@ -71,10 +59,9 @@ def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     modes = modal.modes(model, count=MODE_COUNT)
-    (out / "modes.json").write_text(json.dumps(modes.to_dict(), indent=2) + "\n")
-    plots.save(modes.plot(count=6), out / "mode_shapes.png")
+    modes.write(out)  # modes.json, mode_shapes.png
     camp = modal.campbell(model, CAMPBELL_RPM, orders=CAMPBELL_ORDERS)
-    write_campbell(camp, out)
+    camp.write(out)
     say(f"{model!r}")
     say(modes.table())
     say("torsional and axial critical speeds (rpm): " + ", ".join(
