@@ -34,6 +34,8 @@ ROOT = HERE.parent
 TEMPLATE = "kernels.py.j2"
 CONTACT_TEMPLATE = "contact_kernels.py.j2"
 GENERATOR_SOURCES = ("symbolic.py", "kernels.py", "generate.py", "contact.py")
+#: the generated module of the constant element matrices and their stack (LINEAR_MATRICES)
+LINEAR_MODULE = "element_kernels"
 MODULE_DOCS = {
     "element_kernels": "Constant element matrices and load vectors of the rotating 3D drill-string element.",
     "state_kernels": "State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.",
@@ -149,7 +151,13 @@ def _environment():
 
 def render_all() -> dict[str, str]:
     """Return {relative file name: text} for everything in generated/."""
-    printed = [print_kernel(s) for s in K.kernel_specs()]
+    specs = K.kernel_specs()
+    printed = [print_kernel(s) for s in specs]
+    linear = K.linear_matrix_names(specs)
+    strays = [s.name for s in specs if s.name in linear and s.module != LINEAR_MODULE]
+    if strays:
+        raise ValueError(f"constant matrices {strays} must live in {LINEAR_MODULE}, "
+                         "with the others")
     contact = [print_kernel(s) for s in K.contact_kernel_specs()]
     digest = input_hash()
     env = _environment()
@@ -178,6 +186,8 @@ def render_all() -> dict[str, str]:
             module_doc=MODULE_DOCS[module],
             prop_names=repr(S.PROP_NAMES),
             dof_names=repr(S.DOF_NAMES),
+            linear_matrices=list(linear) if module == LINEAR_MODULE else [],
+            linear_names=repr(linear),
         )
     manifest = {
         "generator": "derive/generate.py",
@@ -185,6 +195,7 @@ def render_all() -> dict[str, str]:
         "sympy": sp.__version__,
         "prop_names": list(S.PROP_NAMES),
         "dof_names": list(S.DOF_NAMES),
+        "linear_matrices": list(linear),
         "kernels": [
             {k: p[k] for k in ("name", "module", "inputs", "shape", "ops")} for p in printed
         ],
@@ -204,7 +215,9 @@ def render_all() -> dict[str, str]:
             f"from .{m} import {', '.join(p['name'] for p in printed if p['module'] == m)}  # noqa: F401\n"
             for m in sorted({p["module"] for p in printed})
         )
-        + f"from .element_kernels import DOF_NAMES, PROP_NAMES  # noqa: F401\n\n# kernels: {names}\n"
+        + f"from .{LINEAR_MODULE} import DOF_NAMES, LINEAR_MATRICES, PROP_NAMES, "
+        "linear_matrices  # noqa: F401\n"
+        + f"\n# kernels: {names}\n"
         + "# contact kernels (node, not element): dsfem.generated.contact_kernels\n"
     )
     return files

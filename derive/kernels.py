@@ -86,6 +86,14 @@ def kernel_specs() -> list[KernelSpec]:
     ]
 
 
+def linear_matrix_names(specs: list[KernelSpec]) -> tuple[str, ...]:
+    """The constant element matrices: the kernels of the element's props alone with a 12x12
+    output, in spec order. The runtime assembles them as one stack in this order
+    (dsfem.model.assembly.assemble_linear), from the generated LINEAR_MATRICES and
+    linear_matrices."""
+    return tuple(s.name for s in specs if s.inputs == ("props",) and s.shape == (12, 12))
+
+
 def contact_kernel_specs() -> list[KernelSpec]:
     """Node-to-wall contact kernels (derive/contact.py): props = CONTACT_PROPS, e = (v, w, φ) of
     the node, ed = their rates."""

@@ -1,10 +1,10 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
-# inputs sha256: b4a0547ad79e812d1e3e8a39cfce72520b339e82b49381482277a6760ddde5eb
+# inputs sha256: 0659875eb1a38079637579946b6e214e4d17078351080dfff51caea0f36131a2
 """Generated numba element kernels (see manifest.json and derive/)."""
 
 from .element_kernels import mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force, lateral_load_unit  # noqa: F401
 from .state_kernels import mass_coupling, coupling_force, coupling_force_tangent_rate, axial_bending_energy, axial_bending_force, axial_bending_tangent  # noqa: F401
-from .element_kernels import DOF_NAMES, PROP_NAMES  # noqa: F401
+from .element_kernels import DOF_NAMES, LINEAR_MATRICES, PROP_NAMES, linear_matrices  # noqa: F401
 
 # kernels: mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force, mass_coupling, coupling_force, coupling_force_tangent_rate, axial_bending_energy, axial_bending_force, axial_bending_tangent, lateral_load_unit
 # contact kernels (node, not element): dsfem.generated.contact_kernels

@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/contact.py, derive/kernels.py
 # template:   derive/templates/contact_kernels.py.j2
-# inputs sha256: b4a0547ad79e812d1e3e8a39cfce72520b339e82b49381482277a6760ddde5eb
+# inputs sha256: 0659875eb1a38079637579946b6e214e4d17078351080dfff51caea0f36131a2
 # sympy 1.14.0; 382 operations in 5 kernels
 """Node-to-wall contact of the string in the borehole (REFERENCE §12, derive/contact.py).
 

@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: b4a0547ad79e812d1e3e8a39cfce72520b339e82b49381482277a6760ddde5eb
+# inputs sha256: 0659875eb1a38079637579946b6e214e4d17078351080dfff51caea0f36131a2
 # sympy 1.14.0; 124 operations in 10 kernels
 """Constant element matrices and load vectors of the rotating 3D drill-string element.
 
@@ -14,6 +14,9 @@ from numba import njit
 
 PROP_NAMES = ('l', 'rho', 'A', 'I', 'J', 'E', 'G', 'P1', 'P2', 'c_axial', 'c_lateral', 'c_torsional')
 DOF_NAMES = ('u1', 'v1', 'w1', 'theta_y1', 'theta_z1', 'phi1', 'u2', 'v2', 'w2', 'theta_y2', 'theta_z2', 'phi2')
+#: the constant element matrices, in the order of the stack linear_matrices fills (and
+#: dsfem.model.assembly.assemble_linear returns)
+LINEAR_MATRICES = ('mass_translational', 'mass_rotary', 'mass_torsional', 'gyroscopic', 'stiffness_elastic', 'stiffness_geometric', 'damping_viscous')
 
 
 @njit(cache=True)
@@ -847,3 +850,18 @@ def lateral_load_unit(props, out):
     out[9] = 0.0
     out[10] = -t1
     out[11] = 0.0
+
+
+@njit(cache=True)
+def linear_matrices(props, out):
+    """Every constant element matrix: out[k] = the matrix LINEAR_MATRICES[k].
+
+    out: (7, 12, 12).
+    """
+    mass_translational(props, out[0])
+    mass_rotary(props, out[1])
+    mass_torsional(props, out[2])
+    gyroscopic(props, out[3])
+    stiffness_elastic(props, out[4])
+    stiffness_geometric(props, out[5])
+    damping_viscous(props, out[6])

@@ -153,3 +153,32 @@ def test_generated_constants_match_derivation():
 
     assert PROP_NAMES == S.PROP_NAMES
     assert DOF_NAMES == S.DOF_NAMES
+
+
+def test_runtime_reads_node_and_bending_coordinates_from_the_contract():
+    from dsfem.model import assembly
+
+    assert assembly.NODE_DOFS == S.NODE_DOF_NAMES
+    assert assembly.ELEMENT_DOFS == len(S.DOF_NAMES) == 2 * assembly.DOFS_PER_NODE
+    bending = [f"{n}{k}" for k in (1, 2) for n in ("v", "w", "theta_y", "theta_z")]
+    assert [S.DOF_NAMES[i] for i in assembly._BENDING_LOCAL] == bending
+
+
+def test_linear_matrix_stack_is_the_named_kernels(samples):
+    """LINEAR_MATRICES names the constant matrices (props only, 12x12) in spec order, and
+    linear_matrices fills out[k] with exactly the kernel LINEAR_MATRICES[k]: the runtime's
+    assembly (dsfem.model.assembly.assemble_linear) reads the order from here."""
+    from dsfem import generated as G
+
+    assert G.LINEAR_MATRICES == K.linear_matrix_names(SPECS)
+    assert set(G.LINEAR_MATRICES) == {s.name for s in SPECS
+                                      if s.inputs == ("props",) and s.shape == (12, 12)}
+    manifest = json.loads((ROOT / "generated" / "manifest.json").read_text())
+    assert manifest["linear_matrices"] == list(G.LINEAR_MATRICES)
+    props = samples[0]["props"]
+    stack = np.full((len(G.LINEAR_MATRICES), 12, 12), np.nan)
+    G.linear_matrices(props, stack)
+    for k, name in enumerate(G.LINEAR_MATRICES):
+        one = np.empty((12, 12))
+        getattr(G, name)(props, one)
+        assert np.array_equal(stack[k], one), name

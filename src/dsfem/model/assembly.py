@@ -15,32 +15,33 @@ import numpy as np
 from numba import njit
 
 from dsfem.generated import (
+    DOF_NAMES,
+    LINEAR_MATRICES,
     axial_bending_energy,
     axial_bending_force,
     axial_bending_tangent,
     axial_load_unit,
     coupling_force,
-    damping_viscous,
-    gyroscopic,
+    linear_matrices,
     mass_coupling,
-    mass_rotary,
-    mass_torsional,
-    mass_translational,
     prestress_force,
-    stiffness_elastic,
-    stiffness_geometric,
 )
 
-#: indices of the constant matrices returned by assemble_linear, in the order of the stack
-LINEAR_MATRICES = (
-    "mass_translational",
-    "mass_rotary",
-    "mass_torsional",
-    "gyroscopic",
-    "stiffness_elastic",
-    "stiffness_geometric",
-    "damping_viscous",
-)
+# The kernel contract (dsfem.generated), read here once for the runtime:
+#: coordinates of an element (its kernels' local vectors), DOF_NAMES order
+ELEMENT_DOFS = len(DOF_NAMES)
+#: a node's coordinates: DOF_NAMES lists node 1's then node 2's, each name the coordinate
+#: followed by its node number
+NODE_DOFS = tuple(name[:-1] for name in DOF_NAMES[:ELEMENT_DOFS // 2])
+DOFS_PER_NODE = len(NODE_DOFS)
+if DOF_NAMES != tuple(f"{name}{node}" for node in (1, 2) for name in NODE_DOFS):
+    raise ImportError(f"dsfem.generated.DOF_NAMES = {DOF_NAMES}: expected node 1's coordinates, "
+                      "then node 2's, each name followed by its node number")
+#: the bending coordinates of a node
+BENDING_DOFS = ("v", "w", "theta_y", "theta_z")
+#: local indices of the bending coordinates at both nodes
+_BENDING_LOCAL = tuple(i for i, name in enumerate(DOF_NAMES) if name[:-1] in BENDING_DOFS)
+# LINEAR_MATRICES (generated): the constant matrices, in the order of assemble_linear's stack
 
 
 def half_bandwidth(dofmap: np.ndarray) -> int:
@@ -54,11 +55,11 @@ def half_bandwidth(dofmap: np.ndarray) -> int:
 
 @njit(cache=True)
 def _scatter_matrix(local, dofs, p, ab):
-    for a in range(12):
+    for a in range(ELEMENT_DOFS):
         i = dofs[a]
         if i < 0:
             continue
-        for b in range(12):
+        for b in range(ELEMENT_DOFS):
             j = dofs[b]
             if j < 0:
                 continue
@@ -67,7 +68,7 @@ def _scatter_matrix(local, dofs, p, ab):
 
 @njit(cache=True)
 def _scatter_vector(local, dofs, out):
-    for a in range(12):
+    for a in range(ELEMENT_DOFS):
         i = dofs[a]
         if i >= 0:
             out[i] += local[a]
@@ -75,26 +76,16 @@ def _scatter_vector(local, dofs, out):
 
 @njit(cache=True)
 def assemble_linear(props, dofmap, n, p):
-    """Constant matrices (LINEAR_MATRICES order) in band storage, shape (7, 2p+1, n)."""
-    out = np.zeros((7, 2 * p + 1, n))
-    buf = np.empty((12, 12))
+    """Constant matrices (LINEAR_MATRICES order) in band storage, shape
+    (len(LINEAR_MATRICES), 2p+1, n)."""
+    count = len(LINEAR_MATRICES)
+    out = np.zeros((count, 2 * p + 1, n))
+    buf = np.empty((count, ELEMENT_DOFS, ELEMENT_DOFS))
     for el in range(props.shape[0]):
-        pr = props[el]
         dofs = dofmap[el]
-        mass_translational(pr, buf)
-        _scatter_matrix(buf, dofs, p, out[0])
-        mass_rotary(pr, buf)
-        _scatter_matrix(buf, dofs, p, out[1])
-        mass_torsional(pr, buf)
-        _scatter_matrix(buf, dofs, p, out[2])
-        gyroscopic(pr, buf)
-        _scatter_matrix(buf, dofs, p, out[3])
-        stiffness_elastic(pr, buf)
-        _scatter_matrix(buf, dofs, p, out[4])
-        stiffness_geometric(pr, buf)
-        _scatter_matrix(buf, dofs, p, out[5])
-        damping_viscous(pr, buf)
-        _scatter_matrix(buf, dofs, p, out[6])
+        linear_matrices(props[el], buf)
+        for k in range(count):
+            _scatter_matrix(buf[k], dofs, p, out[k])
     return out
 
 
@@ -103,19 +94,15 @@ def assemble_static_loads(props, load_intensity, dofmap, n):
     """(gravity load, prestress internal force) over all DOFs of dofmap's numbering."""
     grav = np.zeros(n)
     pre = np.zeros(n)
-    buf = np.empty(12)
+    buf = np.empty(ELEMENT_DOFS)
     for el in range(props.shape[0]):
         axial_load_unit(props[el], buf)
-        for a in range(12):
+        for a in range(ELEMENT_DOFS):
             buf[a] *= load_intensity[el]
         _scatter_vector(buf, dofmap[el], grav)
         prestress_force(props[el], buf)
         _scatter_vector(buf, dofmap[el], pre)
     return grav, pre
-
-
-#: local indices of the bending coordinates v, w, θy, θz at both nodes
-_BENDING_LOCAL = (1, 2, 3, 4, 7, 8, 9, 10)
 
 
 @njit(cache=True)
@@ -130,7 +117,7 @@ def has_bending(local):
 
 @njit(cache=True)
 def gather(x, dofs, local):
-    for a in range(12):
+    for a in range(ELEMENT_DOFS):
         i = dofs[a]
         local[a] = x[i] if i >= 0 else 0.0
 
@@ -162,7 +149,7 @@ def add_state_terms(props, dofmap, p, e, ed, inertia_coupling, axial_bending, ma
             _scatter_vector(buf_v, dofs, force)
         if axial_bending:
             axial_bending_force(pr, loc_e, buf_v)
-            for a in range(12):
+            for a in range(ELEMENT_DOFS):
                 buf_v[a] = -buf_v[a]
             _scatter_vector(buf_v, dofs, force)
     return added
@@ -170,7 +157,7 @@ def add_state_terms(props, dofmap, p, e, ed, inertia_coupling, axial_bending, ma
 
 @njit(cache=True)
 def axial_bending_energy_total(props, dofmap, e):
-    loc = np.empty(12)
+    loc = np.empty(ELEMENT_DOFS)
     out = np.empty(1)
     total = 0.0
     for el in range(props.shape[0]):
@@ -183,8 +170,8 @@ def axial_bending_energy_total(props, dofmap, e):
 @njit(cache=True)
 def axial_bending_tangent_band(props, dofmap, p, e, n):
     ab = np.zeros((2 * p + 1, n))
-    loc = np.empty(12)
-    buf = np.empty((12, 12))
+    loc = np.empty(ELEMENT_DOFS)
+    buf = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
     for el in range(props.shape[0]):
         gather(e, dofmap[el], loc)
         axial_bending_tangent(props[el], loc, buf)
@@ -195,8 +182,8 @@ def axial_bending_tangent_band(props, dofmap, p, e, n):
 @njit(cache=True)
 def mass_coupling_band(props, dofmap, p, e, n):
     ab = np.zeros((2 * p + 1, n))
-    loc = np.empty(12)
-    buf = np.empty((12, 12))
+    loc = np.empty(ELEMENT_DOFS)
+    buf = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
     for el in range(props.shape[0]):
         gather(e, dofmap[el], loc)
         mass_coupling(props[el], loc, buf)

@@ -28,8 +28,12 @@ from functools import cached_property
 import numpy as np
 from numba import njit
 
+from dsfem.model.assembly import DOFS_PER_NODE, ELEMENT_DOFS, NODE_DOFS
 from dsfem.model.config import ConfigError
 from dsfem.generated import lateral_load_unit
+from dsfem.generated.contact_kernels import (
+    DOF_NAMES as CONTACT_DOF_NAMES,
+)
 from dsfem.generated.contact_kernels import (
     PROP_NAMES as CONTACT_PROP_NAMES,
 )
@@ -43,7 +47,12 @@ from dsfem.generated.contact_kernels import (
 #: penetration over which the penalty force turns from quadratic to linear, m
 ONSET_WIDTH = 1e-4
 _P = {name: k for k, name in enumerate(CONTACT_PROP_NAMES)}
-_V, _W, _PHI = 1, 2, 5  # positions of v, w, φ among a node's six coordinates
+_CLEARANCE = _P["clearance"]
+#: positions of v, w, φ among a node's coordinates (NODE_DOFS)
+_V, _W = NODE_DOFS.index("v"), NODE_DOFS.index("w")
+#: a contact node's local coordinates (CONTACT_DOF_NAMES: the kernels' e) and their positions
+_NODE_LOCAL = len(CONTACT_DOF_NAMES)
+_LV, _LW = CONTACT_DOF_NAMES.index("v"), CONTACT_DOF_NAMES.index("w")
 
 
 @dataclass(frozen=True)
@@ -116,9 +125,9 @@ class Borehole:
         props[:, _P["onset_width"]] = ONSET_WIDTH
         props[:, _P["Omega"]] = model.omega if omega is None else omega
         self.node_props = props
-        idx = np.arange(n) * 6
-        self.node_dofs = np.stack([model.free_index[idx + _V], model.free_index[idx + _W],
-                                   model.free_index[idx + _PHI]], axis=1).astype(np.int64)
+        idx = np.arange(n) * DOFS_PER_NODE
+        self.node_dofs = np.stack([model.free_index[idx + NODE_DOFS.index(name)]
+                                   for name in CONTACT_DOF_NAMES], axis=1).astype(np.int64)
 
     @property
     def has_wall(self) -> bool:
@@ -166,23 +175,24 @@ class Borehole:
 
     def radial_position(self, x) -> np.ndarray:
         """√(v² + w²) at each node, m."""
-        v = np.where(self.node_dofs[:, 0] >= 0, x[np.maximum(self.node_dofs[:, 0], 0)], 0.0)
-        w = np.where(self.node_dofs[:, 1] >= 0, x[np.maximum(self.node_dofs[:, 1], 0)], 0.0)
-        return np.hypot(v, w)
+        return np.hypot(*self.node_lateral(x))
 
     def node_lateral(self, x) -> tuple[np.ndarray, np.ndarray]:
-        v = np.where(self.node_dofs[:, 0] >= 0, x[np.maximum(self.node_dofs[:, 0], 0)], 0.0)
-        w = np.where(self.node_dofs[:, 1] >= 0, x[np.maximum(self.node_dofs[:, 1], 0)], 0.0)
-        return v, w
+        """(v, w) at each node, m (0 where held)."""
+        def coordinate(col):
+            dofs = self.node_dofs[:, col]
+            return np.where(dofs >= 0, x[np.maximum(dofs, 0)], 0.0)
+
+        return coordinate(_LV), coordinate(_LW)
 
 
 @njit(cache=True)
 def _assemble_lateral_load(props, intensity, dofmap, n):
     out = np.zeros(n)
-    buf = np.empty(12)
+    buf = np.empty(ELEMENT_DOFS)
     for el in range(props.shape[0]):
         lateral_load_unit(props[el], buf)
-        for a in range(12):
+        for a in range(ELEMENT_DOFS):
             i = dofmap[el, a]
             if i >= 0:
                 out[i] += intensity[el] * buf[a]
@@ -191,23 +201,23 @@ def _assemble_lateral_load(props, intensity, dofmap, n):
 
 @njit(cache=True)
 def _gather3(x, dofs, out):
-    for a in range(3):
+    for a in range(_NODE_LOCAL):
         out[a] = x[dofs[a]] if dofs[a] >= 0 else 0.0
 
 
 @njit(cache=True)
 def _in_contact(props, loc):
-    return math.sqrt(loc[0] * loc[0] + loc[1] * loc[1]) > props[4]  # props[4]: clearance
+    return math.sqrt(loc[_LV] * loc[_LV] + loc[_LW] * loc[_LW]) > props[_CLEARANCE]
 
 
 @njit(cache=True)
 def _add_contact(node_props, node_dofs, active, x, xd, force, ab, tangent):
     """Scatter the contact force (and −∂Q/∂x into the band ab, half-bandwidth from its shape)."""
     p = (ab.shape[0] - 1) // 2
-    e = np.empty(3)
-    ed = np.empty(3)
-    f = np.empty(3)
-    k = np.empty((3, 3))
+    e = np.empty(_NODE_LOCAL)
+    ed = np.empty(_NODE_LOCAL)
+    f = np.empty(_NODE_LOCAL)
+    k = np.empty((_NODE_LOCAL, _NODE_LOCAL))
     for node in range(node_props.shape[0]):
         if not active[node]:
             continue
@@ -217,16 +227,16 @@ def _add_contact(node_props, node_dofs, active, x, xd, force, ab, tangent):
             continue
         _gather3(xd, dofs, ed)
         contact_force(node_props[node], e, ed, f)
-        for a in range(3):
+        for a in range(_NODE_LOCAL):
             if dofs[a] >= 0:
                 force[dofs[a]] += f[a]
         if tangent:
             contact_stiffness(node_props[node], e, ed, k)
-            for a in range(3):
+            for a in range(_NODE_LOCAL):
                 i = dofs[a]
                 if i < 0:
                     continue
-                for b in range(3):
+                for b in range(_NODE_LOCAL):
                     j = dofs[b]
                     if j >= 0:
                         ab[p + i - j, j] -= k[a, b]
@@ -234,7 +244,7 @@ def _add_contact(node_props, node_dofs, active, x, xd, force, ab, tangent):
 
 @njit(cache=True)
 def _contact_energy(node_props, node_dofs, active, x):
-    e = np.empty(3)
+    e = np.empty(_NODE_LOCAL)
     out = np.empty(1)
     total = 0.0
     for node in range(node_props.shape[0]):
@@ -251,8 +261,8 @@ def _contact_energy(node_props, node_dofs, active, x):
 def _normal_forces(node_props, node_dofs, active, x, xd):
     n = node_props.shape[0]
     out = np.zeros(n)
-    e = np.empty(3)
-    ed = np.empty(3)
+    e = np.empty(_NODE_LOCAL)
+    ed = np.empty(_NODE_LOCAL)
     buf = np.empty(1)
     for node in range(n):
         if not active[node]:

@@ -20,14 +20,14 @@ import numpy as np
 from scipy.linalg import eigh
 
 from dsfem.model import assembly
+from dsfem.model.assembly import DOFS_PER_NODE, ELEMENT_DOFS, NODE_DOFS
 from dsfem.generated import PROP_NAMES
 from dsfem.model.config import Config, ConfigError, InputError, load_config
 
-NODE_DOFS = ("u", "v", "w", "theta_y", "theta_z", "phi")
 FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
                  "theta_z": "lateral", "phi": "torsional"}
 #: lateral DOFs fixed by each lateral boundary option (REFERENCE §6)
-LATERAL_FIXED = {"clamped": ("v", "w", "theta_y", "theta_z"), "pinned": ("v", "w"), "free": ()}
+LATERAL_FIXED = {"clamped": assembly.BENDING_DOFS, "pinned": ("v", "w"), "free": ()}
 #: largest length ratio of neighbouring elements: the bending stiffness scales as 1/l³, so a ratio
 #: r mixes terms r³ apart; past 1e3 (1e9 in K) the lowest eigenvalues are round-off
 MAX_ELEMENT_LENGTH_RATIO = 1e3
@@ -81,7 +81,7 @@ def load(path: str | Path) -> "Model":
 class Mesh:
     node_x: np.ndarray  # (N+1,) depth of each node below the table, m
     element_section: np.ndarray  # (N,) section index of each element
-    props: np.ndarray  # (N, 12) kernel props (dsfem.generated.PROP_NAMES order)
+    props: np.ndarray  # (N, len(PROP_NAMES)) kernel props (dsfem.generated.PROP_NAMES order)
     load_intensity: np.ndarray  # (N,) buoyed weight per unit length, N/m
     tension: np.ndarray  # (N+1,) static tension at the nodes, N (negative = compression)
 
@@ -106,9 +106,7 @@ class Model:
         self.fixed = fixed
         free_index, self.dofmap = _numbering(fixed, self.n_elements)
         self.free_index = free_index
-        n_el = self.n_elements
-        global_dofs = (6 * np.arange(n_el)[:, None] + np.arange(12)[None, :]).astype(np.int64)
-        self.dofmap_all = global_dofs
+        self.dofmap_all = _element_dofs(self.n_elements)
         self.n_dof = int((~fixed).sum())
         self.half_bandwidth = assembly.half_bandwidth(self.dofmap)
         self._linear = assembly.assemble_linear(self.mesh.props, self.dofmap, self.n_dof,
@@ -134,7 +132,7 @@ class Model:
             raise ValueError(f"node = {node}: must be between 1 (table) and {self.n_nodes} (bit)")
         if name not in NODE_DOFS:
             raise ValueError(f"dof name = {name!r}: must be one of {', '.join(NODE_DOFS)}")
-        return int(self.free_index[6 * (node - 1) + NODE_DOFS.index(name)])
+        return int(self.free_index[DOFS_PER_NODE * (node - 1) + NODE_DOFS.index(name)])
 
     def node_at_depth(self, depth: float) -> int:
         """Paper node number nearest to `depth` m below the table."""
@@ -151,7 +149,7 @@ class Model:
 
     @cached_property
     def dof_node(self) -> np.ndarray:
-        nodes = np.repeat(np.arange(1, self.n_nodes + 1), 6)
+        nodes = np.repeat(np.arange(1, self.n_nodes + 1), DOFS_PER_NODE)
         return nodes[self.free_index >= 0]
 
     # ------------------------------------------------------------------ matrices (band storage)
@@ -377,8 +375,8 @@ def unit_tension_geometric_band(props: np.ndarray, dofmap: np.ndarray, n: int, p
 
 
 def boundary_fixed(config: Config, n_nodes: int, lateral: bool = True) -> np.ndarray:
-    """(n_nodes, 6) mask of the DOFs held by the boundary conditions (REFERENCE §6)."""
-    fixed = np.zeros((n_nodes, 6), dtype=bool)
+    """(n_nodes, DOFS_PER_NODE) mask of the DOFs held by the boundary conditions (REFERENCE §6)."""
+    fixed = np.zeros((n_nodes, DOFS_PER_NODE), dtype=bool)
     top, bit = config.top, config.bit
     fixed[0, NODE_DOFS.index("u")] = True  # hook holds the string axially
     fixed[0, NODE_DOFS.index("phi")] = True  # constant-speed table: relative twist 0
@@ -400,8 +398,14 @@ def _numbering(fixed: np.ndarray, n_elements: int) -> tuple[np.ndarray, np.ndarr
     """(free index of every global DOF, −1 if fixed; element dofmap over the free DOFs)."""
     free_index = -np.ones(fixed.size, dtype=np.int64)
     free_index[~fixed.ravel()] = np.arange(int((~fixed).sum()))
-    global_dofs = (6 * np.arange(n_elements)[:, None] + np.arange(12)[None, :]).astype(np.int64)
-    return free_index, free_index[global_dofs]
+    return free_index, free_index[_element_dofs(n_elements)]
+
+
+def _element_dofs(n_elements: int) -> np.ndarray:
+    """(n_elements, ELEMENT_DOFS) global DOF of each element coordinate (DOF_NAMES order): the
+    element's two nodes' coordinates, one after the other."""
+    first = DOFS_PER_NODE * np.arange(n_elements)[:, None]
+    return (first + np.arange(ELEMENT_DOFS)[None, :]).astype(np.int64)
 
 
 def check_element_lengths(config: Config) -> None:
@@ -434,9 +438,13 @@ def build_mesh(config: Config) -> Mesh:
         le = s.length / s.elements
         w = m.density * s.area * g * (1.0 - rho_mud / m.density)
         d = config.damping
+        values = {"l": le, "rho": m.density, "A": s.area, "I": s.second_moment,
+                  "J": s.polar_moment, "E": m.youngs_modulus, "G": m.shear_modulus,
+                  "P1": 0.0, "P2": 0.0,  # the tension, set below
+                  "c_axial": d.mud_axial, "c_lateral": d.mud_lateral,
+                  "c_torsional": d.mud_torsional}
         for _ in range(s.elements):
-            rows.append([le, m.density, s.area, s.second_moment, s.polar_moment, m.youngs_modulus,
-                         m.shear_modulus, 0.0, 0.0, d.mud_axial, d.mud_lateral, d.mud_torsional])
+            rows.append([values[name] for name in PROP_NAMES])
             sec_index.append(k)
             lengths.append(le)
             load.append(w)
