@@ -22,7 +22,8 @@ from numba import njit
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from dsfem.dynamics import rhs as D
+from dsfem.dynamics import rhs as D  # noqa: E402
+from dsfem.dynamics import system  # noqa: E402
 from dsfem.model.assembly import band_matvec_add  # noqa: E402
 from dsfem.model.config import config_from_dict, load_config  # noqa: E402
 from dsfem.dynamics.integrate import Dynamics  # noqa: E402
@@ -39,9 +40,9 @@ def ida_residual(t, y, yp, res, sys, ws, e, ed, acc, f, diag, cs):
     D.physical_forces(t, e, ed, cs, sys, f, ws, diag)
     for i in range(n):
         f[i] = -f[i]
-    band_matvec_add(sys[2][D.M_MASS], acc, 1.0, f)
-    if sys[5][D.F_MC_ACTIVE] != 0:
-        band_matvec_add(sys[2][D.M_WORK], acc, 1.0, f)
+    band_matvec_add(sys.mats[system.M_MASS], acc, 1.0, f)
+    if sys.iflags[system.F_MC_ACTIVE] != 0:
+        band_matvec_add(sys.mats[system.M_WORK], acc, 1.0, f)
     for i in range(n):
         res[2 * i] = yp[2 * i] - ed[i]
         res[2 * i + 1] = f[i]
@@ -58,9 +59,9 @@ def run_ida(dyn, t, rtol, atol):
     import sksundae
 
     n = dyn.n
-    p = (dyn.sys[2].shape[1] - 1) // 2
+    p = (dyn.sys.mats.shape[1] - 1) // 2
     bufs = [np.zeros(n) for _ in range(4)]
-    diag = np.zeros(D.N_DIAG)
+    diag = np.zeros(system.N_DIAG)
     cs = np.zeros(0)
     calls = [0]
 

@@ -29,6 +29,7 @@ from dsfem import generated as gen
 from dsfem.model.assembly import axial_bending_energy_total, band_to_dense
 from dsfem.model.config import config_from_dict, load_config
 from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+from dsfem.dynamics.system import STATUS_STEP_FAILED, STATUS_TEXT
 from dsfem.model.drillstring import Model
 from dsfem.analysis.modes import complex_modes
 from dsfem.analysis.transient import excitation
@@ -488,6 +489,22 @@ def test_step_limit_returns_partial_response(small_model, progress):
     assert 2 <= done.sum() < t.size
     assert np.all(np.isfinite(r.y[done])) and np.all(np.isfinite(r.diagnostics[done][:, :3]))
     assert np.all(np.isnan(r.y[~done])) and np.all(np.isnan(r.diagnostics[~done]))
+
+
+def test_scipy_step_failure_is_reported_as_a_failed_step(small_model):
+    """solve_ivp's failure (status −1: its step fell below the spacing of floats, here on a
+    right-hand side that turns non-finite) is a failed step, not "maximum number of steps" (it
+    has no step limit); the rows before it are kept."""
+    dyn = Dynamics(small_model, DynamicsOptions())
+    compiled = dyn.rhs
+    dyn.rhs = lambda t, y: compiled(t, y) if t < 0.02 else np.full_like(y, np.nan)
+    t = np.linspace(0.0, 0.05, 6)
+    r = dyn.run(t, method="scipy", scipy_method="RK45")
+    assert not r.ok and r.status == STATUS_STEP_FAILED
+    assert r.message.startswith(STATUS_TEXT[STATUS_STEP_FAILED])
+    assert "spacing between numbers" in r.message  # solve_ivp's own reason follows
+    assert "maximum number of steps" not in r.message
+    assert np.all(np.isfinite(r.y[t < 0.02])) and np.all(np.isnan(r.y[t > 0.02]))
 
 
 @pytest.mark.parametrize("kwargs, word", [

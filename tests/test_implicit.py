@@ -20,6 +20,8 @@ import pytest
 import scipy.linalg
 
 from dsfem.dynamics import implicit as I
+from dsfem.dynamics import rhs as D
+from dsfem.dynamics import system
 from dsfem.model.config import config_from_dict, load_config
 from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
 from dsfem.model.drillstring import Model
@@ -313,8 +315,6 @@ def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
     """S = ∂r/∂ë_{n+1} of r = (M0 + Mc(e)) ë − f(t, e, ė) with e = e* + ck ë, ė = ė* + cg ë, at a
     whirl state with the paper bit law on (all couplings, gyroscopic, damping, bit slopes):
     the band matrix of dsfem.dynamics.implicit against central differences of the compiled forces."""
-    from dsfem.dynamics import rhs as D
-
     model = damped_small
     dyn = Dynamics(model)
     n = model.n_dof
@@ -324,7 +324,7 @@ def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
     x0 = 0.3 * np.random.default_rng(4).standard_normal(n)
     cg, ck, t = 2e-3, 3e-6, 0.37
     f = np.empty(n)
-    diag = np.zeros(D.N_DIAG)
+    diag = np.zeros(system.N_DIAG)
     cs = np.zeros(0)
 
     def residual(x):
@@ -332,8 +332,8 @@ def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
         D.physical_forces(t, e, ed, cs, dyn.sys, f, dyn.ws, diag)
         r = -f.copy()
         r += model.mass @ x
-        mc = dyn.sys[2][D.M_WORK]
-        if dyn.sys[5][D.F_MC_ACTIVE]:
+        mc = dyn.sys.mats[system.M_WORK]
+        if dyn.sys.iflags[system.F_MC_ACTIVE]:
             from dsfem.model.assembly import band_to_dense
             r += band_to_dense(mc) @ x
         return r
@@ -342,8 +342,8 @@ def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
     S = np.empty((2 * p + 1, n))
     e, ed = e0 + ck * x0, ed0 + cg * x0
     held = I.newton_matrix(t, e, ed, x0, dyn.sys, cg, ck, S, np.empty(12), np.empty((12, 12)),
-                           diag[3], diag[4], np.empty(12), np.empty(12), np.empty(12),
-                           np.empty((12, 12)))
+                           diag[system.D_HOLD], diag[system.D_MOTOR], np.empty(12), np.empty(12),
+                           np.empty(12), np.empty((12, 12)))
     assert held == 0
     from dsfem.model.assembly import band_to_dense
     dense = band_to_dense(S)

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from dsfem.dynamics import rhs as D
+from dsfem.dynamics import system
 from dsfem.cli import main
 from dsfem.model.config import config_from_dict, load_config
 from dsfem.dynamics.integrate import Dynamics, DynamicsOptions, reduced_basis
@@ -36,16 +37,16 @@ def damped_model():
 
 
 def rhs_and_diag(dyn, t, y):
-    out, diag = np.empty_like(y), np.zeros(D.N_DIAG)
+    out, diag = np.empty_like(y), np.zeros(system.N_DIAG)
     D.rhs(t, y, dyn.sys, out, dyn.ws, diag)
-    return out, diag[:4].copy()
+    return out, diag[[system.D_WOB, system.D_TOB, system.D_BIT_SPEED, system.D_HOLD]].copy()
 
 
 def assert_same_rhs(local, ref, t, states):
     """Both reduced right-hand sides and their diagnostics (WOB, TOB, bit speed, hold) agree to
     round-off on every state."""
-    assert local.sys[5][D.F_REDUCED] == D.REDUCED_LOCAL
-    assert ref.sys[5][D.F_REDUCED] == D.REDUCED_FULL_PROJECTION
+    assert local.sys.iflags[system.F_REDUCED] == system.REDUCED_LOCAL
+    assert ref.sys.iflags[system.F_REDUCED] == system.REDUCED_FULL_PROJECTION
     for ti, y in zip(t, states):
         a, da = rhs_and_diag(local, ti, y)
         b, db = rhs_and_diag(ref, ti, y)
@@ -65,7 +66,7 @@ def test_local_rhs_equals_full_projection_stick_slip(paper, modes):
     ref = Dynamics(paper, opts, modes=modes, families=STICK_SLIP,
                    reduced_rhs="full_projection")
     assert local.basis.static_vectors == 2  # WOB and TOB patterns
-    assert local.sys[5][D.F_RED_LATERAL] == 0  # nothing lateral to visit
+    assert local.sys.iflags[system.F_RED_LATERAL] == 0  # nothing lateral to visit
     t = np.linspace(0.0, 6.0, 61)
     resp = local.run(t, rtol=1e-7, atol=1e-9)
     assert resp.ok
@@ -87,7 +88,8 @@ def test_local_rhs_equals_full_projection_transient(paper, case, modes):
     local = Dynamics(paper, opts, modes=modes, load_patterns=[pattern])
     ref = Dynamics(paper, opts, modes=modes, load_patterns=[pattern],
                    reduced_rhs="full_projection")
-    assert (local.sys[5][D.F_RED_LATERAL], local.sys[5][D.F_RED_TORSION]) == (1, 0)
+    flags = local.sys.iflags
+    assert (flags[system.F_RED_LATERAL], flags[system.F_RED_TORSION]) == (1, 0)
     t = np.linspace(0.0, 5.0, 26)
     resp = local.run(t, e0, ed0)
     assert resp.ok
@@ -103,11 +105,12 @@ def test_local_rhs_equals_full_projection_all_couplings():
     local = Dynamics(m, DynamicsOptions(), modes=26)
     ref = Dynamics(m, DynamicsOptions(), modes=26, reduced_rhs="full_projection")
     assert {"lateral", "torsional", "axial"} <= set(local.basis.families)
-    assert (local.sys[5][D.F_RED_LATERAL], local.sys[5][D.F_RED_TORSION]) == (1, 1)
+    flags = local.sys.iflags
+    assert (flags[system.F_RED_LATERAL], flags[system.F_RED_TORSION]) == (1, 1)
     rng = np.random.default_rng(5)
     states = rng.standard_normal((8, local.state_size)) * 1e-2
     local.rhs(0.0, states[0])
-    assert local.sys[5][D.F_MC_ACTIVE] == 1  # the inertia-coupling mass is in play
+    assert local.sys.iflags[system.F_MC_ACTIVE] == 1  # the inertia-coupling mass is in play
     assert_same_rhs(local, ref, np.linspace(0.0, 3.0, 8), states)
 
 
@@ -134,7 +137,7 @@ def test_karnopp_hold_stops_the_reduced_bit():
         if abs(hold) < mu_s * wob:
             assert tob == hold
             acc = a @ ydot  # bit acceleration with the hold torque
-            free = abs(hold) * 2.0 * np.real(R1b @ dyn.sys[10][bphi])  # what the torque cancels
+            free = abs(hold) * 2.0 * np.real(R1b @ dyn.sys.L1[bphi])  # what the torque cancels
             assert abs(acc) <= 1e-10 * free, (acc, free)
             checked += 1
     assert checked >= 3

@@ -51,6 +51,7 @@ import numpy as np
 from numba import njit
 
 from dsfem.model.assembly import (
+    ELEMENT_DOFS,
     _scatter_matrix,
     band_cholesky_solve,
     band_matvec_add,
@@ -58,7 +59,11 @@ from dsfem.model.assembly import (
     has_bending,
 )
 from dsfem.laws.bit import karnopp_holds, torque_on_bit, weight_on_bit
-from dsfem.dynamics.rhs import (
+from dsfem.dynamics.rhs import _mass_solve, physical_forces
+from dsfem.dynamics.system import (
+    D_HOLD,
+    D_MOTOR,
+    D_RATES,
     F_AXIAL_BENDING,
     F_BIT,
     F_BIT_PHI,
@@ -85,14 +90,21 @@ from dsfem.dynamics.rhs import (
     P_TLIM,
     P_W0,
     P_X0,
+    S_H,
+    S_JACOBIANS,
+    S_NEWTON,
+    S_NFEV,
+    S_REJECTED,
+    S_STEPS,
+    S_T,
     STATUS_MAX_STEPS,
+    STATUS_NEWTON,
     STATUS_OK,
     STATUS_STEP_UNDERFLOW,
     V_ZBIT,
-    _mass_solve,
-    physical_forces,
 )
 from dsfem.generated import (
+    DOF_NAMES,
     axial_bending_tangent,
     coupling_force_tangent_rate,
     mass_coupling,
@@ -105,17 +117,18 @@ MAX_NEWTON = 8
 MAX_NEWTON_REUSED = 4
 #: Newton stops when the update of (e, ė) is below this fraction of the error tolerance
 NEWTON_TOL = 1e-3
-#: aux layout: [0:n] pseudo-acceleration a, [n:2n] last ë difference, [2n] last step, [2n+1]
-#: 1 when aux holds a valid history (0: start from a = ë0), then the controller states' last
-#: rate difference (N_CONTROL)
-STATUS_NEWTON = 4
-
-
-#: index in the returned stats where the state reached begins
-STATS_STATE = 7
+#: local indices of θy at both nodes: the only coordinates the coupling mass Mc(e) depends on
+#: (linearly), so ∂(Mc(e) ë)/∂e has these two columns only (derive/symbolic.py)
+_THETA_Y_LOCAL = (DOF_NAMES.index("theta_y1"), DOF_NAMES.index("theta_y2"))
+#: index in the returned stats where the state reached begins (after the counters S_STEPS ...
+#: S_JACOBIANS)
+STATS_STATE = S_JACOBIANS + 1
 
 
 def aux_size(n: int) -> int:
+    """Size of generalized_alpha's aux for n DOF. Layout: [0:n] pseudo-acceleration a, [n:2n]
+    last ë difference, [2n] last step, [2n+1] 1 when aux holds a valid history (0: start from
+    a = ë0), then the controller states' last rate difference (N_CONTROL)."""
     return 2 * n + 2 + N_CONTROL
 
 
@@ -191,9 +204,10 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
     """S = M0 + Mc + cg·C_t + ck·K_t (band) at the state (e, ė) and acceleration acc (the
     iterate ë, for ∂(Mc(e) ë)/∂e); Mc must be current in
     mats[M_WORK] (physical_forces fills it), hold and motor are the hold and motor torques of
-    that call (diag[3], diag[4]). Returns 1 if the bit is stuck and held by Karnopp friction
+    that call (diag[D_HOLD], diag[D_MOTOR]).
+    Returns 1 if the bit is stuck and held by Karnopp friction
     (its row is then replaced, see the module docstring), else 0."""
-    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    props, dofmap, mats, iflags, fpar = sys.props, sys.dofmap, sys.mats, sys.iflags, sys.fpar
     n = e.shape[0]
     p = (mats.shape[1] - 1) // 2
     omega = fpar[P_OMEGA]
@@ -216,23 +230,23 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
             if not (has_bending(loc) or has_bending(loc_ed)):
                 continue
             gather(acc, dofs, loc_a)
-            for a in range(12):  # ∂f_c/∂e ≡ 0 (derive/symbolic.py): only the mass term here
-                for b in range(12):
+            for a in range(ELEMENT_DOFS):  # ∂f_c/∂e ≡ 0 (derive/symbolic.py): only the mass term
+                for b in range(ELEMENT_DOFS):
                     buf[a, b] = 0.0
-            for k in (3, 9):  # θy at both nodes (the only entries Mc depends on)
-                for a in range(12):
+            for k in _THETA_Y_LOCAL:
+                for a in range(ELEMENT_DOFS):
                     unit[a] = 0.0
                 unit[k] = 1.0
                 mass_coupling(props[el], unit, buf2)
-                for a in range(12):
+                for a in range(ELEMENT_DOFS):
                     s = 0.0
-                    for b in range(12):
+                    for b in range(ELEMENT_DOFS):
                         s += buf2[a, b] * loc_a[b]
                     buf[a, k] += ck * s
             _scatter_matrix(buf, dofs, p, S)
             coupling_force_tangent_rate(props[el], loc, loc_ed, buf)
-            for a in range(12):
-                for b in range(12):
+            for a in range(ELEMENT_DOFS):
+                for b in range(ELEMENT_DOFS):
                     buf[a, b] *= -cg
             _scatter_matrix(buf, dofs, p, S)
     if iflags[F_AXIAL_BENDING] != 0:
@@ -241,8 +255,8 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
             if not has_bending(loc):
                 continue
             axial_bending_tangent(props[el], loc, buf)
-            for a in range(12):
-                for b in range(12):
+            for a in range(ELEMENT_DOFS):
+                for b in range(ELEMENT_DOFS):
                     buf[a, b] *= ck
             _scatter_matrix(buf, dofmap[el], p, S)
     top = iflags[F_TOP]
@@ -266,6 +280,7 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
         law = iflags[F_LAW]
         if bu >= 0:
             _add_entry(S, p, bu, bphi, ck * dwob)
+        law_params = sys.law_params
         if iflags[F_KARNOPP] != 0 and karnopp_holds(law_params, wob, speed, hold):
             held = 1
         else:
@@ -279,7 +294,7 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
         if held:
             for j in range(max(0, bphi - p), min(n, bphi + p + 1)):
                 S[p + bphi - j, j] = 0.0
-            S[p, bphi] = 1.0 / vecs[V_ZBIT, bphi]
+            S[p, bphi] = 1.0 / sys.vecs[V_ZBIT, bphi]
     return held
 
 
@@ -289,11 +304,11 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
 
     Returns (Y, stats, status) like dynamics.dopri5: stats = [steps, rejected, force
     evaluations, last t reached, last step size, Newton iterations, Newton matrices, then the
-    state reached (from STATS_STATE)]. Status 4:
-    Newton failed at the smallest step. Rows computed before a failure are kept, the rest NaN.
+    state reached (from STATS_STATE)]. Status STATUS_NEWTON: Newton failed at the smallest step,
+    else as dopri5. Rows computed before a failure are kept, the rest NaN.
     aux (aux_size(n)) carries the scheme's history between chunks and is updated in place.
     """
-    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    mats, iflags = sys.mats, sys.iflags
     n = mats.shape[2]
     p = (mats.shape[1] - 1) // 2
     m = y0.shape[0]
@@ -325,22 +340,20 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     jac_h = 0.0  # step the factor lu was made for (0: none)
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
-    loc = np.empty(12)
-    loc_ed = np.empty(12)
-    loc_a = np.empty(12)
-    unit = np.empty(12)
-    buf = np.empty((12, 12))
-    buf2 = np.empty((12, 12))
-    mbw = ws[21:21 + mats.shape[1]]
-    cw = ws[21 + mats.shape[1]:21 + mats.shape[1] + chol.shape[0]]
+    loc = np.empty(ELEMENT_DOFS)
+    loc_ed = np.empty(ELEMENT_DOFS)
+    loc_a = np.empty(ELEMENT_DOFS)
+    unit = np.empty(ELEMENT_DOFS)
+    buf = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
+    buf2 = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
     t = t_out[0]
     t_end = t_out[-1]
     Y[0] = y0
     # ë0 from the equations of motion
     physical_forces(t, e, ed, cs, sys, f, ws, diag)
-    _mass_solve(sys, e, f, acc, mbw, cw, ws)
+    _mass_solve(sys, f, acc, ws)
     for i in range(nc):
-        crate[i] = diag[6 + i]
+        crate[i] = diag[D_RATES + i]
     nfev = 1
     if aux[2 * n + 1] != 0.0:
         for i in range(n):
@@ -402,14 +415,15 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             physical_forces(t_new, en, edn, csn[:nc], sys, f, ws, diag)
             nfev += 1
             for i in range(nc):
-                crate_n[i] = diag[6 + i]
+                crate_n[i] = diag[D_RATES + i]
             for i in range(n):
                 r[i] = -f[i]
             band_matvec_add(mats[M_MASS], accn, 1.0, r)
             if iflags[F_MC_ACTIVE] != 0:
                 band_matvec_add(mats[M_WORK], accn, 1.0, r)
             if it == 0 and refresh:
-                newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[3], diag[4],
+                newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
+                              diag[D_MOTOR],
                               loc_ed, loc_a, unit, buf2)
                 n_jac += 1
                 refresh = False
@@ -519,8 +533,9 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     # the state reached follows the counters, so a chunk stopped by its step budget mid-interval
     # can continue from it (dsfem.dynamics.integrate)
     stats = np.empty(STATS_STATE + m)
-    stats[0], stats[1], stats[2] = float(steps), float(rejected), float(nfev)
-    stats[3], stats[4], stats[5], stats[6] = t, h, float(n_newton), float(n_jac)
+    stats[S_STEPS], stats[S_REJECTED], stats[S_NFEV] = float(steps), float(rejected), float(nfev)
+    stats[S_T], stats[S_H] = t, h
+    stats[S_NEWTON], stats[S_JACOBIANS] = float(n_newton), float(n_jac)
     for i in range(n):
         stats[STATS_STATE + i] = e[i]
         stats[STATS_STATE + n + i] = ed[i]

@@ -25,16 +25,32 @@ import scipy.linalg as sla
 
 from dsfem.dynamics import rhs as D
 from dsfem.dynamics import implicit as I
-from dsfem.model.assembly import (
-    axial_bending_energy_total,
-    band_cholesky,
-    band_cholesky_solve,
-    band_to_dense,
-    mass_coupling_band,
+from dsfem.dynamics.system import (
+    F_LAW,
+    N_CONTROL,
+    N_DIAG,
+    P_W0,
+    REDUCED_RHS,
+    S_H,
+    S_JACOBIANS,
+    S_NEWTON,
+    S_NFEV,
+    S_REJECTED,
+    S_STEPS,
+    S_SUMMED,
+    S_T,
+    STATUS_INTERRUPTED,
+    STATUS_MAX_STEPS,
+    STATUS_OK,
+    STATUS_STEP_FAILED,
+    STATUS_TEXT,
+    build_system,
+    external_force,
+    workspace,
 )
-from dsfem.laws.bit import LAW_KARNOPP, pack_law
+from dsfem.model.assembly import axial_bending_energy_total, band_to_dense, mass_coupling_band
 from dsfem.model.eigen import FAMILIES, complex_modes, energy_fractions
-from dsfem.laws.control import string_torque_coefficient, tune
+from dsfem.laws.control import tune
 from dsfem.laws.bit import torque_on_bit
 
 
@@ -71,10 +87,8 @@ def _compiled(fn, *args):
 CHUNK_WORK = 600_000
 MIN_CHUNK_STEPS, MAX_CHUNK_STEPS = 1, 10_000_000
 CHUNK_BYTES = 16 * 2**20
-#: Response.status of a run stopped by Ctrl-C (dsfem.dynamics.rhs codes 0-3, dsfem.dynamics.implicit's 4)
-STATUS_INTERRUPTED = 5
-STATUS_TEXT = {**D.STATUS_TEXT, I.STATUS_NEWTON: "stopped: Newton's iteration did not converge at "
-               "the smallest step", STATUS_INTERRUPTED: "interrupted"}
+# Response.status: the codes of dsfem.dynamics.system (STATUS_TEXT), STATUS_INTERRUPTED for a
+# run stopped by Ctrl-C (importable from here)
 
 
 class _sigint_flag:
@@ -296,7 +310,7 @@ class Response:
 
     @property
     def ok(self) -> bool:
-        return self.status == 0
+        return self.status == STATUS_OK
 
     @property
     def e(self) -> np.ndarray:
@@ -305,6 +319,13 @@ class Response:
     @property
     def ed(self) -> np.ndarray:
         return self.y[:, self.n_dof:]
+
+
+def _scipy_status(sol) -> int:
+    """Response.status of a solve_ivp result. Its only failure is status −1, a failed step (the
+    step size fell below the spacing of floats, e.g. where the right-hand side turned
+    non-finite); it has no step limit, and no events are passed (status 1)."""
+    return STATUS_OK if sol.success else STATUS_STEP_FAILED
 
 
 class Dynamics:
@@ -332,70 +353,19 @@ class Dynamics:
         rpm = cfg.top.rpm if options.rpm is None else float(options.rpm)
         self.omega = rpm * 2 * np.pi / 60
         n, p = model.n_dof, model.half_bandwidth
-        mats = np.zeros((5, 2 * p + 1, n))
-        mats[D.M_MASS] = model.mass_band
-        mats[D.M_STIFF] = model.stiffness_band
-        mats[D.M_GYRO] = model.band("gyroscopic")
-        mats[D.M_DAMP] = model.damping_band
-        chol = np.zeros((p + 1, n))
-        if not band_cholesky(model.mass_band, p, chol):
-            raise RuntimeError("the mass matrix is not positive definite")
-        vecs = np.zeros((3, n))
-        grav, pre = model.static_loads
-        vecs[D.V_STATIC] = grav - pre
-        if options.external_force is not None:
-            fe = np.asarray(options.external_force, dtype=float)
-            if fe.shape != (n,) or not np.all(np.isfinite(fe)):
-                raise ValueError(f"external_force: must be {n} finite values (one per free DOF)")
-            vecs[D.V_EXT] = fe
-        bphi, bu = model.bit_torsion_dof, model.bit_axial_dof
-        if bphi >= 0:
-            z = np.zeros(n)
-            z[bphi] = 1.0
-            band_cholesky_solve(chol, p, z)
-            vecs[D.V_ZBIT] = z
-        law_id, law_params = pack_law(cfg.bit.friction.law, cfg.bit.friction.as_dict())
-        iflags = np.zeros(D.N_IFLAGS, dtype=np.int64)
-        iflags[D.F_INERTIA] = int(options.inertia_coupling)
-        iflags[D.F_AXIAL_BENDING] = int(options.axial_bending)
-        iflags[D.F_BIT] = int(options.bit)
-        iflags[D.F_LAW] = law_id
-        iflags[D.F_KARNOPP] = int(law_id == LAW_KARNOPP)
-        iflags[D.F_BIT_U] = bu
-        iflags[D.F_BIT_PHI] = bphi
-        iflags[D.F_DAMPED] = int(np.any(model.damping_band != 0.0))
-        iflags[D.F_MC_ACTIVE] = 1  # forces the first clear of the Mc work band
-        c_dense = np.zeros((0, 0))
-        if cfg.damping.modal_ratio > 0:
-            iflags[D.F_DENSE_C] = 1
-            c_dense = model.damping - band_to_dense(model.damping_band)  # modal part only
-        fpar = np.zeros(D.N_FPAR)
-        fpar[D.P_OMEGA] = self.omega
-        fpar[D.P_W0] = cfg.bit.wob
-        fpar[D.P_KF] = cfg.bit.formation_stiffness
-        fpar[D.P_X0] = cfg.bit.depth_of_cut
-        self.gains = None
-        iflags[D.F_TOP] = model.top_torsion_dof
-        iflags[D.F_TOP2] = model.dof(2, "phi")
-        if model.has_top_drive:
-            self.gains = g = tune(model)
-            fpar[D.P_KP], fpar[D.P_KI], fpar[D.P_FB] = g.kp, g.ki, g.feedback_gain
-            fpar[D.P_TLIM], fpar[D.P_TAUF] = min(g.torque_limit, 1e300), g.filter_time_s
-            fpar[D.P_GJL] = string_torque_coefficient(model)
-        self.n_control = D.N_CONTROL if model.has_top_drive else 0
+        self.gains = tune(model) if model.has_top_drive else None
+        self.n_control = N_CONTROL if model.has_top_drive else 0
         self.basis = None
-        lam = np.zeros(0, dtype=np.complex128)
-        R = np.zeros((0, 0), dtype=np.complex128)
-        L1 = np.zeros((0, 0), dtype=np.complex128)
         if modes is not None:
-            if reduced_rhs not in ("local", "full_projection"):
+            if reduced_rhs not in REDUCED_RHS:
                 raise ValueError(f"reduced_rhs = {reduced_rhs!r}: must be 'local' or "
                                  "'full_projection'")
             patterns = []
             if static_correction:
-                if options.external_force is not None and np.any(vecs[D.V_EXT] != 0.0):
-                    patterns.append(vecs[D.V_EXT].copy())
-                for dof in ((bu, bphi) if options.bit else ()):
+                fe = external_force(options, n)
+                if np.any(fe != 0.0):
+                    patterns.append(fe)
+                for dof in ((model.bit_axial_dof, model.bit_torsion_dof) if options.bit else ()):
                     if dof >= 0:
                         patterns.append(np.eye(n)[dof])
                 for b in (load_patterns if load_patterns is not None else ()):
@@ -406,22 +376,8 @@ class Dynamics:
                     patterns.append(b)
             self.basis = reduced_basis(model, self.omega, modes, families,
                                        load_patterns=patterns or None)
-            iflags[D.F_REDUCED] = (D.REDUCED_LOCAL if reduced_rhs == "local"
-                                   else D.REDUCED_FULL_PROJECTION)
-            lam = self.basis.eigenvalues.astype(np.complex128)
-            R = np.ascontiguousarray(self.basis.right)
-            # Lᵀ[Q; 0] = L1ᵀ Q with L1 the velocity rows of L; row n: the constant forces,
-            # projected once (used by the local right-hand side)
-            L1 = np.zeros((n + 1, self.basis.k), dtype=np.complex128)
-            L1[:n] = self.basis.left[:n]
-            L1[n] = self.basis.left[:n].T @ (vecs[D.V_STATIC] + vecs[D.V_EXT])
-            shapes = np.abs(self.basis.right).max(axis=1)
-            shapes = np.maximum(shapes[:n], shapes[n:])
-            iflags[D.F_RED_LATERAL] = int(np.any(shapes[model.dof_family == "lateral"] != 0.0))
-            iflags[D.F_RED_TORSION] = int(np.any(shapes[model.dof_family == "torsional"] != 0.0))
-        self.sys = (model.mesh.props, model.dofmap, mats, chol, vecs, iflags, fpar, law_params,
-                    lam, R, L1, c_dense)
-        self.ws = D.workspace(n, p)
+        self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs)
+        self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0)
         self.n = n
 
     # ------------------------------------------------------------------------------ states
@@ -454,7 +410,7 @@ class Dynamics:
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         out = np.empty_like(y)
-        D.rhs(t, y, self.sys, out, self.ws, np.zeros(D.N_DIAG))
+        D.rhs(t, y, self.sys, out, self.ws, np.zeros(N_DIAG))
         return out
 
     # ------------------------------------------------------------------------------ run
@@ -464,13 +420,14 @@ class Dynamics:
         (with a top drive its angle is the reference, φ_top = 0, and the integrator holds
         ki ∫ε = TOB0). Start here to see whether steady drilling is stable (dsfem.analysis.stability)."""
         m = self.model
-        props, dofmap, mats, chol, vecs, iflags, fpar, law_params, *_ = self.sys
+        sys = self.sys
         e = np.zeros(self.n)
         c = np.zeros(self.n_control)
         bphi = m.bit_torsion_dof
         if bphi < 0 or not self.options.bit:
             return e, np.zeros(self.n), c
-        tob0, _ = torque_on_bit(int(iflags[D.F_LAW]), law_params, fpar[D.P_W0], self.omega, 0.0)
+        tob0, _ = torque_on_bit(int(sys.iflags[F_LAW]), sys.law_params, sys.fpar[P_W0],
+                                self.omega, 0.0)
         idx = np.nonzero((m.dof_family == "torsional") & (np.arange(self.n) != m.top_torsion_dof))[0]
         f = np.zeros(self.n)
         f[bphi] = -tob0
@@ -528,10 +485,11 @@ class Dynamics:
                             atol=atol, max_step=max_step)
             Y = np.full((t.size, y0.size), np.nan)
             Y[: sol.y.shape[1]] = sol.y.T
-            status = 0 if sol.success else 1
+            status = _scipy_status(sol)
             stats = {"steps": None, "rejected": None, "rhs_evaluations": int(sol.nfev),
                      "t_reached": float(sol.t[-1]) if sol.t.size else float(t[0])}
-            message = "ok" if sol.success else f"stopped: {sol.message}"
+            message = (STATUS_TEXT[status] if status == STATUS_OK
+                       else f"{STATUS_TEXT[status]} ({sol.message})")
         else:
             raise ValueError(f"method = {method!r}: must be 'implicit', 'fast' or 'scipy'")
         wall = time.perf_counter() - start
@@ -551,9 +509,9 @@ class Dynamics:
             return D.dopri5(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws)
 
         Y, total, t_now, status = self._run_chunked(chunk, y0, t, 0.0, max_steps, progress,
-                                                    on_interrupt, D.STATS_STATE, 3)
-        return Y, {"steps": int(total[0]), "rejected": int(total[1]),
-                   "rhs_evaluations": int(total[2]), "t_reached": t_now}, int(status)
+                                                    on_interrupt, D.STATS_STATE)
+        return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
+                   "rhs_evaluations": int(total[S_NFEV]), "t_reached": t_now}, int(status)
 
     def _run_implicit(self, y0, t, rtol, atol, max_step, max_steps, progress, rho_inf,
                       first_step=0.0, on_interrupt="raise"):
@@ -569,47 +527,48 @@ class Dynamics:
                                        self.ws, float(rho_inf), aux)
 
         Y, total, t_now, status = self._run_chunked(chunk, y0, t, float(first_step), max_steps,
-                                                    progress, on_interrupt, I.STATS_STATE, 7)
-        return Y, {"steps": int(total[0]), "rejected": int(total[1]),
-                   "rhs_evaluations": int(total[2]), "newton_iterations": int(total[5]),
-                   "newton_matrices": int(total[6]), "t_reached": t_now,
+                                                    progress, on_interrupt, I.STATS_STATE)
+        return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
+                   "rhs_evaluations": int(total[S_NFEV]),
+                   "newton_iterations": int(total[S_NEWTON]),
+                   "newton_matrices": int(total[S_JACOBIANS]), "t_reached": t_now,
                    "integrator": f"generalized-alpha (rho_inf={rho_inf:g})"}, int(status)
 
     @staticmethod
-    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at, n_counts):
+    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at):
         """Run a compiled integrator `chunk(y, t_chunk, h, budget) -> (Y, stats, status)` in
         chunks that each return to Python after a step budget of CHUNK_WORK // (state size),
         a fraction of a second, so a progress line moves and Ctrl-C is seen within a second.
         The budget depends only on the problem (not on measured wall time), so the chunks, and
         the results, are the same from run to run. A chunk stopped by its budget
-        continues from the state (stats[state_at:]) and step size (stats[4]) it reached.
-        stats[0] counts steps; stats[:n_counts] except t (3) and h (4) are summed."""
+        continues from the state (stats[state_at:]) and step size (stats[S_H]) it reached.
+        The counters of S_SUMMED (those before state_at but t and h) are summed over chunks."""
         n_out, m = t.size, y0.size
         Y = np.full((n_out, m), np.nan)
         Y[0] = y0
         # rows per chunk: at most ~50 chunks' worth (progress is seen), and the chunk's own
         # output array (allocated by the compiled call) stays below CHUNK_BYTES
         rows = max(1, min(-(-(n_out - 1) // 50), CHUNK_BYTES // (8 * m)))
-        total = np.zeros(n_counts)
-        summed = [i for i in range(n_counts) if i not in (3, 4)]
-        k, t_now, y, h, status = 0, float(t[0]), y0, float(h0), 0
+        total = np.zeros(state_at)
+        summed = [i for i in S_SUMMED if i < state_at]
+        k, t_now, y, h, status = 0, float(t[0]), y0, float(h0), STATUS_OK
         chunk_steps = int(min(MAX_CHUNK_STEPS, max(MIN_CHUNK_STEPS, CHUNK_WORK // m)))
         with _sigint_flag() as interrupted:
             while k < n_out - 1:
                 t_chunk = np.concatenate(([t_now], t[k + 1:k + 1 + rows]))
-                budget = int(min(chunk_steps, max_steps - total[0]))
+                budget = int(min(chunk_steps, max_steps - total[S_STEPS]))
                 Yc, st, status = chunk(y, t_chunk, h, budget)
                 filled = np.isfinite(Yc[1:, 0])
                 got = int(filled.size if filled.all() else np.argmin(filled))
                 Y[k + 1:k + 1 + got] = Yc[1:1 + got]
                 k += got
                 total[summed] += st[summed]
-                t_now, h, y = float(st[3]), float(st[4]), st[state_at:].copy()
+                t_now, h, y = float(st[S_T]), float(st[S_H]), st[state_at:].copy()
                 if progress is not None:
                     progress(t_now, float(t[-1]))
-                if status == D.STATUS_MAX_STEPS and total[0] < max_steps:
-                    status = 0  # this chunk's budget, not the run's: go on
-                if status != 0:
+                if status == STATUS_MAX_STEPS and total[S_STEPS] < max_steps:
+                    status = STATUS_OK  # this chunk's budget, not the run's: go on
+                if status != STATUS_OK:
                     break
                 if interrupted:
                     status = STATUS_INTERRUPTED

@@ -46,44 +46,89 @@ import numpy as np
 from numba import njit
 
 from dsfem.model.assembly import (
+    ELEMENT_DOFS,
     add_state_terms,
     band_cholesky,
     band_cholesky_solve,
     band_matvec_add,
 )
 from dsfem.laws.bit import torque_on_bit, weight_on_bit
+from dsfem.dynamics.system import (
+    D_BIT_SPEED,
+    D_HOLD,
+    D_MOTOR,
+    D_RATES,
+    D_STRING,
+    D_TOB,
+    D_WOB,
+    F_AXIAL_BENDING,
+    F_BIT,
+    F_BIT_PHI,
+    F_BIT_U,
+    F_DAMPED,
+    F_DENSE_C,
+    F_INERTIA,
+    F_KARNOPP,
+    F_LAW,
+    F_MC_ACTIVE,
+    F_RED_LATERAL,
+    F_RED_TORSION,
+    F_REDUCED,
+    F_TOP,
+    F_TOP2,
+    M_DAMP,
+    M_GYRO,
+    M_MASS,
+    M_STIFF,
+    M_WORK,
+    N_CONTROL,
+    N_DIAG,
+    N_DIAGNOSTICS,
+    P_FB,
+    P_GJL,
+    P_KF,
+    P_KI,
+    P_KP,
+    P_OMEGA,
+    P_TAUF,
+    P_TLIM,
+    P_W0,
+    P_X0,
+    REDUCED_FULL_PROJECTION,
+    REDUCED_LOCAL,
+    S_H,
+    S_NFEV,
+    S_REJECTED,
+    S_STEPS,
+    S_T,
+    STATUS_MAX_STEPS,
+    STATUS_NONFINITE,
+    STATUS_OK,
+    STATUS_STEP_UNDERFLOW,
+    V_EXT,
+    V_STATIC,
+    V_ZBIT,
+    W_ACC,
+    W_E,
+    W_ED,
+    W_F,
+    W_HOLD,
+    W_LOC_E,
+    W_LOC_ED,
+    W_LOC_MAT,
+    W_LOC_VEC,
+    W_MASS_TMP,
+    workspace_bands,
+)
 
 MAX_FIXED_POINT = 30
 
-# iflags layout
-(F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
- F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION) = range(15)
-N_IFLAGS = 15  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
-# F_REDUCED: 0 full model; REDUCED_LOCAL the reduced model whose right-hand side visits only the
-# DOFs where forces act (_reduced_local); REDUCED_FULL_PROJECTION the reference that rebuilds
-# every physical DOF and projects the whole force vector (kept to test the first against).
-# F_RED_LATERAL / F_RED_TORSION: the reduced basis has bending / torsional rows (not all zero).
-REDUCED_LOCAL, REDUCED_FULL_PROJECTION = 1, 2
-# F_TOP: the top's torsional DOF when a top drive turns the string (−1: constant-speed table);
-# F_TOP2: the torsional DOF of the node below it (the top element's torque is the string torque)
-# fpar layout: table / set-point speed, bit law, and the top-drive controller (dsfem.laws.control)
-(P_OMEGA, P_W0, P_KF, P_X0, P_KP, P_KI, P_FB, P_TLIM, P_TAUF, P_GJL) = range(10)
-N_FPAR = 10
-#: controller states appended to the integrator state with a top drive: ∫ speed error dt (rad)
-#: and the low-passed string torque (N m) whose difference from the string torque is fed back
-N_CONTROL = 2
-#: diag layout: WOB, TOB, bit speed, hold torque, motor torque, string torque, controller rates
-N_DIAG = 8
-# mats layout (band storage)
-M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK = range(5)
-# vecs layout
-V_STATIC, V_EXT, V_ZBIT = range(3)
-
 
 @njit(cache=True)
-def _mass_solve(sys, e, f, acc, mass_band_work, chol_work, ws):
-    """Solve (M0 + Mc(e)) acc = f. Returns the number of fixed-point sweeps (−1 = direct)."""
-    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+def _mass_solve(sys, f, acc, ws):
+    """Solve (M0 + Mc(e)) acc = f, Mc(e) the current mats[M_WORK]. Returns the number of
+    fixed-point sweeps (−1 = direct)."""
+    chol, mats, iflags = sys.chol, sys.mats, sys.iflags
     p = chol.shape[0] - 1
     n = f.shape[0]
     for i in range(n):
@@ -94,7 +139,7 @@ def _mass_solve(sys, e, f, acc, mass_band_work, chol_work, ws):
     if iflags[F_MC_ACTIVE] == 0:
         return 0
     mc = mats[M_WORK]
-    tmp = ws[0]
+    tmp = ws[W_MASS_TMP]
     for sweep in range(MAX_FIXED_POINT):
         for i in range(n):
             tmp[i] = f[i]
@@ -109,15 +154,16 @@ def _mass_solve(sys, e, f, acc, mass_band_work, chol_work, ws):
         if diff <= 1e-14 * scale:
             return sweep + 1
     # direct: factorise M0 + Mc
+    mass_band, mass_chol, _, _, _ = workspace_bands(sys, ws)
     pp = (mats.shape[1] - 1) // 2
     for r in range(mats.shape[1]):
         for j in range(n):
-            mass_band_work[r, j] = mats[M_MASS, r, j] + mc[r, j]
-    ok = band_cholesky(mass_band_work, pp, chol_work)
+            mass_band[r, j] = mats[M_MASS, r, j] + mc[r, j]
+    ok = band_cholesky(mass_band, pp, mass_chol)
     for i in range(n):
         acc[i] = f[i]
     if ok:
-        band_cholesky_solve(chol_work, pp, acc)
+        band_cholesky_solve(mass_chol, pp, acc)
     else:
         for i in range(n):
             acc[i] = np.nan
@@ -132,8 +178,8 @@ def top_drive(e, ed, cs, iflags, fpar, diag):
     for torque feedback (0 otherwise), T_s = GJ/l (φ_top − φ_2) the string torque at the top and
     T_lp its low-pass (time constant τ), so only the dynamic torque moves the set point.
     T_motor = sat(kp ε + ki ∫ε dt) at ± the torque limit; the integrator is clamped while the
-    motor saturates in the direction of the error (anti-windup). Returns T_motor; diag[4:8]
-    receives [T_motor, T_s, d/dt ∫ε, d/dt T_lp].
+    motor saturates in the direction of the error (anti-windup). Returns T_motor; diag receives
+    T_motor (D_MOTOR), T_s (D_STRING) and the rates d/dt ∫ε, d/dt T_lp (from D_RATES).
     """
     top, top2 = iflags[F_TOP], iflags[F_TOP2]
     ts = fpar[P_GJL] * (e[top] - (e[top2] if top2 >= 0 else 0.0))
@@ -144,11 +190,19 @@ def top_drive(e, ed, cs, iflags, fpar, diag):
     zrate = err
     if raw != tm and raw * err > 0.0:
         zrate = 0.0
-    diag[4] = tm
-    diag[5] = ts
-    diag[6] = zrate
-    diag[7] = (ts - cs[1]) / fpar[P_TAUF] if fpar[P_TAUF] > 0.0 else 0.0
+    diag[D_MOTOR] = tm
+    diag[D_STRING] = ts
+    diag[D_RATES] = zrate
+    diag[D_RATES + 1] = (ts - cs[1]) / fpar[P_TAUF] if fpar[P_TAUF] > 0.0 else 0.0
     return tm
+
+
+@njit(cache=True)
+def _report_bit(diag, wob, tob, bit_speed, hold):
+    diag[D_WOB] = wob
+    diag[D_TOB] = tob
+    diag[D_BIT_SPEED] = bit_speed
+    diag[D_HOLD] = hold
 
 
 @njit(cache=True)
@@ -157,10 +211,10 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
     for the reduced model only the part not already in Λ (no K e, ΩG ė, C ė).
 
     cs: the controller states (see N_CONTROL; ignored without a top drive).
-    Also fills mats[M_WORK] with Mc(e). diag (N_DIAG) receives [WOB, TOB, bit speed, hold
-    torque, motor torque, string torque, controller rates].
+    Also fills mats[M_WORK] with Mc(e). diag (N_DIAG) receives WOB, TOB, bit speed, hold
+    torque (D_WOB...D_HOLD) and, with a top drive, what top_drive reports.
     """
-    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    mats, vecs, iflags, fpar = sys.mats, sys.vecs, sys.iflags, sys.fpar
     n = e.shape[0]
     p = (mats.shape[1] - 1) // 2
     omega = fpar[P_OMEGA]
@@ -175,6 +229,7 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
     if linear and iflags[F_DAMPED] != 0:
         band_matvec_add(mats[M_DAMP], ed, -1.0, f)
     if linear and iflags[F_DENSE_C] != 0:
+        c_dense = sys.c_dense
         for i in range(n):
             s = 0.0
             for j in range(n):
@@ -185,9 +240,11 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
         mc[:, :] = 0.0
     iflags[F_MC_ACTIVE] = 0
     if iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0:
-        if add_state_terms(props, dofmap, p, e, ed, iflags[F_INERTIA] != 0,
-                           iflags[F_AXIAL_BENDING] != 0, mc, f, ws[1, :12], ws[2, :12],
-                           ws[3:15, :12], ws[15, :12]):
+        if add_state_terms(sys.props, sys.dofmap, p, e, ed, iflags[F_INERTIA] != 0,
+                           iflags[F_AXIAL_BENDING] != 0, mc, f, ws[W_LOC_E, :ELEMENT_DOFS],
+                           ws[W_LOC_ED, :ELEMENT_DOFS],
+                           ws[W_LOC_MAT:W_LOC_MAT + ELEMENT_DOFS, :ELEMENT_DOFS],
+                           ws[W_LOC_VEC, :ELEMENT_DOFS]):
             iflags[F_MC_ACTIVE] = 1
     if iflags[F_TOP] >= 0:
         f[iflags[F_TOP]] += top_drive(e, ed, cs, iflags, fpar, diag)
@@ -202,7 +259,7 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
         if bphi >= 0:
             if iflags[F_KARNOPP] != 0:
                 # torque that keeps the bit's acceleration zero, with the M0 inverse: a_b/z_b
-                tmp = ws[16]
+                tmp = ws[W_HOLD]
                 for i in range(n):
                     tmp[i] = f[i]
                 if not linear:  # the reduced model's f lacks the linear forces
@@ -211,16 +268,14 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
                     band_matvec_add(mats[M_DAMP], ed, -1.0, tmp)
                 if bu >= 0:
                     tmp[bu] -= wob
+                chol = sys.chol
                 band_cholesky_solve(chol, chol.shape[0] - 1, tmp)
                 hold = tmp[bphi] / vecs[V_ZBIT, bphi]
-            tob, _ = torque_on_bit(iflags[F_LAW], law_params, wob, bit_speed, hold)
+            tob, _ = torque_on_bit(iflags[F_LAW], sys.law_params, wob, bit_speed, hold)
             f[bphi] -= tob
     if bu >= 0:
         f[bu] -= wob
-    diag[0] = wob
-    diag[1] = tob
-    diag[2] = bit_speed
-    diag[3] = hold
+    _report_bit(diag, wob, tob, bit_speed, hold)
 
 
 @njit(cache=True)
@@ -242,39 +297,34 @@ def modal_to_physical(R, y, k, n, e, ed):
 def rhs(t, y, sys, out, ws, diag):
     """ẏ for the full (y = [e; ė]) or reduced (y = [Re q; Im q]) model; with a top drive the
     N_CONTROL controller states follow (full model only)."""
-    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    iflags = sys.iflags
     if iflags[F_REDUCED] == REDUCED_LOCAL:  # before any array view is taken (they cost)
         _reduced_local(t, y, sys, out, ws, diag)
         return
+    mats = sys.mats
     n = mats.shape[2]
-    e = ws[17]
-    ed = ws[18]
-    f = ws[19]
-    acc = ws[20]
-    mbw = ws[21:21 + mats.shape[1]]
-    cw = ws[21 + mats.shape[1]:21 + mats.shape[1] + chol.shape[0]]
+    e, ed, f, acc = ws[W_E], ws[W_ED], ws[W_F], ws[W_ACC]
     if iflags[F_REDUCED] == 0:
         for i in range(n):
             e[i] = y[i]
             ed[i] = y[n + i]
         physical_forces(t, e, ed, y[2 * n:], sys, f, ws, diag)
-        _mass_solve(sys, e, f, acc, mbw, cw, ws)
+        _mass_solve(sys, f, acc, ws)
         for i in range(n):
             out[i] = ed[i]
             out[n + i] = acc[i]
         if iflags[F_TOP] >= 0:
-            out[2 * n] = diag[6]
-            out[2 * n + 1] = diag[7]
+            for i in range(N_CONTROL):
+                out[2 * n + i] = diag[D_RATES + i]
         return
+    lam, R, L1 = sys.lam, sys.R, sys.L1
     k = lam.shape[0]
     # y_phys = 2 Re(R q):  R rows 0..n-1 are velocities, n..2n-1 displacements
     modal_to_physical(R, y, k, n, e, ed)
     physical_forces(t, e, ed, y[2 * k:], sys, f, ws, diag)
     # q̇ = Λq + L1ᵀ(f − Mc ë), ë = 2 Re(R1 q̇): fixed point (Mc ≪ M0); Mc = 0 without bending
     mc = mats[M_WORK]
-    base = 21 + mats.shape[1] + chol.shape[0]
-    g = ws[base]
-    prev = ws[base + 1]
+    _, _, g, prev, _ = workspace_bands(sys, ws)
     for i in range(n):
         g[i] = f[i]
     for sweep in range(MAX_FIXED_POINT + 1):
@@ -312,19 +362,18 @@ def _reduced_lateral(y, sys, out, ws, inertia):
     """out += L1ᵀ (coupling forces) for a basis with bending rows: rebuild e, ė, visit the
     elements with lateral state (the skip rule of add_state_terms), project once. Kept apart
     from _reduced_local so that the bit-only path carries none of its array views."""
-    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    mats, iflags, R, L1 = sys.mats, sys.iflags, sys.R, sys.L1
     n = mats.shape[2]
-    k = lam.shape[0]
+    k = sys.lam.shape[0]
     p = (mats.shape[1] - 1) // 2
-    e = ws[17]
-    ed = ws[18]
-    f = ws[19]
+    e, ed, f = ws[W_E], ws[W_ED], ws[W_F]
     modal_to_physical(R, y, k, n, e, ed)
     for i in range(n):
         f[i] = 0.0
-    if add_state_terms(props, dofmap, p, e, ed, inertia, iflags[F_AXIAL_BENDING] != 0,
-                       mats[M_WORK], f,
-                       ws[1, :12], ws[2, :12], ws[3:15, :12], ws[15, :12]):
+    if add_state_terms(sys.props, sys.dofmap, p, e, ed, inertia, iflags[F_AXIAL_BENDING] != 0,
+                       mats[M_WORK], f, ws[W_LOC_E, :ELEMENT_DOFS], ws[W_LOC_ED, :ELEMENT_DOFS],
+                       ws[W_LOC_MAT:W_LOC_MAT + ELEMENT_DOFS, :ELEMENT_DOFS],
+                       ws[W_LOC_VEC, :ELEMENT_DOFS]):
         iflags[F_MC_ACTIVE] = 1
     for i in range(n):
         fi = f[i]
@@ -338,7 +387,8 @@ def _reduced_lateral(y, sys, out, ws, inertia):
 def _reduced_local(t, y, sys, out, ws, diag):
     """ẏ of the reduced model from the modal rows of the DOFs where forces act (see the module
     docstring); equal to the full projection (REDUCED_FULL_PROJECTION) to round-off."""
-    props, dofmap, mats, chol, vecs, iflags, fpar, law_params, lam, R, L1, c_dense = sys
+    mats, iflags, fpar = sys.mats, sys.iflags, sys.fpar
+    lam, R, L1 = sys.lam, sys.R, sys.L1
     n = mats.shape[2]
     k = lam.shape[0]
     omega = fpar[P_OMEGA]
@@ -388,23 +438,17 @@ def _reduced_local(t, y, sys, out, ws, diag):
                 compliance += (R[bphi, j].real * L1[bphi, j].real
                                - R[bphi, j].imag * L1[bphi, j].imag)
             hold = acc_b / compliance if compliance > 0.0 else 0.0
-        tob, _ = torque_on_bit(iflags[F_LAW], law_params, wob, bit_speed, hold)
+        tob, _ = torque_on_bit(iflags[F_LAW], sys.law_params, wob, bit_speed, hold)
         for j in range(k):
             out[j] -= L1[bphi, j].real * tob
             out[k + j] -= L1[bphi, j].imag * tob
-    diag[0] = wob
-    diag[1] = tob
-    diag[2] = bit_speed
-    diag[3] = hold
+    _report_bit(diag, wob, tob, bit_speed, hold)
     if iflags[F_MC_ACTIVE] == 0:
         return
     # q̇ = z0 − L1ᵀ Mc ë, ë = 2 Re(R1 q̇): fixed point in modal space (Mc ≪ M0)
-    base = 21 + mats.shape[1] + chol.shape[0]
     mc = mats[M_WORK]
-    acc = ws[20]
-    g = ws[base]
-    z0r = ws[base + 1]
-    z0i = ws[16]
+    acc = ws[W_ACC]
+    _, _, g, z0r, z0i = workspace_bands(sys, ws)
     for j in range(k):
         z0r[j] = out[j]
         z0i[j] = out[k + j]
@@ -434,14 +478,6 @@ def _reduced_local(t, y, sys, out, ws, diag):
             break
 
 
-def workspace(n: int, p: int) -> np.ndarray:
-    """Scratch rows used by rhs. Layout: 0 mass-solve temp; 1-2 local e, ė; 3-14 local 12x12;
-    15 local vector; 16 hold-torque temp; 17-20 e, ė, f, ë; then the band of M0 + Mc (2p+1 rows),
-    its Cholesky factor (p+1 rows), and two rows for the reduced model's fixed point (of width
-    max(n, 2k) for k modes)."""
-    return np.zeros((23 + (2 * p + 1) + (p + 1), max(n, 12)))
-
-
 # ------------------------------------------------------------------------------------ DOPRI5
 # Dormand & Prince (1980) coefficients; dense output from Hairer's DOPRI5 (order 4).
 _C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -456,17 +492,9 @@ _E = np.array([71 / 57600, 0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525,
 _D = np.array([-12715105075 / 11282082432, 0, 87487479700 / 32700410799, -10690763975 / 1880347072,
                701980252875 / 199316789632, -1453857185 / 822651844, 69997945 / 29380423])
 
-STATUS_OK, STATUS_MAX_STEPS, STATUS_STEP_UNDERFLOW, STATUS_NONFINITE = 0, 1, 2, 3
-#: index in dopri5's returned stats where the state reached begins (after steps, rejected, rhs
-#: evaluations, t reached, last step size)
-STATS_STATE = 5
-STATUS_TEXT = {
-    STATUS_OK: "ok",
-    STATUS_MAX_STEPS: "stopped: the maximum number of steps was reached",
-    STATUS_STEP_UNDERFLOW: "stopped: the step size fell below round-off (the problem is too stiff "
-                           "for the explicit integrator at this tolerance)",
-    STATUS_NONFINITE: "stopped: the state became non-finite (unstable or diverging response)",
-}
+#: index in dopri5's returned stats where the state reached begins (after the counters S_STEPS
+#: ... S_H)
+STATS_STATE = S_H + 1
 
 
 @njit(cache=True)
@@ -575,8 +603,8 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
             rejected += 1
             h *= max(0.2, 0.9 * err ** (-0.2))
     stats = np.empty(STATS_STATE + m)
-    stats[0], stats[1], stats[2] = float(steps), float(rejected), float(nfev)
-    stats[3], stats[4] = t, h
+    stats[S_STEPS], stats[S_REJECTED], stats[S_NFEV] = float(steps), float(rejected), float(nfev)
+    stats[S_T], stats[S_H] = t, h
     stats[STATS_STATE:] = y
     return Y, stats, status
 
@@ -585,15 +613,15 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
 def diagnostics(sys, T, Y, ws):
     """[WOB, TOB, bit speed, hold torque, motor torque, string torque] at each stored state
     (full or reduced); the last two are NaN without a top drive."""
-    out = np.full((Y.shape[0], 6), np.nan)
+    out = np.full((Y.shape[0], N_DIAGNOSTICS), np.nan)
     tmp = np.empty(Y.shape[1])
     diag = np.zeros(N_DIAG)
-    drive = sys[5][F_TOP] >= 0
+    drive = sys.iflags[F_TOP] >= 0
     for k in range(Y.shape[0]):
         if not np.isfinite(Y[k, 0]):
             break
         rhs(T[k], Y[k], sys, tmp, ws, diag)
-        out[k, :4] = diag[:4]
+        out[k, :D_MOTOR] = diag[:D_MOTOR]
         if drive:
-            out[k, 4:6] = diag[4:6]
+            out[k, D_MOTOR:N_DIAGNOSTICS] = diag[D_MOTOR:N_DIAGNOSTICS]
     return out

@@ -1,0 +1,219 @@
+"""The compiled system and its scratch space, addressed by name.
+
+    sys = build_system(model, options, omega, gains, basis)   # what the compiled code reads
+    ws = workspace(n, p, k)                                    # its scratch rows
+
+System is a NamedTuple of arrays, which numba compiles (and caches) like a plain tuple; every
+compiled function reads its fields by name (``sys.iflags[F_TOP]``). The layouts of the small
+arrays inside it (iflags, fpar, mats, vecs), of the workspace's rows (W_*, workspace_bands), of
+the diagnostics the right-hand side reports, and the integrators' status codes are named here,
+once, for the right-hand side (dsfem.dynamics.rhs), the implicit integrator
+(dsfem.dynamics.implicit) and the driver (dsfem.dynamics.integrate).
+
+Note on the numba cache: the constants below are frozen into the compiled functions that read
+them, and numba's cache only watches the file of each function: after changing this file run
+`make clean-cache`.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from dsfem.model.assembly import ELEMENT_DOFS, band_cholesky, band_cholesky_solve, band_to_dense
+from dsfem.model.subsystems import string_torque_coefficient
+from dsfem.laws.bit import LAW_KARNOPP, pack_law
+
+# ------------------------------------------------------------------------------ iflags layout
+(F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
+ F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION) = range(15)
+N_IFLAGS = 15  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+# F_REDUCED: 0 full model; REDUCED_LOCAL the reduced model whose right-hand side visits only the
+# DOFs where forces act (_reduced_local); REDUCED_FULL_PROJECTION the reference that rebuilds
+# every physical DOF and projects the whole force vector (kept to test the first against).
+# F_RED_LATERAL / F_RED_TORSION: the reduced basis has bending / torsional rows (not all zero).
+REDUCED_LOCAL, REDUCED_FULL_PROJECTION = 1, 2
+#: Dynamics(reduced_rhs=...) -> iflags[F_REDUCED]
+REDUCED_RHS = {"local": REDUCED_LOCAL, "full_projection": REDUCED_FULL_PROJECTION}
+# F_TOP: the top's torsional DOF when a top drive turns the string (−1: constant-speed table);
+# F_TOP2: the torsional DOF of the node below it (the top element's torque is the string torque)
+
+# -------------------------------------------------------------------------------- fpar layout
+# table / set-point speed, bit law, and the top-drive controller (dsfem.laws.control)
+(P_OMEGA, P_W0, P_KF, P_X0, P_KP, P_KI, P_FB, P_TLIM, P_TAUF, P_GJL) = range(10)
+N_FPAR = 10
+
+# ------------------------------------------------------------------ mats (band) and vecs layout
+M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK = range(5)  # M_WORK: Mc(e), filled by physical_forces
+N_MATS = 5
+V_STATIC, V_EXT, V_ZBIT = range(3)  # V_ZBIT: M0⁻¹ e_b, the bit's column of the inverse mass
+N_VECS = 3
+
+#: controller states appended to the integrator state with a top drive: ∫ speed error dt (rad)
+#: and the low-passed string torque (N m) whose difference from the string torque is fed back
+N_CONTROL = 2
+
+# -------------------------------------------------------------------------------- diag layout
+#: what the right-hand side reports beside ẏ: WOB, TOB, bit speed, hold torque, motor torque,
+#: string torque, then the controller states' rates (N_CONTROL)
+D_WOB, D_TOB, D_BIT_SPEED, D_HOLD, D_MOTOR, D_STRING, D_RATES = range(7)
+N_DIAG = D_RATES + N_CONTROL
+#: diagnostics() columns: the diag entries before the controller rates
+N_DIAGNOSTICS = D_RATES
+
+# ----------------------------------------------------------------------------- stats layout
+#: the counters at the head of the stats array the integrators return: steps, rejected steps,
+#: right-hand side (force) evaluations, the t reached and the last step size, then (generalized
+#: α only) Newton iterations and Newton matrices; the state reached follows (STATS_STATE of each)
+S_STEPS, S_REJECTED, S_NFEV, S_T, S_H, S_NEWTON, S_JACOBIANS = range(7)
+#: the counters summed over chunks (S_T and S_H are the last chunk's)
+S_SUMMED = (S_STEPS, S_REJECTED, S_NFEV, S_NEWTON, S_JACOBIANS)
+
+# ------------------------------------------------------------------------------- status codes
+#: Response.status and the integrators' returned status
+(STATUS_OK, STATUS_MAX_STEPS, STATUS_STEP_UNDERFLOW, STATUS_NONFINITE, STATUS_NEWTON,
+ STATUS_INTERRUPTED, STATUS_STEP_FAILED) = range(7)
+STATUS_TEXT = {
+    STATUS_OK: "ok",
+    STATUS_MAX_STEPS: "stopped: the maximum number of steps was reached",
+    STATUS_STEP_UNDERFLOW: "stopped: the step size fell below round-off (the problem is too stiff "
+                           "for the explicit integrator at this tolerance)",
+    STATUS_NONFINITE: "stopped: the state became non-finite (unstable or diverging response)",
+    STATUS_NEWTON: "stopped: Newton's iteration did not converge at the smallest step",
+    STATUS_INTERRUPTED: "interrupted",
+    STATUS_STEP_FAILED: "stopped: the integration step failed",  # scipy's solve_ivp (status -1)
+}
+
+
+class System(NamedTuple):
+    """Everything the compiled right-hand side and integrators read (built by build_system)."""
+
+    props: np.ndarray  # (elements, PROP_NAMES) kernel props of each element
+    dofmap: np.ndarray  # (elements, DOF_NAMES) free DOF of each element coordinate, −1 if held
+    mats: np.ndarray  # (N_MATS, 2p + 1, n) band matrices, rows M_*
+    chol: np.ndarray  # (p + 1, n) band Cholesky factor of M0
+    vecs: np.ndarray  # (N_VECS, n) vectors, rows V_*
+    iflags: np.ndarray  # (N_IFLAGS,) int64 switches and DOF indices, F_*
+    fpar: np.ndarray  # (N_FPAR,) float parameters, P_*
+    law_params: np.ndarray  # the bit law's packed parameters (dsfem.laws.bit.pack_law)
+    lam: np.ndarray  # (k,) complex eigenvalues of the reduced basis (empty: full model)
+    R: np.ndarray  # (2n, k) its right vectors, rows [velocities; displacements]
+    L1: np.ndarray  # (n + 1, k) velocity rows of its left vectors; row n: L1ᵀ(f_static + f_ext)
+    c_dense: np.ndarray  # (n, n) the dense (modal) part of the damping, (0, 0) without
+
+
+# ------------------------------------------------------------------------- workspace rows
+# ws = workspace(n, p, k): one 2-D array whose rows are the right-hand side's scratch (one array,
+# not a tuple of them: every compiled function that receives a tuple of arrays pays a reference
+# count per member on each call, which costs the reduced right-hand side ~50 %)
+W_MASS_TMP = 0  # fixed-point iterate of the mass solve
+W_LOC_E, W_LOC_ED = 1, 2  # one element's e, ė (their first ELEMENT_DOFS entries)
+W_LOC_MAT = 3  # ELEMENT_DOFS rows: one element's matrix
+W_LOC_VEC = W_LOC_MAT + ELEMENT_DOFS  # one element's force
+W_HOLD = W_LOC_VEC + 1  # M0⁻¹ f of the Karnopp hold torque
+W_E, W_ED, W_F, W_ACC = W_HOLD + 1, W_HOLD + 2, W_HOLD + 3, W_HOLD + 4  # e, ė, f, ë
+#: then the band of M0 + Mc (2p + 1 rows), its Cholesky factor (p + 1 rows) and the reduced
+#: model's fixed point (N_MODAL_ROWS rows): see workspace_bands
+W_BANDS = W_ACC + 1
+N_MODAL_ROWS = 3
+
+
+def workspace(n: int, p: int, k: int = 0) -> np.ndarray:
+    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p and k
+    retained modes."""
+    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS, max(n, ELEMENT_DOFS, k)))
+
+
+@njit(cache=True)
+def workspace_bands(sys, ws):
+    """Views of the rows of ws after W_BANDS: (band of M0 + Mc, its Cholesky factor, the
+    reduced model's fixed-point rows: f − Mc ë, and the previous ë or the real and imaginary
+    parts of q̇ without Mc ë)."""
+    mass = W_BANDS + sys.mats.shape[1]
+    modal = mass + sys.chol.shape[0]
+    return ws[W_BANDS:mass], ws[mass:modal], ws[modal], ws[modal + 1], ws[modal + 2]
+
+
+def external_force(options, n: int) -> np.ndarray:
+    """The options' constant external force on the free DOFs (zeros if none), checked."""
+    if options.external_force is None:
+        return np.zeros(n)
+    fe = np.asarray(options.external_force, dtype=float)
+    if fe.shape != (n,) or not np.all(np.isfinite(fe)):
+        raise ValueError(f"external_force: must be {n} finite values (one per free DOF)")
+    return fe
+
+
+def build_system(model, options, omega: float, gains=None, basis=None,
+                 reduced_rhs: str = "local") -> System:
+    """The compiled system of `model` with the physics of `options` (a DynamicsOptions) at table
+    speed omega (rad/s); gains: the top drive's ControllerGains (dsfem.laws.control.tune) when
+    the model has one; basis: the ReducedBasis of a reduced model (None: full model), whose
+    right-hand side is reduced_rhs ("local" or "full_projection", see REDUCED_RHS)."""
+    cfg = model.config
+    n, p = model.n_dof, model.half_bandwidth
+    mats = np.zeros((N_MATS, 2 * p + 1, n))
+    mats[M_MASS] = model.mass_band
+    mats[M_STIFF] = model.stiffness_band
+    mats[M_GYRO] = model.band("gyroscopic")
+    mats[M_DAMP] = model.damping_band
+    chol = np.zeros((p + 1, n))
+    if not band_cholesky(model.mass_band, p, chol):
+        raise RuntimeError("the mass matrix is not positive definite")
+    vecs = np.zeros((N_VECS, n))
+    grav, pre = model.static_loads
+    vecs[V_STATIC] = grav - pre
+    vecs[V_EXT] = external_force(options, n)
+    bphi, bu = model.bit_torsion_dof, model.bit_axial_dof
+    if bphi >= 0:
+        z = np.zeros(n)
+        z[bphi] = 1.0
+        band_cholesky_solve(chol, p, z)
+        vecs[V_ZBIT] = z
+    law_id, law_params = pack_law(cfg.bit.friction.law, cfg.bit.friction.as_dict())
+    iflags = np.zeros(N_IFLAGS, dtype=np.int64)
+    iflags[F_INERTIA] = int(options.inertia_coupling)
+    iflags[F_AXIAL_BENDING] = int(options.axial_bending)
+    iflags[F_BIT] = int(options.bit)
+    iflags[F_LAW] = law_id
+    iflags[F_KARNOPP] = int(law_id == LAW_KARNOPP)
+    iflags[F_BIT_U] = bu
+    iflags[F_BIT_PHI] = bphi
+    iflags[F_DAMPED] = int(np.any(model.damping_band != 0.0))
+    iflags[F_MC_ACTIVE] = 1  # forces the first clear of the Mc work band
+    c_dense = np.zeros((0, 0))
+    if cfg.damping.modal_ratio > 0:
+        iflags[F_DENSE_C] = 1
+        c_dense = model.damping - band_to_dense(model.damping_band)  # modal part only
+    fpar = np.zeros(N_FPAR)
+    fpar[P_OMEGA] = omega
+    fpar[P_W0] = cfg.bit.wob
+    fpar[P_KF] = cfg.bit.formation_stiffness
+    fpar[P_X0] = cfg.bit.depth_of_cut
+    iflags[F_TOP] = model.top_torsion_dof
+    iflags[F_TOP2] = model.dof(2, "phi")
+    if gains is not None:
+        fpar[P_KP], fpar[P_KI], fpar[P_FB] = gains.kp, gains.ki, gains.feedback_gain
+        fpar[P_TLIM], fpar[P_TAUF] = min(gains.torque_limit, 1e300), gains.filter_time_s
+        fpar[P_GJL] = string_torque_coefficient(model)
+    lam = np.zeros(0, dtype=np.complex128)
+    R = np.zeros((0, 0), dtype=np.complex128)
+    L1 = np.zeros((0, 0), dtype=np.complex128)
+    if basis is not None:
+        iflags[F_REDUCED] = REDUCED_RHS[reduced_rhs]
+        lam = basis.eigenvalues.astype(np.complex128)
+        R = np.ascontiguousarray(basis.right)
+        # Lᵀ[Q; 0] = L1ᵀ Q with L1 the velocity rows of L; row n: the constant forces,
+        # projected once (used by the local right-hand side)
+        L1 = np.zeros((n + 1, basis.k), dtype=np.complex128)
+        L1[:n] = basis.left[:n]
+        L1[n] = basis.left[:n].T @ (vecs[V_STATIC] + vecs[V_EXT])
+        shapes = np.abs(basis.right).max(axis=1)
+        shapes = np.maximum(shapes[:n], shapes[n:])
+        iflags[F_RED_LATERAL] = int(np.any(shapes[model.dof_family == "lateral"] != 0.0))
+        iflags[F_RED_TORSION] = int(np.any(shapes[model.dof_family == "torsional"] != 0.0))
+    return System(props=model.mesh.props, dofmap=model.dofmap, mats=mats, chol=chol, vecs=vecs,
+                  iflags=iflags, fpar=fpar, law_params=law_params, lam=lam, R=R, L1=L1,
+                  c_dense=c_dense)
