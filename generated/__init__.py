@@ -1,10 +1,10 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
-# inputs sha256: 332a3e1d55b7393e8f6d6d00e728030a4a0e7a99fd5f60de6385e5a9ef1ec960
+# inputs sha256: 49bfd279bf38f9ecc22c770a77e5796f026a8f0de40c84b51b621620cd2f5559
 """Generated numba element kernels (see manifest.json and derive/)."""
 
 from .element_kernels import mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force, lateral_load_unit  # noqa: F401
 from .state_kernels import mass_coupling, coupling_force, coupling_force_tangent_rate, axial_bending_energy, axial_bending_force, axial_bending_tangent  # noqa: F401
-from .element_kernels import DOF_NAMES, PROP_NAMES  # noqa: F401
+from .element_kernels import DOF_NAMES, LINEAR_MATRICES, PROP_NAMES, linear_matrices  # noqa: F401
 
 # kernels: mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force, mass_coupling, coupling_force, coupling_force_tangent_rate, axial_bending_energy, axial_bending_force, axial_bending_tangent, lateral_load_unit
 # contact kernels (node, not element): dsfem.generated.contact_kernels

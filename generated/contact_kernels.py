@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/contact.py, derive/kernels.py
 # template:   derive/templates/contact_kernels.py.j2
-# inputs sha256: 332a3e1d55b7393e8f6d6d00e728030a4a0e7a99fd5f60de6385e5a9ef1ec960
+# inputs sha256: 49bfd279bf38f9ecc22c770a77e5796f026a8f0de40c84b51b621620cd2f5559
 # sympy 1.14.0; 382 operations in 5 kernels
 """Node-to-wall contact of the string in the borehole (REFERENCE §12, derive/contact.py).
 

@@ -117,3 +117,50 @@ def shock_metrics(t, normal_force) -> Shocks:
     span = float(t[-1] - t[0])
     return Shocks(float(np.mean(touching)), float(n.max(initial=0.0)),
                   onsets / span if span > 0 else 0.0)
+
+
+def monitored_nodes(model, hole=None) -> tuple[int, ...]:
+    """Paper node numbers whose lateral motion is summarised: ``[output] nodes`` if given, else
+    the stabilizers' nodes and the lowest node that is free laterally (the bit end of the BHA;
+    the bit itself is usually held)."""
+    if model.config.output.nodes is not None:
+        return tuple(model.config.output.nodes)
+    nodes = [s.node for s in hole.stabilizers] if hole is not None else []
+    free = [k for k in range(model.n_nodes) if not (model.fixed[k, 1] and model.fixed[k, 2])]
+    if free and free[-1] + 1 not in nodes:
+        nodes.append(free[-1] + 1)
+    return tuple(sorted(nodes))
+
+
+def lateral_summary(model, hole, t, e, ed, window_s: float) -> dict:
+    """Per monitored node over the last window_s: whirl, its signed frequency and the wall
+    shocks; plus the string-wide contact share. ``e``, ``ed``: (nt, n) free-DOF states."""
+    t = np.asarray(t, float)
+    done = np.isfinite(e[:, 0])
+    t, e, ed = t[done], e[done], ed[done]
+    keep = t >= t[-1] - window_s - 1e-9
+    tw, ew, edw = t[keep], e[keep], ed[keep]
+    forces = np.array([hole.normal_force(x, xd) for x, xd in zip(ew, edw)])  # (nt, nodes)
+    nodes = {}
+    for node in monitored_nodes(model, hole):
+        k = node - 1
+        dv, dw, _ = hole.node_dofs[k]
+        v = ew[:, dv] if dv >= 0 else np.zeros(tw.size)
+        w = ew[:, dw] if dw >= 0 else np.zeros(tw.size)
+        clearance = float(hole.clearance[k]) if hole.active[k] else None
+        whirl = classify_whirl(tw, v, w, clearance)
+        entry = {"node": node, "depth_m": float(model.mesh.node_x[k]),
+                 "clearance_m": clearance, "whirl": whirl.kind,
+                 "whirl_frequency_hz": whirl.frequency_hz, "orbit_rms_m": whirl.rms_radius_m}
+        entry.update(shock_metrics(tw, forces[:, k]).to_dict())
+        nodes[str(node)] = entry
+    touching = forces > 0.0
+    return {
+        "window_s": float(tw[-1] - tw[0]),
+        # share of (walled node, time) pairs in contact, and the largest side force anywhere
+        "contact_fraction": float(touching[:, hole.active].mean()) if hole.active.any() else 0.0,
+        "max_contact_force_n": float(forces.max(initial=0.0)),
+        "impacts_per_s": float(np.count_nonzero(touching[1:] & ~touching[:-1])
+                               / max(tw[-1] - tw[0], 1e-300)),
+        "nodes": nodes,
+    }
