@@ -12,9 +12,8 @@ from dsfem.dynamics.contact import (
     add_contact_tangent,
     add_imbalance_forces,
     add_imbalance_tangent,
-    nodal_imbalance,
 )
-from dsfem.model.borehole import Borehole
+from dsfem.model.borehole import Borehole, nodal_imbalance
 from dsfem.model.config import config_from_dict, load_config
 from dsfem.model.drillstring import Model
 
@@ -142,3 +141,106 @@ def test_output_nodes_are_validated_and_follow_refinement():
     data["output"] = {"node": [1]}
     with pytest.raises(ConfigError, match=r"output\.node: unknown key \(allowed: nodes\)"):
         config_from_dict(data)
+
+
+# ------------------------------------------------------------------ integrated: energy of impacts
+def _bouncing(friction: float, damping: float = 0.0):
+    """A coarse paper string in a 0.311 m hole, not turning, the couplings and the bit law off
+    (the model is then linear but for the wall), its collar set off 25 mm from the axis along w
+    and thrown along v at 0.4 m/s, so that it hits the wall obliquely and slides where it hits
+    (a motion along a line through the axis would hit head-on, with nothing to slide)."""
+    data = load_config(EXAMPLES / "khulief2007.toml").to_dict()
+    data["sections"][0]["elements"], data["sections"][1]["elements"] = 6, 4
+    for s in data["sections"]:
+        s["hole_diameter"] = 0.311
+    data["wellbore"] = {"contact": {"stiffness": 1e7, "damping": damping, "friction": friction,
+                                    "regularisation_speed": 0.01}}
+    model = Model(config_from_dict(data))
+    from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+
+    dyn = Dynamics(model, DynamicsOptions(inertia_coupling=False, axial_bending=False, bit=False,
+                                          rpm=0.0))
+    e0, ed0 = np.zeros(model.n_dof), np.zeros(model.n_dof)
+    collar = model.mesh.node_x >= model.config.total_length - model.config.sections[1].length
+    for node in np.nonzero(collar)[0]:
+        dv, dw = model.free_index[6 * node + 1], model.free_index[6 * node + 2]
+        if dv >= 0:
+            e0[dw], ed0[dv] = 0.025, 0.4
+    resp = dyn.run(t=np.linspace(0.0, 3.0, 601), e0=e0, ed0=ed0, method="fast", rtol=1e-10, atol=1e-12)
+    assert resp.ok, resp.message
+    hole = Borehole(model, omega=0.0)
+    M, K = model.mass, model.stiffness
+    energy = np.array([0.5 * xd @ M @ xd + 0.5 * x @ K @ x + hole.energy(x)
+                       for x, xd in zip(resp.e, resp.ed)])
+    touched = max(hole.normal_force(x).max() for x in resp.e)
+    return energy, touched
+
+
+def test_frictionless_undamped_impacts_conserve_energy():
+    energy, touched = _bouncing(friction=0.0)
+    assert touched > 100.0  # the collar hits the wall (N), more than once in 3 s
+    assert np.abs(energy / energy[0] - 1.0).max() < 1e-6
+
+
+def test_wall_friction_only_takes_energy_out():
+    energy, touched = _bouncing(friction=0.3)
+    assert touched > 100.0
+    assert np.all(np.diff(energy) <= 1e-7 * energy[0])  # never gains beyond the tolerance
+    assert energy[-1] < (1.0 - 1e-3) * energy[0]  # and does lose
+
+
+# ------------------------------------------------------------ integrated: rolling backward whirl
+def _whirling_collar(friction: float):
+    """The coarse paper string turning at 110 rpm in a 0.311 m hole with a stiff wall (1e9 N/m,
+    so that the orbit radius stays within 2 % of the clearance), the bit law and couplings off,
+    its collar set whirling forward against the wall. Returns the whirl of a collar node over
+    the last 10 of 20 s, its mean orbit radius, mean spin Ω + φ̇ and mean sliding speed."""
+    from dsfem.analysis.whirl import classify_whirl
+    from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+
+    data = load_config(EXAMPLES / "khulief2007.toml").to_dict()
+    data["sections"][0]["elements"], data["sections"][1]["elements"] = 6, 4
+    for s in data["sections"]:
+        s["hole_diameter"] = 0.311
+    data["wellbore"] = {"contact": {"stiffness": 1e9, "damping": 1e4, "friction": friction,
+                                    "regularisation_speed": 0.01}}
+    model = Model(config_from_dict(data))
+    dyn = Dynamics(model, DynamicsOptions(inertia_coupling=False, axial_bending=False, bit=False))
+    e0, ed0 = np.zeros(model.n_dof), np.zeros(model.n_dof)
+    collar = model.mesh.node_x >= model.config.total_length - model.config.sections[1].length
+    for node in np.nonzero(collar)[0]:
+        dv, dw = model.free_index[6 * node + 1], model.free_index[6 * node + 2]
+        if dv >= 0:  # 20 mm off the axis along −w, moving along +v: a forward orbit
+            e0[dw], ed0[dv] = -0.02, 1.0
+    resp = dyn.run(t=np.linspace(0.0, 20.0, 4001), e0=e0, ed0=ed0, rtol=1e-6, atol=1e-9)
+    assert resp.ok, resp.message
+    hole = Borehole(model)
+    node = int(np.nonzero(collar)[0][1])
+    dv, dw, dphi = hole.node_dofs[node]
+    last = resp.t >= 10.0
+    z = resp.e[last, dv] + 1j * resp.e[last, dw]
+    zd = resp.ed[last, dv] + 1j * resp.ed[last, dw]
+    radius = np.abs(z)
+    spin = dyn.omega + resp.ed[last, dphi]
+    sliding = np.imag(np.conj(z) * zd) / radius + hole.contact_radius[node] * spin
+    whirl = classify_whirl(resp.t[last], z.real, z.imag, hole.clearance[node])
+    return whirl, radius.mean(), spin.mean(), sliding, hole.contact_radius[node], hole.clearance[node]
+
+
+def test_collar_rolling_on_the_wall_whirls_backward_at_minus_omega_r_over_rc():
+    """With enough wall friction the contact point sticks (rolling without slip): the collar's
+    centre goes round the hole backward at −ω R / r, ω = Ω + φ̇ the local spin and r ≈ r_c the
+    orbit radius, however it was set whirling."""
+    whirl, r, spin, sliding, R, rc = _whirling_collar(friction=0.5)
+    assert whirl.kind == "backward"
+    assert r == pytest.approx(rc, rel=0.02)
+    assert np.abs(sliding).mean() < 0.01 * R * spin  # the contact point creeps, it does not slide
+    assert whirl.frequency_hz == pytest.approx(-spin * R / r / (2 * np.pi), rel=0.02)
+
+
+def test_collar_below_the_rolling_threshold_slides_instead():
+    """With little friction (μ = 0.005; here the collar rolls from about μ = 0.02) the contact
+    point slides at a good part of R Ω and the orbit does not settle into the rolling whirl."""
+    whirl, r, spin, sliding, R, rc = _whirling_collar(friction=0.005)
+    assert np.abs(sliding).mean() > 0.3 * R * spin
+    assert whirl.kind != "backward" or abs(whirl.frequency_hz) < 0.5 * spin * R / rc / (2 * np.pi)

@@ -49,6 +49,16 @@ def test_broadband_orbit_is_chaotic():
     assert res.kind == "chaotic" and res.dominant_share < 0.05
 
 
+def test_wandering_backward_whirl_reports_its_mean_rate():
+    """A whirl whose rate swings between −3 and −7 Hz (a collar rolling on the wall while the
+    torsion oscillates) is backward, at its mean rate −5 Hz, though no single line dominates."""
+    rate = -2 * np.pi * (5.0 + 2.0 * np.sin(2 * np.pi * 0.9 * T))
+    angle = np.cumsum(rate) * (T[1] - T[0])
+    res = classify_whirl(T, 0.04 * np.cos(angle), 0.04 * np.sin(angle), clearance=0.041)
+    assert res.kind == "backward" and res.dominant_share < 0.5
+    assert res.frequency_hz == pytest.approx(-5.0, rel=1e-2)
+
+
 def test_bad_samples_rejected():
     with pytest.raises(ValueError, match="uniformly spaced"):
         classify_whirl(np.r_[0.0, 0.1, 0.3, np.arange(1, 10)], *np.zeros((2, 12)))

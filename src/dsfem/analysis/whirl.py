@@ -12,16 +12,19 @@ the spectrum of z separate the two senses, which the spectrum of v or w alone ca
 Classification, over the window given:
 - ``none``: the orbit's RMS radius about its mean is below NONE_FRACTION of the radial
   clearance (or NONE_ABSOLUTE metres without a wall): the node does not whirl;
-- ``forward`` / ``backward``: the strongest spectral line carries at least DOMINANT_SHARE of the
-  orbit's energy (its line and the two bins either side, to allow for leakage), on the positive /
-  negative side; ``frequency_hz`` is its frequency, signed (+ forward, − backward);
-- ``chaotic``: no line dominates: the energy is spread over frequencies (impacts, broadband
-  motion) or split between the two senses (a planar vibration is a forward and a backward
-  circle of one size); ``frequency_hz`` is then the strongest line's, for information.
+- ``forward`` / ``backward``: the positive / negative side of the spectrum carries at least
+  SENSE_SHARE of the orbit's energy: the node turns one way round the hole, steadily or not;
+- ``chaotic``: neither sense dominates: the orbit reverses (a planar vibration is a forward and
+  a backward circle of one size; impacts, mixed whirl).
+``frequency_hz`` is the energy-weighted mean frequency of the dominant side, signed (+ forward,
+− backward): for a circular orbit its frequency, for an ellipse that of its larger circle, and
+for a whirl whose rate wanders (a collar rolling on the wall while the string's torsion
+oscillates) its mean angular rate, Σ f |Z(f)|² / Σ |Z(f)|² being the mean of Im(z̄ ż)/(2π) over
+the mean of |z|².
 
-Decision: DOMINANT_SHARE = 0.6 (a line holding well over half of the orbit's energy decides its
-sense, so a planar vibration, half and half, never does; the cut-off is a convention, as in the
-full-spectrum plots of rotordynamics). The frequency resolution is 1/window: a window of 20 s resolves 0.05 Hz.
+Decision: SENSE_SHARE = 0.8 (an orbit that turns one way with four fifths of its energy; the
+cut-off is a convention, as in the full-spectrum plots of rotordynamics). The frequency
+resolution is 1/window: a window of 20 s resolves 0.05 Hz.
 
 Shocks from the normal force history N(t) of a node: ``contact_fraction`` (share of the time in
 contact), ``max_contact_force_n``, ``impacts_per_s`` (onsets of contact, a rise from N = 0 to
@@ -39,17 +42,17 @@ WHIRL_KINDS = ("none", "forward", "backward", "chaotic")
 NONE_FRACTION = 1e-3
 #: ... or below this (m) where the node has no wall
 NONE_ABSOLUTE = 1e-6
-#: share of the orbit's energy the strongest line needs to decide the whirl's sense
-DOMINANT_SHARE = 0.6
-#: bins either side of a line counted with it (spectral leakage of a non-periodic window)
+#: share of the orbit's energy one side of the spectrum needs to decide the whirl's sense
+SENSE_SHARE = 0.8
+#: bins either side of the strongest line counted with it for ``dominant_share``
 LINE_HALF_WIDTH = 2
 
 
 @dataclass(frozen=True)
 class Whirl:
     """The whirl of one node over a window: ``kind`` (one of WHIRL_KINDS), ``frequency_hz``
-    (signed: + forward, − backward; 0 for ``none``), ``dominant_share`` (energy share of the
-    strongest line), ``forward_share`` (energy share of the positive side), ``rms_radius_m``
+    (signed: + forward, − backward; 0 for ``none``; see the module doc), ``dominant_share``
+    (energy share of the strongest line: near 1 for a steady whirl), ``forward_share`` (energy share of the positive side), ``rms_radius_m``
     (orbit about its mean)."""
 
     kind: str
@@ -76,18 +79,23 @@ def classify_whirl(t, v, w, clearance: float | None = None) -> Whirl:
     small = NONE_ABSOLUTE if clearance is None or not np.isfinite(clearance) else NONE_FRACTION * clearance
     if rms <= small:
         return Whirl("none", 0.0, 0.0, 0.0, rms)
-    # Hann window: the leakage of a non-periodic orbit stays within a few bins of its line
-    spectrum = np.fft.fft(z * np.hanning(z.size))
+    # the sense and the mean rate from the plain spectrum (Parseval: its energy-weighted mean
+    # frequency is the orbit's mean angular rate, with no window to weight the middle of the
+    # record); the share of the strongest line with a Hann window, whose leakage stays within a
+    # few bins of the line
     freq = np.fft.fftfreq(z.size, d=dt[0])
-    power = np.abs(spectrum) ** 2
-    total = power.sum()
-    k = int(np.argmax(power))
+    power = np.abs(np.fft.fft(z)) ** 2
+    forward = float(power[freq > 0].sum() / power.sum())
+    side = freq > 0 if forward >= 0.5 else freq < 0
+    f = float(np.sum(freq[side] * power[side]) / max(np.sum(power[side]), 1e-300))
+    hann = np.abs(np.fft.fft(z * np.hanning(z.size))) ** 2
+    k = int(np.argmax(hann))
     lo, hi = max(0, k - LINE_HALF_WIDTH), min(z.size, k + LINE_HALF_WIDTH + 1)
-    share = float(power[lo:hi].sum() / total)
-    forward = float(power[freq > 0].sum() / total)
-    f = float(freq[k])
-    if share >= DOMINANT_SHARE and f != 0.0:
-        kind = "forward" if f > 0 else "backward"
+    share = float(hann[lo:hi].sum() / hann.sum())
+    if forward >= SENSE_SHARE:
+        kind = "forward"
+    elif forward <= 1.0 - SENSE_SHARE:
+        kind = "backward"
     else:
         kind = "chaotic"
     return Whirl(kind, f, share, forward, rms)

@@ -111,19 +111,3 @@ def add_imbalance_tangent(imbalance, node_dofs, omega, t, e, ed, ck, cg, S, p):
                                    (node_dofs[node, 1], force * c, 2.0 * me * rate * s_)):
             if i >= 0 and abs(i - dphi) <= p:
                 S[p + i - dphi, dphi] -= ck * d_angle + cg * d_rate
-
-
-def nodal_imbalance(model) -> np.ndarray:
-    """mε at each node (kg m): a section's imbalance spread evenly along it and lumped at its
-    nodes by tributary length (so the nodal values add up to the section's)."""
-    cfg = model.config
-    out = np.zeros(model.n_nodes)
-    x = model.mesh.node_x
-    for el, k in enumerate(model.mesh.element_section):
-        s = cfg.sections[int(k)]
-        if s.imbalance == 0.0:
-            continue
-        share = 0.5 * s.imbalance * (x[el + 1] - x[el]) / s.length
-        out[el] += share
-        out[el + 1] += share
-    return out

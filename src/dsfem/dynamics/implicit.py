@@ -59,6 +59,7 @@ from dsfem.model.assembly import (
     has_bending,
 )
 from dsfem.laws.bit import karnopp_holds, torque_on_bit, weight_on_bit
+from dsfem.dynamics.contact import add_contact_tangent, add_imbalance_tangent
 from dsfem.dynamics.rhs import _mass_solve, physical_forces
 from dsfem.dynamics.system import (
     D_HOLD,
@@ -68,7 +69,9 @@ from dsfem.dynamics.system import (
     F_BIT,
     F_BIT_PHI,
     F_BIT_U,
+    F_CONTACT,
     F_DAMPED,
+    F_IMBALANCE,
     F_INERTIA,
     F_KARNOPP,
     F_LAW,
@@ -259,6 +262,11 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
                 for b in range(ELEMENT_DOFS):
                     buf[a, b] *= ck
             _scatter_matrix(buf, dofmap[el], p, S)
+    if iflags[F_CONTACT] != 0:
+        add_contact_tangent(sys.contact_props, sys.contact_dofs, sys.contact_active, e, ed, ck,
+                            cg, S, p)
+    if iflags[F_IMBALANCE] != 0:
+        add_imbalance_tangent(sys.imbalance, sys.contact_dofs, omega, t, e, ed, ck, cg, S, p)
     top = iflags[F_TOP]
     if top >= 0:
         kp = fpar[P_KP]

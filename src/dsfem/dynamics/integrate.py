@@ -26,6 +26,7 @@ import scipy.linalg as sla
 from dsfem.dynamics import rhs as D
 from dsfem.dynamics import implicit as I
 from dsfem.dynamics.system import (
+    needs_borehole,
     F_LAW,
     N_CONTROL,
     N_DIAG,
@@ -357,10 +358,16 @@ class Dynamics:
         reduced_rhs: "local" (the cost follows the nonlinearity) or "full_projection" (rebuild
         every DOF and project the whole force: the reference the first is tested against).
         """
-        model.check_buckling()  # past buckling the model has no valid state (REFERENCE §12)
+        cfg = model.config
+        if not cfg.has_wall:
+            # past buckling a string in empty space has no valid state; inside a hole the wall
+            # holds it (REFERENCE §12)
+            model.check_buckling()
         self.model = model
         self.options = options = options or DynamicsOptions()
-        cfg = model.config
+        if modes is not None and needs_borehole(cfg):
+            raise ValueError("modes: the reduced models carry no wall contact, inclined-hole "
+                             "gravity or mass imbalance; use the full model (modes = None)")
         if modes is not None and model.has_top_drive:
             raise ValueError('modes: a reduced model needs the top twist held (top.model = '
                              '"constant_speed"); with a top drive use the full model (modes = None)')

@@ -53,6 +53,7 @@ from dsfem.model.assembly import (
     band_matvec_add,
 )
 from dsfem.laws.bit import torque_on_bit, weight_on_bit
+from dsfem.dynamics.contact import add_contact_forces, add_imbalance_forces
 from dsfem.dynamics.system import (
     D_BIT_SPEED,
     D_HOLD,
@@ -65,8 +66,10 @@ from dsfem.dynamics.system import (
     F_BIT,
     F_BIT_PHI,
     F_BIT_U,
+    F_CONTACT,
     F_DAMPED,
     F_DENSE_C,
+    F_IMBALANCE,
     F_INERTIA,
     F_KARNOPP,
     F_LAW,
@@ -248,6 +251,11 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
             iflags[F_MC_ACTIVE] = 1
     if iflags[F_TOP] >= 0:
         f[iflags[F_TOP]] += top_drive(e, ed, cs, iflags, fpar, diag)
+    # the borehole wall and the mass imbalance (before the bit: the hold torque sees them)
+    if iflags[F_CONTACT] != 0:
+        add_contact_forces(sys.contact_props, sys.contact_dofs, sys.contact_active, e, ed, f)
+    if iflags[F_IMBALANCE] != 0:
+        add_imbalance_forces(sys.imbalance, sys.contact_dofs, omega, t, e, ed, f)
     bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
     wob = fpar[P_W0]
     tob = 0.0

@@ -25,11 +25,16 @@ from numba import njit
 from dsfem.model.assembly import ELEMENT_DOFS, band_cholesky, band_cholesky_solve, band_to_dense
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.laws.bit import LAW_KARNOPP, pack_law
+from dsfem.model.borehole import Borehole, nodal_imbalance
+from dsfem.generated.contact_kernels import PROP_NAMES as CONTACT_PROP_NAMES
 
 # ------------------------------------------------------------------------------ iflags layout
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
- F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION) = range(15)
-N_IFLAGS = 15  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+ F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT,
+ F_IMBALANCE) = range(17)
+N_IFLAGS = 17  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+# F_CONTACT: some node has a borehole wall (dsfem.dynamics.contact); F_IMBALANCE: some node
+# carries a mass imbalance
 # F_REDUCED: 0 full model; REDUCED_LOCAL the reduced model whose right-hand side visits only the
 # DOFs where forces act (_reduced_local); REDUCED_FULL_PROJECTION the reference that rebuilds
 # every physical DOF and projects the whole force vector (kept to test the first against).
@@ -102,6 +107,11 @@ class System(NamedTuple):
     R: np.ndarray  # (2n, k) its right vectors, rows [velocities; displacements]
     L1: np.ndarray  # (n + 1, k) velocity rows of its left vectors; row n: L1ᵀ(f_static + f_ext)
     c_dense: np.ndarray  # (n, n) the dense (modal) part of the damping, (0, 0) without
+    # the borehole (dsfem.model.borehole.Borehole), per node; (0, ...) without a wall
+    contact_props: np.ndarray  # (nodes, contact PROP_NAMES) wall geometry and contact law
+    contact_dofs: np.ndarray  # (nodes, 3) free DOF of each node's v, w, φ (−1 if held)
+    contact_active: np.ndarray  # (nodes,) bool: the node has a wall
+    imbalance: np.ndarray  # (nodes,) mε, kg m (dsfem.dynamics.contact.nodal_imbalance)
 
 
 # ------------------------------------------------------------------------- workspace rows
@@ -214,6 +224,28 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         shapes = np.maximum(shapes[:n], shapes[n:])
         iflags[F_RED_LATERAL] = int(np.any(shapes[model.dof_family == "lateral"] != 0.0))
         iflags[F_RED_TORSION] = int(np.any(shapes[model.dof_family == "torsional"] != 0.0))
+    hole = Borehole(model, omega=omega) if model.lateral and needs_borehole(cfg) else None
+    contact_props = np.zeros((0, len(CONTACT_PROP_NAMES)))
+    contact_dofs = np.zeros((0, 3), dtype=np.int64)
+    contact_active = np.zeros(0, dtype=np.bool_)
+    imbalance = np.zeros(0)
+    if hole is not None:
+        contact_props, contact_dofs = hole.node_props, hole.node_dofs
+        contact_active = hole.active.astype(np.bool_)
+        imbalance = nodal_imbalance(model)
+        iflags[F_CONTACT] = int(hole.has_wall)
+        iflags[F_IMBALANCE] = int(np.any(imbalance != 0.0))
+        if cfg.wellbore.inclination_deg > 0:  # w sin α towards the low side (+v)
+            vecs[V_STATIC] += hole.lateral_load
+            if basis is not None:
+                L1[n] = basis.left[:n].T @ (vecs[V_STATIC] + vecs[V_EXT])
     return System(props=model.mesh.props, dofmap=model.dofmap, mats=mats, chol=chol, vecs=vecs,
                   iflags=iflags, fpar=fpar, law_params=law_params, lam=lam, R=R, L1=L1,
-                  c_dense=c_dense)
+                  c_dense=c_dense, contact_props=contact_props, contact_dofs=contact_dofs,
+                  contact_active=contact_active, imbalance=imbalance)
+
+
+def needs_borehole(config) -> bool:
+    """The config has a wall, an inclined hole (lateral gravity) or a mass imbalance."""
+    return (config.has_wall or config.wellbore.inclination_deg > 0
+            or any(s.imbalance != 0.0 for s in config.sections))

@@ -274,3 +274,19 @@ def _normal_forces(node_props, node_dofs, active, x, xd):
             contact_normal_force(node_props[node], e, ed, buf)
             out[node] = buf[0]
     return out
+
+
+def nodal_imbalance(model) -> np.ndarray:
+    """mε at each node (kg m): a section's imbalance spread evenly along it and lumped at its
+    nodes by tributary length (so the nodal values add up to the section's)."""
+    cfg = model.config
+    out = np.zeros(model.n_nodes)
+    x = model.mesh.node_x
+    for el, k in enumerate(model.mesh.element_section):
+        s = cfg.sections[int(k)]
+        if s.imbalance == 0.0:
+            continue
+        share = 0.5 * s.imbalance * (x[el + 1] - x[el]) / s.length
+        out[el] += share
+        out[el + 1] += share
+    return out
