@@ -35,6 +35,7 @@ from dsfem.model.config import config_from_dict
 from dsfem.laws.control import with_controller
 from dsfem.model.options import ALL_CONTROLLERS, check_grid as _check_grid, check_start, check_times
 from dsfem.model.drillstring import Model
+from dsfem.dynamics.system import needs_borehole
 from dsfem.analysis.stickslip import simulate
 from dsfem.model.drillstring import BucklingError
 from dsfem.io.plots import plot_severity
@@ -70,6 +71,10 @@ SEVERITY_COLUMNS = {
     "motor_torque_max_nm": ("N m", "peak top-drive motor torque (empty for a rotary table)"),
     "torque_limited": ("-", "the motor reached its torque limit"),
     "window_s": ("s", "length of the metrics window"),
+    # lateral severity in a borehole (empty without a wall): dsfem.analysis.whirl
+    "contact_fraction": ("-", "share of the (walled node, time) pairs in contact with the wall"),
+    "max_contact_force_n": ("N", "largest wall side force on any node"),
+    "impacts_per_s": ("1/s", "onsets of wall contact per second, all nodes"),
     "solver_status": ("-", "the integrator's message"),
     "wall_time_s": ("s", "wall time of the point's simulation"),
 }
@@ -106,10 +111,11 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
     """One sweep point: simulate and return its metrics (runs on a Dask worker)."""
     s = SweepSettings(**settings)
     cfg = point_config(config_from_dict(config), point["wob_n"], point["rpm"], point["controller"])
-    # axial and torsional DOFs only: exact here, the lateral motion of stick-slip is identically
-    # zero (dsfem.model.drillstring.Model), and 2x faster. The buckling check still uses the lateral stiffness.
-    model = Model(cfg, lateral=False)
-    if model.buckled:  # outside the model: recorded as such, neither ok nor failed
+    # without a borehole, axial and torsional DOFs only: exact, the lateral motion of
+    # stick-slip is identically zero (dsfem.model.drillstring.Model), and 2x faster (the
+    # buckling check still uses the lateral stiffness). In a hole the lateral DOFs move.
+    model = Model(cfg, lateral=needs_borehole(cfg))
+    if model.buckled and not cfg.has_wall:  # outside the model: recorded as such
         raise engine.PointStatus("buckled", _buckling_message(model))
     result = simulate(model, duration=s.duration_s, window_s=s.window_s,
                       dt_out=s.dt_out_s, start=s.start)
@@ -125,6 +131,9 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
     m["motor_torque_max_nm"] = result.summary().get("motor_torque_max_nm")
     m["torque_limited"] = bool(result.gains is not None and m["motor_torque_max_nm"] is not None
                                and m["motor_torque_max_nm"] >= result.gains.torque_limit * (1 - 1e-9))
+    if result.lateral is not None:  # a string in a hole: lateral severity beside the SSI
+        for key in ("contact_fraction", "max_contact_force_n", "impacts_per_s"):
+            m[key] = result.lateral[key]
     m["solver_status"] = resp.message
     m["wall_time_s"] = float(resp.wall_time_s)
     return json_ready(m)

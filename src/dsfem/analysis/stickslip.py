@@ -24,10 +24,14 @@ import numpy as np
 from dsfem.laws.control import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.analysis.metrics import stick_slip_metrics
-from dsfem.io.plots import plot_stick_slip, stick_slip_panels
+from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
 from dsfem.io.results import Result, json_number, json_ready
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model
+from dsfem.model.borehole import Borehole
+from dsfem.dynamics.system import needs_borehole
+from dsfem.analysis.statics import static_state
+from dsfem.analysis.whirl import lateral_summary, monitored_nodes, wall_forces
 from dsfem.model.options import check_start, check_times
 from dsfem.analysis.modes import modes as modal_analysis
 
@@ -74,12 +78,17 @@ class StickSlipResult(Result):
     gains: object = None  # dsfem.laws.control.ControllerGains with a top drive
     start: str = "rest"
     reduction: dict | None = None  # how --modes auto chose the count (select_modes)
+    lateral: dict | None = None  # in a borehole: whirl and wall contact (analysis.whirl)
+    hole: object = field(default=None, repr=False)  # the Borehole (clearances for the orbits)
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
         """{name: (unit, meaning)} of the series (timeseries.csv)."""
         cols = COLUMNS + (DRIVE_COLUMNS if self.gains is not None else ())
-        return {n: (u, m) for n, u, m in cols}
+        out = {n: (u, m) for n, u, m in cols}
+        for node in (self.lateral or {}).get("nodes", {}):
+            out.update(node_columns(int(node)))
+        return out
 
     def summary(self) -> dict:
         """summary.json: JSON-ready metrics and run facts (NaN and inf as null)."""
@@ -109,6 +118,16 @@ class StickSlipResult(Result):
             motor = self.series["motor_torque_nm"]
             done = np.isfinite(motor)
             out["motor_torque_max_nm"] = json_number(np.abs(motor[done]).max()) if done.any() else None
+        if self.lateral is not None:
+            lat = self.lateral
+            out.update({
+                "contact_fraction": lat["contact_fraction"],
+                "max_contact_force_n": lat["max_contact_force_n"],
+                "impacts_per_s": lat["impacts_per_s"],
+                "whirl": {k: v["whirl"] for k, v in lat["nodes"].items()},
+                "whirl_frequency_hz": {k: v["whirl_frequency_hz"] for k, v in lat["nodes"].items()},
+                "lateral": json_ready(lat),
+            })
         return out
 
     def _computed(self) -> dict[str, np.ndarray]:
@@ -124,8 +143,12 @@ class StickSlipResult(Result):
         return stick_slip_panels(self)["fig14_bit_speed"](ax)
 
     def figures(self) -> dict:
-        """{name: Figure}: Figs 12-16 analogues, the axial bit motion, the top drive's."""
-        return plot_stick_slip(self)
+        """{name: Figure}: Figs 12-16 analogues, the axial bit motion, the top drive's and, in a
+        borehole, the monitored nodes' orbits inside the hole and their contact forces."""
+        figs = plot_stick_slip(self)
+        if self.lateral is not None:
+            figs.update(plot_borehole(self))
+        return figs
 
     def write(self, out_dir, figures: bool = True) -> list[Path]:
         """timeseries.csv (the computed rows only) with timeseries.columns.txt, summary.json and,
@@ -192,6 +215,13 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         e0, ed0, c0 = dyn.steady_state()
         if dyn.reduced:
             c0 = None
+    hole = None
+    if needs_borehole(model.config) and model.lateral and not dyn.reduced:
+        hole = Borehole(model)
+        if model.config.wellbore.inclination_deg > 0 and hole.has_wall:
+            # start lying on the low side of the hole (the static state at rest), not falling
+            lying = static_state(model, buckling=False).x
+            e0 = lying if e0 is None else e0 + lying
     resp = dyn.run(t, e0=e0, ed0=ed0, c0=c0, method=method, rtol=rtol, atol=atol,
                    progress=progress, on_interrupt=on_interrupt)
     series = stick_slip_series(model, dyn, resp)
@@ -204,9 +234,33 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
                                  series["table_speed_rad_s"][done], series["tob_nm"][done],
                                  window_s=min(window_s, float(t[done][-1])),
                                  stick_threshold=stick_threshold)
+    lateral = None
+    if hole is not None:
+        forces = wall_forces(hole, resp.e, resp.ed)
+        lateral = lateral_summary(model, hole, resp.t, resp.e, forces,
+                                  window_s=min(window_s, float(t[done][-1])))
+        series.update(node_series(hole, resp, forces, monitored_nodes(model, hole)))
     return StickSlipResult(series=series, metrics=metrics, response=resp,
                            model_kind="full" if modes is None else "reduced", gains=dyn.gains,
-                           start=start)
+                           start=start, lateral=lateral, hole=hole)
+
+
+def node_columns(node: int) -> dict[str, tuple[str, str]]:
+    """timeseries.csv columns of a monitored node in a borehole."""
+    return {f"v_node{node}_m": ("m", f"lateral displacement v of node {node} (towards the low side)"),
+            f"w_node{node}_m": ("m", f"lateral displacement w of node {node}"),
+            f"contact_force_node{node}_n": ("N", f"normal (side) force of the wall on node {node}")}
+
+
+def node_series(hole, resp: Response, force, nodes) -> dict[str, np.ndarray]:
+    """The monitored nodes' orbits and wall forces (wall_forces) at the output times."""
+    out = {}
+    for node in nodes:
+        dv, dw, _ = hole.node_dofs[node - 1]
+        out[f"v_node{node}_m"] = resp.e[:, dv] if dv >= 0 else np.zeros(resp.t.size)
+        out[f"w_node{node}_m"] = resp.e[:, dw] if dw >= 0 else np.zeros(resp.t.size)
+        out[f"contact_force_node{node}_n"] = force[:, node - 1]
+    return out
 
 
 #: metrics compared by select_modes, and the smallest magnitude each is measured against (an
@@ -308,6 +362,18 @@ def summary_text(s: dict) -> str:
         lines.append(f"top drive, {c['type']} control: kp {c['kp']:.4g} N m s/rad, ki {c['ki']:.4g} N m/rad"
                      f" ({'tuned' if c['kp_tuned'] or c['ki_tuned'] else 'given'}); "
                      f"peak motor torque {num('motor_torque_max_nm', ' N m', '.0f')}")
+    if s.get("lateral"):
+        lat = s["lateral"]
+        lines_wall = [f"wall contact over the last {lat['window_s']:.1f} s: {num('contact_fraction', '', '.3f')} of"
+                      f" the node-time in contact, peak side force {num('max_contact_force_n', ' N', '.0f')},"
+                      f" {num('impacts_per_s', ' impacts/s', '.2f')}"]
+        for k, e in lat["nodes"].items():
+            freq = "" if e["whirl"] == "none" else f" {e['whirl_frequency_hz']:+.3f} Hz"
+            lines_wall.append(f"node {k} ({e['depth_m']:.0f} m): {e['whirl']} whirl{freq}, orbit RMS "
+                              f"{1e3 * e['orbit_rms_m']:.2f} mm, in contact {e['contact_fraction']:.3f}, "
+                              f"peak {e['max_contact_force_n']:.0f} N")
+    else:
+        lines_wall = []
     return "\n".join(lines + [
         f"model {s['model']} ({s['dof']} DOF), {s['duration_s']:g} s simulated in {s['wall_time_s']:.2f} s, "
         f"{s.get('start', 'rest')} start",
@@ -320,4 +386,4 @@ def summary_text(s: dict) -> str:
         f" period {num('period_s', ' s', '.2f')}",
         f"TOB mean {num('tob_mean_nm', ' N m', '.0f')}, min {num('tob_min_nm', '', '.0f')}, "
         f"max {num('tob_max_nm', ' N m', '.0f')}",
-    ])
+    ] + lines_wall)

@@ -140,15 +140,23 @@ def monitored_nodes(model, hole=None) -> tuple[int, ...]:
     return tuple(sorted(nodes))
 
 
-def lateral_summary(model, hole, t, e, ed, window_s: float) -> dict:
+def wall_forces(hole, e, ed) -> np.ndarray:
+    """(nt, nodes) normal force of the wall on every node at each state (NaN rows stay NaN)."""
+    out = np.full((e.shape[0], hole.model.n_nodes), np.nan)
+    done = np.isfinite(e[:, 0])
+    out[done] = [hole.normal_force(x, xd) for x, xd in zip(e[done], ed[done])]
+    return out
+
+
+def lateral_summary(model, hole, t, e, forces, window_s: float) -> dict:
     """Per monitored node over the last window_s: whirl, its signed frequency and the wall
-    shocks; plus the string-wide contact share. ``e``, ``ed``: (nt, n) free-DOF states."""
+    shocks; plus the string-wide contact share. ``e``: (nt, n) free-DOF displacements,
+    ``forces``: wall_forces (nt, nodes)."""
     t = np.asarray(t, float)
     done = np.isfinite(e[:, 0])
-    t, e, ed = t[done], e[done], ed[done]
+    t, e, forces = t[done], e[done], forces[done]
     keep = t >= t[-1] - window_s - 1e-9
-    tw, ew, edw = t[keep], e[keep], ed[keep]
-    forces = np.array([hole.normal_force(x, xd) for x, xd in zip(ew, edw)])  # (nt, nodes)
+    tw, ew, forces = t[keep], e[keep], forces[keep]
     nodes = {}
     for node in monitored_nodes(model, hole):
         k = node - 1

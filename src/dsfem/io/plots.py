@@ -537,3 +537,42 @@ def plot_convergence(levels, metrics, ax=None):
     if ax.lines[1:]:
         ax.legend(loc="best", fontsize="small")
     return fig
+
+
+def plot_borehole(result) -> dict:
+    """{name: Figure} of a stick-slip run in a borehole: the orbits of the monitored nodes over
+    the metrics window inside their hole circle (clearance; the low side is +v), and their
+    wall contact forces against time. ``result.lateral`` (analysis.whirl.lateral_summary) names
+    the nodes; the series hold v_node<k>_m, w_node<k>_m and contact_force_node<k>_n."""
+    s = result.series
+    t = s["t_s"]
+    lat = result.lateral
+    last = t >= t[-1] - lat["window_s"] - 1e-9
+    nodes = list(lat["nodes"].values())
+    plt = _pyplot()
+    cols = min(3, len(nodes))
+    rows = -(-len(nodes) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.6 * rows), layout="constrained",
+                             squeeze=False)
+    for ax, entry in zip(axes.flat, nodes):
+        k = entry["node"]
+        v, w = 1e3 * s[f"v_node{k}_m"][last], 1e3 * s[f"w_node{k}_m"][last]
+        ax.plot(w, v, linewidth=0.6)
+        if entry["clearance_m"] is not None:
+            a = np.linspace(0.0, 2 * np.pi, 361)
+            rc = 1e3 * entry["clearance_m"]
+            ax.plot(rc * np.cos(a), rc * np.sin(a), color="k", linewidth=1.0, label="clearance")
+        ax.set_aspect("equal")
+        ax.set_xlabel("w (mm)")
+        ax.set_ylabel("v (mm, +: low side)")
+        ax.set_title(f"node {k}, {entry['depth_m']:.0f} m: {entry['whirl']}"
+                     + (f" {entry['whirl_frequency_hz']:+.2f} Hz" if entry["whirl"] != "none" else ""),
+                     fontsize=9)
+        ax.grid(True, alpha=0.3)
+    for ax in list(axes.flat)[len(nodes):]:
+        ax.set_visible(False)
+    fig.suptitle(f"Orbits in the hole, last {lat['window_s']:g} s")
+    series = {f"node {e['node']}": s[f"contact_force_node{e['node']}_n"] / 1e3 for e in nodes}
+    force = time_series_figure(t, series, "wall contact force (kN)",
+                               "Wall contact force at the monitored nodes")
+    return {"orbits": fig, "contact_force": force}
