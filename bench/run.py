@@ -867,8 +867,67 @@ def table(res: dict) -> str:
                  + f"; fit {sw['scaling_fit_s_per_point']:.2f} s/point + {sw['scaling_fit_fixed_s']:.2f} s; "
                  f"per-point cost largest/smallest {sw['scaling_largest_over_smallest_per_point']:.2f}")
         L.append("")
+    if "borehole" in res:
+        bh = res["borehole"]
+        L.append(f"8. borehole (issue 13): paper string, 0.311 m hole, stabilizer 5 m above the bit, "
+                 f"110 rpm, {bh['duration_s']:g} s, full model")
+        for label in ("stated_hole", "stated_no_hole", "imbalance_hole", "imbalance_no_hole"):
+            x = bh[label]
+            L.append(f"   {label:18s} {x['integration_s']:8.2f} s  {x['steps']} steps  {x['dof']} DOF  "
+                     f"{x['real_time_factor']:7.1f}x real time  SSI {x['ssi']}  peak side force "
+                     f"{x['max_contact_force_n']}  whirl {x['whirl']}")
+        L.append(f"   hole / no hole: stated {bh['stated_hole_over_no_hole']:.2f}x, with imbalance "
+                 f"{bh['imbalance_hole_over_no_hole']:.2f}x   aim >= 10x real time (stated): "
+                 f"{_yes(bh['met_10x_stated'])}")
+        L.append("")
     L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
     return "\n".join(L)
+
+
+# ------------------------------------------------------------------------------- 8. borehole
+BHA_CASE = ROOT / "examples" / "bha_whirl.toml"
+
+
+def bench_borehole(duration: float) -> dict:
+    """Issue 13: the paper string in a 0.311 m hole with a stabilizer 5 m above the bit, 110 rpm,
+    full model, against the same run without the hole; as stated (no imbalance: the lateral
+    state stays zero, so this is the cost of carrying the wall) and with the collar imbalance of
+    examples/bha_whirl.toml (whirl and impacts)."""
+    from dsfem.model.config import config_from_dict, load_config
+    from dsfem.model.drillstring import Model
+    from dsfem.analysis.stickslip import simulate
+
+    base = load_config(BHA_CASE).to_dict()
+
+    def variant(hole: bool, imbalance: bool):
+        d = json.loads(json.dumps(base))
+        if not imbalance:
+            d["sections"][1].pop("imbalance", None)
+        if not hole:
+            for sec in d["sections"]:
+                sec.pop("hole_diameter", None)
+            d.pop("stabilizers", None)
+            d.pop("output", None)
+        return Model(config_from_dict(d))
+
+    out = {"duration_s": duration}
+    for label, hole, imb in (("stated_hole", True, False), ("stated_no_hole", False, False),
+                             ("imbalance_hole", True, True), ("imbalance_no_hole", False, True)):
+        model = variant(hole, imb)
+        simulate(model, 0.05, window_s=0.02)  # warm-up (compilation)
+        res = simulate(model, duration, window_s=min(20.0, duration / 2))
+        s = res.summary()
+        out[label] = {"integration_s": res.response.wall_time_s, "steps": s["solver_steps"],
+                      "dof": s["dof"], "real_time_factor": duration / res.response.wall_time_s,
+                      "status": s["solver_status"], "ssi": s.get("ssi"),
+                      "max_contact_force_n": s.get("max_contact_force_n"),
+                      "whirl": s.get("whirl")}
+        log(f"borehole bench {label}: {res.response.wall_time_s:.2f} s, {s['solver_steps']} steps")
+    for case in ("stated", "imbalance"):
+        a, b = out[f"{case}_hole"], out[f"{case}_no_hole"]
+        out[f"{case}_hole_over_no_hole"] = ratio(a["integration_s"], b["integration_s"])
+    out["met_10x_stated"] = out["stated_hole"]["real_time_factor"] >= 10.0
+    return out
 
 
 # ------------------------------------------------------------------------------------ main
@@ -880,7 +939,7 @@ def main(argv=None) -> int:
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
     ap.add_argument("--only", nargs="+",
                     choices=("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced"),
+                             "reduced", "borehole"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -889,7 +948,7 @@ def main(argv=None) -> int:
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
     only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced"))
+                             "reduced", "borehole"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -912,6 +971,8 @@ def main(argv=None) -> int:
     if "implicit" in only:
         res["implicit"] = bench_implicit(10.0 if args.quick else T_STICKSLIP, 2 if args.quick else 4,
                                          span, 5.0 if args.quick else T_TRANSIENT)
+    if "borehole" in only:
+        res["borehole"] = bench_borehole(10.0 if args.quick else T_STICKSLIP)
     res["machine"]["loadavg_end"] = list(os.getloadavg())
     res["total_wall_s"] = time.perf_counter() - start
     text = table(res)

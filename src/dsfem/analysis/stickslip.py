@@ -368,6 +368,9 @@ def summary_text(s: dict) -> str:
                       f" the node-time in contact, peak side force {num('max_contact_force_n', ' N', '.0f')},"
                       f" {num('impacts_per_s', ' impacts/s', '.2f')}"]
         for k, e in lat["nodes"].items():
+            if e["whirl"] is None:
+                lines_wall.append(f"node {k}: window too short to classify the whirl")
+                continue
             freq = "" if e["whirl"] == "none" else f" {e['whirl_frequency_hz']:+.3f} Hz"
             lines_wall.append(f"node {k} ({e['depth_m']:.0f} m): {e['whirl']} whirl{freq}, orbit RMS "
                               f"{1e3 * e['orbit_rms_m']:.2f} mm, in contact {e['contact_fraction']:.3f}, "

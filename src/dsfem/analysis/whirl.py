@@ -164,10 +164,14 @@ def lateral_summary(model, hole, t, e, forces, window_s: float) -> dict:
         v = ew[:, dv] if dv >= 0 else np.zeros(tw.size)
         w = ew[:, dw] if dw >= 0 else np.zeros(tw.size)
         clearance = float(hole.clearance[k]) if hole.active[k] else None
-        whirl = classify_whirl(tw, v, w, clearance)
+        if tw.size >= 8:
+            whirl = classify_whirl(tw, v, w, clearance)
+            kind, freq, rms = whirl.kind, whirl.frequency_hz, whirl.rms_radius_m
+        else:  # a window too short to tell (a run of a few output steps)
+            kind, freq, rms = None, None, None
         entry = {"node": node, "depth_m": float(model.mesh.node_x[k]),
-                 "clearance_m": clearance, "whirl": whirl.kind,
-                 "whirl_frequency_hz": whirl.frequency_hz, "orbit_rms_m": whirl.rms_radius_m}
+                 "clearance_m": clearance, "whirl": kind, "whirl_frequency_hz": freq,
+                 "orbit_rms_m": rms}
         entry.update(shock_metrics(tw, forces[:, k]).to_dict())
         nodes[str(node)] = entry
     touching = forces > 0.0

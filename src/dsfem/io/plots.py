@@ -565,9 +565,9 @@ def plot_borehole(result) -> dict:
         ax.set_aspect("equal")
         ax.set_xlabel("w (mm)")
         ax.set_ylabel("v (mm, +: low side)")
-        ax.set_title(f"node {k}, {entry['depth_m']:.0f} m: {entry['whirl']}"
-                     + (f" {entry['whirl_frequency_hz']:+.2f} Hz" if entry["whirl"] != "none" else ""),
-                     fontsize=9)
+        ax.set_title(f"node {k}, {entry['depth_m']:.0f} m: {entry['whirl'] or 'not classified'}"
+                     + (f" {entry['whirl_frequency_hz']:+.2f} Hz"
+                        if entry["whirl"] not in (None, "none") else ""), fontsize=9)
         ax.grid(True, alpha=0.3)
     for ax in list(axes.flat)[len(nodes):]:
         ax.set_visible(False)
