@@ -876,6 +876,10 @@ def table(res: dict) -> str:
             L.append(f"   {label:18s} {x['integration_s']:8.2f} s  {x['steps']} steps  {x['dof']} DOF  "
                      f"{x['real_time_factor']:7.1f}x real time  SSI {x['ssi']}  peak side force "
                      f"{x['max_contact_force_n']}  whirl {x['whirl']}")
+        for label, x in bh["mesh"].items():
+            L.append(f"   whirl example {label:12s} {x['dof']} DOF {x['integration_s']:6.2f} s: peak {x['peak_ratio']:.4f} "
+                     f"SSI {x['ssi']:.4f}, impacts/s {x['impacts_per_s']}, peak side force "
+                     f"{x['max_contact_force_n']}, orbit RMS mm {x['orbit_rms_mm']}, whirl {x['whirl']}")
         L.append(f"   hole / no hole: stated {bh['stated_hole_over_no_hole']:.2f}x, with imbalance "
                  f"{bh['imbalance_hole_over_no_hole']:.2f}x   aim >= 10x real time (stated): "
                  f"{_yes(bh['met_10x_stated'])}")
@@ -923,6 +927,23 @@ def bench_borehole(duration: float) -> dict:
                       "max_contact_force_n": s.get("max_contact_force_n"),
                       "whirl": s.get("whirl")}
         log(f"borehole bench {label}: {res.response.wall_time_s:.2f} s, {s['solver_steps']} steps")
+    # are the lateral answers of the whirl example mesh- and tolerance-converged? (k = 2, rtol)
+    from dsfem.analysis.converge import refined
+
+    cfg = load_config(BHA_CASE)
+    out["mesh"] = {}
+    for label, model, rtol in (("k1", Model(cfg), None), ("k2", Model(refined(cfg, 2)), None),
+                               ("k1_rtol1e-6", Model(cfg), 1e-6)):
+        res = simulate(model, duration, window_s=min(20.0, duration / 2), rtol=rtol,
+                       atol=None if rtol is None else 1e-2 * rtol)
+        s = res.summary()
+        out["mesh"][label] = {
+            "dof": s["dof"], "integration_s": res.response.wall_time_s, "steps": s["solver_steps"],
+            **{k: s.get(k) for k in ("peak_ratio", "ssi", "period_s", "impacts_per_s",
+                                     "max_contact_force_n", "whirl", "whirl_frequency_hz")},
+            "orbit_rms_mm": {n: None if e["orbit_rms_m"] is None else 1e3 * e["orbit_rms_m"]
+                             for n, e in s["lateral"]["nodes"].items()}}
+        log(f"borehole bench mesh {label}: {out['mesh'][label]}")
     for case in ("stated", "imbalance"):
         a, b = out[f"{case}_hole"], out[f"{case}_no_hole"]
         out[f"{case}_hole_over_no_hole"] = ratio(a["integration_s"], b["integration_s"])
