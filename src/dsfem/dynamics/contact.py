@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from dsfem.generated.contact_kernels import contact_damping, contact_force, contact_stiffness
-from dsfem.model.borehole import in_contact, gather3
+from dsfem.model.borehole import touching
 
 
 @njit(cache=True)
@@ -32,21 +32,17 @@ def add_contact_forces(node_props, node_dofs, active, e, ed, f):
     loc = np.empty(3)
     loc_d = np.empty(3)
     q = np.empty(3)
-    touching = 0
+    count = 0
     for node in range(node_props.shape[0]):
-        if not active[node]:
+        if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
             continue
-        dofs = node_dofs[node]
-        gather3(e, dofs, loc)
-        if not in_contact(node_props[node], loc):
-            continue
-        touching += 1
-        gather3(ed, dofs, loc_d)
+        count += 1
         contact_force(node_props[node], loc, loc_d, q)
+        dofs = node_dofs[node]
         for a in range(3):
             if dofs[a] >= 0:
                 f[dofs[a]] += q[a]
-    return touching
+    return count
 
 
 @njit(cache=True)
@@ -57,13 +53,9 @@ def add_contact_tangent(node_props, node_dofs, active, e, ed, ck, cg, S, p):
     k = np.empty((3, 3))
     c = np.empty((3, 3))
     for node in range(node_props.shape[0]):
-        if not active[node]:
+        if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
             continue
         dofs = node_dofs[node]
-        gather3(e, dofs, loc)
-        if not in_contact(node_props[node], loc):
-            continue
-        gather3(ed, dofs, loc_d)
         contact_stiffness(node_props[node], loc, loc_d, k)
         contact_damping(node_props[node], loc, loc_d, c)
         for a in range(3):

@@ -206,6 +206,19 @@ def gather3(x, dofs, out):
 
 
 @njit(cache=True)
+def touching(node_props, node_dofs, active, node, x, xd, loc, loc_d):
+    """True if ``node`` has a wall and touches it; then loc, loc_d hold its local coordinates
+    and rates (the kernels' e, ė) gathered from x, ẋ."""
+    if not active[node]:
+        return False
+    gather3(x, node_dofs[node], loc)
+    if not in_contact(node_props[node], loc):
+        return False
+    gather3(xd, node_dofs[node], loc_d)
+    return True
+
+
+@njit(cache=True)
 def in_contact(props, loc):
     """True if the node at loc (the kernels' local coordinates) is beyond the clearance."""
     return math.sqrt(loc[_LV] * loc[_LV] + loc[_LW] * loc[_LW]) > props[CLEARANCE]
@@ -220,13 +233,10 @@ def _add_contact(node_props, node_dofs, active, x, xd, force, ab, tangent):
     f = np.empty(_NODE_LOCAL)
     k = np.empty((_NODE_LOCAL, _NODE_LOCAL))
     for node in range(node_props.shape[0]):
-        if not active[node]:
+        # out of contact the force is exactly zero: the kernel is not needed
+        if not touching(node_props, node_dofs, active, node, x, xd, e, ed):
             continue
         dofs = node_dofs[node]
-        gather3(x, dofs, e)
-        if not in_contact(node_props[node], e):  # exactly zero force: the kernel is not needed
-            continue
-        gather3(xd, dofs, ed)
         contact_force(node_props[node], e, ed, f)
         for a in range(_NODE_LOCAL):
             if dofs[a] >= 0:
