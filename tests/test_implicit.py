@@ -27,7 +27,7 @@ from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
 from dsfem.model.drillstring import Model
 from dsfem.analysis.stickslip import simulate
 from dsfem.analysis.transient import excitation
-from conftest import ROOT, PAPER as PAPER_TOML
+from conftest import EXAMPLES, PAPER as PAPER_TOML
 
 
 
@@ -171,7 +171,7 @@ def test_karnopp_stick_phases_without_step_collapse():
 
 
 def test_top_drive_agrees_with_dopri5():
-    model = Model(load_config(ROOT / "examples" / "stiff_pi.toml"), lateral=False)
+    model = Model(load_config(EXAMPLES / "stiff_pi.toml"), lateral=False)
     a = simulate(model, duration=10.0, method="fast")
     b = simulate(model, duration=10.0, method="implicit", rtol=1e-7, atol=1e-9)
     assert a.response.ok and b.response.ok
