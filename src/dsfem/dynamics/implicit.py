@@ -68,16 +68,14 @@ from dsfem.dynamics.system import (
     F_BIT,
     F_BIT_PHI,
     F_BIT_U,
-    F_DAMPED,
     F_INERTIA,
     F_KARNOPP,
     F_LAW,
     F_MC_ACTIVE,
     F_TOP,
     F_TOP2,
-    M_DAMP,
-    M_GYRO,
     M_MASS,
+    M_RATE,
     M_STIFF,
     M_WORK,
     N_CONTROL,
@@ -158,14 +156,16 @@ def band_lu(ab, p, lu):
         if not (piv > 0.0) or not np.isfinite(piv):
             return False
         hi = min(n, k + p + 1)
+        src = lu[k, p + 1:w]  # row k right of the pivot (slices: the update vectorises)
         for i in range(k + 1, hi):
             l = lu[i, p + k - i] / piv
             lu[i, p + k - i] = l
             if l == 0.0:
                 continue
             off = k - i  # lu[i, p + j − i] -= l lu[k, p + j − k]
-            for c in range(p + 1, w):
-                lu[i, c + off] -= l * lu[k, c]
+            dst = lu[i, p + 1 + off:w + off]
+            for c in range(p):
+                dst[c] -= l * src[c]
     return True
 
 
@@ -186,10 +186,58 @@ def band_lu_solve(lu, p, b):
 
 
 @njit(cache=True)
+def band_lu_columns(lu, p, lt):
+    """The factor of band_lu column-wise: lt[j, p + i − j] = LU[i, j], so that column j of L
+    (lt[j, p + 1:]) and of U (lt[j, :p + 1]) are contiguous for band_lu_solve_columns."""
+    n = lu.shape[0]
+    w = 2 * p + 1
+    for i in range(n):
+        for c in range(w):  # lu[i, c] = LU[i, i + c − p]
+            j = i + c - p
+            if 0 <= j < n:
+                lt[j, w - 1 - c] = lu[i, c]
+
+
+@njit(cache=True)
+def band_lu_solve_columns(lt, p, b):
+    """band_lu_solve from the column-wise factor of band_lu_columns: both substitutions as
+    column updates (short contiguous axpys that vectorise, where the row form is a chain of
+    dependent dot products). The forward pass subtracts in the row form's order; the backward
+    one in the reverse order (round-off)."""
+    n = b.shape[0]
+    for k in range(n):
+        m = min(p, n - 1 - k)
+        bk = b[k]
+        if bk == 0.0:
+            continue
+        col = lt[k, p + 1:p + 1 + m]
+        seg = b[k + 1:k + 1 + m]
+        for c in range(m):
+            seg[c] -= col[c] * bk
+    for j in range(n - 1, -1, -1):
+        bj = b[j] / lt[j, p]
+        b[j] = bj
+        m = min(p, j)
+        col = lt[j, p - m:p]
+        seg = b[j - m:j]
+        for c in range(m):
+            seg[c] -= col[c] * bj
+
+
+@njit(cache=True)
 def _add_band(dst, src, scale):
     for r in range(dst.shape[0]):
         for j in range(dst.shape[1]):
             dst[r, j] += scale * src[r, j]
+
+
+@njit(cache=True)
+def _linear_band(m, k, c, ck, cg, S):
+    """S = M + ck·K + cg·C (bands of one shape), one pass."""
+    for r in range(S.shape[0]):
+        mr, kr, cr, sr = m[r], k[r], c[r], S[r]
+        for j in range(S.shape[1]):
+            sr[j] = mr[j] + ck * kr[j] + cg * cr[j]
 
 
 @njit(cache=True)
@@ -211,15 +259,9 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
     n = e.shape[0]
     p = (mats.shape[1] - 1) // 2
     omega = fpar[P_OMEGA]
-    for r in range(S.shape[0]):
-        for j in range(n):
-            S[r, j] = mats[M_MASS, r, j] + ck * mats[M_STIFF, r, j]
+    _linear_band(mats[M_MASS], mats[M_STIFF], mats[M_RATE], ck, cg, S)  # M_RATE = ΩG + C
     if iflags[F_MC_ACTIVE] != 0:
         _add_band(S, mats[M_WORK], 1.0)
-    if omega != 0.0:
-        _add_band(S, mats[M_GYRO], cg * omega)
-    if iflags[F_DAMPED] != 0:
-        _add_band(S, mats[M_DAMP], cg)
     if iflags[F_INERTIA] != 0:
         # inertia coupling: r = (M0 + Mc(e)) ë − f_c(ė) − ...; ∂(Mc(e) ë)/∂e from Mc linear in θy
         # (columns θy1, θy2: Mc(unit) ë) and the generated −∂f_c/∂ė
@@ -337,6 +379,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     drate_old = np.zeros(max(nc, 1))
     S = np.empty((2 * p + 1, n))
     lu = np.empty((n, 2 * p + 1))
+    lt = np.zeros((n, 2 * p + 1))  # lu column-wise (band_lu_columns), what the solves read
     jac_h = 0.0  # step the factor lu was made for (0: none)
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
@@ -416,11 +459,11 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             nfev += 1
             for i in range(nc):
                 crate_n[i] = diag[D_RATES + i]
-            for i in range(n):
-                r[i] = -f[i]
-            band_matvec_add(mats[M_MASS], accn, 1.0, r)
+            for i in range(n):  # −r = f − (M0 + Mc) ë, the right-hand side of the update
+                r[i] = f[i]
+            band_matvec_add(mats[M_MASS], accn, -1.0, r)
             if iflags[F_MC_ACTIVE] != 0:
-                band_matvec_add(mats[M_WORK], accn, 1.0, r)
+                band_matvec_add(mats[M_WORK], accn, -1.0, r)
             if it == 0 and refresh:
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
@@ -431,9 +474,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 if not band_lu(S, p, lu):
                     jac_h = 0.0
                     break
-            for i in range(n):
-                r[i] = -r[i]
-            band_lu_solve(lu, p, r)
+                band_lu_columns(lu, p, lt)
+            band_lu_solve_columns(lt, p, r)
             n_newton += 1
             dn = 0.0
             finite = True

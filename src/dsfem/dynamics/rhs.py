@@ -50,6 +50,7 @@ from dsfem.model.assembly import (
     add_state_terms,
     band_cholesky,
     band_cholesky_solve,
+    band_matvec2_sub,
     band_matvec_add,
 )
 from dsfem.laws.bit import torque_on_bit, weight_on_bit
@@ -65,7 +66,6 @@ from dsfem.dynamics.system import (
     F_BIT,
     F_BIT_PHI,
     F_BIT_U,
-    F_DAMPED,
     F_DENSE_C,
     F_INERTIA,
     F_KARNOPP,
@@ -79,6 +79,7 @@ from dsfem.dynamics.system import (
     M_DAMP,
     M_GYRO,
     M_MASS,
+    M_RATE,
     M_STIFF,
     M_WORK,
     N_CONTROL,
@@ -222,12 +223,8 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
         f[i] = vecs[V_STATIC, i] + vecs[V_EXT, i]
     # the reduced model carries K, ΩG and C in its eigenvalues Λ: only the rest is projected
     linear = iflags[F_REDUCED] == 0
-    if linear:
-        band_matvec_add(mats[M_STIFF], e, -1.0, f)
-    if linear and omega != 0.0:
-        band_matvec_add(mats[M_GYRO], ed, -omega, f)
-    if linear and iflags[F_DAMPED] != 0:
-        band_matvec_add(mats[M_DAMP], ed, -1.0, f)
+    if linear:  # K e + (ΩG + C) ė in one pass (mats[M_RATE] = ΩG + C)
+        band_matvec2_sub(mats[M_STIFF], e, mats[M_RATE], ed, f)
     if linear and iflags[F_DENSE_C] != 0:
         c_dense = sys.c_dense
         for i in range(n):

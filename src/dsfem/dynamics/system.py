@@ -46,8 +46,8 @@ REDUCED_RHS = {"local": REDUCED_LOCAL, "full_projection": REDUCED_FULL_PROJECTIO
 N_FPAR = 10
 
 # ------------------------------------------------------------------ mats (band) and vecs layout
-M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK = range(5)  # M_WORK: Mc(e), filled by physical_forces
-N_MATS = 5
+M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK, M_RATE = range(6)  # M_WORK: Mc(e), filled by physical_forces
+N_MATS = 6  # M_RATE: ΩG + C, the full model's velocity band, summed once (one pass per force)
 V_STATIC, V_EXT, V_ZBIT = range(3)  # V_ZBIT: M0⁻¹ e_b, the bit's column of the inverse mass
 N_VECS = 3
 
@@ -159,6 +159,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     mats[M_STIFF] = model.stiffness_band
     mats[M_GYRO] = model.band("gyroscopic")
     mats[M_DAMP] = model.damping_band
+    mats[M_RATE] = omega * mats[M_GYRO] + mats[M_DAMP]
     chol = np.zeros((p + 1, n))
     if not band_cholesky(model.mass_band, p, chol):
         raise RuntimeError("the mass matrix is not positive definite")

@@ -204,17 +204,41 @@ def band_to_dense(ab: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def band_matvec_add(ab, x, scale, out):
-    """out += scale * A x for A in band storage."""
+    """out += scale * A x for A in band storage.
+
+    Diagonal by diagonal: row r of ab is the diagonal i − j = r − p, so each pass streams
+    three contiguous slices (the slices let numba drop the negative-index checks and vectorise;
+    column by column, the band's column is strided and the loop ran ~4x slower)."""
     p = (ab.shape[0] - 1) // 2
     n = ab.shape[1]
-    for j in range(n):
-        xj = scale * x[j]
-        if xj == 0.0:
-            continue
-        lo = max(0, j - p)
-        hi = min(n, j + p + 1)
-        for i in range(lo, hi):
-            out[i] += ab[p + i - j, j] * xj
+    for r in range(2 * p + 1):
+        off = r - p
+        lo = max(0, -off)
+        hi = min(n, n - off)
+        row = ab[r, lo:hi]
+        xs = x[lo:hi]
+        o = out[lo + off:hi + off]
+        for j in range(hi - lo):
+            o[j] += row[j] * (scale * xs[j])
+
+
+@njit(cache=True)
+def band_matvec2_sub(a, x, b, y, out):
+    """out −= A x + B y for A, B in band storage of the same shape: one pass (the full model's
+    linear forces K e + (ΩG + C) ė), diagonal by diagonal as band_matvec_add."""
+    p = (a.shape[0] - 1) // 2
+    n = a.shape[1]
+    for r in range(2 * p + 1):
+        off = r - p
+        lo = max(0, -off)
+        hi = min(n, n - off)
+        ar = a[r, lo:hi]
+        br = b[r, lo:hi]
+        xs = x[lo:hi]
+        ys = y[lo:hi]
+        o = out[lo + off:hi + off]
+        for j in range(hi - lo):
+            o[j] -= ar[j] * xs[j] + br[j] * ys[j]
 
 
 @njit(cache=True)
