@@ -96,7 +96,7 @@ def pieces(n_calls: int) -> None:
     """µs per call of each piece of a generalized-α step, at the state a 60 s run reaches."""
     from numba import njit
 
-    from dsfem.dynamics.implicit import band_lu, band_lu_solve, newton_matrix, parameters
+    from dsfem.dynamics.implicit import band_lu, band_lu_solve, newton_matrix
     from dsfem.dynamics.rhs import physical_forces
     from dsfem.dynamics.system import D_HOLD, D_MOTOR, M_MASS, N_DIAG, workspace
     from dsfem.model.assembly import ELEMENT_DOFS, band_matvec_add
@@ -140,6 +140,7 @@ def pieces(n_calls: int) -> None:
         return 1e6 * (time.perf_counter() - t0) / n_calls
 
     for name, (dyn, t, e0, ed0, rtol, atol) in _cases().items():
+        dyn.run(t[:3], e0, ed0, method="implicit", rtol=rtol, atol=atol)  # loads the cache
         r = dyn.run(t, e0, ed0, method="implicit", rtol=rtol, atol=atol)
         sys_ = dyn.sys
         n = r.n_dof
@@ -156,7 +157,6 @@ def pieces(n_calls: int) -> None:
         rv = np.zeros(n)
         tf = us(time_forces, sys_, e, ed, cs, f, ws, diag)
         tm = us(time_matrix, sys_, e, ed, acc, S, diag)
-        band_lu(S, p, lu)
         tl = us(time_lu, S, p, lu)
         tsolve = us(time_solve, lu, p, rv)
         tmv = us(time_matvec, sys_.mats[M_MASS], ed, rv)
@@ -165,7 +165,7 @@ def pieces(n_calls: int) -> None:
         per_step = (tf * st["rhs_evaluations"] + tm * st["newton_matrices"]
                     + tl * st["newton_matrices"] + (tsolve + tmv) * st["newton_iterations"]) / steps
         print(f"{name:10s} n={n:5d} p={p}: physical_forces {tf:7.2f} us, newton_matrix {tm:7.2f} us,"
-              f" band_lu {tl:7.2f} us, band_lu_solve {tsolve:6.2f} us, mass matvec {tmv:6.2f} us;"
+              f" band_lu {tl:7.2f} us, solve {tsolve:6.2f} us, mass matvec {tmv:6.2f} us;"
               f" per step: {st['rhs_evaluations'] / steps:.2f} evals, "
               f"{st['newton_matrices'] / steps:.2f} matrices, {st['newton_iterations'] / steps:.2f}"
               f" solves -> pieces {per_step:.1f} us of {1e6 * r.wall_time_s / steps:.1f} us/step",

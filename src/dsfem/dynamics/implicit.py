@@ -143,66 +143,41 @@ def parameters(rho_inf: float) -> tuple[float, float, float, float]:
 @njit(cache=True)
 def band_lu(ab, p, lu):
     """LU (Doolittle, no pivoting) of a general band matrix given as ab[p + i − j, j] = A[i, j],
-    written row-wise into lu[i, p + j − i] (rows are contiguous, which is what the elimination
-    and the solves stream through). Returns False on a non-positive or non-finite pivot."""
+    written column-wise into lu[j, p + i − j] (the band storage transposed: column j of L is
+    lu[j, p + 1:], of U lu[j, :p + 1], each contiguous). The elimination runs column by column
+    (for each pivot k: scale column k of L, then update each column j of the band right of it
+    with one contiguous axpy), which performs the row-wise Doolittle's operations exactly, in
+    another order: the same factor, bit for bit. Returns False on a non-positive or non-finite
+    pivot."""
     n = ab.shape[1]
     w = 2 * p + 1
-    for i in range(n):
-        for c in range(w):
-            j = i + c - p
-            lu[i, c] = ab[p + i - j, j] if 0 <= j < n else 0.0
+    for j in range(n):
+        for c in range(w):  # lu[j, c] = A[j + c − p, j] = ab[c, j]
+            i = j + c - p
+            lu[j, c] = ab[c, j] if 0 <= i < n else 0.0
     for k in range(n):
         piv = lu[k, p]
         if not (piv > 0.0) or not np.isfinite(piv):
             return False
-        hi = min(n, k + p + 1)
-        src = lu[k, p + 1:w]  # row k right of the pivot (slices: the update vectorises)
-        for i in range(k + 1, hi):
-            l = lu[i, p + k - i] / piv
-            lu[i, p + k - i] = l
-            if l == 0.0:
+        m = min(p, n - 1 - k)
+        col = lu[k, p + 1:p + 1 + m]  # A[k + 1 .. k + m, k] -> the multipliers l
+        for c in range(m):
+            col[c] = col[c] / piv
+        for j in range(k + 1, k + 1 + m):
+            ukj = lu[j, p + k - j]  # A[k, j]
+            if ukj == 0.0:
                 continue
-            off = k - i  # lu[i, p + j − i] -= l lu[k, p + j − k]
-            dst = lu[i, p + 1 + off:w + off]
-            for c in range(p):
-                dst[c] -= l * src[c]
+            dst = lu[j, p + k + 1 - j:p + k + 1 - j + m]  # A[k + 1 .. k + m, j]
+            for c in range(m):
+                dst[c] -= col[c] * ukj
     return True
 
 
 @njit(cache=True)
 def band_lu_solve(lu, p, b):
-    """Solve A x = b in place with the row-wise factor of band_lu."""
-    n = b.shape[0]
-    for i in range(n):
-        s = b[i]
-        for k in range(max(0, i - p), i):
-            s -= lu[i, p + k - i] * b[k]
-        b[i] = s
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, min(n, i + p + 1)):
-            s -= lu[i, p + j - i] * b[j]
-        b[i] = s / lu[i, p]
-
-
-@njit(cache=True)
-def band_lu_columns(lu, p, lt):
-    """The factor of band_lu column-wise: lt[j, p + i − j] = LU[i, j], so that column j of L
-    (lt[j, p + 1:]) and of U (lt[j, :p + 1]) are contiguous for band_lu_solve_columns."""
-    n = lu.shape[0]
-    w = 2 * p + 1
-    for i in range(n):
-        for c in range(w):  # lu[i, c] = LU[i, i + c − p]
-            j = i + c - p
-            if 0 <= j < n:
-                lt[j, w - 1 - c] = lu[i, c]
-
-
-@njit(cache=True)
-def band_lu_solve_columns(lt, p, b):
-    """band_lu_solve from the column-wise factor of band_lu_columns: both substitutions as
-    column updates (short contiguous axpys that vectorise, where the row form is a chain of
-    dependent dot products). The forward pass subtracts in the row form's order; the backward
+    """Solve A x = b in place with the column-wise factor of band_lu: both substitutions as
+    column updates (short contiguous axpys, which vectorise, where the row form is a chain of
+    dependent dot products). The forward pass subtracts in the row form's order, the backward
     one in the reverse order (round-off)."""
     n = b.shape[0]
     for k in range(n):
@@ -210,15 +185,15 @@ def band_lu_solve_columns(lt, p, b):
         bk = b[k]
         if bk == 0.0:
             continue
-        col = lt[k, p + 1:p + 1 + m]
+        col = lu[k, p + 1:p + 1 + m]
         seg = b[k + 1:k + 1 + m]
         for c in range(m):
             seg[c] -= col[c] * bk
     for j in range(n - 1, -1, -1):
-        bj = b[j] / lt[j, p]
+        bj = b[j] / lu[j, p]
         b[j] = bj
         m = min(p, j)
-        col = lt[j, p - m:p]
+        col = lu[j, p - m:p]
         seg = b[j - m:j]
         for c in range(m):
             seg[c] -= col[c] * bj
@@ -341,6 +316,60 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
 
 
 @njit(cache=True)
+def _alpha_state(accn, acc, a, e, ed, h, am, af, gamma, beta, an, en, edn):
+    """The scheme's a, e, ė at t_{n+1} from the iterate ë_{n+1} = accn (module docstring)."""
+    c1 = 1.0 / (1.0 - am)
+    cd = h * h * (0.5 - beta)
+    cb = h * h * beta
+    cv = h * (1.0 - gamma)
+    cw = h * gamma
+    for i in range(accn.shape[0]):
+        ai = a[i]
+        ani = ((1.0 - af) * accn[i] + af * acc[i] - am * ai) * c1
+        an[i] = ani
+        en[i] = e[i] + h * ed[i] + (cd * ai + cb * ani)
+        edn[i] = ed[i] + (cv * ai + cw * ani)
+
+
+# The two reductions below are compiled with reassociation allowed (fastmath "reassoc" only: no
+# assumption about NaN or infinity), so that their weighted sums vectorise: round-off only.
+@njit(cache=True, fastmath={"reassoc"})
+def _newton_update(d, accn, en, edn, ck, cg, atol, rtol):
+    """accn += d; returns (Σ of the squared weighted updates of e and ė, d all finite)."""
+    dn = 0.0
+    finite = True
+    for i in range(d.shape[0]):
+        di = d[i]
+        finite &= np.isfinite(di)  # no early exit: a non-finite update rejects the iterate
+        accn[i] += di
+        sq = ck * di / (atol + rtol * abs(en[i]))
+        sv = cg * di / (atol + rtol * abs(edn[i]))
+        dn += sq * sq + sv * sv
+    return dn, finite
+
+
+@njit(cache=True, fastmath={"reassoc"})
+def _error_sum(accn, acc, dacc_old, e, en, ed, edn, h, h_old, c_disp, atol, rtol):
+    """Σ of the squared weighted error estimates of e and ė (module docstring)."""
+    err = 0.0
+    ce = h * h * c_disp
+    if h_old > 0.0:
+        ih = 1.0 / h
+        iho = 1.0 / h_old
+        cv = h * h * h / 12.0 * 2.0 / (h + h_old)
+        for i in range(accn.shape[0]):
+            da = accn[i] - acc[i]
+            ee = ce * da / (atol + rtol * max(abs(e[i]), abs(en[i])))
+            ev = cv * (da * ih - dacc_old[i] * iho) / (atol + rtol * max(abs(ed[i]), abs(edn[i])))
+            err += ee * ee + ev * ev
+    else:
+        for i in range(accn.shape[0]):
+            ee = ce * (accn[i] - acc[i]) / (atol + rtol * max(abs(e[i]), abs(en[i])))
+            err += ee * ee
+    return err
+
+
+@njit(cache=True)
 def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, rho_inf, aux):
     """Integrate the full model from t_out[0]; y = [e; ė; controller states].
 
@@ -379,7 +408,6 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     drate_old = np.zeros(max(nc, 1))
     S = np.empty((2 * p + 1, n))
     lu = np.empty((n, 2 * p + 1))
-    lt = np.zeros((n, 2 * p + 1))  # lu column-wise (band_lu_columns), what the solves read
     jac_h = 0.0  # step the factor lu was made for (0: none)
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
@@ -448,10 +476,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         converged = False
         fresh = refresh
         for it in range(MAX_NEWTON if fresh else MAX_NEWTON_REUSED):
-            for i in range(n):
-                an[i] = ((1.0 - af) * accn[i] + af * acc[i] - am * a[i]) / (1.0 - am)
-                en[i] = e[i] + h * ed[i] + h * h * ((0.5 - beta) * a[i] + beta * an[i])
-                edn[i] = ed[i] + h * ((1.0 - gamma) * a[i] + gamma * an[i])
+            _alpha_state(accn, acc, a, e, ed, h, am, af, gamma, beta, an, en, edn)
             for i in range(nc):
                 # controller states: trapezoidal rule on the rates of the current iterate
                 csn[i] = cs[i] + 0.5 * h * (crate[i] + crate_n[i]) if it > 0 else cs[i] + h * crate[i]
@@ -474,20 +499,9 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 if not band_lu(S, p, lu):
                     jac_h = 0.0
                     break
-                band_lu_columns(lu, p, lt)
-            band_lu_solve_columns(lt, p, r)
+            band_lu_solve(lu, p, r)
             n_newton += 1
-            dn = 0.0
-            finite = True
-            for i in range(n):
-                d = r[i]
-                if not np.isfinite(d):
-                    finite = False
-                    break
-                accn[i] += d
-                sq = ck * d / (atol + rtol * abs(en[i]))
-                sv = cg * d / (atol + rtol * abs(edn[i]))
-                dn += sq * sq + sv * sv
+            dn, finite = _newton_update(r, accn, en, edn, ck, cg, atol, rtol)
             if not finite:
                 break
             dn = np.sqrt(dn / (2 * n))
@@ -505,21 +519,10 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             h *= 0.25
             continue
         # final state from the converged ë_{n+1}
-        for i in range(n):
-            an[i] = ((1.0 - af) * accn[i] + af * acc[i] - am * a[i]) / (1.0 - am)
-            en[i] = e[i] + h * ed[i] + h * h * ((0.5 - beta) * a[i] + beta * an[i])
-            edn[i] = ed[i] + h * ((1.0 - gamma) * a[i] + gamma * an[i])
+        _alpha_state(accn, acc, a, e, ed, h, am, af, gamma, beta, an, en, edn)
         for i in range(nc):
             csn[i] = cs[i] + 0.5 * h * (crate[i] + crate_n[i])
-        err = 0.0
-        for i in range(n):
-            da = accn[i] - acc[i]
-            ee = h * h * c_disp * da / (atol + rtol * max(abs(e[i]), abs(en[i])))
-            ev = 0.0
-            if h_old > 0.0:
-                d4 = (da / h - dacc_old[i] / h_old) * 2.0 / (h + h_old)
-                ev = h * h * h / 12.0 * d4 / (atol + rtol * max(abs(ed[i]), abs(edn[i])))
-            err += ee * ee + ev * ev
+        err = _error_sum(accn, acc, dacc_old, e, en, ed, edn, h, h_old, c_disp, atol, rtol)
         for i in range(nc):  # controller states: trapezoidal rule, error h³/12 times rate''
             dr = crate_n[i] - crate[i]
             if h_old > 0.0:
