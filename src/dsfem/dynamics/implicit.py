@@ -53,6 +53,7 @@ from numba import njit
 from dsfem.model.assembly import (
     ELEMENT_DOFS,
     _scatter_matrix,
+    any_bending,
     band_cholesky_solve,
     band_matvec_add,
     gather,
@@ -99,6 +100,7 @@ from dsfem.dynamics.system import (
     STATUS_NEWTON,
     STATUS_OK,
     STATUS_STEP_UNDERFLOW,
+    V_BENDING,
     V_ZBIT,
 )
 from dsfem.generated import (
@@ -237,7 +239,9 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
     _linear_band(mats[M_MASS], mats[M_STIFF], mats[M_RATE], ck, cg, S)  # M_RATE = ΩG + C
     if iflags[F_MC_ACTIVE] != 0:
         _add_band(S, mats[M_WORK], 1.0)
-    if iflags[F_INERTIA] != 0:
+    # the state-dependent blocks vanish without bending (one scan instead of their loops)
+    bending = any_bending(sys.vecs[V_BENDING], e, ed)
+    if iflags[F_INERTIA] != 0 and bending:
         # inertia coupling: r = (M0 + Mc(e)) ë − f_c(ė) − ...; ∂(Mc(e) ë)/∂e from Mc linear in θy
         # (columns θy1, θy2: Mc(unit) ë) and the generated −∂f_c/∂ė
         for el in range(props.shape[0]):
@@ -266,7 +270,7 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
                 for b in range(ELEMENT_DOFS):
                     buf[a, b] *= -cg
             _scatter_matrix(buf, dofs, p, S)
-    if iflags[F_AXIAL_BENDING] != 0:
+    if iflags[F_AXIAL_BENDING] != 0 and bending:
         for el in range(props.shape[0]):
             gather(e, dofmap[el], loc)
             if not has_bending(loc):

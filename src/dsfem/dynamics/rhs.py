@@ -48,6 +48,7 @@ from numba import njit
 from dsfem.model.assembly import (
     ELEMENT_DOFS,
     add_state_terms,
+    any_bending,
     band_cholesky,
     band_cholesky_solve,
     band_matvec2_sub,
@@ -106,6 +107,7 @@ from dsfem.dynamics.system import (
     STATUS_NONFINITE,
     STATUS_OK,
     STATUS_STEP_UNDERFLOW,
+    V_BENDING,
     V_EXT,
     V_STATIC,
     V_ZBIT,
@@ -236,7 +238,9 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
     if iflags[F_MC_ACTIVE] != 0:
         mc[:, :] = 0.0
     iflags[F_MC_ACTIVE] = 0
-    if iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0:
+    # both vanish without bending: one scan of the bending DOFs instead of the element loop
+    if ((iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0)
+            and any_bending(vecs[V_BENDING], e, ed)):
         if add_state_terms(sys.props, sys.dofmap, p, e, ed, iflags[F_INERTIA] != 0,
                            iflags[F_AXIAL_BENDING] != 0, mc, f, ws[W_LOC_E, :ELEMENT_DOFS],
                            ws[W_LOC_ED, :ELEMENT_DOFS],

@@ -22,7 +22,13 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from dsfem.model.assembly import ELEMENT_DOFS, band_cholesky, band_cholesky_solve, band_to_dense
+from dsfem.model.assembly import (
+    ELEMENT_DOFS,
+    band_cholesky,
+    band_cholesky_solve,
+    band_to_dense,
+    bending_mask,
+)
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.laws.bit import LAW_KARNOPP, pack_law
 
@@ -48,8 +54,8 @@ N_FPAR = 10
 # ------------------------------------------------------------------ mats (band) and vecs layout
 M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK, M_RATE = range(6)  # M_WORK: Mc(e), filled by physical_forces
 N_MATS = 6  # M_RATE: ΩG + C, the full model's velocity band, summed once (one pass per force)
-V_STATIC, V_EXT, V_ZBIT = range(3)  # V_ZBIT: M0⁻¹ e_b, the bit's column of the inverse mass
-N_VECS = 3
+V_STATIC, V_EXT, V_ZBIT, V_BENDING = range(4)  # V_ZBIT: M0⁻¹ e_b, the bit's column of the inverse mass
+N_VECS = 4  # V_BENDING: 1 on the bending DOFs (dsfem.model.assembly.bending_mask)
 
 #: controller states appended to the integrator state with a top drive: ∫ speed error dt (rad)
 #: and the low-passed string torque (N m) whose difference from the string torque is fed back
@@ -167,6 +173,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     grav, pre = model.static_loads
     vecs[V_STATIC] = grav - pre
     vecs[V_EXT] = external_force(options, n)
+    vecs[V_BENDING] = bending_mask(model.dofmap, n)
     bphi, bu = model.bit_torsion_dof, model.bit_axial_dof
     if bphi >= 0:
         z = np.zeros(n)

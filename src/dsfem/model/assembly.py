@@ -115,6 +115,25 @@ def has_bending(local):
     return False
 
 
+def bending_mask(dofmap: np.ndarray, n: int) -> np.ndarray:
+    """1.0 on the free DOFs that are an element's bending coordinate (has_bending's), else 0."""
+    mask = np.zeros(n)
+    local = dofmap[:, list(_BENDING_LOCAL)]
+    mask[local[local >= 0]] = 1.0
+    return mask
+
+
+@njit(cache=True)
+def any_bending(mask, e, ed):
+    """True if a bending DOF (mask of bending_mask) of e or ė is non-zero: exactly when some
+    element has bending (has_bending of its e or ė), one pass instead of the element loop's
+    gathers, for a string whose lateral state is exactly zero (axial-torsional runs)."""
+    for i in range(mask.shape[0]):
+        if (e[i] != 0.0 or ed[i] != 0.0) and mask[i] != 0.0:
+            return True
+    return False
+
+
 @njit(cache=True)
 def gather(x, dofs, local):
     for a in range(ELEMENT_DOFS):
