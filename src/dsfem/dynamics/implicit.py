@@ -56,6 +56,7 @@ from dsfem.model.assembly import (
     any_bending,
     band_cholesky_solve,
     band_matvec_add,
+    band_matvec_add_rows,
     gather,
     has_bending,
 )
@@ -65,6 +66,7 @@ from dsfem.dynamics.system import (
     D_HOLD,
     D_MOTOR,
     D_RATES,
+    F_AT_ROWS,
     F_AXIAL_BENDING,
     F_BIT,
     F_BIT_PHI,
@@ -81,6 +83,7 @@ from dsfem.dynamics.system import (
     M_WORK,
     N_CONTROL,
     N_DIAG,
+    N_IFLAGS,
     P_FB,
     P_GJL,
     P_KF,
@@ -412,6 +415,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     drate_old = np.zeros(max(nc, 1))
     S = np.empty((2 * p + 1, n))
     lu = np.empty((n, 2 * p + 1))
+    at_rows = iflags[N_IFLAGS:N_IFLAGS + iflags[F_AT_ROWS]]
     jac_h = 0.0  # step the factor lu was made for (0: none)
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
@@ -490,7 +494,10 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 crate_n[i] = diag[D_RATES + i]
             for i in range(n):  # −r = f − (M0 + Mc) ë, the right-hand side of the update
                 r[i] = f[i]
-            band_matvec_add(mats[M_MASS], accn, -1.0, r)
+            if any_bending(sys.vecs[V_BENDING], accn, accn):
+                band_matvec_add(mats[M_MASS], accn, -1.0, r)
+            else:  # ë without bending: only the diagonals that reach the other DOFs
+                band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
             if iflags[F_MC_ACTIVE] != 0:
                 band_matvec_add(mats[M_WORK], accn, -1.0, r)
             if it == 0 and refresh:

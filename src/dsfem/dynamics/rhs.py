@@ -52,6 +52,7 @@ from dsfem.model.assembly import (
     band_cholesky,
     band_cholesky_solve,
     band_matvec2_sub,
+    band_matvec2_sub_rows,
     band_matvec_add,
 )
 from dsfem.laws.bit import torque_on_bit, weight_on_bit
@@ -63,6 +64,7 @@ from dsfem.dynamics.system import (
     D_STRING,
     D_TOB,
     D_WOB,
+    F_AT_ROWS,
     F_AXIAL_BENDING,
     F_BIT,
     F_BIT_PHI,
@@ -86,6 +88,7 @@ from dsfem.dynamics.system import (
     N_CONTROL,
     N_DIAG,
     N_DIAGNOSTICS,
+    N_IFLAGS,
     P_FB,
     P_GJL,
     P_KF,
@@ -225,8 +228,15 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
         f[i] = vecs[V_STATIC, i] + vecs[V_EXT, i]
     # the reduced model carries K, ΩG and C in its eigenvalues Λ: only the rest is projected
     linear = iflags[F_REDUCED] == 0
+    # no bending DOF of e or ė is non-zero (exactly): the state-dependent terms vanish and the
+    # band products need only the diagonals that reach the other DOFs (iflags[N_IFLAGS:])
+    bending = any_bending(vecs[V_BENDING], e, ed)
     if linear:  # K e + (ΩG + C) ė in one pass (mats[M_RATE] = ΩG + C)
-        band_matvec2_sub(mats[M_STIFF], e, mats[M_RATE], ed, f)
+        if bending:
+            band_matvec2_sub(mats[M_STIFF], e, mats[M_RATE], ed, f)
+        else:
+            band_matvec2_sub_rows(mats[M_STIFF], e, mats[M_RATE], ed, f,
+                                  iflags[N_IFLAGS:N_IFLAGS + iflags[F_AT_ROWS]])
     if linear and iflags[F_DENSE_C] != 0:
         c_dense = sys.c_dense
         for i in range(n):
@@ -239,8 +249,7 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
         mc[:, :] = 0.0
     iflags[F_MC_ACTIVE] = 0
     # both vanish without bending: one scan of the bending DOFs instead of the element loop
-    if ((iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0)
-            and any_bending(vecs[V_BENDING], e, ed)):
+    if (iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0) and bending:
         if add_state_terms(sys.props, sys.dofmap, p, e, ed, iflags[F_INERTIA] != 0,
                            iflags[F_AXIAL_BENDING] != 0, mc, f, ws[W_LOC_E, :ELEMENT_DOFS],
                            ws[W_LOC_ED, :ELEMENT_DOFS],

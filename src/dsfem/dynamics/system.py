@@ -27,6 +27,7 @@ from dsfem.model.assembly import (
     band_cholesky,
     band_cholesky_solve,
     band_to_dense,
+    band_rows_reaching,
     bending_mask,
 )
 from dsfem.model.subsystems import string_torque_coefficient
@@ -34,8 +35,11 @@ from dsfem.laws.bit import LAW_KARNOPP, pack_law
 
 # ------------------------------------------------------------------------------ iflags layout
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
- F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION) = range(15)
-N_IFLAGS = 15  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+ F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_AT_ROWS) = range(16)
+N_IFLAGS = 16  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+# F_AT_ROWS: how many band rows (diagonals) follow the flags, iflags[N_IFLAGS:]: those on which
+# M0, K or ΩG + C reach a non-bending column (assembly.band_rows_reaching), the only ones their
+# products need while the lateral state is exactly zero (the axial-torsional stick-slip runs)
 # F_REDUCED: 0 full model; REDUCED_LOCAL the reduced model whose right-hand side visits only the
 # DOFs where forces act (_reduced_local); REDUCED_FULL_PROJECTION the reference that rebuilds
 # every physical DOF and projects the whole force vector (kept to test the first against).
@@ -101,7 +105,7 @@ class System(NamedTuple):
     mats: np.ndarray  # (N_MATS, 2p + 1, n) band matrices, rows M_*
     chol: np.ndarray  # (p + 1, n) band Cholesky factor of M0
     vecs: np.ndarray  # (N_VECS, n) vectors, rows V_*
-    iflags: np.ndarray  # (N_IFLAGS,) int64 switches and DOF indices, F_*
+    iflags: np.ndarray  # (N_IFLAGS + iflags[F_AT_ROWS],) int64 switches, DOF indices, F_*
     fpar: np.ndarray  # (N_FPAR,) float parameters, P_*
     law_params: np.ndarray  # the bit law's packed parameters (dsfem.laws.bit.pack_law)
     lam: np.ndarray  # (k,) complex eigenvalues of the reduced basis (empty: full model)
@@ -181,7 +185,11 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         band_cholesky_solve(chol, p, z)
         vecs[V_ZBIT] = z
     law_id, law_params = pack_law(cfg.bit.friction.law, cfg.bit.friction.as_dict())
-    iflags = np.zeros(N_IFLAGS, dtype=np.int64)
+    at_rows = band_rows_reaching((mats[M_MASS], mats[M_STIFF], mats[M_RATE]),
+                                 vecs[V_BENDING] == 0.0)
+    iflags = np.zeros(N_IFLAGS + at_rows.size, dtype=np.int64)
+    iflags[F_AT_ROWS] = at_rows.size
+    iflags[N_IFLAGS:] = at_rows
     iflags[F_INERTIA] = int(options.inertia_coupling)
     iflags[F_AXIAL_BENDING] = int(options.axial_bending)
     iflags[F_BIT] = int(options.bit)

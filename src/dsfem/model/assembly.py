@@ -222,42 +222,78 @@ def band_to_dense(ab: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def band_matvec_add(ab, x, scale, out):
-    """out += scale * A x for A in band storage.
-
-    Diagonal by diagonal: row r of ab is the diagonal i − j = r − p, so each pass streams
-    three contiguous slices (the slices let numba drop the negative-index checks and vectorise;
-    column by column, the band's column is strided and the loop ran ~4x slower)."""
+def _diagonal_add(ab, r, x, scale, out):
+    """out += scale · (diagonal r of A) ∘ x, the diagonal i − j = r − p: three contiguous
+    slices (the slices let numba drop the negative-index checks and vectorise)."""
     p = (ab.shape[0] - 1) // 2
     n = ab.shape[1]
-    for r in range(2 * p + 1):
-        off = r - p
-        lo = max(0, -off)
-        hi = min(n, n - off)
-        row = ab[r, lo:hi]
-        xs = x[lo:hi]
-        o = out[lo + off:hi + off]
-        for j in range(hi - lo):
-            o[j] += row[j] * (scale * xs[j])
+    off = r - p
+    lo = max(0, -off)
+    hi = min(n, n - off)
+    row = ab[r, lo:hi]
+    xs = x[lo:hi]
+    o = out[lo + off:hi + off]
+    for j in range(hi - lo):
+        o[j] += row[j] * (scale * xs[j])
+
+
+@njit(cache=True)
+def _diagonal2_sub(a, b, r, x, y, out):
+    """out −= (diagonal r of A) ∘ x + (diagonal r of B) ∘ y, as _diagonal_add."""
+    p = (a.shape[0] - 1) // 2
+    n = a.shape[1]
+    off = r - p
+    lo = max(0, -off)
+    hi = min(n, n - off)
+    ar = a[r, lo:hi]
+    br = b[r, lo:hi]
+    xs = x[lo:hi]
+    ys = y[lo:hi]
+    o = out[lo + off:hi + off]
+    for j in range(hi - lo):
+        o[j] -= ar[j] * xs[j] + br[j] * ys[j]
+
+
+@njit(cache=True)
+def band_matvec_add(ab, x, scale, out):
+    """out += scale * A x for A in band storage, diagonal by diagonal (row r of ab is the
+    diagonal i − j = r − p; column by column the band's column is strided and the loop ran
+    ~4x slower)."""
+    for r in range(ab.shape[0]):
+        _diagonal_add(ab, r, x, scale, out)
+
+
+@njit(cache=True)
+def band_matvec_add_rows(ab, x, scale, out, rows):
+    """band_matvec_add over the diagonals `rows` of ab only: exact when the others are zero
+    wherever x is not (see band_rows_reaching)."""
+    for q in range(rows.shape[0]):
+        _diagonal_add(ab, rows[q], x, scale, out)
 
 
 @njit(cache=True)
 def band_matvec2_sub(a, x, b, y, out):
     """out −= A x + B y for A, B in band storage of the same shape: one pass (the full model's
     linear forces K e + (ΩG + C) ė), diagonal by diagonal as band_matvec_add."""
-    p = (a.shape[0] - 1) // 2
-    n = a.shape[1]
-    for r in range(2 * p + 1):
-        off = r - p
-        lo = max(0, -off)
-        hi = min(n, n - off)
-        ar = a[r, lo:hi]
-        br = b[r, lo:hi]
-        xs = x[lo:hi]
-        ys = y[lo:hi]
-        o = out[lo + off:hi + off]
-        for j in range(hi - lo):
-            o[j] -= ar[j] * xs[j] + br[j] * ys[j]
+    for r in range(a.shape[0]):
+        _diagonal2_sub(a, b, r, x, y, out)
+
+
+@njit(cache=True)
+def band_matvec2_sub_rows(a, x, b, y, out, rows):
+    """band_matvec2_sub over the diagonals `rows` only (as band_matvec_add_rows)."""
+    for q in range(rows.shape[0]):
+        _diagonal2_sub(a, b, rows[q], x, y, out)
+
+
+def band_rows_reaching(bands, columns: np.ndarray) -> np.ndarray:
+    """The rows of band storage (diagonals) on which any of `bands` has a non-zero entry in one
+    of `columns` (a boolean mask over the columns), as int64: for x zero outside `columns`,
+    A x is the sum over those diagonals alone, exactly."""
+    hit = np.zeros(bands[0].shape[0], dtype=bool)
+    for ab in bands:
+        hit |= np.any(ab[:, columns] != 0.0, axis=1)
+    return np.flatnonzero(hit).astype(np.int64)
 
 
 @njit(cache=True)
