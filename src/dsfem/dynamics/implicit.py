@@ -197,6 +197,8 @@ def band_lu_solve(lu, p, b):
     for j in range(n - 1, -1, -1):
         bj = b[j] / lu[j, p]
         b[j] = bj
+        if bj == 0.0:  # e.g. the lateral rows of an axial-torsional run
+            continue
         m = min(p, j)
         col = lu[j, p - m:p]
         seg = b[j - m:j]

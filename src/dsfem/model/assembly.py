@@ -318,15 +318,23 @@ def band_cholesky(ab, p, L):
 
 @njit(cache=True)
 def band_cholesky_solve(L, p, b):
-    """Solve (L Lᵀ) x = b in place."""
+    """Solve (L Lᵀ) x = b in place, both passes column by column: each solved entry updates
+    the ≤ p entries it enters, which are independent updates (the row form is a chain of
+    dependent ones, bound by latency). The forward pass makes the row form's subtractions in
+    its order; the backward pass in the reverse order (round-off). Zero entries (the lateral
+    rows of an axial-torsional run) are skipped: they subtract zeros."""
     n = b.shape[0]
-    for i in range(n):
-        s = b[i]
-        for k in range(max(0, i - p), i):
-            s -= L[i - k, k] * b[k]
-        b[i] = s / L[0, i]
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for k in range(i + 1, min(n, i + p + 1)):
-            s -= L[k - i, i] * b[k]
-        b[i] = s / L[0, i]
+    for k in range(n):
+        bk = b[k] / L[0, k]
+        b[k] = bk
+        if bk == 0.0:
+            continue
+        for d in range(1, min(p, n - 1 - k) + 1):
+            b[k + d] -= L[d, k] * bk
+    for k in range(n - 1, -1, -1):
+        bk = b[k] / L[0, k]
+        b[k] = bk
+        if bk == 0.0:
+            continue
+        for d in range(1, min(p, k) + 1):  # b[k − d] −= L(k, k − d) b[k]
+            b[k - d] -= L[d, k - d] * bk
