@@ -96,10 +96,10 @@ def pieces(n_calls: int) -> None:
     """µs per call of each piece of a generalized-α step, at the state a 60 s run reaches."""
     from numba import njit
 
-    from dsfem.dynamics.implicit import band_lu, band_lu_solve, newton_matrix
+    from dsfem.dynamics.implicit import band_lu, band_lu_solve, element_scratch, newton_matrix
     from dsfem.dynamics.rhs import physical_forces
     from dsfem.dynamics.system import D_HOLD, D_MOTOR, M_MASS, N_DIAG, workspace
-    from dsfem.model.assembly import ELEMENT_DOFS, band_matvec_add
+    from dsfem.model.assembly import band_matvec_add
 
     @njit
     def time_forces(sys, e, ed, cs, f, ws, diag, count):
@@ -108,12 +108,7 @@ def pieces(n_calls: int) -> None:
 
     @njit
     def time_matrix(sys, e, ed, acc, S, diag, count):
-        loc = np.empty(ELEMENT_DOFS)
-        loc_ed = np.empty(ELEMENT_DOFS)
-        loc_a = np.empty(ELEMENT_DOFS)
-        unit = np.empty(ELEMENT_DOFS)
-        buf = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
-        buf2 = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
+        loc, loc_ed, loc_a, unit, buf, buf2 = element_scratch()
         for _ in range(count):
             newton_matrix(1.0, e, ed, acc, sys, 1e-3, 1e-6, S, loc, buf, diag[D_HOLD],
                           diag[D_MOTOR], loc_ed, loc_a, unit, buf2)

@@ -229,6 +229,14 @@ def _add_entry(ab, p, i, j, value):
 
 
 @njit(cache=True)
+def element_scratch():
+    """newton_matrix's per-element scratch: (loc, loc_ed, loc_a, unit, buf, buf2)."""
+    d = ELEMENT_DOFS
+    return (np.empty(d), np.empty(d), np.empty(d), np.empty(d), np.empty((d, d)),
+            np.empty((d, d)))
+
+
+@njit(cache=True)
 def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, loc_a, unit,
                   buf2):
     """S = M0 + Mc + cg·C_t + ck·K_t (band) at the state (e, ė) and acceleration acc (the
@@ -421,12 +429,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     jac_h = 0.0  # step the factor lu was made for (0: none)
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
-    loc = np.empty(ELEMENT_DOFS)
-    loc_ed = np.empty(ELEMENT_DOFS)
-    loc_a = np.empty(ELEMENT_DOFS)
-    unit = np.empty(ELEMENT_DOFS)
-    buf = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
-    buf2 = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
+    loc, loc_ed, loc_a, unit, buf, buf2 = element_scratch()
     t = t_out[0]
     t_end = t_out[-1]
     Y[0] = y0

@@ -222,14 +222,20 @@ def band_to_dense(ab: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def _diagonal_add(ab, r, x, scale, out):
-    """out += scale · (diagonal r of A) ∘ x, the diagonal i − j = r − p: three contiguous
-    slices (the slices let numba drop the negative-index checks and vectorise)."""
+def _diagonal_span(ab, r):
+    """Row r of band storage ab is the diagonal i − j = off = r − p; its entries inside the
+    matrix are the columns lo..hi − 1, whose rows are lo + off..hi + off − 1."""
     p = (ab.shape[0] - 1) // 2
     n = ab.shape[1]
     off = r - p
-    lo = max(0, -off)
-    hi = min(n, n - off)
+    return off, max(0, -off), min(n, n - off)
+
+
+@njit(cache=True)
+def _diagonal_add(ab, r, x, scale, out):
+    """out += scale · (diagonal r of A) ∘ x, the diagonal i − j = r − p: three contiguous
+    slices (the slices let numba drop the negative-index checks and vectorise)."""
+    off, lo, hi = _diagonal_span(ab, r)
     row = ab[r, lo:hi]
     xs = x[lo:hi]
     o = out[lo + off:hi + off]
@@ -240,11 +246,7 @@ def _diagonal_add(ab, r, x, scale, out):
 @njit(cache=True)
 def _diagonal2_sub(a, b, r, x, y, out):
     """out −= (diagonal r of A) ∘ x + (diagonal r of B) ∘ y, as _diagonal_add."""
-    p = (a.shape[0] - 1) // 2
-    n = a.shape[1]
-    off = r - p
-    lo = max(0, -off)
-    hi = min(n, n - off)
+    off, lo, hi = _diagonal_span(a, r)
     ar = a[r, lo:hi]
     br = b[r, lo:hi]
     xs = x[lo:hi]
