@@ -240,7 +240,9 @@ def test_collar_rolling_on_the_wall_whirls_backward_at_minus_omega_r_over_rc():
 
 def test_collar_below_the_rolling_threshold_slides_instead():
     """With little friction (μ = 0.005; here the collar rolls from about μ = 0.02) the contact
-    point slides at a good part of R Ω and the orbit does not settle into the rolling whirl."""
+    point slides at a good part of R Ω and the orbit's rate is far from the rolling one (the
+    sliding orbit itself is irregular: which way it drifts is not part of the check)."""
     whirl, r, spin, sliding, R, rc = _whirling_collar(friction=0.005)
     assert np.abs(sliding).mean() > 0.3 * R * spin
-    assert whirl.kind != "backward" or abs(whirl.frequency_hz) < 0.5 * spin * R / rc / (2 * np.pi)
+    rolling = -spin * R / r / (2 * np.pi)  # what rolling on this orbit would give
+    assert abs(whirl.frequency_hz - rolling) > 0.2 * abs(rolling)

@@ -53,8 +53,10 @@ from numba import njit
 from dsfem.model.assembly import (
     ELEMENT_DOFS,
     _scatter_matrix,
+    any_bending,
     band_cholesky_solve,
     band_matvec_add,
+    band_matvec_add_rows,
     gather,
     has_bending,
 )
@@ -65,12 +67,12 @@ from dsfem.dynamics.system import (
     D_HOLD,
     D_MOTOR,
     D_RATES,
+    F_AT_ROWS,
     F_AXIAL_BENDING,
     F_BIT,
     F_BIT_PHI,
     F_BIT_U,
     F_CONTACT,
-    F_DAMPED,
     F_IMBALANCE,
     F_INERTIA,
     F_KARNOPP,
@@ -78,13 +80,13 @@ from dsfem.dynamics.system import (
     F_MC_ACTIVE,
     F_TOP,
     F_TOP2,
-    M_DAMP,
-    M_GYRO,
     M_MASS,
+    M_RATE,
     M_STIFF,
     M_WORK,
     N_CONTROL,
     N_DIAG,
+    N_IFLAGS,
     P_FB,
     P_GJL,
     P_KF,
@@ -104,6 +106,7 @@ from dsfem.dynamics.system import (
     STATUS_NEWTON,
     STATUS_OK,
     STATUS_STEP_UNDERFLOW,
+    V_BENDING,
     V_ZBIT,
 )
 from dsfem.generated import (
@@ -148,44 +151,62 @@ def parameters(rho_inf: float) -> tuple[float, float, float, float]:
 @njit(cache=True)
 def band_lu(ab, p, lu):
     """LU (Doolittle, no pivoting) of a general band matrix given as ab[p + i − j, j] = A[i, j],
-    written row-wise into lu[i, p + j − i] (rows are contiguous, which is what the elimination
-    and the solves stream through). Returns False on a non-positive or non-finite pivot."""
+    written column-wise into lu[j, p + i − j] (the band storage transposed: column j of L is
+    lu[j, p + 1:], of U lu[j, :p + 1], each contiguous). The elimination runs column by column
+    (for each pivot k: scale column k of L, then update each column j of the band right of it
+    with one contiguous axpy), which performs the row-wise Doolittle's operations exactly, in
+    another order: the same factor, bit for bit. Returns False on a non-positive or non-finite
+    pivot."""
     n = ab.shape[1]
     w = 2 * p + 1
-    for i in range(n):
-        for c in range(w):
-            j = i + c - p
-            lu[i, c] = ab[p + i - j, j] if 0 <= j < n else 0.0
+    for j in range(n):
+        for c in range(w):  # lu[j, c] = A[j + c − p, j] = ab[c, j]
+            i = j + c - p
+            lu[j, c] = ab[c, j] if 0 <= i < n else 0.0
     for k in range(n):
         piv = lu[k, p]
         if not (piv > 0.0) or not np.isfinite(piv):
             return False
-        hi = min(n, k + p + 1)
-        for i in range(k + 1, hi):
-            l = lu[i, p + k - i] / piv
-            lu[i, p + k - i] = l
-            if l == 0.0:
+        m = min(p, n - 1 - k)
+        col = lu[k, p + 1:p + 1 + m]  # A[k + 1 .. k + m, k] -> the multipliers l
+        for c in range(m):
+            col[c] = col[c] / piv
+        for j in range(k + 1, k + 1 + m):
+            ukj = lu[j, p + k - j]  # A[k, j]
+            if ukj == 0.0:
                 continue
-            off = k - i  # lu[i, p + j − i] -= l lu[k, p + j − k]
-            for c in range(p + 1, w):
-                lu[i, c + off] -= l * lu[k, c]
+            dst = lu[j, p + k + 1 - j:p + k + 1 - j + m]  # A[k + 1 .. k + m, j]
+            for c in range(m):
+                dst[c] -= col[c] * ukj
     return True
 
 
 @njit(cache=True)
 def band_lu_solve(lu, p, b):
-    """Solve A x = b in place with the row-wise factor of band_lu."""
+    """Solve A x = b in place with the column-wise factor of band_lu: both substitutions as
+    column updates (short contiguous axpys, which vectorise, where the row form is a chain of
+    dependent dot products). The forward pass subtracts in the row form's order, the backward
+    one in the reverse order (round-off)."""
     n = b.shape[0]
-    for i in range(n):
-        s = b[i]
-        for k in range(max(0, i - p), i):
-            s -= lu[i, p + k - i] * b[k]
-        b[i] = s
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, min(n, i + p + 1)):
-            s -= lu[i, p + j - i] * b[j]
-        b[i] = s / lu[i, p]
+    for k in range(n):
+        m = min(p, n - 1 - k)
+        bk = b[k]
+        if bk == 0.0:
+            continue
+        col = lu[k, p + 1:p + 1 + m]
+        seg = b[k + 1:k + 1 + m]
+        for c in range(m):
+            seg[c] -= col[c] * bk
+    for j in range(n - 1, -1, -1):
+        bj = b[j] / lu[j, p]
+        b[j] = bj
+        if bj == 0.0:  # e.g. the lateral rows of an axial-torsional run
+            continue
+        m = min(p, j)
+        col = lu[j, p - m:p]
+        seg = b[j - m:j]
+        for c in range(m):
+            seg[c] -= col[c] * bj
 
 
 @njit(cache=True)
@@ -196,9 +217,26 @@ def _add_band(dst, src, scale):
 
 
 @njit(cache=True)
+def _linear_band(m, k, c, ck, cg, S):
+    """S = M + ck·K + cg·C (bands of one shape), one pass."""
+    for r in range(S.shape[0]):
+        mr, kr, cr, sr = m[r], k[r], c[r], S[r]
+        for j in range(S.shape[1]):
+            sr[j] = mr[j] + ck * kr[j] + cg * cr[j]
+
+
+@njit(cache=True)
 def _add_entry(ab, p, i, j, value):
     if i >= 0 and j >= 0 and abs(i - j) <= p:
         ab[p + i - j, j] += value
+
+
+@njit(cache=True)
+def element_scratch():
+    """newton_matrix's per-element scratch: (loc, loc_ed, loc_a, unit, buf, buf2)."""
+    d = ELEMENT_DOFS
+    return (np.empty(d), np.empty(d), np.empty(d), np.empty(d), np.empty((d, d)),
+            np.empty((d, d)))
 
 
 @njit(cache=True)
@@ -214,16 +252,12 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
     n = e.shape[0]
     p = (mats.shape[1] - 1) // 2
     omega = fpar[P_OMEGA]
-    for r in range(S.shape[0]):
-        for j in range(n):
-            S[r, j] = mats[M_MASS, r, j] + ck * mats[M_STIFF, r, j]
+    _linear_band(mats[M_MASS], mats[M_STIFF], mats[M_RATE], ck, cg, S)  # M_RATE = ΩG + C
     if iflags[F_MC_ACTIVE] != 0:
         _add_band(S, mats[M_WORK], 1.0)
-    if omega != 0.0:
-        _add_band(S, mats[M_GYRO], cg * omega)
-    if iflags[F_DAMPED] != 0:
-        _add_band(S, mats[M_DAMP], cg)
-    if iflags[F_INERTIA] != 0:
+    # the state-dependent blocks vanish without bending (one scan instead of their loops)
+    bending = any_bending(sys.vecs[V_BENDING], e, ed)
+    if iflags[F_INERTIA] != 0 and bending:
         # inertia coupling: r = (M0 + Mc(e)) ë − f_c(ė) − ...; ∂(Mc(e) ë)/∂e from Mc linear in θy
         # (columns θy1, θy2: Mc(unit) ë) and the generated −∂f_c/∂ė
         for el in range(props.shape[0]):
@@ -252,7 +286,7 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
                 for b in range(ELEMENT_DOFS):
                     buf[a, b] *= -cg
             _scatter_matrix(buf, dofs, p, S)
-    if iflags[F_AXIAL_BENDING] != 0:
+    if iflags[F_AXIAL_BENDING] != 0 and bending:
         for el in range(props.shape[0]):
             gather(e, dofmap[el], loc)
             if not has_bending(loc):
@@ -307,6 +341,60 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
 
 
 @njit(cache=True)
+def _alpha_state(accn, acc, a, e, ed, h, am, af, gamma, beta, an, en, edn):
+    """The scheme's a, e, ė at t_{n+1} from the iterate ë_{n+1} = accn (module docstring)."""
+    c1 = 1.0 / (1.0 - am)
+    cd = h * h * (0.5 - beta)
+    cb = h * h * beta
+    cv = h * (1.0 - gamma)
+    cw = h * gamma
+    for i in range(accn.shape[0]):
+        ai = a[i]
+        ani = ((1.0 - af) * accn[i] + af * acc[i] - am * ai) * c1
+        an[i] = ani
+        en[i] = e[i] + h * ed[i] + (cd * ai + cb * ani)
+        edn[i] = ed[i] + (cv * ai + cw * ani)
+
+
+# The two reductions below are compiled with reassociation allowed (fastmath "reassoc" only: no
+# assumption about NaN or infinity), so that their weighted sums vectorise: round-off only.
+@njit(cache=True, fastmath={"reassoc"})
+def _newton_update(d, accn, en, edn, ck, cg, atol, rtol):
+    """accn += d; returns (Σ of the squared weighted updates of e and ė, d all finite)."""
+    dn = 0.0
+    finite = True
+    for i in range(d.shape[0]):
+        di = d[i]
+        finite &= np.isfinite(di)  # no early exit: a non-finite update rejects the iterate
+        accn[i] += di
+        sq = ck * di / (atol + rtol * abs(en[i]))
+        sv = cg * di / (atol + rtol * abs(edn[i]))
+        dn += sq * sq + sv * sv
+    return dn, finite
+
+
+@njit(cache=True, fastmath={"reassoc"})
+def _error_sum(accn, acc, dacc_old, e, en, ed, edn, h, h_old, c_disp, atol, rtol):
+    """Σ of the squared weighted error estimates of e and ė (module docstring)."""
+    err = 0.0
+    ce = h * h * c_disp
+    if h_old > 0.0:
+        ih = 1.0 / h
+        iho = 1.0 / h_old
+        cv = h * h * h / 12.0 * 2.0 / (h + h_old)
+        for i in range(accn.shape[0]):
+            da = accn[i] - acc[i]
+            ee = ce * da / (atol + rtol * max(abs(e[i]), abs(en[i])))
+            ev = cv * (da * ih - dacc_old[i] * iho) / (atol + rtol * max(abs(ed[i]), abs(edn[i])))
+            err += ee * ee + ev * ev
+    else:
+        for i in range(accn.shape[0]):
+            ee = ce * (accn[i] - acc[i]) / (atol + rtol * max(abs(e[i]), abs(en[i])))
+            err += ee * ee
+    return err
+
+
+@njit(cache=True)
 def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, rho_inf, aux):
     """Integrate the full model from t_out[0]; y = [e; ė; controller states].
 
@@ -345,15 +433,11 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     drate_old = np.zeros(max(nc, 1))
     S = np.empty((2 * p + 1, n))
     lu = np.empty((n, 2 * p + 1))
+    at_rows = iflags[N_IFLAGS:N_IFLAGS + iflags[F_AT_ROWS]]
     jac_h = 0.0  # step the factor lu was made for (0: none)
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
-    loc = np.empty(ELEMENT_DOFS)
-    loc_ed = np.empty(ELEMENT_DOFS)
-    loc_a = np.empty(ELEMENT_DOFS)
-    unit = np.empty(ELEMENT_DOFS)
-    buf = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
-    buf2 = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
+    loc, loc_ed, loc_a, unit, buf, buf2 = element_scratch()
     t = t_out[0]
     t_end = t_out[-1]
     Y[0] = y0
@@ -413,10 +497,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         converged = False
         fresh = refresh
         for it in range(MAX_NEWTON if fresh else MAX_NEWTON_REUSED):
-            for i in range(n):
-                an[i] = ((1.0 - af) * accn[i] + af * acc[i] - am * a[i]) / (1.0 - am)
-                en[i] = e[i] + h * ed[i] + h * h * ((0.5 - beta) * a[i] + beta * an[i])
-                edn[i] = ed[i] + h * ((1.0 - gamma) * a[i] + gamma * an[i])
+            _alpha_state(accn, acc, a, e, ed, h, am, af, gamma, beta, an, en, edn)
             for i in range(nc):
                 # controller states: trapezoidal rule on the rates of the current iterate
                 csn[i] = cs[i] + 0.5 * h * (crate[i] + crate_n[i]) if it > 0 else cs[i] + h * crate[i]
@@ -424,11 +505,14 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             nfev += 1
             for i in range(nc):
                 crate_n[i] = diag[D_RATES + i]
-            for i in range(n):
-                r[i] = -f[i]
-            band_matvec_add(mats[M_MASS], accn, 1.0, r)
+            for i in range(n):  # −r = f − (M0 + Mc) ë, the right-hand side of the update
+                r[i] = f[i]
+            if any_bending(sys.vecs[V_BENDING], accn, accn):
+                band_matvec_add(mats[M_MASS], accn, -1.0, r)
+            else:  # ë without bending: only the diagonals that reach the other DOFs
+                band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
             if iflags[F_MC_ACTIVE] != 0:
-                band_matvec_add(mats[M_WORK], accn, 1.0, r)
+                band_matvec_add(mats[M_WORK], accn, -1.0, r)
             if it == 0 and refresh:
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
@@ -439,21 +523,9 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 if not band_lu(S, p, lu):
                     jac_h = 0.0
                     break
-            for i in range(n):
-                r[i] = -r[i]
             band_lu_solve(lu, p, r)
             n_newton += 1
-            dn = 0.0
-            finite = True
-            for i in range(n):
-                d = r[i]
-                if not np.isfinite(d):
-                    finite = False
-                    break
-                accn[i] += d
-                sq = ck * d / (atol + rtol * abs(en[i]))
-                sv = cg * d / (atol + rtol * abs(edn[i]))
-                dn += sq * sq + sv * sv
+            dn, finite = _newton_update(r, accn, en, edn, ck, cg, atol, rtol)
             if not finite:
                 break
             dn = np.sqrt(dn / (2 * n))
@@ -471,21 +543,10 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             h *= 0.25
             continue
         # final state from the converged ë_{n+1}
-        for i in range(n):
-            an[i] = ((1.0 - af) * accn[i] + af * acc[i] - am * a[i]) / (1.0 - am)
-            en[i] = e[i] + h * ed[i] + h * h * ((0.5 - beta) * a[i] + beta * an[i])
-            edn[i] = ed[i] + h * ((1.0 - gamma) * a[i] + gamma * an[i])
+        _alpha_state(accn, acc, a, e, ed, h, am, af, gamma, beta, an, en, edn)
         for i in range(nc):
             csn[i] = cs[i] + 0.5 * h * (crate[i] + crate_n[i])
-        err = 0.0
-        for i in range(n):
-            da = accn[i] - acc[i]
-            ee = h * h * c_disp * da / (atol + rtol * max(abs(e[i]), abs(en[i])))
-            ev = 0.0
-            if h_old > 0.0:
-                d4 = (da / h - dacc_old[i] / h_old) * 2.0 / (h + h_old)
-                ev = h * h * h / 12.0 * d4 / (atol + rtol * max(abs(ed[i]), abs(edn[i])))
-            err += ee * ee + ev * ev
+        err = _error_sum(accn, acc, dacc_old, e, en, ed, edn, h, h_old, c_disp, atol, rtol)
         for i in range(nc):  # controller states: trapezoidal rule, error h³/12 times rate''
             dr = crate_n[i] - crate[i]
             if h_old > 0.0:

@@ -48,8 +48,11 @@ from numba import njit
 from dsfem.model.assembly import (
     ELEMENT_DOFS,
     add_state_terms,
+    any_bending,
     band_cholesky,
     band_cholesky_solve,
+    band_matvec2_sub,
+    band_matvec2_sub_rows,
     band_matvec_add,
 )
 from dsfem.laws.bit import torque_on_bit, weight_on_bit
@@ -62,12 +65,12 @@ from dsfem.dynamics.system import (
     D_STRING,
     D_TOB,
     D_WOB,
+    F_AT_ROWS,
     F_AXIAL_BENDING,
     F_BIT,
     F_BIT_PHI,
     F_BIT_U,
     F_CONTACT,
-    F_DAMPED,
     F_DENSE_C,
     F_IMBALANCE,
     F_INERTIA,
@@ -82,11 +85,13 @@ from dsfem.dynamics.system import (
     M_DAMP,
     M_GYRO,
     M_MASS,
+    M_RATE,
     M_STIFF,
     M_WORK,
     N_CONTROL,
     N_DIAG,
     N_DIAGNOSTICS,
+    N_IFLAGS,
     P_FB,
     P_GJL,
     P_KF,
@@ -108,6 +113,7 @@ from dsfem.dynamics.system import (
     STATUS_NONFINITE,
     STATUS_OK,
     STATUS_STEP_UNDERFLOW,
+    V_BENDING,
     V_EXT,
     V_STATIC,
     V_ZBIT,
@@ -225,12 +231,15 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
         f[i] = vecs[V_STATIC, i] + vecs[V_EXT, i]
     # the reduced model carries K, ΩG and C in its eigenvalues Λ: only the rest is projected
     linear = iflags[F_REDUCED] == 0
-    if linear:
-        band_matvec_add(mats[M_STIFF], e, -1.0, f)
-    if linear and omega != 0.0:
-        band_matvec_add(mats[M_GYRO], ed, -omega, f)
-    if linear and iflags[F_DAMPED] != 0:
-        band_matvec_add(mats[M_DAMP], ed, -1.0, f)
+    # no bending DOF of e or ė is non-zero (exactly): the state-dependent terms vanish and the
+    # band products need only the diagonals that reach the other DOFs (iflags[N_IFLAGS:])
+    bending = any_bending(vecs[V_BENDING], e, ed)
+    if linear:  # K e + (ΩG + C) ė in one pass (mats[M_RATE] = ΩG + C)
+        if bending:
+            band_matvec2_sub(mats[M_STIFF], e, mats[M_RATE], ed, f)
+        else:
+            band_matvec2_sub_rows(mats[M_STIFF], e, mats[M_RATE], ed, f,
+                                  iflags[N_IFLAGS:N_IFLAGS + iflags[F_AT_ROWS]])
     if linear and iflags[F_DENSE_C] != 0:
         c_dense = sys.c_dense
         for i in range(n):
@@ -242,7 +251,8 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
     if iflags[F_MC_ACTIVE] != 0:
         mc[:, :] = 0.0
     iflags[F_MC_ACTIVE] = 0
-    if iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0:
+    # both vanish without bending: one scan of the bending DOFs instead of the element loop
+    if (iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0) and bending:
         if add_state_terms(sys.props, sys.dofmap, p, e, ed, iflags[F_INERTIA] != 0,
                            iflags[F_AXIAL_BENDING] != 0, mc, f, ws[W_LOC_E, :ELEMENT_DOFS],
                            ws[W_LOC_ED, :ELEMENT_DOFS],

@@ -22,7 +22,14 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from dsfem.model.assembly import ELEMENT_DOFS, band_cholesky, band_cholesky_solve, band_to_dense
+from dsfem.model.assembly import (
+    ELEMENT_DOFS,
+    band_cholesky,
+    band_cholesky_solve,
+    band_to_dense,
+    band_rows_reaching,
+    bending_mask,
+)
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.laws.bit import LAW_KARNOPP, pack_law
 from dsfem.model.borehole import Borehole, nodal_imbalance
@@ -31,10 +38,13 @@ from dsfem.generated.contact_kernels import PROP_NAMES as CONTACT_PROP_NAMES
 # ------------------------------------------------------------------------------ iflags layout
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
  F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT,
- F_IMBALANCE) = range(17)
-N_IFLAGS = 17  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+ F_IMBALANCE, F_AT_ROWS) = range(18)
+N_IFLAGS = 18  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
 # F_CONTACT: some node has a borehole wall (dsfem.dynamics.contact); F_IMBALANCE: some node
 # carries a mass imbalance
+# F_AT_ROWS: how many band rows (diagonals) follow the flags, iflags[N_IFLAGS:]: those on which
+# M0, K or ΩG + C reach a non-bending column (assembly.band_rows_reaching), the only ones their
+# products need while the lateral state is exactly zero (the axial-torsional stick-slip runs)
 # F_REDUCED: 0 full model; REDUCED_LOCAL the reduced model whose right-hand side visits only the
 # DOFs where forces act (_reduced_local); REDUCED_FULL_PROJECTION the reference that rebuilds
 # every physical DOF and projects the whole force vector (kept to test the first against).
@@ -51,10 +61,10 @@ REDUCED_RHS = {"local": REDUCED_LOCAL, "full_projection": REDUCED_FULL_PROJECTIO
 N_FPAR = 10
 
 # ------------------------------------------------------------------ mats (band) and vecs layout
-M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK = range(5)  # M_WORK: Mc(e), filled by physical_forces
-N_MATS = 5
-V_STATIC, V_EXT, V_ZBIT = range(3)  # V_ZBIT: M0⁻¹ e_b, the bit's column of the inverse mass
-N_VECS = 3
+M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK, M_RATE = range(6)  # M_WORK: Mc(e), filled by physical_forces
+N_MATS = 6  # M_RATE: ΩG + C, the full model's velocity band, summed once (one pass per force)
+V_STATIC, V_EXT, V_ZBIT, V_BENDING = range(4)  # V_ZBIT: M0⁻¹ e_b, the bit's column of the inverse mass
+N_VECS = 4  # V_BENDING: 1 on the bending DOFs (dsfem.model.assembly.bending_mask)
 
 #: controller states appended to the integrator state with a top drive: ∫ speed error dt (rad)
 #: and the low-passed string torque (N m) whose difference from the string torque is fed back
@@ -100,7 +110,7 @@ class System(NamedTuple):
     mats: np.ndarray  # (N_MATS, 2p + 1, n) band matrices, rows M_*
     chol: np.ndarray  # (p + 1, n) band Cholesky factor of M0
     vecs: np.ndarray  # (N_VECS, n) vectors, rows V_*
-    iflags: np.ndarray  # (N_IFLAGS,) int64 switches and DOF indices, F_*
+    iflags: np.ndarray  # (N_IFLAGS + iflags[F_AT_ROWS],) int64 switches, DOF indices, F_*
     fpar: np.ndarray  # (N_FPAR,) float parameters, P_*
     law_params: np.ndarray  # the bit law's packed parameters (dsfem.laws.bit.pack_law)
     lam: np.ndarray  # (k,) complex eigenvalues of the reduced basis (empty: full model)
@@ -169,6 +179,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     mats[M_STIFF] = model.stiffness_band
     mats[M_GYRO] = model.band("gyroscopic")
     mats[M_DAMP] = model.damping_band
+    mats[M_RATE] = omega * mats[M_GYRO] + mats[M_DAMP]
     chol = np.zeros((p + 1, n))
     if not band_cholesky(model.mass_band, p, chol):
         raise RuntimeError("the mass matrix is not positive definite")
@@ -176,6 +187,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     grav, pre = model.static_loads
     vecs[V_STATIC] = grav - pre
     vecs[V_EXT] = external_force(options, n)
+    vecs[V_BENDING] = bending_mask(model.dofmap, n)
     bphi, bu = model.bit_torsion_dof, model.bit_axial_dof
     if bphi >= 0:
         z = np.zeros(n)
@@ -183,7 +195,11 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         band_cholesky_solve(chol, p, z)
         vecs[V_ZBIT] = z
     law_id, law_params = pack_law(cfg.bit.friction.law, cfg.bit.friction.as_dict())
-    iflags = np.zeros(N_IFLAGS, dtype=np.int64)
+    at_rows = band_rows_reaching((mats[M_MASS], mats[M_STIFF], mats[M_RATE]),
+                                 vecs[V_BENDING] == 0.0)
+    iflags = np.zeros(N_IFLAGS + at_rows.size, dtype=np.int64)
+    iflags[F_AT_ROWS] = at_rows.size
+    iflags[N_IFLAGS:] = at_rows
     iflags[F_INERTIA] = int(options.inertia_coupling)
     iflags[F_AXIAL_BENDING] = int(options.axial_bending)
     iflags[F_BIT] = int(options.bit)

@@ -115,6 +115,25 @@ def has_bending(local):
     return False
 
 
+def bending_mask(dofmap: np.ndarray, n: int) -> np.ndarray:
+    """1.0 on the free DOFs that are an element's bending coordinate (has_bending's), else 0."""
+    mask = np.zeros(n)
+    local = dofmap[:, list(_BENDING_LOCAL)]
+    mask[local[local >= 0]] = 1.0
+    return mask
+
+
+@njit(cache=True)
+def any_bending(mask, e, ed):
+    """True if a bending DOF (mask of bending_mask) of e or ė is non-zero: exactly when some
+    element has bending (has_bending of its e or ė), one pass instead of the element loop's
+    gathers, for a string whose lateral state is exactly zero (axial-torsional runs)."""
+    for i in range(mask.shape[0]):
+        if (e[i] != 0.0 or ed[i] != 0.0) and mask[i] != 0.0:
+            return True
+    return False
+
+
 @njit(cache=True)
 def gather(x, dofs, local):
     for a in range(ELEMENT_DOFS):
@@ -203,18 +222,80 @@ def band_to_dense(ab: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def band_matvec_add(ab, x, scale, out):
-    """out += scale * A x for A in band storage."""
+def _diagonal_span(ab, r):
+    """Row r of band storage ab is the diagonal i − j = off = r − p; its entries inside the
+    matrix are the columns lo..hi − 1, whose rows are lo + off..hi + off − 1."""
     p = (ab.shape[0] - 1) // 2
     n = ab.shape[1]
-    for j in range(n):
-        xj = scale * x[j]
-        if xj == 0.0:
-            continue
-        lo = max(0, j - p)
-        hi = min(n, j + p + 1)
-        for i in range(lo, hi):
-            out[i] += ab[p + i - j, j] * xj
+    off = r - p
+    return off, max(0, -off), min(n, n - off)
+
+
+@njit(cache=True)
+def _diagonal_add(ab, r, x, scale, out):
+    """out += scale · (diagonal r of A) ∘ x, the diagonal i − j = r − p: three contiguous
+    slices (the slices let numba drop the negative-index checks and vectorise)."""
+    off, lo, hi = _diagonal_span(ab, r)
+    row = ab[r, lo:hi]
+    xs = x[lo:hi]
+    o = out[lo + off:hi + off]
+    for j in range(hi - lo):
+        o[j] += row[j] * (scale * xs[j])
+
+
+@njit(cache=True)
+def _diagonal2_sub(a, b, r, x, y, out):
+    """out −= (diagonal r of A) ∘ x + (diagonal r of B) ∘ y, as _diagonal_add."""
+    off, lo, hi = _diagonal_span(a, r)
+    ar = a[r, lo:hi]
+    br = b[r, lo:hi]
+    xs = x[lo:hi]
+    ys = y[lo:hi]
+    o = out[lo + off:hi + off]
+    for j in range(hi - lo):
+        o[j] -= ar[j] * xs[j] + br[j] * ys[j]
+
+
+@njit(cache=True)
+def band_matvec_add(ab, x, scale, out):
+    """out += scale * A x for A in band storage, diagonal by diagonal (row r of ab is the
+    diagonal i − j = r − p; column by column the band's column is strided and the loop ran
+    ~4x slower)."""
+    for r in range(ab.shape[0]):
+        _diagonal_add(ab, r, x, scale, out)
+
+
+@njit(cache=True)
+def band_matvec_add_rows(ab, x, scale, out, rows):
+    """band_matvec_add over the diagonals `rows` of ab only: exact when the others are zero
+    wherever x is not (see band_rows_reaching)."""
+    for q in range(rows.shape[0]):
+        _diagonal_add(ab, rows[q], x, scale, out)
+
+
+@njit(cache=True)
+def band_matvec2_sub(a, x, b, y, out):
+    """out −= A x + B y for A, B in band storage of the same shape: one pass (the full model's
+    linear forces K e + (ΩG + C) ė), diagonal by diagonal as band_matvec_add."""
+    for r in range(a.shape[0]):
+        _diagonal2_sub(a, b, r, x, y, out)
+
+
+@njit(cache=True)
+def band_matvec2_sub_rows(a, x, b, y, out, rows):
+    """band_matvec2_sub over the diagonals `rows` only (as band_matvec_add_rows)."""
+    for q in range(rows.shape[0]):
+        _diagonal2_sub(a, b, rows[q], x, y, out)
+
+
+def band_rows_reaching(bands, columns: np.ndarray) -> np.ndarray:
+    """The rows of band storage (diagonals) on which any of `bands` has a non-zero entry in one
+    of `columns` (a boolean mask over the columns), as int64: for x zero outside `columns`,
+    A x is the sum over those diagonals alone, exactly."""
+    hit = np.zeros(bands[0].shape[0], dtype=bool)
+    for ab in bands:
+        hit |= np.any(ab[:, columns] != 0.0, axis=1)
+    return np.flatnonzero(hit).astype(np.int64)
 
 
 @njit(cache=True)
@@ -239,15 +320,23 @@ def band_cholesky(ab, p, L):
 
 @njit(cache=True)
 def band_cholesky_solve(L, p, b):
-    """Solve (L Lᵀ) x = b in place."""
+    """Solve (L Lᵀ) x = b in place, both passes column by column: each solved entry updates
+    the ≤ p entries it enters, which are independent updates (the row form is a chain of
+    dependent ones, bound by latency). The forward pass makes the row form's subtractions in
+    its order; the backward pass in the reverse order (round-off). Zero entries (the lateral
+    rows of an axial-torsional run) are skipped: they subtract zeros."""
     n = b.shape[0]
-    for i in range(n):
-        s = b[i]
-        for k in range(max(0, i - p), i):
-            s -= L[i - k, k] * b[k]
-        b[i] = s / L[0, i]
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for k in range(i + 1, min(n, i + p + 1)):
-            s -= L[k - i, i] * b[k]
-        b[i] = s / L[0, i]
+    for k in range(n):
+        bk = b[k] / L[0, k]
+        b[k] = bk
+        if bk == 0.0:
+            continue
+        for d in range(1, min(p, n - 1 - k) + 1):
+            b[k + d] -= L[d, k] * bk
+    for k in range(n - 1, -1, -1):
+        bk = b[k] / L[0, k]
+        b[k] = bk
+        if bk == 0.0:
+            continue
+        for d in range(1, min(p, k) + 1):  # b[k − d] −= L(k, k − d) b[k]
+            b[k - d] -= L[d, k - d] * bk
