@@ -1,7 +1,8 @@
 """Lateral vibration of a node inside the hole: whirl and wall shocks (REFERENCE §12).
 
-    w = classify_whirl(t, v, w, spin=omega)        # -> Whirl(kind, frequency_hz, ...)
+    w = classify_whirl(t, v, w, clearance)          # -> Whirl(kind, frequency_hz, ...)
     s = shock_metrics(t, normal_force)              # contact fraction, impacts, peak force
+    lateral_summary(model, hole, t, e, wall_forces(hole, e, ed), window_s)   # what simulate reports
 
 Whirl from the full spectrum of the orbit. With z(t) = v(t) + i w(t) (v, w the lateral
 displacements; +X along the string, the spin Ω > 0 turns from Y towards Z), a circular orbit
