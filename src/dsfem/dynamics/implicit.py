@@ -62,7 +62,7 @@ from dsfem.model.assembly import (
 )
 from dsfem.laws.bit import karnopp_holds, torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_contact_tangent, add_imbalance_tangent
-from dsfem.dynamics.rhs import _mass_solve, physical_forces
+from dsfem.dynamics.rhs import _mass_solve, initial_step, physical_forces, step_limit
 from dsfem.dynamics.system import (
     D_HOLD,
     D_MOTOR,
@@ -458,19 +458,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         for i in range(n):
             a[i] = acc[i]
         h_old = 0.0
-    h = h0
-    if h <= 0.0:
-        # the explicit heuristic (as dopri5), then the error test adapts it
-        d0 = 0.0
-        d1 = 0.0
-        for i in range(n):
-            sc = atol + rtol * abs(ed[i])
-            d0 += (ed[i] / sc) ** 2
-            d1 += (acc[i] / sc) ** 2
-        d0 = np.sqrt(d0 / n)
-        d1 = np.sqrt(d1 / n)
-        h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-        h = min(h, max_step, t_end - t)
+    # the explicit heuristic (as dopri5) on (ė, ë), then the error test adapts it
+    h = h0 if h0 > 0.0 else initial_step(ed, acc, rtol, atol, max_step, t_end - t)
     steps = 0
     rejected = 0
     n_newton = 0
@@ -478,11 +467,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     k_out = 1
     status = STATUS_OK
     while k_out < n_out:
-        if steps >= max_steps:
-            status = STATUS_MAX_STEPS
-            break
-        if h < 1e-14 * max(1.0, abs(t)):
-            status = STATUS_STEP_UNDERFLOW
+        status = step_limit(steps, max_steps, h, t)
+        if status != STATUS_OK:
             break
         if t + h > t_end:
             h = t_end - t

@@ -516,6 +516,33 @@ STATS_STATE = S_H + 1
 
 
 @njit(cache=True)
+def initial_step(x, xdot, rtol, atol, max_step, span):
+    """Hairer's starting step from a state x and its rate (both integrators use it)."""
+    d0 = 0.0
+    d1 = 0.0
+    m = x.shape[0]
+    for i in range(m):
+        sc = atol + rtol * abs(x[i])
+        d0 += (x[i] / sc) ** 2
+        d1 += (xdot[i] / sc) ** 2
+    d0 = np.sqrt(d0 / m)
+    d1 = np.sqrt(d1 / m)
+    h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    return min(h, max_step, span)
+
+
+@njit(cache=True)
+def step_limit(steps, max_steps, h, t):
+    """STATUS_MAX_STEPS or STATUS_STEP_UNDERFLOW when a run must stop before its next step,
+    else STATUS_OK (both integrators' loop guard)."""
+    if steps >= max_steps:
+        return STATUS_MAX_STEPS
+    if h < 1e-14 * max(1.0, abs(t)):
+        return STATUS_STEP_UNDERFLOW
+    return STATUS_OK
+
+
+@njit(cache=True)
 def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
     """Integrate from t_out[0] and write y at every t_out into the returned array.
 
@@ -538,29 +565,15 @@ def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
     rhs(t, y, sys, K[0], ws, diag)
     nfev = 1
     # initial step (Hairer's heuristic) unless given
-    h = h0
-    if h <= 0.0:
-        d0 = 0.0
-        d1 = 0.0
-        for i in range(m):
-            sc = atol + rtol * abs(y[i])
-            d0 += (y[i] / sc) ** 2
-            d1 += (K[0, i] / sc) ** 2
-        d0 = np.sqrt(d0 / m)
-        d1 = np.sqrt(d1 / m)
-        h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-        h = min(h, max_step, t_end - t)
+    h = h0 if h0 > 0.0 else initial_step(y, K[0], rtol, atol, max_step, t_end - t)
     steps = 0
     rejected = 0
     err_old = 1e-4
     k_out = 1
     status = STATUS_OK
     while k_out < n_out:
-        if steps >= max_steps:
-            status = STATUS_MAX_STEPS
-            break
-        if h < 1e-14 * max(1.0, abs(t)):
-            status = STATUS_STEP_UNDERFLOW
+        status = step_limit(steps, max_steps, h, t)
+        if status != STATUS_OK:
             break
         if t + h > t_end:
             h = t_end - t
