@@ -54,7 +54,6 @@ from dsfem.model.assembly import (
     ELEMENT_DOFS,
     _scatter_matrix,
     any_bending,
-    band_cholesky_solve,
     band_matvec_add,
     band_matvec_add_rows,
     gather,
@@ -102,10 +101,8 @@ from dsfem.dynamics.system import (
     S_REJECTED,
     S_STEPS,
     S_T,
-    STATUS_MAX_STEPS,
     STATUS_NEWTON,
     STATUS_OK,
-    STATUS_STEP_UNDERFLOW,
     V_BENDING,
     V_ZBIT,
 )
@@ -296,7 +293,7 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
                 for b in range(ELEMENT_DOFS):
                     buf[a, b] *= ck
             _scatter_matrix(buf, dofmap[el], p, S)
-    if iflags[F_CONTACT] != 0:
+    if iflags[F_CONTACT] != 0 and bending:  # off the axis only (as the forces)
         add_contact_tangent(sys.contact_props, sys.contact_dofs, sys.contact_active, e, ed, ck,
                             cg, S, p)
     if iflags[F_IMBALANCE] != 0:

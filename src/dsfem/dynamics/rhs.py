@@ -82,8 +82,6 @@ from dsfem.dynamics.system import (
     F_REDUCED,
     F_TOP,
     F_TOP2,
-    M_DAMP,
-    M_GYRO,
     M_MASS,
     M_RATE,
     M_STIFF,
@@ -102,7 +100,6 @@ from dsfem.dynamics.system import (
     P_TLIM,
     P_W0,
     P_X0,
-    REDUCED_FULL_PROJECTION,
     REDUCED_LOCAL,
     S_H,
     S_NFEV,
@@ -261,8 +258,9 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
             iflags[F_MC_ACTIVE] = 1
     if iflags[F_TOP] >= 0:
         f[iflags[F_TOP]] += top_drive(e, ed, cs, iflags, fpar, diag)
-    # the borehole wall and the mass imbalance (before the bit: the hold torque sees them)
-    if iflags[F_CONTACT] != 0:
+    # the borehole wall and the mass imbalance (before the bit: the hold torque sees them);
+    # a node touches only off the axis, so without bending nothing touches
+    if iflags[F_CONTACT] != 0 and bending:
         add_contact_forces(sys.contact_props, sys.contact_dofs, sys.contact_active, e, ed, f)
     if iflags[F_IMBALANCE] != 0:
         add_imbalance_forces(sys.imbalance, sys.contact_dofs, omega, t, e, ed, f)
@@ -281,9 +279,7 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
                 for i in range(n):
                     tmp[i] = f[i]
                 if not linear:  # the reduced model's f lacks the linear forces
-                    band_matvec_add(mats[M_STIFF], e, -1.0, tmp)
-                    band_matvec_add(mats[M_GYRO], ed, -omega, tmp)
-                    band_matvec_add(mats[M_DAMP], ed, -1.0, tmp)
+                    band_matvec2_sub(mats[M_STIFF], e, mats[M_RATE], ed, tmp)
                 if bu >= 0:
                     tmp[bu] -= wob
                 chol = sys.chol
