@@ -880,6 +880,9 @@ def table(res: dict) -> str:
             L.append(f"   whirl example {label:12s} {x['dof']} DOF {x['integration_s']:6.2f} s: peak {x['peak_ratio']:.4f} "
                      f"SSI {x['ssi']:.4f}, impacts/s {x['impacts_per_s']}, peak side force "
                      f"{x['max_contact_force_n']}, orbit RMS mm {x['orbit_rms_mm']}, whirl {x['whirl']}")
+        for label, x in bh["inclined_1s"].items():
+            L.append(f"   inclined well, first 1 s, {label:22s} {x['integration_s']:6.2f} s  {x['steps']} steps  "
+                     f"contact fraction {x['contact_fraction']:.2f}")
         L.append(f"   hole / no hole: stated {bh['stated_hole_over_no_hole']:.2f}x, with imbalance "
                  f"{bh['imbalance_hole_over_no_hole']:.2f}x   aim >= 10x real time (stated): "
                  f"{_yes(bh['met_10x_stated'])}")
@@ -933,6 +936,7 @@ def bench_borehole(duration: float) -> dict:
     cfg = load_config(BHA_CASE)
     out["mesh"] = {}
     for label, model, rtol in (("k1", Model(cfg), None), ("k2", Model(refined(cfg, 2)), None),
+                               ("k4", Model(refined(cfg, 4)), None),
                                ("k1_rtol1e-6", Model(cfg), 1e-6)):
         res = simulate(model, duration, window_s=min(20.0, duration / 2), rtol=rtol,
                        atol=None if rtol is None else 1e-2 * rtol)
@@ -944,6 +948,22 @@ def bench_borehole(duration: float) -> dict:
             "orbit_rms_mm": {n: None if e["orbit_rms_m"] is None else 1e3 * e["orbit_rms_m"]
                              for n, e in s["lateral"]["nodes"].items()}}
         log(f"borehole bench mesh {label}: {out['mesh'][label]}")
+    # the inclined well lying on the wall: steps over its first second, as configured (damped)
+    # and undamped, with and without wall friction (what sets its step count)
+    incl = load_config(ROOT / "examples" / "inclined_well.toml").to_dict()
+    out["inclined_1s"] = {}
+    for label, damped, friction in (("damped", True, None), ("undamped", False, None),
+                                    ("undamped_no_friction", False, 0.0)):
+        d = json.loads(json.dumps(incl))
+        if not damped:
+            d.pop("damping", None)
+        if friction is not None:
+            d["wellbore"]["contact"]["friction"] = friction
+        res = simulate(Model(config_from_dict(d)), 1.0, window_s=0.5)
+        out["inclined_1s"][label] = {"integration_s": res.response.wall_time_s,
+                                     "steps": res.response.stats["steps"],
+                                     "contact_fraction": res.summary()["contact_fraction"]}
+        log(f"borehole bench inclined {label}: {out['inclined_1s'][label]}")
     for case in ("stated", "imbalance"):
         a, b = out[f"{case}_hole"], out[f"{case}_no_hole"]
         out[f"{case}_hole_over_no_hole"] = ratio(a["integration_s"], b["integration_s"])
