@@ -1,5 +1,6 @@
-"""Wall contact and mass imbalance as the integrators see them (dsfem.dynamics.contact): the
-force loop equals the statics' assembly, and the Newton tangents equal finite differences."""
+"""Wall contact and mass imbalance as the integrators see them (the borehole's contact loops,
+dsfem.dynamics.contact's imbalance): the Newton tangents equal finite differences, and
+integrated the contact conserves or only dissipates energy and rolls as a collar should."""
 
 from __future__ import annotations
 
@@ -7,13 +8,8 @@ import numpy as np
 import pytest
 
 from conftest import EXAMPLES
-from dsfem.dynamics.contact import (
-    add_contact_forces,
-    add_contact_tangent,
-    add_imbalance_forces,
-    add_imbalance_tangent,
-)
-from dsfem.model.borehole import Borehole, nodal_imbalance
+from dsfem.dynamics.contact import add_imbalance_forces, add_imbalance_tangent
+from dsfem.model.borehole import Borehole, add_contact_forces, add_contact_tangent, nodal_imbalance
 from dsfem.model.config import config_from_dict, load_config
 from dsfem.model.drillstring import Model
 
@@ -42,14 +38,12 @@ def _state(model, hole, seed=1):
     return e, ed
 
 
-def test_force_loop_equals_the_statics_assembly(well):
+def test_a_state_pushed_into_the_wall_touches_it(well):
     model, hole = well
     e, ed = _state(model, hole)
-    mine, ref = np.zeros(model.n_dof), np.zeros(model.n_dof)
-    touching = add_contact_forces(hole.node_props, hole.node_dofs, hole.active, e, ed, mine)
-    hole.add_contact(e, ed, ref)
-    assert touching >= 5
-    np.testing.assert_array_equal(mine, ref)
+    f = np.zeros(model.n_dof)
+    assert add_contact_forces(hole.node_props, hole.node_dofs, hole.active, e, ed, f) >= 5
+    assert np.all(hole.normal_force(e, ed) >= 0.0) and np.any(f != 0.0)
 
 
 def _band_to_dense(S, p):
@@ -75,7 +69,7 @@ def test_tangents_equal_finite_differences(well, which, spin):
     regularisation speed); at rest it is not, so its slope enters the rate tangent."""
     model, hole = well
     imb = nodal_imbalance(model)
-    props = hole.node_props if spin == "turning" else hole.with_speed(0.0)
+    props = hole.node_props if spin == "turning" else Borehole(model, omega=0.0).node_props
     e, ed = _state(model, hole, seed=2)
     if spin == "still":
         ed *= 0.05  # sliding speeds of the order of the regularisation speed

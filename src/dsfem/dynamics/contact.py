@@ -1,4 +1,6 @@
-"""Wall contact and mass imbalance in the equations of motion (REFERENCE §12), compiled.
+"""Mass imbalance in the equations of motion (REFERENCE §12), compiled; the wall contact's
+node loops are dsfem.model.borehole.add_contact_forces / add_contact_tangent (statics and
+integrators share them).
 
 The contact law is the generated one (derive/contact.py, dsfem.generated.contact_kernels), on
 each node with a wall: Q(v, w, φ, v̇, ẇ, φ̇) with its tangents ∂Q/∂q and ∂Q/∂q̇, evaluated only
@@ -19,53 +21,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
-
-from dsfem.generated.contact_kernels import contact_damping, contact_force, contact_stiffness
-from dsfem.model.borehole import touching
-
-
-@njit(cache=True)
-def add_contact_forces(node_props, node_dofs, active, e, ed, f):
-    """f += Q(e, ė) over the nodes with a wall; returns how many nodes touch."""
-    loc = np.empty(3)
-    loc_d = np.empty(3)
-    q = np.empty(3)
-    count = 0
-    for node in range(node_props.shape[0]):
-        if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
-            continue
-        count += 1
-        contact_force(node_props[node], loc, loc_d, q)
-        dofs = node_dofs[node]
-        for a in range(3):
-            if dofs[a] >= 0:
-                f[dofs[a]] += q[a]
-    return count
-
-
-@njit(cache=True)
-def add_contact_tangent(node_props, node_dofs, active, e, ed, ck, cg, S, p):
-    """S −= ck ∂Q/∂e + cg ∂Q/∂ė (band S[p + i − j, j], half-bandwidth p)."""
-    loc = np.empty(3)
-    loc_d = np.empty(3)
-    k = np.empty((3, 3))
-    c = np.empty((3, 3))
-    for node in range(node_props.shape[0]):
-        if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
-            continue
-        dofs = node_dofs[node]
-        contact_stiffness(node_props[node], loc, loc_d, k)
-        contact_damping(node_props[node], loc, loc_d, c)
-        for a in range(3):
-            i = dofs[a]
-            if i < 0:
-                continue
-            for b in range(3):
-                j = dofs[b]
-                if j >= 0 and abs(i - j) <= p:
-                    S[p + i - j, j] -= ck * k[a, b] + cg * c[a, b]
 
 
 @njit(cache=True)

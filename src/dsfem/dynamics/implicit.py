@@ -60,7 +60,8 @@ from dsfem.model.assembly import (
     has_bending,
 )
 from dsfem.laws.bit import karnopp_holds, torque_on_bit, weight_on_bit
-from dsfem.dynamics.contact import add_contact_tangent, add_imbalance_tangent
+from dsfem.dynamics.contact import add_imbalance_tangent
+from dsfem.model.borehole import add_contact_tangent
 from dsfem.dynamics.rhs import _mass_solve, initial_step, physical_forces, step_limit
 from dsfem.dynamics.system import (
     D_HOLD,

@@ -56,7 +56,8 @@ from dsfem.model.assembly import (
     band_matvec_add,
 )
 from dsfem.laws.bit import torque_on_bit, weight_on_bit
-from dsfem.dynamics.contact import add_contact_forces, add_imbalance_forces
+from dsfem.dynamics.contact import add_imbalance_forces
+from dsfem.model.borehole import add_contact_forces
 from dsfem.dynamics.system import (
     D_BIT_SPEED,
     D_HOLD,

@@ -38,6 +38,7 @@ from dsfem.generated.contact_kernels import (
     PROP_NAMES as CONTACT_PROP_NAMES,
 )
 from dsfem.generated.contact_kernels import (
+    contact_damping,
     contact_energy,
     contact_force,
     contact_normal_force,
@@ -133,12 +134,6 @@ class Borehole:
     def has_wall(self) -> bool:
         return bool(self.active.any())
 
-    def with_speed(self, omega: float) -> np.ndarray:
-        """Node props with the table speed Ω (rad/s) in place of the config's."""
-        props = self.node_props.copy()
-        props[:, _P["Omega"]] = omega
-        return props
-
     @cached_property
     def tributary_length(self) -> np.ndarray:
         """Half of the lengths of the elements at each node (m): side force per length = N / this."""
@@ -158,20 +153,21 @@ class Borehole:
         return _assemble_lateral_load(model.mesh.props, w, model.dofmap, model.n_dof)
 
     # ------------------------------------------------------------------ compiled node loops
-    def add_contact(self, x, xd, force, stiffness_band=None, props=None) -> None:
-        """force += Q(x, ẋ) (generalised contact forces), stiffness_band −= ∂Q/∂x if given."""
-        ab = np.zeros((1, 1)) if stiffness_band is None else stiffness_band
-        _add_contact(self.node_props if props is None else props, self.node_dofs, self.active, x, xd,
-                     force, ab, stiffness_band is not None)
+    def add_contact(self, x, xd, force, stiffness_band=None) -> None:
+        """force += Q(x, ẋ) (generalised contact forces), stiffness_band −= ∂Q/∂x if given
+        (the integrators call the same compiled loops, with their own coefficients)."""
+        add_contact_forces(self.node_props, self.node_dofs, self.active, x, xd, force)
+        if stiffness_band is not None:
+            add_contact_tangent(self.node_props, self.node_dofs, self.active, x, xd, 1.0, 0.0,
+                                stiffness_band, (stiffness_band.shape[0] - 1) // 2)
 
     def energy(self, x) -> float:
         return float(_contact_energy(self.node_props, self.node_dofs, self.active, x))
 
-    def normal_force(self, x, xd=None, props=None) -> np.ndarray:
+    def normal_force(self, x, xd=None) -> np.ndarray:
         """Normal (side) force at each node, N (0 where no wall or out of contact)."""
         xd = np.zeros_like(x) if xd is None else xd
-        return _normal_forces(self.node_props if props is None else props, self.node_dofs,
-                              self.active, x, xd)
+        return _normal_forces(self.node_props, self.node_dofs, self.active, x, xd)
 
     def radial_position(self, x) -> np.ndarray:
         """√(v² + w²) at each node, m."""
@@ -225,32 +221,45 @@ def in_contact(props, loc):
 
 
 @njit(cache=True)
-def _add_contact(node_props, node_dofs, active, x, xd, force, ab, tangent):
-    """Scatter the contact force (and −∂Q/∂x into the band ab, half-bandwidth from its shape)."""
-    p = (ab.shape[0] - 1) // 2
-    e = np.empty(_NODE_LOCAL)
-    ed = np.empty(_NODE_LOCAL)
-    f = np.empty(_NODE_LOCAL)
-    k = np.empty((_NODE_LOCAL, _NODE_LOCAL))
+def add_contact_forces(node_props, node_dofs, active, e, ed, f):
+    """f += Q(e, ė) over the nodes with a wall; returns how many nodes touch."""
+    loc = np.empty(3)
+    loc_d = np.empty(3)
+    q = np.empty(3)
+    count = 0
     for node in range(node_props.shape[0]):
-        # out of contact the force is exactly zero: the kernel is not needed
-        if not touching(node_props, node_dofs, active, node, x, xd, e, ed):
+        if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
+            continue
+        count += 1
+        contact_force(node_props[node], loc, loc_d, q)
+        dofs = node_dofs[node]
+        for a in range(3):
+            if dofs[a] >= 0:
+                f[dofs[a]] += q[a]
+    return count
+
+
+@njit(cache=True)
+def add_contact_tangent(node_props, node_dofs, active, e, ed, ck, cg, S, p):
+    """S −= ck ∂Q/∂e + cg ∂Q/∂ė (band S[p + i − j, j], half-bandwidth p)."""
+    loc = np.empty(3)
+    loc_d = np.empty(3)
+    k = np.empty((3, 3))
+    c = np.empty((3, 3))
+    for node in range(node_props.shape[0]):
+        if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
             continue
         dofs = node_dofs[node]
-        contact_force(node_props[node], e, ed, f)
-        for a in range(_NODE_LOCAL):
-            if dofs[a] >= 0:
-                force[dofs[a]] += f[a]
-        if tangent:
-            contact_stiffness(node_props[node], e, ed, k)
-            for a in range(_NODE_LOCAL):
-                i = dofs[a]
-                if i < 0:
-                    continue
-                for b in range(_NODE_LOCAL):
-                    j = dofs[b]
-                    if j >= 0:
-                        ab[p + i - j, j] -= k[a, b]
+        contact_stiffness(node_props[node], loc, loc_d, k)
+        contact_damping(node_props[node], loc, loc_d, c)
+        for a in range(3):
+            i = dofs[a]
+            if i < 0:
+                continue
+            for b in range(3):
+                j = dofs[b]
+                if j >= 0 and abs(i - j) <= p:
+                    S[p + i - j, j] -= ck * k[a, b] + cg * c[a, b]
 
 
 @njit(cache=True)
@@ -276,11 +285,7 @@ def _normal_forces(node_props, node_dofs, active, x, xd):
     ed = np.empty(_NODE_LOCAL)
     buf = np.empty(1)
     for node in range(n):
-        if not active[node]:
-            continue
-        gather3(x, node_dofs[node], e)
-        if in_contact(node_props[node], e):
-            gather3(xd, node_dofs[node], ed)
+        if touching(node_props, node_dofs, active, node, x, xd, e, ed):
             contact_normal_force(node_props[node], e, ed, buf)
             out[node] = buf[0]
     return out
