@@ -247,3 +247,16 @@ def test_newton_tangent_is_the_derivative_of_the_assembled_residual():
         xm[j] -= h
         fd = (prob.gradient(xp)[0] - prob.gradient(xm)[0]) / (2 * h)
         assert np.allclose(fd, H[:, j], rtol=1e-5, atol=1e-6 * np.max(np.abs(H[:, j])))
+
+
+def test_a_top_drive_string_has_the_same_static_buckling_load():
+    """With a top drive the string may turn as a whole (K singular in torsion): the statics hold
+    that rotation, so the buckling WOB is the rotary table's (it was 0 before: every tangent
+    looked indefinite)."""
+    from dsfem.analysis.statics import static_state
+    from dsfem.model.drillstring import load
+
+    model = load(EXAMPLES / "soft_speed.toml")
+    state = static_state(model)
+    assert state.stable
+    assert state.buckling_wob == pytest.approx(model.buckling_wob, rel=1e-4)

@@ -83,7 +83,12 @@ def _system(model: Model) -> _System:
     w = buoyed_weight_per_length(model.config)[model.mesh.element_section]
     weight = float(np.max(np.abs(w) * lengths)) if len(lengths) else 1.0
     tol = FORCE_RTOL * max(weight, abs(model.config.bit.wob), 1.0)
-    return _System(model, hole, model.stiffness_band.copy(), k_unit, hole.lateral_load, scale, tol)
+    k_base = model.stiffness_band.copy()
+    if model.has_top_drive:  # the string may turn as a whole: hold that rotation (at rest)
+        k_unit = k_unit.copy()
+        assembly.hold_dof(k_base, p, model.top_torsion_dof)
+        assembly.hold_dof(k_unit, p, model.top_torsion_dof, diagonal=0.0)
+    return _System(model, hole, k_base, k_unit, hole.lateral_load, scale, tol)
 
 
 def _band_matvec(ab, x):

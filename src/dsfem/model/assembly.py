@@ -340,3 +340,16 @@ def band_cholesky_solve(L, p, b):
             continue
         for d in range(1, min(p, k) + 1):  # b[k − d] −= L(k, k − d) b[k]
             b[k - d] -= L[d, k - d] * bk
+
+
+def hold_dof(band: np.ndarray, p: int, j: int, diagonal: float = 1.0) -> None:
+    """Hold free DOF j in a symmetric band matrix (band[p + i − j, j] = A[i, j]) in place: its
+    row and column zero, its diagonal ``diagonal`` (e.g. a top drive's free rigid rotation,
+    which leaves K singular, held so that definiteness tests see the rest)."""
+    for r in range(band.shape[0]):
+        i = j + r - p
+        if 0 <= i < band.shape[1]:
+            band[r, i] = 0.0
+        band[r, j] = 0.0
+    band[p, j] = diagonal
+

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from dsfem.model.assembly import band_cholesky
+from dsfem.model.assembly import band_cholesky, hold_dof
 from dsfem.model.drillstring import check_dense_memory
 
 #: the families a mode is labelled with, in the column order of energy_fractions
@@ -120,13 +120,7 @@ def check_stable_statics(model) -> None:
     k = model.stiffness_band.copy()
     p = model.half_bandwidth
     if model.has_top_drive:
-        j = model.top_torsion_dof
-        for r in range(k.shape[0]):  # hold the DOF: unit diagonal, zero coupling
-            i = j + r - p
-            if 0 <= i < k.shape[1]:
-                k[r, i] = 0.0
-            k[r, j] = 0.0
-        k[p, j] = 1.0
+        hold_dof(k, p, model.top_torsion_dof)
     if not band_cholesky(k, p, np.zeros((p + 1, k.shape[1]))):
         raise ValueError("the stiffness matrix K = Ke + Kg is not positive definite though the "
                          "lateral buckling check passed: the model is numerically singular; "
