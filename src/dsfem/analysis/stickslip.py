@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dsfem.laws.control import string_torque_coefficient
+from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.analysis.metrics import stick_slip_metrics
 from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
@@ -79,7 +79,6 @@ class StickSlipResult(Result):
     start: str = "rest"
     reduction: dict | None = None  # how --modes auto chose the count (select_modes)
     lateral: dict | None = None  # in a borehole: whirl and wall contact (analysis.whirl)
-    hole: object = field(default=None, repr=False)  # the Borehole (clearances for the orbits)
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
@@ -242,7 +241,7 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         series.update(node_series(hole, resp, forces, monitored_nodes(model, hole)))
     return StickSlipResult(series=series, metrics=metrics, response=resp,
                            model_kind="full" if modes is None else "reduced", gains=dyn.gains,
-                           start=start, lateral=lateral, hole=hole)
+                           start=start, lateral=lateral)
 
 
 def node_columns(node: int) -> dict[str, tuple[str, str]]:

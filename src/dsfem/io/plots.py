@@ -309,10 +309,6 @@ def _largest_whirl_split(result) -> float | None:
 # ----------------------------------------------------------------------------- time responses
 
 
-def _save_all(figs: dict, out_dir) -> dict:
-    return {name: save(f, Path(out_dir) / f"{name}.png") for name, f in figs.items()}
-
-
 def stick_slip_panels(result) -> dict:
     """{name: draw(ax=None) -> Figure} of the stick-slip figures (plot_stick_slip), drawn only
     when called: a result's plot() draws its main one alone."""
@@ -388,11 +384,9 @@ def _top_drive_figure(result, ax=None):
     return fig
 
 
-def plot_stick_slip(result, out_dir=None) -> dict:
-    """Analogues of the paper's Figs 12-16 plus the axial bit motion. Returns {name: Figure}
-    or, with ``out_dir``, {name: path} of the PNGs written there."""
-    figs = {name: draw() for name, draw in stick_slip_panels(result).items()}
-    return figs if out_dir is None else _save_all(figs, out_dir)
+def plot_stick_slip(result) -> dict:
+    """Analogues of the paper's Figs 12-16 plus the axial bit motion: {name: Figure}."""
+    return {name: draw() for name, draw in stick_slip_panels(result).items()}
 
 
 def transient_panels(result) -> dict:
@@ -416,12 +410,11 @@ def transient_panels(result) -> dict:
     }
 
 
-def plot_transient(result, out_dir=None) -> dict:
+def plot_transient(result) -> dict:
     """Lateral response at the observed node, full vs each reduced model (cf. Figs 3-5), and
     the axial and torsional responses caused by the lateral excitation (cf. Figs 6-11).
-    Returns {name: Figure} or, with ``out_dir``, {name: path} of the PNGs written there."""
-    figs = {name: draw() for name, draw in transient_panels(result).items()}
-    return figs if out_dir is None else _save_all(figs, out_dir)
+    Returns {name: Figure}."""
+    return {name: draw() for name, draw in transient_panels(result).items()}
 
 
 def plot_stability(result, ax=None):

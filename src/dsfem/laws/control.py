@@ -36,7 +36,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import scipy.linalg as sla
-from dsfem.model.subsystems import string_torque_coefficient, torsional_subsystem  # noqa: F401
+from dsfem.model.subsystems import torsional_subsystem
 
 from dsfem.model.options import CONTROLLERS  # noqa: F401  (the controllers' names; importable from here)
 

@@ -19,7 +19,6 @@ from dsfem.generated import (
     LINEAR_MATRICES,
     axial_bending_energy,
     axial_bending_force,
-    axial_bending_tangent,
     axial_load_unit,
     coupling_force,
     linear_matrices,
@@ -184,18 +183,6 @@ def axial_bending_energy_total(props, dofmap, e):
         axial_bending_energy(props[el], loc, out)
         total += out[0]
     return total
-
-
-@njit(cache=True)
-def axial_bending_tangent_band(props, dofmap, p, e, n):
-    ab = np.zeros((2 * p + 1, n))
-    loc = np.empty(ELEMENT_DOFS)
-    buf = np.empty((ELEMENT_DOFS, ELEMENT_DOFS))
-    for el in range(props.shape[0]):
-        gather(e, dofmap[el], loc)
-        axial_bending_tangent(props[el], loc, buf)
-        _scatter_matrix(buf, dofmap[el], p, ab)
-    return ab
 
 
 @njit(cache=True)

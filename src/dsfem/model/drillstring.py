@@ -106,7 +106,6 @@ class Model:
         self.fixed = fixed
         free_index, self.dofmap = _numbering(fixed, self.n_elements)
         self.free_index = free_index
-        self.dofmap_all = _element_dofs(self.n_elements)
         self.n_dof = int((~fixed).sum())
         self.half_bandwidth = assembly.half_bandwidth(self.dofmap)
         self._linear = assembly.assemble_linear(self.mesh.props, self.dofmap, self.n_dof,
@@ -201,10 +200,8 @@ class Model:
         p = (band.shape[0] - 1) // 2
         n = band.shape[1]
         offsets = np.arange(p, -p - 1, -1)  # row r of the band holds diagonal j - i = p - r
-        data = np.zeros_like(band)
-        for r, k in enumerate(offsets):  # dia_matrix wants data[r, j] = A[j - k, j]
-            data[r] = band[r]
-        return sp.dia_matrix((data, offsets), shape=(n, n)).tocsc()
+        # the band layout is dia_matrix's: data[r, j] = A[j − offsets[r], j]
+        return sp.dia_matrix((band, offsets), shape=(n, n)).tocsc()
 
     @cached_property
     def damping(self) -> np.ndarray:
