@@ -25,7 +25,8 @@ sys.path.insert(0, str(ROOT / "src"))
 from dsfem.dynamics import rhs as D  # noqa: E402
 from dsfem.dynamics import system  # noqa: E402
 from dsfem.model.assembly import band_matvec_add  # noqa: E402
-from dsfem.model.config import config_from_dict, load_config  # noqa: E402
+from dsfem.model.config import load_config  # noqa: E402
+from dsfem.analysis.converge import refined  # noqa: E402
 from dsfem.dynamics.integrate import Dynamics  # noqa: E402
 from dsfem.model.drillstring import Model  # noqa: E402
 
@@ -46,13 +47,6 @@ def ida_residual(t, y, yp, res, sys, ws, e, ed, acc, f, diag, cs):
     for i in range(n):
         res[2 * i] = yp[2 * i] - ed[i]
         res[2 * i + 1] = f[i]
-
-
-def refined(cfg, k):
-    d = cfg.to_dict()
-    for s in d["sections"]:
-        s["elements"] *= k
-    return config_from_dict(d)
 
 
 def run_ida(dyn, t, rtol, atol):
@@ -91,9 +85,9 @@ def main(argv=None):
     ap.add_argument("--levels", type=int, default=4)
     ap.add_argument("--rtol", type=float, default=1e-5)
     a = ap.parse_args(argv)
-    base = load_config(ROOT / "examples" / "khulief2007.toml").with_damping(rayleigh_beta=1e-3)
+    base = load_config(ROOT / "examples" / "khulief2007_damped.toml")  # the bench's damped example
     t = np.linspace(0.0, a.duration, int(round(a.duration * 100)) + 1)
-    print(f"damped case (rayleigh_beta = 1e-3), {a.duration:g} s, rtol {a.rtol:g}, atol {a.rtol * 1e-2:g}")
+    print(f"damped example (mud drag + rayleigh_beta 1e-3), {a.duration:g} s, rtol {a.rtol:g}, atol {a.rtol * 1e-2:g}")
     print("k  DOF   | gen-alpha steps  time s  | IDA steps  residuals  time s | max |Δ bit speed| rad/s (IDA linearly interpolated)")
     for k in [2 ** i for i in range(a.levels)]:
         dyn = Dynamics(Model(refined(base, k)))

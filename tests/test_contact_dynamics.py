@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import EXAMPLES
+from conftest import EXAMPLES, PAPER
 from dsfem.dynamics.contact import add_imbalance_forces, add_imbalance_tangent
 from dsfem.model.borehole import Borehole, add_contact_forces, add_contact_tangent, nodal_imbalance
 from dsfem.model.config import config_from_dict, load_config
@@ -143,7 +143,7 @@ def _bouncing(friction: float, damping: float = 0.0):
     (the model is then linear but for the wall), its collar set off 25 mm from the axis along w
     and thrown along v at 0.4 m/s, so that it hits the wall obliquely and slides where it hits
     (a motion along a line through the axis would hit head-on, with nothing to slide)."""
-    data = load_config(EXAMPLES / "khulief2007.toml").to_dict()
+    data = load_config(PAPER).to_dict()
     data["sections"][0]["elements"], data["sections"][1]["elements"] = 6, 4
     for s in data["sections"]:
         s["hole_diameter"] = 0.311
@@ -192,7 +192,7 @@ def _whirling_collar(friction: float):
     from dsfem.analysis.whirl import classify_whirl
     from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
 
-    data = load_config(EXAMPLES / "khulief2007.toml").to_dict()
+    data = load_config(PAPER).to_dict()
     data["sections"][0]["elements"], data["sections"][1]["elements"] = 6, 4
     for s in data["sections"]:
         s["hole_diameter"] = 0.311

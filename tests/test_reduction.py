@@ -11,7 +11,6 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -24,10 +23,9 @@ from dsfem.dynamics.integrate import Dynamics, DynamicsOptions, reduced_basis
 from dsfem.model.drillstring import Model
 from dsfem.analysis.stickslip import reduction_error, simulate
 from dsfem.analysis.transient import excitation, run_transient
-from conftest import EXAMPLES
+from conftest import DAMPED, PAPER
 
-PAPER_TOML = EXAMPLES / "khulief2007.toml"
-DAMPED_TOML = EXAMPLES / "khulief2007_damped.toml"
+PAPER_TOML, DAMPED_TOML = PAPER, DAMPED
 STICK_SLIP = ("torsional", "axial")
 
 

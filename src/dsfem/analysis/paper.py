@@ -8,7 +8,6 @@ HTML report, all written into one folder.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from collections.abc import Callable
@@ -21,6 +20,8 @@ from dsfem.analysis.stickslip import (DT_OUT, StickSlipResult, simulate, summary
                                       terminal_progress)
 from dsfem.analysis.transient import CASES, run_transient
 from dsfem.io.report import write_report
+from dsfem.io.results import write_json
+from dsfem.dynamics.integrate import STATUS_INTERRUPTED
 from dsfem.model.drillstring import Model
 from dsfem.model.options import check_times
 
@@ -87,7 +88,7 @@ def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float 
         res = simulate(model, duration=duration, modes=None if kind == "full" else reduced_modes,
                        window_s=window, progress=terminal_progress(f"stick-slip ({kind})"),
                        on_interrupt="stop")
-        stopped = res.response.message == "interrupted"
+        stopped = res.response.status == STATUS_INTERRUPTED
         res.write(out / f"stickslip_{kind}", figures=not stopped)
         if stopped:
             raise StickSlipInterrupted(res, duration, out / f"stickslip_{kind}")
@@ -95,5 +96,5 @@ def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float 
         say(f"\nstick-slip, {kind} model")
         say(summary_text(res.summary()))
     summary["wall_time_s"] = time.perf_counter() - start
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    write_json(out / "summary.json", summary)
     return summary, write_report(out)

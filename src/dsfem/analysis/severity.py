@@ -115,8 +115,11 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
     # stick-slip is identically zero (dsfem.model.drillstring.Model), and 2x faster (the
     # buckling check still uses the lateral stiffness). In a hole the lateral DOFs move.
     model = Model(cfg, lateral=needs_borehole(cfg))
-    if model.buckled and not cfg.has_wall:  # outside the model: recorded as such
-        raise engine.PointStatus("buckled", _buckling_message(model))
+    if not cfg.has_wall:  # past buckling, outside the model: recorded as such
+        try:
+            model.check_buckling()
+        except BucklingError as err:
+            raise engine.PointStatus("buckled", str(err)) from None
     result = simulate(model, duration=s.duration_s, window_s=s.window_s,
                       dt_out=s.dt_out_s, start=s.start)
     resp = result.response
@@ -137,14 +140,6 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
     m["solver_status"] = resp.message
     m["wall_time_s"] = float(resp.wall_time_s)
     return json_ready(m)
-
-
-def _buckling_message(model) -> str:
-    try:
-        model.check_buckling()
-    except BucklingError as err:
-        return str(err)
-    return ""
 
 
 def config_digest(config) -> str:
