@@ -33,7 +33,6 @@ from dsfem.dynamics.system import needs_borehole
 from dsfem.analysis.statics import static_state
 from dsfem.analysis.whirl import lateral_summary, monitored_nodes, wall_forces
 from dsfem.model.options import check_start, check_times
-from dsfem.analysis.modes import modes as modal_analysis
 
 #: time-series columns written to timeseries.csv (name, unit, meaning)
 COLUMNS = (
@@ -299,11 +298,15 @@ def select_modes(model, tolerance: float = 0.02, check_s: float = 40.0, window_s
     # difference measured is the reduction's, not the integrators'
     full = simulate(model, duration=check_s, window_s=window_s, start=start, options=options,
                     method="fast")
-    available = int(np.sum(np.isin(modal_analysis(model).families, ("torsional", "axial"))))
     tried = []
-    for k in range(1, min(max_modes, available) + 1):
-        red = simulate(model, duration=check_s, modes=k, window_s=window_s, start=start,
-                       options=options, static_correction=static_correction)
+    for k in range(1, max_modes + 1):
+        try:
+            red = simulate(model, duration=check_s, modes=k, window_s=window_s, start=start,
+                           options=options, static_correction=static_correction)
+        except ValueError:  # more torsional and axial modes than the model has (the basis says)
+            if k == 1:
+                raise
+            break
         err, each = reduction_error(full.metrics, red.metrics) if red.response.ok else (np.inf, {})
         tried.append({"modes": k, "error": float(err), "metrics": each})
         if progress is not None:

@@ -161,6 +161,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     series = {"t_s": t, "lateral_full_m": full.e[:, obs]}
     ref = full.e[:, obs]
     selection = None
+    runs = {}  # reduced runs already made (the one --modes auto accepts is not run again)
     if auto:
         tried = []
         for k in range(1, max_modes + 1):
@@ -178,6 +179,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
             err = _rms_error(v, ref)
             tried.append({"modes": k, "error": err})
             if err <= tolerance:
+                runs[k] = run
                 selection = {"modes": k, "error": err, "tolerance": float(tolerance),
                              "error_one_fewer": tried[-2]["error"] if k > 1 else None,
                              "criterion": f"RMS error of v at node {observe_node} against the "
@@ -205,9 +207,10 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     for k in modes:
         if interrupted:
             break
-        red = Dynamics(model, opts, modes=k, static_correction=static_correction,
-                       load_patterns=patterns).run(t, e0, ed0, method=method, rtol=rtol, atol=atol,
-                                                   on_interrupt=on_interrupt)
+        red = runs.get(k) or Dynamics(model, opts, modes=k, static_correction=static_correction,
+                                      load_patterns=patterns).run(t, e0, ed0, method=method,
+                                                                  rtol=rtol, atol=atol,
+                                                                  on_interrupt=on_interrupt)
         if red.status == STATUS_INTERRUPTED:
             interrupted = True
             break
