@@ -149,8 +149,6 @@ def _minimise(prob: _Problem, x: np.ndarray, escape: bool,
         converged = np.max(np.abs(g)) <= s.force_tol
         if converged and L is not None:
             return x, True, it
-        if converged and not escape:
-            return x, False, it
         if converged:  # a saddle: leave it along the negative curvature, downhill in Π
             lam, mode = _lowest_mode(H, p)
             mode *= reach / max(np.max(np.abs(mode)), 1e-300)
