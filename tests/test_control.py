@@ -15,11 +15,11 @@ from dsfem.model.config import ConfigError
 from dsfem.laws.control import (
     CONTROLLERS,
     STIFF_FACTOR,
-    string_torque_coefficient,
     tune,
     with_controller,
 )
 from dsfem.dynamics.integrate import Dynamics
+from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.model.drillstring import Model
 from dsfem.analysis.stability import closed_loop, stability_map, torsional_subsystem
 from dsfem.analysis.stickslip import simulate
