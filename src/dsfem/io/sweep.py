@@ -215,9 +215,9 @@ def _atomic_write_text(path: Path, text: str, *, newline: str | None = None) -> 
     """Write ``text`` to ``path`` via a temp file in the same folder, fsync and os.replace."""
     path = Path(path)
     tmp = path.parent / f".{path.name}.{uuid.uuid4().hex[:12]}{_TMP_SUFFIX}"
-    # os.open rather than mkstemp: the file gets the usual umask permissions, not 0600
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-    try:
+    try:  # from the open on: a Ctrl-C arriving just after it must not leave the temp file
+        # os.open rather than mkstemp: the file gets the usual umask permissions, not 0600
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
         with os.fdopen(fd, "w", encoding="utf-8", newline=newline) as fh:
             fh.write(text)
             fh.flush()
