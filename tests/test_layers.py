@@ -1,7 +1,8 @@
 """The runtime's layers import one way (see src/dsfem/__init__.py): a module may import its own
 layer and the ones below it, never one above. Imports inside functions are allowed only to
-defer a heavy dependency (matplotlib, Dask, scipy.sparse) or, in the CLI and the package's lazy
-façade, to keep ``dsfem --help`` from loading numba. The test reads the sources, so a new
+defer a heavy dependency (matplotlib, Dask, scipy.sparse; scipy.integrate, ~0.3 s of start-up that
+`dsfem simulate` would pay without calling it) or, in the CLI and the package's lazy façade, to
+keep ``dsfem --help`` from loading numba. The test reads the sources, so a new
 module is checked as soon as it exists."""
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "dsfem"
 #: bottom to top
 LAYERS = ["errors", "generated", "io", "model", "laws", "dynamics", "analysis", "cli"]
 #: third-party modules that may be imported inside a function (heavy, and not always needed)
-DEFERRED_OK = ("matplotlib", "dask", "distributed", "scipy.sparse")
+DEFERRED_OK = ("matplotlib", "dask", "distributed", "scipy.sparse", "scipy.integrate")
 #: modules that may import dsfem inside functions, and why
 LAZY_DSFEM_OK = {
     "dsfem": "the package façade loads its public names on first use",

@@ -20,7 +20,6 @@ import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 import scipy.linalg as sla
 
 from dsfem.dynamics import rhs as D
@@ -502,6 +501,10 @@ class Dynamics:
                                                   progress, rho_inf, first_step, on_interrupt)
             message = STATUS_TEXT[int(status)]
         elif method == "scipy":
+            # deferred: scipy.integrate (with scipy.special and .optimize) is ~0.3 s of start-up
+            # that every compiled run would pay for this reference path
+            from scipy.integrate import solve_ivp
+
             sol = solve_ivp(self.rhs, (t[0], t[-1]), y0, method=scipy_method, t_eval=t, rtol=rtol,
                             atol=atol, max_step=max_step)
             Y = np.full((t.size, y0.size), np.nan)
