@@ -365,3 +365,52 @@ def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
     # measured 5.4e-7 (central-difference truncation of the cubic terms); 1.3e-5 with the
     # inertia-coupling tangents left out of S
     assert err < 2e-6, err
+
+
+def _block_cases():
+    paper = load_config(PAPER_TOML)
+    karnopp = paper.with_damping(rayleigh_beta=1e-3).to_dict()
+    karnopp["top"]["rpm"] = 30.0
+    karnopp["bit"]["friction"] = {"law": "karnopp", "mu_static": 0.08, "mu_kinetic": 0.03,
+                                  "stribeck_speed": 1.0, "stick_band": 1e-3}
+    return {"paper": (coarse(paper), 4.0), "karnopp": (coarse(config_from_dict(karnopp)), 6.0),
+            "top drive": (coarse(load_config(EXAMPLES / "soft_speed.toml")), 4.0)}
+
+
+@pytest.mark.parametrize("case", ["paper", "karnopp", "top drive", "whirl start"])
+def test_the_axial_torsional_block_factor_changes_no_bit(case, damped_small):
+    """While the lateral state is zero the Newton matrix is factorised on its axial-torsional
+    block only; the result is the full band LU's to the bit (module docstring), whether or not
+    the run ever leaves the axis (a whirl start uses the whole band from its first step)."""
+    if case == "whirl start":
+        model, duration = damped_small, 1.0
+        e0, ed0 = whirl(model)
+    else:
+        cfg, duration = _block_cases()[case]
+        model, e0, ed0 = Model(cfg), None, None
+    dyn = Dynamics(model)
+    pc = int(dyn.sys.iflags[system.F_AT_P])
+    assert 0 < pc < model.half_bandwidth
+    t = np.linspace(0.0, duration, 201)
+    block = dyn.run(t, e0, ed0, method="implicit", rtol=1e-6, atol=1e-8)
+    dyn.sys.iflags[system.F_AT_P] = -1
+    whole = dyn.run(t, e0, ed0, method="implicit", rtol=1e-6, atol=1e-8)
+    assert block.ok and whole.ok, block.message
+    assert block.stats["steps"] > 50
+    assert np.array_equal(block.y, whole.y)
+    assert np.array_equal(block.diagnostics, whole.diagnostics, equal_nan=True)
+
+
+def test_axial_torsional_block_needs_a_block_diagonal_band():
+    n, p = 12, 3
+    at = np.array([i % 3 == 0 for i in range(n)])
+    ab = np.zeros((2 * p + 1, n))
+    for j in range(n):  # a diagonal and couplings inside each set only
+        ab[p, j] = 1.0
+        if j + 3 < n:
+            ab[p + 3, j] = ab[p - 3, j + 3] = 0.5  # A[j + 3, j], A[j, j + 3]: same set
+    assert system.axial_torsional_bandwidth((ab,), at) == 1
+    ab[p + 1, 0] = 0.1  # A[1, 0]: DOF 0 (in the block) to DOF 1 (not)
+    assert system.axial_torsional_bandwidth((ab,), at) == -1
+    imbalance = Model(load_config(EXAMPLES / "bha_whirl.toml"))  # its tangent couples φ and v, w
+    assert Dynamics(imbalance).sys.iflags[system.F_AT_P] == -1

@@ -38,13 +38,17 @@ from dsfem.generated.contact_kernels import PROP_NAMES as CONTACT_PROP_NAMES
 # ------------------------------------------------------------------------------ iflags layout
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
  F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT,
- F_IMBALANCE, F_AT_ROWS) = range(18)
-N_IFLAGS = 18  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+ F_IMBALANCE, F_AT_ROWS, F_AT_P) = range(19)
+N_IFLAGS = 19  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
 # F_CONTACT: some node has a borehole wall (dsfem.dynamics.contact); F_IMBALANCE: some node
 # carries a mass imbalance
 # F_AT_ROWS: how many band rows (diagonals) follow the flags, iflags[N_IFLAGS:]: those on which
 # M0, K or ΩG + C reach a non-bending column (assembly.band_rows_reaching), the only ones their
 # products need while the lateral state is exactly zero (the axial-torsional stick-slip runs)
+# F_AT_P: half-bandwidth of the axial-torsional block of the Newton matrix (sys.at_dofs, in
+# order), or −1 when the linear bands couple that block to the bending DOFs or an imbalance
+# does: while the lateral state and forces are exactly zero the Newton matrix is block diagonal
+# and the implicit integrator factorises that block alone (dsfem.dynamics.implicit)
 # F_REDUCED: 0 full model; REDUCED_LOCAL the reduced model whose right-hand side visits only the
 # DOFs where forces act (_reduced_local); REDUCED_FULL_PROJECTION the reference that rebuilds
 # every physical DOF and projects the whole force vector (kept to test the first against).
@@ -122,6 +126,7 @@ class System(NamedTuple):
     contact_dofs: np.ndarray  # (nodes, 3) free DOF of each node's v, w, φ (−1 if held)
     contact_active: np.ndarray  # (nodes,) bool: the node has a wall
     imbalance: np.ndarray  # (nodes,) mε, kg m (dsfem.dynamics.contact.nodal_imbalance)
+    at_dofs: np.ndarray  # the free DOFs that are no element's bending coordinate (iflags[F_AT_P])
 
 
 # ------------------------------------------------------------------------- workspace rows
@@ -200,6 +205,9 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     iflags = np.zeros(N_IFLAGS + at_rows.size, dtype=np.int64)
     iflags[F_AT_ROWS] = at_rows.size
     iflags[N_IFLAGS:] = at_rows
+    at_dofs = np.flatnonzero(vecs[V_BENDING] == 0.0)
+    iflags[F_AT_P] = axial_torsional_bandwidth((mats[M_MASS], mats[M_STIFF], mats[M_RATE]),
+                                               vecs[V_BENDING] == 0.0)
     iflags[F_INERTIA] = int(options.inertia_coupling)
     iflags[F_AXIAL_BENDING] = int(options.axial_bending)
     iflags[F_BIT] = int(options.bit)
@@ -251,6 +259,8 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         imbalance = nodal_imbalance(model)
         iflags[F_CONTACT] = int(hole.has_wall)
         iflags[F_IMBALANCE] = int(np.any(imbalance != 0.0))
+        if iflags[F_IMBALANCE]:  # its tangent couples φ to the lateral DOFs
+            iflags[F_AT_P] = -1
         if cfg.wellbore.inclination_deg > 0:  # w sin α towards the low side (+v)
             vecs[V_STATIC] += hole.lateral_load
             if basis is not None:
@@ -258,7 +268,29 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     return System(props=model.mesh.props, dofmap=model.dofmap, mats=mats, chol=chol, vecs=vecs,
                   iflags=iflags, fpar=fpar, law_params=law_params, lam=lam, R=R, L1=L1,
                   c_dense=c_dense, contact_props=contact_props, contact_dofs=contact_dofs,
-                  contact_active=contact_active, imbalance=imbalance)
+                  contact_active=contact_active, imbalance=imbalance, at_dofs=at_dofs)
+
+
+def axial_torsional_bandwidth(bands, at: np.ndarray) -> int:
+    """Half-bandwidth of the block of the DOFs `at` (bool per DOF) in their own order, or −1 if
+    a band couples them to the others. The bound is what the band storage can hold between two
+    of them (the DOFs of `at` within p of each other), so it covers the bit's and the top
+    drive's entries and the LU's fill-in too."""
+    n = at.size
+    p = (bands[0].shape[0] - 1) // 2
+    cols = np.arange(n)
+    for ab in bands:
+        for r in range(2 * p + 1):
+            rows = cols + r - p  # ab[r, j] = A[j + r − p, j]
+            ok = (rows >= 0) & (rows < n)
+            mixed = ok & (at[np.clip(rows, 0, n - 1)] != at)
+            if np.any(ab[r][mixed] != 0.0):
+                return -1
+    if not np.any(at):
+        return -1
+    count = np.cumsum(at)  # count[i]: DOFs of `at` up to and including i
+    j = np.flatnonzero(at)
+    return int(np.max(count[np.minimum(j + p, n - 1)] - count[j]))
 
 
 def needs_borehole(config) -> bool:
