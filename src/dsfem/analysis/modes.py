@@ -287,7 +287,7 @@ def modes(model, rpm: float | None = None, count: int | None = None,
             shapes = phi
             zetas = np.zeros_like(freqs)
         else:
-            cm = complex_modes(model, omega)
+            cm = complex_modes(model, omega, left=False)
             freqs = cm.frequencies_hz
             shapes = cm.right[n:]  # displacement part of y = [ė; e]
             zetas = cm.damping_ratios

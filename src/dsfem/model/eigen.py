@@ -29,7 +29,7 @@ class ComplexModes:
 
     eigenvalues: np.ndarray  # (m,) complex λ (rad/s)
     right: np.ndarray  # (2n, m) R
-    left: np.ndarray  # (2n, m) L, with Lᵀ A R = I
+    left: np.ndarray | None  # (2n, m) L, with Lᵀ A R = I (None: not asked for)
     A: np.ndarray
     B: np.ndarray
 
@@ -59,18 +59,25 @@ def state_space(model, omega: float):
     return A, B
 
 
-def complex_modes(model, omega: float) -> ComplexModes:
-    """Solve (λA + B) r = 0 with left vectors; keep Im λ > 0; normalise LᵀAR = I."""
+def complex_modes(model, omega: float, left: bool = True) -> ComplexModes:
+    """Solve (λA + B) r = 0; keep Im λ > 0. With left vectors (left=True, for the reduced
+    models' projection) normalised LᵀAR = I; without (left=False: a modal analysis, which uses
+    only R; LAPACK then skips about a quarter of the work) ComplexModes.left is None."""
     check_dense_memory(2 * model.n_dof, DENSE_STATE_COPIES, "the dense state-space eigenproblem",
                        "use fewer elements")
     A, B = state_space(model, omega)
-    mu, vl, vr = sla.eig(B, A, left=True, right=True)  # B r = μ A r, μ = −λ
+    if left:
+        mu, vl, vr = sla.eig(B, A, left=True, right=True)  # B r = μ A r, μ = −λ
+    else:
+        mu, vr = sla.eig(B, A)
     lam = -mu
     require_finite(lam, "modes")
     keep = lam.imag > 1e-9 * max(1.0, np.abs(lam).max())
-    lam, vl, vr = lam[keep], vl[:, keep], vr[:, keep]
-    order = np.lexsort((lam.real, np.abs(lam.imag)))
-    lam, vl, vr = lam[order], vl[:, order], vr[:, order]
+    order = np.lexsort((lam[keep].real, np.abs(lam[keep].imag)))
+    lam, vr = lam[keep][order], vr[:, keep][:, order]
+    if not left:
+        return ComplexModes(eigenvalues=lam, right=vr, left=None, A=A, B=B)
+    vl = vl[:, keep][:, order]
     # scipy's left vectors satisfy vlᴴ (B − μA) = 0, i.e. Lᵀ = vlᴴ. Normalise lᵀ A r = 1 per mode.
     L = vl.conj()
     scale = np.einsum("im,ij,jm->m", L, A, vr)
