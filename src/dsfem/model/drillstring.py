@@ -153,7 +153,7 @@ class Model:
 
     # ------------------------------------------------------------------ matrices (band storage)
     def band(self, name: str) -> np.ndarray:
-        return self._linear[assembly.LINEAR_MATRICES.index(name)]
+        return self._linear[LINEAR_MATRICES_INDEX[name]]
 
     @cached_property
     def mass_band(self) -> np.ndarray:
