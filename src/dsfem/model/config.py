@@ -152,7 +152,9 @@ class Contact:
 @dataclass(frozen=True)
 class Wellbore:
     inclination_deg: float = 0.0  # straight hole, 0 = vertical
-    contact: Contact = Contact(1e8, 0.0, 0.3, 0.01)  # = the _CONTACT defaults
+    # the defaults of the one schema, _CONTACT (defined below: read when a Wellbore is made)
+    contact: Contact = dataclasses.field(
+        default_factory=lambda: Contact(**{k: f.default for k, f in _CONTACT.items()}))
 
     @property
     def inclination(self) -> float:
@@ -194,7 +196,8 @@ class Config:
     top: Top
     bit: Bit
     damping: Damping
-    wellbore: Wellbore = Wellbore()  # default: vertical hole, no wall unless a section has one
+    # default: vertical hole, no wall unless a section has one
+    wellbore: Wellbore = dataclasses.field(default_factory=Wellbore)
     stabilizers: tuple[Stabilizer, ...] = ()
     output: Output = Output()
     source: str | None = None   # file the config came from, if any
