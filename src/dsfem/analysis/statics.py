@@ -34,6 +34,7 @@ import json
 import math
 import sys
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -342,8 +343,9 @@ class StaticState(Result):
     def tension(self):
         return self.model.mesh.tension
 
-    @property
+    @cached_property
     def normal_force(self):
+        """Wall force per node (N), computed once: the summary and the profile read it."""
         return self.hole.normal_force(self.x)
 
     @property
