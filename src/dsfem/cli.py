@@ -302,9 +302,7 @@ def run_campbell(args: argparse.Namespace) -> int:
     rpm = parse_rpm_range(args.rpm)
     count = None if args.count is None else check_count(args.count)
     orders = parse_list(args.orders, "--orders")
-    fmax = None if args.fmax is None else parse_number(args.fmax, "--fmax")
-    if fmax is not None and fmax <= 0:
-        raise CLIError(f"--fmax {args.fmax}: must be > 0 Hz")
+    fmax = None if args.fmax is None else parse_number(args.fmax, "--fmax", positive=True, unit="Hz")
     if args.out is None and not args.json:
         raise CLIError("give --out DIR (files) or --json (stdout), or both")
     out = None if args.out is None else check_output_dir(args.out)
@@ -388,10 +386,7 @@ def parse_modes(values, allow_many: bool):
 
 
 def parse_tolerance(text) -> float:
-    tol = parse_number(text, "--tolerance")
-    if not tol > 0:
-        raise CLIError(f"--tolerance {text}: must be > 0")
-    return tol
+    return parse_number(text, "--tolerance", positive=True)
 
 
 @command("transient", "transient response to lateral excitation, full vs reduced (Figs 3-11)",
@@ -650,9 +645,7 @@ def _sweep_settings(args):
 
     duration, window = parse_times(args.duration, args.window, dt_out=SweepSettings.dt_out_s,
                                    window_within_duration=True)
-    ssi_max = parse_number(args.ssi_max, "--ssi-max")
-    if ssi_max <= 0:
-        raise CLIError(f"--ssi-max {args.ssi_max}: must be > 0")
+    ssi_max = parse_number(args.ssi_max, "--ssi-max", positive=True)
     check_count(args.workers, "--workers")
     return SweepSettings(duration_s=duration, window_s=window, start=args.start), ssi_max
 
@@ -850,9 +843,7 @@ def run_converge(args: argparse.Namespace) -> int:
     from dsfem.analysis.stickslip import DT_OUT
 
     duration, window = parse_times(args.duration, args.window, dt_out=DT_OUT)
-    tighten = parse_number(args.tighten, "--tighten")
-    if tighten < 1:
-        raise CLIError(f"--tighten {args.tighten}: must be >= 1")
+    tighten = parse_number(args.tighten, "--tighten", minimum=1.0)
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
     from dsfem.analysis.converge import converge
