@@ -30,6 +30,7 @@ from dsfem.model.config import config_from_dict
 from dsfem.model.drillstring import Model
 from dsfem.model.options import check_times
 from dsfem.analysis.stickslip import DEFAULT_TOLERANCES, simulate
+from dsfem.io.window import last_window
 
 #: metric keys of a level row that the verdict compares, relative change unless noted
 METRICS = ("peak_ratio", "ssi", "stick_fraction", "period_s", "tob_mean_nm",
@@ -220,7 +221,7 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
         wall = time.perf_counter() - start
         m = res.metrics
         s = res.series
-        keep = (s["t_s"] >= s["t_s"][-1] - m["window_s"] - 1e-9) & np.isfinite(s["bit_speed_rad_s"])
+        keep = last_window(s["t_s"], m["window_s"]) & np.isfinite(s["bit_speed_rad_s"])
         row = {"level": i + 1, "factor": factor, "elements": sum(x.elements for x in cfg.sections),
                "dof": model.n_dof, "rtol": rt, "atol": at,
                "peak_ratio": float(m["peak_ratio"]), "ssi": float(m["ssi"]),

@@ -7,6 +7,7 @@ not depend on how densely an adaptive integrator happened to sample each part of
 import numpy as np
 
 from dsfem.model.options import check_times
+from dsfem.io.window import last_window
 
 #: Default stick threshold, rad/s (about 1 rpm): the bit counts as stuck while |omega| is below it.
 #: Small against the table speed (11.5 rad/s at 110 rpm) and large against the numerical creep of
@@ -93,8 +94,7 @@ def stick_slip_metrics(t, bit_speed, table_speed, tob, window_s=20.0, stick_thre
     if not (np.isfinite(threshold) and threshold > 0.0):
         raise ValueError(f"stick_threshold: must be finite and > 0, got {threshold!r}")
 
-    start = t[-1] - window_s
-    keep = t >= start - 1e-9 * max(window_s, abs(start))  # tolerate round-off in t
+    keep = last_window(t, window_s)
     if keep.sum() < 3:
         raise ValueError(f"window_s: the last {window_s:g} s hold {int(keep.sum())} samples; need at least 3")
     t, w, table, tob = t[keep], bit_speed[keep], table[keep], tob[keep]

@@ -43,6 +43,7 @@ from dsfem.analysis.stability import stability_map
 from dsfem.model.config import Config
 from dsfem.io.plots import plot_envelopes
 from dsfem.io.results import Result, json_number, json_ready, output_dir, write_json
+from dsfem.io.window import last_window
 
 BOUNDARY_GRID = 60  # the linear stability boundary on the SSI map: 60 x 60 eigenproblems (~2 s)
 
@@ -127,7 +128,7 @@ def point_task(point: dict, config: dict, settings: dict) -> dict:
         raise RuntimeError(f"{resp.message} at t = {resp.stats['t_reached']:.3g} s")
     m = dict(result.metrics)
     series = result.series
-    keep = series["t_s"] >= series["t_s"][-1] - m["window_s"] - 1e-9
+    keep = last_window(series["t_s"], m["window_s"])
     surface = series["surface_torque_nm"][keep]
     m["surface_torque_mean_nm"] = float(surface.mean())
     m["surface_torque_range_nm"] = float(surface.max() - surface.min())

@@ -38,6 +38,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from dsfem.io.window import last_window
+
 WHIRL_KINDS = ("none", "forward", "backward", "chaotic")
 #: the orbit does not move if its RMS radius is below this share of the radial clearance
 NONE_FRACTION = 1e-3
@@ -156,7 +158,7 @@ def lateral_summary(model, hole, t, e, forces, window_s: float) -> dict:
     t = np.asarray(t, float)
     done = np.isfinite(e[:, 0])
     t, e, forces = t[done], e[done], forces[done]
-    keep = t >= t[-1] - window_s - 1e-9
+    keep = last_window(t, window_s)
     tw, ew, forces = t[keep], e[keep], forces[keep]
     nodes = {}
     for node in monitored_nodes(model, hole):

@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from dsfem.io.window import last_window
+
 __all__ = ["figure_and_axes", "save", "time_series_figure", "plot_mode_shapes", "plot_campbell",
            "plot_stick_slip", "plot_transient", "plot_stability", "plot_severity", "plot_envelopes",
            "plot_convergence", "stick_slip_panels", "transient_panels"]
@@ -315,7 +317,7 @@ def stick_slip_panels(result) -> dict:
     s = result.series
     t = s["t_s"]
     window = result.metrics.get("window_s", 20.0)
-    last = t >= t[-1] - window
+    last = last_window(t, window)
 
     def speed(series, title, time_mask=slice(None)):
         def draw(ax=None):
@@ -540,7 +542,7 @@ def plot_borehole(result) -> dict:
     s = result.series
     t = s["t_s"]
     lat = result.lateral
-    last = t >= t[-1] - lat["window_s"] - 1e-9
+    last = last_window(t, lat["window_s"])
     nodes = list(lat["nodes"].values())
     plt = _pyplot()
     cols = min(3, len(nodes))
