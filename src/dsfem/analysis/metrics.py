@@ -6,6 +6,7 @@ not depend on how densely an adaptive integrator happened to sample each part of
 
 import numpy as np
 
+from dsfem.errors import InputError
 from dsfem.model.options import check_times
 from dsfem.io.window import last_window
 
@@ -21,9 +22,9 @@ OSCILLATION_SSI = 0.1
 def _series(name, x, n):
     x = np.asarray(x, dtype=np.float64)
     if x.ndim != 1 or x.size != n:
-        raise ValueError(f"{name}: expected a 1-D array of length {n} (len(t)), got shape {x.shape}")
+        raise InputError(f"{name}: expected a 1-D array of length {n} (len(t)), got shape {x.shape}")
     if not np.all(np.isfinite(x)):
-        raise ValueError(f"{name}: contains non-finite values")
+        raise InputError(f"{name}: contains non-finite values")
     return x
 
 
@@ -77,26 +78,26 @@ def stick_slip_metrics(t, bit_speed, table_speed, tob, window_s=20.0, stick_thre
     """
     t = np.asarray(t, dtype=np.float64)
     if t.ndim != 1 or t.size < 3:
-        raise ValueError(f"t: expected a 1-D array with at least 3 samples, got shape {t.shape}")
+        raise InputError(f"t: expected a 1-D array with at least 3 samples, got shape {t.shape}")
     if not np.all(np.isfinite(t)):
-        raise ValueError("t: contains non-finite values")
+        raise InputError("t: contains non-finite values")
     if np.any(np.diff(t) <= 0.0):
-        raise ValueError("t: must be strictly increasing")
+        raise InputError("t: must be strictly increasing")
     n = t.size
     bit_speed = _series("bit_speed", bit_speed, n)
     tob = _series("tob", tob, n)
     table = np.asarray(table_speed, dtype=np.float64)
     table = np.full(n, float(table)) if table.ndim == 0 else _series("table_speed", table, n)
     if not np.all(np.isfinite(table)):
-        raise ValueError("table_speed: contains non-finite values")
+        raise InputError("table_speed: contains non-finite values")
     _, window_s, _ = check_times(window=float(window_s))
     threshold = DEFAULT_STICK_THRESHOLD if stick_threshold is None else float(stick_threshold)
     if not (np.isfinite(threshold) and threshold > 0.0):
-        raise ValueError(f"stick_threshold: must be finite and > 0, got {threshold!r}")
+        raise InputError(f"stick_threshold: must be finite and > 0, got {threshold!r}")
 
     keep = last_window(t, window_s)
     if keep.sum() < 3:
-        raise ValueError(f"window_s: the last {window_s:g} s hold {int(keep.sum())} samples; need at least 3")
+        raise InputError(f"window_s: the last {window_s:g} s hold {int(keep.sum())} samples; need at least 3")
     t, w, table, tob = t[keep], bit_speed[keep], table[keep], tob[keep]
 
     weights = _trapezoid_weights(t)

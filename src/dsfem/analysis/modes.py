@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg as sla
 
+from dsfem.errors import InputError
 from dsfem.io.plots import plot_campbell, plot_mode_shapes
 from dsfem.io.results import Result, json_number, output_dir, write_json
 from dsfem.model.config import MAX_RPM
@@ -257,15 +258,15 @@ def modes(model, rpm: float | None = None, count: int | None = None,
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     rpm = model.config.top.rpm if rpm is None else _real(rpm, "rpm")
     if not np.isfinite(rpm) or rpm < 0 or rpm >= MAX_RPM:
-        raise ValueError(f"rpm = {rpm}: must be a finite number >= 0 and < {MAX_RPM:g}")
+        raise InputError(f"rpm = {rpm}: must be a finite number >= 0 and < {MAX_RPM:g}")
     if count is not None:
         if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
-            raise ValueError(f"count = {count!r}: must be an integer >= 1")
+            raise InputError(f"count = {count!r}: must be an integer >= 1")
         count = int(count)
     if solver not in ("auto", "dense", "sparse"):
-        raise ValueError(f"solver = {solver!r}: must be 'auto', 'dense' or 'sparse'")
+        raise InputError(f"solver = {solver!r}: must be 'auto', 'dense' or 'sparse'")
     if solver == "sparse" and count is None:
-        raise ValueError("solver = 'sparse': needs a count (the lowest `count` modes)")
+        raise InputError("solver = 'sparse': needs a count (the lowest `count` modes)")
     omega = rpm * 2 * np.pi / 60
     n = model.n_dof
     check_stable_statics(model)
@@ -303,7 +304,7 @@ def modes(model, rpm: float | None = None, count: int | None = None,
 
 def _real(value, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{name} = {value!r}: must be a number")
+        raise InputError(f"{name} = {value!r}: must be a number")
     return float(value)
 
 
@@ -325,7 +326,7 @@ def _sparse_modes(model, omega: float, count: int, gyro: bool):
         return np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi), phi, np.zeros_like(w2)
     C = omega * model.sparse(model.band("gyroscopic")) + model.sparse(model.damping_band)
     if model.config.damping.modal_ratio > 0:
-        raise ValueError("modes: modal damping (damping.modal_ratio > 0) needs the dense solver; "
+        raise InputError("modes: modal damping (damping.modal_ratio > 0) needs the dense solver; "
                          "use fewer elements or Rayleigh / mud damping")
     Z = sp.csc_matrix((n, n))
     if model.has_top_drive:
@@ -387,18 +388,18 @@ def campbell(model, rpm, count: int | None = None, orders=(1.0,), fmax_hz: float
     try:
         rpm = np.asarray(rpm, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError("rpm: must be a non-empty list of finite speeds >= 0 (rev/min)") from None
+        raise InputError("rpm: must be a non-empty list of finite speeds >= 0 (rev/min)") from None
     if (rpm.ndim != 1 or rpm.size < 1 or not np.all(np.isfinite(rpm)) or np.any(rpm < 0)
             or np.any(rpm >= MAX_RPM)):
-        raise ValueError(f"rpm: must be a non-empty list of finite speeds >= 0 and < {MAX_RPM:g} "
+        raise InputError(f"rpm: must be a non-empty list of finite speeds >= 0 and < {MAX_RPM:g} "
                          "(rev/min)")
     orders = tuple(float(o) for o in orders)
     if not orders or any(not np.isfinite(o) or o <= 0 for o in orders):
-        raise ValueError(f"orders = {orders}: must be one or more finite numbers > 0")
+        raise InputError(f"orders = {orders}: must be one or more finite numbers > 0")
     if count is not None and count < 1:
-        raise ValueError(f"count = {count}: must be an integer >= 1")
+        raise InputError(f"count = {count}: must be an integer >= 1")
     if fmax_hz is not None and not (np.isfinite(fmax_hz) and fmax_hz > 0):
-        raise ValueError(f"fmax_hz = {fmax_hz}: must be a finite frequency > 0")
+        raise InputError(f"fmax_hz = {fmax_hz}: must be a finite frequency > 0")
     per_speed = [_branch_values(modes(model, rpm=r)) for r in rpm]
     branches = []
     for key in per_speed[0]:

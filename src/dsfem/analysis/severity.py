@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dsfem.errors import InputError
 from dsfem.io import sweep as engine
 from dsfem.model.config import config_from_dict
 from dsfem.laws.control import with_controller
@@ -252,9 +253,9 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     if settings is not None and not isinstance(settings, SweepSettings):
         raise TypeError(f"settings: expected SweepSettings, got {type(settings).__name__}")
     if controller not in ALL_CONTROLLERS:
-        raise ValueError(f"controller = {controller!r}: must be one of {', '.join(ALL_CONTROLLERS)}")
+        raise InputError(f"controller = {controller!r}: must be one of {', '.join(ALL_CONTROLLERS)}")
     if not (math.isfinite(ssi_max) and ssi_max > 0):
-        raise ValueError(f"ssi_max = {ssi_max}: must be a finite number > 0")
+        raise InputError(f"ssi_max = {ssi_max}: must be a finite number > 0")
     settings = settings or SweepSettings()
     wob, rpm = check_grid(wob, rpm)
     # validate the controller on this config before any worker starts (and for the linear map)
@@ -402,10 +403,10 @@ def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | 
     """Sweep each controller (resumable, out_dir/<controller>/), then envelopes and best points."""
     controllers = list(dict.fromkeys(controllers))
     if not controllers:
-        raise ValueError("controllers: name at least one of " + ", ".join(ALL_CONTROLLERS))
+        raise InputError("controllers: name at least one of " + ", ".join(ALL_CONTROLLERS))
     for c in controllers:
         if c not in ALL_CONTROLLERS:
-            raise ValueError(f"controllers: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
+            raise InputError(f"controllers: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
     out = Path(out_dir)
     maps, best = {}, {}
     for c in controllers:

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg as sla
 
+from dsfem.errors import InputError
 from dsfem.laws.bit import friction_slope, pack_law
 from dsfem.model.subsystems import torsional_subsystem  # noqa: F401  (part of this module's API)
 from dsfem.io.plots import plot_stability
@@ -181,7 +182,7 @@ def stability_map(model, wob, rpm) -> StabilityMap:
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     wob, rpm = check_grid(wob, rpm)
     if model.bit_torsion_dof < 0:
-        raise ValueError("the bit's torsional DOF is fixed: nothing can stick")
+        raise InputError("the bit's torsional DOF is fixed: nothing can stick")
     fr = model.config.bit.friction
     law, params = pack_law(fr.law, fr.as_dict())
     idx_count = int(np.count_nonzero(model.dof_family == "torsional"))

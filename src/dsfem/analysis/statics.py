@@ -41,6 +41,7 @@ import numpy as np
 from scipy.linalg import solve_banded
 from scipy.linalg import eig_banded
 
+from dsfem.errors import InputError
 from dsfem.model import assembly
 from dsfem.model.borehole import Borehole
 from dsfem.model.drillstring import Model
@@ -403,7 +404,7 @@ class StaticState(Result):
         if ax is not None:
             axes = list(ax)
             if len(axes) != 3:
-                raise ValueError(f"StaticState.plot: ax must be three axes, got {len(axes)}")
+                raise InputError(f"StaticState.plot: ax must be three axes, got {len(axes)}")
             fig = axes[0].figure
         else:
             fig = fig or _pyplot().figure(figsize=(11, 6))
@@ -450,7 +451,7 @@ class StaticState(Result):
 def static_state(model: Model, buckling: bool = True, wob_step: float | None = None) -> StaticState:
     """Equilibrium at the config's W0 by continuation from the hanging string (module doc)."""
     if not model.lateral:
-        raise ValueError("the static state with a borehole needs the lateral DOFs (Model(config, lateral=True))")
+        raise InputError("the static state with a borehole needs the lateral DOFs (Model(config, lateral=True))")
     sys_ = _system(model)
     wob = model.config.bit.wob
     x, stable = _continue(sys_, wob, escape=True, wob_step=wob_step)

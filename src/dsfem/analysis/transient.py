@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dsfem.errors import InputError
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
 from dsfem.io.plots import plot_transient, transient_panels
 from dsfem.io.results import Result, json_number, json_ready
@@ -86,10 +87,10 @@ class TransientResult(Result):
 def excitation(model, case: str, amplitude: float | None = None, node: int = 10):
     """(e0, ė0, constant force) on the free DOFs for one of CASES."""
     if case not in CASES:
-        raise ValueError(f"case = {case!r}: must be one of {', '.join(CASES)}")
+        raise InputError(f"case = {case!r}: must be one of {', '.join(CASES)}")
     k = model.dof(node, "v")
     if k < 0:
-        raise ValueError(f"node {node}: its lateral DOF v is fixed by the boundary conditions")
+        raise InputError(f"node {node}: its lateral DOF v is fixed by the boundary conditions")
     n = model.n_dof
     e0, ed0, force = np.zeros(n), np.zeros(n), np.zeros(n)
     if case == "initial-velocity":
@@ -132,16 +133,16 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     one interrupted) and summary()["solver_status"] is "interrupted".
     """
     if on_interrupt not in ("raise", "stop"):
-        raise ValueError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
+        raise InputError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     duration, _, dt_out = check_times(duration, dt_out=dt_out)
     model.check_buckling()  # past buckling the model has no valid state (REFERENCE §12)
     auto = isinstance(modes, str)
     if auto and modes != "auto":
-        raise ValueError(f"modes = {modes!r}: must be counts or 'auto'")
+        raise InputError(f"modes = {modes!r}: must be counts or 'auto'")
     if auto and not (np.isfinite(tolerance) and tolerance > 0):
-        raise ValueError(f"tolerance = {tolerance}: must be a finite number > 0")
+        raise InputError(f"tolerance = {tolerance}: must be a finite number > 0")
     modes = () if auto else tuple(int(k) for k in modes)
     e0, ed0, force = excitation(model, case, amplitude, excite_node)
     pattern = np.zeros(model.n_dof)
@@ -189,7 +190,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
             modes = ()
         elif selection is None:
             best = min(tried, key=lambda x: x["error"])
-            raise ValueError(f"--modes auto: no count up to {len(tried)} modes is within tolerance "
+            raise InputError(f"--modes auto: no count up to {len(tried)} modes is within tolerance "
                              f"{tolerance:g} (best {best['error']:.3g} at {best['modes']} modes)")
         else:
             modes = (selection["modes"],)

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dsfem.errors import InputError
 from dsfem.io.window import last_window
 
 __all__ = ["figure_and_axes", "save", "time_series_figure", "plot_mode_shapes", "plot_campbell",
@@ -71,7 +72,7 @@ def time_series_figure(t, series: Mapping[str, np.ndarray], ylabel: str, title: 
     for label, values in series.items():
         values = np.asarray(values)
         if values.shape != t.shape:
-            raise ValueError(f"series {label!r}: shape {values.shape} does not match t {t.shape}")
+            raise InputError(f"series {label!r}: shape {values.shape} does not match t {t.shape}")
         ax.plot(t, values, label=label, linewidth=1.0)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
@@ -147,10 +148,10 @@ def plot_mode_shapes(result, count: int = 6, ax=None):
     """Dominant displacement (axial u, lateral v, torsional φ) of the first ``count`` modes of a
     ModalResult against depth, each normalised to unit maximum."""
     if result.model is None:
-        raise ValueError("plot_mode_shapes: the ModalResult has no model (needed for the mesh)")
+        raise InputError("plot_mode_shapes: the ModalResult has no model (needed for the mesh)")
     count = min(int(count), len(result.frequencies_hz))
     if count < 1:
-        raise ValueError(f"count = {count}: must be an integer >= 1")
+        raise InputError(f"count = {count}: must be an integer >= 1")
     depth = np.asarray(result.model.mesh.node_x)
     fig, ax = figure_and_axes(ax, figsize=(6.0, 7.0))
     components = []

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from dsfem.errors import InputError
 from dsfem.io.results import json_default
 
 try:  # POSIX advisory lock against two sweeps writing the same folder at once
@@ -79,7 +80,7 @@ class PointStatus(Exception):
 
     def __init__(self, status: str, message: str):
         if not _valid_status(status) or status in _STATUSES:
-            raise ValueError(f"status = {status!r}: must be a lower-case word other than "
+            raise InputError(f"status = {status!r}: must be a lower-case word other than "
                              f"{' and '.join(map(repr, _STATUSES))}")
         super().__init__(status, message)
         self.status, self.message = status, message
@@ -285,11 +286,11 @@ def write_records_csv(
     A metric that is missing or None gives an empty cell. The file is written atomically.
     """
     if isinstance(metric_columns, str) or not all(isinstance(c, str) for c in metric_columns):
-        raise ValueError("metric_columns: expected a list of column names (str)")
+        raise InputError("metric_columns: expected a list of column names (str)")
     names = sorted({name for r in records for name in r["point"]}, key=str)
     header = [*names, "status", "error", *metric_columns]
     if len(set(header)) != len(header):
-        raise ValueError(
+        raise InputError(
             f"metric_columns: names must be unique and differ from the point keys and "
             f"'status'/'error', got {metric_columns} with point keys {names}"
         )
@@ -322,9 +323,9 @@ def _normalise_value(where: str, value: Any) -> Any:
             return kind(value)
     if isinstance(value, float):
         if not math.isfinite(value):
-            raise ValueError(f"{where}: expected a finite float, got {value!r}")
+            raise InputError(f"{where}: expected a finite float, got {value!r}")
         return float(value)
-    raise ValueError(
+    raise InputError(
         f"{where}: expected a JSON scalar (str, int, finite float, bool or None), "
         f"got {type(value).__name__}"
     )
@@ -334,33 +335,33 @@ def _validate_points(points: Any) -> tuple[list[dict], list[str]]:
     """Normalised copies of the points and their keys; ValueError on any problem."""
     if not isinstance(points, (list, tuple)) or not points:
         got = "an empty list" if isinstance(points, (list, tuple)) else type(points).__name__
-        raise ValueError(f"points: expected a non-empty list of dicts, got {got}")
+        raise InputError(f"points: expected a non-empty list of dicts, got {got}")
     clean: list[dict] = []
     keys: list[str] = []
     seen: dict[str, int] = {}
     names0: list[str] | None = None
     for i, point in enumerate(points):
         if not isinstance(point, dict):
-            raise ValueError(f"points[{i}]: expected a dict, got {type(point).__name__}")
+            raise InputError(f"points[{i}]: expected a dict, got {type(point).__name__}")
         if not point:
-            raise ValueError(f"points[{i}]: expected at least one parameter, got an empty dict")
+            raise InputError(f"points[{i}]: expected at least one parameter, got an empty dict")
         for name in point:
             if not isinstance(name, str) or not name:
-                raise ValueError(
+                raise InputError(
                     f"points[{i}]: parameter names must be non-empty str, got {name!r}"
                 )
         names = sorted(point)
         if names0 is None:
             names0 = names
         elif names != names0:
-            raise ValueError(
+            raise InputError(
                 f"points[{i}]: parameters {names} differ from points[0] parameters {names0}; "
                 f"all points need the same names"
             )
         norm = {n: _normalise_value(f"points[{i}][{n!r}]", point[n]) for n in point}
         key = point_key(norm)
         if key in seen:
-            raise ValueError(f"points[{i}]: duplicates points[{seen[key]}] (key {key!r})")
+            raise InputError(f"points[{i}]: duplicates points[{seen[key]}] (key {key!r})")
         seen[key] = i
         clean.append(norm)
         keys.append(key)
@@ -371,13 +372,13 @@ def _normalise_meta(meta: Any) -> dict:
     if meta is None:
         return {}
     if not isinstance(meta, dict):
-        raise ValueError(
+        raise InputError(
             f"meta: expected a JSON-serialisable dict or None, got {type(meta).__name__}"
         )
     try:
         return json.loads(json.dumps(meta, sort_keys=True, default=json_default))
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"meta: expected a JSON-serialisable dict ({_one_line(exc)})") from None
+        raise InputError(f"meta: expected a JSON-serialisable dict ({_one_line(exc)})") from None
 
 
 def _meta_differences(old: Any, new: Any, prefix: str = "") -> str:
@@ -429,7 +430,7 @@ def _folder_lock(out_dir: Path) -> Iterator[None]:
         try:
             fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
-            raise ValueError(
+            raise InputError(
                 f"out_dir: {out_dir} is in use by another running sweep; wait or use another folder"
             ) from None
         try:
@@ -444,7 +445,7 @@ def _check_manifest(out_dir: Path, meta: dict) -> bool:
     if not manifest.exists():
         points_dir = out_dir / POINTS_DIR
         if points_dir.is_dir() and any(points_dir.glob("*.json")):
-            raise ValueError(
+            raise InputError(
                 f"out_dir: {out_dir} holds point records but no {MANIFEST}; use another folder"
             )
         return True
@@ -452,11 +453,11 @@ def _check_manifest(out_dir: Path, meta: dict) -> bool:
         with open(manifest, encoding="utf-8") as fh:
             old = json.load(fh)["meta"]
     except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise ValueError(
+        raise InputError(
             f"out_dir: {manifest} is unreadable ({_one_line(exc)}); use another folder"
         ) from None
     if old != meta:
-        raise ValueError(
+        raise InputError(
             f"out_dir: holds a sweep with different settings ({_meta_differences(old, meta)}); "
             f"use another folder"
         )
@@ -504,27 +505,27 @@ def run_sweep(
     """
     t0 = time.perf_counter()
     if not callable(task):
-        raise ValueError(
+        raise InputError(
             f"task: expected a callable task(point) -> dict, got {type(task).__name__}"
         )
     clean, keys = _validate_points(points)
     if isinstance(n_workers, bool) or not isinstance(n_workers, int) or n_workers < 1:
-        raise ValueError(f"n_workers: expected an integer >= 1, got {n_workers!r}")
+        raise InputError(f"n_workers: expected an integer >= 1, got {n_workers!r}")
     if scheduler is not None and (not isinstance(scheduler, str) or not scheduler):
-        raise ValueError(
+        raise InputError(
             f"scheduler: expected None, {SERIAL!r} or an address like 'tcp://host:port', "
             f"got {scheduler!r}"
         )
     if progress is not None and not callable(progress):
-        raise ValueError(f"progress: expected a callable or None, got {type(progress).__name__}")
+        raise InputError(f"progress: expected a callable or None, got {type(progress).__name__}")
     if not isinstance(retry_failed, bool):
-        raise ValueError(f"retry_failed: expected True or False, got {retry_failed!r}")
+        raise InputError(f"retry_failed: expected True or False, got {retry_failed!r}")
     meta_n = _normalise_meta(meta)
     _check_scheduler(scheduler)
 
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise ValueError(f"out_dir: {out} exists and is not a folder")
+        raise InputError(f"out_dir: {out} exists and is not a folder")
     if out.is_dir():
         _check_manifest(out, meta_n)  # refuse a mismatch before creating anything
     out.mkdir(parents=True, exist_ok=True)
@@ -579,12 +580,12 @@ def _check_scheduler(scheduler: str | None) -> None:
     try:
         host, port = get_address_host_port(scheduler)
     except ValueError as exc:
-        raise ValueError(f"scheduler: {exc} (expected {SERIAL!r} or an address like "
+        raise InputError(f"scheduler: {exc} (expected {SERIAL!r} or an address like "
                          "'tcp://host:port')") from None
     try:
         socket.create_connection((host, port), timeout=5.0).close()
     except OSError as exc:
-        raise ValueError(f"scheduler: cannot reach {scheduler} ({exc.strerror or exc})") from None
+        raise InputError(f"scheduler: cannot reach {scheduler} ({exc.strerror or exc})") from None
 
 
 def dask_setup(worker: Any) -> None:

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from dsfem.errors import InputError
 from dsfem.model.options import FRICTION_LAWS, bound_violation
 
 LAW_PAPER = FRICTION_LAWS["paper"].law_id
@@ -28,7 +29,7 @@ def _law(law):
     """The FRICTION_LAWS entry of ``law`` (name or id)."""
     name = _LAW_NAMES.get(law, law) if isinstance(law, (int, np.integer)) else str(law).strip().lower()
     if name not in FRICTION_LAWS:
-        raise ValueError(f"unknown bit law {law!r}; allowed: {', '.join(FRICTION_LAWS)}")
+        raise InputError(f"unknown bit law {law!r}; allowed: {', '.join(FRICTION_LAWS)}")
     return FRICTION_LAWS[name]
 
 
@@ -51,18 +52,18 @@ def pack_law(law: str, params: dict | None = None) -> tuple[int, np.ndarray]:
     allowed = list(spec.names)
     unknown = sorted(set(given) - set(allowed))
     if unknown:
-        raise ValueError(f"unknown parameter(s) {unknown} for bit law {name!r}; allowed: {allowed}")
+        raise InputError(f"unknown parameter(s) {unknown} for bit law {name!r}; allowed: {allowed}")
     values = {}
     for p in spec.params:
         value = float(given.get(p.name, p.default))
         bound = f"> {p.lo:g}" if p.lo_open else f">= {p.lo:g}"
         if not math.isfinite(value) or value < p.lo or (value == p.lo and p.lo_open):
-            raise ValueError(f"bit law {name!r}: {p.name} = {value!r} out of range; must be finite and {bound}")
+            raise InputError(f"bit law {name!r}: {p.name} = {value!r} out of range; must be finite and {bound}")
         values[p.name] = value
     broken = bound_violation(name, values)
     if broken is not None:
         low, high = broken
-        raise ValueError(f"bit law {name!r}: {low} = {values[low]!r} out of range; must be in "
+        raise InputError(f"bit law {name!r}: {low} = {values[low]!r} out of range; must be in "
                          f"(0, {high} = {values[high]!r}]")
     return spec.law_id, np.array(list(values.values()), dtype=np.float64)
 
@@ -71,11 +72,11 @@ def describe_law(law_id, params) -> dict:
     """Names and values of a packed law, e.g. ``{"law": "paper", "law_id": 0, "params": {...}}``."""
     law_id = int(law_id)
     if law_id not in _LAW_NAMES:
-        raise ValueError(f"unknown bit law id {law_id}; allowed: {sorted(_LAW_NAMES)}")
+        raise InputError(f"unknown bit law id {law_id}; allowed: {sorted(_LAW_NAMES)}")
     names = param_names(law_id)
     values = np.asarray(params, dtype=np.float64).ravel()
     if values.size != len(names):
-        raise ValueError(f"params: bit law {_LAW_NAMES[law_id]!r} expects {len(names)} values {names}, got {values.size}")
+        raise InputError(f"params: bit law {_LAW_NAMES[law_id]!r} expects {len(names)} values {names}, got {values.size}")
     return {"law": _LAW_NAMES[law_id], "law_id": law_id,
             "params": {n: float(v) for n, v in zip(names, values)}}
 

@@ -36,6 +36,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import scipy.linalg as sla
+
+from dsfem.errors import InputError
 from dsfem.model.subsystems import torsional_subsystem
 
 from dsfem.model.options import CONTROLLERS  # noqa: F401  (the controllers' names; importable from here)
@@ -89,7 +91,7 @@ def first_torsional_frequency(model) -> float:
         M, K = M[np.ix_(keep, keep)], K[np.ix_(keep, keep)]
     w2 = sla.eigh(K, M, eigvals_only=True, subset_by_index=[0, 0])
     if not (np.isfinite(w2[0]) and w2[0] > 0):  # tune() divides by it
-        raise ValueError("the lowest torsional eigenvalue with the top held is "
+        raise InputError("the lowest torsional eigenvalue with the top held is "
                          f"ω² = {w2[0]:.3g}: the torsional model is numerically singular "
                          "(check the sections' lengths and elements); no controller can be tuned")
     return float(np.sqrt(w2[0]))
@@ -99,7 +101,7 @@ def tune(model) -> ControllerGains:
     """Gains for the config's top-drive controller; given kp/ki are kept, missing ones tuned."""
     top = model.config.top
     if top.model != "drive":
-        raise ValueError('top.model: the controller exists only with top.model = "drive"')
+        raise InputError('top.model: the controller exists only with top.model = "drive"')
     ctrl = top.controller
     zeta = pipe_impedance(model)
     ws = first_torsional_frequency(model)
@@ -130,7 +132,7 @@ def with_controller(config, controller: str):
     if controller == "constant_speed":
         return config.with_top(model="constant_speed", controller=None, inertia=None)
     if controller not in CONTROLLERS:
-        raise ValueError(f"controller = {controller!r}: must be one of constant_speed, "
+        raise InputError(f"controller = {controller!r}: must be one of constant_speed, "
                          + ", ".join(CONTROLLERS))
     top = config.top
     inertia = top.inertia if top.inertia is not None else DEFAULT_INERTIA

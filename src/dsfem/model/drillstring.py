@@ -128,9 +128,9 @@ class Model:
     def dof(self, node: int, name: str) -> int:
         """Free DOF index of coordinate `name` at paper node `node` (1 = table); −1 if fixed."""
         if not 1 <= node <= self.n_nodes:
-            raise ValueError(f"node = {node}: must be between 1 (table) and {self.n_nodes} (bit)")
+            raise InputError(f"node = {node}: must be between 1 (table) and {self.n_nodes} (bit)")
         if name not in NODE_DOFS:
-            raise ValueError(f"dof name = {name!r}: must be one of {', '.join(NODE_DOFS)}")
+            raise InputError(f"dof name = {name!r}: must be one of {', '.join(NODE_DOFS)}")
         return int(self.free_index[DOFS_PER_NODE * (node - 1) + NODE_DOFS.index(name)])
 
     def node_at_depth(self, depth: float) -> int:

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+from dsfem.errors import InputError
 from dsfem.model.assembly import band_cholesky, hold_dof
 from dsfem.model.drillstring import check_dense_memory
 
@@ -129,7 +130,7 @@ def check_stable_statics(model) -> None:
     if model.has_top_drive:
         hold_dof(k, p, model.top_torsion_dof)
     if not band_cholesky(k, p, np.zeros((p + 1, k.shape[1]))):
-        raise ValueError("the stiffness matrix K = Ke + Kg is not positive definite though the "
+        raise InputError("the stiffness matrix K = Ke + Kg is not positive definite though the "
                          "lateral buckling check passed: the model is numerically singular; "
                          "check the sections' lengths, diameters and elements")
 
@@ -137,7 +138,7 @@ def check_stable_statics(model) -> None:
 def require_finite(values, what: str) -> None:
     bad = int(np.count_nonzero(~np.isfinite(values)))
     if bad:
-        raise ValueError(
+        raise InputError(
             f"{what}: {bad} of {np.size(values)} eigenvalues are not finite (the mass or stiffness "
             "matrix is numerically singular: very different section sizes, or a section too short "
             "or too thin for its elements); no modes can be trusted")
