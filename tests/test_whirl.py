@@ -77,3 +77,21 @@ def test_shock_metrics_of_a_known_contact_history():
     assert s.impacts_per_s == pytest.approx(1.0)
     assert shock_metrics(t, np.zeros_like(t)).to_dict() == {
         "contact_fraction": 0.0, "max_contact_force_n": 0.0, "impacts_per_s": 0.0}
+
+
+def test_string_impacts_count_contact_patches_not_nodes():
+    """A blow that touches three neighbouring nodes at once is one impact; a node flickering at
+    the edge of a patch already in contact is none; two separate patches appearing are two."""
+    from dsfem.analysis.whirl import count_patch_impacts
+
+    F, T_ = False, True
+    history = np.array([
+        [F, F, F, F, F, F],
+        [F, T_, T_, T_, F, F],   # one blow over nodes 2-4
+        [F, T_, T_, F, F, F],
+        [F, T_, T_, T_, F, F],   # the patch's edge flickers: not a new blow
+        [F, F, F, F, F, F],
+        [T_, F, F, F, T_, T_],   # two new patches
+    ])
+    assert count_patch_impacts(history) == 3
+    assert count_patch_impacts(history[:1]) == 0

@@ -74,7 +74,7 @@ SEVERITY_COLUMNS = {
     # lateral severity in a borehole (empty without a wall): dsfem.analysis.whirl
     "contact_fraction": ("-", "share of the (walled node, time) pairs in contact with the wall"),
     "max_contact_force_n": ("N", "largest wall side force on any node"),
-    "impacts_per_s": ("1/s", "onsets of wall contact per second, all nodes"),
+    "impacts_per_s": ("1/s", "new wall-contact patches per second (blows), all nodes (dsfem.analysis.whirl)"),
     "solver_status": ("-", "the integrator's message"),
     "wall_time_s": ("s", "wall time of the point's simulation"),
 }

@@ -30,6 +30,16 @@ resolution is 1/window: a window of 20 s resolves 0.05 Hz.
 Shocks from the normal force history N(t) of a node: ``contact_fraction`` (share of the time in
 contact), ``max_contact_force_n``, ``impacts_per_s`` (onsets of contact, a rise from N = 0 to
 N > 0, per second of window).
+
+String-wide impacts (lateral_summary) count contact **patches**, not nodes: at each sample the
+walled nodes in contact form patches (runs of neighbouring nodes), and a patch is an impact when
+none of its nodes touched at the sample before. **Decision:** a span of collar that strikes the
+wall touches at as many nodes as the mesh puts on it, so a count of nodal onsets grows with the
+mesh by definition (measured on examples/bha_whirl.toml: 1.65 / 13.1 / 9.55 nodal onsets per s at
+1x / 2x / 4x the elements); a patch is one blow whatever the mesh. A node at the edge of a patch
+that flickers in and out of contact (a string lying on the wall, its lift-off point) belongs to
+a patch that already touched and is not an impact. The samples are the output times (0.01 s by
+default): a contact shorter than the output step can fall between them.
 """
 
 from __future__ import annotations
@@ -181,7 +191,28 @@ def lateral_summary(model, hole, t, e, forces, window_s: float) -> dict:
         # share of (walled node, time) pairs in contact, and the largest side force anywhere
         "contact_fraction": float(touching[:, hole.active].mean()) if hole.active.any() else 0.0,
         "max_contact_force_n": float(forces.max(initial=0.0)),
-        "impacts_per_s": float(np.count_nonzero(touching[1:] & ~touching[:-1])
+        "impacts_per_s": float(count_patch_impacts(touching[:, hole.active])
                                / max(tw[-1] - tw[0], 1e-300)),
         "nodes": nodes,
     }
+
+
+def count_patch_impacts(touching) -> int:
+    """Impacts in a (samples, nodes) contact history: contact patches (runs of neighbouring
+    nodes in contact at one sample) none of whose nodes was in contact at the sample before
+    (module doc). The nodes are the walled ones, in their order along the string."""
+    touching = np.asarray(touching, bool)
+    if touching.ndim != 2 or touching.shape[0] < 2:
+        return 0
+    count = 0
+    for i in range(1, touching.shape[0]):
+        now = touching[i]
+        if not now.any():
+            continue
+        before = touching[i - 1]
+        # starts and ends of the runs of True in `now`
+        edges = np.diff(np.concatenate(([0], now.astype(np.int8), [0])))
+        for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
+            if not before[a:b].any():
+                count += 1
+    return count
