@@ -106,3 +106,79 @@ def test_not_converged_on_the_paper_example_full_check():
                  tighten=1.0)
     assert r.verdict == "not converged"
     assert "rises with refinement" in r.reason, r.table()
+
+
+def _lateral(contact=2e-3, impacts=0.5, force=5000.0, rms=(4e-3, 1e-4),
+             whirl=("chaotic", "forward"), halves=None):
+    nodes = [{"node": k, "depth_m": d, "orbit_rms_m": r, "whirl": w}
+             for k, d, r, w in zip((19, 58), (1000.0, 1195.0), rms, whirl)]
+    out = {"contact_fraction": contact, "impacts_per_s": impacts, "max_contact_force_n": force,
+           "nodes": nodes, "halves": halves}
+    return out
+
+
+def _walled(level, **lateral):
+    return {**_row(level, 0.262), "lateral": _lateral(**lateral)}
+
+
+def test_verdict_watches_the_lateral_metrics_in_a_borehole():
+    """A lateral metric that moves by 1 % or more, or a whirl label that changes, makes the
+    verdict `not converged` with that reason, even when every stick-slip metric holds still."""
+    same = _lateral()
+    verdict, reason, ch = _verdict([_walled(1), _walled(2)])
+    assert verdict == "converged" and reason == "" and ch["impacts_per_s"] == 0.0
+    assert "orbit_rms_m@1000 m" in ch
+    verdict, reason, ch = _verdict([_walled(1), _walled(2, impacts=0.6)])
+    assert verdict == "not converged"
+    assert "lateral metrics moved" in reason and "impacts_per_s" in reason
+    assert "peak_ratio" not in reason and ch["impacts_per_s"] == pytest.approx(0.1 / 0.6)
+    verdict, reason, _ = _verdict([_walled(1), _walled(2, rms=(4.2e-3, 1e-4))])
+    assert verdict == "not converged" and "orbit_rms_m@1000 m" in reason
+    verdict, reason, _ = _verdict([_walled(1), _walled(2, whirl=("backward", "forward"))])
+    assert verdict == "not converged"
+    assert "whirl label changes" in reason and "1000 m (chaotic -> backward)" in reason
+    # halves of the finest window that disagree: the reason says the motion is not steady
+    halves = [dict(same, impacts_per_s=0.3), dict(same, impacts_per_s=0.7)]
+    verdict, reason, _ = _verdict([_walled(1), _walled(2, impacts=0.6, halves=halves)])
+    assert "not a steady state over the window" in reason
+    # a wall-less case has no lateral part and no lateral reasons
+    assert _verdict([_row(1, 0.262), _row(2, 0.262)])[0] == "converged"
+
+
+def _tiny_borehole():
+    """examples/bha_whirl.toml on a 6-element pipe (the collar keeps its 5 m elements, so the
+    stabilizer keeps its node; the monitored nodes are renumbered to match)."""
+    from dsfem.model.config import config_from_dict
+
+    data = load_config(ROOT / "examples" / "bha_whirl.toml").to_dict()
+    fewer = data["sections"][0]["elements"] - 6
+    data["sections"][0]["elements"] = 6
+    data["output"]["nodes"] = [k - fewer for k in data["output"]["nodes"]]
+    return config_from_dict(data)
+
+
+def test_converge_tabulates_the_lateral_metrics_of_a_borehole():
+    r = converge(_tiny_borehole(), levels=2, duration=3.0, window=2.0)
+    for row in r.levels:
+        lat = row["lateral"]
+        assert set(lat) >= {"contact_fraction", "impacts_per_s", "max_contact_force_n", "nodes",
+                            "halves"}
+        assert [n["depth_m"] for n in lat["nodes"]] == pytest.approx([1000.0, 1100.0, 1195.0])
+        assert all(n["whirl"] in ("none", "forward", "backward", "chaotic") for n in lat["nodes"])
+        assert len(lat["halves"]) == 2
+    # the monitored nodes keep their place on the refined mesh
+    assert [n["node"] for n in r.levels[1]["lateral"]["nodes"]] == [
+        2 * (n["node"] - 1) + 1 for n in r.levels[0]["lateral"]["nodes"]]
+    assert "max_contact_force_n" in r.changes and "orbit_rms_m@1100 m" in r.changes
+    text = r.table()
+    assert "lateral (over the same window):" in text and "1100 m: mm, whirl" in text
+    data = json.loads(json.dumps(r.to_dict()))
+    assert set(data) >= {"levels", "verdict", "reason"}
+    if r.verdict == "not converged":
+        assert r.reason
+
+
+def test_a_wall_less_config_keeps_its_rows():
+    r = converge(load_config(DAMPED), levels=1, duration=2.0, window=1.0, lateral=False)
+    assert "lateral" not in r.levels[0]
+    assert "lateral" not in r.table()

@@ -13,6 +13,15 @@ metrics that moved, or an integration that stopped. Two frequencies are watched:
 spectral peak (on the paper case it stays the 0.26 Hz limit cycle even at 8x, where a 13 Hz
 mode rides on it) and 1/period of the time-domain detector (0.26 -> 0.26 -> 0.47 -> 12.9 Hz
 there, measured).
+
+In a borehole (a config with a wall) each level also carries the lateral answer (``row["lateral"]``,
+dsfem.analysis.whirl.lateral_summary over the same window): the string-wide contact share, impacts
+per second and peak side force, and at each monitored node its orbit RMS and whirl label. They
+enter the verdict: a lateral metric that moves by 1 % or more between the last two levels (relative,
+LATERAL_METRICS), or a whirl label that changes, makes it "not converged", with that reason. The
+finest level's window is also split in halves; when the lateral metrics differ between the halves
+(or an orbit RMS) by 1 % or more, the reason says so: the lateral motion is not a steady state over the window (a
+start-up transient, or impacting motion that is irregular), which a finer mesh cannot converge.
 """
 
 from __future__ import annotations
@@ -30,11 +39,15 @@ from dsfem.model.config import config_from_dict
 from dsfem.model.drillstring import Model
 from dsfem.model.options import check_times
 from dsfem.analysis.stickslip import DEFAULT_TOLERANCES, simulate
+from dsfem.analysis.whirl import lateral_summary, wall_forces
+from dsfem.model.borehole import Borehole
 
 #: metric keys of a level row that the verdict compares, relative change unless noted
 METRICS = ("peak_ratio", "ssi", "stick_fraction", "period_s", "tob_mean_nm",
            "dominant_frequency_hz")
 THRESHOLD = 0.01
+#: string-wide lateral metrics of a level in a borehole (row["lateral"]), relative change
+LATERAL_METRICS = ("contact_fraction", "impacts_per_s", "max_contact_force_n")
 
 
 def refined(config, factor: int):
@@ -94,6 +107,9 @@ LEVEL_COLUMNS = {
     "wall_time_s": ("s", "wall time of the level's simulation"),
     "steps": ("-", "integrator steps"),
     "status": ("-", "'ok' or the integrator's message"),
+    "lateral": ("-", "in a borehole only: {contact_fraction, impacts_per_s, max_contact_force_n, "
+                     "nodes: [{node, depth_m, orbit_rms_m, whirl}], halves: the same over each half "
+                     "of the window}"),
 }
 
 
@@ -158,12 +174,110 @@ class ConvergenceResult(Result):
                 f"{r['peak_ratio']:>7.4f} {r['ssi']:>7.4f} {r['stick_fraction']:>6.3f} "
                 f"{r['period_s']:>9.4f} {r['tob_mean_nm']:>9.1f} {r['dominant_frequency_hz']:>9.4f} "
                 f"{r['wall_time_s']:>7.2f}" + ("" if r["status"] == "ok" else f"  {r['status']}"))
+        lines += _lateral_table(self.levels)
         if self.changes:
             lines.append("change between the last two levels: " + ", ".join(
                 f"{k} {v * 100:.3g} %" if k != "stick_fraction" else f"{k} {v:.3g}"
                 for k, v in self.changes.items()))
         lines.append(f"verdict: {self.verdict}" + (f" ({self.reason})" if self.reason else ""))
         return "\n".join(lines)
+
+
+def _lateral_table(rows: list[dict]) -> list[str]:
+    """The lateral rows of a borehole config (none without a wall): string-wide contact share,
+    impacts per s, peak side force, and orbit RMS (mm) and whirl label at each monitored node."""
+    if not rows or rows[0].get("lateral") is None:
+        return []
+    nodes = rows[0]["lateral"]["nodes"]
+    labels = [f"{n['depth_m']:.0f} m: mm, whirl" for n in nodes]
+    head = (f"{'level':>5} {'contact':>8} {'impacts/s':>9} {'F_max N':>8}"
+            + "".join(f" {label:>22}" for label in labels))
+    lines = ["lateral (over the same window):", head]
+    for r in rows:
+        lat = r.get("lateral")
+        if lat is None:
+            continue
+        rms = ["n/a" if n["orbit_rms_m"] is None else f"{1e3 * n['orbit_rms_m']:.3f}"
+               for n in lat["nodes"]]
+        cells = "".join(f" {x:>12} {str(n['whirl']):>9}" for x, n in zip(rms, lat["nodes"]))
+        lines.append(f"{r['level']:>5} {lat['contact_fraction']:>8.5f} {lat['impacts_per_s']:>9.3f} "
+                     f"{lat['max_contact_force_n']:>8.0f}" + cells)
+    return lines
+
+
+def lateral_changes(a: dict, b: dict) -> dict:
+    """{metric: relative change} of the lateral metrics between two levels' row["lateral"]:
+    LATERAL_METRICS and, per monitored node (matched by position), "orbit_rms_m@<depth> m"."""
+    out = {k: change(k, a[k], b[k]) for k in LATERAL_METRICS}
+    for na, nb in zip(a["nodes"], b["nodes"]):
+        ra = float("nan") if na["orbit_rms_m"] is None else na["orbit_rms_m"]
+        rb = float("nan") if nb["orbit_rms_m"] is None else nb["orbit_rms_m"]
+        out[f"orbit_rms_m@{nb['depth_m']:.0f} m"] = change("orbit_rms_m", ra, rb)
+    return out
+
+
+def _lateral_reasons(rows: list[dict]) -> tuple[list[str], dict]:
+    """Reasons of the verdict from the lateral metrics of the last two levels (none without a
+    wall) and their changes."""
+    a, b = rows[-2].get("lateral"), rows[-1].get("lateral")
+    if a is None or b is None:
+        return [], {}
+    changes = lateral_changes(a, b)
+    reasons = []
+    moved = [k for k, v in changes.items() if v >= THRESHOLD]
+    if moved:
+        reasons.append("lateral metrics moved by 1 % or more between the last two levels: "
+                       + ", ".join(moved))
+    flips = [f"{nb['depth_m']:.0f} m ({na['whirl']} -> {nb['whirl']})"
+             for na, nb in zip(a["nodes"], b["nodes"]) if na["whirl"] != nb["whirl"]]
+    if flips:
+        reasons.append("the whirl label changes between the last two levels at " + ", ".join(flips))
+    if moved or flips:
+        halves = b.get("halves")
+        if halves is not None:
+            within = lateral_changes(*halves)
+            worst = max(within, key=within.get)
+            if within[worst] >= THRESHOLD:
+                reasons.append(
+                    f"within the finest level's window the lateral metrics differ between its "
+                    f"halves by up to {within[worst] * 100:.3g} % ({worst}): the lateral motion is "
+                    "not a steady state over the window (a start-up transient or irregular, "
+                    "chaotic impacts), which a finer mesh cannot converge; do not quote these "
+                    "lateral numbers")
+    return reasons, changes
+
+
+def level_lateral(model, res, window_s: float) -> dict | None:
+    """The lateral part of a level row from simulate()'s result on `model` (None without a
+    wall): the lateral summary's string-wide metrics and monitored nodes over the window, and
+    (``halves``) the string-wide metrics over each half of it."""
+    lat = res.lateral
+    if lat is None:
+        return None
+    out = _lateral_entry(lat)
+    resp = res.response
+    done = np.isfinite(resp.e[:, 0])
+    t, e, ed = resp.t[done], resp.e[done], resp.ed[done]
+    span = float(lat["window_s"])
+    end = np.searchsorted(t, t[-1] - 0.5 * span + 1e-9) + 1  # the first half ends mid-window
+    if end < 16 or t.size - end < 8:
+        out["halves"] = None
+        return out
+    hole = Borehole(model)
+    forces = wall_forces(hole, e, ed)
+    first = lateral_summary(model, hole, t[:end], e[:end], forces[:end], 0.5 * span)
+    second = lateral_summary(model, hole, t, e, forces, 0.5 * span)
+    out["halves"] = [_lateral_entry(h) for h in (first, second)]
+    return out
+
+
+def _lateral_entry(lat: dict) -> dict:
+    """The string-wide metrics and monitored nodes of a lateral_summary, as a level keeps them."""
+    out = {k: float(lat[k]) for k in LATERAL_METRICS}
+    out["nodes"] = [{"node": int(e["node"]), "depth_m": float(e["depth_m"]),
+                     "orbit_rms_m": e["orbit_rms_m"], "whirl": e["whirl"]}
+                    for e in lat["nodes"].values()]
+    return out
 
 
 def _verdict(rows: list[dict]) -> tuple[str, str, dict]:
@@ -192,6 +306,9 @@ def _verdict(rows: list[dict]) -> tuple[str, str, dict]:
                              "undamped")
     if moved:
         reasons.append("moved by 1 % or more between the last two levels: " + ", ".join(moved))
+    lateral, lat_changes = _lateral_reasons(rows)
+    reasons += lateral
+    changes.update(lat_changes)
     if not reasons:
         return "converged", "", changes
     return "not converged", "; ".join(reasons), changes
@@ -230,6 +347,9 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
                                                            s["bit_speed_rad_s"][keep]),
                "wall_time_s": wall, "steps": res.response.stats.get("steps"),
                "status": "ok" if res.response.ok else res.response.message}
+        lateral_row = level_lateral(model, res, window)
+        if lateral_row is not None:  # a wall-less config's rows stay as they were
+            row["lateral"] = lateral_row
         rows.append(row)
         if progress is not None:
             progress(row)
