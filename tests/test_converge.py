@@ -137,6 +137,11 @@ def test_verdict_watches_the_lateral_metrics_in_a_borehole():
     verdict, reason, _ = _verdict([_walled(1), _walled(2, whirl=("backward", "forward"))])
     assert verdict == "not converged"
     assert "whirl label changes" in reason and "1000 m (chaotic -> backward)" in reason
+    # one blow more in the window: named as a rare event
+    one = _walled(2, impacts=0.05)
+    one["lateral"]["window_s"] = 20.0
+    verdict, reason, _ = _verdict([_walled(1, impacts=0.0), one])
+    assert verdict == "not converged" and "one blow in the 20 s window" in reason
     # halves of the finest window that disagree: the reason says the motion is not steady
     halves = [dict(same, impacts_per_s=0.3), dict(same, impacts_per_s=0.7)]
     verdict, reason, _ = _verdict([_walled(1), _walled(2, impacts=0.6, halves=halves)])

@@ -19,8 +19,9 @@ dsfem.analysis.whirl.lateral_summary over the same window): the string-wide cont
 per second and peak side force, and at each monitored node its orbit RMS and whirl label. They
 enter the verdict: a lateral metric that moves by 1 % or more between the last two levels (relative,
 LATERAL_METRICS), or a whirl label that changes, makes it "not converged", with that reason. The
-finest level's window is also split in halves; when the lateral metrics differ between the halves
-(or an orbit RMS) by 1 % or more, the reason says so: the lateral motion is not a steady state over the window (a
+finest level's window is also split in halves (of whole stick-slip periods, which load the lateral
+motion once each); when the lateral metrics differ between the halves (or an orbit RMS) by 1 % or
+more, the reason says so: the lateral motion is not a steady state over the window (a
 start-up transient, or impacting motion that is irregular), which a finer mesh cannot converge.
 """
 
@@ -107,7 +108,7 @@ LEVEL_COLUMNS = {
     "wall_time_s": ("s", "wall time of the level's simulation"),
     "steps": ("-", "integrator steps"),
     "status": ("-", "'ok' or the integrator's message"),
-    "lateral": ("-", "in a borehole only: {contact_fraction, impacts_per_s, max_contact_force_n, "
+    "lateral": ("-", "in a borehole only: {contact_fraction, impacts_per_s, max_contact_force_n, window_s, "
                      "nodes: [{node, depth_m, orbit_rms_m, whirl}], halves: the same over each half "
                      "of the window}"),
 }
@@ -228,6 +229,11 @@ def _lateral_reasons(rows: list[dict]) -> tuple[list[str], dict]:
     if moved:
         reasons.append("lateral metrics moved by 1 % or more between the last two levels: "
                        + ", ".join(moved))
+        window = b.get("window_s")
+        if "impacts_per_s" in moved and window and abs(
+                a["impacts_per_s"] - b["impacts_per_s"]) * window <= 1.0 + 1e-9:
+            reasons.append(f"the impacts differ by one blow in the {window:g} s window: rare "
+                           "events, which a longer window counts")
     flips = [f"{nb['depth_m']:.0f} m ({na['whirl']} -> {nb['whirl']})"
              for na, nb in zip(a["nodes"], b["nodes"]) if na["whirl"] != nb["whirl"]]
     if flips:
@@ -250,7 +256,8 @@ def _lateral_reasons(rows: list[dict]) -> tuple[list[str], dict]:
 def level_lateral(model, res, window_s: float) -> dict | None:
     """The lateral part of a level row from simulate()'s result on `model` (None without a
     wall): the lateral summary's string-wide metrics and monitored nodes over the window, and
-    (``halves``) the string-wide metrics over each half of it."""
+    (``halves``) the same over the last two stretches of whole stick-slip periods that fit in
+    it, half of it each (plain halves without a period)."""
     lat = res.lateral
     if lat is None:
         return None
@@ -259,14 +266,21 @@ def level_lateral(model, res, window_s: float) -> dict | None:
     done = np.isfinite(resp.e[:, 0])
     t, e, ed = resp.t[done], resp.e[done], resp.ed[done]
     span = float(lat["window_s"])
-    end = np.searchsorted(t, t[-1] - 0.5 * span + 1e-9) + 1  # the first half ends mid-window
-    if end < 16 or t.size - end < 8:
+    # halves of whole stick-slip periods where there is one (the imbalance and the torsion load
+    # the lateral motion once per period: halves of a fraction of a period differ even in a
+    # periodic state), else plain halves
+    period = float(res.metrics.get("period_s", float("nan")))
+    half = 0.5 * span
+    if np.isfinite(period) and 0 < period <= half:
+        half = period * np.floor(half / period)
+    end = np.searchsorted(t, t[-1] - half + 1e-9) + 1  # the first half ends where the second starts
+    if end < 16 or t.size - end < 8 or t[end - 1] - t[0] < half - 1e-9:
         out["halves"] = None
         return out
     hole = Borehole(model)
     forces = wall_forces(hole, e, ed)
-    first = lateral_summary(model, hole, t[:end], e[:end], forces[:end], 0.5 * span)
-    second = lateral_summary(model, hole, t, e, forces, 0.5 * span)
+    first = lateral_summary(model, hole, t[:end], e[:end], forces[:end], half)
+    second = lateral_summary(model, hole, t, e, forces, half)
     out["halves"] = [_lateral_entry(h) for h in (first, second)]
     return out
 
@@ -274,6 +288,7 @@ def level_lateral(model, res, window_s: float) -> dict | None:
 def _lateral_entry(lat: dict) -> dict:
     """The string-wide metrics and monitored nodes of a lateral_summary, as a level keeps them."""
     out = {k: float(lat[k]) for k in LATERAL_METRICS}
+    out["window_s"] = float(lat["window_s"])
     out["nodes"] = [{"node": int(e["node"]), "depth_m": float(e["depth_m"]),
                      "orbit_rms_m": e["orbit_rms_m"], "whirl": e["whirl"]}
                     for e in lat["nodes"].values()]
