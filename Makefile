@@ -49,7 +49,8 @@ run: $(STAMP)
 	  $(VENV)/bin/dsfem stability examples/$$c.toml --wob 0:250e3:50 --rpm 20:220:50 --out results/control/$$c || exit 1; \
 	done
 	$(VENV)/bin/dsfem static examples/inclined_well.toml --out results/inclined_well
-	# the BHA in a vertical 0.311 m hole with a stabilizer and a collar imbalance: whirl, impacts
+	# the BHA in a near-vertical (2 deg) 0.311 m hole with a stabilizer and a collar imbalance:
+	# lying on the low side, rocked by the imbalance (lateral numbers converged, README)
 	$(VENV)/bin/dsfem simulate examples/bha_whirl.toml --duration $(DURATION) --out results/bha_whirl
 	$(VENV)/bin/dsfem report results
 

@@ -908,6 +908,10 @@ def bench_borehole(duration: float) -> dict:
 
     def variant(hole: bool, imbalance: bool):
         d = json.loads(json.dumps(base))
+        if not imbalance or not hole:
+            # the case is the vertical hole (the example is inclined 2 degrees since the
+            # lateral convergence study); a string without a wall is measured vertical too
+            d["wellbore"]["inclination_deg"] = 0.0
         if not imbalance:
             d["sections"][1].pop("imbalance", None)
         if not hole:
