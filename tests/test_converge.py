@@ -175,6 +175,7 @@ def test_converge_tabulates_the_lateral_metrics_of_a_borehole():
     assert [n["node"] for n in r.levels[1]["lateral"]["nodes"]] == [
         2 * (n["node"] - 1) + 1 for n in r.levels[0]["lateral"]["nodes"]]
     assert "max_contact_force_n" in r.changes and "orbit_rms_m@1100 m" in r.changes
+    assert list(r.columns) == list(r.levels[0])  # the documented keys are the row's
     text = r.table()
     assert "lateral (over the same window):" in text and "1100 m: mm, whirl" in text
     data = json.loads(json.dumps(r.to_dict()))
@@ -185,5 +186,5 @@ def test_converge_tabulates_the_lateral_metrics_of_a_borehole():
 
 def test_a_wall_less_config_keeps_its_rows():
     r = converge(load_config(DAMPED), levels=1, duration=2.0, window=1.0, lateral=False)
-    assert "lateral" not in r.levels[0]
+    assert "lateral" not in r.levels[0] and "lateral" not in r.columns
     assert "lateral" not in r.table()

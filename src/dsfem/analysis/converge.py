@@ -20,8 +20,8 @@ per second and peak side force, and at each monitored node its orbit RMS and whi
 enter the verdict: a lateral metric that moves by 1 % or more between the last two levels (relative,
 LATERAL_METRICS), or a whirl label that changes, makes it "not converged", with that reason. The
 finest level's window is also split in halves (of whole stick-slip periods, which load the lateral
-motion once each); when the lateral metrics differ between the halves (or an orbit RMS) by 1 % or
-more, the reason says so: the lateral motion is not a steady state over the window (a
+motion once each); when the verdict is "not converged" on lateral grounds and the lateral metrics
+(or an orbit RMS) differ between the halves by 1 % or more, the reason says so: the lateral motion is not a steady state over the window (a
 start-up transient, or impacting motion that is irregular), which a finer mesh cannot converge.
 """
 
@@ -108,9 +108,12 @@ LEVEL_COLUMNS = {
     "wall_time_s": ("s", "wall time of the level's simulation"),
     "steps": ("-", "integrator steps"),
     "status": ("-", "'ok' or the integrator's message"),
-    "lateral": ("-", "in a borehole only: {contact_fraction, impacts_per_s, max_contact_force_n, window_s, "
-                     "nodes: [{node, depth_m, orbit_rms_m, whirl}], halves: the same over each half "
-                     "of the window}"),
+}
+#: the key a level row has in a borehole only (after LEVEL_COLUMNS)
+LATERAL_COLUMN = {
+    "lateral": ("-", "{contact_fraction, impacts_per_s, max_contact_force_n, window_s, nodes: "
+                     "[{node, depth_m, orbit_rms_m, whirl}], halves: the same over the window's "
+                     "last two stretches of whole stick-slip periods}"),
 }
 
 
@@ -136,8 +139,9 @@ class ConvergenceResult(Result):
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
-        """{key: (unit, meaning)} of one level row."""
-        return dict(LEVEL_COLUMNS)
+        """{key: (unit, meaning)} of one level row (with ``lateral`` in a borehole)."""
+        walled = any("lateral" in r for r in self.levels)
+        return {**LEVEL_COLUMNS, **(LATERAL_COLUMN if walled else {})}
 
     def to_dict(self) -> dict:
         """JSON-ready: NaN and infinite numbers become None."""
@@ -273,7 +277,7 @@ def level_lateral(model, res, window_s: float) -> dict | None:
     half = 0.5 * span
     if np.isfinite(period) and 0 < period <= half:
         half = period * np.floor(half / period)
-    end = np.searchsorted(t, t[-1] - half + 1e-9) + 1  # the first half ends where the second starts
+    end = np.searchsorted(t, t[-1] - half + 1e-9)  # the first half ends where the second starts
     if end < 16 or t.size - end < 8 or t[end - 1] - t[0] < half - 1e-9:
         out["halves"] = None
         return out
