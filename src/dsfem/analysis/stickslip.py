@@ -101,6 +101,7 @@ class StickSlipResult(Result):
             "solver_status": self.response.message,
             "t_reached_s": float(self.response.stats.get("t_reached", self.series["t_s"][-1])),
             "solver_steps": self.response.stats.get("steps"),
+            "integrator": self.response.stats.get("integrator"),
             "start": self.start,
             "top": "drive" if self.gains is not None else "constant_speed",
         })
@@ -157,7 +158,11 @@ class StickSlipResult(Result):
 #: default output step of the time series, s
 DT_OUT = 0.01
 #: (rtol, atol) per integrator when simulate() is not given them
-DEFAULT_TOLERANCES = {"implicit": (1e-5, 1e-7), "fast": (1e-7, 1e-9), "scipy": (1e-7, 1e-9)}
+DEFAULT_TOLERANCES = {"implicit": (1e-5, 1e-7), "fast": (1e-7, 1e-9), "scipy": (1e-7, 1e-9),
+                      "exponential": (1e-2, 1e-4)}
+#: the exponential integrator's tolerances bound the local error of its order-2 companion while
+#: it advances with order 3 (dsfem.dynamics.expo): at 1e-2 its metrics are within 2e-5 of DOPRI5's
+#: at 1e-10 on the damped example (README, "Reduced models")
 
 
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = DT_OUT,
@@ -167,7 +172,10 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
              on_interrupt: str = "raise", static_correction: bool = True) -> StickSlipResult:
     """Run the bit-rock interaction.
 
-    method: "implicit" (generalized-α, dsfem.dynamics.implicit; default), "fast" (DOPRI5) or "scipy".
+    method: "implicit" (generalized-α, dsfem.dynamics.implicit; default; a reduced model runs the
+    exponential integrator of dsfem.dynamics.expo then, or DOPRI5 where that does not apply),
+    "fast" (DOPRI5), "exponential" (reduced models only) or "scipy". summary()["integrator"]
+    says which one ran.
     rtol, atol: None takes each method's default (DEFAULT_TOLERANCES): the 2nd-order implicit
     scheme at 1e-5 / 1e-7 reproduces DOPRI5's metrics at 1e-7 / 1e-9 to 1e-4 on the damped
     example (README, "Integrators").
@@ -199,13 +207,17 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         raise ValueError("the bit's torsional DOF is fixed: stick-slip needs it free")
     if method not in DEFAULT_TOLERANCES:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(DEFAULT_TOLERANCES)}")
-    # a reduced model is integrated by DOPRI5 even with method "implicit": its tolerances then
-    tol = DEFAULT_TOLERANCES["fast" if method == "implicit" and modes is not None else method]
-    rtol = tol[0] if rtol is None else rtol
-    atol = tol[1] if atol is None else atol
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
                    families=("torsional", "axial") if modes is not None else None,
                    static_correction=static_correction)
+    # a reduced model runs, with method "implicit", the exponential integrator where it applies
+    # and DOPRI5 otherwise: their tolerances then
+    which = method
+    if method == "implicit" and modes is not None:
+        which = "exponential" if dyn.exponential else "fast"
+    tol = DEFAULT_TOLERANCES[which]
+    rtol = tol[0] if rtol is None else rtol
+    atol = tol[1] if atol is None else atol
     n_out = int(round(duration / dt_out)) + 1
     t = np.linspace(0.0, duration, n_out)
     e0 = ed0 = c0 = None

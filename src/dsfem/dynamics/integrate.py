@@ -8,7 +8,9 @@
 all in numba (dsfem.dynamics.implicit): its step is set by accuracy, not by the highest element mode.
 `method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.rhs.dopri5); `method="scipy"`
 is the reference: scipy.integrate.solve_ivp (DOP853 by default) on the same compiled
-right-hand side.
+right-hand side. A reduced model without lateral couplings in play (the stick-slip basis) runs,
+under "implicit", the exponential integrator of dsfem.dynamics.expo (also `method="exponential"`),
+any other reduced model DOPRI5.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ import scipy.linalg as sla
 
 from dsfem.dynamics import rhs as D
 from dsfem.dynamics import implicit as I
+from dsfem.dynamics import expo as X
 from dsfem.dynamics.system import (
     needs_borehole,
     F_LAW,
@@ -400,6 +403,9 @@ class Dynamics:
         self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs)
         self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0)
         self.n = n
+        #: the exponential integrator applies (a reduced model that is linear diagonal plus the
+        #: bit's two scalars: dsfem.dynamics.expo.applies)
+        self.exponential = self.reduced and X.applies(self.sys)
 
     # ------------------------------------------------------------------------------ states
     @property
@@ -465,8 +471,11 @@ class Dynamics:
         """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
         with a top drive from the controller states c0 (default zero: motor torque 0).
 
-        method: "implicit" (generalized-α with banded Newton, dsfem.dynamics.implicit; the reduced model
-        is integrated by DOPRI5 then), "fast" (DOPRI5 in numba) or "scipy" (solve_ivp).
+        method: "implicit" (generalized-α with banded Newton, dsfem.dynamics.implicit; a reduced
+        model is integrated by the exponential integrator then when it applies (self.exponential:
+        no lateral coupling in play, dsfem.dynamics.expo), else by DOPRI5), "fast" (DOPRI5 in
+        numba), "exponential" (dsfem.dynamics.expo; reduced models where it applies) or "scipy"
+        (solve_ivp). Response.stats["integrator"] says which one ran.
         rho_inf: generalized-α's spectral radius at ωh → ∞; first_step: its first step (0: an
         estimate).
         The compiled runs ("implicit", "fast") return to Python after every chunk of
@@ -490,9 +499,18 @@ class Dynamics:
         if method == "fast":
             Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
                                               on_interrupt)
+            stats["integrator"] = "dopri5" + (" (reduced model)" if self.reduced else "")
+            message = STATUS_TEXT[int(status)]
+        elif method == "exponential" or (method == "implicit" and self.exponential):
+            if not self.exponential:
+                raise ValueError('method = "exponential": only for a reduced model whose basis '
+                                 "has no bending rows or no lateral coupling on (the stick-slip "
+                                 "basis); use method='fast'")
+            Y, stats, status = self._run_exponential(y0, t, rtol, atol, max_step, max_steps,
+                                                     progress, on_interrupt, first_step)
             message = STATUS_TEXT[int(status)]
         elif method == "implicit" and self.reduced:
-            # the reduced model is small and its step is set by the retained modes: DOPRI5
+            # a reduced model with lateral couplings: DOPRI5 (its step is set by the modes)
             Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
                                               on_interrupt)
             stats["integrator"] = "dopri5 (reduced model)"
@@ -512,7 +530,8 @@ class Dynamics:
             message = (STATUS_TEXT[status] if status == STATUS_OK
                        else f"{STATUS_TEXT[status]} ({sol.message})")
         else:
-            raise ValueError(f"method = {method!r}: must be 'implicit', 'fast' or 'scipy'")
+            raise ValueError(f"method = {method!r}: must be 'implicit', 'fast', 'exponential' or "
+                             "'scipy'")
         wall = time.perf_counter() - start
         diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
@@ -533,6 +552,27 @@ class Dynamics:
                                                     on_interrupt, D.STATS_STATE)
         return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
                    "rhs_evaluations": int(total[S_NFEV]), "t_reached": t_now}, int(status)
+
+    def _run_exponential(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt,
+                         first_step=0.0, order: int = 3, level: int = -1):
+        """The compiled exponential integrator of the reduced model (dsfem.dynamics.expo), in
+        chunks (see _run_chunked); its history (the last bit forces and step, the stick state)
+        carries over between chunks in `aux`. level >= 0: fixed steps Δ/2^level (tests)."""
+        max_step = float(min(max_step, 1e300))
+        aux = np.zeros(X.aux_size())
+
+        def chunk(y, t_chunk, h, budget):
+            return X.exponential(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws,
+                                 aux, int(order), int(level))
+
+        Y, total, t_now, status = self._run_chunked(chunk, y0, t, float(first_step), max_steps,
+                                                    progress, on_interrupt, X.STATS_STATE,
+                                                    output_chunks=1)
+        return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
+                   "rhs_evaluations": int(total[S_NFEV]),
+                   "newton_iterations": int(total[S_NEWTON]),
+                   "coefficient_sets": int(total[S_JACOBIANS]), "t_reached": t_now,
+                   "integrator": f"exponential (reduced model, order {order})"}, int(status)
 
     def _run_implicit(self, y0, t, rtol, atol, max_step, max_steps, progress, rho_inf,
                       first_step=0.0, on_interrupt="raise"):
@@ -556,20 +596,25 @@ class Dynamics:
                    "integrator": f"generalized-alpha (rho_inf={rho_inf:g})"}, int(status)
 
     @staticmethod
-    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at):
+    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at,
+                     output_chunks: int = 50):
         """Run a compiled integrator `chunk(y, t_chunk, h, budget) -> (Y, stats, status)` in
         chunks that each return to Python after a step budget of CHUNK_WORK // (state size),
         a fraction of a second, so a progress line moves and Ctrl-C is seen within a second.
         The budget depends only on the problem (not on measured wall time), so the chunks, and
         the results, are the same from run to run. A chunk stopped by its budget
         continues from the state (stats[state_at:]) and step size (stats[S_H]) it reached.
-        The counters of S_SUMMED (those before state_at but t and h) are summed over chunks."""
+        The counters of S_SUMMED (those before state_at but t and h) are summed over chunks.
+        output_chunks: the outputs are also split into about this many chunks (so that a
+        progress line moves with the outputs); 1 leaves the step budget alone to end a chunk
+        (the exponential integrator, whose whole run is milliseconds: a chunk's call costs
+        more than its steps)."""
         n_out, m = t.size, y0.size
         Y = np.full((n_out, m), np.nan)
         Y[0] = y0
         # rows per chunk: at most ~50 chunks' worth (progress is seen), and the chunk's own
         # output array (allocated by the compiled call) stays below CHUNK_BYTES
-        rows = max(1, min(-(-(n_out - 1) // 50), CHUNK_BYTES // (8 * m)))
+        rows = max(1, min(-(-(n_out - 1) // output_chunks), CHUNK_BYTES // (8 * m)))
         total = np.zeros(state_at)
         summed = [i for i in S_SUMMED if i < state_at]
         k, t_now, y, h, status = 0, float(t[0]), y0, float(h0), STATUS_OK

@@ -194,3 +194,38 @@ def friction_slope(law, params, wob, omega):
     The Karnopp law returns 0 inside its stick band.
     """
     return torque_on_bit(law, params, wob, omega, 0.0)[1]
+
+
+@njit(cache=True)
+def torque_on_bit_wob_slope(law, params, wob, omega):
+    """d TOB / d WOB at fixed bit speed omega, in sliding (the Karnopp law outside its stick
+    band; inside it the torque is the hold torque, which does not depend on WOB this way).
+
+    paper: mu_k*f(omega) (TOB is linear in WOB); karnopp: sign(omega)*(mu_kinetic +
+    (mu_static - mu_kinetic)*exp(-|omega|/stribeck_speed)) for WOB > 0, else 0; detournay:
+    a*mu*gamma/2*tanh(omega/regularization_speed) while the frictional weight WOB - Wc is
+    positive, else 0. The exponential integrator of the reduced model (dsfem.dynamics.expo)
+    uses it in its Newton iteration on (WOB, TOB).
+    """
+    if law == LAW_PAPER:
+        mu_k, alpha1, alpha2 = params[0], params[1], params[2]
+        return mu_k * (math.tanh(omega) + alpha1 * omega / (1.0 + alpha2 * omega * omega))
+    if law == LAW_KARNOPP:
+        speed = abs(omega)
+        if wob <= 0.0 or speed <= params[KARNOPP_BAND]:
+            return 0.0
+        mu_s, mu_c = params[KARNOPP_MU_S], params[KARNOPP_MU_C]
+        sgn = 1.0 if omega > 0.0 else -1.0
+        return sgn * (mu_c + (mu_s - mu_c) * math.exp(-speed / params[KARNOPP_STRIBECK]))
+    if law == LAW_DETOURNAY:
+        a, eps, mu, gamma, zeta = params[0], params[1], params[2], params[3], params[4]
+        rop, d_max, v_reg = params[5], params[6], params[7]
+        speed = abs(omega)
+        if speed > 0.0 and 2.0 * math.pi * rop < d_max * speed:
+            d = 2.0 * math.pi * rop / speed
+        else:
+            d = d_max
+        if wob - a * zeta * eps * d <= 0.0:
+            return 0.0
+        return 0.5 * a * mu * gamma * math.tanh(omega / v_reg)
+    raise ValueError("torque_on_bit_wob_slope: unknown bit law id")
