@@ -316,6 +316,7 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, or
     nfev = 0
     diag = np.zeros(N_DIAG)
     ydot = np.empty(m2)
+    ytmp = np.empty(m2)
     if aux[0] == 0.0:  # a new run: the bit forces of the initial state (the continuous law)
         rhs(t, y0, sys, ydot, ws, diag)
         nfev += 1
@@ -522,6 +523,19 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, or
         wm, taum = w0, tau0
         w0, tau0 = w1, tau1
         hp = h
+        if karnopp and (stuck1 or stuck):
+            # the torque is not smooth across stick: no history (the next step is a trapezoid)
+            hp = 0.0
+        if karnopp and stuck1:
+            # a stuck bit's next step starts from the continuous hold torque of its state (the
+            # discrete hold alone, interpolated linearly from the last torque, zig-zags about
+            # it like any trapezoidal rule on an algebraic variable)
+            for j in range(k):
+                ytmp[j] = q1[j].real
+                ytmp[k + j] = q1[j].imag
+            rhs(t1, ytmp, sys, ydot, ws, diag)
+            nfev += 1
+            tau0 = diag[D_TOB]
         stuck = stuck1
         t = t1
         steps += 1
