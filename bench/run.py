@@ -604,7 +604,7 @@ def bench_reduced(repeats: int, duration_ss: float, duration_tr: float) -> dict:
     dyn = Dynamics(model, DynamicsOptions(), modes=12, families=("torsional", "axial"))
     tt = np.linspace(0.0, duration_ss, int(round(duration_ss / 0.01)) + 1)
     for rtol in (1e-5, 1e-7, 1e-9):
-        r = dyn.run(tt, rtol=rtol, atol=rtol * 1e-2)
+        r = dyn.run(tt, rtol=rtol, atol=rtol * 1e-2, method="fast")
         out["integrators"][f"dopri5_rtol{rtol:g}"] = {"steps": r.stats["steps"],
                                                       "rhs_evaluations": r.stats["rhs_evaluations"],
                                                       "wall_s": r.wall_time_s}
