@@ -221,7 +221,7 @@ def test_internal_error_is_short_exit_1_with_a_report_hint(monkeypatch, capsys, 
 
 
 def test_value_error_raised_by_dsfem_is_input(monkeypatch, capsys):
-    """dsfem's API refuses bad arguments with ValueError: that is input (exit 2)."""
+    """dsfem's API refuses bad arguments with InputError (a ValueError): that is input (exit 2)."""
     from dsfem.analysis.metrics import stick_slip_metrics
 
     def refused(args):
@@ -230,6 +230,29 @@ def test_value_error_raised_by_dsfem_is_input(monkeypatch, capsys):
     monkeypatch.setitem(COMMANDS, "modes", Command("modes", "refused", _modes_arguments, refused))
     assert main(["modes", str(PAPER)]) == 2
     assert "at least 3 samples" in error_line(capsys)
+
+
+def test_every_deliberate_refusal_is_an_input_error():
+    """The CLI tells bad input from a bug by type (InputError), so no runtime module may refuse
+    with a plain ValueError, except inside numba-compiled functions (which can raise only
+    built-in exceptions there, and do so only for an impossible law id: a bug)."""
+    import ast
+
+    src = Path(__file__).resolve().parents[1] / "src" / "dsfem"
+    plain = []
+    for path in sorted(src.rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        compiled = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.FunctionDef) and any(
+                    "jit" in ast.unparse(d) for d in node.decorator_list):
+                compiled.update(range(node.lineno, node.end_lineno + 1))
+        for node in ast.walk(tree):
+            if (isinstance(node, ast.Raise) and isinstance(node.exc, ast.Call)
+                    and ast.unparse(node.exc.func) == "ValueError" and node.lineno not in compiled):
+                plain.append(f"{path.relative_to(src)}:{node.lineno}")
+    assert not plain, plain
+    assert len(list(src.rglob("*.py"))) > 30  # the scan saw the package
 
 
 def test_keyboard_interrupt_is_exit_130_without_traceback(monkeypatch, capsys):

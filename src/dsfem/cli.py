@@ -888,25 +888,13 @@ def _one_line(err: BaseException) -> str:
 
 
 def _is_input_error(err: BaseException) -> bool:
-    """Bad input, not a bug: dsfem's input errors (ConfigError, CLIError, BucklingError, ...),
-    files that cannot be read or written, and ValueErrors that dsfem raises on purpose (a
-    `raise` statement in a dsfem module, which is how its API refuses bad arguments). A
-    ValueError from a library or from Python itself (numpy shapes, int("x")) is a bug."""
-    import linecache
+    """Bad input, not a bug: dsfem's input errors (InputError: ConfigError, CLIError,
+    BucklingError and every deliberate refusal of the API) and files that cannot be read or
+    written. Any other exception, a ValueError from a library or from Python itself included,
+    is a bug."""
+    from dsfem.errors import InputError
 
-    from dsfem.model.config import InputError
-
-    if isinstance(err, (InputError, OSError)):
-        return True
-    if type(err) is not ValueError or err.__traceback__ is None:
-        return False
-    tb = err.__traceback__
-    while tb.tb_next is not None:
-        tb = tb.tb_next
-    filename = tb.tb_frame.f_code.co_filename
-    here = str(Path(__file__).resolve().parent)
-    return (str(Path(filename).resolve()).startswith(here)
-            and linecache.getline(filename, tb.tb_lineno).strip().startswith("raise "))
+    return isinstance(err, (InputError, OSError))
 
 
 def main(argv: Sequence[str] | None = None) -> int:

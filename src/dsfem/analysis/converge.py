@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dsfem.errors import InputError
 from dsfem.io.plots import plot_convergence
 from dsfem.io.results import Result, json_ready, output_dir, write_json
 from dsfem.io.window import last_window
@@ -339,10 +340,10 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
     """Run the stick-slip case at 2**i times the elements, i = 0 .. levels-1, the tolerance
     divided by tighten**i (from rtol, atol, default the method's), and judge convergence."""
     if levels < 1:
-        raise ValueError(f"levels = {levels}: must be >= 1")
+        raise InputError(f"levels = {levels}: must be >= 1")
     check_times(duration, window, names=("duration", "window", "dt_out"))
     if not tighten >= 1.0:
-        raise ValueError(f"tighten = {tighten}: must be >= 1")
+        raise InputError(f"tighten = {tighten}: must be >= 1")
     r0 = DEFAULT_TOLERANCES[method][0] if rtol is None else rtol
     a0 = DEFAULT_TOLERANCES[method][1] if atol is None else atol
     rows = []

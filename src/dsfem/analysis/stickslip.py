@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dsfem.errors import InputError
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.analysis.metrics import stick_slip_metrics
@@ -204,9 +205,9 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         raise TypeError("progress: expected a callable(t_reached, t_end), got "
                         f"{type(progress).__name__}")
     if model.bit_torsion_dof < 0:
-        raise ValueError("the bit's torsional DOF is fixed: stick-slip needs it free")
+        raise InputError("the bit's torsional DOF is fixed: stick-slip needs it free")
     if method not in DEFAULT_TOLERANCES:
-        raise ValueError(f"method = {method!r}: must be one of {', '.join(DEFAULT_TOLERANCES)}")
+        raise InputError(f"method = {method!r}: must be one of {', '.join(DEFAULT_TOLERANCES)}")
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
                    families=("torsional", "axial") if modes is not None else None,
                    static_correction=static_correction)
@@ -305,7 +306,7 @@ def select_modes(model, tolerance: float = 0.02, check_s: float = 40.0, window_s
     ValueError when no count up to max_modes is within the tolerance (use the full model).
     """
     if not (np.isfinite(tolerance) and tolerance > 0):
-        raise ValueError(f"tolerance = {tolerance}: must be a finite number > 0")
+        raise InputError(f"tolerance = {tolerance}: must be a finite number > 0")
     # the reference runs on the reduced models' integrator (DOPRI5) at their tolerances, so the
     # difference measured is the reduction's, not the integrators'
     full = simulate(model, duration=check_s, window_s=window_s, start=start, options=options,
@@ -331,7 +332,7 @@ def select_modes(model, tolerance: float = 0.02, check_s: float = 40.0, window_s
                         m for m, _ in SELECTION_METRICS) + " against the full model",
                     "static_correction": bool(static_correction), "tried": tried}
     best = min(tried, key=lambda x: x["error"]) if tried else None
-    raise ValueError(f"--modes auto: no count up to {len(tried)} modes is within tolerance "
+    raise InputError(f"--modes auto: no count up to {len(tried)} modes is within tolerance "
                      f"{tolerance:g} of the full model on a {check_s:g} s check run (best "
                      f"{best['error']:.3g} at {best['modes']} modes); use the full model")
 

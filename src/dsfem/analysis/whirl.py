@@ -48,6 +48,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from dsfem.errors import InputError
 from dsfem.io.window import last_window
 
 WHIRL_KINDS = ("none", "forward", "backward", "chaotic")
@@ -83,10 +84,10 @@ def classify_whirl(t, v, w, clearance: float | None = None) -> Whirl:
     t = np.asarray(t, float)
     z = np.asarray(v, float) + 1j * np.asarray(w, float)
     if t.ndim != 1 or t.shape != z.shape or t.size < 8:
-        raise ValueError("classify_whirl: t, v and w must be 1-D arrays of one length >= 8")
+        raise InputError("classify_whirl: t, v and w must be 1-D arrays of one length >= 8")
     dt = np.diff(t)
     if not np.allclose(dt, dt[0], rtol=1e-6, atol=0.0) or dt[0] <= 0:
-        raise ValueError("classify_whirl: t must be uniformly spaced and increasing")
+        raise InputError("classify_whirl: t must be uniformly spaced and increasing")
     z = z - z.mean()
     rms = float(np.sqrt(np.mean(np.abs(z) ** 2)))
     small = NONE_ABSOLUTE if clearance is None or not np.isfinite(clearance) else NONE_FRACTION * clearance
@@ -132,7 +133,7 @@ def shock_metrics(t, normal_force) -> Shocks:
     t = np.asarray(t, float)
     n = np.asarray(normal_force, float)
     if t.ndim != 1 or t.shape != n.shape or t.size < 2:
-        raise ValueError("shock_metrics: t and normal_force must be 1-D arrays of one length >= 2")
+        raise InputError("shock_metrics: t and normal_force must be 1-D arrays of one length >= 2")
     touching = n > 0.0
     onsets = int(np.count_nonzero(touching[1:] & ~touching[:-1]))
     span = float(t[-1] - t[0])

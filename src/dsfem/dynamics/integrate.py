@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
+from dsfem.errors import InputError
 from dsfem.dynamics import rhs as D
 from dsfem.dynamics import implicit as I
 from dsfem.dynamics import expo as X
@@ -202,7 +203,7 @@ def reduced_basis(model, omega: float, count: int, families=None,
     retained shapes to the basis (REFERENCE §4; see ReducedBasis).
     """
     if count < 1:
-        raise ValueError(f"modes = {count}: must be an integer >= 1")
+        raise InputError(f"modes = {count}: must be an integer >= 1")
     # one eigen-solution per model and speed: --modes auto builds many bases of one model
     per_model = _COMPLEX_MODES.setdefault(model, {})
     if float(omega) not in per_model:
@@ -214,7 +215,7 @@ def reduced_basis(model, omega: float, count: int, families=None,
     fam = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
     idx = [i for i, f in enumerate(fam) if families is None or f in families]
     if count > len(idx):
-        raise ValueError(f"modes = {count}: the model has only {len(idx)} modes"
+        raise InputError(f"modes = {count}: the model has only {len(idx)} modes"
                          + (f" of families {', '.join(families)}" if families else ""))
     idx = np.array(idx[:count])
     fams = [fam[i] for i in idx]
@@ -368,10 +369,10 @@ class Dynamics:
         self.model = model
         self.options = options = options or DynamicsOptions()
         if modes is not None and needs_borehole(cfg):
-            raise ValueError("modes: the reduced models carry no wall contact, inclined-hole "
+            raise InputError("modes: the reduced models carry no wall contact, inclined-hole "
                              "gravity or mass imbalance; use the full model (modes = None)")
         if modes is not None and model.has_top_drive:
-            raise ValueError('modes: a reduced model needs the top twist held (top.model = '
+            raise InputError('modes: a reduced model needs the top twist held (top.model = '
                              '"constant_speed"); with a top drive use the full model (modes = None)')
         rpm = cfg.top.rpm if options.rpm is None else float(options.rpm)
         self.omega = rpm * 2 * np.pi / 60
@@ -381,7 +382,7 @@ class Dynamics:
         self.basis = None
         if modes is not None:
             if reduced_rhs not in REDUCED_RHS:
-                raise ValueError(f"reduced_rhs = {reduced_rhs!r}: must be 'local' or "
+                raise InputError(f"reduced_rhs = {reduced_rhs!r}: must be 'local' or "
                                  "'full_projection'")
             patterns = []
             if static_correction:
@@ -394,7 +395,7 @@ class Dynamics:
                 for b in (load_patterns if load_patterns is not None else ()):
                     b = np.asarray(b, dtype=float)
                     if b.shape != (n,) or not np.all(np.isfinite(b)):
-                        raise ValueError(f"load_patterns: each must be {n} finite values "
+                        raise InputError(f"load_patterns: each must be {n} finite values "
                                          "(one per free DOF)")
                     patterns.append(b)
             self.basis = reduced_basis(model, self.omega, modes, families,
@@ -419,7 +420,7 @@ class Dynamics:
         """Integrator state from e, ė and (with a top drive) the controller states c."""
         c = np.zeros(self.n_control) if c is None else np.asarray(c, dtype=float)
         if c.shape != (self.n_control,) or not np.all(np.isfinite(c)):
-            raise ValueError(f"c0: must be {self.n_control} finite controller states")
+            raise InputError(f"c0: must be {self.n_control} finite controller states")
         if not self.reduced:
             return np.concatenate([e, ed, c])
         q = self.basis.project(np.concatenate([ed, e]))
@@ -484,13 +485,13 @@ class Dynamics:
         status = STATUS_INTERRUPTED and message "interrupted".
         """
         if on_interrupt not in ("raise", "stop"):
-            raise ValueError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
+            raise InputError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
         t = np.asarray(t, dtype=float)
         if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0) or not np.all(np.isfinite(t)):
-            raise ValueError("t: must be at least two increasing, finite output times (s)")
+            raise InputError("t: must be at least two increasing, finite output times (s)")
         for name, val in (("rtol", rtol), ("atol", atol)):
             if not (np.isfinite(val) and val > 0):
-                raise ValueError(f"{name} = {val}: must be a finite number > 0")
+                raise InputError(f"{name} = {val}: must be a finite number > 0")
         zero = np.zeros(self.n)
         y0 = self.physical_to_state(zero if e0 is None else np.asarray(e0, float),
                                     zero if ed0 is None else np.asarray(ed0, float), c0)
@@ -502,7 +503,7 @@ class Dynamics:
             message = STATUS_TEXT[int(status)]
         elif method == "exponential" or (method == "implicit" and self.exponential):
             if not self.exponential:
-                raise ValueError('method = "exponential": only for a reduced model whose basis '
+                raise InputError('method = "exponential": only for a reduced model whose basis '
                                  "has no bending rows or no lateral coupling on (the stick-slip "
                                  "basis); use method='fast'")
             Y, stats, status = self._run_exponential(y0, t, rtol, atol, max_step, max_steps,
@@ -533,7 +534,7 @@ class Dynamics:
             message = (STATUS_TEXT[status] if status == STATUS_OK
                        else f"{STATUS_TEXT[status]} ({sol.message})")
         else:
-            raise ValueError(f"method = {method!r}: must be 'implicit', 'fast', 'exponential' or "
+            raise InputError(f"method = {method!r}: must be 'implicit', 'fast', 'exponential' or "
                              "'scipy'")
         wall = time.perf_counter() - start
         diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
@@ -582,7 +583,7 @@ class Dynamics:
         """The compiled generalized-α (dsfem.dynamics.implicit), in chunks (see _run_chunked); its
         history (previous step, the α-acceleration) carries over between chunks in `aux`."""
         if not (0.0 <= rho_inf <= 1.0):
-            raise ValueError(f"rho_inf = {rho_inf}: must be in [0, 1]")
+            raise InputError(f"rho_inf = {rho_inf}: must be in [0, 1]")
         max_step = float(min(max_step, 1e300))
         aux = np.zeros(I.aux_size(self.n))
 

@@ -22,6 +22,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from dsfem.errors import InputError
 from dsfem.model.assembly import (
     ELEMENT_DOFS,
     band_cholesky,
@@ -167,7 +168,7 @@ def external_force(options, n: int) -> np.ndarray:
         return np.zeros(n)
     fe = np.asarray(options.external_force, dtype=float)
     if fe.shape != (n,) or not np.all(np.isfinite(fe)):
-        raise ValueError(f"external_force: must be {n} finite values (one per free DOF)")
+        raise InputError(f"external_force: must be {n} finite values (one per free DOF)")
     return fe
 
 
