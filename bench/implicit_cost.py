@@ -3,6 +3,7 @@
     python bench/implicit_cost.py run OUT.npz      # the three runs: times, counters, states
     python bench/implicit_cost.py compare A.npz B.npz   # max |A − B| / peak per state array
     python bench/implicit_cost.py pieces            # µs per piece of a step, on real states
+    python bench/implicit_cost.py block             # axial-torsional block factor vs whole band
 
 Cases (as bench/run.py section 6): the damped example with every section's elements × 8 (1148
 DOF), 60 s; the undamped paper case, 60 s (what `dsfem simulate ... --duration 60` integrates);
@@ -167,6 +168,31 @@ def pieces(n_calls: int) -> None:
               flush=True)
 
 
+def block(repeats: int) -> None:
+    """The two stick-slip cases with the Newton matrix factorised on its axial-torsional block
+    (the default while the lateral state is zero) and on the whole band (iflags[F_AT_P] = −1),
+    alternately in one process, best of `repeats`; the states must be equal to the bit."""
+    from dsfem.dynamics.system import F_AT_P
+
+    for name, (dyn, t, e0, ed0, rtol, atol) in _cases().items():
+        if name == "transient":  # every element bends: the block never applies
+            continue
+        pc = int(dyn.sys.iflags[F_AT_P])
+        dyn.run(t[:3], e0, ed0, method="implicit", rtol=rtol, atol=atol)
+        best, ys = {}, {}
+        for _ in range(repeats):
+            for label, flag in (("block", pc), ("whole band", -1)):
+                dyn.sys.iflags[F_AT_P] = flag
+                r = dyn.run(t, e0, ed0, method="implicit", rtol=rtol, atol=atol)
+                best[label] = min(best.get(label, np.inf), r.wall_time_s)
+                ys[label] = r.y
+        dyn.sys.iflags[F_AT_P] = pc
+        print(f"{name:10s} n={r.n_dof:5d}: block (half-width {pc}) {best['block']:.3f} s, whole band "
+              f"{best['whole band']:.3f} s, ratio {best['whole band'] / best['block']:.2f}x, "
+              f"{r.stats['steps']} steps, states equal to the bit: "
+              f"{bool(np.array_equal(ys['block'], ys['whole band']))}", flush=True)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -180,12 +206,16 @@ def main(argv=None) -> int:
     c.add_argument("b")
     pc = sub.add_parser("pieces")
     pc.add_argument("--calls", type=int, default=2000)
+    bl = sub.add_parser("block")
+    bl.add_argument("--repeats", type=int, default=4)
     args = ap.parse_args(argv)
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     if args.cmd == "run":
         run(args.out, args.repeats, args.only, args.ulps)
     elif args.cmd == "compare":
         compare(args.a, args.b)
+    elif args.cmd == "block":
+        block(args.repeats)
     else:
         pieces(args.calls)
     return 0
