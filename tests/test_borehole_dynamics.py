@@ -38,7 +38,8 @@ def test_summary_reports_whirl_and_contact_per_monitored_node(whirling, tmp_path
     assert all(v in ("forward", "backward", "none", "chaotic") for v in s["whirl"].values())
     for key in ("contact_fraction", "max_contact_force_n", "impacts_per_s"):
         assert s[key] is not None and s[key] >= 0
-    # the imbalance turns with the string: the collar whirls (it is thrown outwards)
+    # the imbalance turns with the string and moves the collar off the axis (in the example's
+    # 2° hole it lies on the low side and rocks)
     assert any(e["orbit_rms_m"] > 1e-5 for e in s["lateral"]["nodes"].values())
     paths = whirling.write(tmp_path)
     names = {p.name for p in paths}
