@@ -267,3 +267,21 @@ def test_bad_modes_arguments(argv, word, tmp_path, capsys):
     assert main(argv + ["--duration", "1"]) == 2
     assert word in capsys.readouterr().err
     assert not (tmp_path / "never").exists()
+
+
+def test_chunked_run_of_large_steps_costs_about_the_steps_of_one_call():
+    """The driver's output chunks each end on an output time and cut a step there; a run of a
+    few large steps (the 8-mode transient: ~200 steps for 20 s) doubles its chunks instead of
+    paying a cut step per chunk (it took 306 steps chunked against 197 in one call before)."""
+    model = Model(load_config(PAPER))
+    e0, ed0, force = excitation(model, "initial-velocity")
+    opts = DynamicsOptions(bit=False, external_force=force)
+    dyn = Dynamics(model, opts, modes=8)
+    t = np.linspace(0.0, 20.0, 4001)
+    chunked = dyn.run(t, e0, ed0, method="fast", rtol=1e-8, atol=1e-11)
+    _, stats, status = D.dopri5(dyn.sys, dyn.physical_to_state(e0, ed0), t, 1e-8, 1e-11, 0.0,
+                                np.inf, 10**7, dyn.ws)
+    assert chunked.ok and status == system.STATUS_OK
+    one_call = int(stats[system.S_STEPS])
+    assert one_call > 100
+    assert chunked.stats["steps"] <= 1.15 * one_call, (chunked.stats["steps"], one_call)

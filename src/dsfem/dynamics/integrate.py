@@ -91,6 +91,8 @@ def _compiled(fn, *args):
 CHUNK_WORK = 600_000
 MIN_CHUNK_STEPS, MAX_CHUNK_STEPS = 1, 10_000_000
 CHUNK_BYTES = 16 * 2**20
+#: a chunk that reached its last output in fewer steps than this doubles the next one's outputs
+GROW_BELOW_STEPS = 64
 # Response.status: the codes of dsfem.dynamics.system (STATUS_TEXT), STATUS_INTERRUPTED for a
 # run stopped by Ctrl-C (importable from here)
 
@@ -612,7 +614,10 @@ class Dynamics:
         output_chunks: the outputs are also split into about this many chunks (so that a
         progress line moves with the outputs); 1 leaves the step budget alone to end a chunk
         (the exponential integrator, whose whole run is milliseconds: a chunk's call costs
-        more than its steps)."""
+        more than its steps). A chunk ends on an output time, which cuts the step there: when a
+        chunk took fewer than GROW_BELOW_STEPS steps (a run of large steps, e.g. a reduced
+        transient: ~6 steps a chunk, a third of them cut) the next one gets twice the outputs.
+        That depends on the step counts only, so it is as reproducible as the budget."""
         n_out, m = t.size, y0.size
         Y = np.full((n_out, m), np.nan)
         Y[0] = y0
@@ -630,6 +635,8 @@ class Dynamics:
                 Yc, st, status = chunk(y, t_chunk, h, budget)
                 filled = np.isfinite(Yc[1:, 0])
                 got = int(filled.size if filled.all() else np.argmin(filled))
+                if got == t_chunk.size - 1 and st[S_STEPS] < GROW_BELOW_STEPS:
+                    rows = min(2 * rows, max(1, CHUNK_BYTES // (8 * m)))
                 Y[k + 1:k + 1 + got] = Yc[1:1 + got]
                 k += got
                 total[summed] += st[summed]
