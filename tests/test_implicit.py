@@ -414,3 +414,22 @@ def test_axial_torsional_block_needs_a_block_diagonal_band():
     assert system.axial_torsional_bandwidth((ab,), at) == -1
     imbalance = Model(load_config(EXAMPLES / "bha_whirl.toml"))  # its tangent couples φ and v, w
     assert Dynamics(imbalance).sys.iflags[system.F_AT_P] == -1
+
+
+@pytest.mark.parametrize("n", [5, 127, 128, 129, 300, 1148])
+def test_any_bending_is_the_per_dof_test(n):
+    """The blocked, branch-free scan answers as the test per DOF does, for a non-zero entry on
+    or off the mask at any place (block edges included) and for a NaN."""
+    from dsfem.model.assembly import any_bending
+
+    rng = np.random.default_rng(n)
+    mask = (rng.random(n) < 0.6).astype(float)
+    zero = np.zeros(n)
+    assert not any_bending(mask, zero, zero)
+    for i in {0, n // 2, n - 1, min(127, n - 1), min(128, n - 1)}:
+        for value in (1e-300, -2.0, np.nan):
+            for which in (0, 1):
+                x = zero.copy()
+                x[i] = value
+                e, ed = (x, zero) if which == 0 else (zero, x)
+                assert any_bending(mask, e, ed) == (mask[i] != 0.0), (i, value, which)
