@@ -58,8 +58,7 @@ from numba import njit
 from dsfem.laws.bit import (
     KARNOPP_BAND,
     KARNOPP_MU_S,
-    KARNOPP_STRIBECK,
-    KARNOPP_MU_C,
+    karnopp_sliding,
     torque_on_bit,
     torque_on_bit_wob_slope,
 )
@@ -205,12 +204,7 @@ def _law_tob(law, params, karnopp, sgn, w, omega):
     """TOB, dTOB/dω, dTOB/dWOB of the sliding law; for Karnopp the Stribeck branch of direction
     sgn (extended past the band, so that Newton sees one smooth branch)."""
     if karnopp:
-        contact = max(w, 0.0)
-        mu_s, mu_c, vs = params[KARNOPP_MU_S], params[KARNOPP_MU_C], params[KARNOPP_STRIBECK]
-        decay = math.exp(-sgn * omega / vs)
-        mu = mu_c + (mu_s - mu_c) * decay
-        return (contact * sgn * mu, -contact * (mu_s - mu_c) * decay / vs,
-                sgn * mu if w > 0.0 else 0.0)
+        return karnopp_sliding(params, w, sgn, omega)
     tob, slope = torque_on_bit(law, params, w, omega, 0.0)
     return tob, slope, torque_on_bit_wob_slope(law, params, w, omega)
 

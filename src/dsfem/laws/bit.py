@@ -89,13 +89,14 @@ def weight_on_bit(w0, kf, x0, phi_bit_abs):
 
 @njit(cache=True)
 def _paper(params, wob, omega):
-    # TOB = mu_k*WOB*f(omega), f = tanh(omega) + alpha1*omega/(1 + alpha2*omega^2)
+    """(TOB, dTOB/dω, dTOB/dWOB); TOB = mu_k*WOB*f(omega), f = tanh(omega) +
+    alpha1*omega/(1 + alpha2*omega^2). Each law's private function returns this triple."""
     mu_k, alpha1, alpha2 = params[0], params[1], params[2]
     th = math.tanh(omega)
     den = 1.0 + alpha2 * omega * omega
     f = th + alpha1 * omega / den
     df = (1.0 - th * th) + alpha1 * (1.0 - alpha2 * omega * omega) / (den * den)
-    return mu_k * wob * f, mu_k * wob * df
+    return mu_k * wob * f, mu_k * wob * df, mu_k * f
 
 
 #: positions of the Karnopp law's parameters in its packed array (the order of FRICTION_LAWS)
@@ -113,19 +114,26 @@ def karnopp_holds(params, wob, omega, hold_torque):
 
 
 @njit(cache=True)
-def _karnopp(params, wob, omega, hold_torque):
-    mu_s, mu_c = params[KARNOPP_MU_S], params[KARNOPP_MU_C]
-    v_s, band = params[KARNOPP_STRIBECK], params[KARNOPP_BAND]
+def karnopp_sliding(params, wob, sgn, omega):
+    """(TOB, dTOB/dω, dTOB/dWOB) of the Karnopp law's Stribeck branch of direction sgn (±1):
+    TOB = max(WOB, 0)·sgn·(mu_kinetic + (mu_static − mu_kinetic)·exp(−sgn·ω/stribeck_speed)).
+    For sgn = sign(ω) outside the stick band this is the sliding law; the exponential integrator
+    (dsfem.dynamics.expo) also evaluates it past the band, one smooth branch for its Newton."""
+    mu_s, mu_c, v_s = params[KARNOPP_MU_S], params[KARNOPP_MU_C], params[KARNOPP_STRIBECK]
     contact = max(wob, 0.0)  # a lifted bit (WOB < 0) carries no friction
-    speed = abs(omega)
-    if speed <= band:  # stuck: friction supplies whatever holds the bit, up to breakaway
+    decay = math.exp(-(sgn * omega) / v_s)
+    mu = mu_c + (mu_s - mu_c) * decay
+    return contact * sgn * mu, -contact * (mu_s - mu_c) * decay / v_s, sgn * mu if wob > 0.0 else 0.0
+
+
+@njit(cache=True)
+def _karnopp(params, wob, omega, hold_torque):
+    if abs(omega) <= params[KARNOPP_BAND]:  # stuck: friction supplies whatever holds the bit, up to breakaway
         if karnopp_holds(params, wob, omega, hold_torque):
             return hold_torque, 0.0
-        return math.copysign(mu_s * contact, hold_torque), 0.0
-    decay = math.exp(-speed / v_s)
-    sgn = 1.0 if omega > 0.0 else -1.0
-    tob = contact * sgn * (mu_c + (mu_s - mu_c) * decay)
-    return tob, -contact * (mu_s - mu_c) * decay / v_s
+        return math.copysign(params[KARNOPP_MU_S] * max(wob, 0.0), hold_torque), 0.0
+    tob, slope, _ = karnopp_sliding(params, wob, 1.0 if omega > 0.0 else -1.0, omega)
+    return tob, slope
 
 
 @njit(cache=True)
@@ -149,7 +157,7 @@ def _detournay(params, wob, omega):
     mag = t_cut + k_fric * w_fric
     dmag = 0.5 * a * a * eps * dd + k_fric * dw_fric
     s = math.tanh(omega / v_reg)
-    return mag * s, dmag * s + mag * (1.0 - s * s) / v_reg
+    return mag * s, dmag * s + mag * (1.0 - s * s) / v_reg, (k_fric * s if w_fric > 0.0 else 0.0)
 
 
 @njit(cache=True)
@@ -179,11 +187,13 @@ def torque_on_bit(law, params, wob, omega, hold_torque):
         0 where it is; dWf/domega = 0 where Wf is clipped.
     """
     if law == LAW_PAPER:
-        return _paper(params, wob, omega)
+        tob, slope, _ = _paper(params, wob, omega)
+        return tob, slope
     if law == LAW_KARNOPP:
         return _karnopp(params, wob, omega, hold_torque)
     if law == LAW_DETOURNAY:
-        return _detournay(params, wob, omega)
+        tob, slope, _ = _detournay(params, wob, omega)
+        return tob, slope
     raise ValueError("torque_on_bit: unknown bit law id")
 
 
@@ -209,24 +219,11 @@ def torque_on_bit_wob_slope(law, params, wob, omega):
     uses it in its Newton iteration on (WOB, TOB).
     """
     if law == LAW_PAPER:
-        mu_k, alpha1, alpha2 = params[0], params[1], params[2]
-        return mu_k * (math.tanh(omega) + alpha1 * omega / (1.0 + alpha2 * omega * omega))
+        return _paper(params, wob, omega)[2]
     if law == LAW_KARNOPP:
-        speed = abs(omega)
-        if wob <= 0.0 or speed <= params[KARNOPP_BAND]:
+        if abs(omega) <= params[KARNOPP_BAND]:
             return 0.0
-        mu_s, mu_c = params[KARNOPP_MU_S], params[KARNOPP_MU_C]
-        sgn = 1.0 if omega > 0.0 else -1.0
-        return sgn * (mu_c + (mu_s - mu_c) * math.exp(-speed / params[KARNOPP_STRIBECK]))
+        return karnopp_sliding(params, wob, 1.0 if omega > 0.0 else -1.0, omega)[2]
     if law == LAW_DETOURNAY:
-        a, eps, mu, gamma, zeta = params[0], params[1], params[2], params[3], params[4]
-        rop, d_max, v_reg = params[5], params[6], params[7]
-        speed = abs(omega)
-        if speed > 0.0 and 2.0 * math.pi * rop < d_max * speed:
-            d = 2.0 * math.pi * rop / speed
-        else:
-            d = d_max
-        if wob - a * zeta * eps * d <= 0.0:
-            return 0.0
-        return 0.5 * a * mu * gamma * math.tanh(omega / v_reg)
+        return _detournay(params, wob, omega)[2]
     raise ValueError("torque_on_bit_wob_slope: unknown bit law id")
