@@ -211,12 +211,7 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
                    families=("torsional", "axial") if modes is not None else None,
                    static_correction=static_correction)
-    # a reduced model runs, with method "implicit", the exponential integrator where it applies
-    # and DOPRI5 otherwise: their tolerances then
-    which = method
-    if method == "implicit" and modes is not None:
-        which = "exponential" if dyn.exponential else "fast"
-    tol = DEFAULT_TOLERANCES[which]
+    tol = DEFAULT_TOLERANCES[dyn.scheme(method)]  # the tolerances of the integrator that runs
     rtol = tol[0] if rtol is None else rtol
     atol = tol[1] if atol is None else atol
     n_out = int(round(duration / dt_out)) + 1

@@ -409,6 +409,14 @@ class Dynamics:
         #: bit's two scalars: dsfem.dynamics.expo.applies)
         self.exponential = self.reduced and X.applies(self.sys)
 
+    def scheme(self, method: str) -> str:
+        """The integrator that run(method=...) uses: "implicit" (generalized-α), "exponential",
+        "fast" (DOPRI5) or "scipy". A reduced model asked for "implicit" runs the exponential
+        integrator where it applies (self.exponential) and DOPRI5 otherwise."""
+        if method == "implicit" and self.reduced:
+            return "exponential" if self.exponential else "fast"
+        return method
+
     # ------------------------------------------------------------------------------ states
     @property
     def reduced(self) -> bool:
@@ -498,12 +506,13 @@ class Dynamics:
         y0 = self.physical_to_state(zero if e0 is None else np.asarray(e0, float),
                                     zero if ed0 is None else np.asarray(ed0, float), c0)
         start = time.perf_counter()
-        if method == "fast":
+        scheme = self.scheme(method)
+        if scheme == "fast":
             Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
                                               on_interrupt)
             stats["integrator"] = "dopri5" + (" (reduced model)" if self.reduced else "")
             message = STATUS_TEXT[int(status)]
-        elif method == "exponential" or (method == "implicit" and self.exponential):
+        elif scheme == "exponential":
             if not self.exponential:
                 raise InputError('method = "exponential": only for a reduced model whose basis '
                                  "has no bending rows or no lateral coupling on (the stick-slip "
@@ -511,17 +520,11 @@ class Dynamics:
             Y, stats, status = self._run_exponential(y0, t, rtol, atol, max_step, max_steps,
                                                      progress, on_interrupt, first_step)
             message = STATUS_TEXT[int(status)]
-        elif method == "implicit" and self.reduced:
-            # a reduced model with lateral couplings: DOPRI5 (its step is set by the modes)
-            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
-                                              on_interrupt)
-            stats["integrator"] = "dopri5 (reduced model)"
-            message = STATUS_TEXT[int(status)]
-        elif method == "implicit":
+        elif scheme == "implicit":
             Y, stats, status = self._run_implicit(y0, t, rtol, atol, max_step, max_steps,
                                                   progress, rho_inf, first_step, on_interrupt)
             message = STATUS_TEXT[int(status)]
-        elif method == "scipy":
+        elif scheme == "scipy":
             # deferred: scipy.integrate (with scipy.special and .optimize) is ~0.3 s of start-up
             # that every compiled run would pay for this reference path
             from scipy.integrate import solve_ivp
