@@ -522,3 +522,38 @@ def test_bad_run_arguments_raise(small_model, kwargs, word):
     dyn = Dynamics(small_model, DynamicsOptions())
     with pytest.raises(ValueError, match=rf"^{word}\b"):
         dyn.run(**kwargs)
+
+
+@pytest.mark.parametrize("steps_per_output", [1, 400])
+def test_output_chunks_grow_only_while_they_are_cheap(steps_per_output):
+    """The driver splits the outputs into about 50 chunks; a chunk that reached its outputs with
+    less work (steps × state size) than GROW_BELOW_WORK gives the next one four times its
+    outputs, an expensive one does not (dsfem.dynamics.integrate._run_chunked)."""
+    from dsfem.dynamics import integrate as G
+    from dsfem.dynamics.system import S_H, S_STEPS, S_T, STATUS_OK
+
+    m = 10
+    t = np.linspace(0.0, 1.0, 5001)
+    sizes = []
+
+    def chunk(y, t_chunk, h, budget):  # a stand-in integrator: steps_per_output steps an output
+        rows = t_chunk.size - 1
+        sizes.append(rows)
+        steps = min(budget, rows * steps_per_output)
+        done = steps // steps_per_output
+        Y = np.full((t_chunk.size, m), np.nan)
+        Y[:done + 1] = 1.0
+        stats = np.zeros(8 + m)
+        stats[S_STEPS], stats[S_T], stats[S_H] = steps, t_chunk[done], 1e-3
+        stats[8:] = 1.0
+        return Y, stats, STATUS_OK if done == rows else G.STATUS_MAX_STEPS
+
+    Y, total, t_now, status = G.Dynamics._run_chunked(chunk, np.ones(m), t, 1e-3, 10**9, None,
+                                                      "raise", 8)
+    assert status == STATUS_OK and t_now == t[-1] and np.all(Y == 1.0)
+    assert sum(sizes) == t.size - 1 and sizes[0] == 100
+    cheap = 100 * steps_per_output * m < G.GROW_BELOW_WORK
+    if cheap:  # 100, 400, 1600, then the rest
+        assert sizes == [100, 400, 1600, 2900]
+    else:  # budget-sized pieces of each fiftieth, never more than a fiftieth of the outputs
+        assert max(sizes) == 100 and len(sizes) >= 50

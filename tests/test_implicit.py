@@ -199,9 +199,12 @@ def test_step_limit_and_chunks(damped_small, progress):
     whole = dyn.run(t, rtol=1e-8, atol=1e-10)
     seen = []
     chunked = dyn.run(t, rtol=1e-8, atol=1e-10, progress=lambda a, b: seen.append(a))
-    # every run returns to Python at least once per fiftieth of its output rows (and more often
-    # when a chunk's step budget runs out: dsfem.dynamics.integrate.CHUNK_WORK)
-    assert whole.ok and chunked.ok and len(seen) >= 50
+    # the run returns to Python after every chunk: a fiftieth of the outputs to begin with, four
+    # times more after a chunk cheaper than GROW_BELOW_WORK (this small model's are), and at
+    # most a step budget; the rule itself is tested in test_dynamics.py
+    # (test_output_chunks_grow_only_while_they_are_cheap)
+    assert whole.ok and chunked.ok and len(seen) >= 3
+    assert all(a <= b for a, b in zip(seen, seen[1:])) and seen[-1] == pytest.approx(t[-1])
     # the scheme's history (pseudo-acceleration, step) carries over: the same steps to a few %
     assert abs(chunked.stats["steps"] / whole.stats["steps"] - 1.0) < 0.05
     peak = np.abs(whole.y).max(axis=0).max()

@@ -106,12 +106,21 @@ MAX_NEWTON = 30
 #: counters as the other integrators (steps, rejected, bit-law evaluations, t, h), then Newton
 #: iterations and coefficient sets computed; the state reached follows
 STATS_STATE = S_JACOBIANS + 1
-#: aux layout: [valid, WOB_n, TOB_n, WOB_{n−1}, TOB_{n−1}, h_{n−1} (0: no history), stuck]
-AUX_SIZE = 7
+#: aux layout: [valid, WOB_n, TOB_n, WOB_{n−1}, TOB_{n−1}, h_{n−1} (0: no history), stuck,
+#: the output interval the cached coefficients are for]
+AUX_SIZE = 8
 
 
 def aux_size() -> int:
     return AUX_SIZE
+
+
+def coefficient_cache(k: int):
+    """(coef, ro, valid): the per-step-size coefficients of k modes (C_* rows, readouts, which
+    slots are filled), kept by the caller for a whole run so that a run in chunks computes each
+    set once, as a run in one call does."""
+    return (np.zeros((N_SLOTS, N_COEF, k), dtype=np.complex128), np.zeros((N_SLOTS, 8)),
+            np.zeros(N_SLOTS, dtype=np.bool_))
 
 
 def applies(sys) -> bool:
@@ -258,14 +267,16 @@ def _solve_bit(mode, target, law, params, karnopp, sgn, w, tau, t1, omega, w0, k
 
 
 @njit(cache=True)
-def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, order, level):
+def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, coef, ro, valid,
+                order, level):
     """Integrate the reduced model (applies(sys) must hold) from t_out[0] and write y at every
     t_out into the returned array.
 
     order: 3 (exponential Adams-Moulton, default) or 2 (exponential trapezoid). level: −1 for
     adaptive steps, else the fixed step Δ/2^level (Δ the output interval; tests of the order).
     Returns (Y, stats, status) as dopri5 (stats: STATS_STATE layout of this module); aux carries
-    the history between chunks (set aux[0] = 0 for a new run).
+    the history between chunks (set aux[0] = 0 for a new run), and (coef, ro, valid) of
+    coefficient_cache the coefficient sets computed so far.
     """
     iflags, fpar, lam, R, L1 = sys.iflags, sys.fpar, sys.lam, sys.R, sys.L1
     n = sys.mats.shape[2]
@@ -299,10 +310,6 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, or
     q = np.empty(k, dtype=np.complex128)
     for j in range(k):
         q[j] = y0[j] + 1j * y0[k + j]
-    coef = np.zeros((N_SLOTS, N_COEF, k), dtype=np.complex128)
-    ro = np.zeros((N_SLOTS, 8))
-    valid = np.zeros(N_SLOTS, dtype=np.bool_)
-    slot_delta = -1.0
     qp = np.empty(k, dtype=np.complex128)
     q1 = np.empty(k, dtype=np.complex128)
     iters = np.zeros(1, dtype=np.int64)
@@ -318,11 +325,14 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, or
         aux[3], aux[4], aux[5] = 0.0, 0.0, 0.0
         sp = omega + _readout(rv, q)
         aux[6] = 1.0 if (karnopp and abs(sp) <= band) else 0.0
+        aux[7] = -1.0  # no coefficients yet
+        valid[:] = False
         aux[0] = 1.0
         if h0 <= 0.0:
             h0 = initial_step(y0, ydot, rtol, atol, max_step, t_out[-1] - t)
     w0, tau0, wm, taum, hp = aux[1], aux[2], aux[3], aux[4], aux[5]
     stuck = aux[6] != 0.0
+    slot_delta = aux[7]
     h_des = h0 if h0 > 0.0 else 1e-6
     steps = 0
     rejected = 0
@@ -556,6 +566,7 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, or
         t = t_out[kk - 1] + pos * ((t_out[kk] - t_out[kk - 1]) / full)
     aux[1], aux[2], aux[3], aux[4], aux[5] = w0, tau0, wm, taum, hp
     aux[6] = 1.0 if stuck else 0.0
+    aux[7] = slot_delta
     stats = np.empty(STATS_STATE + m2)
     stats[S_STEPS], stats[S_REJECTED], stats[S_NFEV] = float(steps), float(rejected), float(nfev)
     stats[S_T], stats[S_H] = t, h_des

@@ -91,8 +91,10 @@ def _compiled(fn, *args):
 CHUNK_WORK = 600_000
 MIN_CHUNK_STEPS, MAX_CHUNK_STEPS = 1, 10_000_000
 CHUNK_BYTES = 16 * 2**20
-#: a chunk that reached its last output in fewer steps than this doubles the next one's outputs
-GROW_BELOW_STEPS = 64
+#: a chunk that reached its last output with less work than this (steps × state size) gives the
+#: next one four times its outputs: each chunk's call and its cut last step cost about a step's
+#: work or more, which pays only when a chunk holds many steps
+GROW_BELOW_WORK = CHUNK_WORK // 32
 # Response.status: the codes of dsfem.dynamics.system (STATUS_TEXT), STATUS_INTERRUPTED for a
 # run stopped by Ctrl-C (importable from here)
 
@@ -569,14 +571,14 @@ class Dynamics:
         carries over between chunks in `aux`. level >= 0: fixed steps Δ/2^level (tests)."""
         max_step = float(min(max_step, 1e300))
         aux = np.zeros(X.aux_size())
+        coef, ro, valid = X.coefficient_cache(self.basis.k)
 
         def chunk(y, t_chunk, h, budget):
             return X.exponential(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws,
-                                 aux, int(order), int(level))
+                                 aux, coef, ro, valid, int(order), int(level))
 
         Y, total, t_now, status = self._run_chunked(chunk, y0, t, float(first_step), max_steps,
-                                                    progress, on_interrupt, X.STATS_STATE,
-                                                    output_chunks=1)
+                                                    progress, on_interrupt, X.STATS_STATE)
         return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
                    "rhs_evaluations": int(total[S_NFEV]),
                    "newton_iterations": int(total[S_NEWTON]),
@@ -605,8 +607,7 @@ class Dynamics:
                    "integrator": f"generalized-alpha (rho_inf={rho_inf:g})"}, int(status)
 
     @staticmethod
-    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at,
-                     output_chunks: int = 50):
+    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at):
         """Run a compiled integrator `chunk(y, t_chunk, h, budget) -> (Y, stats, status)` in
         chunks that each return to Python after a step budget of CHUNK_WORK // (state size),
         a fraction of a second, so a progress line moves and Ctrl-C is seen within a second.
@@ -614,19 +615,19 @@ class Dynamics:
         the results, are the same from run to run. A chunk stopped by its budget
         continues from the state (stats[state_at:]) and step size (stats[S_H]) it reached.
         The counters of S_SUMMED (those before state_at but t and h) are summed over chunks.
-        output_chunks: the outputs are also split into about this many chunks (so that a
-        progress line moves with the outputs); 1 leaves the step budget alone to end a chunk
-        (the exponential integrator, whose whole run is milliseconds: a chunk's call costs
-        more than its steps). A chunk ends on an output time, which cuts the step there: when a
-        chunk took fewer than GROW_BELOW_STEPS steps (a run of large steps, e.g. a reduced
-        transient: ~6 steps a chunk, a third of them cut) the next one gets twice the outputs.
-        That depends on the step counts only, so it is as reproducible as the budget."""
+        The outputs are also split, into about 50 chunks to begin with (so that a progress line
+        moves with the outputs). A chunk ends on an output time, which cuts the step there, and
+        each call costs a little: when a chunk reached its outputs with less work than
+        GROW_BELOW_WORK (a reduced model: ~6 DOPRI5 steps a chunk on the 8-mode transient, a
+        third of them cut; the exponential integrator's whole run is milliseconds) the next one
+        gets four times the outputs. That depends on the step counts only, so it is as
+        reproducible as the budget."""
         n_out, m = t.size, y0.size
         Y = np.full((n_out, m), np.nan)
         Y[0] = y0
         # rows per chunk: at most ~50 chunks' worth (progress is seen), and the chunk's own
         # output array (allocated by the compiled call) stays below CHUNK_BYTES
-        rows = max(1, min(-(-(n_out - 1) // output_chunks), CHUNK_BYTES // (8 * m)))
+        rows = max(1, min(-(-(n_out - 1) // 50), CHUNK_BYTES // (8 * m)))
         total = np.zeros(state_at)
         summed = [i for i in S_SUMMED if i < state_at]
         k, t_now, y, h, status = 0, float(t[0]), y0, float(h0), STATUS_OK
@@ -638,8 +639,8 @@ class Dynamics:
                 Yc, st, status = chunk(y, t_chunk, h, budget)
                 filled = np.isfinite(Yc[1:, 0])
                 got = int(filled.size if filled.all() else np.argmin(filled))
-                if got == t_chunk.size - 1 and st[S_STEPS] < GROW_BELOW_STEPS:
-                    rows = min(2 * rows, max(1, CHUNK_BYTES // (8 * m)))
+                if got == t_chunk.size - 1 and st[S_STEPS] * m < GROW_BELOW_WORK:
+                    rows = min(4 * rows, max(1, CHUNK_BYTES // (8 * m)))
                 Y[k + 1:k + 1 + got] = Yc[1:1 + got]
                 k += got
                 total[summed] += st[summed]
