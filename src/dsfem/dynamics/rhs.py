@@ -19,8 +19,12 @@ their conjugates are implied), q̇ = Λ q + L1ᵀ (f_nonlinear − Mc(e) ë), L1
 The reduced right-hand side (_reduced_local) costs what the nonlinearity costs: the constant
 forces are projected once at set-up (row n of L1 holds L1ᵀ(f_static + f_ext)), the bit law reads
 the bit's two modal rows and projects its forces back with two rows of L1 (O(k) for k modes);
-only when the basis carries bending are e and ė rebuilt, the elements with lateral state visited
-and their forces projected once, with the Mc(e) ë term iterated in modal space. The Karnopp
+only when the basis carries bending is the axial-bending force evaluated, in modal form: its
+fields v′, w′ (ũ′) at 5 Gauss points per element are one product with the modal state and the
+projected force one product back (system.axial_bending_quadrature, exact to round-off); and
+only when it also carries torsion are e and ė rebuilt, the elements with lateral state visited
+for the inertia coupling and its forces projected once, with the Mc(e) ë term iterated in modal
+space. The Karnopp
 hold torque is the one that makes the reduced model's own bit acceleration zero,
 2 Re(R1_b q̇) = 0, i.e. TOB = a_b / c_b with a_b the bit acceleration without TOB and
 c_b = 2 Re(R1_b · L1_b) the bit's modal compliance (the full model's M0⁻¹ form, applied to the
@@ -59,6 +63,7 @@ from dsfem.laws.bit import torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_imbalance_forces
 from dsfem.model.borehole import add_contact_forces
 from dsfem.dynamics.system import (
+    AB_POINTS,
     D_BIT_SPEED,
     D_HOLD,
     D_MOTOR,
@@ -373,11 +378,61 @@ def rhs(t, y, sys, out, ws, diag):
 
 
 @njit(cache=True)
-def _reduced_lateral(y, sys, out, ws, inertia):
-    """out += L1ᵀ (coupling forces) for a basis with bending rows: rebuild e, ė, visit the
-    elements with lateral state (the skip rule of add_state_terms), project once. Kept apart
-    from _reduced_local so that the bit-only path carries none of its array views."""
-    mats, iflags, R, L1 = sys.mats, sys.iflags, sys.R, sys.L1
+def _reduced_axial_bending(y, sys, out, ws):
+    """out −= L1ᵀ ∂U_nl/∂e, the axial-bending coupling of a basis with bending rows, in modal
+    form (system.axial_bending_quadrature): the fields v′, w′ at every Gauss point (and ũ′ of
+    every element) are one product with y, the projected force one product with their
+    coefficients α_g, β_g (γ_el). Exact to round-off against rebuilding e, the element kernels
+    and the projection, at a fraction of the cost (no rebuild of the n DOFs, no kernel of ~1000
+    operations per element). The loops run along the contiguous index, without a reduction
+    chain, so that they vectorise."""
+    fields, proj, weight = sys.ab_fields, sys.ab_proj, sys.ab_weight
+    ng = weight.shape[0]
+    m, rows = fields.shape[0], fields.shape[1]
+    has_u = rows > 2 * ng
+    z = ws[W_F]
+    for r in range(rows):
+        z[r] = 0.0
+    for j in range(m):
+        yj = y[j]
+        for r in range(rows):
+            z[r] += fields[j, r] * yj
+    # z <- the coefficients of the projected rows
+    for el in range(ng // AB_POINTS):
+        up = z[2 * ng + el] if has_u else 0.0
+        gam = 0.0
+        for q in range(AB_POINTS):
+            g = el * AB_POINTS + q
+            v = z[2 * g]
+            w = z[2 * g + 1]
+            s = v * v + w * w
+            c = weight[g]
+            a = c * (up + 0.5 * s)
+            z[2 * g] = a * v
+            z[2 * g + 1] = a * w
+            gam += c * s
+        if has_u:
+            z[2 * ng + el] = 0.5 * gam
+    # two rows a pass: half the dependent additions on out
+    half = rows - rows % 2
+    for r in range(0, half, 2):
+        z0 = z[r]
+        z1 = z[r + 1]
+        for j in range(m):
+            out[j] -= z0 * proj[r, j] + z1 * proj[r + 1, j]
+    for r in range(half, rows):
+        zr = z[r]
+        for j in range(m):
+            out[j] -= zr * proj[r, j]
+
+
+@njit(cache=True)
+def _reduced_inertia(y, sys, out, ws):
+    """out += L1ᵀ (inertia-coupling force) for a basis with bending and torsional rows: rebuild
+    e, ė, visit the elements with lateral state (the skip rule of add_state_terms) for the
+    coupling force and Mc(e), project once (the Mc(e) ë term follows in _reduced_local). Kept
+    apart from _reduced_local so that the bit-only path carries none of its array views."""
+    mats, R, L1 = sys.mats, sys.R, sys.L1
     n = mats.shape[2]
     k = sys.lam.shape[0]
     p = (mats.shape[1] - 1) // 2
@@ -385,11 +440,11 @@ def _reduced_lateral(y, sys, out, ws, inertia):
     modal_to_physical(R, y, k, n, e, ed)
     for i in range(n):
         f[i] = 0.0
-    if add_state_terms(sys.props, sys.dofmap, p, e, ed, inertia, iflags[F_AXIAL_BENDING] != 0,
+    if add_state_terms(sys.props, sys.dofmap, p, e, ed, True, False,
                        mats[M_WORK], f, ws[W_LOC_E, :ELEMENT_DOFS], ws[W_LOC_ED, :ELEMENT_DOFS],
                        ws[W_LOC_MAT:W_LOC_MAT + ELEMENT_DOFS, :ELEMENT_DOFS],
                        ws[W_LOC_VEC, :ELEMENT_DOFS]):
-        iflags[F_MC_ACTIVE] = 1
+        sys.iflags[F_MC_ACTIVE] = 1
     for i in range(n):
         fi = f[i]
         if fi != 0.0:
@@ -418,9 +473,13 @@ def _reduced_local(t, y, sys, out, ws, diag):
         mats[M_WORK, :, :] = 0.0
     iflags[F_MC_ACTIVE] = 0
     # lateral couplings: they vanish without bending, so only a basis with bending rows needs
-    # them; the inertia coupling (torsion x bending) also needs torsional rows to project on
-    if iflags[F_RED_LATERAL] != 0 and (inertia or iflags[F_AXIAL_BENDING] != 0):
-        _reduced_lateral(y, sys, out, ws, inertia)
+    # them (sys.ab_proj is empty otherwise); the inertia coupling (torsion x bending) also needs
+    # torsional rows to project on
+    if iflags[F_RED_LATERAL] != 0:
+        if iflags[F_AXIAL_BENDING] != 0:
+            _reduced_axial_bending(y, sys, out, ws)
+        if inertia:
+            _reduced_inertia(y, sys, out, ws)
     # bit law: the bit's modal rows only
     bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
     phi_b = 0.0

@@ -23,6 +23,7 @@ import numpy as np
 from numba import njit
 
 from dsfem.errors import InputError
+from dsfem.generated import DOF_NAMES, PROP_NAMES as ELEMENT_PROP_NAMES
 from dsfem.model.assembly import (
     ELEMENT_DOFS,
     band_cholesky,
@@ -128,6 +129,11 @@ class System(NamedTuple):
     contact_active: np.ndarray  # (nodes,) bool: the node has a wall
     imbalance: np.ndarray  # (nodes,) mε, kg m (dsfem.dynamics.contact.nodal_imbalance)
     at_dofs: np.ndarray  # the free DOFs that are no element's bending coordinate (iflags[F_AT_P])
+    # the reduced model's axial-bending force in modal form (axial_bending_quadrature); empty
+    # for the full model and a basis without bending rows
+    ab_fields: np.ndarray  # (2k, rows): y -> the fields at the Gauss points (transposed)
+    ab_proj: np.ndarray  # (rows, 2k): their projections
+    ab_weight: np.ndarray  # (elements · AB_POINTS,) l·w_g·EA of each Gauss point
 
 
 # ------------------------------------------------------------------------- workspace rows
@@ -146,10 +152,12 @@ W_BANDS = W_ACC + 1
 N_MODAL_ROWS = 3
 
 
-def workspace(n: int, p: int, k: int = 0) -> np.ndarray:
-    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p and k
-    retained modes."""
-    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS, max(n, ELEMENT_DOFS, k)))
+def workspace(n: int, p: int, k: int = 0, quad_rows: int = 0) -> np.ndarray:
+    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p, k retained
+    modes and a reduced axial-bending quadrature of quad_rows field values (sys.ab_proj's rows,
+    held in row W_F while the reduced right-hand side evaluates them)."""
+    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS,
+                     max(n, ELEMENT_DOFS, k, quad_rows)))
 
 
 @njit(cache=True)
@@ -160,6 +168,78 @@ def workspace_bands(sys, ws):
     mass = W_BANDS + sys.mats.shape[1]
     modal = mass + sys.chol.shape[0]
     return ws[W_BANDS:mass], ws[mass:modal], ws[modal], ws[modal + 1], ws[modal + 2]
+
+
+#: Gauss-Legendre points per element of the reduced axial-bending quadrature: U_nl's integrand
+#: ½EA ũ′s + ⅛EA s², s = v′² + w′², is of degree 8 in x (v′, w′ quadratic, ũ′ constant on an
+#: element), which 5 points integrate exactly
+AB_POINTS = 5
+
+
+def axial_bending_quadrature(model, basis) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The reduced model's axial-bending coupling in modal form (dsfem.dynamics.rhs
+    _reduced_axial_bending), exact to round-off against the element kernels.
+
+    U_nl = Σ_el Σ_g c_g [½ ũ′ s_g + ⅛ s_g²] (AB_POINTS Gauss points per element, c_g = l·w_g·EA,
+    exact for this polynomial), so the projected force is
+    −L1ᵀ ∂U_nl/∂e = −Σ_g [α_g p_g(v′) + β_g p_g(w′)] − Σ_el γ_el p_el(ũ′) with
+    α_g = c_g (ũ′ + ½ s_g) v′_g, β_g = c_g (ũ′ + ½ s_g) w′_g, γ_el = ½ Σ_g c_g s_g, and each
+    field value (v′_g, w′_g, ũ′_el) is a fixed row times y = [Re q; Im q] (through the
+    displacement rows of e = 2 Re(R q)), p its row of the shape derivative times L1. Returns
+    (fields, proj, weight): fields (2k, rows) the transposed rows that give the fields from y,
+    proj (rows, 2k) their projections p, rows [v′, w′ of Gauss point 0, 1, ...; ũ′ of each
+    element], the ũ′ rows left out when the basis has no axial rows (they are then exactly zero);
+    weight the c_g. Empty arrays without bending rows (no lateral shape: the force vanishes). The shape functions are those
+    of derive/symbolic.py (Hermite for v, w with θz = v′, θy = −w′; linear for u); the kernels'
+    DOF order is assembly's (DOF_NAMES) and tests/test_reduction.py checks this against
+    axial_bending_force."""
+    n = model.n_dof
+    k = basis.k
+    props, dofmap = model.mesh.props, model.dofmap
+    pl, pa, pe = (ELEMENT_PROP_NAMES.index(name) for name in ("l", "A", "E"))
+    idx = {name: i for i, name in enumerate(DOF_NAMES)}
+    x, w = np.polynomial.legendre.leggauss(AB_POINTS)
+    xi, w = 0.5 * (x + 1.0), 0.5 * w
+    ne = props.shape[0]
+    rows_v = np.zeros((ne * AB_POINTS, n))
+    rows_w = np.zeros((ne * AB_POINTS, n))
+    rows_u = np.zeros((ne, n))
+    weight = np.zeros(ne * AB_POINTS)
+    for el in range(ne):
+        l, area, young = props[el, pl], props[el, pa], props[el, pe]
+        dofs = dofmap[el]
+        loc_u = np.zeros(ELEMENT_DOFS)
+        loc_u[idx["u1"]], loc_u[idx["u2"]] = -1.0 / l, 1.0 / l
+        for q in range(AB_POINTS):
+            z = xi[q]
+            d1, d2 = (-6.0 * z + 6.0 * z * z) / l, 1.0 - 4.0 * z + 3.0 * z * z
+            d3, d4 = (6.0 * z - 6.0 * z * z) / l, 3.0 * z * z - 2.0 * z
+            loc_v = np.zeros(ELEMENT_DOFS)
+            loc_w = np.zeros(ELEMENT_DOFS)
+            loc_v[[idx["v1"], idx["theta_z1"], idx["v2"], idx["theta_z2"]]] = d1, d2, d3, d4
+            loc_w[[idx["w1"], idx["theta_y1"], idx["w2"], idx["theta_y2"]]] = d1, -d2, d3, -d4
+            g = el * AB_POINTS + q
+            for a in range(ELEMENT_DOFS):
+                if dofs[a] >= 0:
+                    rows_v[g, dofs[a]] += loc_v[a]
+                    rows_w[g, dofs[a]] += loc_w[a]
+            weight[g] = l * w[q] * young * area
+        for a in range(ELEMENT_DOFS):
+            if dofs[a] >= 0:
+                rows_u[el, dofs[a]] += loc_u[a]
+    right_d = basis.right[n:]  # displacement rows: e = 2 (Re R_d Re q − Im R_d Im q)
+    to_field = np.hstack([2.0 * right_d.real, -2.0 * right_d.imag])  # n x 2k
+    left = basis.left[:n]
+    to_modes = np.hstack([left.real, left.imag])  # f -> [Re; Im] of L1ᵀ f
+    fields = np.empty((2 * ne * AB_POINTS, n))
+    fields[0::2], fields[1::2] = rows_v, rows_w
+    fwd, proj = fields @ to_field, fields @ to_modes
+    if not (np.any(fwd != 0.0) and np.any(proj != 0.0)):
+        return np.zeros((2 * k, 0)), np.zeros((0, 2 * k)), np.zeros(0)
+    fwd_u, proj_u = rows_u @ to_field, rows_u @ to_modes
+    if np.any(fwd_u != 0.0) and np.any(proj_u != 0.0):
+        fwd, proj = np.vstack([fwd, fwd_u]), np.vstack([proj, proj_u])
+    return np.ascontiguousarray(fwd.T), np.ascontiguousarray(proj), weight
 
 
 def external_force(options, n: int) -> np.ndarray:
@@ -234,6 +314,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         fpar[P_TLIM], fpar[P_TAUF] = min(gains.torque_limit, 1e300), gains.filter_time_s
         fpar[P_GJL] = string_torque_coefficient(model)
     lam = np.zeros(0, dtype=np.complex128)
+    ab_fields, ab_proj, ab_weight = np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0)
     R = np.zeros((0, 0), dtype=np.complex128)
     L1 = np.zeros((0, 0), dtype=np.complex128)
     if basis is not None:
@@ -249,6 +330,8 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         shapes = np.maximum(shapes[:n], shapes[n:])
         iflags[F_RED_LATERAL] = int(np.any(shapes[model.dof_family == "lateral"] != 0.0))
         iflags[F_RED_TORSION] = int(np.any(shapes[model.dof_family == "torsional"] != 0.0))
+        if iflags[F_RED_LATERAL] and options.axial_bending:
+            ab_fields, ab_proj, ab_weight = axial_bending_quadrature(model, basis)
     hole = Borehole(model, omega=omega) if model.lateral and needs_borehole(cfg) else None
     contact_props = np.zeros((0, len(CONTACT_PROP_NAMES)))
     contact_dofs = np.zeros((0, 3), dtype=np.int64)
@@ -269,7 +352,8 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     return System(props=model.mesh.props, dofmap=model.dofmap, mats=mats, chol=chol, vecs=vecs,
                   iflags=iflags, fpar=fpar, law_params=law_params, lam=lam, R=R, L1=L1,
                   c_dense=c_dense, contact_props=contact_props, contact_dofs=contact_dofs,
-                  contact_active=contact_active, imbalance=imbalance, at_dofs=at_dofs)
+                  contact_active=contact_active, imbalance=imbalance, at_dofs=at_dofs,
+                  ab_fields=ab_fields, ab_proj=ab_proj, ab_weight=ab_weight)
 
 
 def axial_torsional_bandwidth(bands, at: np.ndarray) -> int:
