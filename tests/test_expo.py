@@ -36,10 +36,12 @@ def test_default_integrator_per_basis(damped_dyn, paper):
     assert damped_dyn.exponential and r.ok
     assert r.stats["integrator"].startswith("exponential")
     assert damped_dyn.run(t, method="fast").stats["integrator"] == "dopri5 (reduced model)"
-    # a basis with bending rows and the couplings on: DOPRI5, and "exponential" is refused
+    # a basis with bending rows and the couplings on: DOP853 (DOPRI5 on request), and
+    # "exponential" is refused
     bending = Dynamics(paper, DynamicsOptions(bit=False), modes=5)
     assert not bending.exponential
-    assert bending.run(t).stats["integrator"] == "dopri5 (reduced model)"
+    assert bending.run(t).stats["integrator"] == "dop853 (reduced model)"
+    assert bending.run(t, method="fast").stats["integrator"] == "dopri5 (reduced model)"
     with pytest.raises(ValueError, match="exponential"):
         bending.run(t, method="exponential")
     res = simulate(damped_dyn.model, 1.0, modes=3)

@@ -160,7 +160,7 @@ class StickSlipResult(Result):
 DT_OUT = 0.01
 #: (rtol, atol) per integrator when simulate() is not given them
 DEFAULT_TOLERANCES = {"implicit": (1e-5, 1e-7), "fast": (1e-7, 1e-9), "scipy": (1e-7, 1e-9),
-                      "exponential": (1e-2, 1e-4)}
+                      "exponential": (1e-2, 1e-4), "dop853": (1e-7, 1e-9)}
 #: the exponential integrator's tolerances bound the local error of its order-2 companion while
 #: it advances with order 3 (dsfem.dynamics.expo): at 1e-2 its metrics are within 2e-5 of DOPRI5's
 #: at 1e-10 on the damped example (README, "Reduced models")
@@ -175,7 +175,7 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
 
     method: "implicit" (generalized-α, dsfem.dynamics.implicit; default; a reduced model runs the
     exponential integrator of dsfem.dynamics.expo then, or DOPRI5 where that does not apply),
-    "fast" (DOPRI5), "exponential" (reduced models only) or "scipy". summary()["integrator"]
+    "fast" (DOPRI5), "dop853", "exponential" (reduced models only) or "scipy". summary()["integrator"]
     says which one ran.
     rtol, atol: None takes each method's default (DEFAULT_TOLERANCES): the 2nd-order implicit
     scheme at 1e-5 / 1e-7 reproduces DOPRI5's metrics at 1e-7 / 1e-9 to 1e-4 on the damped

@@ -6,11 +6,12 @@
 
 `method="implicit"` (the default) is generalized-α with Newton on the banded effective matrix,
 all in numba (dsfem.dynamics.implicit): its step is set by accuracy, not by the highest element mode.
-`method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.rhs.dopri5); `method="scipy"`
-is the reference: scipy.integrate.solve_ivp (DOP853 by default) on the same compiled
-right-hand side. A reduced model without lateral couplings in play (the stick-slip basis) runs,
-under "implicit", the exponential integrator of dsfem.dynamics.expo (also `method="exponential"`),
-any other reduced model DOPRI5.
+`method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.rhs.dopri5), `method="dop853"`
+the 8th-order DOP853 (dsfem.dynamics.dop853); `method="scipy"` is the reference:
+scipy.integrate.solve_ivp (DOP853 by default) on the same compiled right-hand side. A reduced
+model without lateral couplings in play (the stick-slip basis) runs, under "implicit", the
+exponential integrator of dsfem.dynamics.expo (also `method="exponential"`), any other reduced
+model (the transients' bases with bending rows) DOP853.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from dsfem.errors import InputError
 from dsfem.dynamics import rhs as D
 from dsfem.dynamics import implicit as I
 from dsfem.dynamics import expo as X
+from dsfem.dynamics import dop853 as P8
 from dsfem.dynamics.system import (
     needs_borehole,
     F_LAW,
@@ -414,10 +416,13 @@ class Dynamics:
 
     def scheme(self, method: str) -> str:
         """The integrator that run(method=...) uses: "implicit" (generalized-α), "exponential",
-        "fast" (DOPRI5) or "scipy". A reduced model asked for "implicit" runs the exponential
-        integrator where it applies (self.exponential) and DOPRI5 otherwise."""
+        "fast" (DOPRI5), "dop853" or "scipy". A reduced model asked for "implicit" runs the
+        exponential integrator where it applies (self.exponential) and DOP853 otherwise (a basis
+        with bending rows and the lateral couplings on: smooth and non-stiff, where the
+        8th-order scheme needs 2.2-4.2x fewer evaluations than DOPRI5 from rtol 1e-5 to 1e-10,
+        measured on the 8-mode transients; README, "Reduced models")."""
         if method == "implicit" and self.reduced:
-            return "exponential" if self.exponential else "fast"
+            return "exponential" if self.exponential else "dop853"
         return method
 
     # ------------------------------------------------------------------------------ states
@@ -486,12 +491,13 @@ class Dynamics:
 
         method: "implicit" (generalized-α with banded Newton, dsfem.dynamics.implicit; a reduced
         model is integrated by the exponential integrator then when it applies (self.exponential:
-        no lateral coupling in play, dsfem.dynamics.expo), else by DOPRI5), "fast" (DOPRI5 in
-        numba), "exponential" (dsfem.dynamics.expo; reduced models where it applies) or "scipy"
-        (solve_ivp). Response.stats["integrator"] says which one ran.
+        no lateral coupling in play, dsfem.dynamics.expo), else by DOP853), "fast" (DOPRI5 in
+        numba), "dop853" (DOP853 in numba, dsfem.dynamics.dop853), "exponential"
+        (dsfem.dynamics.expo; reduced models where it applies) or "scipy" (solve_ivp).
+        Response.stats["integrator"] says which one ran.
         rho_inf: generalized-α's spectral radius at ωh → ∞; first_step: its first step (0: an
         estimate).
-        The compiled runs ("implicit", "fast") return to Python after every chunk of
+        The compiled runs (all but "scipy") return to Python after every chunk of
         CHUNK_WORK // (state size) steps, a fraction of a second. progress: None, or a callable(t_reached, t_end) called after each chunk.
         on_interrupt: what Ctrl-C (SIGINT, main thread) does: "raise" KeyboardInterrupt once the
         current chunk returns, or "stop": return the rows computed so far with
@@ -510,10 +516,11 @@ class Dynamics:
                                     zero if ed0 is None else np.asarray(ed0, float), c0)
         start = time.perf_counter()
         scheme = self.scheme(method)
-        if scheme == "fast":
+        if scheme in ("fast", "dop853"):
             Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
-                                              on_interrupt)
-            stats["integrator"] = "dopri5" + (" (reduced model)" if self.reduced else "")
+                                              on_interrupt, scheme)
+            stats["integrator"] = (("dopri5" if scheme == "fast" else "dop853")
+                                   + (" (reduced model)" if self.reduced else ""))
             message = STATUS_TEXT[int(status)]
         elif scheme == "exponential":
             if not self.exponential:
@@ -542,8 +549,8 @@ class Dynamics:
             message = (STATUS_TEXT[status] if status == STATUS_OK
                        else f"{STATUS_TEXT[status]} ({sol.message})")
         else:
-            raise InputError(f"method = {method!r}: must be 'implicit', 'fast', 'exponential' or "
-                             "'scipy'")
+            raise InputError(f"method = {method!r}: must be 'implicit', 'fast', 'dop853', "
+                             "'exponential' or 'scipy'")
         wall = time.perf_counter() - start
         diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
@@ -553,15 +560,19 @@ class Dynamics:
                         q=Y if self.reduced else None,
                         control=Y[:, 2 * self.n:] if self.n_control else None)
 
-    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt):
-        """The compiled DOPRI5, in chunks (see _run_chunked)."""
+    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt,
+                  scheme="fast"):
+        """The compiled DOPRI5 (scheme "fast") or DOP853 (scheme "dop853", dsfem.dynamics.dop853,
+        the same contract), in chunks (see _run_chunked)."""
         max_step = float(min(max_step, 1e300))
+        integrator = D.dopri5 if scheme == "fast" else P8.dop853
 
         def chunk(y, t_chunk, h, budget):
-            return D.dopri5(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws)
+            return integrator(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws)
 
+        state_at = D.STATS_STATE if scheme == "fast" else P8.STATS_STATE
         Y, total, t_now, status = self._run_chunked(chunk, y0, t, 0.0, max_steps, progress,
-                                                    on_interrupt, D.STATS_STATE)
+                                                    on_interrupt, state_at)
         return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
                    "rhs_evaluations": int(total[S_NFEV]), "t_reached": t_now}, int(status)
 

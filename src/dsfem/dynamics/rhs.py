@@ -39,9 +39,9 @@ Integrator: Dormand-Prince 5(4) (Hairer, Nørsett & Wanner, DOPRI5) with its 4th
 output at the requested times and a PI step-size controller, all inside numba. Why this scheme:
 explicit, embedded error estimate, FSAL (6 right-hand sides per step), the standard
 non-stiff method; the undamped model's highest frequencies (~540 rad/s for the paper mesh) and
-the friction slope at stick bound the step through stability in stick-slip runs. At tight
-tolerances (rtol 1e-10) DOP853 needs about 3x fewer evaluations (measured in the tests' run);
-adding it is open work.
+the friction slope at stick bound the step through stability in stick-slip runs. The 8th-order
+DOP853 (dsfem.dynamics.dop853, the same contract) runs the reduced transients, where it needs
+2-4x fewer evaluations.
 """
 
 from __future__ import annotations
