@@ -77,8 +77,9 @@ def test_local_rhs_equals_full_projection_stick_slip(paper, modes):
 @pytest.mark.parametrize("case, modes", [("constant-force", 8), ("initial-velocity", 5)])
 def test_local_rhs_equals_full_projection_transient(paper, case, modes):
     """Transient set-up (both couplings on, bit law off), lateral basis with the excitation's
-    static mode: the local path rebuilds the string for the axial-bending force but skips the
-    inertia coupling, whose projection on a basis without torsional rows is exactly zero."""
+    static mode: the local path evaluates the axial-bending force in modal form (Gauss points,
+    system.axial_bending_quadrature) and skips the inertia coupling, whose projection on a basis
+    without torsional rows is exactly zero."""
     e0, ed0, force = excitation(paper, case)
     pattern = np.zeros(paper.n_dof)
     pattern[paper.dof(10, "v")] = 1.0
@@ -88,6 +89,8 @@ def test_local_rhs_equals_full_projection_transient(paper, case, modes):
                    reduced_rhs="full_projection")
     flags = local.sys.iflags
     assert (flags[system.F_RED_LATERAL], flags[system.F_RED_TORSION]) == (1, 0)
+    # v', w' at 5 Gauss points of each element, no u' rows (the basis has no axial rows)
+    assert local.sys.ab_proj.shape[0] == 2 * system.AB_POINTS * paper.mesh.props.shape[0]
     t = np.linspace(0.0, 5.0, 26)
     resp = local.run(t, e0, ed0)
     assert resp.ok
@@ -110,6 +113,33 @@ def test_local_rhs_equals_full_projection_all_couplings():
     local.rhs(0.0, states[0])
     assert local.sys.iflags[system.F_MC_ACTIVE] == 1  # the inertia-coupling mass is in play
     assert_same_rhs(local, ref, np.linspace(0.0, 3.0, 8), states)
+
+
+@pytest.mark.parametrize("modes, families", [(8, None), (34, ("lateral", "axial"))])
+def test_modal_axial_bending_force_equals_the_element_kernels(paper, modes, families):
+    """The axial-bending force alone (with it on minus off), local modal quadrature against the
+    full projection of the generated kernel (axial_bending_force), on states large enough for
+    the force to be far from linear; with axial rows in the basis the ũ′ terms are in play."""
+    opts = [DynamicsOptions(inertia_coupling=False, axial_bending=on, bit=False)
+            for on in (True, False)]
+    local = [Dynamics(paper, o, modes=modes, families=families, static_correction=False)
+             for o in opts]
+    ref = [Dynamics(paper, o, modes=modes, families=families, static_correction=False,
+                    reduced_rhs="full_projection") for o in opts]
+    ng = system.AB_POINTS * paper.mesh.props.shape[0]
+    axial = "axial" in local[0].basis.families
+    assert axial == (families is not None)
+    assert local[0].sys.ab_proj.shape[0] == 2 * ng + (paper.mesh.props.shape[0] if axial else 0)
+    rng = np.random.default_rng(11)
+    for scale in (1e-2, 1.0, 30.0):
+        y = rng.standard_normal(local[0].state_size) * scale
+        full = ref[0].rhs(0.0, y)
+        a = local[0].rhs(0.0, y) - local[1].rhs(0.0, y)
+        b = full - ref[1].rhs(0.0, y)
+        assert np.abs(b).max() > 1e-6 * np.abs(full).max()
+        # round-off of the force, and of the linear part the difference cancels
+        bound = 1e-12 * np.abs(b).max() + 1e-15 * np.abs(full).max()
+        assert np.abs(a - b).max() <= bound, (scale, np.abs(a - b).max(), np.abs(b).max())
 
 
 def test_karnopp_hold_stops_the_reduced_bit():
