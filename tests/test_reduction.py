@@ -77,8 +77,8 @@ def test_local_rhs_equals_full_projection_stick_slip(paper, modes):
 @pytest.mark.parametrize("case, modes", [("constant-force", 8), ("initial-velocity", 5)])
 def test_local_rhs_equals_full_projection_transient(paper, case, modes):
     """Transient set-up (both couplings on, bit law off), lateral basis with the excitation's
-    static mode: the local path evaluates the axial-bending force in modal form (Gauss points,
-    system.axial_bending_quadrature) and skips the inertia coupling, whose projection on a basis
+    static mode: the local path evaluates the axial-bending force on the bending DOFs only
+    (Gauss points, system.axial_bending_quadrature) and skips the inertia coupling, whose projection on a basis
     without torsional rows is exactly zero."""
     e0, ed0, force = excitation(paper, case)
     pattern = np.zeros(paper.n_dof)
@@ -89,8 +89,8 @@ def test_local_rhs_equals_full_projection_transient(paper, case, modes):
                    reduced_rhs="full_projection")
     flags = local.sys.iflags
     assert (flags[system.F_RED_LATERAL], flags[system.F_RED_TORSION]) == (1, 0)
-    # v', w' at 5 Gauss points of each element, no u' rows (the basis has no axial rows)
-    assert local.sys.ab_proj.shape[0] == 2 * system.AB_POINTS * paper.mesh.props.shape[0]
+    # the field DOFs are the bending ones (the basis has no axial rows: no u)
+    assert local.sys.ab_proj.shape[0] == int(local.sys.vecs[system.V_BENDING].sum())
     t = np.linspace(0.0, 5.0, 26)
     resp = local.run(t, e0, ed0)
     assert resp.ok
@@ -117,19 +117,22 @@ def test_local_rhs_equals_full_projection_all_couplings():
 
 @pytest.mark.parametrize("modes, families", [(8, None), (34, ("lateral", "axial"))])
 def test_modal_axial_bending_force_equals_the_element_kernels(paper, modes, families):
-    """The axial-bending force alone (with it on minus off), local modal quadrature against the
-    full projection of the generated kernel (axial_bending_force), on states large enough for
-    the force to be far from linear; with axial rows in the basis the ũ′ terms are in play."""
+    """The axial-bending force alone (with it on minus off), the local path's Gauss quadrature on
+    the field DOFs against the full projection of the generated kernel (axial_bending_force),
+    on states large enough for the force to be far from linear; with axial rows in the basis
+    the ũ′ terms are in play."""
     opts = [DynamicsOptions(inertia_coupling=False, axial_bending=on, bit=False)
             for on in (True, False)]
     local = [Dynamics(paper, o, modes=modes, families=families, static_correction=False)
              for o in opts]
     ref = [Dynamics(paper, o, modes=modes, families=families, static_correction=False,
                     reduced_rhs="full_projection") for o in opts]
-    ng = system.AB_POINTS * paper.mesh.props.shape[0]
     axial = "axial" in local[0].basis.families
     assert axial == (families is not None)
-    assert local[0].sys.ab_proj.shape[0] == 2 * ng + (paper.mesh.props.shape[0] if axial else 0)
+    bending = int(local[0].sys.vecs[system.V_BENDING].sum())
+    # the field DOFs: the bending ones, and the axial ones with axial rows in the basis
+    assert local[0].sys.ab_proj.shape[0] == (bending + paper.mesh.props.shape[0] if axial
+                                             else bending)
     rng = np.random.default_rng(11)
     for scale in (1e-2, 1.0, 30.0):
         y = rng.standard_normal(local[0].state_size) * scale

@@ -63,7 +63,20 @@ from dsfem.laws.bit import torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_imbalance_forces
 from dsfem.model.borehole import add_contact_forces
 from dsfem.dynamics.system import (
+    AB_A,
+    AB_E,
+    AB_L,
     AB_POINTS,
+    AB_TY1,
+    AB_TY2,
+    AB_TZ1,
+    AB_TZ2,
+    AB_U1,
+    AB_U2,
+    AB_V1,
+    AB_V2,
+    AB_W1,
+    AB_W2,
     D_BIT_SPEED,
     D_HOLD,
     D_MOTOR,
@@ -378,52 +391,75 @@ def rhs(t, y, sys, out, ws, diag):
 
 
 @njit(cache=True)
-def _reduced_axial_bending(y, sys, out, ws):
-    """out −= L1ᵀ ∂U_nl/∂e, the axial-bending coupling of a basis with bending rows, in modal
-    form (system.axial_bending_quadrature): the fields v′, w′ at every Gauss point (and ũ′ of
-    every element) are one product with y, the projected force one product with their
-    coefficients α_g, β_g (γ_el). Exact to round-off against rebuilding e, the element kernels
-    and the projection, at a fraction of the cost (no rebuild of the n DOFs, no kernel of ~1000
-    operations per element). The loops run along the contiguous index, without a reduction
-    chain, so that they vectorise."""
-    fields, proj, weight = sys.ab_fields, sys.ab_proj, sys.ab_weight
-    ng = weight.shape[0]
-    m, rows = fields.shape[0], fields.shape[1]
-    has_u = rows > 2 * ng
-    z = ws[W_F]
-    for r in range(rows):
-        z[r] = 0.0
+def _field(ec, i):
+    return ec[i] if i >= 0 else 0.0
+
+
+@njit(cache=True)
+def _reduced_axial_bending(y, fields, proj, local, gauss, props, out, ec, fc):
+    """out −= L1ᵀ ∂U_nl/∂e, the axial-bending coupling of a basis with bending rows, on the
+    field DOFs only (system.axial_bending_quadrature): e there is one product with y, each
+    element integrates its force at AB_POINTS Gauss points (exact for U_nl; ~100 operations
+    instead of the generated kernel's 1033, which also serves the tangent's form), and the
+    projection is one product back. Exact to round-off against rebuilding e on all DOFs, the
+    element kernels and the projection (tests/test_reduction.py). The products run along the
+    contiguous index, without a reduction chain, so that they vectorise. It takes the arrays it
+    reads, not sys: a call that passes the System tuple pays a reference count per member.
+    ec, fc: scratch of the field DOFs' displacements and forces."""
+    m, nf = fields.shape[0], fields.shape[1]
+    for r in range(nf):
+        ec[r] = 0.0
+        fc[r] = 0.0
     for j in range(m):
         yj = y[j]
-        for r in range(rows):
-            z[r] += fields[j, r] * yj
-    # z <- the coefficients of the projected rows
-    for el in range(ng // AB_POINTS):
-        up = z[2 * ng + el] if has_u else 0.0
-        gam = 0.0
+        for r in range(nf):
+            ec[r] += fields[j, r] * yj
+    for el in range(local.shape[0]):
+        li = local[el]
+        l = props[el, AB_L]
+        ea = props[el, AB_A] * props[el, AB_E]
+        u1, u2 = _field(ec, li[AB_U1]), _field(ec, li[AB_U2])
+        v1, v2 = _field(ec, li[AB_V1]), _field(ec, li[AB_V2])
+        w1, w2 = _field(ec, li[AB_W1]), _field(ec, li[AB_W2])
+        ty1, ty2 = _field(ec, li[AB_TY1]), _field(ec, li[AB_TY2])
+        tz1, tz2 = _field(ec, li[AB_TZ1]), _field(ec, li[AB_TZ2])
+        up = (u2 - u1) / l
+        gv1 = gv2 = gw1 = gw2 = gty1 = gty2 = gtz1 = gtz2 = gam = 0.0
         for q in range(AB_POINTS):
-            g = el * AB_POINTS + q
-            v = z[2 * g]
-            w = z[2 * g + 1]
-            s = v * v + w * w
-            c = weight[g]
+            z = gauss[0, q]
+            # v′ = d1 v1 + d2 θz1 + d3 v2 + d4 θz2, w′ = d1 w1 − d2 θy1 + d3 w2 − d4 θy2
+            d1 = (6.0 * z * z - 6.0 * z) / l
+            d2 = 1.0 - 4.0 * z + 3.0 * z * z
+            d3 = -d1
+            d4 = 3.0 * z * z - 2.0 * z
+            vp = d1 * v1 + d2 * tz1 + d3 * v2 + d4 * tz2
+            wp = d1 * w1 - d2 * ty1 + d3 * w2 - d4 * ty2
+            s = vp * vp + wp * wp
+            c = l * gauss[1, q] * ea
             a = c * (up + 0.5 * s)
-            z[2 * g] = a * v
-            z[2 * g + 1] = a * w
+            av = a * vp
+            aw = a * wp
+            gv1 += av * d1
+            gtz1 += av * d2
+            gv2 += av * d3
+            gtz2 += av * d4
+            gw1 += aw * d1
+            gty1 -= aw * d2
+            gw2 += aw * d3
+            gty2 -= aw * d4
             gam += c * s
-        if has_u:
-            z[2 * ng + el] = 0.5 * gam
-    # two rows a pass: half the dependent additions on out
-    half = rows - rows % 2
-    for r in range(0, half, 2):
-        z0 = z[r]
-        z1 = z[r + 1]
-        for j in range(m):
-            out[j] -= z0 * proj[r, j] + z1 * proj[r + 1, j]
-    for r in range(half, rows):
-        zr = z[r]
-        for j in range(m):
-            out[j] -= zr * proj[r, j]
+        gu = 0.5 * gam / l  # ∂/∂u2 = −∂/∂u1 of Σ c ½ ũ′ s
+        for a_, g_ in ((AB_U1, -gu), (AB_U2, gu), (AB_V1, gv1), (AB_V2, gv2), (AB_W1, gw1),
+                       (AB_W2, gw2), (AB_TY1, gty1), (AB_TY2, gty2), (AB_TZ1, gtz1),
+                       (AB_TZ2, gtz2)):
+            i = li[a_]
+            if i >= 0:
+                fc[i] += g_
+    for r in range(nf):
+        fr = fc[r]
+        if fr != 0.0:
+            for j in range(m):
+                out[j] -= fr * proj[r, j]
 
 
 @njit(cache=True)
@@ -477,7 +513,8 @@ def _reduced_local(t, y, sys, out, ws, diag):
     # torsional rows to project on
     if iflags[F_RED_LATERAL] != 0:
         if iflags[F_AXIAL_BENDING] != 0:
-            _reduced_axial_bending(y, sys, out, ws)
+            _reduced_axial_bending(y, sys.ab_fields, sys.ab_proj, sys.ab_local, sys.ab_gauss,
+                                   sys.props, out, ws[W_E], ws[W_F])
         if inertia:
             _reduced_inertia(y, sys, out, ws)
     # bit law: the bit's modal rows only

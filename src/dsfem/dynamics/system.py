@@ -131,9 +131,10 @@ class System(NamedTuple):
     at_dofs: np.ndarray  # the free DOFs that are no element's bending coordinate (iflags[F_AT_P])
     # the reduced model's axial-bending force in modal form (axial_bending_quadrature); empty
     # for the full model and a basis without bending rows
-    ab_fields: np.ndarray  # (2k, rows): y -> the fields at the Gauss points (transposed)
-    ab_proj: np.ndarray  # (rows, 2k): their projections
-    ab_weight: np.ndarray  # (elements · AB_POINTS,) l·w_g·EA of each Gauss point
+    ab_fields: np.ndarray  # (2k, nf): y -> e on the field DOFs (transposed)
+    ab_proj: np.ndarray  # (nf, 2k): L1ᵀ on them, [Re; Im]
+    ab_local: np.ndarray  # (elements, 12) int64: each coordinate's field index, −1 if none
+    ab_gauss: np.ndarray  # (2, AB_POINTS): Gauss points on [0, 1] and weights
 
 
 # ------------------------------------------------------------------------- workspace rows
@@ -152,12 +153,10 @@ W_BANDS = W_ACC + 1
 N_MODAL_ROWS = 3
 
 
-def workspace(n: int, p: int, k: int = 0, quad_rows: int = 0) -> np.ndarray:
-    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p, k retained
-    modes and a reduced axial-bending quadrature of quad_rows field values (sys.ab_proj's rows,
-    held in row W_F while the reduced right-hand side evaluates them)."""
-    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS,
-                     max(n, ELEMENT_DOFS, k, quad_rows)))
+def workspace(n: int, p: int, k: int = 0) -> np.ndarray:
+    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p and k
+    retained modes."""
+    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS, max(n, ELEMENT_DOFS, k)))
 
 
 @njit(cache=True)
@@ -174,72 +173,52 @@ def workspace_bands(sys, ws):
 #: ½EA ũ′s + ⅛EA s², s = v′² + w′², is of degree 8 in x (v′, w′ quadratic, ũ′ constant on an
 #: element), which 5 points integrate exactly
 AB_POINTS = 5
+#: the element props (PROP_NAMES) and local coordinates (DOF_NAMES) the quadrature reads
+AB_L, AB_A, AB_E = (ELEMENT_PROP_NAMES.index(name) for name in ("l", "A", "E"))
+(AB_U1, AB_V1, AB_W1, AB_TY1, AB_TZ1, AB_U2, AB_V2, AB_W2, AB_TY2, AB_TZ2) = (
+    DOF_NAMES.index(name) for name in ("u1", "v1", "w1", "theta_y1", "theta_z1",
+                                       "u2", "v2", "w2", "theta_y2", "theta_z2"))
 
 
-def axial_bending_quadrature(model, basis) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The reduced model's axial-bending coupling in modal form (dsfem.dynamics.rhs
+def axial_bending_quadrature(model, basis):
+    """The reduced model's axial-bending coupling on the DOFs it needs (dsfem.dynamics.rhs
     _reduced_axial_bending), exact to round-off against the element kernels.
 
     U_nl = Σ_el Σ_g c_g [½ ũ′ s_g + ⅛ s_g²] (AB_POINTS Gauss points per element, c_g = l·w_g·EA,
-    exact for this polynomial), so the projected force is
-    −L1ᵀ ∂U_nl/∂e = −Σ_g [α_g p_g(v′) + β_g p_g(w′)] − Σ_el γ_el p_el(ũ′) with
-    α_g = c_g (ũ′ + ½ s_g) v′_g, β_g = c_g (ũ′ + ½ s_g) w′_g, γ_el = ½ Σ_g c_g s_g, and each
-    field value (v′_g, w′_g, ũ′_el) is a fixed row times y = [Re q; Im q] (through the
-    displacement rows of e = 2 Re(R q)), p its row of the shape derivative times L1. Returns
-    (fields, proj, weight): fields (2k, rows) the transposed rows that give the fields from y,
-    proj (rows, 2k) their projections p, rows [v′, w′ of Gauss point 0, 1, ...; ũ′ of each
-    element], the ũ′ rows left out when the basis has no axial rows (they are then exactly zero);
-    weight the c_g. Empty arrays without bending rows (no lateral shape: the force vanishes). The shape functions are those
-    of derive/symbolic.py (Hermite for v, w with θz = v′, θy = −w′; linear for u); the kernels'
-    DOF order is assembly's (DOF_NAMES) and tests/test_reduction.py checks this against
-    axial_bending_force."""
+    exact for this polynomial), with v′, w′ from the Hermite shapes of derive/symbolic.py
+    (θz = v′, θy = −w′) and ũ′ = (u2 − u1)/l. Only the free u, v, w, θy, θz DOFs on which the
+    basis has a displacement row or a left-vector row enter ("field DOFs", 92 of 140 for a
+    lateral basis of the paper string: no u, no φ): e there is one product with
+    y = [Re q; Im q], the element loop gives ∂U_nl/∂e there, and the projection is one product
+    back. Returns (fields (2k, nf): e_field = Σ_j fields[j] y_j; proj (nf, 2k): [Re; Im] of
+    L1ᵀ on them; local (elements, 12): each element coordinate's field index, −1 if none;
+    gauss (2, AB_POINTS): the points ξ on [0, 1] and weights). Empty arrays when the basis has
+    no bending rows. tests/test_reduction.py checks the result against axial_bending_force."""
     n = model.n_dof
     k = basis.k
-    props, dofmap = model.mesh.props, model.dofmap
-    pl, pa, pe = (ELEMENT_PROP_NAMES.index(name) for name in ("l", "A", "E"))
-    idx = {name: i for i, name in enumerate(DOF_NAMES)}
-    x, w = np.polynomial.legendre.leggauss(AB_POINTS)
-    xi, w = 0.5 * (x + 1.0), 0.5 * w
-    ne = props.shape[0]
-    rows_v = np.zeros((ne * AB_POINTS, n))
-    rows_w = np.zeros((ne * AB_POINTS, n))
-    rows_u = np.zeros((ne, n))
-    weight = np.zeros(ne * AB_POINTS)
-    for el in range(ne):
-        l, area, young = props[el, pl], props[el, pa], props[el, pe]
-        dofs = dofmap[el]
-        loc_u = np.zeros(ELEMENT_DOFS)
-        loc_u[idx["u1"]], loc_u[idx["u2"]] = -1.0 / l, 1.0 / l
-        for q in range(AB_POINTS):
-            z = xi[q]
-            d1, d2 = (-6.0 * z + 6.0 * z * z) / l, 1.0 - 4.0 * z + 3.0 * z * z
-            d3, d4 = (6.0 * z - 6.0 * z * z) / l, 3.0 * z * z - 2.0 * z
-            loc_v = np.zeros(ELEMENT_DOFS)
-            loc_w = np.zeros(ELEMENT_DOFS)
-            loc_v[[idx["v1"], idx["theta_z1"], idx["v2"], idx["theta_z2"]]] = d1, d2, d3, d4
-            loc_w[[idx["w1"], idx["theta_y1"], idx["w2"], idx["theta_y2"]]] = d1, -d2, d3, -d4
-            g = el * AB_POINTS + q
-            for a in range(ELEMENT_DOFS):
-                if dofs[a] >= 0:
-                    rows_v[g, dofs[a]] += loc_v[a]
-                    rows_w[g, dofs[a]] += loc_w[a]
-            weight[g] = l * w[q] * young * area
-        for a in range(ELEMENT_DOFS):
-            if dofs[a] >= 0:
-                rows_u[el, dofs[a]] += loc_u[a]
+    dofmap = model.dofmap
     right_d = basis.right[n:]  # displacement rows: e = 2 (Re R_d Re q − Im R_d Im q)
     to_field = np.hstack([2.0 * right_d.real, -2.0 * right_d.imag])  # n x 2k
     left = basis.left[:n]
     to_modes = np.hstack([left.real, left.imag])  # f -> [Re; Im] of L1ᵀ f
-    fields = np.empty((2 * ne * AB_POINTS, n))
-    fields[0::2], fields[1::2] = rows_v, rows_w
-    fwd, proj = fields @ to_field, fields @ to_modes
-    if not (np.any(fwd != 0.0) and np.any(proj != 0.0)):
-        return np.zeros((2 * k, 0)), np.zeros((0, 2 * k)), np.zeros(0)
-    fwd_u, proj_u = rows_u @ to_field, rows_u @ to_modes
-    if np.any(fwd_u != 0.0) and np.any(proj_u != 0.0):
-        fwd, proj = np.vstack([fwd, fwd_u]), np.vstack([proj, proj_u])
-    return np.ascontiguousarray(fwd.T), np.ascontiguousarray(proj), weight
+    coords = (AB_U1, AB_V1, AB_W1, AB_TY1, AB_TZ1, AB_U2, AB_V2, AB_W2, AB_TY2, AB_TZ2)
+    used = sorted({int(d) for el in dofmap for a, d in enumerate(el) if a in coords and d >= 0})
+    keep = [d for d in used if np.any(to_field[d] != 0.0) or np.any(to_modes[d] != 0.0)]
+    bending = bending_mask(dofmap, n)
+    if not any(bending[d] != 0.0 for d in keep):  # no lateral shape: the force vanishes
+        return (np.zeros((2 * k, 0)), np.zeros((0, 2 * k)), np.zeros((0, ELEMENT_DOFS),
+                np.int64), np.zeros((2, AB_POINTS)))
+    index = -np.ones(n, dtype=np.int64)
+    index[keep] = np.arange(len(keep))
+    local = -np.ones(dofmap.shape, dtype=np.int64)
+    for el, row in enumerate(dofmap):
+        for a in coords:
+            if row[a] >= 0:
+                local[el, a] = index[row[a]]
+    x, w = np.polynomial.legendre.leggauss(AB_POINTS)
+    gauss = np.array([0.5 * (x + 1.0), 0.5 * w])
+    return (np.ascontiguousarray(to_field[keep].T), np.ascontiguousarray(to_modes[keep]), local,
+            gauss)
 
 
 def external_force(options, n: int) -> np.ndarray:
@@ -314,7 +293,8 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         fpar[P_TLIM], fpar[P_TAUF] = min(gains.torque_limit, 1e300), gains.filter_time_s
         fpar[P_GJL] = string_torque_coefficient(model)
     lam = np.zeros(0, dtype=np.complex128)
-    ab_fields, ab_proj, ab_weight = np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0)
+    ab_fields, ab_proj = np.zeros((0, 0)), np.zeros((0, 0))
+    ab_local, ab_gauss = np.zeros((0, ELEMENT_DOFS), np.int64), np.zeros((2, AB_POINTS))
     R = np.zeros((0, 0), dtype=np.complex128)
     L1 = np.zeros((0, 0), dtype=np.complex128)
     if basis is not None:
@@ -331,7 +311,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         iflags[F_RED_LATERAL] = int(np.any(shapes[model.dof_family == "lateral"] != 0.0))
         iflags[F_RED_TORSION] = int(np.any(shapes[model.dof_family == "torsional"] != 0.0))
         if iflags[F_RED_LATERAL] and options.axial_bending:
-            ab_fields, ab_proj, ab_weight = axial_bending_quadrature(model, basis)
+            ab_fields, ab_proj, ab_local, ab_gauss = axial_bending_quadrature(model, basis)
     hole = Borehole(model, omega=omega) if model.lateral and needs_borehole(cfg) else None
     contact_props = np.zeros((0, len(CONTACT_PROP_NAMES)))
     contact_dofs = np.zeros((0, 3), dtype=np.int64)
@@ -353,7 +333,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
                   iflags=iflags, fpar=fpar, law_params=law_params, lam=lam, R=R, L1=L1,
                   c_dense=c_dense, contact_props=contact_props, contact_dofs=contact_dofs,
                   contact_active=contact_active, imbalance=imbalance, at_dofs=at_dofs,
-                  ab_fields=ab_fields, ab_proj=ab_proj, ab_weight=ab_weight)
+                  ab_fields=ab_fields, ab_proj=ab_proj, ab_local=ab_local, ab_gauss=ab_gauss)
 
 
 def axial_torsional_bandwidth(bands, at: np.ndarray) -> int:
