@@ -489,10 +489,13 @@ def _reduced_inertia(y, sys, out, ws):
                 out[k + j] += L1[i, j].imag * fi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _reduced_local(t, y, sys, out, ws, diag):
     """ẏ of the reduced model from the modal rows of the DOFs where forces act (see the module
-    docstring); equal to the full projection (REDUCED_FULL_PROJECTION) to round-off."""
+    docstring); equal to the full projection (REDUCED_FULL_PROJECTION) to round-off. Inlined
+    into rhs (numba IR): a call that passes the System tuple costs ~0.3-0.4 µs, half of the
+    stick-slip evaluation and a sixth of the transient's (measured 0.89 -> 0.50 µs and 2.05 ->
+    1.77 µs for rhs on the 8-mode transient without and with the axial-bending force)."""
     mats, iflags, fpar = sys.mats, sys.iflags, sys.fpar
     lam, R, L1 = sys.lam, sys.R, sys.L1
     n = mats.shape[2]
