@@ -19,9 +19,10 @@ their conjugates are implied), q̇ = Λ q + L1ᵀ (f_nonlinear − Mc(e) ë), L1
 The reduced right-hand side (_reduced_local) costs what the nonlinearity costs: the constant
 forces are projected once at set-up (row n of L1 holds L1ᵀ(f_static + f_ext)), the bit law reads
 the bit's two modal rows and projects its forces back with two rows of L1 (O(k) for k modes);
-only when the basis carries bending is the axial-bending force evaluated, in modal form: its
-fields v′, w′ (ũ′) at 5 Gauss points per element are one product with the modal state and the
-projected force one product back (system.axial_bending_quadrature, exact to round-off); and
+only when the basis carries bending is the axial-bending force evaluated, on the field DOFs
+only: e there is one product with the modal state, each element integrates its force at 5
+Gauss points and the projection is one product back (system.axial_bending_quadrature, exact
+to round-off); and
 only when it also carries torsion are e and ė rebuilt, the elements with lateral state visited
 for the inertia coupling and its forces projected once, with the Mc(e) ë term iterated in modal
 space. The Karnopp
