@@ -407,7 +407,8 @@ class Dynamics:
             self.basis = reduced_basis(model, self.omega, modes, families,
                                        load_patterns=patterns or None)
         self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs)
-        self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0)
+        self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0,
+                            self.sys.ab_proj.shape[0])
         self.n = n
         #: the exponential integrator applies (a reduced model that is linear diagonal plus the
         #: bit's two scalars: dsfem.dynamics.expo.applies)

@@ -392,11 +392,6 @@ def rhs(t, y, sys, out, ws, diag):
 
 
 @njit(cache=True)
-def _field(ec, i):
-    return ec[i] if i >= 0 else 0.0
-
-
-@njit(cache=True)
 def _reduced_axial_bending(y, fields, proj, local, gauss, props, out, ec, fc):
     """out −= L1ᵀ ∂U_nl/∂e, the axial-bending coupling of a basis with bending rows, on the
     field DOFs only (system.axial_bending_quadrature): e there is one product with y, each
@@ -404,11 +399,13 @@ def _reduced_axial_bending(y, fields, proj, local, gauss, props, out, ec, fc):
     instead of the generated kernel's 1033, which also serves the tangent's form), and the
     projection is one product back. Exact to round-off against rebuilding e on all DOFs, the
     element kernels and the projection (tests/test_reduction.py). The products run along the
-    contiguous index, without a reduction chain, so that they vectorise. It takes the arrays it
-    reads, not sys: a call that passes the System tuple pays a reference count per member.
-    ec, fc: scratch of the field DOFs' displacements and forces."""
+    contiguous index, without a reduction chain, so that they vectorise; an element coordinate
+    without a field DOF reads and writes slot nf (held at zero, its force discarded), so the
+    element loop has no branches. It takes the arrays it reads, not sys: a call that passes the
+    System tuple pays a reference count per member. ec, fc: scratch (nf + 1) of the field
+    DOFs' displacements and forces."""
     m, nf = fields.shape[0], fields.shape[1]
-    for r in range(nf):
+    for r in range(nf + 1):
         ec[r] = 0.0
         fc[r] = 0.0
     for j in range(m):
@@ -418,49 +415,58 @@ def _reduced_axial_bending(y, fields, proj, local, gauss, props, out, ec, fc):
     for el in range(local.shape[0]):
         li = local[el]
         l = props[el, AB_L]
-        ea = props[el, AB_A] * props[el, AB_E]
-        u1, u2 = _field(ec, li[AB_U1]), _field(ec, li[AB_U2])
-        v1, v2 = _field(ec, li[AB_V1]), _field(ec, li[AB_V2])
-        w1, w2 = _field(ec, li[AB_W1]), _field(ec, li[AB_W2])
-        ty1, ty2 = _field(ec, li[AB_TY1]), _field(ec, li[AB_TY2])
-        tz1, tz2 = _field(ec, li[AB_TZ1]), _field(ec, li[AB_TZ2])
-        up = (u2 - u1) / l
-        gv1 = gv2 = gw1 = gw2 = gty1 = gty2 = gtz1 = gtz2 = gam = 0.0
+        il = 1.0 / l
+        lea = l * props[el, AB_A] * props[el, AB_E]
+        i_u1, i_u2, i_v1, i_v2 = li[AB_U1], li[AB_U2], li[AB_V1], li[AB_V2]
+        i_w1, i_w2, i_ty1, i_ty2 = li[AB_W1], li[AB_W2], li[AB_TY1], li[AB_TY2]
+        i_tz1, i_tz2 = li[AB_TZ1], li[AB_TZ2]
+        v1, v2, w1, w2 = ec[i_v1], ec[i_v2], ec[i_w1], ec[i_w2]
+        ty1, ty2, tz1, tz2 = ec[i_ty1], ec[i_ty2], ec[i_tz1], ec[i_tz2]
+        up = (ec[i_u2] - ec[i_u1]) * il
+        gv = gtz1 = gtz2 = gw = gty1 = gty2 = gam = 0.0
         for q in range(AB_POINTS):
-            z = gauss[0, q]
-            # v′ = d1 v1 + d2 θz1 + d3 v2 + d4 θz2, w′ = d1 w1 − d2 θy1 + d3 w2 − d4 θy2
-            d1 = (6.0 * z * z - 6.0 * z) / l
-            d2 = 1.0 - 4.0 * z + 3.0 * z * z
-            d3 = -d1
-            d4 = 3.0 * z * z - 2.0 * z
-            vp = d1 * v1 + d2 * tz1 + d3 * v2 + d4 * tz2
-            wp = d1 * w1 - d2 * ty1 + d3 * w2 - d4 * ty2
+            # v′ = d1 (v1 − v2) + d2 θz1 + d4 θz2, w′ = d1 (w1 − w2) − d2 θy1 − d4 θy2
+            d1 = gauss[2, q] * il
+            d2 = gauss[3, q]
+            d4 = gauss[4, q]
+            vp = d1 * (v1 - v2) + d2 * tz1 + d4 * tz2
+            wp = d1 * (w1 - w2) - d2 * ty1 - d4 * ty2
             s = vp * vp + wp * wp
-            c = l * gauss[1, q] * ea
+            c = lea * gauss[1, q]
             a = c * (up + 0.5 * s)
             av = a * vp
             aw = a * wp
-            gv1 += av * d1
+            gv += av * d1
             gtz1 += av * d2
-            gv2 += av * d3
             gtz2 += av * d4
-            gw1 += aw * d1
+            gw += aw * d1
             gty1 -= aw * d2
-            gw2 += aw * d3
             gty2 -= aw * d4
             gam += c * s
-        gu = 0.5 * gam / l  # ∂/∂u2 = −∂/∂u1 of Σ c ½ ũ′ s
-        for a_, g_ in ((AB_U1, -gu), (AB_U2, gu), (AB_V1, gv1), (AB_V2, gv2), (AB_W1, gw1),
-                       (AB_W2, gw2), (AB_TY1, gty1), (AB_TY2, gty2), (AB_TZ1, gtz1),
-                       (AB_TZ2, gtz2)):
-            i = li[a_]
-            if i >= 0:
-                fc[i] += g_
-    for r in range(nf):
+        gu = 0.5 * gam * il  # ∂/∂u2 = −∂/∂u1 of Σ c ½ ũ′ s
+        fc[i_u1] -= gu
+        fc[i_u2] += gu
+        fc[i_v1] += gv
+        fc[i_v2] -= gv
+        fc[i_w1] += gw
+        fc[i_w2] -= gw
+        fc[i_ty1] += gty1
+        fc[i_ty2] += gty2
+        fc[i_tz1] += gtz1
+        fc[i_tz2] += gtz2
+    # four rows a pass: a quarter of the dependent updates of out
+    r = 0
+    while r + 4 <= nf:
+        f0, f1, f2, f3 = fc[r], fc[r + 1], fc[r + 2], fc[r + 3]
+        for j in range(m):
+            out[j] -= (f0 * proj[r, j] + f1 * proj[r + 1, j]) + (f2 * proj[r + 2, j]
+                                                                + f3 * proj[r + 3, j])
+        r += 4
+    while r < nf:
         fr = fc[r]
-        if fr != 0.0:
-            for j in range(m):
-                out[j] -= fr * proj[r, j]
+        for j in range(m):
+            out[j] -= fr * proj[r, j]
+        r += 1
 
 
 @njit(cache=True)

@@ -133,8 +133,8 @@ class System(NamedTuple):
     # for the full model and a basis without bending rows
     ab_fields: np.ndarray  # (2k, nf): y -> e on the field DOFs (transposed)
     ab_proj: np.ndarray  # (nf, 2k): L1ᵀ on them, [Re; Im]
-    ab_local: np.ndarray  # (elements, 12) int64: each coordinate's field index, −1 if none
-    ab_gauss: np.ndarray  # (2, AB_POINTS): Gauss points on [0, 1] and weights
+    ab_local: np.ndarray  # (elements, 12) int64: each coordinate's field index, nf if none
+    ab_gauss: np.ndarray  # (5, AB_POINTS): Gauss points on [0, 1], weights, shape factors
 
 
 # ------------------------------------------------------------------------- workspace rows
@@ -153,10 +153,12 @@ W_BANDS = W_ACC + 1
 N_MODAL_ROWS = 3
 
 
-def workspace(n: int, p: int, k: int = 0) -> np.ndarray:
-    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p and k
-    retained modes."""
-    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS, max(n, ELEMENT_DOFS, k)))
+def workspace(n: int, p: int, k: int = 0, fields: int = 0) -> np.ndarray:
+    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p, k retained
+    modes and a reduced axial-bending force on `fields` field DOFs (sys.ab_proj's rows; rows
+    W_E, W_F hold fields + 1 values, see axial_bending_quadrature)."""
+    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS,
+                     max(n, ELEMENT_DOFS, k, fields + 1 if fields else 0)))
 
 
 @njit(cache=True)
@@ -191,9 +193,10 @@ def axial_bending_quadrature(model, basis):
     lateral basis of the paper string: no u, no φ): e there is one product with
     y = [Re q; Im q], the element loop gives ∂U_nl/∂e there, and the projection is one product
     back. Returns (fields (2k, nf): e_field = Σ_j fields[j] y_j; proj (nf, 2k): [Re; Im] of
-    L1ᵀ on them; local (elements, 12): each element coordinate's field index, −1 if none;
-    gauss (2, AB_POINTS): the points ξ on [0, 1] and weights). Empty arrays when the basis has
-    no bending rows. tests/test_reduction.py checks the result against axial_bending_force."""
+    L1ᵀ on them; local (elements, 12): each element coordinate's field index, nf if none (a
+    slot the kernel holds at zero); gauss (5, AB_POINTS): the points ξ on [0, 1], their
+    weights and the shape-derivative factors 6ξ² − 6ξ, 1 − 4ξ + 3ξ², 3ξ² − 2ξ). Empty arrays
+    when the basis has no bending rows; the workspace's rows hold nf + 1 (workspace). tests/test_reduction.py checks the result against axial_bending_force."""
     n = model.n_dof
     k = basis.k
     dofmap = model.dofmap
@@ -207,16 +210,21 @@ def axial_bending_quadrature(model, basis):
     bending = bending_mask(dofmap, n)
     if not any(bending[d] != 0.0 for d in keep):  # no lateral shape: the force vanishes
         return (np.zeros((2 * k, 0)), np.zeros((0, 2 * k)), np.zeros((0, ELEMENT_DOFS),
-                np.int64), np.zeros((2, AB_POINTS)))
-    index = -np.ones(n, dtype=np.int64)
-    index[keep] = np.arange(len(keep))
-    local = -np.ones(dofmap.shape, dtype=np.int64)
+                np.int64), np.zeros((5, AB_POINTS)))
+    nf = len(keep)
+    index = np.full(n, nf, dtype=np.int64)  # slot nf: no field DOF (held at zero)
+    index[keep] = np.arange(nf)
+    local = np.full(dofmap.shape, nf, dtype=np.int64)
     for el, row in enumerate(dofmap):
         for a in coords:
             if row[a] >= 0:
                 local[el, a] = index[row[a]]
     x, w = np.polynomial.legendre.leggauss(AB_POINTS)
-    gauss = np.array([0.5 * (x + 1.0), 0.5 * w])
+    xi = 0.5 * (x + 1.0)
+    # with d/dx of the Hermite shapes: v′ = (6ξ² − 6ξ)/l (v1 − v2) + (1 − 4ξ + 3ξ²) θz1
+    # + (3ξ² − 2ξ) θz2 (w′ alike with −θy)
+    gauss = np.array([xi, 0.5 * w, 6.0 * xi * xi - 6.0 * xi, 1.0 - 4.0 * xi + 3.0 * xi * xi,
+                      3.0 * xi * xi - 2.0 * xi])
     return (np.ascontiguousarray(to_field[keep].T), np.ascontiguousarray(to_modes[keep]), local,
             gauss)
 
@@ -294,7 +302,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         fpar[P_GJL] = string_torque_coefficient(model)
     lam = np.zeros(0, dtype=np.complex128)
     ab_fields, ab_proj = np.zeros((0, 0)), np.zeros((0, 0))
-    ab_local, ab_gauss = np.zeros((0, ELEMENT_DOFS), np.int64), np.zeros((2, AB_POINTS))
+    ab_local, ab_gauss = np.zeros((0, ELEMENT_DOFS), np.int64), np.zeros((5, AB_POINTS))
     R = np.zeros((0, 0), dtype=np.complex128)
     L1 = np.zeros((0, 0), dtype=np.complex128)
     if basis is not None:
