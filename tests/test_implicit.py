@@ -392,6 +392,7 @@ def test_the_axial_torsional_block_factor_changes_no_bit(case, damped_small):
         cfg, duration = _block_cases()[case]
         model, e0, ed0 = Model(cfg), None, None
     dyn = Dynamics(model)
+    dyn.axial_torsional_restriction = False  # the whole model's band, factorised on its block
     pc = int(dyn.sys.iflags[system.F_AT_P])
     assert 0 < pc < model.half_bandwidth
     t = np.linspace(0.0, duration, 201)
@@ -402,6 +403,52 @@ def test_the_axial_torsional_block_factor_changes_no_bit(case, damped_small):
     assert block.stats["steps"] > 50
     assert np.array_equal(block.y, whole.y)
     assert np.array_equal(block.diagnostics, whole.diagnostics, equal_nan=True)
+
+
+@pytest.mark.parametrize("case", ["paper", "karnopp", "top drive"])
+def test_the_axial_torsional_restriction_changes_no_bit(case):
+    """A state on the axis with nothing lateral acting is integrated on the axial-torsional DOFs
+    alone (system.axial_torsional_restriction): the same steps and states, to the bit, as the
+    whole model whose Newton matrix is factorised on that block; the lateral columns are zeros."""
+    cfg, duration = _block_cases()[case]
+    model = Model(cfg)
+    dyn = Dynamics(model)
+    t = np.linspace(0.0, duration, 201)
+    dyn.axial_torsional_restriction = False
+    whole = dyn.run(t, method="implicit", rtol=1e-6, atol=1e-8)
+    dyn.axial_torsional_restriction = True
+    alone = dyn.run(t, method="implicit", rtol=1e-6, atol=1e-8)
+    assert whole.ok and alone.ok, alone.message
+    assert whole.stats["dofs_integrated"] == model.n_dof
+    assert alone.stats["dofs_integrated"] == dyn.sys.at_dofs.size < model.n_dof / 2
+    assert alone.stats["steps"] > 50
+    for key in ("steps", "rejected", "rhs_evaluations", "newton_iterations", "newton_matrices"):
+        assert alone.stats[key] == whole.stats[key], key
+    assert np.array_equal(alone.y, whole.y)
+    assert np.array_equal(alone.diagnostics, whole.diagnostics, equal_nan=True)
+    if alone.control is not None:
+        assert np.array_equal(alone.control, whole.control)
+
+
+def test_the_axial_torsional_restriction_only_where_it_is_exact(damped_small):
+    """Off the axis, with a lateral force, an imbalance or an inclined hole the whole model
+    runs; a run stopped early keeps its rows and NaN after them."""
+    dyn = Dynamics(damped_small)
+    assert dyn._at_system is not None
+    t = np.linspace(0.0, 0.5, 51)
+    e0, ed0 = whirl(damped_small)
+    assert dyn.run(t, e0, ed0, method="implicit").stats["dofs_integrated"] == damped_small.n_dof
+    force = np.zeros(damped_small.n_dof)
+    force[damped_small.dof(3, "v")] = 10.0
+    assert system.axial_torsional_restriction(
+        Dynamics(damped_small, DynamicsOptions(external_force=force)).sys) is None
+    assert Dynamics(Model(load_config(EXAMPLES / "bha_whirl.toml")))._at_system is None
+    steps = dyn.run(t, method="implicit").stats["steps"]
+    short = dyn.run(t, method="implicit", max_steps=steps // 2)
+    assert short.stats["dofs_integrated"] < damped_small.n_dof
+    reached = np.isfinite(short.y[:, 0])
+    assert 1 < reached.sum() < t.size and not reached[reached.argmin():].any()
+    assert np.all(short.y[reached][:, dyn._at_system_lateral.nonzero()[0]] == 0.0)
 
 
 def test_axial_torsional_block_needs_a_block_diagonal_band():

@@ -33,7 +33,11 @@ bending DOFs and the others (no off-block entry in M0, K, ΩG + C: checked at bu
 system.axial_torsional_bandwidth; the state-dependent blocks vanish there) and the Newton update
 of the bending DOFs is zero: only the axial-torsional block is factorised (n/3 DOFs, half-width 3
 instead of 11). Without pivoting, the full band LU performs the same operations on that block
-(the off-block multipliers are zeros), so the result is the same to the bit (tested). The
+(the off-block multipliers are zeros), so the result is the same to the bit (tested). A run
+that starts on the axis with nothing lateral acting never leaves it: the driver then integrates
+the axial-torsional restriction alone (system.axial_torsional_restriction: n/3 DOFs, every
+vector and band a third as long), whose norms count the whole model's DOFs (iflags[F_NORM_N]),
+so its steps and states are again the same to the bit (tested). The
 factorisation is a band LU without pivoting (S is M0 plus
 positive semidefinite symmetric terms plus a skew gyroscopic part and the small bit terms, so its
 pivots stay positive; a non-positive or non-finite pivot rejects the step).
@@ -86,6 +90,7 @@ from dsfem.dynamics.system import (
     F_KARNOPP,
     F_LAW,
     F_MC_ACTIVE,
+    F_NORM_N,
     F_TOP,
     F_TOP2,
     M_MASS,
@@ -440,6 +445,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     """
     mats, iflags = sys.mats, sys.iflags
     n = mats.shape[2]
+    nn = iflags[F_NORM_N]  # the DOFs the norms count (system.axial_torsional_restriction)
     p = (mats.shape[1] - 1) // 2
     m = y0.shape[0]
     nc = m - 2 * n
@@ -501,7 +507,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             a[i] = acc[i]
         h_old = 0.0
     # the explicit heuristic (as dopri5) on (ė, ë), then the error test adapts it
-    h = h0 if h0 > 0.0 else initial_step(ed, acc, rtol, atol, max_step, t_end - t)
+    h = h0 if h0 > 0.0 else initial_step(ed, acc, rtol, atol, max_step, t_end - t, nn)
     steps = 0
     rejected = 0
     n_newton = 0
@@ -568,7 +574,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             dn, finite = _newton_update(r, accn, en, edn, ck, cg, atol, rtol)
             if not finite:
                 break
-            dn = np.sqrt(dn / (2 * n))
+            dn = np.sqrt(dn / (2 * nn))
             if dn <= NEWTON_TOL:
                 converged = True
                 break
@@ -593,7 +599,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 d2 = (dr / h - drate_old[i] / h_old) * 2.0 / (h + h_old)
                 ec = h * h * h / 12.0 * d2 / (atol + rtol * max(abs(cs[i]), abs(csn[i])))
                 err += ec * ec
-        err = np.sqrt(err / (2 * n + nc))
+        err = np.sqrt(err / (2 * nn + nc))
         if not np.isfinite(err):
             rejected += 1
             h *= 0.25

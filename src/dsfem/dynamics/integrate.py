@@ -30,6 +30,7 @@ from dsfem.dynamics import implicit as I
 from dsfem.dynamics import expo as X
 from dsfem.dynamics.system import (
     needs_borehole,
+    F_AT_P,
     F_LAW,
     N_CONTROL,
     N_DIAG,
@@ -48,6 +49,8 @@ from dsfem.dynamics.system import (
     STATUS_OK,
     STATUS_STEP_FAILED,
     STATUS_TEXT,
+    V_BENDING,
+    axial_torsional_restriction,
     build_system,
     external_force,
     workspace,
@@ -407,6 +410,15 @@ class Dynamics:
         self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs)
         self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0)
         self.n = n
+        #: the implicit integrator runs a state on the axis on the axial-torsional DOFs alone
+        #: where that is exact (system.axial_torsional_restriction); False: on every DOF (the
+        #: reference the restriction is tested against)
+        self.axial_torsional_restriction = True
+        self._at_system = axial_torsional_restriction(self.sys) if self.basis is None else None
+        self._at_system_lateral = self.sys.vecs[V_BENDING] != 0.0
+        if self._at_system is not None:
+            at = self._at_system
+            self._at_ws = workspace(at.mats.shape[2], (at.mats.shape[1] - 1) // 2)
         #: the exponential integrator applies (a reduced model that is linear diagonal plus the
         #: bit's two scalars: dsfem.dynamics.expo.applies)
         self.exponential = self.reduced and X.applies(self.sys)
@@ -592,22 +604,36 @@ class Dynamics:
         if not (0.0 <= rho_inf <= 1.0):
             raise InputError(f"rho_inf = {rho_inf}: must be in [0, 1]")
         max_step = float(min(max_step, 1e300))
-        aux = np.zeros(I.aux_size(self.n))
+        sys, y, ws, cols = self.sys, y0, self.ws, None
+        if (self.axial_torsional_restriction and self._at_system is not None
+                and self.sys.iflags[F_AT_P] >= 0):
+            n = self.n
+            lateral = self._at_system_lateral
+            if not (np.any(y0[:n][lateral] != 0.0) or np.any(y0[n:2 * n][lateral] != 0.0)):
+                # on the axis and nothing lateral acts: it stays there exactly (see
+                # system.axial_torsional_restriction), so integrate the other DOFs alone
+                at = self.sys.at_dofs
+                cols = np.concatenate([at, n + at, 2 * n + np.arange(self.n_control)])
+                sys, y, ws = self._at_system, y0[cols], self._at_ws
+        aux = np.zeros(I.aux_size(sys.mats.shape[2]))
 
         def chunk(y, t_chunk, h, budget):
-            return I.generalized_alpha(self.sys, y, t_chunk, rtol, atol, h, max_step, budget,
-                                       self.ws, float(rho_inf), aux)
+            return I.generalized_alpha(sys, y, t_chunk, rtol, atol, h, max_step, budget, ws,
+                                       float(rho_inf), aux)
 
-        Y, total, t_now, status = self._run_chunked(chunk, y0, t, float(first_step), max_steps,
-                                                    progress, on_interrupt, I.STATS_STATE)
+        Y, total, t_now, status = self._run_chunked(chunk, y, t, float(first_step), max_steps,
+                                                    progress, on_interrupt, I.STATS_STATE,
+                                                    work_size=y0.size, columns=cols)
         return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
                    "rhs_evaluations": int(total[S_NFEV]),
                    "newton_iterations": int(total[S_NEWTON]),
                    "newton_matrices": int(total[S_JACOBIANS]), "t_reached": t_now,
-                   "integrator": f"generalized-alpha (rho_inf={rho_inf:g})"}, int(status)
+                   "integrator": f"generalized-alpha (rho_inf={rho_inf:g})",
+                   "dofs_integrated": int(sys.mats.shape[2])}, int(status)
 
     @staticmethod
-    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at):
+    def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at,
+                     work_size=None, columns=None):
         """Run a compiled integrator `chunk(y, t_chunk, h, budget) -> (Y, stats, status)` in
         chunks that each return to Python after a step budget of CHUNK_WORK // (state size),
         a fraction of a second, so a progress line moves and Ctrl-C is seen within a second.
@@ -621,10 +647,17 @@ class Dynamics:
         GROW_BELOW_WORK (a reduced model: ~6 DOPRI5 steps a chunk on the 8-mode transient, a
         third of them cut; the exponential integrator's whole run is milliseconds) the next one
         gets four times the outputs. That depends on the step counts only, so it is as
-        reproducible as the budget."""
-        n_out, m = t.size, y0.size
-        Y = np.full((n_out, m), np.nan)
-        Y[0] = y0
+        reproducible as the budget. work_size: the state size these rules count (default
+        y0's; the whole model's for its axial-torsional restriction, whose chunks, and so
+        results, are then those of the whole model). columns: where y0's entries go in the
+        returned rows of work_size values (the others zero), None: Y's rows are the states."""
+        n_out, m = t.size, (y0.size if work_size is None else int(work_size))
+        if columns is None:
+            Y = np.full((n_out, y0.size), np.nan)
+            columns = slice(None)
+        else:  # the left-out entries are exact zeros: the rows are written once, in place
+            Y = np.zeros((n_out, m))
+        Y[0, columns] = y0
         # rows per chunk: at most ~50 chunks' worth (progress is seen), and the chunk's own
         # output array (allocated by the compiled call) stays below CHUNK_BYTES
         rows = max(1, min(-(-(n_out - 1) // 50), CHUNK_BYTES // (8 * m)))
@@ -641,7 +674,7 @@ class Dynamics:
                 got = int(filled.size if filled.all() else np.argmin(filled))
                 if got == t_chunk.size - 1 and st[S_STEPS] * m < GROW_BELOW_WORK:
                     rows = min(4 * rows, max(1, CHUNK_BYTES // (8 * m)))
-                Y[k + 1:k + 1 + got] = Yc[1:1 + got]
+                Y[k + 1:k + 1 + got, columns] = Yc[1:1 + got]
                 k += got
                 total[summed] += st[summed]
                 t_now, h, y = float(st[S_T]), float(st[S_H]), st[state_at:].copy()
@@ -654,6 +687,7 @@ class Dynamics:
                 if interrupted:
                     status = STATUS_INTERRUPTED
                     break
+        Y[k + 1:] = np.nan  # the rows not reached
         if status == STATUS_INTERRUPTED and on_interrupt == "raise":
             raise KeyboardInterrupt
         return Y, total, t_now, status

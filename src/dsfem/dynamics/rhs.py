@@ -513,15 +513,16 @@ STATS_STATE = S_H + 1
 
 
 @njit(cache=True)
-def initial_step(x, xdot, rtol, atol, max_step, span):
-    """Hairer's starting step from a state x and its rate (both integrators use it)."""
+def initial_step(x, xdot, rtol, atol, max_step, span, count=0):
+    """Hairer's starting step from a state x and its rate (both integrators use it); count > 0:
+    the RMS norms count that many values (the zeros of DOFs left out of x included)."""
     d0 = 0.0
     d1 = 0.0
-    m = x.shape[0]
-    for i in range(m):
+    for i in range(x.shape[0]):
         sc = atol + rtol * abs(x[i])
         d0 += (x[i] / sc) ** 2
         d1 += (xdot[i] / sc) ** 2
+    m = count if count > 0 else x.shape[0]
     d0 = np.sqrt(d0 / m)
     d1 = np.sqrt(d1 / m)
     h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1

@@ -39,8 +39,8 @@ from dsfem.generated.contact_kernels import PROP_NAMES as CONTACT_PROP_NAMES
 # ------------------------------------------------------------------------------ iflags layout
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
  F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT,
- F_IMBALANCE, F_AT_ROWS, F_AT_P) = range(19)
-N_IFLAGS = 19  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+ F_IMBALANCE, F_AT_ROWS, F_AT_P, F_NORM_N) = range(20)
+N_IFLAGS = 20  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
 # F_CONTACT: some node has a borehole wall (dsfem.dynamics.contact); F_IMBALANCE: some node
 # carries a mass imbalance
 # F_AT_ROWS: how many band rows (diagonals) follow the flags, iflags[N_IFLAGS:]: those on which
@@ -50,6 +50,9 @@ N_IFLAGS = 19  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
 # order), or −1 when the linear bands couple that block to the bending DOFs or an imbalance
 # does: while the lateral state and forces are exactly zero the Newton matrix is block diagonal
 # and the implicit integrator factorises that block alone (dsfem.dynamics.implicit)
+# F_NORM_N: the DOFs the implicit integrator's error and Newton norms count (RMS over 2·F_NORM_N
+# values): the model's own n, also in its axial-torsional restriction (below), whose lateral
+# values are exact zeros that the norm of the whole model counts
 # F_REDUCED: 0 full model; REDUCED_LOCAL the reduced model whose right-hand side visits only the
 # DOFs where forces act (_reduced_local); REDUCED_FULL_PROJECTION the reference that rebuilds
 # every physical DOF and projects the whole force vector (kept to test the first against).
@@ -209,6 +212,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     at_dofs = np.flatnonzero(vecs[V_BENDING] == 0.0)
     iflags[F_AT_P] = axial_torsional_bandwidth((mats[M_MASS], mats[M_STIFF], mats[M_RATE]),
                                                vecs[V_BENDING] == 0.0)
+    iflags[F_NORM_N] = n
     iflags[F_INERTIA] = int(options.inertia_coupling)
     iflags[F_AXIAL_BENDING] = int(options.axial_bending)
     iflags[F_BIT] = int(options.bit)
@@ -292,6 +296,70 @@ def axial_torsional_bandwidth(bands, at: np.ndarray) -> int:
     count = np.cumsum(at)  # count[i]: DOFs of `at` up to and including i
     j = np.flatnonzero(at)
     return int(np.max(count[np.minimum(j + p, n - 1)] - count[j]))
+
+
+def _compact(ab: np.ndarray, at: np.ndarray, pc: int) -> np.ndarray:
+    """The block of band ab on the DOFs `at` (indices, in order) as a band of half-width pc."""
+    nc = at.size
+    p = (ab.shape[0] - 1) // 2
+    out = np.zeros((2 * pc + 1, nc))
+    for r in range(2 * pc + 1):
+        jc = np.arange(nc)
+        ic = jc + r - pc
+        ok = (ic >= 0) & (ic < nc)
+        i, j = at[np.clip(ic, 0, nc - 1)], at[jc]
+        ok &= np.abs(i - j) <= p
+        out[r, ok] = ab[np.clip(p + i - j, 0, 2 * p)[ok], j[ok]]
+    return out
+
+
+def axial_torsional_restriction(sys: System) -> System | None:
+    """The full model's equations on its axial-torsional DOFs alone (sys.at_dofs, in order), or
+    None where they are not exact for a state on the axis.
+
+    A state whose lateral values are zero stays exactly on the axis when nothing lateral acts:
+    the linear bands do not couple the two sets (iflags[F_AT_P] >= 0, which also rules out a
+    mass imbalance), the constant forces have no lateral entry, no dense (modal) damping links
+    them, and the inertia-coupling, axial-bending and wall forces all vanish without bending
+    (they are at least linear in the lateral state). The lateral rows of every residual the
+    implicit integrator forms are then exact zeros, and so are its lateral updates: integrating
+    this restriction gives the same steps (the norms count the whole model's F_NORM_N DOFs), at
+    the cost of n/3 DOFs with a band of half-width F_AT_P instead of p. Its DOF indices (bit, top
+    drive) are renumbered; it carries no elements (nothing bends)."""
+    f = sys.iflags
+    pc = int(f[F_AT_P])
+    if pc < 0 or f[F_REDUCED] != 0 or f[F_IMBALANCE] != 0:
+        return None
+    lateral = sys.vecs[V_BENDING] != 0.0
+    if np.any((sys.vecs[V_STATIC] + sys.vecs[V_EXT])[lateral] != 0.0):
+        return None
+    at = sys.at_dofs
+    if f[F_DENSE_C] != 0 and np.any(sys.c_dense[np.ix_(at, np.flatnonzero(lateral))] != 0.0):
+        return None
+    nc = at.size
+    index = np.full(sys.vecs.shape[1], -1, dtype=np.int64)
+    index[at] = np.arange(nc)
+    mats = np.stack([_compact(ab, at, pc) for ab in sys.mats])
+    chol = np.zeros((pc + 1, nc))
+    if not band_cholesky(mats[M_MASS], pc, chol):
+        raise RuntimeError("the axial-torsional block of the mass matrix is not positive definite")
+    rows = band_rows_reaching((mats[M_MASS], mats[M_STIFF], mats[M_RATE]), np.ones(nc, bool))
+    iflags = np.zeros(N_IFLAGS + rows.size, dtype=np.int64)
+    iflags[:N_IFLAGS] = f[:N_IFLAGS]
+    iflags[N_IFLAGS:] = rows
+    iflags[F_AT_ROWS] = rows.size
+    iflags[F_AT_P] = -1  # the whole (compact) band is the block
+    iflags[F_CONTACT] = 0  # a wall touches off the axis only
+    for flag in (F_BIT_U, F_BIT_PHI, F_TOP, F_TOP2):
+        if f[flag] >= 0:
+            iflags[flag] = index[f[flag]]
+    vecs = sys.vecs[:, at].copy()
+    c_dense = sys.c_dense[np.ix_(at, at)].copy() if f[F_DENSE_C] != 0 else sys.c_dense
+    return sys._replace(props=sys.props[:0], dofmap=sys.dofmap[:0], mats=mats, chol=chol,
+                        vecs=vecs, iflags=iflags, c_dense=c_dense,
+                        contact_props=sys.contact_props[:0], contact_dofs=sys.contact_dofs[:0],
+                        contact_active=sys.contact_active[:0], imbalance=sys.imbalance[:0],
+                        at_dofs=np.arange(nc, dtype=np.int64))
 
 
 def needs_borehole(config) -> bool:
