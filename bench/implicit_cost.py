@@ -3,7 +3,7 @@
     python bench/implicit_cost.py run OUT.npz      # the three runs: times, counters, states
     python bench/implicit_cost.py compare A.npz B.npz   # max |A − B| / peak per state array
     python bench/implicit_cost.py pieces            # µs per piece of a step, on real states
-    python bench/implicit_cost.py block             # axial-torsional restriction, block factor, whole band
+    python bench/implicit_cost.py block             # axial-torsional restriction vs the whole model
 
 Cases (as bench/run.py section 6): the damped example with every section's elements × 8 (1148
 DOF), 60 s; the undamped paper case, 60 s (what `dsfem simulate ... --duration 60` integrates);
@@ -169,36 +169,25 @@ def pieces(n_calls: int) -> None:
 
 
 def block(repeats: int) -> None:
-    """The two stick-slip cases three ways, alternately in one process, best of `repeats`:
-    integrated on the axial-torsional DOFs alone (the default for a state on the axis,
-    system.axial_torsional_restriction), on every DOF with the Newton matrix factorised on its
-    axial-torsional block, and on every DOF with the whole band (iflags[F_AT_P] = −1); the
-    states must be equal to the bit."""
-    from dsfem.dynamics.system import F_AT_P
-
+    """The two stick-slip cases integrated on the axial-torsional DOFs alone (the default for a
+    state on the axis, system.axial_torsional_restriction) and on every DOF, alternately in one
+    process, best of `repeats`; the states must be equal to the bit."""
     for name, (dyn, t, e0, ed0, rtol, atol) in _cases().items():
-        if name == "transient":  # every element bends: neither applies
+        if name == "transient":  # every element bends: it never applies
             continue
-        pc = int(dyn.sys.iflags[F_AT_P])
         dyn.run(t[:3], e0, ed0, method="implicit", rtol=rtol, atol=atol)
         best, ys = {}, {}
-        ways = (("restriction", pc, True), ("block", pc, False), ("whole band", -1, False))
         for _ in range(repeats):
-            for label, flag, alone in ways:
-                dyn.sys.iflags[F_AT_P] = flag
+            for label, alone in (("restriction", True), ("whole", False)):
                 dyn.axial_torsional_restriction = alone
                 r = dyn.run(t, e0, ed0, method="implicit", rtol=rtol, atol=atol)
                 best[label] = min(best.get(label, np.inf), r.wall_time_s)
                 ys[label] = r.y
-        dyn.sys.iflags[F_AT_P] = pc
         dyn.axial_torsional_restriction = True
-        w = best["whole band"]
         print(f"{name:10s} n={r.n_dof:5d}: restriction ({dyn.sys.at_dofs.size} DOFs) "
-              f"{best['restriction']:.3f} s, block (half-width {pc}) {best['block']:.3f} s, whole "
-              f"band {w:.3f} s; whole band / restriction {w / best['restriction']:.2f}x, / block "
-              f"{w / best['block']:.2f}x, {r.stats['steps']} steps, states equal to the bit: "
-              f"{all(np.array_equal(ys[x], ys['whole band']) for x in ('restriction', 'block'))}",
-              flush=True)
+              f"{best['restriction']:.3f} s, whole model {best['whole']:.3f} s, ratio "
+              f"{best['whole'] / best['restriction']:.2f}x, {r.stats['steps']} steps, states equal "
+              f"to the bit: {bool(np.array_equal(ys['restriction'], ys['whole']))}", flush=True)
 
 
 def main(argv=None) -> int:

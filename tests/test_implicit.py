@@ -13,8 +13,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 import scipy.linalg
@@ -380,36 +378,12 @@ def _block_cases():
             "top drive": (coarse(load_config(EXAMPLES / "soft_speed.toml")), 4.0)}
 
 
-@pytest.mark.parametrize("case", ["paper", "karnopp", "top drive", "whirl start"])
-def test_the_axial_torsional_block_factor_changes_no_bit(case, damped_small):
-    """While the lateral state is zero the Newton matrix is factorised on its axial-torsional
-    block only; the result is the full band LU's to the bit (module docstring), whether or not
-    the run ever leaves the axis (a whirl start uses the whole band from its first step)."""
-    if case == "whirl start":
-        model, duration = damped_small, 1.0
-        e0, ed0 = whirl(model)
-    else:
-        cfg, duration = _block_cases()[case]
-        model, e0, ed0 = Model(cfg), None, None
-    dyn = Dynamics(model)
-    dyn.axial_torsional_restriction = False  # the whole model's band, factorised on its block
-    pc = int(dyn.sys.iflags[system.F_AT_P])
-    assert 0 < pc < model.half_bandwidth
-    t = np.linspace(0.0, duration, 201)
-    block = dyn.run(t, e0, ed0, method="implicit", rtol=1e-6, atol=1e-8)
-    dyn.sys.iflags[system.F_AT_P] = -1
-    whole = dyn.run(t, e0, ed0, method="implicit", rtol=1e-6, atol=1e-8)
-    assert block.ok and whole.ok, block.message
-    assert block.stats["steps"] > 50
-    assert np.array_equal(block.y, whole.y)
-    assert np.array_equal(block.diagnostics, whole.diagnostics, equal_nan=True)
-
-
 @pytest.mark.parametrize("case", ["paper", "karnopp", "top drive"])
 def test_the_axial_torsional_restriction_changes_no_bit(case):
     """A state on the axis with nothing lateral acting is integrated on the axial-torsional DOFs
     alone (system.axial_torsional_restriction): the same steps and states, to the bit, as the
-    whole model whose Newton matrix is factorised on that block; the lateral columns are zeros."""
+    whole model (the band LU without pivoting does the same operations on the block, its
+    off-block multipliers being zeros); the lateral columns are zeros."""
     cfg, duration = _block_cases()[case]
     model = Model(cfg)
     dyn = Dynamics(model)

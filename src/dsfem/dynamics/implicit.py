@@ -27,17 +27,12 @@ columns Mc(unit θy) ë (Mc is linear in θy). Modified Newton, stated: S omits 
 controller states' dependence (they follow the trapezoidal rule inside the iteration), and the
 speed-dependence of the Karnopp hold torque outside the held branch. The
 iteration is checked: it must contract to the Newton tolerance within MAX_NEWTON iterations or
-the step is rejected and halved. While the lateral state, its acceleration and the lateral rows of
-the residual are exactly zero (a vertical string in stick-slip), S is block diagonal between the
-bending DOFs and the others (no off-block entry in M0, K, ΩG + C: checked at build, see
-system.axial_torsional_bandwidth; the state-dependent blocks vanish there) and the Newton update
-of the bending DOFs is zero: only the axial-torsional block is factorised (n/3 DOFs, half-width 3
-instead of 11). Without pivoting, the full band LU performs the same operations on that block
-(the off-block multipliers are zeros), so the result is the same to the bit (tested). A run
-that starts on the axis with nothing lateral acting never leaves it: the driver then integrates
-the axial-torsional restriction alone (system.axial_torsional_restriction: n/3 DOFs, every
-vector and band a third as long), whose norms count the whole model's DOFs (iflags[F_NORM_N]),
-so its steps and states are again the same to the bit (tested). The
+the step is rejected and halved. A run that starts on the axis with nothing lateral acting (a
+vertical string in stick-slip) never leaves it: its lateral residual rows, updates and states are
+exact zeros, and the driver integrates the axial-torsional restriction alone
+(system.axial_torsional_restriction: n/3 DOFs, the Newton matrix a band of half-width 4 instead
+of 11), whose norms count the whole model's DOFs (iflags[F_NORM_N]), so its steps and states
+are the whole model's to the bit (tested). The
 factorisation is a band LU without pivoting (S is M0 plus
 positive semidefinite symmetric terms plus a skew gyroscopic part and the small bit terms, so its
 pivots stay positive; a non-positive or non-finite pivot rejects the step).
@@ -78,7 +73,6 @@ from dsfem.dynamics.system import (
     D_HOLD,
     D_MOTOR,
     D_RATES,
-    F_AT_P,
     F_AT_ROWS,
     F_AXIAL_BENDING,
     F_BIT,
@@ -218,34 +212,6 @@ def band_lu_solve(lu, p, b):
         seg = b[j - m:j]
         for c in range(m):
             seg[c] -= col[c] * bj
-
-
-@njit(cache=True)
-def compact_band(S, p, at, pc, Sc):
-    """Sc = the block of the band S on the DOFs at (in their order) as a band of half-width pc
-    (system.axial_torsional_bandwidth)."""
-    nc = at.shape[0]
-    for jc in range(nc):
-        j = at[jc]
-        for rc in range(2 * pc + 1):
-            ic = jc + rc - pc
-            v = 0.0
-            if 0 <= ic < nc:
-                i = at[ic]
-                if abs(i - j) <= p:
-                    v = S[p + i - j, j]
-            Sc[rc, jc] = v
-
-
-@njit(cache=True)
-def _compact_solve(luc, pc, at, b, bc):
-    """Solve S x = b in place with the factor of S's block on the DOFs at (b's other rows must
-    be zero and S block diagonal: they stay zero)."""
-    for ic in range(at.shape[0]):
-        bc[ic] = b[at[ic]]
-    band_lu_solve(luc, pc, bc)
-    for ic in range(at.shape[0]):
-        b[at[ic]] = bc[ic]
 
 
 @njit(cache=True)
@@ -473,14 +439,6 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     drate_old = np.zeros(max(nc, 1))
     S = np.empty((2 * p + 1, n))
     lu = np.empty((n, 2 * p + 1))
-    # the axial-torsional block (module docstring): its factor when lu_compact
-    at, pc = sys.at_dofs, iflags[F_AT_P]
-    mask = sys.vecs[V_BENDING]
-    nc_at = at.shape[0] if pc >= 0 else 0
-    Sc = np.empty((2 * max(pc, 0) + 1, nc_at))
-    luc = np.empty((nc_at, 2 * max(pc, 0) + 1))
-    rc = np.empty(nc_at)
-    lu_compact = False
     at_rows = iflags[N_IFLAGS:N_IFLAGS + iflags[F_AT_ROWS]]
     jac_h = 0.0  # step the factor lu was made for (0: none)
     refresh = True
@@ -547,29 +505,17 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
             if iflags[F_MC_ACTIVE] != 0:
                 band_matvec_add(mats[M_WORK], accn, -1.0, r)
-            at_now = pc >= 0 and not (any_bending(mask, en, edn) or any_bending(mask, accn, r))
-            if (it == 0 and refresh) or (lu_compact and not at_now):
-                # (a kept block factor no longer covers a state that left the axis: refactorise
-                # the whole band at this iterate)
+            if it == 0 and refresh:
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
                               loc_ed, loc_a, unit, buf2)
                 n_jac += 1
                 refresh = False
                 jac_h = h
-                lu_compact = at_now
-                if at_now:
-                    compact_band(S, p, at, pc, Sc)
-                    ok = band_lu(Sc, pc, luc)
-                else:
-                    ok = band_lu(S, p, lu)
-                if not ok:
+                if not band_lu(S, p, lu):
                     jac_h = 0.0
                     break
-            if lu_compact:
-                _compact_solve(luc, pc, at, r, rc)
-            else:
-                band_lu_solve(lu, p, r)
+            band_lu_solve(lu, p, r)
             n_newton += 1
             dn, finite = _newton_update(r, accn, en, edn, ck, cg, atol, rtol)
             if not finite:
