@@ -29,8 +29,6 @@ from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
 from dsfem.io.results import Result, json_number, json_ready
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model
-from dsfem.model.borehole import Borehole
-from dsfem.dynamics.system import needs_borehole
 from dsfem.analysis.statics import static_state
 from dsfem.analysis.whirl import lateral_summary, monitored_nodes, wall_forces
 from dsfem.model.options import check_start, check_times
@@ -221,9 +219,8 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         e0, ed0, c0 = dyn.steady_state()
         if dyn.reduced:
             c0 = None
-    hole = None
-    if needs_borehole(model.config) and model.lateral and not dyn.reduced:
-        hole = Borehole(model)
+    hole = dyn.hole  # (a reduced model refuses a borehole)
+    if hole is not None:
         if model.config.wellbore.inclination_deg > 0 and hole.has_wall:
             # start lying on the low side of the hole (the static state at rest), not falling
             lying = static_state(model, buckling=False).x

@@ -51,6 +51,7 @@ from dsfem.dynamics.system import (
     STATUS_TEXT,
     V_BENDING,
     axial_torsional_restriction,
+    borehole,
     build_system,
     external_force,
     workspace,
@@ -407,7 +408,11 @@ class Dynamics:
                     patterns.append(b)
             self.basis = reduced_basis(model, self.omega, modes, families,
                                        load_patterns=patterns or None)
-        self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs)
+        #: the borehole the run sees (wall, inclined-hole gravity, imbalance), at its table
+        #: speed; None without one
+        self.hole = borehole(model, self.omega)
+        self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs,
+                                self.hole)
         self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0)
         self.n = n
         #: the implicit integrator runs a state on the axis on the axial-torsional DOFs alone

@@ -175,12 +175,19 @@ def external_force(options, n: int) -> np.ndarray:
     return fe
 
 
+def borehole(model, omega: float) -> Borehole | None:
+    """The Borehole a run at table speed omega (rad/s) sees: None for a string without lateral
+    DOFs or with no wall, inclination or imbalance (needs_borehole)."""
+    return Borehole(model, omega=omega) if model.lateral and needs_borehole(model.config) else None
+
+
 def build_system(model, options, omega: float, gains=None, basis=None,
-                 reduced_rhs: str = "local") -> System:
+                 reduced_rhs: str = "local", hole: Borehole | None = None) -> System:
     """The compiled system of `model` with the physics of `options` (a DynamicsOptions) at table
     speed omega (rad/s); gains: the top drive's ControllerGains (dsfem.laws.control.tune) when
     the model has one; basis: the ReducedBasis of a reduced model (None: full model), whose
-    right-hand side is reduced_rhs ("local" or "full_projection", see REDUCED_RHS)."""
+    right-hand side is reduced_rhs ("local" or "full_projection", see REDUCED_RHS); hole: the
+    run's borehole(model, omega) (None: none)."""
     cfg = model.config
     n, p = model.n_dof, model.half_bandwidth
     mats = np.zeros((N_MATS, 2 * p + 1, n))
@@ -253,7 +260,6 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         shapes = np.maximum(shapes[:n], shapes[n:])
         iflags[F_RED_LATERAL] = int(np.any(shapes[model.dof_family == "lateral"] != 0.0))
         iflags[F_RED_TORSION] = int(np.any(shapes[model.dof_family == "torsional"] != 0.0))
-    hole = Borehole(model, omega=omega) if model.lateral and needs_borehole(cfg) else None
     contact_props = np.zeros((0, len(CONTACT_PROP_NAMES)))
     contact_dofs = np.zeros((0, 3), dtype=np.int64)
     contact_active = np.zeros(0, dtype=np.bool_)
