@@ -48,8 +48,8 @@ N_IFLAGS = 20  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
 # products need while the lateral state is exactly zero (the axial-torsional stick-slip runs)
 # F_AT_P: half-bandwidth of the axial-torsional block of the Newton matrix (sys.at_dofs, in
 # order), or −1 when the linear bands couple that block to the bending DOFs or an imbalance
-# does: while the lateral state and forces are exactly zero the Newton matrix is block diagonal
-# and the implicit integrator factorises that block alone (dsfem.dynamics.implicit)
+# does: while the lateral state and forces are exactly zero the equations are block diagonal and
+# the implicit integrator runs that block alone (axial_torsional_restriction)
 # F_NORM_N: the DOFs the implicit integrator's error and Newton norms count (RMS over 2·F_NORM_N
 # values): the model's own n, also in its axial-torsional restriction (below), whose lateral
 # values are exact zeros that the norm of the whole model counts
