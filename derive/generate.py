@@ -110,9 +110,12 @@ def print_kernel(spec: K.KernelSpec) -> dict:
     temporaries = [f"{name} = {_p(val)}" for name, val in temps]
     index = (lambda i, j: f"out[{i}]") if spec.shape in ((1,), (rows,)) else (lambda i, j: f"out[{i}, {j}]")
     stores = []
+    nonzero = set()
     for (i, j), r in zip(slots, reduced):
         target = index(i, j) if not (spec.symmetric and i != j) else f"{index(i, j)} = {index(j, i)}"
         stores.append(f"{target} = {_p(r) if r != 0 else '0.0'}")
+        if r != 0:
+            nonzero |= {(i, j), (j, i)} if spec.symmetric else {(i, j)}
     return {
         "name": spec.name,
         "doc": spec.doc,
@@ -124,6 +127,10 @@ def print_kernel(spec: K.KernelSpec) -> dict:
         "stores": stores,
         "module": spec.module,
         "inputs": list(spec.inputs),
+        # a matrix kernel's entries not stored as the literal 0.0, row-major: the others are
+        # zero for every input (scatters may skip them)
+        "nonzero": repr(tuple(sorted(nonzero))) if len(spec.shape) == 2 else None,
+        "constant": spec.name.upper() + "_NONZERO",
     }
 
 

@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/contact.py, derive/kernels.py
 # template:   derive/templates/contact_kernels.py.j2
-# inputs sha256: 49bfd279bf38f9ecc22c770a77e5796f026a8f0de40c84b51b621620cd2f5559
+# inputs sha256: 5a28bdb379e3b3cf37a8f6099a12adde739cbc4705703042802c14f3efc0418e
 # sympy 1.14.0; 382 operations in 5 kernels
 """Node-to-wall contact of the string in the borehole (REFERENCE §12, derive/contact.py).
 

@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 49bfd279bf38f9ecc22c770a77e5796f026a8f0de40c84b51b621620cd2f5559
+# inputs sha256: 5a28bdb379e3b3cf37a8f6099a12adde739cbc4705703042802c14f3efc0418e
 # sympy 1.14.0; 124 operations in 10 kernels
 """Constant element matrices and load vectors of the rotating 3D drill-string element.
 
@@ -17,6 +17,9 @@ DOF_NAMES = ('u1', 'v1', 'w1', 'theta_y1', 'theta_z1', 'phi1', 'u2', 'v2', 'w2',
 #: the constant element matrices, in the order of the stack linear_matrices fills (and
 #: dsfem.model.assembly.assemble_linear returns)
 LINEAR_MATRICES = ('mass_translational', 'mass_rotary', 'mass_torsional', 'gyroscopic', 'stiffness_elastic', 'stiffness_geometric', 'damping_viscous')
+
+#: (row, column) of the entries of mass_translational that are not identically zero, row-major
+MASS_TRANSLATIONAL_NONZERO = ((0, 0), (0, 6), (1, 1), (1, 4), (1, 7), (1, 10), (2, 2), (2, 3), (2, 8), (2, 9), (3, 2), (3, 3), (3, 8), (3, 9), (4, 1), (4, 4), (4, 7), (4, 10), (6, 0), (6, 6), (7, 1), (7, 4), (7, 7), (7, 10), (8, 2), (8, 3), (8, 8), (8, 9), (9, 2), (9, 3), (9, 8), (9, 9), (10, 1), (10, 4), (10, 7), (10, 10))
 
 
 @njit(cache=True)
@@ -120,6 +123,9 @@ def mass_translational(props, out):
     out[10, 11] = out[11, 10] = 0.0
     out[11, 11] = 0.0
 
+#: (row, column) of the entries of mass_rotary that are not identically zero, row-major
+MASS_ROTARY_NONZERO = ((1, 1), (1, 4), (1, 7), (1, 10), (2, 2), (2, 3), (2, 8), (2, 9), (3, 2), (3, 3), (3, 8), (3, 9), (4, 1), (4, 4), (4, 7), (4, 10), (7, 1), (7, 4), (7, 7), (7, 10), (8, 2), (8, 3), (8, 8), (8, 9), (9, 2), (9, 3), (9, 8), (9, 9), (10, 1), (10, 4), (10, 7), (10, 10))
+
 
 @njit(cache=True)
 def mass_rotary(props, out):
@@ -217,6 +223,9 @@ def mass_rotary(props, out):
     out[10, 11] = out[11, 10] = 0.0
     out[11, 11] = 0.0
 
+#: (row, column) of the entries of mass_torsional that are not identically zero, row-major
+MASS_TORSIONAL_NONZERO = ((5, 5), (5, 11), (11, 5), (11, 11))
+
 
 @njit(cache=True)
 def mass_torsional(props, out):
@@ -307,6 +316,9 @@ def mass_torsional(props, out):
     out[10, 10] = 0.0
     out[10, 11] = out[11, 10] = 0.0
     out[11, 11] = t1
+
+#: (row, column) of the entries of gyroscopic that are not identically zero, row-major
+GYROSCOPIC_NONZERO = ((1, 2), (1, 3), (1, 8), (1, 9), (2, 1), (2, 4), (2, 7), (2, 10), (3, 1), (3, 4), (3, 7), (3, 10), (4, 2), (4, 3), (4, 8), (4, 9), (7, 2), (7, 3), (7, 8), (7, 9), (8, 1), (8, 4), (8, 7), (8, 10), (9, 1), (9, 4), (9, 7), (9, 10), (10, 2), (10, 3), (10, 8), (10, 9))
 
 
 @njit(cache=True)
@@ -473,6 +485,9 @@ def gyroscopic(props, out):
     out[11, 10] = 0.0
     out[11, 11] = 0.0
 
+#: (row, column) of the entries of stiffness_elastic that are not identically zero, row-major
+STIFFNESS_ELASTIC_NONZERO = ((0, 0), (0, 6), (1, 1), (1, 4), (1, 7), (1, 10), (2, 2), (2, 3), (2, 8), (2, 9), (3, 2), (3, 3), (3, 8), (3, 9), (4, 1), (4, 4), (4, 7), (4, 10), (5, 5), (5, 11), (6, 0), (6, 6), (7, 1), (7, 4), (7, 7), (7, 10), (8, 2), (8, 3), (8, 8), (8, 9), (9, 2), (9, 3), (9, 8), (9, 9), (10, 1), (10, 4), (10, 7), (10, 10), (11, 5), (11, 11))
+
 
 @njit(cache=True)
 def stiffness_elastic(props, out):
@@ -577,6 +592,9 @@ def stiffness_elastic(props, out):
     out[10, 11] = out[11, 10] = 0.0
     out[11, 11] = t11
 
+#: (row, column) of the entries of stiffness_geometric that are not identically zero, row-major
+STIFFNESS_GEOMETRIC_NONZERO = ((1, 1), (1, 4), (1, 7), (1, 10), (2, 2), (2, 3), (2, 8), (2, 9), (3, 2), (3, 3), (3, 8), (3, 9), (4, 1), (4, 4), (4, 7), (4, 10), (7, 1), (7, 4), (7, 7), (7, 10), (8, 2), (8, 3), (8, 8), (8, 9), (9, 2), (9, 3), (9, 8), (9, 9), (10, 1), (10, 4), (10, 7), (10, 10))
+
 
 @njit(cache=True)
 def stiffness_geometric(props, out):
@@ -677,6 +695,9 @@ def stiffness_geometric(props, out):
     out[10, 10] = t11
     out[10, 11] = out[11, 10] = 0.0
     out[11, 11] = 0.0
+
+#: (row, column) of the entries of damping_viscous that are not identically zero, row-major
+DAMPING_VISCOUS_NONZERO = ((0, 0), (0, 6), (1, 1), (1, 4), (1, 7), (1, 10), (2, 2), (2, 3), (2, 8), (2, 9), (3, 2), (3, 3), (3, 8), (3, 9), (4, 1), (4, 4), (4, 7), (4, 10), (5, 5), (5, 11), (6, 0), (6, 6), (7, 1), (7, 4), (7, 7), (7, 10), (8, 2), (8, 3), (8, 8), (8, 9), (9, 2), (9, 3), (9, 8), (9, 9), (10, 1), (10, 4), (10, 7), (10, 10), (11, 5), (11, 11))
 
 
 @njit(cache=True)

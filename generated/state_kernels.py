@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 49bfd279bf38f9ecc22c770a77e5796f026a8f0de40c84b51b621620cd2f5559
+# inputs sha256: 5a28bdb379e3b3cf37a8f6099a12adde739cbc4705703042802c14f3efc0418e
 # sympy 1.14.0; 2604 operations in 6 kernels
 """State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.
 
@@ -14,6 +14,9 @@ from numba import njit
 
 PROP_NAMES = ('l', 'rho', 'A', 'I', 'J', 'E', 'G', 'P1', 'P2', 'c_axial', 'c_lateral', 'c_torsional')
 DOF_NAMES = ('u1', 'v1', 'w1', 'theta_y1', 'theta_z1', 'phi1', 'u2', 'v2', 'w2', 'theta_y2', 'theta_z2', 'phi2')
+
+#: (row, column) of the entries of mass_coupling that are not identically zero, row-major
+MASS_COUPLING_NONZERO = ((1, 5), (1, 11), (4, 5), (4, 11), (5, 1), (5, 4), (5, 7), (5, 10), (7, 5), (7, 11), (10, 5), (10, 11), (11, 1), (11, 4), (11, 7), (11, 10))
 
 
 @njit(cache=True)
@@ -184,6 +187,9 @@ def coupling_force(props, e, ed, out):
     out[9] = -ed_v1*t2 + ed_v2*t2 - t22*t3 - t23*t4 + t27*t4 + t27*t8
     out[10] = (0.03333333333333333)*J*ed_phi1*ed_theta_y2*l*rho + (0.1)*J*ed_phi1*ed_w2*rho + (0.1)*J*ed_phi2*ed_theta_y2*l*rho - ed_w1*t2 - t29*t4 - t29*t8
     out[11] = ed_v1*t20 - ed_v2*t20 - ed_w1*t30 + ed_w2*t30 + (0.03333333333333333)*t13*t26 + t18*t22 + t28
+
+#: (row, column) of the entries of coupling_force_tangent_rate that are not identically zero, row-major
+COUPLING_FORCE_TANGENT_RATE_NONZERO = ((1, 2), (1, 3), (1, 5), (1, 8), (1, 9), (1, 11), (2, 1), (2, 4), (2, 5), (2, 7), (2, 10), (2, 11), (3, 1), (3, 4), (3, 5), (3, 7), (3, 10), (3, 11), (4, 2), (4, 3), (4, 5), (4, 8), (4, 9), (4, 11), (5, 1), (5, 2), (5, 3), (5, 4), (5, 7), (5, 8), (5, 9), (5, 10), (7, 2), (7, 3), (7, 5), (7, 8), (7, 9), (7, 11), (8, 1), (8, 4), (8, 5), (8, 7), (8, 10), (8, 11), (9, 1), (9, 4), (9, 5), (9, 7), (9, 10), (9, 11), (10, 2), (10, 3), (10, 5), (10, 8), (10, 9), (10, 11), (11, 1), (11, 2), (11, 3), (11, 4), (11, 7), (11, 8), (11, 9), (11, 10))
 
 
 @njit(cache=True)
@@ -787,6 +793,9 @@ def axial_bending_force(props, e, out):
     out[9] = -e_theta_y1*t190 + e_theta_y2*t130*t5 + e_theta_y2*t133 - e_theta_y2*t146*t8 - e_theta_y2*t166 - 0.2571428571428571*e_theta_y2*t184 - e_w1*t195 + e_w1*t196 + e_w2*t195 - e_w2*t196 - l*t100 - l*t21*t93 - l*t4*t99 - l*t98 + (0.007142857142857143)*t0*t151 + t119 + t120 + t122*t123 + t126 + t128 + t13*t192 + t130*t94 - t131 - t132 - t134 - t135 + t136 + t138 - t139 - t141 + t150*t197 + (0.002380952380952381)*t151*t4 - t152*t96 + t16*t192 + t163 + t17*t193 + t18*t193
     out[10] = -e_theta_z1*t190 + e_theta_z2*t130*t3 + e_theta_z2*t133 + e_theta_z2*t16*t181 - e_theta_z2*t166 - e_theta_z2*t182*t8 - l*t22 - l*t30 - l*t33 - l*t37 + (0.002380952380952381)*t0*t150 + t123*t40 + t130*t23 + (0.007142857142857143)*t150*t4 + t151*t197 - t152*t26 + t164 + t165 + t169 + t17*t198 + t171 - t172 - t173 - t174 - t175 + t176 + t177 - t178 - t179 + t18*t198 + t181*t86 - t184*t194 + t189 - t199*t200 + t199*t64 + t200*t201 - t201*t64
     out[11] = 0.0
+
+#: (row, column) of the entries of axial_bending_tangent that are not identically zero, row-major
+AXIAL_BENDING_TANGENT_NONZERO = ((0, 1), (0, 2), (0, 3), (0, 4), (0, 7), (0, 8), (0, 9), (0, 10), (1, 0), (1, 1), (1, 2), (1, 3), (1, 4), (1, 6), (1, 7), (1, 8), (1, 9), (1, 10), (2, 0), (2, 1), (2, 2), (2, 3), (2, 4), (2, 6), (2, 7), (2, 8), (2, 9), (2, 10), (3, 0), (3, 1), (3, 2), (3, 3), (3, 4), (3, 6), (3, 7), (3, 8), (3, 9), (3, 10), (4, 0), (4, 1), (4, 2), (4, 3), (4, 4), (4, 6), (4, 7), (4, 8), (4, 9), (4, 10), (6, 1), (6, 2), (6, 3), (6, 4), (6, 7), (6, 8), (6, 9), (6, 10), (7, 0), (7, 1), (7, 2), (7, 3), (7, 4), (7, 6), (7, 7), (7, 8), (7, 9), (7, 10), (8, 0), (8, 1), (8, 2), (8, 3), (8, 4), (8, 6), (8, 7), (8, 8), (8, 9), (8, 10), (9, 0), (9, 1), (9, 2), (9, 3), (9, 4), (9, 6), (9, 7), (9, 8), (9, 9), (9, 10), (10, 0), (10, 1), (10, 2), (10, 3), (10, 4), (10, 6), (10, 7), (10, 8), (10, 9), (10, 10))
 
 
 @njit(cache=True)

@@ -642,3 +642,26 @@ def test_coupling_power_balance():
         dT3 = (-T3(2 * h) + 8 * T3(h) - 8 * T3(-h) + T3(-2 * h)) / (12 * h)
         assert dT3 == pytest.approx(ed @ Mc @ edd + 0.5 * ed @ dMc @ ed, rel=1e-9)
         assert dT3 == pytest.approx(ed @ (Mc @ edd - f), rel=1e-9)
+
+
+def test_pattern_scatter_of_the_coupling_mass_equals_the_full_scatter():
+    """add_state_terms scatters Mc(e) over its non-zero pattern only: the band is the same to
+    the bit as the scatter of every entry (adding 0.0 changes no value)."""
+    import dsfem
+    from dsfem.generated import mass_coupling
+    from dsfem.model.assembly import _MC_PATTERN, _scatter_matrix, _scatter_pattern, gather
+
+    model = dsfem.load(ROOT / "examples" / "khulief2007.toml")
+    props, dofmap, p, n = model.mesh.props, model.dofmap, model.half_bandwidth, model.n_dof
+    rng = np.random.default_rng(11)
+    e = 1e-3 * rng.standard_normal(n)
+    full = np.zeros((2 * p + 1, n))
+    sparse = np.zeros((2 * p + 1, n))
+    loc, buf = np.empty(12), np.empty((12, 12))
+    for el in range(props.shape[0]):
+        gather(e, dofmap[el], loc)
+        mass_coupling(props[el], loc, buf)
+        _scatter_matrix(buf, dofmap[el], p, full)
+        _scatter_pattern(buf, dofmap[el], p, sparse, _MC_PATTERN)
+    assert np.any(full != 0.0)
+    assert np.array_equal(full, sparse)

@@ -182,3 +182,21 @@ def test_linear_matrix_stack_is_the_named_kernels(samples):
         one = np.empty((12, 12))
         getattr(G, name)(props, one)
         assert np.array_equal(stack[k], one), name
+
+
+@pytest.mark.parametrize("spec", [s for s in SPECS if len(s.shape) == 2],
+                         ids=[s.name for s in SPECS if len(s.shape) == 2])
+def test_nonzero_pattern_is_the_expression_s(spec, samples):
+    """<NAME>_NONZERO lists exactly the entries of the matrix that are not identically zero
+    in SymPy: a scatter that skips the others (assembly._scatter_pattern) drops only zeros."""
+    module = importlib.import_module(f"dsfem.generated.{spec.module}")
+    pattern = set(getattr(module, spec.name.upper() + "_NONZERO"))
+    want = {(i, j) for i in range(spec.shape[0]) for j in range(spec.shape[1])
+            if sp.expand(spec.expr[i, j]) != 0}
+    assert pattern == want
+    for sample in samples[:4]:
+        got = _call(spec, sample)
+        outside = np.ones(spec.shape, dtype=bool)
+        for i, j in pattern:
+            outside[i, j] = False
+        assert np.all(got[outside] == 0.0)

@@ -25,6 +25,7 @@ from dsfem.generated import (
     mass_coupling,
     prestress_force,
 )
+from dsfem.generated.state_kernels import MASS_COUPLING_NONZERO
 
 # The kernel contract (dsfem.generated), read here once for the runtime:
 #: coordinates of an element (its kernels' local vectors), DOF_NAMES order
@@ -62,6 +63,26 @@ def _scatter_matrix(local, dofs, p, ab):
             j = dofs[b]
             if j < 0:
                 continue
+            ab[p + i - j, j] += local[a, b]
+
+
+#: the entries of mass_coupling's 12x12 that are not identically zero (16 of 144: Mc is linear
+#: in w and θy and couples φ with v and θz only), as (row, column) columns of one array
+_MC_PATTERN = np.array(MASS_COUPLING_NONZERO, dtype=np.int64).T.copy()
+
+
+@njit(cache=True)
+def _scatter_pattern(local, dofs, p, ab, pattern):
+    """_scatter_matrix over the entries pattern[0, k], pattern[1, k] of local only: the same
+    sums when every other entry is zero (adding 0.0 changes no value), at the cost of the
+    non-zero entries (the band entries an element touches are distinct, so the order of the
+    additions into each is the element order either way)."""
+    for k in range(pattern.shape[1]):
+        a = pattern[0, k]
+        b = pattern[1, k]
+        i = dofs[a]
+        j = dofs[b]
+        if i >= 0 and j >= 0:
             ab[p + i - j, j] += local[a, b]
 
 
@@ -176,7 +197,7 @@ def add_state_terms(props, dofmap, p, e, ed, inertia_coupling, axial_bending, ma
         if inertia_coupling:
             added = True
             mass_coupling(pr, loc_e, buf_m)
-            _scatter_matrix(buf_m, dofs, p, mass_ab)
+            _scatter_pattern(buf_m, dofs, p, mass_ab, _MC_PATTERN)
             coupling_force(pr, loc_e, loc_ed, buf_v)
             _scatter_vector(buf_v, dofs, force)
         if axial_bending:
