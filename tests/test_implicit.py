@@ -457,3 +457,35 @@ def test_any_bending_is_the_per_dof_test(n):
                 x[i] = value
                 e, ed = (x, zero) if which == 0 else (zero, x)
                 assert any_bending(mask, e, ed) == (mask[i] != 0.0), (i, value, which)
+
+
+def test_one_iteration_stop_while_bending_changes_the_state_below_the_tolerance(damped_small,
+                                                                                 monkeypatch):
+    """While the string bends the iteration may stop after one update on the carried
+    contraction estimate (module docstring). The same run with that stop disabled (θ^0 = 1:
+    the estimate never allows it, every step iterates to |d| <= NEWTON_TOL): the same steps,
+    the states equal far below the tolerance (rtol 1e-8), with ~40 % fewer force evaluations.
+    Run as Python (py_func) so that the module constant can be switched."""
+    model = damped_small
+    e0, ed0, force = excitation(model, "initial-velocity", node=4)
+    dyn = Dynamics(model, DynamicsOptions(bit=False, external_force=force))
+    y0 = dyn.physical_to_state(e0, ed0)
+    t = np.linspace(0.0, 0.2, 11)
+    # compiled first: numba freezes the module constant when it compiles (never the patched one)
+    yc, sc, _ = I.generalized_alpha(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300, 10**6, dyn.ws, 0.8,
+                                    np.zeros(I.aux_size(dyn.n)))
+    runs = {}
+    for label, growth in (("stop", I.CONTRACTION_GROWTH), ("iterate", 0.0)):
+        monkeypatch.setattr(I, "CONTRACTION_GROWTH", growth)
+        runs[label] = I.generalized_alpha.py_func(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300,
+                                                  10**6, dyn.ws, 0.8,
+                                                  np.zeros(I.aux_size(dyn.n)))
+    (ys, ss, sts), (yi, si, sti) = runs["stop"], runs["iterate"]
+    assert sts == sti == system.STATUS_OK
+    assert ss[system.S_STEPS] == si[system.S_STEPS] > 100
+    assert si[system.S_NFEV] / si[system.S_STEPS] >= 2.0  # two updates a step without the stop
+    assert ss[system.S_NFEV] / ss[system.S_STEPS] <= 1.3
+    assert np.abs(ys - yi).max() <= 1e-10 * np.abs(yi).max()
+    # the compiled integrator takes the same decisions
+    assert sc[system.S_NFEV] == ss[system.S_NFEV]
+    assert np.abs(yc - ys).max() <= 1e-12 * np.abs(yi).max()

@@ -37,6 +37,18 @@ factorisation is a band LU without pivoting (S is M0 plus
 positive semidefinite symmetric terms plus a skew gyroscopic part and the small bit terms, so its
 pivots stay positive; a non-positive or non-finite pivot rejects the step).
 
+Newton while the string bends (smooth forces: no wall contact, no Karnopp law): the predictor
+extrapolates ë linearly from the last two steps, ë_{n+1} ≈ ë_n + (h/h_old)(ë_n − ë_{n−1}), and
+the iteration may stop after one update d when the contraction θ of the last iteration measured
+(carried from step to step and grown each step, CONTRACTION_GROWTH) says the next update would
+already be below the tolerance: θ/(1 − θ)·|d| ≤ NEWTON_TOL (Hairer & Wanner, RADAU5's rule). On
+the lateral transient θ ≈ 5e-7 and the first update ≈ 4 (in units of the error tolerance), so
+the iterate stopped at is ~2e-6 of the tolerance from the converged one, where two updates were
+made before; force evaluations per step 2.05 -> 1.15, and the run's error against a tight
+reference (DOPRI5 at rtol 1e-12) the same to three digits. Without bending (the
+axial-torsional stick-slip runs) the predictor is ë_n and every step iterates to |d| ≤ NEWTON_TOL,
+as before (results unchanged to the bit).
+
 Karnopp stick: while the bit is inside the stick band and friction holds it (|hold| ≤ μs WOB),
 TOB is the hold torque of physical_forces, which makes the bit's acceleration zero; Newton's
 bit row is then replaced by ∂r_b/∂ë_b = 1/z_b (z = M0⁻¹ e_b), which is the exact derivative of
@@ -128,6 +140,14 @@ MAX_NEWTON = 8
 MAX_NEWTON_REUSED = 4
 #: Newton stops when the update of (e, ė) is below this fraction of the error tolerance
 NEWTON_TOL = 1e-3
+#: while the string bends (and the forces are smooth): the contraction estimate θ carried from
+#: step to step grows as θ ← θ^CONTRACTION_GROWTH at each step (RADAU5's rule, which uses 0.8),
+#: so that steps that stop after one iteration on a stale θ soon measure it again (module
+#: docstring; on the lateral transient 0.8 / 0.9 / 0.95 gave 1.30 / 1.15 / 1.08 force
+#: evaluations per step, with the same error against a tight reference)
+CONTRACTION_GROWTH = 0.9
+#: floor of the carried θ (a second update of exactly zero)
+CONTRACTION_FLOOR = 1e-16
 #: local indices of θy at both nodes: the only coordinates the coupling mass Mc(e) depends on
 #: (linearly), so ∂(Mc(e) ë)/∂e has these two columns only (derive/symbolic.py)
 _THETA_Y_LOCAL = (DOF_NAMES.index("theta_y1"), DOF_NAMES.index("theta_y2"))
@@ -441,6 +461,11 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     lu = np.empty((n, 2 * p + 1))
     at_rows = iflags[N_IFLAGS:N_IFLAGS + iflags[F_AT_ROWS]]
     jac_h = 0.0  # step the factor lu was made for (0: none)
+    theta = 0.0  # carried contraction estimate of the Newton iteration (0: none yet)
+    # the extrapolated predictor and the one-iteration stop need smooth forces (neither the
+    # wall's contact nor the Karnopp stick band, whose branches switch within a step)
+    smooth = iflags[F_KARNOPP] == 0 and iflags[F_CONTACT] == 0
+    mask = sys.vecs[V_BENDING]
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
     loc, loc_ed, loc_a, unit, buf, buf2 = element_scratch()
@@ -483,9 +508,19 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         t_new = t + h
         cg = h * gamma * cfac
         ck = h * h * beta * cfac
-        # predictor: ë_{n+1} = ë_n
-        for i in range(n):
-            accn[i] = acc[i]
+        # predictor: ë_{n+1} = ë_n, or while the string bends its linear extrapolation from the
+        # last step (module docstring: "Newton while the string bends")
+        bends = smooth and any_bending(mask, e, ed)
+        if bends and h_old > 0.0:
+            ratio = h / h_old
+            for i in range(n):
+                accn[i] = acc[i] + ratio * dacc_old[i]
+        else:
+            for i in range(n):
+                accn[i] = acc[i]
+        if theta > 0.0:
+            theta = max(theta, CONTRACTION_FLOOR) ** CONTRACTION_GROWTH
+        dn_prev = 0.0
         converged = False
         fresh = refresh
         for it in range(MAX_NEWTON if fresh else MAX_NEWTON_REUSED):
@@ -521,7 +556,14 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             if not finite:
                 break
             dn = np.sqrt(dn / (2 * nn))
+            if bends and it > 0:
+                theta = dn / dn_prev  # the iteration's contraction, measured
+            dn_prev = dn
             if dn <= NEWTON_TOL:
+                converged = True
+                break
+            if bends and it == 0 and 0.0 < theta < 1.0 and theta / (1.0 - theta) * dn <= NEWTON_TOL:
+                # the next update would be ~θ·dn: below the Newton tolerance already
                 converged = True
                 break
         if not converged and not fresh:
