@@ -37,7 +37,8 @@ factorisation is a band LU without pivoting (S is M0 plus
 positive semidefinite symmetric terms plus a skew gyroscopic part and the small bit terms, so its
 pivots stay positive; a non-positive or non-finite pivot rejects the step).
 
-Newton while the string bends (smooth forces: no wall contact, no Karnopp law): the predictor
+Newton while the string bends (smooth forces: no wall contact, no Karnopp law; no top-drive
+controller, whose states take the rates of the last iterate evaluated): the predictor
 extrapolates ë linearly from the last two steps, ë_{n+1} ≈ ë_n + (h/h_old)(ë_n − ë_{n−1}), and
 the iteration may stop after one update d when the contraction θ of the last iteration measured
 (carried from step to step and grown each step, CONTRACTION_GROWTH) says the next update would
@@ -45,9 +46,9 @@ already be below the tolerance: θ/(1 − θ)·|d| ≤ NEWTON_TOL (Hairer & Wann
 the lateral transient θ ≈ 5e-7 and the first update ≈ 4 (in units of the error tolerance), so
 the iterate stopped at is ~2e-6 of the tolerance from the converged one, where two updates were
 made before; force evaluations per step 2.05 -> 1.15, and the run's error against a tight
-reference (DOPRI5 at rtol 1e-12) the same to three digits. Without bending (the
-axial-torsional stick-slip runs) the predictor is ë_n and every step iterates to |d| ≤ NEWTON_TOL,
-as before (results unchanged to the bit).
+reference (DOPRI5 at rtol 1e-12) the same to three digits. Otherwise (no bending: the
+axial-torsional stick-slip runs; contact, Karnopp or a top drive) the predictor is ë_n and every
+step iterates to |d| ≤ NEWTON_TOL, as before (results unchanged to the bit).
 
 Karnopp stick: while the bit is inside the stick band and friction holds it (|hold| ≤ μs WOB),
 TOB is the hold torque of physical_forces, which makes the bit's acceleration zero; Newton's
@@ -463,8 +464,9 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     jac_h = 0.0  # step the factor lu was made for (0: none)
     theta = 0.0  # carried contraction estimate of the Newton iteration (0: none yet)
     # the extrapolated predictor and the one-iteration stop need smooth forces (neither the
-    # wall's contact nor the Karnopp stick band, whose branches switch within a step)
-    smooth = iflags[F_KARNOPP] == 0 and iflags[F_CONTACT] == 0
+    # wall's contact nor the Karnopp stick band, whose branches switch within a step) and no
+    # controller states (their trapezoidal rule takes the rates of the last iterate evaluated)
+    smooth = iflags[F_KARNOPP] == 0 and iflags[F_CONTACT] == 0 and nc == 0
     mask = sys.vecs[V_BENDING]
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
