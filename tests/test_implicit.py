@@ -13,8 +13,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 import scipy.linalg
@@ -380,28 +378,51 @@ def _block_cases():
             "top drive": (coarse(load_config(EXAMPLES / "soft_speed.toml")), 4.0)}
 
 
-@pytest.mark.parametrize("case", ["paper", "karnopp", "top drive", "whirl start"])
-def test_the_axial_torsional_block_factor_changes_no_bit(case, damped_small):
-    """While the lateral state is zero the Newton matrix is factorised on its axial-torsional
-    block only; the result is the full band LU's to the bit (module docstring), whether or not
-    the run ever leaves the axis (a whirl start uses the whole band from its first step)."""
-    if case == "whirl start":
-        model, duration = damped_small, 1.0
-        e0, ed0 = whirl(model)
-    else:
-        cfg, duration = _block_cases()[case]
-        model, e0, ed0 = Model(cfg), None, None
+@pytest.mark.parametrize("case", ["paper", "karnopp", "top drive"])
+def test_the_axial_torsional_restriction_changes_no_bit(case):
+    """A state on the axis with nothing lateral acting is integrated on the axial-torsional DOFs
+    alone (system.axial_torsional_restriction): the same steps and states, to the bit, as the
+    whole model (the band LU without pivoting does the same operations on the block, its
+    off-block multipliers being zeros); the lateral columns are zeros."""
+    cfg, duration = _block_cases()[case]
+    model = Model(cfg)
     dyn = Dynamics(model)
-    pc = int(dyn.sys.iflags[system.F_AT_P])
-    assert 0 < pc < model.half_bandwidth
     t = np.linspace(0.0, duration, 201)
-    block = dyn.run(t, e0, ed0, method="implicit", rtol=1e-6, atol=1e-8)
-    dyn.sys.iflags[system.F_AT_P] = -1
-    whole = dyn.run(t, e0, ed0, method="implicit", rtol=1e-6, atol=1e-8)
-    assert block.ok and whole.ok, block.message
-    assert block.stats["steps"] > 50
-    assert np.array_equal(block.y, whole.y)
-    assert np.array_equal(block.diagnostics, whole.diagnostics, equal_nan=True)
+    dyn.axial_torsional_restriction = False
+    whole = dyn.run(t, method="implicit", rtol=1e-6, atol=1e-8)
+    dyn.axial_torsional_restriction = True
+    alone = dyn.run(t, method="implicit", rtol=1e-6, atol=1e-8)
+    assert whole.ok and alone.ok, alone.message
+    assert whole.stats["dofs_integrated"] == model.n_dof
+    assert alone.stats["dofs_integrated"] == dyn.sys.at_dofs.size < model.n_dof / 2
+    assert alone.stats["steps"] > 50
+    for key in ("steps", "rejected", "rhs_evaluations", "newton_iterations", "newton_matrices"):
+        assert alone.stats[key] == whole.stats[key], key
+    assert np.array_equal(alone.y, whole.y)
+    assert np.array_equal(alone.diagnostics, whole.diagnostics, equal_nan=True)
+    if alone.control is not None:
+        assert np.array_equal(alone.control, whole.control)
+
+
+def test_the_axial_torsional_restriction_only_where_it_is_exact(damped_small):
+    """Off the axis, with a lateral force, an imbalance or an inclined hole the whole model
+    runs; a run stopped early keeps its rows and NaN after them."""
+    dyn = Dynamics(damped_small)
+    assert dyn._at_system is not None
+    t = np.linspace(0.0, 0.5, 51)
+    e0, ed0 = whirl(damped_small)
+    assert dyn.run(t, e0, ed0, method="implicit").stats["dofs_integrated"] == damped_small.n_dof
+    force = np.zeros(damped_small.n_dof)
+    force[damped_small.dof(3, "v")] = 10.0
+    assert system.axial_torsional_restriction(
+        Dynamics(damped_small, DynamicsOptions(external_force=force)).sys) is None
+    assert Dynamics(Model(load_config(EXAMPLES / "bha_whirl.toml")))._at_system is None
+    steps = dyn.run(t, method="implicit").stats["steps"]
+    short = dyn.run(t, method="implicit", max_steps=steps // 2)
+    assert short.stats["dofs_integrated"] < damped_small.n_dof
+    reached = np.isfinite(short.y[:, 0])
+    assert 1 < reached.sum() < t.size and not reached[reached.argmin():].any()
+    assert np.all(short.y[reached][:, dyn._at_system_lateral.nonzero()[0]] == 0.0)
 
 
 def test_axial_torsional_block_needs_a_block_diagonal_band():
@@ -436,3 +457,35 @@ def test_any_bending_is_the_per_dof_test(n):
                 x[i] = value
                 e, ed = (x, zero) if which == 0 else (zero, x)
                 assert any_bending(mask, e, ed) == (mask[i] != 0.0), (i, value, which)
+
+
+def test_one_iteration_stop_while_bending_changes_the_state_below_the_tolerance(damped_small,
+                                                                                 monkeypatch):
+    """While the string bends the iteration may stop after one update on the carried
+    contraction estimate (module docstring). The same run with that stop disabled (θ^0 = 1:
+    the estimate never allows it, every step iterates to |d| <= NEWTON_TOL): the same steps,
+    the states equal far below the tolerance (rtol 1e-8), with ~40 % fewer force evaluations.
+    Run as Python (py_func) so that the module constant can be switched."""
+    model = damped_small
+    e0, ed0, force = excitation(model, "initial-velocity", node=4)
+    dyn = Dynamics(model, DynamicsOptions(bit=False, external_force=force))
+    y0 = dyn.physical_to_state(e0, ed0)
+    t = np.linspace(0.0, 0.2, 11)
+    # compiled first: numba freezes the module constant when it compiles (never the patched one)
+    yc, sc, _ = I.generalized_alpha(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300, 10**6, dyn.ws, 0.8,
+                                    np.zeros(I.aux_size(dyn.n)))
+    runs = {}
+    for label, growth in (("stop", I.CONTRACTION_GROWTH), ("iterate", 0.0)):
+        monkeypatch.setattr(I, "CONTRACTION_GROWTH", growth)
+        runs[label] = I.generalized_alpha.py_func(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300,
+                                                  10**6, dyn.ws, 0.8,
+                                                  np.zeros(I.aux_size(dyn.n)))
+    (ys, ss, sts), (yi, si, sti) = runs["stop"], runs["iterate"]
+    assert sts == sti == system.STATUS_OK
+    assert ss[system.S_STEPS] == si[system.S_STEPS] > 100
+    assert si[system.S_NFEV] / si[system.S_STEPS] >= 2.0  # two updates a step without the stop
+    assert ss[system.S_NFEV] / ss[system.S_STEPS] <= 1.3
+    assert np.abs(ys - yi).max() <= 1e-10 * np.abs(yi).max()
+    # the compiled integrator takes the same decisions
+    assert sc[system.S_NFEV] == ss[system.S_NFEV]
+    assert np.abs(yc - ys).max() <= 1e-12 * np.abs(yi).max()

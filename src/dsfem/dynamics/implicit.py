@@ -27,16 +27,28 @@ columns Mc(unit θy) ë (Mc is linear in θy). Modified Newton, stated: S omits 
 controller states' dependence (they follow the trapezoidal rule inside the iteration), and the
 speed-dependence of the Karnopp hold torque outside the held branch. The
 iteration is checked: it must contract to the Newton tolerance within MAX_NEWTON iterations or
-the step is rejected and halved. While the lateral state, its acceleration and the lateral rows of
-the residual are exactly zero (a vertical string in stick-slip), S is block diagonal between the
-bending DOFs and the others (no off-block entry in M0, K, ΩG + C: checked at build, see
-system.axial_torsional_bandwidth; the state-dependent blocks vanish there) and the Newton update
-of the bending DOFs is zero: only the axial-torsional block is factorised (n/3 DOFs, half-width 3
-instead of 11). Without pivoting, the full band LU performs the same operations on that block
-(the off-block multipliers are zeros), so the result is the same to the bit (tested). The
+the step is rejected and halved. A run that starts on the axis with nothing lateral acting (a
+vertical string in stick-slip) never leaves it: its lateral residual rows, updates and states are
+exact zeros, and the driver integrates the axial-torsional restriction alone
+(system.axial_torsional_restriction: n/3 DOFs, the Newton matrix a band of half-width 4 instead
+of 11), whose norms count the whole model's DOFs (iflags[F_NORM_N]), so its steps and states
+are the whole model's to the bit (tested). The
 factorisation is a band LU without pivoting (S is M0 plus
 positive semidefinite symmetric terms plus a skew gyroscopic part and the small bit terms, so its
 pivots stay positive; a non-positive or non-finite pivot rejects the step).
+
+Newton while the string bends (smooth forces: no wall contact, no Karnopp law; no top-drive
+controller, whose states take the rates of the last iterate evaluated): the predictor
+extrapolates ë linearly from the last two steps, ë_{n+1} ≈ ë_n + (h/h_old)(ë_n − ë_{n−1}), and
+the iteration may stop after one update d when the contraction θ of the last iteration measured
+(carried from step to step and grown each step, CONTRACTION_GROWTH) says the next update would
+already be below the tolerance: θ/(1 − θ)·|d| ≤ NEWTON_TOL (Hairer & Wanner, RADAU5's rule). On
+the lateral transient θ ≈ 5e-7 and the first update ≈ 4 (in units of the error tolerance), so
+the iterate stopped at is ~2e-6 of the tolerance from the converged one, where two updates were
+made before; force evaluations per step 2.05 -> 1.15, and the run's error against a tight
+reference (DOPRI5 at rtol 1e-12) the same to three digits. Otherwise (no bending: the
+axial-torsional stick-slip runs; contact, Karnopp or a top drive) the predictor is ë_n and every
+step iterates to |d| ≤ NEWTON_TOL, as before (results unchanged to the bit).
 
 Karnopp stick: while the bit is inside the stick band and friction holds it (|hold| ≤ μs WOB),
 TOB is the hold torque of physical_forces, which makes the bit's acceleration zero; Newton's
@@ -74,7 +86,6 @@ from dsfem.dynamics.system import (
     D_HOLD,
     D_MOTOR,
     D_RATES,
-    F_AT_P,
     F_AT_ROWS,
     F_AXIAL_BENDING,
     F_BIT,
@@ -86,6 +97,7 @@ from dsfem.dynamics.system import (
     F_KARNOPP,
     F_LAW,
     F_MC_ACTIVE,
+    F_NORM_N,
     F_TOP,
     F_TOP2,
     M_MASS,
@@ -129,6 +141,14 @@ MAX_NEWTON = 8
 MAX_NEWTON_REUSED = 4
 #: Newton stops when the update of (e, ė) is below this fraction of the error tolerance
 NEWTON_TOL = 1e-3
+#: while the string bends (and the forces are smooth): the contraction estimate θ carried from
+#: step to step grows as θ ← θ^CONTRACTION_GROWTH at each step (RADAU5's rule, which uses 0.8),
+#: so that steps that stop after one iteration on a stale θ soon measure it again (module
+#: docstring; on the lateral transient 0.8 / 0.9 / 0.95 gave 1.30 / 1.15 / 1.08 force
+#: evaluations per step, with the same error against a tight reference)
+CONTRACTION_GROWTH = 0.9
+#: floor of the carried θ (a second update of exactly zero)
+CONTRACTION_FLOOR = 1e-16
 #: local indices of θy at both nodes: the only coordinates the coupling mass Mc(e) depends on
 #: (linearly), so ∂(Mc(e) ë)/∂e has these two columns only (derive/symbolic.py)
 _THETA_Y_LOCAL = (DOF_NAMES.index("theta_y1"), DOF_NAMES.index("theta_y2"))
@@ -213,34 +233,6 @@ def band_lu_solve(lu, p, b):
         seg = b[j - m:j]
         for c in range(m):
             seg[c] -= col[c] * bj
-
-
-@njit(cache=True)
-def compact_band(S, p, at, pc, Sc):
-    """Sc = the block of the band S on the DOFs at (in their order) as a band of half-width pc
-    (system.axial_torsional_bandwidth)."""
-    nc = at.shape[0]
-    for jc in range(nc):
-        j = at[jc]
-        for rc in range(2 * pc + 1):
-            ic = jc + rc - pc
-            v = 0.0
-            if 0 <= ic < nc:
-                i = at[ic]
-                if abs(i - j) <= p:
-                    v = S[p + i - j, j]
-            Sc[rc, jc] = v
-
-
-@njit(cache=True)
-def _compact_solve(luc, pc, at, b, bc):
-    """Solve S x = b in place with the factor of S's block on the DOFs at (b's other rows must
-    be zero and S block diagonal: they stay zero)."""
-    for ic in range(at.shape[0]):
-        bc[ic] = b[at[ic]]
-    band_lu_solve(luc, pc, bc)
-    for ic in range(at.shape[0]):
-        b[at[ic]] = bc[ic]
 
 
 @njit(cache=True)
@@ -440,6 +432,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     """
     mats, iflags = sys.mats, sys.iflags
     n = mats.shape[2]
+    nn = iflags[F_NORM_N]  # the DOFs the norms count (system.axial_torsional_restriction)
     p = (mats.shape[1] - 1) // 2
     m = y0.shape[0]
     nc = m - 2 * n
@@ -467,16 +460,14 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     drate_old = np.zeros(max(nc, 1))
     S = np.empty((2 * p + 1, n))
     lu = np.empty((n, 2 * p + 1))
-    # the axial-torsional block (module docstring): its factor when lu_compact
-    at, pc = sys.at_dofs, iflags[F_AT_P]
-    mask = sys.vecs[V_BENDING]
-    nc_at = at.shape[0] if pc >= 0 else 0
-    Sc = np.empty((2 * max(pc, 0) + 1, nc_at))
-    luc = np.empty((nc_at, 2 * max(pc, 0) + 1))
-    rc = np.empty(nc_at)
-    lu_compact = False
     at_rows = iflags[N_IFLAGS:N_IFLAGS + iflags[F_AT_ROWS]]
     jac_h = 0.0  # step the factor lu was made for (0: none)
+    theta = 0.0  # carried contraction estimate of the Newton iteration (0: none yet)
+    # the extrapolated predictor and the one-iteration stop need smooth forces (neither the
+    # wall's contact nor the Karnopp stick band, whose branches switch within a step) and no
+    # controller states (their trapezoidal rule takes the rates of the last iterate evaluated)
+    smooth = iflags[F_KARNOPP] == 0 and iflags[F_CONTACT] == 0 and nc == 0
+    mask = sys.vecs[V_BENDING]
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0
     loc, loc_ed, loc_a, unit, buf, buf2 = element_scratch()
@@ -501,7 +492,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             a[i] = acc[i]
         h_old = 0.0
     # the explicit heuristic (as dopri5) on (ė, ë), then the error test adapts it
-    h = h0 if h0 > 0.0 else initial_step(ed, acc, rtol, atol, max_step, t_end - t)
+    h = h0 if h0 > 0.0 else initial_step(ed, acc, rtol, atol, max_step, t_end - t, nn)
     steps = 0
     rejected = 0
     n_newton = 0
@@ -519,9 +510,19 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         t_new = t + h
         cg = h * gamma * cfac
         ck = h * h * beta * cfac
-        # predictor: ë_{n+1} = ë_n
-        for i in range(n):
-            accn[i] = acc[i]
+        # predictor: ë_{n+1} = ë_n, or while the string bends its linear extrapolation from the
+        # last step (module docstring: "Newton while the string bends")
+        bends = smooth and any_bending(mask, e, ed)
+        if bends and h_old > 0.0:
+            ratio = h / h_old
+            for i in range(n):
+                accn[i] = acc[i] + ratio * dacc_old[i]
+        else:
+            for i in range(n):
+                accn[i] = acc[i]
+        if theta > 0.0:
+            theta = max(theta, CONTRACTION_FLOOR) ** CONTRACTION_GROWTH
+        dn_prev = 0.0
         converged = False
         fresh = refresh
         for it in range(MAX_NEWTON if fresh else MAX_NEWTON_REUSED):
@@ -541,35 +542,30 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
             if iflags[F_MC_ACTIVE] != 0:
                 band_matvec_add(mats[M_WORK], accn, -1.0, r)
-            at_now = pc >= 0 and not (any_bending(mask, en, edn) or any_bending(mask, accn, r))
-            if (it == 0 and refresh) or (lu_compact and not at_now):
-                # (a kept block factor no longer covers a state that left the axis: refactorise
-                # the whole band at this iterate)
+            if it == 0 and refresh:
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
                               loc_ed, loc_a, unit, buf2)
                 n_jac += 1
                 refresh = False
                 jac_h = h
-                lu_compact = at_now
-                if at_now:
-                    compact_band(S, p, at, pc, Sc)
-                    ok = band_lu(Sc, pc, luc)
-                else:
-                    ok = band_lu(S, p, lu)
-                if not ok:
+                if not band_lu(S, p, lu):
                     jac_h = 0.0
                     break
-            if lu_compact:
-                _compact_solve(luc, pc, at, r, rc)
-            else:
-                band_lu_solve(lu, p, r)
+            band_lu_solve(lu, p, r)
             n_newton += 1
             dn, finite = _newton_update(r, accn, en, edn, ck, cg, atol, rtol)
             if not finite:
                 break
-            dn = np.sqrt(dn / (2 * n))
+            dn = np.sqrt(dn / (2 * nn))
+            if bends and it > 0:
+                theta = dn / dn_prev  # the iteration's contraction, measured
+            dn_prev = dn
             if dn <= NEWTON_TOL:
+                converged = True
+                break
+            if bends and it == 0 and 0.0 < theta < 1.0 and theta / (1.0 - theta) * dn <= NEWTON_TOL:
+                # the next update would be ~θ·dn: below the Newton tolerance already
                 converged = True
                 break
         if not converged and not fresh:
@@ -593,7 +589,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 d2 = (dr / h - drate_old[i] / h_old) * 2.0 / (h + h_old)
                 ec = h * h * h / 12.0 * d2 / (atol + rtol * max(abs(cs[i]), abs(csn[i])))
                 err += ec * ec
-        err = np.sqrt(err / (2 * n + nc))
+        err = np.sqrt(err / (2 * nn + nc))
         if not np.isfinite(err):
             rejected += 1
             h *= 0.25
