@@ -527,8 +527,9 @@ def test_bad_run_arguments_raise(small_model, kwargs, word):
 @pytest.mark.parametrize("steps_per_output", [1, 400])
 def test_output_chunks_grow_only_while_they_are_cheap(steps_per_output):
     """The driver splits the outputs into about 50 chunks; a chunk that reached its outputs with
-    less work (steps × state size) than GROW_BELOW_WORK gives the next one four times its
-    outputs, an expensive one does not (dsfem.dynamics.integrate._run_chunked)."""
+    less work (steps × state size) than GROW_BELOW_WORK gives the next one 4 to 64 times its
+    outputs (the factor that brings its work to GROW_BELOW_WORK), an expensive one does not
+    (dsfem.dynamics.integrate._run_chunked)."""
     from dsfem.dynamics import integrate as G
     from dsfem.dynamics.system import S_H, S_STEPS, S_T, STATUS_OK
 
@@ -553,7 +554,7 @@ def test_output_chunks_grow_only_while_they_are_cheap(steps_per_output):
     assert status == STATUS_OK and t_now == t[-1] and np.all(Y == 1.0)
     assert sum(sizes) == t.size - 1 and sizes[0] == 100
     cheap = 100 * steps_per_output * m < G.GROW_BELOW_WORK
-    if cheap:  # 100, 400, 1600, then the rest
-        assert sizes == [100, 400, 1600, 2900]
+    if cheap:  # 100 (work 1 000: 18x), 1 800 (work 18 000: at least 4x), then the rest
+        assert sizes == [100, 1800, 3100]
     else:  # budget-sized pieces of each fiftieth, never more than a fiftieth of the outputs
         assert max(sizes) == 100 and len(sizes) >= 50

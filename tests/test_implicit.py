@@ -197,7 +197,7 @@ def test_step_limit_and_chunks(damped_small, progress):
     whole = dyn.run(t, rtol=1e-8, atol=1e-10)
     seen = []
     chunked = dyn.run(t, rtol=1e-8, atol=1e-10, progress=lambda a, b: seen.append(a))
-    # the run returns to Python after every chunk: a fiftieth of the outputs to begin with, four
+    # the run returns to Python after every chunk: a fiftieth of the outputs to begin with, 4-64
     # times more after a chunk cheaper than GROW_BELOW_WORK (this small model's are), and at
     # most a step budget; the rule itself is tested in test_dynamics.py
     # (test_output_chunks_grow_only_while_they_are_cheap)

@@ -98,8 +98,9 @@ CHUNK_WORK = 600_000
 MIN_CHUNK_STEPS, MAX_CHUNK_STEPS = 1, 10_000_000
 CHUNK_BYTES = 16 * 2**20
 #: a chunk that reached its last output with less work than this (steps × state size) gives the
-#: next one four times its outputs: each chunk's call and its cut last step cost about a step's
-#: work or more, which pays only when a chunk holds many steps
+#: next one the outputs that would bring its work to this, 4 to 64 times its own: each chunk's
+#: call and its cut last step cost about a step's work or more, which pays only when a chunk
+#: holds many steps (the step budget, CHUNK_WORK, still bounds every chunk's time)
 GROW_BELOW_WORK = CHUNK_WORK // 32
 # Response.status: the codes of dsfem.dynamics.system (STATUS_TEXT), STATUS_INTERRUPTED for a
 # run stopped by Ctrl-C (importable from here)
@@ -663,7 +664,8 @@ class Dynamics:
         each call costs a little: when a chunk reached its outputs with less work than
         GROW_BELOW_WORK (a reduced model: ~6 DOPRI5 steps a chunk on the 8-mode transient, a
         third of them cut; the exponential integrator's whole run is milliseconds) the next one
-        gets four times the outputs. That depends on the step counts only, so it is as
+        gets the outputs that would bring its work to GROW_BELOW_WORK, 4 to 64 times its own
+        (DOP853 on the 8-mode transient: 2 chunks instead of 4). That depends on the step counts only, so it is as
         reproducible as the budget. work_size: the state size these rules count (default
         y0's; the whole model's for its axial-torsional restriction, whose chunks, and so
         results, are then those of the whole model). columns: where y0's entries go in the
@@ -690,7 +692,8 @@ class Dynamics:
                 filled = np.isfinite(Yc[1:, 0])
                 got = int(filled.size if filled.all() else np.argmin(filled))
                 if got == t_chunk.size - 1 and st[S_STEPS] * m < GROW_BELOW_WORK:
-                    rows = min(4 * rows, max(1, CHUNK_BYTES // (8 * m)))
+                    grow = min(64, max(4, GROW_BELOW_WORK // max(1, int(st[S_STEPS]) * m)))
+                    rows = min(grow * rows, max(1, CHUNK_BYTES // (8 * m)))
                 Y[k + 1:k + 1 + got, columns] = Yc[1:1 + got]
                 k += got
                 total[summed] += st[summed]
