@@ -461,22 +461,37 @@ def bench_implicit(duration: float, levels: int, span: float, transient_s: float
     out["simulate_process_s"] = summary(walls)
     out["met_process_le_2s"] = min(walls) <= 2.0
 
-    # transient: initial velocity, full 140 DOF, as run_transient (rtol 1e-8, atol 1e-11)
+    # transient: initial velocity, full 140 DOF, as run_transient: generalized-α at its transient
+    # default (TRANSIENT_TOLERANCES) and at DOPRI5's 1e-8 / 1e-11, DOPRI5 at its default; each
+    # against DOPRI5 at 1e-11 / 1e-14 (the RMS of v at node 3 over the run, relative)
+    from dsfem.analysis.transient import TRANSIENT_TOLERANCES
+
     e0, ed0, force = excitation(paper, "initial-velocity")
     opts = DynamicsOptions(bit=False, external_force=force)
     dyn = Dynamics(paper, opts)
     tt = np.linspace(0.0, transient_s, int(round(transient_s / DT_TRANSIENT)) + 1)
+    v3 = paper.dof(3, "v")
+    ref = dyn.run(tt, e0, ed0, method="fast", rtol=1e-11, atol=1e-14).e[:, v3]
+    rms_ref = float(np.sqrt(np.mean(ref ** 2)))
     tr = {}
-    for method in ("implicit", "fast"):
+    for label, method, tol in (("implicit", "implicit", TRANSIENT_TOLERANCES["implicit"]),
+                               ("implicit_1e-8", "implicit", (RTOL_T, ATOL_T)),
+                               ("fast", "fast", TRANSIENT_TOLERANCES["fast"])):
         dyn.run(tt[:3], e0, ed0, method=method)
-        r = dyn.run(tt, e0, ed0, method=method, rtol=RTOL_T, atol=ATOL_T)
-        tr[method] = {"s": r.wall_time_s, "steps": r.stats["steps"], "v3": r.e[:, paper.dof(3, "v")]}
-    peak = np.abs(tr["fast"]["v3"]).max()
-    out["transient"] = {"duration_s": transient_s,
+        walls = []
+        for _ in range(3):
+            r = dyn.run(tt, e0, ed0, method=method, rtol=tol[0], atol=tol[1])
+            walls.append(r.wall_time_s)
+        v = r.e[:, v3]
+        tr[label] = {"s": min(walls), "steps": r.stats["steps"], "rtol": tol[0], "atol": tol[1],
+                     "real_time_factor": transient_s / min(walls),
+                     "rms_error_v_node3": float(np.sqrt(np.mean((v - ref) ** 2)) / rms_ref)}
+        log(f"implicit bench, transient {label}: {min(walls):.3f} s, {r.stats['steps']} steps, "
+            f"error {tr[label]['rms_error_v_node3']:.1e}")
+    out["transient"] = {"duration_s": transient_s, "runs": tr,
                         "implicit_s": tr["implicit"]["s"], "implicit_steps": tr["implicit"]["steps"],
                         "fast_s": tr["fast"]["s"], "fast_steps": tr["fast"]["steps"],
-                        "real_time_factor_implicit": transient_s / tr["implicit"]["s"],
-                        "max_rel_diff_v_node3": float(np.abs(tr["implicit"]["v3"] - tr["fast"]["v3"]).max() / peak)}
+                        "real_time_factor_implicit": tr["implicit"]["real_time_factor"]}
     out["transient"]["met_100x"] = out["transient"]["real_time_factor_implicit"] >= 100.0
     return out
 
@@ -828,10 +843,11 @@ def table(res: dict) -> str:
         L.append(f"   dsfem simulate paper --duration 60 --json, whole process: {_t(im['simulate_process_s'])}"
                  f"   aim <= 2 s: {_yes(im['met_process_le_2s'])}")
         tr = im["transient"]
-        L.append(f"   transient initial velocity {tr['duration_s']:g} s (rtol 1e-8): implicit {tr['implicit_s']:.2f} s "
-                 f"({tr['implicit_steps']} steps) = {tr['real_time_factor_implicit']:.0f}x real time, DOPRI5 "
-                 f"{tr['fast_s']:.2f} s ({tr['fast_steps']} steps); max |dv| node 3 / peak "
-                 f"{tr['max_rel_diff_v_node3']:.1e}   aim >= 100x: {_yes(tr['met_100x'])}")
+        for label, x in tr["runs"].items():
+            L.append(f"   transient initial velocity {tr['duration_s']:g} s, {label} (rtol {x['rtol']:.0e}): "
+                     f"{x['s']:.3f} s ({x['steps']} steps) = {x['real_time_factor']:.0f}x real time; RMS "
+                     f"error v node 3 against DOPRI5 1e-11: {x['rms_error_v_node3']:.1e}")
+        L.append(f"   transient at the default (implicit): aim >= 100x: {_yes(tr['met_100x'])}")
     if "reduced" in res:
         rd = res["reduced"]
         L.append("7. reduced models (issue 12): integration only, best of repeats; errors = max relative "

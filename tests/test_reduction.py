@@ -285,3 +285,23 @@ def test_chunked_run_of_large_steps_costs_about_the_steps_of_one_call():
     one_call = int(stats[system.S_STEPS])
     assert one_call > 100
     assert chunked.stats["steps"] <= 1.15 * one_call, (chunked.stats["steps"], one_call)
+
+
+@pytest.mark.parametrize("case", ["initial-velocity", "constant-force"])
+def test_transient_default_tolerances_keep_the_reported_digits(paper, case):
+    """run_transient's defaults are per integrator (TRANSIENT_TOLERANCES): the full model's
+    generalized-α at 1e-6 / 1e-9, the reduced models' explicit schemes at 1e-8 / 1e-11, and the
+    summary says so. The reported RMS errors (three decimals) are those of the full run at the
+    explicit schemes' 1e-8 / 1e-11."""
+    kw = {"modes": (5, 8), "duration": 10.0}
+    default = run_transient(paper, case, **kw).summary()
+    assert (default["full"]["rtol"], default["full"]["atol"]) == (1e-6, 1e-9)
+    assert default["full"]["integrator"].startswith("generalized-alpha")
+    for k in ("5", "8"):
+        assert (default["reduced"][k]["rtol"], default["reduced"][k]["atol"]) == (1e-8, 1e-11)
+    tight = run_transient(paper, case, rtol=1e-8, atol=1e-11, **kw).summary()
+    assert tight["full"]["steps"] > 3 * default["full"]["steps"]
+    for k in ("5", "8"):
+        a = default["rms_error_reduced_vs_full"][k]
+        b = tight["rms_error_reduced_vs_full"][k]
+        assert round(a, 3) == round(b, 3) and abs(a - b) < 2e-4 * b, (k, a, b)

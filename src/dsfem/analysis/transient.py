@@ -107,6 +107,15 @@ def excitation(model, case: str, amplitude: float | None = None, node: int = 10)
 
 #: default output step of the transient time series, s
 DT_OUT = 0.005
+#: (rtol, atol) per integrator (Dynamics.scheme) when run_transient is not given them. The
+#: explicit schemes (the reduced models', and DOPRI5 on request) are cheap at tight tolerance;
+#: the 2nd-order generalized-α of the full model pays ~(1e-8/1e-6)^(1/3) ≈ 4.6x the steps for
+#: the same two decades, and at 1e-6 / 1e-9 the transients' reported numbers (the node-3 RMS
+#: errors of the 5- and 8-mode models against the full run, three decimals) are those of 1e-8 /
+#: 1e-11 in all three cases at 10 s and 20 s; the full run's own RMS deviation from DOPRI5 at
+#: 1e-11 is 5e-4 there against 2e-5 (README, "The bending transient")
+TRANSIENT_TOLERANCES = {"implicit": (1e-6, 1e-9), "fast": (1e-8, 1e-11), "dop853": (1e-8, 1e-11),
+                        "scipy": (1e-8, 1e-11), "exponential": (1e-8, 1e-11)}
 
 
 def _rms_error(v, ref) -> float:
@@ -116,7 +125,8 @@ def _rms_error(v, ref) -> float:
 
 def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out: float = DT_OUT,
                   amplitude: float | None = None, excite_node: int = 10, observe_node: int = 3,
-                  rtol: float = 1e-8, atol: float = 1e-11, method: str = "implicit",
+                  rtol: float | None = None, atol: float | None = None,
+                  method: str = "implicit",
                   options: DynamicsOptions | None = None, static_correction: bool = True,
                   tolerance: float = 0.02, max_modes: int = 80,
                   on_interrupt: str = "raise") -> TransientResult:
@@ -131,6 +141,9 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
     computed (the full run's rows so far; reduced runs only if the full one finished, up to the
     one interrupted) and summary()["solver_status"] is "interrupted".
+
+    rtol, atol: None takes, for each run, the default of the integrator that runs it
+    (TRANSIENT_TOLERANCES; summary()["full"] and ["reduced"] say which and at what tolerance).
     """
     if on_interrupt not in ("raise", "stop"):
         raise InputError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
@@ -152,8 +165,19 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     opts = DynamicsOptions(inertia_coupling=base.inertia_coupling, axial_bending=base.axial_bending,
                            bit=base.bit, rpm=base.rpm, external_force=force)
     t = np.linspace(0.0, duration, int(round(duration / dt_out)) + 1)
-    full = Dynamics(model, opts).run(t, e0, ed0, method=method, rtol=rtol, atol=atol,
-                                     on_interrupt=on_interrupt)
+
+    def tolerances(dyn):
+        if dyn.scheme(method) not in TRANSIENT_TOLERANCES:
+            raise InputError(f"method = {method!r}: must be one of "
+                             f"{', '.join(sorted(TRANSIENT_TOLERANCES))}")
+        r0, a0 = TRANSIENT_TOLERANCES[dyn.scheme(method)]
+        return {"rtol": r0 if rtol is None else rtol, "atol": a0 if atol is None else atol}
+
+    def run(dyn):
+        return dyn.run(t, e0, ed0, method=method, on_interrupt=on_interrupt, **tolerances(dyn))
+
+    full_dyn = Dynamics(model, opts)
+    full = run(full_dyn)
     interrupted = full.status == STATUS_INTERRUPTED
     if interrupted:
         modes, auto = (), False  # what follows needs the whole full run
@@ -171,16 +195,15 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                                load_patterns=patterns)
             except ValueError:  # more modes than the model has
                 break
-            run = red.run(t, e0, ed0, method=method, rtol=rtol, atol=atol,
-                          on_interrupt=on_interrupt)
-            if run.status == STATUS_INTERRUPTED:
+            run_k = run(red)
+            if run_k.status == STATUS_INTERRUPTED:
                 interrupted = True
                 break
-            v = run.e[:, obs]
+            v = run_k.e[:, obs]
             err = _rms_error(v, ref)
             tried.append({"modes": k, "error": err})
             if err <= tolerance:
-                runs[k] = run
+                runs[k] = (red, run_k)
                 selection = {"modes": k, "error": err, "tolerance": float(tolerance),
                              "error_one_fewer": tried[-2]["error"] if k > 1 else None,
                              "criterion": f"RMS error of v at node {observe_node} against the "
@@ -201,17 +224,21 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                "amplitude_unit": {"initial-displacement": "m (peak static deflection)",
                                   "initial-velocity": "m/s", "constant-force": "N"}[case],
                "full": {"dof": model.n_dof, "status": full.message, "wall_time_s": full.wall_time_s,
-                        "steps": full.stats.get("steps")},
+                        "steps": full.stats.get("steps"),
+                        "integrator": full.stats.get("integrator", full_dyn.scheme(method)),
+                        **tolerances(full_dyn)},
                "rms_error_reduced_vs_full": {}, "reduced": {},
                "static_correction": bool(static_correction)}
     done_modes = []
     for k in modes:
         if interrupted:
             break
-        red = runs.get(k) or Dynamics(model, opts, modes=k, static_correction=static_correction,
-                                      load_patterns=patterns).run(t, e0, ed0, method=method,
-                                                                  rtol=rtol, atol=atol,
-                                                                  on_interrupt=on_interrupt)
+        if k in runs:
+            red_dyn, red = runs[k]
+        else:
+            red_dyn = Dynamics(model, opts, modes=k, static_correction=static_correction,
+                               load_patterns=patterns)
+            red = run(red_dyn)
         if red.status == STATUS_INTERRUPTED:
             interrupted = True
             break
@@ -222,7 +249,10 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
         summary["rms_error_reduced_vs_full"][str(k)] = json_number(err)
         summary["reduced"][str(k)] = {"status": red.message, "wall_time_s": red.wall_time_s,
                                       "static_modes": red.static_modes,
-                                      "steps": red.stats.get("steps")}
+                                      "steps": red.stats.get("steps"),
+                                      "integrator": red.stats.get("integrator",
+                                                                  red_dyn.scheme(method)),
+                                      **tolerances(red_dyn)}
     if selection is not None:
         summary["reduction_error"] = json_number(selection["error"])
         summary["mode_selection"] = selection
