@@ -6,11 +6,12 @@
 
 `method="implicit"` (the default) is generalized-α with Newton on the banded effective matrix,
 all in numba (dsfem.dynamics.implicit): its step is set by accuracy, not by the highest element mode.
-`method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.rhs.dopri5); `method="scipy"`
-is the reference: scipy.integrate.solve_ivp (DOP853 by default) on the same compiled
-right-hand side. A reduced model without lateral couplings in play (the stick-slip basis) runs,
-under "implicit", the exponential integrator of dsfem.dynamics.expo (also `method="exponential"`),
-any other reduced model DOPRI5.
+`method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.rhs.dopri5), `method="dop853"`
+the 8th-order DOP853 (dsfem.dynamics.dop853); `method="scipy"` is the reference:
+scipy.integrate.solve_ivp (DOP853 by default) on the same compiled right-hand side. A reduced
+model without lateral couplings in play (the stick-slip basis) runs, under "implicit", the
+exponential integrator of dsfem.dynamics.expo (also `method="exponential"`), any other reduced
+model (the transients' bases with bending rows) DOP853.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from dsfem.errors import InputError
 from dsfem.dynamics import rhs as D
 from dsfem.dynamics import implicit as I
 from dsfem.dynamics import expo as X
+from dsfem.dynamics import dop853 as P8
 from dsfem.dynamics.system import (
     needs_borehole,
     F_AT_P,
@@ -96,8 +98,9 @@ CHUNK_WORK = 600_000
 MIN_CHUNK_STEPS, MAX_CHUNK_STEPS = 1, 10_000_000
 CHUNK_BYTES = 16 * 2**20
 #: a chunk that reached its last output with less work than this (steps × state size) gives the
-#: next one four times its outputs: each chunk's call and its cut last step cost about a step's
-#: work or more, which pays only when a chunk holds many steps
+#: next one the outputs that would bring its work to this, 4 to 64 times its own: each chunk's
+#: call and its cut last step cost about a step's work or more, which pays only when a chunk
+#: holds many steps (the step budget, CHUNK_WORK, still bounds every chunk's time)
 GROW_BELOW_WORK = CHUNK_WORK // 32
 # Response.status: the codes of dsfem.dynamics.system (STATUS_TEXT), STATUS_INTERRUPTED for a
 # run stopped by Ctrl-C (importable from here)
@@ -413,7 +416,8 @@ class Dynamics:
         self.hole = borehole(model, self.omega)
         self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs,
                                 self.hole)
-        self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0)
+        self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0,
+                            self.sys.ab_proj.shape[0])
         self.n = n
         #: the implicit integrator runs a state on the axis on the axial-torsional DOFs alone
         #: where that is exact (system.axial_torsional_restriction); False: on every DOF (the
@@ -430,10 +434,13 @@ class Dynamics:
 
     def scheme(self, method: str) -> str:
         """The integrator that run(method=...) uses: "implicit" (generalized-α), "exponential",
-        "fast" (DOPRI5) or "scipy". A reduced model asked for "implicit" runs the exponential
-        integrator where it applies (self.exponential) and DOPRI5 otherwise."""
+        "fast" (DOPRI5), "dop853" or "scipy". A reduced model asked for "implicit" runs the
+        exponential integrator where it applies (self.exponential) and DOP853 otherwise (a basis
+        with bending rows and the lateral couplings on: smooth and non-stiff, where the
+        8th-order scheme needs 2.2-4.2x fewer evaluations than DOPRI5 from rtol 1e-5 to 1e-10,
+        measured on the 8-mode transients; README, "Reduced models")."""
         if method == "implicit" and self.reduced:
-            return "exponential" if self.exponential else "fast"
+            return "exponential" if self.exponential else "dop853"
         return method
 
     # ------------------------------------------------------------------------------ states
@@ -502,12 +509,13 @@ class Dynamics:
 
         method: "implicit" (generalized-α with banded Newton, dsfem.dynamics.implicit; a reduced
         model is integrated by the exponential integrator then when it applies (self.exponential:
-        no lateral coupling in play, dsfem.dynamics.expo), else by DOPRI5), "fast" (DOPRI5 in
-        numba), "exponential" (dsfem.dynamics.expo; reduced models where it applies) or "scipy"
-        (solve_ivp). Response.stats["integrator"] says which one ran.
+        no lateral coupling in play, dsfem.dynamics.expo), else by DOP853), "fast" (DOPRI5 in
+        numba), "dop853" (DOP853 in numba, dsfem.dynamics.dop853), "exponential"
+        (dsfem.dynamics.expo; reduced models where it applies) or "scipy" (solve_ivp).
+        Response.stats["integrator"] says which one ran.
         rho_inf: generalized-α's spectral radius at ωh → ∞; first_step: its first step (0: an
         estimate).
-        The compiled runs ("implicit", "fast") return to Python after every chunk of
+        The compiled runs (all but "scipy") return to Python after every chunk of
         CHUNK_WORK // (state size) steps, a fraction of a second. progress: None, or a callable(t_reached, t_end) called after each chunk.
         on_interrupt: what Ctrl-C (SIGINT, main thread) does: "raise" KeyboardInterrupt once the
         current chunk returns, or "stop": return the rows computed so far with
@@ -526,10 +534,11 @@ class Dynamics:
                                     zero if ed0 is None else np.asarray(ed0, float), c0)
         start = time.perf_counter()
         scheme = self.scheme(method)
-        if scheme == "fast":
+        if scheme in ("fast", "dop853"):
             Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
-                                              on_interrupt)
-            stats["integrator"] = "dopri5" + (" (reduced model)" if self.reduced else "")
+                                              on_interrupt, scheme)
+            stats["integrator"] = (("dopri5" if scheme == "fast" else "dop853")
+                                   + (" (reduced model)" if self.reduced else ""))
             message = STATUS_TEXT[int(status)]
         elif scheme == "exponential":
             if not self.exponential:
@@ -558,8 +567,8 @@ class Dynamics:
             message = (STATUS_TEXT[status] if status == STATUS_OK
                        else f"{STATUS_TEXT[status]} ({sol.message})")
         else:
-            raise InputError(f"method = {method!r}: must be 'implicit', 'fast', 'exponential' or "
-                             "'scipy'")
+            raise InputError(f"method = {method!r}: must be 'implicit', 'fast', 'dop853', "
+                             "'exponential' or 'scipy'")
         wall = time.perf_counter() - start
         diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
@@ -569,15 +578,19 @@ class Dynamics:
                         q=Y if self.reduced else None,
                         control=Y[:, 2 * self.n:] if self.n_control else None)
 
-    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt):
-        """The compiled DOPRI5, in chunks (see _run_chunked)."""
+    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt,
+                  scheme="fast"):
+        """The compiled DOPRI5 (scheme "fast") or DOP853 (scheme "dop853", dsfem.dynamics.dop853,
+        the same contract), in chunks (see _run_chunked)."""
         max_step = float(min(max_step, 1e300))
+        integrator = D.dopri5 if scheme == "fast" else P8.dop853
 
         def chunk(y, t_chunk, h, budget):
-            return D.dopri5(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws)
+            return integrator(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws)
 
+        state_at = D.STATS_STATE if scheme == "fast" else P8.STATS_STATE
         Y, total, t_now, status = self._run_chunked(chunk, y0, t, 0.0, max_steps, progress,
-                                                    on_interrupt, D.STATS_STATE)
+                                                    on_interrupt, state_at)
         return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
                    "rhs_evaluations": int(total[S_NFEV]), "t_reached": t_now}, int(status)
 
@@ -651,7 +664,8 @@ class Dynamics:
         each call costs a little: when a chunk reached its outputs with less work than
         GROW_BELOW_WORK (a reduced model: ~6 DOPRI5 steps a chunk on the 8-mode transient, a
         third of them cut; the exponential integrator's whole run is milliseconds) the next one
-        gets four times the outputs. That depends on the step counts only, so it is as
+        gets the outputs that would bring its work to GROW_BELOW_WORK, 4 to 64 times its own
+        (DOP853 on the 8-mode transient: 2 chunks instead of 4). That depends on the step counts only, so it is as
         reproducible as the budget. work_size: the state size these rules count (default
         y0's; the whole model's for its axial-torsional restriction, whose chunks, and so
         results, are then those of the whole model). columns: where y0's entries go in the
@@ -678,7 +692,8 @@ class Dynamics:
                 filled = np.isfinite(Yc[1:, 0])
                 got = int(filled.size if filled.all() else np.argmin(filled))
                 if got == t_chunk.size - 1 and st[S_STEPS] * m < GROW_BELOW_WORK:
-                    rows = min(4 * rows, max(1, CHUNK_BYTES // (8 * m)))
+                    grow = min(64, max(4, GROW_BELOW_WORK // max(1, int(st[S_STEPS]) * m)))
+                    rows = min(grow * rows, max(1, CHUNK_BYTES // (8 * m)))
                 Y[k + 1:k + 1 + got, columns] = Yc[1:1 + got]
                 k += got
                 total[summed] += st[summed]

@@ -19,8 +19,13 @@ their conjugates are implied), q̇ = Λ q + L1ᵀ (f_nonlinear − Mc(e) ë), L1
 The reduced right-hand side (_reduced_local) costs what the nonlinearity costs: the constant
 forces are projected once at set-up (row n of L1 holds L1ᵀ(f_static + f_ext)), the bit law reads
 the bit's two modal rows and projects its forces back with two rows of L1 (O(k) for k modes);
-only when the basis carries bending are e and ė rebuilt, the elements with lateral state visited
-and their forces projected once, with the Mc(e) ë term iterated in modal space. The Karnopp
+only when the basis carries bending is the axial-bending force evaluated, on the field DOFs
+only: e there is one product with the modal state, each element integrates its force at 5
+Gauss points and the projection is one product back (system.axial_bending_quadrature, exact
+to round-off); and
+only when it also carries torsion are e and ė rebuilt, the elements with lateral state visited
+for the inertia coupling and its forces projected once, with the Mc(e) ë term iterated in modal
+space. The Karnopp
 hold torque is the one that makes the reduced model's own bit acceleration zero,
 2 Re(R1_b q̇) = 0, i.e. TOB = a_b / c_b with a_b the bit acceleration without TOB and
 c_b = 2 Re(R1_b · L1_b) the bit's modal compliance (the full model's M0⁻¹ form, applied to the
@@ -35,9 +40,9 @@ Integrator: Dormand-Prince 5(4) (Hairer, Nørsett & Wanner, DOPRI5) with its 4th
 output at the requested times and a PI step-size controller, all inside numba. Why this scheme:
 explicit, embedded error estimate, FSAL (6 right-hand sides per step), the standard
 non-stiff method; the undamped model's highest frequencies (~540 rad/s for the paper mesh) and
-the friction slope at stick bound the step through stability in stick-slip runs. At tight
-tolerances (rtol 1e-10) DOP853 needs about 3x fewer evaluations (measured in the tests' run);
-adding it is open work.
+the friction slope at stick bound the step through stability in stick-slip runs. The 8th-order
+DOP853 (dsfem.dynamics.dop853, the same contract) runs the reduced transients, where it needs
+2-4x fewer evaluations.
 """
 
 from __future__ import annotations
@@ -59,6 +64,20 @@ from dsfem.laws.bit import torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_imbalance_forces
 from dsfem.model.borehole import add_contact_forces
 from dsfem.dynamics.system import (
+    AB_A,
+    AB_E,
+    AB_L,
+    AB_POINTS,
+    AB_TY1,
+    AB_TY2,
+    AB_TZ1,
+    AB_TZ2,
+    AB_U1,
+    AB_U2,
+    AB_V1,
+    AB_V2,
+    AB_W1,
+    AB_W2,
     D_BIT_SPEED,
     D_HOLD,
     D_MOTOR,
@@ -373,11 +392,90 @@ def rhs(t, y, sys, out, ws, diag):
 
 
 @njit(cache=True)
-def _reduced_lateral(y, sys, out, ws, inertia):
-    """out += L1ᵀ (coupling forces) for a basis with bending rows: rebuild e, ė, visit the
-    elements with lateral state (the skip rule of add_state_terms), project once. Kept apart
-    from _reduced_local so that the bit-only path carries none of its array views."""
-    mats, iflags, R, L1 = sys.mats, sys.iflags, sys.R, sys.L1
+def _reduced_axial_bending(y, fields, proj, local, gauss, props, out, ec, fc):
+    """out −= L1ᵀ ∂U_nl/∂e, the axial-bending coupling of a basis with bending rows, on the
+    field DOFs only (system.axial_bending_quadrature): e there is one product with y, each
+    element integrates its force at AB_POINTS Gauss points (exact for U_nl; ~100 operations
+    instead of the generated kernel's 1033, which also serves the tangent's form), and the
+    projection is one product back. Exact to round-off against rebuilding e on all DOFs, the
+    element kernels and the projection (tests/test_reduction.py). The products run along the
+    contiguous index, without a reduction chain, so that they vectorise; an element coordinate
+    without a field DOF reads and writes slot nf (held at zero, its force discarded), so the
+    element loop has no branches. It takes the arrays it reads, not sys: a call that passes the
+    System tuple pays a reference count per member. ec, fc: scratch (nf + 1) of the field
+    DOFs' displacements and forces."""
+    m, nf = fields.shape[0], fields.shape[1]
+    for r in range(nf + 1):
+        ec[r] = 0.0
+        fc[r] = 0.0
+    for j in range(m):
+        yj = y[j]
+        for r in range(nf):
+            ec[r] += fields[j, r] * yj
+    for el in range(local.shape[0]):
+        li = local[el]
+        l = props[el, AB_L]
+        il = 1.0 / l
+        lea = l * props[el, AB_A] * props[el, AB_E]
+        i_u1, i_u2, i_v1, i_v2 = li[AB_U1], li[AB_U2], li[AB_V1], li[AB_V2]
+        i_w1, i_w2, i_ty1, i_ty2 = li[AB_W1], li[AB_W2], li[AB_TY1], li[AB_TY2]
+        i_tz1, i_tz2 = li[AB_TZ1], li[AB_TZ2]
+        v1, v2, w1, w2 = ec[i_v1], ec[i_v2], ec[i_w1], ec[i_w2]
+        ty1, ty2, tz1, tz2 = ec[i_ty1], ec[i_ty2], ec[i_tz1], ec[i_tz2]
+        up = (ec[i_u2] - ec[i_u1]) * il
+        gv = gtz1 = gtz2 = gw = gty1 = gty2 = gam = 0.0
+        for q in range(AB_POINTS):
+            # v′ = d1 (v1 − v2) + d2 θz1 + d4 θz2, w′ = d1 (w1 − w2) − d2 θy1 − d4 θy2
+            d1 = gauss[2, q] * il
+            d2 = gauss[3, q]
+            d4 = gauss[4, q]
+            vp = d1 * (v1 - v2) + d2 * tz1 + d4 * tz2
+            wp = d1 * (w1 - w2) - d2 * ty1 - d4 * ty2
+            s = vp * vp + wp * wp
+            c = lea * gauss[1, q]
+            a = c * (up + 0.5 * s)
+            av = a * vp
+            aw = a * wp
+            gv += av * d1
+            gtz1 += av * d2
+            gtz2 += av * d4
+            gw += aw * d1
+            gty1 -= aw * d2
+            gty2 -= aw * d4
+            gam += c * s
+        gu = 0.5 * gam * il  # ∂/∂u2 = −∂/∂u1 of Σ c ½ ũ′ s
+        fc[i_u1] -= gu
+        fc[i_u2] += gu
+        fc[i_v1] += gv
+        fc[i_v2] -= gv
+        fc[i_w1] += gw
+        fc[i_w2] -= gw
+        fc[i_ty1] += gty1
+        fc[i_ty2] += gty2
+        fc[i_tz1] += gtz1
+        fc[i_tz2] += gtz2
+    # four rows a pass: a quarter of the dependent updates of out
+    r = 0
+    while r + 4 <= nf:
+        f0, f1, f2, f3 = fc[r], fc[r + 1], fc[r + 2], fc[r + 3]
+        for j in range(m):
+            out[j] -= (f0 * proj[r, j] + f1 * proj[r + 1, j]) + (f2 * proj[r + 2, j]
+                                                                + f3 * proj[r + 3, j])
+        r += 4
+    while r < nf:
+        fr = fc[r]
+        for j in range(m):
+            out[j] -= fr * proj[r, j]
+        r += 1
+
+
+@njit(cache=True)
+def _reduced_inertia(y, sys, out, ws):
+    """out += L1ᵀ (inertia-coupling force) for a basis with bending and torsional rows: rebuild
+    e, ė, visit the elements with lateral state (the skip rule of add_state_terms) for the
+    coupling force and Mc(e), project once (the Mc(e) ë term follows in _reduced_local). Kept
+    apart from _reduced_local so that the bit-only path carries none of its array views."""
+    mats, R, L1 = sys.mats, sys.R, sys.L1
     n = mats.shape[2]
     k = sys.lam.shape[0]
     p = (mats.shape[1] - 1) // 2
@@ -385,11 +483,11 @@ def _reduced_lateral(y, sys, out, ws, inertia):
     modal_to_physical(R, y, k, n, e, ed)
     for i in range(n):
         f[i] = 0.0
-    if add_state_terms(sys.props, sys.dofmap, p, e, ed, inertia, iflags[F_AXIAL_BENDING] != 0,
+    if add_state_terms(sys.props, sys.dofmap, p, e, ed, True, False,
                        mats[M_WORK], f, ws[W_LOC_E, :ELEMENT_DOFS], ws[W_LOC_ED, :ELEMENT_DOFS],
                        ws[W_LOC_MAT:W_LOC_MAT + ELEMENT_DOFS, :ELEMENT_DOFS],
                        ws[W_LOC_VEC, :ELEMENT_DOFS]):
-        iflags[F_MC_ACTIVE] = 1
+        sys.iflags[F_MC_ACTIVE] = 1
     for i in range(n):
         fi = f[i]
         if fi != 0.0:
@@ -398,10 +496,13 @@ def _reduced_lateral(y, sys, out, ws, inertia):
                 out[k + j] += L1[i, j].imag * fi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _reduced_local(t, y, sys, out, ws, diag):
     """ẏ of the reduced model from the modal rows of the DOFs where forces act (see the module
-    docstring); equal to the full projection (REDUCED_FULL_PROJECTION) to round-off."""
+    docstring); equal to the full projection (REDUCED_FULL_PROJECTION) to round-off. Inlined
+    into rhs (numba IR): a call that passes the System tuple costs ~0.3-0.4 µs, half of the
+    stick-slip evaluation and a sixth of the transient's (measured 0.89 -> 0.50 µs and 2.05 ->
+    1.77 µs for rhs on the 8-mode transient without and with the axial-bending force)."""
     mats, iflags, fpar = sys.mats, sys.iflags, sys.fpar
     lam, R, L1 = sys.lam, sys.R, sys.L1
     n = mats.shape[2]
@@ -418,9 +519,14 @@ def _reduced_local(t, y, sys, out, ws, diag):
         mats[M_WORK, :, :] = 0.0
     iflags[F_MC_ACTIVE] = 0
     # lateral couplings: they vanish without bending, so only a basis with bending rows needs
-    # them; the inertia coupling (torsion x bending) also needs torsional rows to project on
-    if iflags[F_RED_LATERAL] != 0 and (inertia or iflags[F_AXIAL_BENDING] != 0):
-        _reduced_lateral(y, sys, out, ws, inertia)
+    # them (sys.ab_proj is empty otherwise); the inertia coupling (torsion x bending) also needs
+    # torsional rows to project on
+    if iflags[F_RED_LATERAL] != 0:
+        if iflags[F_AXIAL_BENDING] != 0:
+            _reduced_axial_bending(y, sys.ab_fields, sys.ab_proj, sys.ab_local, sys.ab_gauss,
+                                   sys.props, out, ws[W_E], ws[W_F])
+        if inertia:
+            _reduced_inertia(y, sys, out, ws)
     # bit law: the bit's modal rows only
     bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
     phi_b = 0.0

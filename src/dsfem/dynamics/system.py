@@ -23,6 +23,7 @@ import numpy as np
 from numba import njit
 
 from dsfem.errors import InputError
+from dsfem.generated import DOF_NAMES, PROP_NAMES as ELEMENT_PROP_NAMES
 from dsfem.model.assembly import (
     ELEMENT_DOFS,
     band_cholesky,
@@ -131,6 +132,12 @@ class System(NamedTuple):
     contact_active: np.ndarray  # (nodes,) bool: the node has a wall
     imbalance: np.ndarray  # (nodes,) mε, kg m (dsfem.dynamics.contact.nodal_imbalance)
     at_dofs: np.ndarray  # the free DOFs that are no element's bending coordinate (iflags[F_AT_P])
+    # the reduced model's axial-bending force in modal form (axial_bending_quadrature); empty
+    # for the full model and a basis without bending rows
+    ab_fields: np.ndarray  # (2k, nf): y -> e on the field DOFs (transposed)
+    ab_proj: np.ndarray  # (nf, 2k): L1ᵀ on them, [Re; Im]
+    ab_local: np.ndarray  # (elements, 12) int64: each coordinate's field index, nf if none
+    ab_gauss: np.ndarray  # (5, AB_POINTS): Gauss points on [0, 1], weights, shape factors
 
 
 # ------------------------------------------------------------------------- workspace rows
@@ -149,10 +156,12 @@ W_BANDS = W_ACC + 1
 N_MODAL_ROWS = 3
 
 
-def workspace(n: int, p: int, k: int = 0) -> np.ndarray:
-    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p and k
-    retained modes."""
-    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS, max(n, ELEMENT_DOFS, k)))
+def workspace(n: int, p: int, k: int = 0, fields: int = 0) -> np.ndarray:
+    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p, k retained
+    modes and a reduced axial-bending force on `fields` field DOFs (sys.ab_proj's rows; rows
+    W_E, W_F hold fields + 1 values, see axial_bending_quadrature)."""
+    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS,
+                     max(n, ELEMENT_DOFS, k, fields + 1 if fields else 0)))
 
 
 @njit(cache=True)
@@ -163,6 +172,64 @@ def workspace_bands(sys, ws):
     mass = W_BANDS + sys.mats.shape[1]
     modal = mass + sys.chol.shape[0]
     return ws[W_BANDS:mass], ws[mass:modal], ws[modal], ws[modal + 1], ws[modal + 2]
+
+
+#: Gauss-Legendre points per element of the reduced axial-bending quadrature: U_nl's integrand
+#: ½EA ũ′s + ⅛EA s², s = v′² + w′², is of degree 8 in x (v′, w′ quadratic, ũ′ constant on an
+#: element), which 5 points integrate exactly
+AB_POINTS = 5
+#: the element props (PROP_NAMES) and local coordinates (DOF_NAMES) the quadrature reads
+AB_L, AB_A, AB_E = (ELEMENT_PROP_NAMES.index(name) for name in ("l", "A", "E"))
+(AB_U1, AB_V1, AB_W1, AB_TY1, AB_TZ1, AB_U2, AB_V2, AB_W2, AB_TY2, AB_TZ2) = (
+    DOF_NAMES.index(name) for name in ("u1", "v1", "w1", "theta_y1", "theta_z1",
+                                       "u2", "v2", "w2", "theta_y2", "theta_z2"))
+
+
+def axial_bending_quadrature(model, basis):
+    """The reduced model's axial-bending coupling on the DOFs it needs (dsfem.dynamics.rhs
+    _reduced_axial_bending), exact to round-off against the element kernels.
+
+    U_nl = Σ_el Σ_g c_g [½ ũ′ s_g + ⅛ s_g²] (AB_POINTS Gauss points per element, c_g = l·w_g·EA,
+    exact for this polynomial), with v′, w′ from the Hermite shapes of derive/symbolic.py
+    (θz = v′, θy = −w′) and ũ′ = (u2 − u1)/l. Only the free u, v, w, θy, θz DOFs on which the
+    basis has a displacement row or a left-vector row enter ("field DOFs", 92 of 140 for a
+    lateral basis of the paper string: no u, no φ): e there is one product with
+    y = [Re q; Im q], the element loop gives ∂U_nl/∂e there, and the projection is one product
+    back. Returns (fields (2k, nf): e_field = Σ_j fields[j] y_j; proj (nf, 2k): [Re; Im] of
+    L1ᵀ on them; local (elements, 12): each element coordinate's field index, nf if none (a
+    slot the kernel holds at zero); gauss (5, AB_POINTS): the points ξ on [0, 1], their
+    weights and the shape-derivative factors 6ξ² − 6ξ, 1 − 4ξ + 3ξ², 3ξ² − 2ξ). Empty arrays
+    when the basis has no bending rows; the workspace's rows hold nf + 1 (workspace). tests/test_reduction.py checks the result against axial_bending_force."""
+    n = model.n_dof
+    k = basis.k
+    dofmap = model.dofmap
+    right_d = basis.right[n:]  # displacement rows: e = 2 (Re R_d Re q − Im R_d Im q)
+    to_field = np.hstack([2.0 * right_d.real, -2.0 * right_d.imag])  # n x 2k
+    left = basis.left[:n]
+    to_modes = np.hstack([left.real, left.imag])  # f -> [Re; Im] of L1ᵀ f
+    coords = (AB_U1, AB_V1, AB_W1, AB_TY1, AB_TZ1, AB_U2, AB_V2, AB_W2, AB_TY2, AB_TZ2)
+    used = sorted({int(d) for el in dofmap for a, d in enumerate(el) if a in coords and d >= 0})
+    keep = [d for d in used if np.any(to_field[d] != 0.0) or np.any(to_modes[d] != 0.0)]
+    bending = bending_mask(dofmap, n)
+    if not any(bending[d] != 0.0 for d in keep):  # no lateral shape: the force vanishes
+        return (np.zeros((2 * k, 0)), np.zeros((0, 2 * k)), np.zeros((0, ELEMENT_DOFS),
+                np.int64), np.zeros((5, AB_POINTS)))
+    nf = len(keep)
+    index = np.full(n, nf, dtype=np.int64)  # slot nf: no field DOF (held at zero)
+    index[keep] = np.arange(nf)
+    local = np.full(dofmap.shape, nf, dtype=np.int64)
+    for el, row in enumerate(dofmap):
+        for a in coords:
+            if row[a] >= 0:
+                local[el, a] = index[row[a]]
+    x, w = np.polynomial.legendre.leggauss(AB_POINTS)
+    xi = 0.5 * (x + 1.0)
+    # with d/dx of the Hermite shapes: v′ = (6ξ² − 6ξ)/l (v1 − v2) + (1 − 4ξ + 3ξ²) θz1
+    # + (3ξ² − 2ξ) θz2 (w′ alike with −θy)
+    gauss = np.array([xi, 0.5 * w, 6.0 * xi * xi - 6.0 * xi, 1.0 - 4.0 * xi + 3.0 * xi * xi,
+                      3.0 * xi * xi - 2.0 * xi])
+    return (np.ascontiguousarray(to_field[keep].T), np.ascontiguousarray(to_modes[keep]), local,
+            gauss)
 
 
 def external_force(options, n: int) -> np.ndarray:
@@ -245,6 +312,8 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         fpar[P_TLIM], fpar[P_TAUF] = min(gains.torque_limit, 1e300), gains.filter_time_s
         fpar[P_GJL] = string_torque_coefficient(model)
     lam = np.zeros(0, dtype=np.complex128)
+    ab_fields, ab_proj = np.zeros((0, 0)), np.zeros((0, 0))
+    ab_local, ab_gauss = np.zeros((0, ELEMENT_DOFS), np.int64), np.zeros((5, AB_POINTS))
     R = np.zeros((0, 0), dtype=np.complex128)
     L1 = np.zeros((0, 0), dtype=np.complex128)
     if basis is not None:
@@ -260,6 +329,8 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         shapes = np.maximum(shapes[:n], shapes[n:])
         iflags[F_RED_LATERAL] = int(np.any(shapes[model.dof_family == "lateral"] != 0.0))
         iflags[F_RED_TORSION] = int(np.any(shapes[model.dof_family == "torsional"] != 0.0))
+        if iflags[F_RED_LATERAL] and options.axial_bending:
+            ab_fields, ab_proj, ab_local, ab_gauss = axial_bending_quadrature(model, basis)
     contact_props = np.zeros((0, len(CONTACT_PROP_NAMES)))
     contact_dofs = np.zeros((0, 3), dtype=np.int64)
     contact_active = np.zeros(0, dtype=np.bool_)
@@ -279,7 +350,8 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     return System(props=model.mesh.props, dofmap=model.dofmap, mats=mats, chol=chol, vecs=vecs,
                   iflags=iflags, fpar=fpar, law_params=law_params, lam=lam, R=R, L1=L1,
                   c_dense=c_dense, contact_props=contact_props, contact_dofs=contact_dofs,
-                  contact_active=contact_active, imbalance=imbalance, at_dofs=at_dofs)
+                  contact_active=contact_active, imbalance=imbalance, at_dofs=at_dofs,
+                  ab_fields=ab_fields, ab_proj=ab_proj, ab_local=ab_local, ab_gauss=ab_gauss)
 
 
 def axial_torsional_bandwidth(bands, at: np.ndarray) -> int:
