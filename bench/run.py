@@ -53,7 +53,9 @@ ROOT = HERE.parent
 CASE = ROOT / "examples" / "khulief2007.toml"
 sys.path.insert(0, str(HERE))
 
-RTOL_T, ATOL_T = 1e-8, 1e-11  # transient tolerance (the issue's)
+#: repeats of each implicit run of section 6's levels (best taken)
+IMPLICIT_REPEATS = 3
+RTOL_T, ATOL_T = 1e-8, 1e-11  # the explicit schemes' transient default (TRANSIENT_TOLERANCES)
 T_TRANSIENT, DT_TRANSIENT = 20.0, 0.005
 T_STICKSLIP = 60.0
 
@@ -379,7 +381,10 @@ def bench_implicit(duration: float, levels: int, span: float, transient_s: float
 
     Damped example at k = 1, 2, 4, 8 times the elements (full model), undamped paper case at
     k = 1, the plain baseline on the damped case, the whole `dsfem simulate` process, and the
-    transient. One repeat each (the long runs dominate the bench); steps are exact, times noisy.
+    transient. The implicit runs of the levels: best of IMPLICIT_REPEATS (they are short; the
+    first run of a process pays the first touch of its output array, ~55 MB at k = 4, which
+    moved a single run by up to 1.35x); DOPRI5 one run (the long runs dominate the bench).
+    Steps are exact, times noisy.
     """
     import dsfem
     from baseline import PlainFull
@@ -397,16 +402,19 @@ def bench_implicit(duration: float, levels: int, span: float, transient_s: float
         row = {"k": k, "dof": model.n_dof}
         for method in ("implicit", "fast"):
             simulate(model, 0.05, method=method)  # warm-up
-            res = simulate(model, duration, method=method)
+            walls = []
+            for _ in range(IMPLICIT_REPEATS if method == "implicit" else 1):
+                res = simulate(model, duration, method=method)
+                walls.append(res.response.wall_time_s)
             if not res.response.ok:
                 raise RuntimeError(f"implicit bench k={k} {method}: {res.response.message}")
             st = res.response.stats
-            row[method] = {"integration_s": res.response.wall_time_s, "steps": st["steps"],
+            row[method] = {"integration_s": min(walls), "samples_s": walls, "steps": st["steps"],
                            "rejected": st["rejected"], "force_evaluations": st["rhs_evaluations"],
                            "peak_ratio": res.metrics["peak_ratio"],
                            "period_s": res.metrics["period_s"]}
             log(f"implicit bench damped k={k} ({model.n_dof} DOF) {method}: "
-                f"{res.response.wall_time_s:.2f} s, {st['steps']} steps")
+                f"{' '.join(f'{w:.3f}' for w in walls)} s, {st['steps']} steps")
         row["speedup_implicit_vs_dopri5"] = ratio(row["fast"]["integration_s"],
                                                   row["implicit"]["integration_s"])
         row["real_time_factor_implicit"] = duration / row["implicit"]["integration_s"]
@@ -818,8 +826,9 @@ def table(res: dict) -> str:
         L.append("")
     if "implicit" in res:
         im = res["implicit"]
-        L.append(f"6. implicit integrator (generalized-alpha, default tolerances rtol 1e-5) vs DOPRI5 "
-                 f"(rtol 1e-7), {im['duration_s']:g} s, {im['damped_case']}, full model")
+        L.append(f"6. implicit integrator (generalized-alpha, default tolerances rtol 1e-5; best of "
+                 f"{IMPLICIT_REPEATS}) vs DOPRI5 (rtol 1e-7; one run), {im['duration_s']:g} s, "
+                 f"{im['damped_case']}, full model")
         L.append("    k   DOF | implicit s   steps | DOPRI5 s    steps | DOPRI5/impl | impl x real time"
                  " | peak ratio impl / DOPRI5")
         for row in im["levels"]:
