@@ -311,3 +311,13 @@ def test_usage_error_exit_2(capsys):
     assert main([]) == 2
     assert main(["modes"]) == 2
     assert "usage:" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name, ran", [("dop853", "dop853"), ("dopri5", "dopri5")])
+def test_integrator_choice_is_the_one_that_runs(name, ran, capsys):
+    """--integrator names the integrator that runs (summary's integrator says so)."""
+    assert main(["simulate", str(PAPER), "--no-lateral", "--duration", "4", "--integrator", name,
+                 "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["integrator"].startswith(ran)
+    assert 1.5 < data["peak_ratio"] < 3.5

@@ -322,13 +322,15 @@ def run_campbell(args: argparse.Namespace) -> int:
 # ----------------------------------------------------------------------------- integrator
 
 #: --integrator name -> Dynamics.run method
-INTEGRATORS = {"implicit": "implicit", "dopri5": "fast", "scipy": "scipy"}
+INTEGRATORS = {"implicit": "implicit", "dopri5": "fast", "dop853": "dop853", "scipy": "scipy"}
 
 
 def add_integrator_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--integrator", choices=tuple(INTEGRATORS), default="implicit",
-                        help="implicit: generalized-alpha with banded Newton (default); dopri5: "
-                             "the explicit Dormand-Prince reference; scipy: solve_ivp DOP853")
+                        help="implicit: generalized-alpha with banded Newton (default; reduced "
+                             "models: the exponential integrator or DOP853); dopri5: the explicit "
+                             "Dormand-Prince reference; dop853: its 8th-order sibling in numba; "
+                             "scipy: solve_ivp DOP853")
 
 
 def integrator_method(args: argparse.Namespace) -> str:
