@@ -172,6 +172,8 @@ def block(repeats: int) -> None:
     """The two stick-slip cases integrated on the axial-torsional DOFs alone (the default for a
     state on the axis, system.axial_torsional_restriction) and on every DOF, alternately in one
     process, best of `repeats`; the states must be equal to the bit."""
+    from dsfem.dynamics.system import V_BENDING
+
     for name, (dyn, t, e0, ed0, rtol, atol) in _cases().items():
         if name == "transient":  # every element bends: it never applies
             continue
@@ -184,7 +186,8 @@ def block(repeats: int) -> None:
                 best[label] = min(best.get(label, np.inf), r.wall_time_s)
                 ys[label] = r.y
         dyn.axial_torsional_restriction = True
-        print(f"{name:10s} n={r.n_dof:5d}: restriction ({dyn.sys.at_dofs.size} DOFs) "
+        kept = int(np.sum(dyn.sys.vecs[V_BENDING] == 0.0))
+        print(f"{name:10s} n={r.n_dof:5d}: restriction ({kept} DOFs) "
               f"{best['restriction']:.3f} s, whole model {best['whole']:.3f} s, ratio "
               f"{best['whole'] / best['restriction']:.2f}x, {r.stats['steps']} steps, states equal "
               f"to the bit: {bool(np.array_equal(ys['restriction'], ys['whole']))}", flush=True)

@@ -394,7 +394,8 @@ def test_the_axial_torsional_restriction_changes_no_bit(case):
     alone = dyn.run(t, method="implicit", rtol=1e-6, atol=1e-8)
     assert whole.ok and alone.ok, alone.message
     assert whole.stats["dofs_integrated"] == model.n_dof
-    assert alone.stats["dofs_integrated"] == dyn.sys.at_dofs.size < model.n_dof / 2
+    kept = int(np.sum(dyn.sys.vecs[system.V_BENDING] == 0.0))
+    assert alone.stats["dofs_integrated"] == kept < model.n_dof / 2
     assert alone.stats["steps"] > 50
     for key in ("steps", "rejected", "rhs_evaluations", "newton_iterations", "newton_matrices"):
         assert alone.stats[key] == whole.stats[key], key
@@ -408,7 +409,7 @@ def test_the_axial_torsional_restriction_only_where_it_is_exact(damped_small):
     """Off the axis, with a lateral force, an imbalance or an inclined hole the whole model
     runs; a run stopped early keeps its rows and NaN after them."""
     dyn = Dynamics(damped_small)
-    assert dyn._at_system is not None
+    assert system.axial_torsional_restriction(dyn.sys) is not None
     t = np.linspace(0.0, 0.5, 51)
     e0, ed0 = whirl(damped_small)
     assert dyn.run(t, e0, ed0, method="implicit").stats["dofs_integrated"] == damped_small.n_dof
@@ -416,13 +417,14 @@ def test_the_axial_torsional_restriction_only_where_it_is_exact(damped_small):
     force[damped_small.dof(3, "v")] = 10.0
     assert system.axial_torsional_restriction(
         Dynamics(damped_small, DynamicsOptions(external_force=force)).sys) is None
-    assert Dynamics(Model(load_config(EXAMPLES / "bha_whirl.toml")))._at_system is None
+    assert system.axial_torsional_restriction(
+        Dynamics(Model(load_config(EXAMPLES / "bha_whirl.toml"))).sys) is None
     steps = dyn.run(t, method="implicit").stats["steps"]
     short = dyn.run(t, method="implicit", max_steps=steps // 2)
     assert short.stats["dofs_integrated"] < damped_small.n_dof
     reached = np.isfinite(short.y[:, 0])
     assert 1 < reached.sum() < t.size and not reached[reached.argmin():].any()
-    assert np.all(short.y[reached][:, dyn._at_system_lateral.nonzero()[0]] == 0.0)
+    assert np.all(short.y[reached][:, np.flatnonzero(dyn.sys.vecs[system.V_BENDING])] == 0.0)
 
 
 def test_axial_torsional_block_needs_a_block_diagonal_band():
@@ -437,7 +439,7 @@ def test_axial_torsional_block_needs_a_block_diagonal_band():
     ab[p + 1, 0] = 0.1  # A[1, 0]: DOF 0 (in the block) to DOF 1 (not)
     assert system.axial_torsional_bandwidth((ab,), at) == -1
     imbalance = Model(load_config(EXAMPLES / "bha_whirl.toml"))  # its tangent couples φ and v, w
-    assert Dynamics(imbalance).sys.iflags[system.F_AT_P] == -1
+    assert system.axial_torsional_restriction(Dynamics(imbalance).sys) is None
 
 
 @pytest.mark.parametrize("n", [5, 127, 128, 129, 300, 1148])

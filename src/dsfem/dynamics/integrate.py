@@ -32,7 +32,6 @@ from dsfem.dynamics import expo as X
 from dsfem.dynamics import dop853 as P8
 from dsfem.dynamics.system import (
     needs_borehole,
-    F_AT_P,
     F_LAW,
     N_CONTROL,
     N_DIAG,
@@ -423,11 +422,7 @@ class Dynamics:
         #: where that is exact (system.axial_torsional_restriction); False: on every DOF (the
         #: reference the restriction is tested against)
         self.axial_torsional_restriction = True
-        self._at_system = axial_torsional_restriction(self.sys) if self.basis is None else None
-        self._at_system_lateral = self.sys.vecs[V_BENDING] != 0.0
-        if self._at_system is not None:
-            at = self._at_system
-            self._at_ws = workspace(at.mats.shape[2], (at.mats.shape[1] - 1) // 2)
+        self._restriction = axial_torsional_restriction(self.sys)
         #: the exponential integrator applies (a reduced model that is linear diagonal plus the
         #: bit's two scalars: dsfem.dynamics.expo.applies)
         self.exponential = self.reduced and X.applies(self.sys)
@@ -623,16 +618,15 @@ class Dynamics:
             raise InputError(f"rho_inf = {rho_inf}: must be in [0, 1]")
         max_step = float(min(max_step, 1e300))
         sys, y, ws, cols = self.sys, y0, self.ws, None
-        if (self.axial_torsional_restriction and self._at_system is not None
-                and self.sys.iflags[F_AT_P] >= 0):
+        if self.axial_torsional_restriction and self._restriction is not None:
             n = self.n
-            lateral = self._at_system_lateral
+            lateral = self.sys.vecs[V_BENDING] != 0.0
             if not (np.any(y0[:n][lateral] != 0.0) or np.any(y0[n:2 * n][lateral] != 0.0)):
                 # on the axis and nothing lateral acts: it stays there exactly (see
                 # system.axial_torsional_restriction), so integrate the other DOFs alone
-                at = self.sys.at_dofs
+                sys, at, ws = self._restriction
                 cols = np.concatenate([at, n + at, 2 * n + np.arange(self.n_control)])
-                sys, y, ws = self._at_system, y0[cols], self._at_ws
+                y = y0[cols]
         aux = np.zeros(I.aux_size(sys.mats.shape[2]))
 
         def chunk(y, t_chunk, h, budget):

@@ -40,17 +40,13 @@ from dsfem.generated.contact_kernels import PROP_NAMES as CONTACT_PROP_NAMES
 # ------------------------------------------------------------------------------ iflags layout
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
  F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT,
- F_IMBALANCE, F_AT_ROWS, F_AT_P, F_NORM_N) = range(20)
-N_IFLAGS = 20  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
+ F_IMBALANCE, F_AT_ROWS, F_NORM_N) = range(19)
+N_IFLAGS = 19  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
 # F_CONTACT: some node has a borehole wall (dsfem.dynamics.contact); F_IMBALANCE: some node
 # carries a mass imbalance
 # F_AT_ROWS: how many band rows (diagonals) follow the flags, iflags[N_IFLAGS:]: those on which
 # M0, K or ΩG + C reach a non-bending column (assembly.band_rows_reaching), the only ones their
 # products need while the lateral state is exactly zero (the axial-torsional stick-slip runs)
-# F_AT_P: half-bandwidth of the axial-torsional block of the Newton matrix (sys.at_dofs, in
-# order), or −1 when the linear bands couple that block to the bending DOFs or an imbalance
-# does: while the lateral state and forces are exactly zero the equations are block diagonal and
-# the implicit integrator runs that block alone (axial_torsional_restriction)
 # F_NORM_N: the DOFs the implicit integrator's error and Newton norms count (RMS over 2·F_NORM_N
 # values): the model's own n, also in its axial-torsional restriction (below), whose lateral
 # values are exact zeros that the norm of the whole model counts
@@ -131,7 +127,6 @@ class System(NamedTuple):
     contact_dofs: np.ndarray  # (nodes, 3) free DOF of each node's v, w, φ (−1 if held)
     contact_active: np.ndarray  # (nodes,) bool: the node has a wall
     imbalance: np.ndarray  # (nodes,) mε, kg m (dsfem.dynamics.contact.nodal_imbalance)
-    at_dofs: np.ndarray  # the free DOFs that are no element's bending coordinate (iflags[F_AT_P])
     # the reduced model's axial-bending force in modal form (axial_bending_quadrature); empty
     # for the full model and a basis without bending rows
     ab_fields: np.ndarray  # (2k, nf): y -> e on the field DOFs (transposed)
@@ -283,9 +278,6 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     iflags = np.zeros(N_IFLAGS + at_rows.size, dtype=np.int64)
     iflags[F_AT_ROWS] = at_rows.size
     iflags[N_IFLAGS:] = at_rows
-    at_dofs = np.flatnonzero(vecs[V_BENDING] == 0.0)
-    iflags[F_AT_P] = axial_torsional_bandwidth((mats[M_MASS], mats[M_STIFF], mats[M_RATE]),
-                                               vecs[V_BENDING] == 0.0)
     iflags[F_NORM_N] = n
     iflags[F_INERTIA] = int(options.inertia_coupling)
     iflags[F_AXIAL_BENDING] = int(options.axial_bending)
@@ -341,8 +333,6 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         imbalance = nodal_imbalance(model)
         iflags[F_CONTACT] = int(hole.has_wall)
         iflags[F_IMBALANCE] = int(np.any(imbalance != 0.0))
-        if iflags[F_IMBALANCE]:  # its tangent couples φ to the lateral DOFs
-            iflags[F_AT_P] = -1
         if cfg.wellbore.inclination_deg > 0:  # w sin α towards the low side (+v)
             vecs[V_STATIC] += hole.lateral_load
             if basis is not None:
@@ -350,7 +340,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     return System(props=model.mesh.props, dofmap=model.dofmap, mats=mats, chol=chol, vecs=vecs,
                   iflags=iflags, fpar=fpar, law_params=law_params, lam=lam, R=R, L1=L1,
                   c_dense=c_dense, contact_props=contact_props, contact_dofs=contact_dofs,
-                  contact_active=contact_active, imbalance=imbalance, at_dofs=at_dofs,
+                  contact_active=contact_active, imbalance=imbalance,
                   ab_fields=ab_fields, ab_proj=ab_proj, ab_local=ab_local, ab_gauss=ab_gauss)
 
 
@@ -391,27 +381,37 @@ def _compact(ab: np.ndarray, at: np.ndarray, pc: int) -> np.ndarray:
     return out
 
 
-def axial_torsional_restriction(sys: System) -> System | None:
-    """The full model's equations on its axial-torsional DOFs alone (sys.at_dofs, in order), or
-    None where they are not exact for a state on the axis.
+class Restriction(NamedTuple):
+    """A model's equations on some of its DOFs (axial_torsional_restriction)."""
+
+    system: System  # the equations on those DOFs, renumbered
+    dofs: np.ndarray  # the whole model's DOFs it keeps, in order
+    ws: np.ndarray  # its workspace
+
+
+def axial_torsional_restriction(sys: System) -> Restriction | None:
+    """The full model's equations on its axial-torsional DOFs alone (those that are no element's
+    bending coordinate, in order), or None where they are not exact for a state on the axis.
 
     A state whose lateral values are zero stays exactly on the axis when nothing lateral acts:
-    the linear bands do not couple the two sets (iflags[F_AT_P] >= 0, which also rules out a
-    mass imbalance), the constant forces have no lateral entry, no dense (modal) damping links
-    them, and the inertia-coupling, axial-bending and wall forces all vanish without bending
-    (they are at least linear in the lateral state). The lateral rows of every residual the
-    implicit integrator forms are then exact zeros, and so are its lateral updates: integrating
-    this restriction gives the same steps (the norms count the whole model's F_NORM_N DOFs), at
-    the cost of n/3 DOFs with a band of half-width F_AT_P instead of p. Its DOF indices (bit, top
-    drive) are renumbered; it carries no elements (nothing bends)."""
+    the linear bands do not couple the two sets (axial_torsional_bandwidth >= 0), no mass
+    imbalance (its tangent couples φ to v, w), the constant forces have no lateral entry, no
+    dense (modal) damping links them, and the inertia-coupling, axial-bending and wall forces all
+    vanish without bending (they are at least linear in the lateral state). The lateral rows of
+    every residual the implicit integrator forms are then exact zeros, and so are its lateral
+    updates: integrating this restriction gives the same steps (the norms count the whole
+    model's F_NORM_N DOFs), at the cost of n/3 DOFs with a band of that half-width (4 for these
+    elements) instead of p. Its DOF indices (bit, top drive) are renumbered; it carries no
+    elements (nothing bends)."""
     f = sys.iflags
-    pc = int(f[F_AT_P])
-    if pc < 0 or f[F_REDUCED] != 0 or f[F_IMBALANCE] != 0:
+    if f[F_REDUCED] != 0 or f[F_IMBALANCE] != 0:
         return None
     lateral = sys.vecs[V_BENDING] != 0.0
-    if np.any((sys.vecs[V_STATIC] + sys.vecs[V_EXT])[lateral] != 0.0):
+    pc = axial_torsional_bandwidth((sys.mats[M_MASS], sys.mats[M_STIFF], sys.mats[M_RATE]),
+                                   ~lateral)
+    if pc < 0 or np.any((sys.vecs[V_STATIC] + sys.vecs[V_EXT])[lateral] != 0.0):
         return None
-    at = sys.at_dofs
+    at = np.flatnonzero(~lateral)
     if f[F_DENSE_C] != 0 and np.any(sys.c_dense[np.ix_(at, np.flatnonzero(lateral))] != 0.0):
         return None
     nc = at.size
@@ -426,18 +426,19 @@ def axial_torsional_restriction(sys: System) -> System | None:
     iflags[:N_IFLAGS] = f[:N_IFLAGS]
     iflags[N_IFLAGS:] = rows
     iflags[F_AT_ROWS] = rows.size
-    iflags[F_AT_P] = -1  # the whole (compact) band is the block
     iflags[F_CONTACT] = 0  # a wall touches off the axis only
     for flag in (F_BIT_U, F_BIT_PHI, F_TOP, F_TOP2):
         if f[flag] >= 0:
             iflags[flag] = index[f[flag]]
     vecs = sys.vecs[:, at].copy()
     c_dense = sys.c_dense[np.ix_(at, at)].copy() if f[F_DENSE_C] != 0 else sys.c_dense
-    return sys._replace(props=sys.props[:0], dofmap=sys.dofmap[:0], mats=mats, chol=chol,
-                        vecs=vecs, iflags=iflags, c_dense=c_dense,
-                        contact_props=sys.contact_props[:0], contact_dofs=sys.contact_dofs[:0],
-                        contact_active=sys.contact_active[:0], imbalance=sys.imbalance[:0],
-                        at_dofs=np.arange(nc, dtype=np.int64))
+    restricted = sys._replace(props=sys.props[:0], dofmap=sys.dofmap[:0], mats=mats, chol=chol,
+                              vecs=vecs, iflags=iflags, c_dense=c_dense,
+                              contact_props=sys.contact_props[:0],
+                              contact_dofs=sys.contact_dofs[:0],
+                              contact_active=sys.contact_active[:0],
+                              imbalance=sys.imbalance[:0])
+    return Restriction(restricted, at, workspace(nc, pc))
 
 
 def needs_borehole(config) -> bool:
