@@ -7,10 +7,18 @@ changes a model (the compiled system keeps scratch state) cannot leak it into an
 
 from __future__ import annotations
 
+import signal
 import time
 from pathlib import Path
 
 import pytest
+
+# A suite started from a background job (nohup, `cmd &` in a script, some CI runners) inherits
+# SIGINT ignored, so Python installs no KeyboardInterrupt handler and every child process
+# inherits the ignore too: the Ctrl-C tests would then test nothing of dsfem. Run as a terminal
+# would: Python's own handler here, and so the default disposition in every child (exec resets
+# a handled signal, but keeps an ignored one).
+signal.signal(signal.SIGINT, signal.default_int_handler)
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
