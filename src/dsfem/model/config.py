@@ -23,13 +23,14 @@ from typing import Any
 import numpy as np
 
 from dsfem.errors import ConfigError, InputError  # noqa: F401  (raised here; importable from here)
-from dsfem.model.options import CONTROLLERS, FRICTION_LAWS, MAX_RPM, bound_violation
+from dsfem.model.options import (CONTROLLERS, FEEDS, FRICTION_LAWS, MAX_RPM, ROCK_LAWS, ROCK_PARAMS,
+                                 RangeError, bound_violation, check_rock_params)
 
 __all__ = [
     "InputError",
     "ConfigError", "Material", "Environment", "Section", "Controller", "Top", "Friction",
     "Bit", "Damping", "Config", "load_config", "config_from_dict",
-    "Contact", "Wellbore", "Stabilizer",
+    "Contact", "Wellbore", "Stabilizer", "Rock",
 ]
 
 
@@ -91,6 +92,7 @@ class Top:
     inertia: float | None   # kg m^2, top-drive inertia (required for "drive")
     torque_limit: float     # N m, motor torque saturation (inf: none)
     controller: Controller | None  # set exactly when model == "drive"
+    feed: str | None = None  # "rate" | "weight" with [bit.rock] and bit.axial = "free", else None
 
     @property
     def omega(self) -> float:
@@ -115,13 +117,50 @@ class Friction:
 
 
 @dataclass(frozen=True)
+class Rock:
+    """[bit.rock]: the regenerative bit law (Richard, Germay & Detournay 2007;
+    docs/theory/regenerative_bit.md). Units SI; the schema is dsfem.model.options.ROCK_PARAMS."""
+
+    law: str                         # "rgd"
+    blades: int                      # n
+    radius: float                    # a, m
+    intrinsic_specific_energy: float  # ε, Pa
+    cutting_ratio: float             # ζ
+    contact_strength: float          # σ, Pa
+    wear_flat_length: float          # l, m
+    friction: float                  # μ
+    geometry: float                  # γ
+
+    def as_dict(self) -> dict[str, float]:
+        """The parameters (without ``law``) in ROCK_PARAMS order."""
+        return {p.name: getattr(self, p.name) for p in ROCK_PARAMS}
+
+    @property
+    def wear_flat_weight(self) -> float:
+        """W_f = σ a l (N), the wear-flat contact force when fully mobilised."""
+        return self.contact_strength * self.radius * self.wear_flat_length
+
+    @property
+    def wear_flat_torque(self) -> float:
+        """T_f = ½ μ γ a W_f (N m)."""
+        return 0.5 * self.friction * self.geometry * self.radius * self.wear_flat_weight
+
+
+@dataclass(frozen=True)
 class Bit:
     lateral: str            # "clamped" | "pinned" | "free"
     axial: str              # "free" | "fixed"
     wob: float              # W0, N
     formation_stiffness: float  # kf, N/m
     depth_of_cut: float     # x0, m
-    friction: Friction
+    friction: Friction      # the velocity-weakening law; unused (the default) when rock is set
+    rock: Rock | None = None  # [bit.rock]: the regenerative bit law instead of [bit.friction]
+    rop_m_per_h: float | None = None  # m/h, prescribed rate of penetration (see _regenerative)
+
+    @property
+    def rop(self) -> float | None:
+        """The prescribed rate of penetration in m/s (rop_m_per_h / 3600), or None."""
+        return None if self.rop_m_per_h is None else self.rop_m_per_h / 3600.0
 
 
 @dataclass(frozen=True)
@@ -246,6 +285,7 @@ class Config:
             del top["torque_limit"]  # inf is only valid as the default
         bit = _table_of(self.bit)
         bit["friction"] = _table_of(bit["friction"])
+        _regenerative_to_dict(bit)
         sections = []
         for s in self.sections:
             table = _table_of(s)
@@ -513,7 +553,7 @@ def _build(data: Any) -> tuple:
             f"and below the string's material density ({_num(lightest)} kg/m^3)")
 
     top_table = _table(data, "top", "")
-    top = _fields(top_table, _TOP, "top", subtables=("controller",))
+    top = _fields(top_table, _TOP, "top", subtables=("controller", *_REGENERATIVE_TOP_KEYS))
     drive = top["model"] == "drive"
     if "controller" in top_table and not drive:
         raise ConfigError(f'top.controller: only allowed when top.model = "drive" (top.model = "{top["model"]}")')
@@ -523,7 +563,7 @@ def _build(data: Any) -> tuple:
                   if drive else None)
 
     bit_table = _table(data, "bit", "")
-    bit = _fields(bit_table, _BIT, "bit", subtables=("friction",))
+    bit = _fields(bit_table, _BIT, "bit", subtables=("friction", *_REGENERATIVE_BIT_KEYS))
     friction_table = _table(bit_table, "friction", "bit")
     law = _field(friction_table, "law", _FRICTION_LAW, "bit.friction")
     schema = _FRICTION[law]
@@ -539,12 +579,82 @@ def _build(data: Any) -> tuple:
             f"bit.friction.{name} = {_show(params[name])}: must be {schema[name].describe()} "
             f"and <= {upper} ({_num(params[upper])} {schema[upper].unit})")
 
+    rock, rop, feed = _regenerative(bit_table, top_table, bit["axial"], bit["wob"])
+
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
     wellbore, stabilizers = _borehole(data, sections)
     output = _output(data, sum(s.elements for s in sections) + 1)
-    return (title, base, environment, tuple(sections), Top(**top, controller=controller),
-            Bit(**bit, friction=Friction(law, tuple(params.items()))), damping, wellbore,
-            stabilizers, output)
+    return (title, base, environment, tuple(sections), Top(**top, controller=controller, feed=feed),
+            Bit(**bit, friction=Friction(law, tuple(params.items())), rock=rock, rop_m_per_h=rop),
+            damping, wellbore, stabilizers, output)
+
+
+# ----------------------------------------------------------------------------- regenerative bit
+# [bit.rock], [bit] rop_m_per_h and [top] feed (docs/guide/regenerative_bit.md), read apart from
+# the other tables: _build passes the raw [bit] and [top] tables here and lets these keys through.
+
+_REGENERATIVE_BIT_KEYS = ("rock", "rop_m_per_h")
+_REGENERATIVE_TOP_KEYS = ("feed",)
+_ROP = _F("num", None, 0.0, True, 1e4, unit="m/h")  # 1e4 m/h: a bound far above any drilling rate
+
+
+def _regenerative(bit_table: Mapping, top_table: Mapping, axial: str, wob: float
+                  ) -> tuple[Rock | None, float | None, str | None]:
+    """(Rock, rop_m_per_h, feed) of [bit.rock], bit.rop_m_per_h and top.feed, or Nones.
+
+    With [bit.rock] ([bit.friction] then is an error): bit.axial = "fixed" needs rop_m_per_h (the
+    bit advances at that rate, the torsional-only case); bit.axial = "free" needs top.feed:
+    "rate" (the top lowered at rop_m_per_h) or "weight" (a constant hook load; bit.wob is the
+    weight on bit at steady drilling and must exceed the wear-flat force σ a l, or the bit does
+    not cut). Without [bit.rock], rop_m_per_h and feed are errors."""
+    rop = _field(bit_table, "rop_m_per_h", _ROP, "bit")
+    feed = _field(top_table, "feed", _choice(*FEEDS, default=None), "top")
+    if "rock" not in bit_table:
+        if rop is not None:
+            raise ConfigError("bit.rop_m_per_h: only allowed with a [bit.rock] table (the regenerative bit)")
+        if feed is not None:
+            raise ConfigError("top.feed: only allowed with a [bit.rock] table (the regenerative bit)")
+        return None, None, None
+    if "friction" in bit_table:
+        raise ConfigError("bit.rock and bit.friction: give one bit law, not both "
+                          "([bit.rock] is the regenerative law, [bit.friction] a velocity-weakening one)")
+    table = _table(bit_table, "rock", "bit")
+    law = _field(table, "law", _choice(*ROCK_LAWS), "bit.rock")
+    try:
+        values = check_rock_params({k: v for k, v in table.items() if k != "law"})
+    except RangeError as err:
+        raise ConfigError(str(err)) from None
+    rock = Rock(law=law, **values)
+    if axial == "fixed":
+        if feed is not None:
+            raise ConfigError('top.feed: only allowed with bit.axial = "free" (bit.axial = "fixed": '
+                              "the bit advances at bit.rop_m_per_h)")
+        if rop is None:
+            raise ConfigError('bit.rop_m_per_h: required with [bit.rock] and bit.axial = "fixed" '
+                              f"(a number {_ROP.describe()}, m/h)")
+        return rock, rop, None
+    if feed is None:
+        raise ConfigError('top.feed: required with [bit.rock] and bit.axial = "free" '
+                          '("rate": the top lowered at bit.rop_m_per_h, "weight": a constant hook load)')
+    if feed == "rate" and rop is None:
+        raise ConfigError('bit.rop_m_per_h: required with top.feed = "rate" '
+                          f"(a number {_ROP.describe()}, m/h)")
+    if feed == "weight":
+        if rop is not None:
+            raise ConfigError('bit.rop_m_per_h: not allowed with top.feed = "weight" (the rate '
+                              "follows from bit.wob at steady drilling)")
+        if not wob > rock.wear_flat_weight:
+            raise ConfigError(f'bit.wob = {_show(wob)}: must be > the wear-flat force sigma a l = '
+                              f'{rock.wear_flat_weight:.6g} N with top.feed = "weight" (else the bit does not cut)')
+    return rock, rop, feed
+
+
+def _regenerative_to_dict(bit: dict) -> None:
+    """Shape the regenerative keys of a [bit] dict for TOML: [bit.rock] replaces [bit.friction]."""
+    rock = bit.pop("rock", None)
+    if rock is not None:
+        del bit["friction"]
+        bit["rock"] = _table_of(rock)
 
 
 def _output(data: Mapping, n_nodes: int) -> Output:

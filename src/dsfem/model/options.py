@@ -202,3 +202,70 @@ def check_times(duration: float | None = None, window: float | None = None,
         raise RangeError(f"{w_name} = {window:g}: must not exceed {d_name} = {duration:g} s",
                          w_name, window, "at most", duration, d_name, "s")
     return duration, window, dt_out
+
+
+# ----------------------------------------------------------------------------- regenerative bit
+# The regenerative (RGD) bit law's parameters and the feed choices ([bit.rock], [bit] axial and
+# rop_m_per_h, [top] feed); kept apart from the friction laws above (docs/theory/regenerative_bit.md).
+
+
+@dataclass(frozen=True)
+class RockParam:
+    """A [bit.rock] parameter: kind ("int" or "num"), default, lower bound (``lo_open``: > lo,
+    else >= lo), unit and meaning."""
+
+    name: str
+    kind: str
+    default: float
+    lo: float
+    lo_open: bool
+    unit: str
+    meaning: str
+
+
+#: [bit.rock] with law = "rgd", in the packed array order of dsfem.laws.rock (Richard, Germay &
+#: Detournay 2007); defaults: the PDC bit of examples/rgd_pdc.toml
+ROCK_PARAMS: tuple[RockParam, ...] = (
+    RockParam("blades", "int", 4, 1, False, "", "number of blades n"),
+    RockParam("radius", "num", 0.108, 0.0, True, "m", "bit radius a"),
+    RockParam("intrinsic_specific_energy", "num", 60e6, 0.0, True, "Pa", "ε"),
+    RockParam("cutting_ratio", "num", 0.6, 0.0, True, "", "ζ = W_c / (ε a d)"),
+    RockParam("contact_strength", "num", 60e6, 0.0, False, "Pa", "σ"),
+    RockParam("wear_flat_length", "num", 1e-3, 0.0, False, "m", "l, total over the blades"),
+    RockParam("friction", "num", 0.6, 0.0, False, "", "μ of the wear flats"),
+    RockParam("geometry", "num", 1.0, 0.0, True, "", "γ, bit geometry factor"),
+)
+ROCK_LAWS = ("rgd",)
+#: how the axially free string is fed at the top: the top lowered at rop_m_per_h, or held by a
+#: constant hook load (the one that gives bit.wob at steady drilling)
+FEEDS = ("rate", "weight")
+
+
+def check_rock_params(values: Mapping[str, float], path: str = "bit.rock") -> dict[str, float]:
+    """Every ROCK_PARAMS entry of ``values`` (missing ones: the default) checked against its lower
+    bound; returns {name: value} in ROCK_PARAMS order. Raises RangeError naming ``path.name`` and
+    the range, in one line; unknown names are an error too."""
+    names = [p.name for p in ROCK_PARAMS]
+    for key in values:
+        if key not in names:
+            raise RangeError(f"{path}.{key}: unknown key (allowed: law, {', '.join(sorted(names))})",
+                             f"{path}.{key}")
+    out = {}
+    for p in ROCK_PARAMS:
+        value = values.get(p.name, p.default)
+        field = f"{path}.{p.name}"
+        bound = f"{'>' if p.lo_open else '>='} {p.lo:g}"
+        number = (int, float, np.integer, np.floating)
+        is_int = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+        if p.kind == "int":
+            ok = is_int and value >= p.lo
+            what = f"an integer {bound}"
+        else:
+            ok = (isinstance(value, number) and not isinstance(value, (bool, np.bool_))
+                  and math.isfinite(value) and (value > p.lo if p.lo_open else value >= p.lo))
+            what = f"a finite number {bound}{' ' + p.unit if p.unit else ''}"
+        if not ok:
+            raise RangeError(f"{field} = {value!r}: must be {what}", field, value,
+                             "positive" if p.lo_open else "minimum", p.lo, unit=p.unit)
+        out[p.name] = int(value) if p.kind == "int" else float(value)
+    return out
