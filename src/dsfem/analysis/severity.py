@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from dsfem.errors import InputError
+from dsfem.laws.rock import check_not_regenerative
 from dsfem.io import sweep as engine
 from dsfem.model.config import config_from_dict
 from dsfem.laws.control import with_controller
@@ -247,6 +248,7 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
                    *, scheduler: str | None = None, n_workers: int = 2, progress=None,
                    retry_failed: bool = False, ssi_max: float = 0.5) -> SeverityMap:
     """Simulate every (WOB, RPM) with `controller`; write records, CSV, map and summary."""
+    check_not_regenerative(config, "sweep")
     if not isinstance(config, Config):
         raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
                         f"{type(config).__name__}")
@@ -401,6 +403,7 @@ def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | 
               ssi_max: float = 0.5, scheduler: str | None = None, n_workers: int = 2,
               progress=None) -> Recommendation:
     """Sweep each controller (resumable, out_dir/<controller>/), then envelopes and best points."""
+    check_not_regenerative(config, "recommend")
     controllers = list(dict.fromkeys(controllers))
     if not controllers:
         raise InputError("controllers: name at least one of " + ", ".join(ALL_CONTROLLERS))

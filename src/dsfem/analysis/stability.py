@@ -178,6 +178,9 @@ def stability_map(model, wob, rpm) -> StabilityMap:
     """Least stable mode of steady drilling at each (WOB, RPM), with the config's table or top
     drive and controller (gains tuned as in dsfem.laws.control). Points at or past the buckling WOB
     (dsfem.model.drillstring.Model.buckling_wob) have no steady state: NaN, marked in `buckled`."""
+    if isinstance(model, Model) and model.config.bit.rock is not None:
+        raise InputError("stability_map: a [bit.rock] config has the delay law; use "
+                         "dsfem.analysis.delay_stability.delay_stability_map")
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     wob, rpm = check_grid(wob, rpm)

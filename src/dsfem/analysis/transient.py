@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from dsfem.errors import InputError
+from dsfem.laws.rock import check_not_regenerative
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
 from dsfem.io.plots import plot_transient, transient_panels
 from dsfem.io.results import Result, json_number, json_ready
@@ -145,6 +146,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     rtol, atol: None takes, for each run, the default of the integrator that runs it
     (TRANSIENT_TOLERANCES; summary()["full"] and ["reduced"] say which and at what tolerance).
     """
+    check_not_regenerative(getattr(model, "config", None), "transient")
     if on_interrupt not in ("raise", "stop"):
         raise InputError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
     if not isinstance(model, Model):

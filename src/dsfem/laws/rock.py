@@ -244,3 +244,11 @@ def commit(U, Phi, profile, params):
             k += 1.0
     profile[H_PHI] = Phi
     profile[H_U] = U
+
+
+def check_not_regenerative(config, what: str) -> None:
+    """Refuse a [bit.rock] config in an analysis whose time integrators do not yet carry the
+    regenerative bit's profile (one-line InputError naming ``what``)."""
+    if getattr(getattr(config, "bit", None), "rock", None) is not None:
+        raise InputError(f"{what}: the [bit.rock] regenerative law is not in the time integrators "
+                         "yet (dsfem stability maps it); use a [bit.friction] law here")
