@@ -545,10 +545,12 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 def _stability_arguments(parser: argparse.ArgumentParser) -> None:
     add_config_argument(parser)
-    parser.add_argument("--wob", required=True, metavar="A:B:N", help="weights on bit, N")
+    parser.add_argument("--wob", default=None, metavar="A:B:N",
+                        help="weights on bit, N (required, except with a [bit.rock] bit fed at a rate)")
     parser.add_argument("--rpm", required=True, metavar="A:B:N", help="table speeds, rev/min")
     parser.add_argument("--out", default=None, metavar="DIR", help="write stability.csv and .png")
     _controller_argument(parser)
+    _regenerative_stability_arguments(parser)
 
 
 def _controller_argument(parser: argparse.ArgumentParser) -> None:
@@ -575,6 +577,14 @@ def _controller_of(config) -> str:
 @command("stability", "linear stability map of steady drilling over WOB x rpm (table or top drive)",
          _stability_arguments)
 def run_stability(args: argparse.Namespace) -> int:
+    from dsfem.model.config import load_config
+
+    if load_config(args.config).bit.rock is not None:
+        return _run_regenerative_stability(args)
+    if args.rop is not None:
+        raise CLIError("--rop: only for a [bit.rock] config (the regenerative bit); map this law over --wob")
+    if args.wob is None:
+        raise CLIError("--wob: required (weights on bit, N, as A:B:N)")
     wob, rpm = _grid(args)
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
@@ -601,6 +611,66 @@ def run_stability(args: argparse.Namespace) -> int:
           f"{result.growth_rate.size - n_unstable - n_buckled} stable"
           + (f", {n_buckled} buckled (W0 >= {result.buckling_wob / 1e3:.1f} kN, outside the model)"
              if n_buckled else ""))
+    if out is not None:
+        make_output_dir(out)
+        for p in result.write(out):
+            print(p)
+    return 0
+
+
+# stability of the regenerative bit ([bit.rock]): the delay system (dsfem.analysis.delay_stability)
+
+
+def _regenerative_stability_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--rop", default=None, metavar="A:B:N",
+                        help="[bit.rock] with bit.axial = fixed or top.feed = rate: rates of "
+                             "penetration, m/h (with top.feed = weight: --wob instead)")
+    parser.add_argument("--nodes", default=None, metavar="N",
+                        help="[bit.rock]: Chebyshev intervals over the delay (default 16)")
+    parser.add_argument("--f-max", default=None, metavar="HZ",
+                        help="[bit.rock]: keep the string's modes up to this frequency, the rest "
+                             "as static compliance (default 25)")
+
+
+def _run_regenerative_stability(args: argparse.Namespace) -> int:
+    from dsfem.analysis import delay_stability as ds
+
+    config = load_model(args.config).config
+    by_weight = config.top.feed == "weight"
+    if by_weight and args.rop is not None:
+        raise CLIError('--rop: not with top.feed = "weight" (map over --wob, N)')
+    if not by_weight and args.wob is not None:
+        raise CLIError('--wob: only with top.feed = "weight"; this [bit.rock] bit is fed at a '
+                       "rate: map over --rop (m/h)")
+    flag, text = ("--wob", args.wob) if by_weight else ("--rop", args.rop)
+    if text is None:
+        raise CLIError(f"{flag}: required for this [bit.rock] config "
+                       f"({'weights on bit, N' if by_weight else 'rates of penetration, m/h'}, as A:B:N)")
+    values = parse_range(text, flag, minimum=0.0)
+    if not by_weight and np.any(values <= 0):
+        raise CLIError(f"--rop {text}: values must be > 0 m/h")
+    rpm = parse_range(args.rpm, "--rpm", minimum=-math.inf)
+    if np.any(rpm <= 0) or np.any(rpm >= MAX_RPM):
+        raise CLIError(f"--rpm {args.rpm}: values must be > 0 and < {MAX_RPM:g} rev/min")
+    nodes = ds.DEFAULT_NODES if args.nodes is None else parse_number(args.nodes, "--nodes", minimum=2)
+    if nodes != int(nodes):
+        raise CLIError(f"--nodes {args.nodes}: must be an integer >= 2")
+    f_max = ds.DEFAULT_F_MAX_HZ if args.f_max is None else parse_number(args.f_max, "--f-max", positive=True, unit="Hz")
+    out = None if args.out is None else check_output_dir(args.out)
+    from dsfem.model.drillstring import Model
+
+    if args.controller is not None:
+        from dsfem.laws.control import with_controller
+
+        config = with_controller(config, args.controller)
+    model = Model(config, lateral=False)  # lateral motion does not enter at linear order
+    kw = {"wob": values} if by_weight else {"rop_m_per_h": values}
+    result = ds.delay_stability_map(model, rpm, nodes=int(nodes), f_max_hz=f_max, **kw)
+    s = result.summary()
+    print(f"{model!r}, regenerative bit ({s['case']}): {s['points']} points, {s['unstable_points']} "
+          f"unstable, {s['stable_points']} stable"
+          + (f", {s['no_cutting_points']} not cutting (W0 <= sigma a l)" if s["no_cutting_points"] else "")
+          + f"; {s['modes']} modes up to {f_max:g} Hz, {int(nodes)} Chebyshev intervals")
     if out is not None:
         make_output_dir(out)
         for p in result.write(out):

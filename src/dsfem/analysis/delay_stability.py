@@ -338,7 +338,7 @@ class DelayStabilityMap(Result):
             ax.contour(R, Y, g, levels=[0.0], colors="k", linewidths=2.0)
         ax.set_xlabel("rotary speed (rpm)")
         ax.set_ylabel(label)
-        ax.set_title(f"Regenerative bit: linear stability of steady drilling ({self.case})\n"
+        ax.set_title(f"Regenerative bit, steady drilling: {self.case}\n"
                      "(red: unstable, black: boundary)")
         return fig
 
@@ -353,8 +353,8 @@ class DelayStabilityMap(Result):
 
 def _case(config) -> str:
     if config.bit.axial == "fixed":
-        return "torsional only, the bit advancing at a prescribed rate"
-    return f"axial and torsional, top fed at constant {'rate' if config.top.feed == 'rate' else 'hook load'}"
+        return "torsional only (axial motion prescribed)"
+    return f"axial-torsional, {'rate' if config.top.feed == 'rate' else 'weight'} feed"
 
 
 def _values(name: str, values, unit: str, positive: bool) -> np.ndarray:
