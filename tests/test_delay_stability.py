@@ -163,3 +163,70 @@ def test_cli_writes_the_columns_and_a_figure(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "dsfem.cli", "stability", str(RGD), "--wob", "1:2:2",
                           "--rpm", "40:200:4"], capture_output=True, text=True)
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "--wob" in bad.stderr
+
+
+# ----------------------------------------------------------------------------- torsional only
+
+PIPE = {"title": "uniform drill pipe, torsional only, constant-speed table",
+        "material": {"density": 7850.0, "youngs_modulus": 210e9, "shear_modulus": 76.923e9},
+        "environment": {"gravity": 0.0},
+        "sections": [{"name": "pipe", "length": 1000.0, "outer_diameter": 0.127,
+                      "inner_diameter": 0.095, "elements": 50}],
+        "top": {"rpm": 100.0}, "bit": {"axial": "fixed", "rop_m_per_h": 20.0,
+                                       "rock": {"law": "rgd"}},
+        "damping": {"mud_torsional": 0.05}}
+
+
+def _pipe(elements):
+    return Model(config_from_dict({**PIPE, "sections": [{**PIPE["sections"][0], "elements": elements}]}),
+                 lateral=False)
+
+
+def test_pipe_numbers_follow_the_definitions():
+    model = _pipe(10)
+    rock = model.config.bit.rock
+    p = ds.pipe_numbers(model, 20 / 3600, 10.0)
+    J = math.pi / 32 * (0.127**4 - 0.095**4)
+    t_t = 1000.0 / math.sqrt(76.923e9 / 7850.0)
+    K_t = (20 / 3600 / 10.0) * 0.108**2 * 60e6 * 4 / (2 * J * math.sqrt(76.923e9 * 7850.0))
+    assert p.t_t == pytest.approx(t_t) and p.gain == pytest.approx(K_t * t_t, rel=1e-12)
+    assert p.omega_bar == pytest.approx(t_t * rock.blades * 10.0 / (2 * math.pi))
+    assert p.damping == pytest.approx(0.05 * t_t / (7850.0 * J))
+
+
+def test_fe_roots_are_the_wave_equation_roots_of_the_torsional_only_case():
+    model = _pipe(100)
+    plant = ds.bit_plant(model, f_max_hz=1e9)
+    rock = model.config.bit.rock
+    for rpm in (60.0, 150.0, 250.0):
+        omega = rpm * math.pi / 30
+        p = ds.pipe_numbers(model, 20 / 3600, omega)
+        for s in ds.delay_roots(plant, rock, 20 / 3600, omega)[:4]:
+            wave = ds.pipe_root(s * p.t_t, p) / p.t_t
+            assert abs(wave - s) < 1e-3 * abs(s), (rpm, s, wave)
+
+
+def test_critical_speed_of_the_torsional_only_case_agrees_with_the_wave_equation():
+    """Aarsnes & van de Wouw's nondimensional torsional model with distributed damping: the
+    critical speed from the FE string converges to the wave equation's as h² (the FE
+    discretisation's dispersion of the first torsional mode) and is within 1e-4 at 50 elements.
+    The argument principle confirms that no other root is unstable just above it."""
+    rop = 20 / 3600
+    wave_rpm, wave_root = ds.pipe_critical_rpm(_pipe(10), rop, 100.0, 300.0)
+    assert abs(wave_root.real) < 1e-8
+    model = _pipe(10)
+    below = ds.pipe_numbers(model, rop, 0.99 * wave_rpm * math.pi / 30)
+    above = ds.pipe_numbers(model, rop, 1.01 * wave_rpm * math.pi / 30)
+    assert ds.pipe_unstable_count(above) == 0 and ds.pipe_unstable_count(below) >= 1
+    errors = []
+    for elements in (25, 50, 100):
+        model = _pipe(elements)
+        plant = ds.bit_plant(model)
+        fe_rpm = ds.critical_rpm(
+            lambda r: ds.least_stable(plant, model.config.bit.rock, rop, r * math.pi / 30)[0] < 0,
+            100.0, 300.0, 1e-10)
+        errors.append((fe_rpm - wave_rpm) / wave_rpm)
+        _, f_hz = ds.least_stable(plant, model.config.bit.rock, rop, fe_rpm * math.pi / 30)
+        assert 2 * math.pi * f_hz * ds.pipe_numbers(model, rop, 1.0).t_t == pytest.approx(wave_root.imag, rel=1e-3)
+    assert abs(errors[1]) < 1e-4, errors
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.2) and errors[1] / errors[2] == pytest.approx(4.0, rel=0.2), errors

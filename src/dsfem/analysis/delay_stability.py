@@ -421,3 +421,114 @@ def delay_stability_map(model: Model, rpm, rop_m_per_h=None, wob=None, nodes: in
                              frequency_hz=freq, axis="wob_n" if by_weight else "rop_m_per_h",
                              nodes=int(nodes), f_max_hz=float(f_max_hz),
                              modes=plant.modes, case=_case(cfg))
+
+
+# ----------------------------------------------------------------------------- torsional-only pipe
+# The torsional-only case (axial motion prescribed) on a uniform pipe whose top turns at constant
+# speed, against the wave equation with distributed damping, in the nondimensional form of
+# Aarsnes & van de Wouw (J. Sound Vib. 2019): docs/theory/regenerative_bit.md derives it.
+
+
+@dataclass(frozen=True)
+class PipeNumbers:
+    """The nondimensional numbers of the torsional-only regenerative bit on a uniform pipe:
+    t_t = L/c_t (s), D = K L/(G J) with K = ½ ε a² n V/Ω (the gain), Ω̄ = t_t/t_n, k̄ = c t_t/(ρJ)
+    (c: distributed viscous damping, N m s/rad per m)."""
+
+    t_t: float
+    gain: float
+    omega_bar: float
+    damping: float
+
+
+def pipe_numbers(model: Model, rop: float, omega: float) -> PipeNumbers:
+    """PipeNumbers of ``model`` at rate ``rop`` (m/s) and speed ``omega`` (rad/s). The model
+    must be the torsional-only case on one uniform section under a constant-speed table, with
+    only distributed (mud) torsional damping: else an InputError says which condition fails."""
+    cfg = model.config
+    if cfg.bit.rock is None or cfg.bit.axial != "fixed":
+        raise InputError('pipe_numbers: needs [bit.rock] with bit.axial = "fixed" (torsional only)')
+    if len(cfg.sections) != 1 or cfg.top.model != "constant_speed":
+        raise InputError("pipe_numbers: needs one uniform section under a constant-speed table")
+    d = cfg.damping
+    if d.rayleigh_alpha or d.rayleigh_beta or d.modal_ratio:
+        raise InputError("pipe_numbers: only distributed (damping.mud_torsional) damping maps onto the wave equation")
+    sec, rock = cfg.sections[0], cfg.bit.rock
+    rho, G, J, L = sec.material.density, sec.material.shear_modulus, sec.polar_moment, sec.length
+    t_t = L / math.sqrt(G / rho)
+    K = 0.5 * rock.intrinsic_specific_energy * rock.radius**2 * rock.blades * rop / omega
+    t_n = 2 * math.pi / (rock.blades * omega)
+    return PipeNumbers(t_t=t_t, gain=K * L / (G * J), omega_bar=t_t / t_n,
+                       damping=d.mud_torsional * t_t / (rho * J))
+
+
+def pipe_characteristic(s_bar, p: PipeNumbers):
+    """F(s̄) = 1 − D (1 − e^{−s̄/Ω̄}) tanh(Γ)/Γ, Γ = √(s̄² + k̄ s̄): zero at the characteristic
+    roots (s̄ = s t_t) of the torsional-only regenerative bit on a damped uniform pipe, top held
+    at constant speed, bit end free."""
+    s_bar = np.asarray(s_bar, dtype=complex)
+    gamma = np.sqrt(s_bar * (s_bar + p.damping))
+    # tanh(Γ)/Γ → 1 as Γ → 0 (the pipe's static compliance)
+    small = np.abs(gamma) < 1e-8
+    ratio = np.where(small, 1.0, np.tanh(np.where(small, 1.0, gamma)) / np.where(small, 1.0, gamma))
+    return 1.0 - p.gain * (1.0 - np.exp(-s_bar / p.omega_bar)) * ratio
+
+
+def pipe_unstable_count(p: PipeNumbers) -> int:
+    """Roots of F in the open right half-plane by the argument principle: minus the winding
+    number of F(iω̄) around 0 as ω̄ runs up the imaginary axis from −W to W (the contour around
+    the right half-plane is then closed clockwise; F is analytic there for k̄ > 0 and F → 1 on
+    the large arc)."""
+    if not p.damping > 0:
+        raise InputError("pipe_unstable_count: needs distributed damping (k > 0): undamped, the "
+                         "pipe's poles lie on the imaginary axis")
+    W = 60.0 + 40.0 * p.gain + 20.0 * p.omega_bar
+    step = min(2e-3, p.damping / 40.0, 0.05 * p.omega_bar)
+    w = np.linspace(-W, W, int(2 * W / step) + 1)
+    F = pipe_characteristic(1j * w, p)
+    turns = np.sum(np.angle(F[1:] / F[:-1])) / (2 * math.pi)
+    return -int(round(turns))
+
+
+def pipe_root(s0: complex, p: PipeNumbers, tol: float = 1e-12, max_iter: int = 50) -> complex:
+    """A root of F near s̄ = s0 by Newton's method (derivative by a complex central difference;
+    steps limited to 0.25, a fraction of the roots' spacing, so that it stays on its root)."""
+    s = complex(s0)
+    for _ in range(max_iter):
+        f = complex(pipe_characteristic(s, p))
+        h = 1e-6 * max(1.0, abs(s))
+        df = complex((pipe_characteristic(s + h, p) - pipe_characteristic(s - h, p)) / (2 * h))
+        step = f / df
+        if abs(step) > 0.25:
+            step *= 0.25 / abs(step)
+        s -= step
+        if abs(step) < tol * max(1.0, abs(s)):
+            return s
+    raise RuntimeError(f"pipe_root: Newton did not converge from {s0}")
+
+
+def critical_rpm(stable, lo: float, hi: float, rtol: float = 1e-7) -> float:
+    """The table speed (rev/min) in [lo, hi] where ``stable(rpm)`` turns from False to True
+    (bisection; the caller brackets one change)."""
+    if stable(lo) or not stable(hi):
+        raise InputError(f"critical_rpm: [{lo:g}, {hi:g}] rpm does not bracket the loss of stability")
+    while hi - lo > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if stable(mid) else (mid, hi)
+    return 0.5 * (lo + hi)
+
+
+def pipe_critical_rpm(model: Model, rop: float, lo: float, hi: float, mode: int = 1,
+                      rtol: float = 1e-10) -> tuple[float, complex]:
+    """(critical table speed in rev/min, its root s̄ on the imaginary axis) of the pipe's
+    ``mode``-th torsional mode (fixed-free: s̄ near i(2 mode − 1)π/2) under the wave equation:
+    bisection in [lo, hi] rpm on the sign of Re s̄ of that root, tracked by Newton's method."""
+    guess = [1j * (2 * mode - 1) * math.pi / 2]
+
+    def stable(rpm):
+        s = pipe_root(guess[0], pipe_numbers(model, rop, rpm * math.pi / 30))
+        guess[0] = complex(0.0, s.imag)  # follow the root along the bisection
+        return s.real < 0
+
+    rpm = critical_rpm(stable, lo, hi, rtol)
+    return rpm, pipe_root(guess[0], pipe_numbers(model, rop, rpm * math.pi / 30))
