@@ -52,6 +52,9 @@ run: $(STAMP)
 	# the BHA in a near-vertical (2 deg) 0.311 m hole with a stabilizer and a collar imbalance:
 	# lying on the low side, rocked by the imbalance (lateral numbers converged, README)
 	$(VENV)/bin/dsfem simulate examples/bha_whirl.toml --duration $(DURATION) --out results/bha_whirl
+	# the regenerative PDC bit on the damped string: linear stability of steady drilling with the
+	# delay (docs/theory/regenerative_bit.md); the time simulation waits for the integrators
+	$(VENV)/bin/dsfem stability examples/rgd_pdc.toml --rop 2:60:50 --rpm 30:250:50 --out results/rgd/rgd_pdc
 	$(VENV)/bin/dsfem report results
 
 bench: $(STAMP)

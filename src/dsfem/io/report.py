@@ -477,6 +477,44 @@ def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
     page.end()
 
 
+def _regenerative_section(page: _Page, folders: list[tuple[str, str]]) -> None:
+    """Stability maps of the regenerative bit (``dsfem stability`` on a [bit.rock] config):
+    their stability.csv has the column rop_m_per_h (docs/theory/regenerative_bit.md)."""
+    if not folders:
+        return
+    page.section("regenerative", "Regenerative bit: linear stability with the delay",
+                 [f"{p}stability.csv" for _, p in folders])
+    page.add("<p>Steady drilling with the regenerative (Richard, Germay &amp; Detournay) bit: each "
+             "blade cuts the surface the blade before it left, a delay that couples the axial and "
+             "torsional motion. The maps give the growth rate of the least stable characteristic "
+             "root of the delay system (" + _fixed("> 0: steady drilling is unstable") + ").</p>")
+    for name, p in folders:
+        rel = p + "stability.csv"
+        rows = _read_csv(page.root / rel)
+        unstable = sum(1 for r in rows if r.get("growth_rate_1_s") not in (None, "", "nan")
+                       and float(r["growth_rate_1_s"]) > 0)
+        page.add(f"<h3>{_e(name)}</h3><p>" + page.num(rel, "unstable_points", "d", value=unstable)
+                 + " of " + page.num(rel, "points", "d", value=len(rows)) + " points unstable.</p>")
+        page.figure(p + "stability.png", f"Regenerative bit, {_e(name)}: growth rate of the least "
+                    "stable root over the rate of penetration (or WOB) and rpm.")
+    page.end()
+
+
+def _regenerative_folders(root: Path) -> list[tuple[str, str]]:
+    """Folders under ``root`` (itself included) whose stability.csv is a regenerative bit's."""
+    out = []
+    for csv_path in sorted(root.glob("**/stability.csv")):
+        try:
+            with csv_path.open() as fh:
+                header = fh.readline()
+        except OSError:
+            continue
+        if header.startswith("rop_m_per_h,"):
+            rel = csv_path.parent.relative_to(root).as_posix()
+            out.append((csv_path.parent.name or "stability", "" if rel == "." else rel + "/"))
+    return out
+
+
 # ----------------------------------------------------------------------------- discovery
 
 
@@ -508,6 +546,8 @@ def build_report(results_dir) -> str:
         (control if top.get("controller") else stick).append((root.name or "run", ""))
     elif (root / "stability.csv").exists():
         control.append((root.name or "stability", ""))
+    regenerative = _regenerative_folders(root)
+    control = [c for c in control if c not in regenerative]
     convergence = sorted({p.relative_to(root).as_posix() for pattern in
                           ("convergence/**/*.json", "**/convergence.json") for p in root.glob(pattern)})
     modes = page.load("modes.json")
@@ -520,6 +560,7 @@ def build_report(results_dir) -> str:
     _stick_slip_section(page, stick)
     _convergence_section(page, convergence)
     _control_section(page, control)
+    _regenerative_section(page, regenerative)
     if not page.toc:
         raise NoResultsError(f"{root}: no dsfem results found (summary.json, modes.json, "
                              "campbell.json, transient_*/, stickslip_*/, control/*/)")
