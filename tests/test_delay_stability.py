@@ -230,3 +230,11 @@ def test_critical_speed_of_the_torsional_only_case_agrees_with_the_wave_equation
         assert 2 * math.pi * f_hz * ds.pipe_numbers(model, rop, 1.0).t_t == pytest.approx(wave_root.imag, rel=1e-3)
     assert abs(errors[1]) < 1e-4, errors
     assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.2) and errors[1] / errors[2] == pytest.approx(4.0, rel=0.2), errors
+
+
+def test_report_page_shows_the_regenerative_map(rgd, tmp_path):
+    from dsfem.io.report import build_report
+
+    ds.delay_stability_map(rgd, [40.0, 200.0], rop_m_per_h=[5.0, 40.0]).write(tmp_path / "rgd" / "rgd_pdc")
+    page = build_report(tmp_path)
+    assert "Regenerative bit: linear stability with the delay" in page and "rgd/rgd_pdc/stability.csv" in page

@@ -634,8 +634,9 @@ def _regenerative_stability_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _run_regenerative_stability(args: argparse.Namespace) -> int:
     from dsfem.analysis import delay_stability as ds
+    from dsfem.model.config import load_config
 
-    config = load_model(args.config).config
+    config = load_config(args.config)
     by_weight = config.top.feed == "weight"
     if by_weight and args.rop is not None:
         raise CLIError('--rop: not with top.feed = "weight" (map over --wob, N)')
