@@ -6,10 +6,11 @@ Stages, each a function:
 1. :func:`bit_plant`: the string's axial and torsional DOFs (lateral held: they do not enter at
    linear order about steady drilling in a vertical hole), with the top as configured (hook held
    or lowered at a rate: axially fixed; constant hook load: axially free; rotary table or top
-   drive with its controller, dsfem.laws.control), as a first-order system, and its complex
-   modes: the modal form from which the bit's 2 x 2 receptance H(s) (axial force and torque at
-   the bit to its axial and angular displacement) is a sum over modes (:meth:`BitPlant.receptance`).
-   Modes above ``f_max_hz`` are left out (the convergence in that cap is part of the tests).
+   drive with its controller, dsfem.laws.control), as a first-order system restricted to its
+   modes up to ``f_max_hz`` (an ordered complex Schur form), the others kept as their static
+   compliance: the bit's 2 x 2 receptance H(s) (axial force and torque at the bit to its axial
+   and angular displacement, :meth:`BitPlant.receptance`). The convergence in the cap is part of
+   the tests.
 2. The linearised law (Richard, Germay & Detournay 2007): about steady drilling at rate V and
    speed Ω, δd = n (1 − e^{−s t_n}) (δU − (V/Ω) δΦ), t_n = 2π/(nΩ); δW = ζ ε a δd,
    δT = ½ ε a² δd; the wear flats stay fully mobilised (the bit advances).
@@ -109,20 +110,21 @@ def axial_subsystem(model: Model, top_free: bool):
 
 @dataclass
 class BitPlant:
-    """The string seen from the bit: ẋ = A x + B f, y = C x with f = (axial force on the bit,
+    """The string seen from the bit: ẋ = A x + B f, y = C x + D f with f = (axial force on the bit,
     downward, N; torque on the bit in the drilling direction, N m) and y = (δU, m; δΦ, rad),
     restricted to the invariant subspace of its modes with |λ| <= 2π f_max_hz (complex Schur
     form, ordered; the dropped modes decoupled by a Sylvester equation, so the kept part is
-    exact for them). ``axial``: the bit moves axially; ``modes``: the count kept."""
+    exact for them) and their static compliance D. ``axial``: the bit moves axially; ``modes``:
+    the count kept."""
 
     A: np.ndarray  # (m, m) complex upper triangular: the kept modes' block of the Schur form
     B: np.ndarray  # (m, 2)
     C: np.ndarray  # (2, m)
-    axial: bool
-    f_max_hz: float
     #: (2, 2) static compliance of the dropped modes (m/N, rad/(N m), ...): their quasi-static
     #: share of H(s), y = C x + D f
-    D: np.ndarray = None
+    D: np.ndarray
+    axial: bool
+    f_max_hz: float
 
     @property
     def modes(self) -> int:
