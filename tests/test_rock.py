@@ -315,3 +315,75 @@ def test_time_simulation_refuses_the_rock_law_in_one_line():
 
     with pytest.raises(InputError, match="simulate: the .bit.rock. regenerative law is not in the time integrators"):
         simulate(dsfem.model.drillstring.Model(_rock_config(), lateral=False), duration=1.0)
+
+
+# ----------------------------------------------------------------------------- law vs linear theory
+
+def _lumped_plant(m, k_a, c_a, J, k_t, c_t):
+    """BitPlant of a lumped bit: an axial mass on a spring and dashpot to a top lowered at V, a
+    torsional inertia on a spring and dashpot to a table turning at Ω."""
+    from dsfem.analysis.delay_stability import BitPlant
+
+    A = np.zeros((4, 4))
+    A[0, 1] = A[2, 3] = 1.0
+    A[1, 0], A[1, 1], A[3, 2], A[3, 3] = -k_a / m, -c_a / m, -k_t / J, -c_t / J
+    B = np.zeros((4, 2))
+    B[1, 0], B[3, 1] = 1 / m, 1 / J
+    C = np.zeros((2, 4))
+    C[0, 0] = C[1, 2] = 1.0
+    return BitPlant(A=A.astype(complex), B=B.astype(complex), C=C.astype(complex), D=np.zeros((2, 2)),
+                    axial=True, f_max_hz=math.inf)
+
+
+def test_a_small_perturbation_grows_at_the_linear_growth_rate():
+    """The law and its profile, stepped by a classical RK4 loop that evaluates rock_forces at
+    every stage and commits once per step (the integrator contract of dsfem.laws.rock), against
+    the linearised delay equation's least stable root (dsfem.analysis.delay_stability) for the
+    same lumped 2-DOF bit: the perturbation grows at the linear rate and frequency."""
+    from dsfem.analysis.delay_stability import delay_roots
+    from dsfem.model.config import Rock
+
+    m, k_a, c_a, J, k_t, c_t = 3000.0, 5e6, 6e5, 100.0, 1000.0, 20.0
+    V, omega = 20 / 3600, 10.0
+    rock = Rock(law="rgd", **PDC)
+    roots = delay_roots(_lumped_plant(m, k_a, c_a, J, k_t, c_t), rock, V, omega, 32)
+    growth, freq = roots[0].real, abs(roots[0].imag)
+    assert 0.05 < growth < 0.2 and roots[2].real < -1.0, roots[:3]  # one dominant, unstable pair
+
+    params = R.pack_rock(PDC)
+    d0 = 2 * math.pi * V / omega
+    W0 = ZETA * EPS * A * d0 + SIGMA * A * L
+    T0 = 0.5 * EPS * A**2 * d0 + 0.5 * MU * GAMMA * A * SIGMA * A * L
+    prof = R.steady_profile(N, V, omega, cells=256)
+    out = np.zeros(R.N_OUT)
+
+    def rhs(t, y):
+        R.rock_forces(y[0], y[2], y[1], y[3], prof, params, out)
+        assert out[R.O_STATE] == R.STATE_FORWARD  # stays cutting: the linear regime
+        axial = k_a * (W0 / k_a + V * t - y[0]) + c_a * (V - y[1]) - out[R.O_W]
+        torsion = k_t * (T0 / k_t + omega * t - y[2]) + c_t * (omega - y[3]) - out[R.O_T]
+        return np.array([y[1], axial / m, y[3], torsion / J])
+
+    dt, t, y = 1e-3, 0.0, np.array([0.0, V, 0.0, omega + 1e-3])
+    times, twist = [], []
+    for _ in range(30000):
+        k1 = rhs(t, y)
+        k2 = rhs(t + dt / 2, y + dt / 2 * k1)
+        k3 = rhs(t + dt / 2, y + dt / 2 * k2)
+        k4 = rhs(t + dt, y + dt * k3)
+        y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        t += dt
+        R.commit(y[0], y[2], prof, params)  # accepted: lower the surface where the blades passed
+        times.append(t)
+        twist.append(y[2] - omega * t)
+    times, twist = np.array(times), np.array(twist)
+    # peaks of the twist once the other roots (Re s < -1 /s) have died out, refined by parabolas
+    k = np.nonzero((twist[1:-1] > twist[:-2]) & (twist[1:-1] >= twist[2:]) & (times[1:-1] > 8.0))[0] + 1
+    a, b, c = twist[k - 1], twist[k], twist[k + 1]
+    shift = 0.5 * (a - c) / (a - 2 * b + c)
+    peak_t, peak = times[k] + shift * dt, b - 0.25 * (a - c) * shift
+    assert peak.max() < 0.01  # rad: d changes by about 1 % at most
+    slope = np.polyfit(peak_t, np.log(peak), 1)[0]
+    period = np.mean(np.diff(peak_t))
+    assert slope == pytest.approx(growth, rel=1e-3), (slope, growth)  # measured: 4e-5
+    assert 2 * math.pi / period == pytest.approx(freq, rel=1e-3)
