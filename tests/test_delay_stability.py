@@ -238,3 +238,32 @@ def test_report_page_shows_the_regenerative_map(rgd, tmp_path):
     ds.delay_stability_map(rgd, [40.0, 200.0], rop_m_per_h=[5.0, 40.0]).write(tmp_path / "rgd" / "rgd_pdc")
     page = build_report(tmp_path)
     assert "Regenerative bit: linear stability with the delay" in page and "rgd/rgd_pdc/stability.csv" in page
+
+
+def test_cli_maps_a_weight_fed_bit_over_wob(tmp_path):
+    text = RGD.read_text().replace('feed = "rate"', 'feed = "weight"').replace(
+        "rop_m_per_h = 20 ", "# rop_m_per_h = 20 ")
+    config = tmp_path / "weight.toml"
+    config.write_text(text)
+    out = tmp_path / "map"
+    run = subprocess.run([sys.executable, "-m", "dsfem.cli", "stability", str(config), "--wob",
+                          "5e3:30e3:3", "--rpm", "60:120:2", "--out", str(out)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    rows = [line.split(",") for line in (out / "stability.csv").read_text().splitlines()[1:]]
+    assert [float(r[2]) for r in rows] == [5e3, 5e3, 17.5e3, 17.5e3, 30e3, 30e3]
+    assert rows[0][3] == "nan" and rows[2][3] != "nan"  # 5 kN is below sigma a l = 6.48 kN: no cut
+    bad = subprocess.run([sys.executable, "-m", "dsfem.cli", "stability", str(config), "--rop", "5:10:2",
+                          "--rpm", "60:120:2"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--rop: not with top.feed" in bad.stderr
+
+
+def test_single_threaded_blas_restores_the_thread_counts():
+    from dsfem.io import blas
+
+    handles = blas._openblas_handles()
+    if not handles:
+        pytest.skip("no OpenBLAS loaded in this process")
+    before = [int(get()) for _, get in handles]
+    with blas.single_threaded_blas():
+        assert all(int(get()) == 1 for _, get in handles)
+    assert [int(get()) for _, get in handles] == before
