@@ -5,14 +5,14 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 DURATION ?= 60
 
-.PHONY: all venv derive check-derive audit test test-slow run bench clean clean-cache
+.PHONY: all venv derive check-derive audit test test-slow run bench docs clean clean-cache
 
 all: test
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[test]"
+	$(PY) -m pip install --quiet -e ".[test,docs]"
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -31,6 +31,12 @@ audit: $(STAMP)
 
 test: $(STAMP) check-derive
 	$(PY) -m pytest -m "not slow" -q
+
+# The documentation site, offline: warnings are errors (-W), every reference checked (-n).
+# tests/test_docs.py runs the same build (and every docs/tutorials/*.py) in `make test`.
+docs: $(STAMP)
+	$(PY) -m sphinx -E -W -n --keep-going -q -b html docs build/docs
+	@echo "open build/docs/index.html"
 
 test-slow: $(STAMP)
 	$(PY) -m pytest -m slow -q
@@ -64,4 +70,4 @@ clean-cache:
 	find src generated -name '*.nbi' -delete -o -name '*.nbc' -delete
 
 clean: clean-cache
-	rm -rf $(VENV) results build *.egg-info src/*.egg-info
+	rm -rf $(VENV) results build docs/_api *.egg-info src/*.egg-info

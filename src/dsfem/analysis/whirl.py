@@ -11,17 +11,19 @@ the spectrum of z separate the two senses, which the spectrum of v or w alone ca
 (the static offset, a string lying on the low side) is removed first.
 
 Classification, over the window given:
+
 - ``none``: the orbit's RMS radius about its mean is below NONE_FRACTION of the radial
   clearance (or NONE_ABSOLUTE metres without a wall): the node does not whirl;
 - ``forward`` / ``backward``: the positive / negative side of the spectrum carries at least
   SENSE_SHARE of the orbit's energy: the node turns one way round the hole, steadily or not;
 - ``chaotic``: neither sense dominates: the orbit reverses (a planar vibration is a forward and
   a backward circle of one size; impacts, mixed whirl).
+
 ``frequency_hz`` is the energy-weighted mean frequency of the dominant side, signed (+ forward,
 − backward): for a circular orbit its frequency, for an ellipse that of its larger circle, and
 for a whirl whose rate wanders (a collar rolling on the wall while the string's torsion
-oscillates) its mean angular rate, Σ f |Z(f)|² / Σ |Z(f)|² being the mean of Im(z̄ ż)/(2π) over
-the mean of |z|².
+oscillates) its mean angular rate, ``Σ f |Z(f)|² / Σ |Z(f)|²`` being the mean of Im(z̄ ż)/(2π) over
+the mean of ``|z|²``.
 
 Decision: SENSE_SHARE = 0.8 (an orbit that turns one way with four fifths of its energy; the
 cut-off is a convention, as in the full-spectrum plots of rotordynamics). The frequency
