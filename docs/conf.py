@@ -8,6 +8,10 @@ cannot be resolved without intersphinx and are listed in ``nitpick_ignore_regex`
 
 from __future__ import annotations
 
+import io
+import logging
+import re
+
 import dsfem  # the installed package (make venv installs it editable), generated kernels included
 
 project = "dsfem"
@@ -26,6 +30,8 @@ extensions = [
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 root_doc = "index"
 exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "tutorials/*.py"]
+# The toctrees of guide/, tutorials/, theory/ and validation/ end in a glob that picks up pages
+# added there; a glob that finds nothing new is not a warning (_EmptyGlob below).
 
 # MyST: ::: fences, definition lists, heading anchors for links. Formulas are written in
 # Unicode, as in the code's comments, so that pages need no MathJax from the network.
@@ -35,7 +41,9 @@ myst_heading_anchors = 3
 # The API reference. The docstrings are prose that says what a function does and its units;
 # where one has numpydoc sections ("Parameters" over a line of dashes) napoleon's numpydoc
 # reader formats it (setup() below). It is not applied to the rest: napoleon reads any
-# attribute docstring "words (x): more" as a type "words (x)", which is prose here.
+# attribute docstring "words (x): more" as a type "words (x)", which is prose here. Prose that
+# is not valid reStructuredText (|x| for a magnitude, an indented formula under a sentence) is
+# shown verbatim, as written, rather than misread or failing the build.
 # every public module of the package, found by walking it (docs/api.md): a module that moves
 # or appears is documented without editing the docs
 templates_path = ["_templates"]
@@ -81,5 +89,34 @@ def _numpydoc_sections(app, what, name, obj, options, lines):
     lines[:] = NumpyDocstring(lines, config, app, what, name, obj, options).lines()
 
 
+_ROLE = re.compile(r":[\w:.+-]+:`")
+
+
+def _is_clean_rst(lines: list[str]) -> bool:
+    """Whether docutils parses the docstring without a warning (Sphinx roles read as plain)."""
+    from docutils.core import publish_doctree
+
+    stream = io.StringIO()
+    probe = _ROLE.sub("`", "\n".join(lines))
+    publish_doctree(probe, settings_overrides={"report_level": 2, "halt_level": 5,
+                                               "warning_stream": stream})
+    return not stream.getvalue()
+
+
+def _verbatim_unless_rst(app, what, name, obj, options, lines):
+    if lines and not _is_clean_rst(lines):
+        lines[:] = ["::", ""] + ["   " + line for line in lines] + [""]
+
+
+class _EmptyGlob(logging.Filter):
+    """A toctree glob that finds no page is not a warning: the guide, tutorials, theory and
+    validation toctrees end in a glob for the pages other work adds, and may find none."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return "didn't match any documents" not in record.getMessage()
+
+
 def setup(app):
     app.connect("autodoc-process-docstring", _numpydoc_sections)
+    app.connect("autodoc-process-docstring", _verbatim_unless_rst, priority=900)
+    logging.getLogger("sphinx.sphinx.directives.other").addFilter(_EmptyGlob())
