@@ -116,6 +116,38 @@ class _EmptyGlob(logging.Filter):
         return "didn't match any documents" not in record.getMessage()
 
 
+#: the layers bottom first (src/dsfem/__init__.py); a package not listed here follows them
+LAYER_ORDER = ["errors", "io", "distributed", "model", "laws", "reduction", "dynamics", "analysis",
+               "cli"]
+
+
+def _packages() -> list[str]:
+    """dsfem's top-level modules and packages, the layers in order (the kernels excluded)."""
+    import pkgutil
+
+    names = [m.name for m in pkgutil.iter_modules(dsfem.__path__)
+             if not m.name.startswith("_") and m.name != "generated"]
+    rank = {n: i for i, n in enumerate(LAYER_ORDER)}
+    return [f"dsfem.{n}" for n in sorted(names, key=lambda n: (rank.get(n, len(rank)), n))]
+
+
+def _write_api_index() -> None:
+    """docs/_api/layers.rst: the autosummary of every package, written before Sphinx reads the
+    sources (autosummary reads the files themselves, so the list cannot be filled in later)."""
+    from pathlib import Path
+
+    lines = ["Modules by layer", "================", "", ".. autosummary::", "   :toctree: .",
+             "   :recursive:", "", "   dsfem"] + [f"   {p}" for p in _packages()]
+    path = Path(__file__).parent / "_api" / "layers.rst"
+    path.parent.mkdir(exist_ok=True)
+    text = "\n".join(lines) + "\n"
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+
+
+_write_api_index()
+
+
 def setup(app):
     app.connect("autodoc-process-docstring", _numpydoc_sections)
     app.connect("autodoc-process-docstring", _verbatim_unless_rst, priority=900)

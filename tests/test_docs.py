@@ -33,7 +33,8 @@ def test_there_are_tutorials():
 def test_tutorial_runs(script: Path, tmp_path: Path):
     proc = subprocess.run([sys.executable, str(script), str(tmp_path / "out")], cwd=tmp_path,
                           env=_env(), capture_output=True, text=True, timeout=600)
-    assert proc.returncode == 0, f"{script.name} failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-4000:]}"
+    assert proc.returncode == 0, \
+        f"{script.name} failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-4000:]}"
     assert proc.stdout.strip(), f"{script.name} printed nothing"
 
 
@@ -45,18 +46,6 @@ def test_tutorial_has_its_page(script: Path):
         f"{page.name} does not include {script.name}"
 
 
-def test_api_reference_lists_every_package():
-    """docs/api.md walks each listed package recursively; a new top-level package or module
-    of dsfem must be listed there, or it is missing from the API reference."""
-    import dsfem
-
-    listed = set(re.findall(r"^\s+(dsfem(?:\.\w+)?)\s*$", (DOCS / "api.md").read_text(), re.M))
-    top = {f"dsfem.{m.name}" for m in pkgutil.iter_modules(dsfem.__path__)
-           if not m.name.startswith("_")} | {"dsfem"}
-    top.discard("dsfem.generated")  # the kernels: documented by their headers and the derivation
-    assert top <= listed, f"add to docs/api.md: {sorted(top - listed)}"
-
-
 def test_docs_build_with_warnings_as_errors(tmp_path: Path):
     proc = subprocess.run(
         [sys.executable, "-m", "sphinx", "-E", "-W", "-n", "--keep-going", "-q", "-b", "html",
@@ -64,3 +53,9 @@ def test_docs_build_with_warnings_as_errors(tmp_path: Path):
         cwd=ROOT, env=_env(), capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, f"the docs build failed (make docs):\n{proc.stderr[-6000:]}"
     assert (tmp_path / "html" / "index.html").exists()
+    # the API reference walks the package: every top-level module or package has its page
+    import dsfem
+
+    for m in pkgutil.iter_modules(dsfem.__path__):
+        if not m.name.startswith("_") and m.name != "generated":
+            assert (tmp_path / "html" / "_api" / f"dsfem.{m.name}.html").exists(), m.name

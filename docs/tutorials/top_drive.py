@@ -57,7 +57,8 @@ rec = recommend(cfg, ["stiff", "soft"], wob=np.array([60e3, 100e3, 140e3]),
                 rpm=np.array([80.0, 160.0]), out_dir=out / "recommend", settings=settings,
                 scheduler="serial")
 for name, best in rec.best.items():
-    where = "none free" if best is None else f"{best['wob_n'] / 1e3:.0f} kN at {best['rpm']:.0f} rpm"
+    where = ("none free" if best is None
+             else f"{best['wob_n'] / 1e3:.0f} kN at {best['rpm']:.0f} rpm")
     print(f"{name}: recommended {where}")
 
 assert ssi["soft"] < ssi["stiff"], "the soft controller damps the stick-slip"
