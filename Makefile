@@ -56,7 +56,8 @@ run: $(STAMP)
 	done
 	$(VENV)/bin/dsfem static examples/inclined_well.toml --out results/inclined_well
 	# the BHA in a near-vertical (2 deg) 0.311 m hole with a stabilizer and a collar imbalance:
-	# lying on the low side, rocked by the imbalance (lateral numbers converged, README)
+	# lying on the low side, rocked by the imbalance (lateral numbers converged:
+	# docs/validation/mesh_convergence.md)
 	$(VENV)/bin/dsfem simulate examples/bha_whirl.toml --duration $(DURATION) --out results/bha_whirl
 	# the regenerative PDC bit on the damped string: linear stability of steady drilling with the
 	# delay (docs/theory/regenerative_bit.md); the time simulation waits for the integrators

@@ -9,7 +9,7 @@ Integrator: RK45 (Dormand-Prince 5(4), the analogue of MATLAB's ode45, the defau
 reaches for). It is also the same method as dsfem's compiled DOPRI5, so the two take about the
 same steps and the comparison measures implementation cost, not a change of scheme.
 
-Right-hand side (full order, REFERENCE §3-5), in dense NumPy:
+Right-hand side (full order, docs/theory/energies.md, equations.md and bit.md), in dense NumPy:
 
     (M0 + Mc(e)) ë = F_static − K e − ΩG ė − C ė + f_c(e, ė) − f_ab(e) − WOB e_u − TOB e_φ
 

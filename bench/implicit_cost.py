@@ -1,4 +1,5 @@
-"""Cost of the implicit integrator on issue 11's three cases, and where each step's time goes.
+"""Cost of the implicit integrator on the three cases of bench section 6, and where each step's time
+goes.
 
     python bench/implicit_cost.py run OUT.npz      # the three runs: times, counters, states
     python bench/implicit_cost.py compare A.npz B.npz   # max |A − B| / peak per state array

@@ -15,9 +15,10 @@ import argparse
 import os
 import sys
 
-# BLAS threading must be fixed before NumPy loads. Default: one thread (see README: on a loaded
-# 2-core machine a multi-threaded OpenBLAS spins and slows small dense solves by 5-15x, which
-# would flatter dsfem against the NumPy baseline). `--blas-threads default` leaves it alone.
+# BLAS threading must be fixed before NumPy loads. Default: one thread (see bench/README.md:
+# on a loaded 2-core machine a multi-threaded OpenBLAS spins and slows small dense solves by
+# 5-15x, which would flatter dsfem against the NumPy baseline). `--blas-threads default` leaves
+# it alone.
 _BLAS_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
@@ -859,7 +860,7 @@ def table(res: dict) -> str:
         L.append(f"   transient at the default (implicit): aim >= 100x: {_yes(tr['met_100x'])}")
     if "reduced" in res:
         rd = res["reduced"]
-        L.append("7. reduced models (issue 12): integration only, best of repeats; errors = max relative "
+        L.append("7. reduced models: integration only, best of repeats; errors = max relative "
                  "difference of peak ratio, SSI, period, mean TOB against the full model")
         for case_name, runs in rd["stickslip"].items():
             for label, x in runs.items():
@@ -909,7 +910,7 @@ def table(res: dict) -> str:
         L.append("")
     if "borehole" in res:
         bh = res["borehole"]
-        L.append(f"8. borehole (issue 13): paper string, 0.311 m hole, stabilizer 5 m above the bit, "
+        L.append(f"8. borehole: paper string, 0.311 m hole, stabilizer 5 m above the bit, "
                  f"110 rpm, {bh['duration_s']:g} s, full model")
         for label in ("stated_hole", "stated_no_hole", "imbalance_hole", "imbalance_no_hole"):
             x = bh[label]
@@ -949,7 +950,7 @@ def bench_borehole(duration: float) -> dict:
     def variant(hole: bool, imbalance: bool):
         d = json.loads(json.dumps(base))
         if not imbalance or not hole:
-            # the issue's case is the vertical hole (the example is inclined 2 degrees since the
+            # the bench's case is the vertical hole (the example is inclined 2 degrees since the
             # lateral convergence study); a string without a wall is measured vertical too
             d["wellbore"]["inclination_deg"] = 0.0
         if not imbalance:

@@ -2,11 +2,12 @@
 
     python derive/audit.py          (what `make audit` runs)
 
-Steps follow REFERENCE.md §1-3: the rotation product, the exact angular velocity and its
-truncation, the energy densities, the split of the rotational energy, each element matrix, the
-state-dependent terms. After each step, PASS/FAIL checks against references typed in here from
-REFERENCE.md and the literature (not read back from symbolic.py): symmetry, skewness, positive
-definiteness at a numeric sample, the rigid-body null space, textbook matrices in exact
+Steps follow docs/theory/kinematics.md and energies.md: the rotation product, the exact angular
+velocity and its truncation, the energy densities, the split of the rotational energy, each
+element matrix, the state-dependent terms. After each step, PASS/FAIL checks against references
+typed in here from the literature (docs/theory/, docs/validation/), not read back from
+symbolic.py: symmetry, skewness, positive definiteness at a numeric sample, the rigid-body null
+space, textbook matrices in exact
 arithmetic. The exit status is 1 if any check fails.
 """
 
@@ -110,7 +111,7 @@ def show_matrix(name: str, M, rows, cols, factor) -> None:
 
 
 # ----------------------------------------------------------------------------------------------
-# references typed in from REFERENCE.md §10 and the literature
+# references typed in from docs/validation/index.md and the literature
 # ----------------------------------------------------------------------------------------------
 def textbook_mass(mass_per_length):  # Euler-Bernoulli consistent mass, (v, v′) coordinates
     return mass_per_length * l / 420 * sp.Matrix([
@@ -171,7 +172,8 @@ def rigid_body_modes():
 
 
 def hermite_slopes(q):
-    """v′(ξ), w′(ξ) from nodal values q, with the cubic Hermite slopes written out (REFERENCE §1)."""
+    """v′(ξ), w′(ξ) from nodal values q, with the cubic Hermite slopes written out
+    (docs/theory/kinematics.md)."""
     xi = S.xi
     dH = [(-6 * xi + 6 * xi**2) / l, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / l, 3 * xi**2 - 2 * xi]
     v_slope = sum(h * q[i] for h, i in zip(dH, PLANE_VZ))
@@ -189,7 +191,7 @@ SAMPLE = {S.l: sp.Rational(25, 2), S.rho: 7850, S.A: sp.Rational(363, 10000), S.
 # the steps
 # ----------------------------------------------------------------------------------------------
 def audit_kinematics():
-    section("§2  Rotation of the cross-section: R = Rz(θz) · Ry(θy) · Rx(ψ),  ψ = Ωt + φ")
+    section("Kinematics  Rotation of the cross-section: R = Rz(θz) · Ry(θy) · Rx(ψ),  ψ = Ωt + φ")
     w = S.cross_section_angular_velocity()
     t = S.t
     R = w["rotation"]
@@ -207,10 +209,10 @@ def audit_kinematics():
     eps = sp.Symbol("eps")
     axis = R[:, 0].subs({th_y: eps * th_y, th_z: eps * th_z}).applyfunc(
         lambda x: sp.series(x, eps, 0, 2).removeO().subs(eps, 1))
-    check("deformed axis R·eₓ ≈ (1, θz, −θy): θz = v′, θy = −w′ (§1)",
+    check("deformed axis R·eₓ ≈ (1, θz, −θy): θz = v′, θy = −w′",
           is_zero(axis - sp.Matrix([1, th_z, -th_y])))
 
-    section("§2  Angular velocity, body frame: ω = vee(Rᵀ Ṙ)")
+    section("Kinematics  Angular velocity, body frame: ω = vee(Rᵀ Ṙ)")
     omega = w["omega_exact"]
     show("ω (exact) =", for_display(omega))
     W = R.T * R.diff(t)
@@ -227,8 +229,10 @@ def audit_kinematics():
     show("ω_x truncated to third order in the bending angles and rates =", for_display(w["omega_x"]))
     show("ω_y² + ω_z² truncated to second order =", for_display(w["omega_yz_sq"]))
     print()
-    check("ω_x = ψ̇ − θ̇z θy (REFERENCE §2)", is_zero(w["omega_x"] - (pd - ad_z * a_y)))
-    check("ω_y² + ω_z² = θ̇y² + θ̇z² (REFERENCE §2)", is_zero(w["omega_yz_sq"] - (ad_y**2 + ad_z**2)))
+    check("ω_x = ψ̇ − θ̇z θy (docs/theory/kinematics.md)",
+          is_zero(w["omega_x"] - (pd - ad_z * a_y)))
+    check("ω_y² + ω_z² = θ̇y² + θ̇z² (docs/theory/kinematics.md)",
+          is_zero(w["omega_yz_sq"] - (ad_y**2 + ad_z**2)))
     # the dropped terms are 4th order: halving the angles and rates divides the error by 16
     vals = {a_y: sp.Rational(3, 10), a_z: sp.Rational(-7, 10), ad_y: sp.Rational(11, 10),
             ad_z: sp.Rational(-13, 10)}
@@ -243,7 +247,7 @@ def audit_kinematics():
 
 
 def audit_energies():
-    section("§3  Energy densities per unit length")
+    section("Energies  Energy densities per unit length")
     dens = S.energy_densities()
     show("T =", for_display(dens["T"]))
     show("U =", dens["U"])
@@ -258,7 +262,8 @@ def audit_energies():
     strain = up + (vp**2 + wp**2) / 2
     U_ref = EA / 2 * strain**2 + S.E * S.I / 2 * (vpp**2 + wpp**2) + S.G * S.J / 2 * phip**2
     print()
-    check("T = REFERENCE §3 (rotational part from the derived ω, to cubic order)", is_zero(dens["T"] - T_ref))
+    check("T = docs/theory/energies.md (rotational part from the derived ω, to cubic order)",
+          is_zero(dens["T"] - T_ref))
     check("U = ½EAε² + ½EI(v″²+w″²) + ½GJφ′², ε = u′ + ½(v′²+w′²)",
           is_zero(dens["U"] - U_ref))
     check("½EAε² = ½EAu′² + ½EAu′(v′²+w′²) + ⅛EA(v′²+w′²)²",
@@ -266,7 +271,7 @@ def audit_energies():
                                         + EA / 8 * (vp**2 + wp**2) ** 2)))
     check("V = −ρAgu (x down)", is_zero(dens["V"] + S.rho * S.A * sp.Symbol("g", nonnegative=True) * r("u")))
 
-    section("§3  Split of the rotational kinetic energy density")
+    section("Energies  Split of the rotational kinetic energy density")
     parts = S.element_matrices()["parts"]
     for name in ("torsion", "rotary", "gyro", "coupling", "constant"):
         show(f"{name}:", for_display(parts[name]))
@@ -431,7 +436,8 @@ def audit_state_terms():
 
 def main() -> int:
     start = time.perf_counter()
-    print("dsfem derivation audit (derive/symbolic.py; REFERENCE.md §1-3, §10)")
+    print("dsfem derivation audit (derive/symbolic.py; docs/theory/kinematics.md, energies.md and "
+          "docs/validation/index.md)")
     print(f"sympy {sp.__version__}; PROPS = {', '.join(S.PROP_NAMES)}")
     for step in (audit_kinematics, audit_energies, audit_element_matrices, audit_state_terms):
         try:

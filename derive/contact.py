@@ -1,4 +1,5 @@
-"""Symbolic derivation of the node-to-wall contact law and the lateral gravity load (REFERENCE §12).
+"""Symbolic derivation of the node-to-wall contact law and the lateral gravity load
+(docs/theory/borehole.md).
 
     lateral_load_unit()     consistent nodal load of a unit lateral load per unit length along v
                             (the low side of an inclined hole), an element kernel

@@ -39,7 +39,8 @@ LINEAR_MODULE = "element_kernels"
 MODULE_DOCS = {
     "element_kernels": "Constant element matrices and load vectors of the rotating 3D drill-string element.",
     "state_kernels": "State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.",
-    "contact_kernels": "Node-to-wall contact of the string in the borehole (REFERENCE §12, derive/contact.py).",
+    "contact_kernels": ("Node-to-wall contact of the string in the borehole "
+                        "(docs/theory/borehole.md, derive/contact.py)."),
 }
 
 

@@ -43,7 +43,8 @@ def kernel_specs() -> list[KernelSpec]:
     lin = "element_kernels"
     nl = "state_kernels"
     return [
-        KernelSpec("mass_translational", lin, "Translational consistent mass Mt (REFERENCE §3).",
+        KernelSpec("mass_translational", lin,
+                   "Translational consistent mass Mt (docs/theory/energies.md).",
                    m["mass_translational"], ("props",), True),
         KernelSpec("mass_rotary", lin, "Rotary-inertia mass Mr from ½ρI(θ̇y²+θ̇z²).",
                    m["mass_rotary"], ("props",), True),

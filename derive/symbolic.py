@@ -1,10 +1,11 @@
-"""Symbolic derivation of the rotating 3D drill-string beam element (REFERENCE.md §1-3).
+"""Symbolic derivation of the rotating 3D drill-string beam element (docs/theory/kinematics.md and
+energies.md).
 
 Stages, each a plain function so that `derive/audit.py` can print and check them one by one:
 
-    cross_section_angular_velocity()  ω from the rotation matrices (§2), series in the bending angles
-    shape_functions()                 linear axial/torsion, cubic Hermite bending (§1)
-    energy_densities()                T, U, V per unit length (§3)
+    cross_section_angular_velocity()  ω from the rotation matrices (kinematics), series in the bending angles
+    shape_functions()                 linear axial/torsion, cubic Hermite bending (kinematics)
+    energy_densities()                T, U, V per unit length (energies)
     element_matrices()                the constant matrices (Mt, Mr, Mφ, G, Ke, Kg) and load vectors
     state_dependent_terms()           torsional-transverse inertia coupling and axial-bending coupling
 
@@ -25,7 +26,7 @@ l, rho, A, I, J, E, G = sp.symbols("l rho A I J E G", positive=True)
 P1, P2 = sp.symbols("P1 P2", real=True)  # static tension at the element's upper / lower node (N)
 c_ax, c_lat, c_tor = sp.symbols("c_axial c_lateral c_torsional", nonnegative=True)
 
-#: Order of the flat `props` array every kernel receives (REFERENCE §1; units SI).
+#: Order of the flat `props` array every kernel receives (docs/theory/kinematics.md; units SI).
 PROPS = (l, rho, A, I, J, E, G, P1, P2, c_ax, c_lat, c_tor)
 PROP_NAMES = tuple(str(s) for s in PROPS)
 
@@ -35,13 +36,13 @@ Omega = sp.Symbol("Omega", real=True)  # table speed (rad/s)
 
 NODE_DOF_NAMES = ("u", "v", "w", "theta_y", "theta_z", "phi")
 DOF_NAMES = tuple(f"{n}{k}" for k in (1, 2) for n in NODE_DOF_NAMES)
-#: nodal coordinates e and their rates (REFERENCE §1 ordering)
+#: nodal coordinates e and their rates (docs/theory/kinematics.md ordering)
 e = sp.Matrix(sp.symbols(" ".join(f"e_{n}" for n in DOF_NAMES), real=True))
 ed = sp.Matrix(sp.symbols(" ".join(f"ed_{n}" for n in DOF_NAMES), real=True))
 
 
 # ----------------------------------------------------------------------------------------------
-# §2: angular velocity of the cross-section from the rotation matrices
+# docs/theory/kinematics.md: angular velocity of the cross-section from the rotation matrices
 # ----------------------------------------------------------------------------------------------
 def _rot(axis: int, angle):
     c, s = sp.cos(angle), sp.sin(angle)
@@ -56,10 +57,10 @@ def _rot(axis: int, angle):
 def cross_section_angular_velocity():
     """Body-frame angular velocity of the cross-section.
 
-    Sequence (REFERENCE §2, Decision): bending θz about Z, then θy about the new y, then the spin
-    ψ = Ωt + φ about the deformed axis. ω_body = vee(Rᵀ Ṙ). Returns the exact components, and
-    the truncations ω_x to third order and ω_y² + ω_z² to second order in the bending angles
-    (the order the energies need: §3).
+    Sequence (docs/theory/kinematics.md, Decision): bending θz about Z, then θy about the new y,
+    then the spin ψ = Ωt + φ about the deformed axis. ω_body = vee(Rᵀ Ṙ). Returns the exact
+    components, and the truncations ω_x to third order and ω_y² + ω_z² to second order in the
+    bending angles (the order the energies of docs/theory/energies.md need).
     """
     th_y = sp.Function("theta_y", real=True)(t)
     th_z = sp.Function("theta_z", real=True)(t)
@@ -93,7 +94,7 @@ def cross_section_angular_velocity():
 
 
 # ----------------------------------------------------------------------------------------------
-# §1: shape functions
+# docs/theory/kinematics.md: shape functions
 # ----------------------------------------------------------------------------------------------
 @lru_cache(maxsize=None)
 def shape_functions():
@@ -135,7 +136,7 @@ def integrate_matrix(Mat):
 
 
 # ----------------------------------------------------------------------------------------------
-# §3: energies per unit length (as the audit prints them)
+# docs/theory/energies.md: energies per unit length (as the audit prints them)
 # ----------------------------------------------------------------------------------------------
 @lru_cache(maxsize=None)
 def energy_densities():
@@ -230,7 +231,7 @@ def element_matrices():
     stiffness_bending = integrate_matrix(E * I * (d(d(Nv)).T * d(d(Nv)) + d(d(Nw)).T * d(d(Nw))))
     stiffness_torsion = integrate_matrix(G * J * d(Nphi).T * d(Nphi))
     stiffness_elastic = stiffness_axial + stiffness_bending + stiffness_torsion
-    P = P1 * (1 - xi) + P2 * xi  # static tension, linear within the element (§3)
+    P = P1 * (1 - xi) + P2 * xi  # static tension, linear within the element (theory/energies)
     stiffness_geometric = integrate_matrix(P * (d(Nv).T * d(Nv) + d(Nw).T * d(Nw)))
     damping_viscous = integrate_matrix(c_ax * Nu.T * Nu + c_lat * (Nv.T * Nv + Nw.T * Nw)
                                        + c_tor * Nphi.T * Nphi)
@@ -271,7 +272,8 @@ def state_dependent_terms():
       Lagrange's equations give (∂²L3/∂ė²) ë + (∂²L3/∂ė∂e) ė − ∂L3/∂e. The first factor is the
       state-dependent mass −2Me(e) (linear in θy); the rest is a force quadratic in ė, moved to
       the right-hand side as coupling_force = −[(∂²L3/∂ė∂e) ė − ∂L3/∂e].
-    Axial-bending coupling (REFERENCE §3, Decision): with ũ measured from the static state,
+    Axial-bending coupling (docs/theory/energies.md, Decision): with ũ measured from the static
+    state,
       U_nl = ∫ ½EA ũ′(v′² + w′²) + ⅛EA(v′² + w′²)² dx; the static part ½P(v′²+w′²) is Kg and is
       NOT in U_nl. Internal force ∂U_nl/∂e and tangent ∂²U_nl/∂e².
     """

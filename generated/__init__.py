@@ -1,5 +1,5 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
-# inputs sha256: 5a28bdb379e3b3cf37a8f6099a12adde739cbc4705703042802c14f3efc0418e
+# inputs sha256: cae2a7e59d59eef2245a4c66f8176c941383aa8ba954b5a97e50bd1b175b0954
 """Generated numba element kernels (see manifest.json and derive/)."""
 
 from .element_kernels import mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force, lateral_load_unit  # noqa: F401

@@ -1,9 +1,9 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/contact.py, derive/kernels.py
 # template:   derive/templates/contact_kernels.py.j2
-# inputs sha256: 5a28bdb379e3b3cf37a8f6099a12adde739cbc4705703042802c14f3efc0418e
+# inputs sha256: cae2a7e59d59eef2245a4c66f8176c941383aa8ba954b5a97e50bd1b175b0954
 # sympy 1.14.0; 382 operations in 5 kernels
-"""Node-to-wall contact of the string in the borehole (REFERENCE §12, derive/contact.py).
+"""Node-to-wall contact of the string in the borehole (docs/theory/borehole.md, derive/contact.py).
 
 Kernel contract: inputs are flat float64 arrays; `props` is ordered as PROP_NAMES, `e` and `ed`
 are one node's (v, w, φ) and their rates, ordered as DOF_NAMES. Each kernel writes every entry

@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 5a28bdb379e3b3cf37a8f6099a12adde739cbc4705703042802c14f3efc0418e
+# inputs sha256: cae2a7e59d59eef2245a4c66f8176c941383aa8ba954b5a97e50bd1b175b0954
 # sympy 1.14.0; 124 operations in 10 kernels
 """Constant element matrices and load vectors of the rotating 3D drill-string element.
 
@@ -24,7 +24,7 @@ MASS_TRANSLATIONAL_NONZERO = ((0, 0), (0, 6), (1, 1), (1, 4), (1, 7), (1, 10), (
 
 @njit(cache=True)
 def mass_translational(props, out):
-    """Translational consistent mass Mt (REFERENCE §3).
+    """Translational consistent mass Mt (docs/theory/energies.md).
 
     out: (12, 12); 21 operations after CSE.
     """

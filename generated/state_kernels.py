@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: 5a28bdb379e3b3cf37a8f6099a12adde739cbc4705703042802c14f3efc0418e
+# inputs sha256: cae2a7e59d59eef2245a4c66f8176c941383aa8ba954b5a97e50bd1b175b0954
 # sympy 1.14.0; 2604 operations in 6 kernels
 """State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.
 

@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 #: the paper's string as printed (undamped)
 PAPER = EXAMPLES / "khulief2007.toml"
-#: the paper's string with mud drag and structural damping (issue 11)
+#: the paper's string with mud drag and structural damping (docs/theory/damping.md)
 DAMPED = EXAMPLES / "khulief2007_damped.toml"
 
 

@@ -17,7 +17,7 @@ from dsfem.laws.bit import (
 
 
 def f_paper(w, a1=2.0, a2=1.0):
-    """Paper friction law written out by hand (REFERENCE §5)."""
+    """Paper friction law written out by hand (docs/theory/bit.md)."""
     return math.tanh(w) + a1 * w / (1.0 + a2 * w * w)
 
 
@@ -44,7 +44,7 @@ def test_paper_tob_scales_with_mu_k_and_wob():
     wob = 100e3
     tob, slope = torque_on_bit(law, params, wob, 11.52, 0.0)
     assert tob == pytest.approx(0.04 * wob * f_paper(11.52), rel=1e-14)
-    assert 0.04 * wob * 1.0 < tob < 0.04 * wob * 1.2  # about 4.7 kN m in slip (REFERENCE §7: ~5000)
+    assert 0.04 * wob * 1.0 < tob < 0.04 * wob * 1.2  # about 4.7 kN m in slip (paper: ~5000)
     assert slope < 0.0  # velocity weakening at the table speed
 
 

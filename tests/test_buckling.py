@@ -1,4 +1,4 @@
-"""Buckling (REFERENCE §12): one check in the model, used by every analysis.
+"""Buckling (docs/theory/borehole.md): one check in the model, used by every analysis.
 
 The buckling WOB is where the lowest eigenvalue of the lateral stiffness Ke + Kg with the static
 tension reaches zero. Past it the model has no valid state: modes, simulate, transient and
@@ -48,7 +48,7 @@ def error_line(capsys):
 
 def test_paper_string_buckles_near_170_kN(paper):
     crit = paper.buckling_wob
-    assert 169e3 < crit < 172e3  # REFERENCE §12: about 170.5 kN with the bit held laterally
+    assert 169e3 < crit < 172e3  # about 170.5 kN with the bit held laterally (theory/borehole)
     # the lowest lateral eigenvalue changes sign there (a dense check, not the bisection)
     assert lowest_lateral_eigenvalue(paper.config, crit * (1 - 1e-4)) > 0
     assert lowest_lateral_eigenvalue(paper.config, crit * (1 + 1e-4)) < 0
@@ -123,7 +123,7 @@ def test_stability_map_marks_buckled_points(tmp_path, capsys):
 
 
 def test_sweep_past_buckling_records_buckled_and_recommends_below(tmp_path):
-    """The issue's case: a sweep over WOB up to 2 MN. The buckled points are neither ok nor
+    """A sweep over WOB up to 2 MN. The buckled points are neither ok nor
     failed, the envelope and the recommendation stay below the buckling WOB, and
     recommendation.json states it."""
     cfg = dsfem.load(PAPER).config

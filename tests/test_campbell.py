@@ -23,7 +23,7 @@ def diagram(paper):
 
 
 def test_first_torsional_mode_meets_1x_at_16_3_rpm(diagram):
-    """The issue's check: f_T1 = 0.2714 Hz, so the 1× line f = rpm/60 meets it at 16.3 rpm."""
+    """f_T1 = 0.2714 Hz, so the 1× line f = rpm/60 meets it at 16.3 rpm."""
     hits = [c for c in diagram.critical_speeds() if c["mode"] == "T1" and c["order"] == 1]
     assert len(hits) == 1
     c = hits[0]
@@ -35,7 +35,7 @@ def test_first_torsional_mode_meets_1x_at_16_3_rpm(diagram):
 
 def test_window_holds_every_mode_below_the_top_excitation(paper, diagram):
     """Default window: 3× at 200 rpm = 10 Hz, + 10 %. Every mode of the full eigenproblem below
-    it is a branch, torsional and axial included (the issue's 0.27, 0.64, 1.61, 2.74, 3.14 Hz)."""
+    it is a branch, torsional and axial included (0.27, 0.64, 1.61, 2.74, 3.14 Hz)."""
     assert diagram.fmax_hz == pytest.approx(1.1 * 3 * 200 / 60)
     top = modal.modes(paper, rpm=200.0)
     inside = np.sort(top.frequencies_hz[top.frequencies_hz <= diagram.fmax_hz])

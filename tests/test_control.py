@@ -1,4 +1,4 @@
-"""Top drive and controllers (REFERENCE §8): tuning, the closed loop against the nonlinear
+"""Top drive and controllers (docs/theory/control.md): tuning, the closed loop against the nonlinear
 dynamics, steady drilling, the torque limit, and stick-slip removed by soft / torque-feedback
 control where stiff control sticks."""
 
@@ -30,7 +30,8 @@ from conftest import EXAMPLES, PAPER
 
 @pytest.fixture(scope="module")
 def damped(paper):
-    """The controller examples' damping (README: the undamped mesh's 46 Hz bit mode)."""
+    """The controller examples' damping (docs/theory/damping.md: the undamped mesh's 46 Hz bit
+    mode)."""
     return paper.config.with_damping(rayleigh_beta=1e-3)
 
 
@@ -190,7 +191,7 @@ def test_axial_torsional_model_is_exact_for_stick_slip():
         assert np.abs(a.series[col] - b.series[col]).max() < 1e-7 * scale, col
 
 
-# ------------------------------------------------------------------ the issue's claim
+# ------------------------------------------------------------------ soft control damps stick-slip
 @pytest.fixture(scope="module")
 def example_runs():
     """The three controller examples at the paper's point (100 kN, 110 rpm), the paper's start."""

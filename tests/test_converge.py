@@ -1,6 +1,6 @@
 """`dsfem converge`: mesh levels, tightened tolerances, the verdict and its reasons.
 
-CI runs are short (20 s simulated, 2 levels, axial-torsional model); the issue's full check
+CI runs are short (20 s simulated, 2 levels, axial-torsional model); the full check
 (4 levels, 60 s) is marked slow.
 """
 
@@ -78,7 +78,7 @@ def test_cli_converged_on_the_damped_example(capsys, tmp_path):
 
 def test_cli_not_converged_on_the_paper_example(capsys):
     """Undamped: the peak ratio moves by about 10 % from 24 to 48 elements (CI-cheap: 20 s,
-    tolerance not tightened; the slow test below runs the issue's full check)."""
+    tolerance not tightened; the slow test below runs the full check)."""
     code = main(["converge", str(PAPER), "--levels", "2", "--duration", "20", "--window", "10",
                  "--no-lateral", "--tighten", "1"])
     assert code == 0
@@ -99,7 +99,7 @@ def test_converged_on_the_damped_example_full_check():
 
 @pytest.mark.slow
 def test_not_converged_on_the_paper_example_full_check():
-    """The issue's measurement: 60 s, 1x-8x elements, DOPRI5 at its tolerance (it has no
+    """The full measurement: 60 s, 1x-8x elements, DOPRI5 at its tolerance (it has no
     numerical dissipation to hide a mode). The finest mesh's bit speed is dominated by a
     high-frequency mode, so the dominant frequency rises."""
     r = converge(load_config(PAPER), levels=4, duration=60.0, lateral=False, method="fast",

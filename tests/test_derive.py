@@ -1,7 +1,8 @@
-"""The derivation itself (REFERENCE §2-3) and the generate stage (STYLE: compare switch, determinism).
+"""The derivation itself (docs/theory/kinematics.md and energies.md) and the generate stage
+(its compare switch, determinism).
 
 Kinematics are rebuilt here from rotation matrices written independently; energies are compared
-with the REFERENCE formulas typed in from the document. The generator is run as a subprocess
+with the formulas of docs/theory/energies.md typed in here. The generator is run as a subprocess
 under two hash seeds (byte-identical, up to date) and its staleness check is made to fire.
 """
 
@@ -48,7 +49,7 @@ def rendered():
 
 
 # ------------------------------------------------------------------------------------------
-# §2 kinematics, rebuilt here
+# kinematics (docs/theory/kinematics.md), rebuilt here
 # ------------------------------------------------------------------------------------------
 t = sp.Symbol("t", real=True)
 
@@ -74,19 +75,21 @@ def trig_zero(expr):
 
 
 def test_rotation_is_bending_then_spin():
-    """θz about Z, then θy about the new y, then ψ about the deformed axis (REFERENCE §2)."""
+    """θz about Z, then θy about the new y, then ψ about the deformed axis
+    (docs/theory/kinematics.md)."""
     th_y, th_z, psi = angle_functions()
     R = S.cross_section_angular_velocity()["rotation"]
     want = rotation_about("z", th_z) * rotation_about("y", th_y) * rotation_about("x", psi)
     assert (R - want).applyfunc(sp.expand) == sp.zeros(3, 3)
     assert all(trig_zero(x) for x in R.T * R - sp.eye(3))
-    # and not the spin-first sequence that the transcript lists (REFERENCE §2, Decision)
+    # and not the spin-first sequence that the transcript lists (docs/theory/kinematics.md,
+    # Decision)
     spin_first = rotation_about("x", psi) * rotation_about("z", th_z) * rotation_about("y", th_y)
     assert not all(trig_zero(x) for x in R - spin_first)
 
 
 def test_axis_direction_matches_bending_slopes():
-    """The deformed axis R·e_x = (1, θz, −θy) to first order: θz = v′ and θy = −w′ (§1)."""
+    """The deformed axis R·e_x = (1, θz, −θy) to first order: θz = v′ and θy = −w′."""
     th_y, th_z, psi = angle_functions()
     eps = sp.Symbol("eps")
     axis = S.cross_section_angular_velocity()["rotation"][:, 0].subs({th_y: eps * th_y, th_z: eps * th_z})
@@ -140,7 +143,7 @@ def test_truncation_error_is_fourth_order():
 
 
 # ------------------------------------------------------------------------------------------
-# §3 energies
+# energies (docs/theory/energies.md)
 # ------------------------------------------------------------------------------------------
 def _density_symbols():
     r = lambda names: sp.symbols(names, real=True)  # noqa: E731  (same names as derive/)
@@ -170,7 +173,7 @@ def test_strain_and_potential_energy_density_are_reference():
     U_ref = (sp.Rational(1, 2) * EA * strain**2 + sp.Rational(1, 2) * S.E * S.I * (s["vpp"] ** 2 + s["wpp"] ** 2)
              + sp.Rational(1, 2) * S.G * S.J * s["phip"] ** 2)
     assert sp.expand(dens["U"] - U_ref) == 0
-    # the expansion of ½EAε² named in §3: axial + axial-bending coupling + quartic
+    # the expansion of ½EAε² (docs/theory/energies.md): axial + axial-bending coupling + quartic
     split = (sp.Rational(1, 2) * EA * s["up"] ** 2
              + sp.Rational(1, 2) * EA * s["up"] * (s["vp"] ** 2 + s["wp"] ** 2)
              + sp.Rational(1, 8) * EA * (s["vp"] ** 2 + s["wp"] ** 2) ** 2)
@@ -181,7 +184,7 @@ def test_strain_and_potential_energy_density_are_reference():
 
 def test_rotational_energy_split_into_the_five_terms():
     """element_matrices()["parts"] are exactly the five terms of ½I_p(Ω+φ̇)² + ½I_D(θ̇y²+θ̇z²)
-    − I_pΩθyθ̇z − I_pφ̇θyθ̇z, grouped by what they become (REFERENCE §3)."""
+    − I_pΩθyθ̇z − I_pφ̇θyθ̇z, grouped by what they become (docs/theory/energies.md)."""
     parts = S.element_matrices()["parts"]
     a_y, a_z, ad_y, ad_z, phid = S.energy_densities()["symbols"]
     Ip, ID, W = S.rho * S.J, S.rho * S.I, S.Omega

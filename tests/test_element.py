@@ -1,9 +1,10 @@
-"""The element against physics and the literature (REFERENCE §1-3, §10).
+"""The element against physics and the literature (docs/theory/kinematics.md, energies.md and
+docs/validation/index.md).
 
 The generated kernels are exercised numerically; the SymPy matrices are used where exact
 arithmetic makes the statement sharper. References are built here, independently of derive/:
 textbook matrices from their literature formulas, and Gauss-Legendre quadrature of the
-REFERENCE energies with shape functions written out again in numpy.
+energies of docs/theory/energies.md with shape functions written out again in numpy.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ sys.path.insert(0, str(ROOT / "derive"))
 import symbolic as S  # noqa: E402
 
 # ------------------------------------------------------------------------------------------
-# DOF layout (REFERENCE §1), written out here rather than read from the code
+# DOF layout (docs/theory/kinematics.md), written out here rather than read from the code
 # ------------------------------------------------------------------------------------------
 DOFS = ("u1", "v1", "w1", "theta_y1", "theta_z1", "phi1",
         "u2", "v2", "w2", "theta_y2", "theta_z2", "phi2")
@@ -114,7 +115,7 @@ def assert_only_blocks(Mat, blocks, what=""):
 
 
 # ------------------------------------------------------------------------------------------
-# Textbook matrices (literature formulas; REFERENCE §10), in the (v, v′) coordinates
+# Textbook matrices (literature formulas; docs/validation/index.md), in the (v, v′) coordinates
 # ------------------------------------------------------------------------------------------
 def eb_consistent_mass(rhoA, l):
     return rhoA * l / 420.0 * np.array([[156, 22 * l, 54, -13 * l], [22 * l, 4 * l**2, 13 * l, -3 * l**2],
@@ -165,14 +166,14 @@ NM_ORDER = [IX[n] for n in ("v1", "w1", "theta_y1", "theta_z1", "v2", "w2", "the
 
 
 # ------------------------------------------------------------------------------------------
-# Independent numpy shape functions and quadrature (REFERENCE §1, §3)
+# Independent numpy shape functions and quadrature (docs/theory/kinematics.md and energies.md)
 # ------------------------------------------------------------------------------------------
 GAUSS_X, GAUSS_W = np.polynomial.legendre.leggauss(8)  # exact to degree 15
 XI_Q, W_Q = 0.5 * (GAUSS_X + 1.0), 0.5 * GAUSS_W
 
 
 def hermite(xi, l):
-    """H, dH/dx, d²H/dx² of the cubic Hermite functions (H1..H4 of REFERENCE §1)."""
+    """H, dH/dx, d²H/dx² of the cubic Hermite functions (H1..H4 of docs/theory/kinematics.md)."""
     H = np.array([1 - 3 * xi**2 + 2 * xi**3, l * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3,
                   l * (xi**3 - xi**2)])
     dH = np.array([(-6 * xi + 6 * xi**2) / l, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / l,
@@ -196,7 +197,8 @@ def quad(fun, l):
 
 
 def energy_quadrature(p, e):
-    """∫ ½EA ũ′(v′² + w′²) + ⅛EA(v′² + w′²)² dx (REFERENCE §3, ũ from the static state)."""
+    """∫ ½EA ũ′(v′² + w′²) + ⅛EA(v′² + w′²)² dx (docs/theory/energies.md, ũ from the static
+    state)."""
     l, EA = p[0], p[5] * p[2]
 
     def density(xi):
@@ -208,7 +210,7 @@ def energy_quadrature(p, e):
 
 
 def coupling_lagrangian_quadrature(p, e, ed):
-    """L3 = ∫ −I_p φ̇ θy θ̇z dx, I_p = ρJ (REFERENCE §3)."""
+    """L3 = ∫ −I_p φ̇ θy θ̇z dx, I_p = ρJ (docs/theory/energies.md)."""
     l, Ip = p[0], p[1] * p[4]
     return quad(lambda xi: -Ip * fields(ed, l, xi)["phi"] * fields(e, l, xi)["theta_y"]
                 * fields(ed, l, xi)["theta_z"], l)
@@ -536,7 +538,8 @@ def test_axial_stretch_alone_gives_no_coupling_force():
 
 
 def test_static_prestress_not_counted_twice():
-    """U_nl holds only the dynamic stretch ũ′ (REFERENCE §3): the static tension lives in Kg.
+    """U_nl holds only the dynamic stretch ũ′ (docs/theory/energies.md): the static tension lives in
+    Kg.
 
     So the nonlinear kernels ignore P1, P2, vanish to first order about the static state, and an
     extra dynamic stretch ε0 acts on bending exactly like an extra tension EAε0 in Kg.

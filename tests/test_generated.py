@@ -1,4 +1,4 @@
-"""Generated numba kernels == their SymPy expressions (STYLE: "generated == symbolic").
+"""Generated numba kernels == their SymPy expressions: the generated code equals the derivation.
 
 Every spec of derive/kernels.py is covered (a new kernel is picked up automatically). The
 reference is the SymPy expression itself, lambdified with mpmath at 30 digits: no CSE, no

@@ -1,8 +1,9 @@
-"""Modal analysis against analytic references (REFERENCE §1, §3, §6, §7, §10).
+"""Modal analysis against analytic references (docs/theory/kinematics.md, energies.md, equations.md,
+bit.md and docs/validation/index.md).
 
 Every reference value is computed here from the section data and closed-form or transcendental
 formulas (roots by scipy.optimize.brentq); nothing is a recorded dsfem output. Tolerances come
-from the a-priori discretisation error of the elements (REFERENCE §1):
+from the a-priori discretisation error of the elements (docs/theory/kinematics.md):
 
 * linear rod / shaft elements with consistent mass: ω_h/ω = 1 + (k h)²/24 + O((k h)⁴), from the
   element dispersion relation ω_h² = (c/h)²·6(1 − cos kh)/(2 + cos kh); the error is positive
@@ -35,7 +36,7 @@ from dsfem.analysis import modes as modal
 from conftest import PAPER as PAPER_TOML
 
 
-# Table 1 (REFERENCE §7), restated here so that the references do not read dsfem's config.
+# Table 1 (docs/theory/bit.md), restated here so that the references do not read dsfem's config.
 RHO, E, G_SHEAR, GRAV = 7850.0, 210e9, 76.923e9, 9.81
 PIPE = dict(length=1000.0, od=0.127, id=0.095)
 COLLAR = dict(length=200.0, od=0.2286, id=0.0762)
@@ -53,7 +54,7 @@ def second_moment(od: float, id_: float) -> float:
     return math.pi / 64 * (od**4 - id_**4)
 
 
-def polar_moment(od: float, id: float, **_) -> float:  # noqa: A002  (J = 2 I, REFERENCE §3)
+def polar_moment(od: float, id: float, **_) -> float:  # noqa: A002  (J = 2 I)
     return 2 * second_moment(od, id)
 
 
@@ -108,7 +109,7 @@ def two_section_roots(s1: float, s2: float, l1: float, l2: float, count: int) ->
 
     Section 1 (top): y = a sin(kx); section 2: y = b cos(k(L − x)) (y′(L) = 0). Continuity of y
     and of the force S y′ at x = L1 gives S1 cos(kL1) cos(kL2) − S2 sin(kL1) sin(kL2) = 0
-    (REFERENCE §10). At k = mπ/L the function has the sign (−1)^m, so each interval
+    (docs/validation/index.md). At k = mπ/L the function has the sign (−1)^m, so each interval
     (mπ/L, (m+1)π/L) holds a root; a fine scan guards against further sign changes.
     """
     def f(k):
@@ -124,7 +125,7 @@ def two_section_roots(s1: float, s2: float, l1: float, l2: float, count: int) ->
 
 
 def beam_roots(bc: str, count: int = 2) -> np.ndarray:
-    """βL of the uniform Euler–Bernoulli beam (REFERENCE §10)."""
+    """βL of the uniform Euler–Bernoulli beam (docs/validation/index.md)."""
     if bc == "pinned-pinned":
         return math.pi * np.arange(1, count + 1)
     if bc == "clamped-clamped":  # cos βL cosh βL = 1, one root in each (mπ, (m+1)π), m ≥ 1
@@ -169,7 +170,7 @@ def beam_constants() -> tuple[float, float, float]:
 def test_paper_case_has_140_free_dof():
     m = paper_model()
     nodes = 18 + 6 + 1
-    # top: all six fixed; bit: v, w, θy, θz fixed, u and φ free (REFERENCE §6)
+    # top: all six fixed; bit: v, w, θy, θz fixed, u and φ free (docs/theory/equations.md)
     assert m.n_dof == 6 * nodes - 6 - 4 == 140
     assert m.mass.shape == m.stiffness.shape == m.gyroscopic.shape == (140, 140)
     names = ("u", "v", "w", "theta_y", "theta_z", "phi")
@@ -403,8 +404,8 @@ def _exact_statics(mud_density: float):
 
 @pytest.mark.parametrize("mud_density", [0.0, 1200.0])
 def test_static_tension_hook_load_and_neutral_point(mud_density):
-    """P(x) = buoyed weight below x − W0 (REFERENCE §3). Paper (no mud): hook load ≈ 892 kN and
-    neutral point ≈ 36 m above the bit (Table 1, rounded); exact: 891.57 kN and 35.59 m. With
+    """P(x) = buoyed weight below x − W0 (docs/theory/energies.md). Paper (no mud): hook load ≈ 892
+    kN and neutral point ≈ 36 m above the bit (Table 1, rounded); exact: 891.57 kN and 35.59 m. With
     1200 kg/m³ mud the buoyancy factor is 1 − 1200/7850 = 0.847: 740.0 kN, 42.0 m."""
     m = paper_model(mud_density=mud_density)
     weight, hook, neutral, (w_pipe, w_collar) = _exact_statics(mud_density)
@@ -443,7 +444,7 @@ def test_whirl_labels_and_split_in_the_paper_case():
     """rpm 0: no whirl labels. rpm 110: each degenerate lateral pair splits into a backward
     (lower) and a forward (higher) mode; the split is small (slender string, rotary inertia
     share ~1e-5); torsional and axial frequencies do not depend on Ω (G couples only the
-    lateral planes, REFERENCE §3)."""
+    lateral planes, docs/theory/energies.md)."""
     m = paper_model()
     still = modal.modes(m, rpm=0, count=40)
     assert all(w is None for w in still.whirl)

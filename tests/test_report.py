@@ -272,7 +272,8 @@ def _buckling_wob_by_eigenproblem(model) -> float:
 
 
 def test_buckling_wob_of_the_paper_string_brackets_the_stability_check():
-    """REFERENCE §12: about 170.5 kN with the bit held laterally. The model's bisection agrees
+    """docs/theory/borehole.md: about 170.5 kN with the bit held laterally. The model's bisection
+    agrees
     with the generalized eigenproblem; just below it the static state is stable, just above it
     check_stable_statics refuses it."""
     model = dsfem.load(PAPER)

@@ -58,7 +58,7 @@ def refined(config, elements: int):
 def test_modes_of_a_large_mesh_use_the_sparse_solver_and_stay_right(monkeypatch):
     """2000 elements (12 000 DOF): the dense 24 000-state problem would need ~46 GB; the
     shift-invert ARPACK route gives the lowest modes, and the first torsional one is the
-    analytic two-section frequency (REFERENCE §10)."""
+    analytic two-section frequency (docs/validation/index.md)."""
     from test_modes_analytic import COLLAR, G_SHEAR, PIPE, RHO, polar_moment, two_section_roots
 
     import scipy.linalg
@@ -124,7 +124,7 @@ def test_cli_large_stability_map_refused_with_memory_in_one_line(tmp_path, capsy
 
 
 def test_non_finite_eigenvalues_are_an_error_not_an_empty_table(tmp_path, capsys, monkeypatch):
-    """The issue's case (a 0.1 m collar of 6 elements, WOB 0) with the element-length guard
+    """A reported case (a 0.1 m collar of 6 elements, WOB 0) with the element-length guard
     lifted: LAPACK returns non-finite eigenvalues; `modes` says so instead of printing nothing."""
     monkeypatch.setattr(model_module, "MAX_ELEMENT_LENGTH_RATIO", math.inf)
     cfg = tmp_path / "c.toml"
@@ -339,7 +339,7 @@ def test_window_is_checked_before_the_simulation(monkeypatch):
 
 @pytest.mark.slow
 def test_modes_of_10000_elements_from_the_cli(tmp_path, capsys):
-    """The issue's case: 10 000 elements (60 000 DOF) used to end in _ArrayMemoryError; the
+    """A reported case: 10 000 elements (60 000 DOF) used to end in _ArrayMemoryError; the
     sparse solver answers (16 s for the whole CLI process on the standard machine)."""
     cfg = tmp_path / "fine.toml"
     cfg.write_text(paper_text(**{"elements = 18": "elements = 7500", "elements = 6": "elements = 2500"}))

@@ -1,4 +1,5 @@
-"""Severity sweeps and recommendations (REFERENCE §8-9): the physics sweep on a 2-worker
+"""Severity sweeps and recommendations (docs/theory/control.md and metrics.md): the physics sweep on
+a 2-worker
 LocalCluster agrees with linear stability away from the boundary; envelope and recommendation
 logic; CLI input checks and resume."""
 

@@ -1,4 +1,5 @@
-"""Linear stability of steady drilling (REFERENCE §8), against an independent eigen-solution."""
+"""Linear stability of steady drilling (docs/theory/control.md), against an independent
+eigen-solution."""
 
 from pathlib import Path
 
@@ -57,7 +58,7 @@ def test_bad_ranges_rejected(paper, wob, rpm):
 
 
 def test_undamped_least_stable_mode_is_a_mesh_artefact(paper):
-    """README "Damping in the controller examples": undamped, the least stable mode is the
+    """docs/theory/damping.md: undamped, the least stable mode is the
     highest bit-local torsional mode of the mesh. Halving the elements doubles its frequency
     (46 -> 100 -> 205 Hz measured) and its growth does not fall (5.20 -> 5.85 -> 6.34 /s at
     150 kN, 30 rpm; below the buckling WOB of 170.6 kN): it belongs to the discretisation, not

@@ -1,4 +1,5 @@
-"""The borehole: config keys, gravity split, static state with wall contact (REFERENCE §12).
+"""The borehole: config keys, gravity split, static state with wall contact
+(docs/theory/borehole.md).
 
 Analytic references:
 - straight inclined hole, no rotation: side force per unit length w sin α where the string lies
@@ -186,7 +187,7 @@ def test_without_a_wall_the_buckling_wob_is_the_free_one():
     model = Model(load_config(PAPER))
     state = static_state(model)
     assert state.buckling_wob == pytest.approx(model.buckling_wob, rel=1e-4)
-    assert state.buckling_wob == pytest.approx(170.5e3, rel=2e-3)  # REFERENCE §12
+    assert state.buckling_wob == pytest.approx(170.5e3, rel=2e-3)  # docs/theory/borehole.md
     assert state.to_dict()["nodes_in_contact"] == 0 and np.all(state.x == 0.0)
 
 

@@ -1,4 +1,4 @@
-"""Self-excited stick-slip on the paper case (REFERENCE §5, §7, §9).
+"""Self-excited stick-slip on the paper case (docs/theory/bit.md and metrics.md).
 
 The paper case (24 elements, 140 DOF, 110 rpm, W0 = 100 kN, undamped) is simulated once at full
 order and once reduced, 60 s each, and the stick-slip measures are taken over the last 20 s
@@ -30,7 +30,7 @@ from conftest import PAPER as PAPER_TOML
 
 DURATION_S, WINDOW_S = 60.0, 20.0
 REDUCED_MODES = 16
-# paper values (REFERENCE §5), restated here
+# paper values (docs/theory/bit.md), restated here
 MU_K, ALPHA1, ALPHA2, W0 = 0.04, 2.0, 1.0, 100e3
 SUMMARY_KEYS = {
     "table_speed_rad_s", "bit_speed_min_rad_s", "bit_speed_max_rad_s", "bit_speed_mean_rad_s",
@@ -102,9 +102,9 @@ def paper_model(paper_config):
 
 @pytest.fixture(scope="module")
 def full_run(paper_model):
-    # DOPRI5: the undamped paper case is not mesh-converged (REFERENCE §11) and the implicit
-    # default's dissipation of its highest modes moves the metrics by a few % (README,
-    # "Integrators"); the paper-figure checks and the reduced-vs-full comparison use DOPRI5
+    # DOPRI5: the undamped paper case is not mesh-converged (docs/theory/damping.md) and the
+    # implicit default's dissipation of its highest modes moves the metrics by a few % (same page);
+    # the paper-figure checks and the reduced-vs-full comparison use DOPRI5
     r = stickslip.simulate(paper_model, duration=DURATION_S, window_s=WINDOW_S, method="fast")
     assert r.response.ok, r.response.message
     return r
@@ -187,7 +187,8 @@ def test_period_metric_is_the_limit_cycle_period(full_run):
 
 def test_friction_slope_small_at_300_rpm():
     """The velocity weakening that feeds stick-slip is the bit 'damping' μk·W0·f′(Ω) < 0 about
-    steady drilling (REFERENCE §8): −58.9 N m s/rad at 110 rpm, −8.1 at 300 rpm (7x weaker).
+    steady drilling (docs/theory/control.md): −58.9 N m s/rad at 110 rpm, −8.1 at 300 rpm (7x
+    weaker).
     f′ checked against a central difference of f."""
     slopes = {}
     for rpm in (110.0, 300.0):

@@ -1,4 +1,4 @@
-"""Mesh convergence of the stick-slip answer (REFERENCE §11): `dsfem converge CONFIG`.
+"""Mesh convergence of the stick-slip answer (docs/theory/damping.md): `dsfem converge CONFIG`.
 
 The case runs at 1x, 2x, 4x, 8x ... the elements of every section (`levels` of them), with the
 integrator's tolerance tightened tenfold per level as well, so that numerical dissipation of the

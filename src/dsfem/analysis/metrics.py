@@ -1,4 +1,4 @@
-"""Stick-slip measures from a simulated (or measured) bit-speed history (REFERENCE §9).
+"""Stick-slip measures from a simulated (or measured) bit-speed history (docs/theory/metrics.md).
 
 All averages and the stick fraction are time-weighted with the trapezoid rule, so that they do
 not depend on how densely an adaptive integrator happened to sample each part of the cycle.

@@ -1,6 +1,6 @@
 """Modal analysis: undamped and gyroscopic (state-space) eigenproblems, labels, Campbell diagram.
 
-State space (REFERENCE §4), y = [ė; e]:  A ẏ + B y = 0,  A = [[M, 0], [0, K]],
+State space (docs/theory/equations.md), y = [ė; e]:  A ẏ + B y = 0,  A = [[M, 0], [0, K]],
 B = [[ΩG + C, K], [−K, 0]] (with a top drive, whose free rigid-body rotation makes K singular:
 A = [[M, 0], [0, I]], B = [[ΩG + C, K], [−I, 0]]). Right and left eigenvectors of (λA + B) r = 0 are normalised so that
 LᵀAR = I. Each mode is labelled by the family (axial, lateral, torsional) holding most of its

@@ -1,4 +1,5 @@
-"""Stick-slip severity over WOB x RPM, and operating recommendations (REFERENCE §8-9).
+"""Stick-slip severity over WOB x RPM, and operating recommendations (docs/theory/control.md and
+metrics.md).
 
     res = severity_sweep(config, wob, rpm, "soft", "out/soft")     # each point a simulation
     rec = recommend(config, ["stiff", "soft", "torque_feedback"], wob, rpm, "out/recommend")
@@ -9,7 +10,7 @@ string never moves them, see dsfem.model.drillstring.Model) run on Dask distribu
 recorded. The map of SSI is drawn with the linear stability boundary of the same controller
 (dsfem.analysis.stability) on it.
 
-Recommendation criterion (the issue leaves the proxy open; this is the choice):
+Recommendation criterion (the literature leaves the proxy open; this is the choice):
 - a point is *free of stick-slip* when its simulation finished, the bit never dropped below the
   stick threshold in the metrics window (stick_fraction = 0) and SSI < ``ssi_max`` (default 0.5,
   SSI = (ω_max − ω_min)/(2 ω_mean)), and, with a top drive, the motor stayed below its torque limit;
@@ -174,7 +175,8 @@ class SeverityMap(Result):
     ssi: np.ndarray  # (nw, nr), NaN where a point failed
     stick_fraction: np.ndarray
     free: np.ndarray  # (nw, nr) bool: free of stick-slip (module docstring)
-    status: np.ndarray  # (nw, nr) "ok" | "error" | "buckled" (REFERENCE §12: outside the model)
+    #: (nw, nr) "ok" | "error" | "buckled" (docs/theory/borehole.md: outside the model)
+    status: np.ndarray
     stability: object  # dsfem.analysis.stability.StabilityMap on the same grid
     boundary: object = None  # the same on a fine grid over the same range, to draw the boundary
     computed: int = 0

@@ -1,4 +1,4 @@
-"""Linear stability of steady drilling over WOB and table speed (REFERENCE §8).
+"""Linear stability of steady drilling over WOB and table speed (docs/theory/control.md).
 
 About steady drilling at bit speed ω = Ω (the whole string turning with the table, twisted by
 the steady TOB), the friction law adds a bit damping c_b = ∂TOB/∂ω = μk·W0·f′(Ω) for the paper
@@ -63,7 +63,7 @@ class StabilityMap(Result):
     damping_ratio: np.ndarray  # (nw, nr) of the least stable mode (< 0: unstable)
     frequency_hz: np.ndarray  # (nw, nr) of the least stable mode
     controller: str = "constant_speed"
-    buckling_wob: float = np.inf  # N: past it the string buckles (REFERENCE §12)
+    buckling_wob: float = np.inf  # N: past it the string buckles (docs/theory/borehole.md)
     buckled_wob: np.ndarray | None = None  # (nw,) bool: the string buckles at this WOB
 
     @property

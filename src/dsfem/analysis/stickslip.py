@@ -162,7 +162,7 @@ DEFAULT_TOLERANCES = {"implicit": (1e-5, 1e-7), "fast": (1e-7, 1e-9), "scipy": (
                       "exponential": (1e-2, 1e-4), "dop853": (1e-7, 1e-9)}
 #: the exponential integrator's tolerances bound the local error of its order-2 companion while
 #: it advances with order 3 (dsfem.dynamics.expo): at 1e-2 its metrics are within 2e-5 of DOPRI5's
-#: at 1e-10 on the damped example (README, "Reduced models")
+#: at 1e-10 on the damped example (docs/theory/damping.md)
 
 
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = DT_OUT,
@@ -178,7 +178,7 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     says which one ran.
     rtol, atol: None takes each method's default (DEFAULT_TOLERANCES): the 2nd-order implicit
     scheme at 1e-5 / 1e-7 reproduces DOPRI5's metrics at 1e-7 / 1e-9 to 1e-4 on the damped
-    example (README, "Integrators").
+    example (docs/theory/damping.md and docs/validation/integrators.md).
 
     start = "rest": the paper's start, the static state turning rigidly at the table speed,
     untwisted (the bit torque then winds the string up; a top drive's motor starts at zero

@@ -114,7 +114,7 @@ DT_OUT = 0.005
 #: the same two decades, and at 1e-6 / 1e-9 the transients' reported numbers (the node-3 RMS
 #: errors of the 5- and 8-mode models against the full run, three decimals) are those of 1e-8 /
 #: 1e-11 in all three cases at 10 s and 20 s; the full run's own RMS deviation from DOPRI5 at
-#: 1e-11 is 5e-4 there against 2e-5 (README, "The bending transient")
+#: 1e-11 is 5e-4 there against 2e-5 (docs/theory/damping.md)
 TRANSIENT_TOLERANCES = {"implicit": (1e-6, 1e-9), "fast": (1e-8, 1e-11), "dop853": (1e-8, 1e-11),
                         "scipy": (1e-8, 1e-11), "exponential": (1e-8, 1e-11)}
 
@@ -152,7 +152,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     duration, _, dt_out = check_times(duration, dt_out=dt_out)
-    model.check_buckling()  # past buckling the model has no valid state (REFERENCE §12)
+    model.check_buckling()  # past buckling the model has no valid state (docs/theory/borehole.md)
     auto = isinstance(modes, str)
     if auto and modes != "auto":
         raise InputError(f"modes = {modes!r}: must be counts or 'auto'")

@@ -1,4 +1,4 @@
-"""Lateral vibration of a node inside the hole: whirl and wall shocks (REFERENCE §12).
+"""Lateral vibration of a node inside the hole: whirl and wall shocks (docs/theory/borehole.md).
 
     w = classify_whirl(t, v, w, clearance)          # -> Whirl(kind, frequency_hz, ...)
     s = shock_metrics(t, normal_force)              # contact fraction, impacts, peak force

@@ -440,7 +440,7 @@ def plot_stability(result, ax=None):
 
 def _buckling_line(ax, buckling_wob: float, wob) -> None:
     """The buckling WOB as a horizontal line (kN) when it lies in the plotted range: past it
-    the string has no valid state (REFERENCE §12)."""
+    the string has no valid state (docs/theory/borehole.md)."""
     if np.isfinite(buckling_wob) and np.min(wob) <= buckling_wob <= np.max(wob) * 1.08:
         ax.axhline(buckling_wob / 1e3, color="tab:orange", lw=2.0, ls=":",
                    label=f"buckling WOB {buckling_wob / 1e3:.1f} kN")

@@ -1,4 +1,4 @@
-"""Bit-rock interaction: weight on bit and torque-on-bit laws (REFERENCE §5).
+"""Bit-rock interaction: weight on bit and torque-on-bit laws (docs/theory/bit.md).
 
 The laws are evaluated inside the numba-compiled time integrator, so each one is selected by an
 integer id and reads its constants from a float64 array whose layout is fixed per law; the
@@ -83,7 +83,7 @@ def describe_law(law_id, params) -> dict:
 
 @njit(cache=True)
 def weight_on_bit(w0, kf, x0, phi_bit_abs):
-    """WOB = W0 + kf*x0*sin(phi_b), phi_b the absolute bit angle in rad (REFERENCE §5)."""
+    """WOB = W0 + kf*x0*sin(phi_b), phi_b the absolute bit angle in rad (docs/theory/bit.md)."""
     return w0 + kf * x0 * math.sin(phi_bit_abs)
 
 
@@ -199,7 +199,8 @@ def torque_on_bit(law, params, wob, omega, hold_torque):
 
 @njit(cache=True)
 def friction_slope(law, params, wob, omega):
-    """d TOB / d omega in steady sliding at bit speed omega (the bit damping of REFERENCE §8).
+    """d TOB / d omega in steady sliding at bit speed omega (the bit damping of
+    docs/theory/control.md).
 
     For the paper law this is mu_k*W0*f'(omega), negative where f falls (velocity weakening).
     The Karnopp law returns 0 inside its stick band.

@@ -1,4 +1,4 @@
-"""Top drive and its speed controllers (REFERENCE §8).
+"""Top drive and its speed controllers (docs/theory/control.md).
 
 With ``[top] model = "drive"`` the top of the string is not held at constant speed: a top drive
 of inertia J_td (added to the mass at the top's torsional DOF) is turned by a motor torque

@@ -1,5 +1,5 @@
 """The borehole around the string: per-node wall clearance, stabilizers, the lateral gravity load
-of an inclined hole, and the assembly of the generated contact kernels (REFERENCE §12).
+of an inclined hole, and the assembly of the generated contact kernels (docs/theory/borehole.md).
 
     hole = Borehole(model)            # geometry and contact properties of every node
     hole.lateral_load                 # consistent load of w sin α per unit length, towards +v

@@ -4,8 +4,9 @@ Units are SI throughout; the one exception is ``top.rpm`` (rev/min), exposed in 
 ``Top.omega``. The schema lives in the ``_F`` tables below: each field states its kind,
 default, allowed range and unit, and one checker turns a violation into a one-line
 ``ConfigError`` naming the field path, the allowed range and the offending value.
-Validation finishes before any object is returned. Physics behind the keys: REFERENCE.md
-sections 5-8. This module imports only the standard library and numpy.
+Validation finishes before any object is returned. Physics behind the keys:
+docs/theory/equations.md, bit.md and control.md. This module imports only the standard library and
+numpy.
 """
 
 from __future__ import annotations
@@ -47,7 +48,7 @@ class Material:
 @dataclass(frozen=True)
 class Environment:
     gravity: float          # m/s^2, 0 switches gravity (and the prestress it causes) off
-    mud_density: float      # kg/m^3, buoyancy factor 1 - mud_density/density (REFERENCE §3)
+    mud_density: float      # kg/m^3, buoyancy 1 - mud_density/density (docs/theory/energies.md)
 
 
 @dataclass(frozen=True)
@@ -79,7 +80,7 @@ class Section:
 
 @dataclass(frozen=True)
 class Controller:
-    type: str               # "stiff" | "soft" | "torque_feedback" (REFERENCE §8)
+    type: str               # "stiff" | "soft" | "torque_feedback" (docs/theory/control.md)
     kp: float | None        # N m s/rad; None: tuned by the runtime
     ki: float | None        # N m/rad; None: tuned by the runtime
 
@@ -180,7 +181,7 @@ class Damping:
 
 @dataclass(frozen=True)
 class Contact:
-    """Node-to-wall contact law (REFERENCE §12; derive/contact.py)."""
+    """Node-to-wall contact law (docs/theory/borehole.md; derive/contact.py)."""
 
     stiffness: float        # N/m per contact node (penalty)
     damping: float          # N s/m, radial, only while in contact
@@ -399,7 +400,7 @@ _BIT = {
     "depth_of_cut": _nonneg("m", 0.0),
 }
 _FRICTION_LAW = _choice(*FRICTION_LAWS, default="paper")
-_FRICTION = {  # REFERENCE §5; the table is dsfem.model.options.FRICTION_LAWS
+_FRICTION = {  # docs/theory/bit.md; the table is dsfem.model.options.FRICTION_LAWS
     law.name: {p.name: _F("num", p.default, p.lo, p.lo_open, unit=p.unit) for p in law.params}
     for law in FRICTION_LAWS.values()
 }
@@ -676,7 +677,7 @@ def _output(data: Mapping, n_nodes: int) -> Output:
 
 
 def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[Stabilizer, ...]]:
-    """[wellbore], [wellbore.contact] and [[stabilizers]] (REFERENCE §12)."""
+    """[wellbore], [wellbore.contact] and [[stabilizers]] (docs/theory/borehole.md)."""
     table = _table(data, "wellbore", "")
     inclination = _fields(table, _WELLBORE, "wellbore", subtables=("contact",))["inclination_deg"]
     if inclination > 90.0:

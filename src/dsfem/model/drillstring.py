@@ -5,8 +5,8 @@
     dsfem.modes(model, rpm=110) # modal analysis (dsfem.analysis.modes)
 
 Nodes are numbered as in the paper: 1 at the rotary table, n_elements + 1 at the bit. Each node
-has the six coordinates u, v, w, θy, θz, φ (REFERENCE §1); u is measured from the static
-equilibrium under gravity and W0, φ relative to the table's rigid rotation Ωt.
+has the six coordinates u, v, w, θy, θz, φ (docs/theory/kinematics.md); u is measured from the
+static equilibrium under gravity and W0, φ relative to the table's rigid rotation Ωt.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from dsfem.model.config import Config, ConfigError, InputError, load_config
 
 FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
                  "theta_z": "lateral", "phi": "torsional"}
-#: lateral DOFs fixed by each lateral boundary option (REFERENCE §6)
+#: lateral DOFs fixed by each lateral boundary option (docs/theory/equations.md)
 LATERAL_FIXED = {"clamped": assembly.BENDING_DOFS, "pinned": ("v", "w"), "free": ()}
 #: largest length ratio of neighbouring elements: the bending stiffness scales as 1/l³, so a ratio
 #: r mixes terms r³ apart; past 1e3 (1e9 in K) the lowest eigenvalues are round-off
@@ -69,7 +69,7 @@ def check_dense_memory(n: int, copies: float, what: str, instead: str) -> None:
 
 class BucklingError(InputError):
     """The static state is not stable: the lateral stiffness Ke + Kg with the static tension is not
-    positive definite (REFERENCE §12). Past buckling the model has no valid state."""
+    positive definite (docs/theory/borehole.md). Past buckling the model has no valid state."""
 
 
 def load(path: str | Path) -> "Model":
@@ -157,8 +157,8 @@ class Model:
 
     @cached_property
     def mass_band(self) -> np.ndarray:
-        """M0 = Mt + Mr + Mφ (REFERENCE §4), plus the top drive's inertia J_td on the top's
-        torsional DOF when top.model = "drive" (REFERENCE §8)."""
+        """M0 = Mt + Mr + Mφ (docs/theory/equations.md), plus the top drive's inertia J_td on the
+        top's torsional DOF when top.model = "drive" (docs/theory/control.md)."""
         m = self.band("mass_translational") + self.band("mass_rotary") + self.band("mass_torsional")
         if self.top_torsion_dof >= 0:
             m[self.half_bandwidth, self.top_torsion_dof] += self.config.top.inertia
@@ -245,7 +245,8 @@ class Model:
 
     def static_residual(self) -> np.ndarray:
         """Gravity − prestress − W0 at the bit: zero to round-off when P(x) is the exact static
-        tension (REFERENCE §3, Decision). Any non-zero entry is a double-counted static load."""
+        tension (docs/theory/energies.md, Decision). Any non-zero entry is a double-counted static
+        load."""
         grav, pre = self.static_loads
         r = grav - pre
         if self.bit_axial_dof >= 0:
@@ -267,7 +268,8 @@ class Model:
         x0 = x[k] + (x[k + 1] - x[k]) * p[k] / (p[k] - p[k + 1])
         return float(x[-1] - x0)
 
-    # ------------------------------------------------------------------ buckling (REFERENCE §12)
+    # ------------------------------------------------------------------ buckling
+    # (docs/theory/borehole.md)
     @cached_property
     def _lateral_pencil(self):
         """Lateral stiffness in band storage, K(W0) = K_weight − W0·K_unit over the lateral DOFs
@@ -372,7 +374,8 @@ def unit_tension_geometric_band(props: np.ndarray, dofmap: np.ndarray, n: int, p
 
 
 def boundary_fixed(config: Config, n_nodes: int, lateral: bool = True) -> np.ndarray:
-    """(n_nodes, DOFS_PER_NODE) mask of the DOFs held by the boundary conditions (REFERENCE §6)."""
+    """(n_nodes, DOFS_PER_NODE) mask of the DOFs held by the boundary conditions
+    (docs/theory/equations.md)."""
     fixed = np.zeros((n_nodes, DOFS_PER_NODE), dtype=bool)
     top, bit = config.top, config.bit
     fixed[0, NODE_DOFS.index("u")] = True  # hook holds the string axially
@@ -424,11 +427,12 @@ def check_element_lengths(config: Config) -> None:
 def build_mesh(config: Config) -> Mesh:
     """Elements of each section (equal lengths), properties and the static tension P(x).
 
-    P is the buoyed weight of the string below x minus W0 (REFERENCE §3); it is linear within an
-    element, so the nodal values define it exactly.
+    P is the buoyed weight of the string below x minus W0 (docs/theory/energies.md); it is linear
+    within an element, so the nodal values define it exactly.
     """
     g, rho_mud = config.environment.gravity, config.environment.mud_density
-    g *= config.wellbore.axial_gravity_share  # cos α: only gravity along the hole loads P (REFERENCE §12)
+    # cos α: only gravity along the hole loads P (docs/theory/borehole.md)
+    g *= config.wellbore.axial_gravity_share
     rows, sec_index, lengths, load = [], [], [], []
     for k, s in enumerate(config.sections):
         m = s.material

@@ -1,4 +1,4 @@
-"""Eigenproblems of the assembled string that the layers above share (REFERENCE §4): the
+"""Eigenproblems of the assembled string that the layers above share (docs/theory/equations.md): the
 state-space pencil, its complex modes with left vectors, the kinetic-energy family of a mode
 shape and its whirl direction, and the check that the static state is stable.
 
@@ -45,7 +45,7 @@ class ComplexModes:
 
 
 def state_space(model, omega: float):
-    """(A, B) of REFERENCE §4 at table speed `omega` (rad/s), damping included."""
+    """(A, B) of docs/theory/equations.md at table speed `omega` (rad/s), damping included."""
     M, K, G = model.mass, model.stiffness, model.gyroscopic
     n = M.shape[0]
     Z = np.zeros((n, n))

@@ -71,7 +71,7 @@ class FrictionLaw:
         return tuple(p.name for p in self.params)
 
 
-#: REFERENCE §5; the ids and orders are the kernels' (dsfem.laws.bit)
+#: docs/theory/bit.md; the ids and orders are the kernels' (dsfem.laws.bit)
 FRICTION_LAWS: dict[str, FrictionLaw] = {law.name: law for law in (
     FrictionLaw("paper", 0, (
         Param("mu_k", 0.04, unit="m"),
@@ -117,7 +117,8 @@ START_MODES: dict[str, str] = {
     "steady": "steady drilling at W0",
 }
 
-#: top-drive controllers (dsfem.laws.control, REFERENCE §8); ALL_CONTROLLERS adds the table
+#: top-drive controllers (dsfem.laws.control, docs/theory/control.md); ALL_CONTROLLERS adds the
+#: table
 CONTROLLERS = ("stiff", "soft", "torque_feedback")
 ALL_CONTROLLERS = ("constant_speed",) + CONTROLLERS
 
