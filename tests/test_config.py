@@ -182,7 +182,7 @@ BAD = [  # (id, mutation of the paper dict, field path, word of the allowed rang
     ("bad lateral", _set("top", "lateral", "hinged"),
      'top.lateral = "hinged": must be one of "clamped", "pinned", "free"', "one of"),
     ("bad friction law", _set("bit", "friction", "law", "coulomb"), 'bit.friction.law = "coulomb"', "one of"),
-    ("string for number", _set("material", "density", "heavy"), 'material.density = "heavy": must be a number > 0', "> 0"),
+    ("string for number", _set("material", "density", "heavy"), 'material.density = "heavy": not a quantity', "kg/m^3"),
     ("boolean for number", _set("bit", "wob", True), "bit.wob = true", "a number >= 0"),
     ("boolean for elements", _set("sections", 0, "elements", True), "sections[0].elements = true", "integer >= 1"),
     ("number for name", _set("sections", 0, "name", 3), "sections[0].name = 3", "a string"),

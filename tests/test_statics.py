@@ -27,7 +27,7 @@ import pytest
 from dsfem.cli import main
 from dsfem.model.config import ConfigError, Wellbore, config_from_dict, load_config
 from dsfem.model.drillstring import Model
-from dsfem.analysis.statics import static_state
+from dsfem.model.statics import static_state
 from conftest import EXAMPLES, PAPER
 
 INCLINED = EXAMPLES / "inclined_well.toml"
@@ -228,7 +228,7 @@ def test_newton_tangent_is_the_derivative_of_the_assembled_residual():
     """The band tangent Newton uses (K − ∂Q/∂x, generated contact stiffness scattered per node)
     equals central differences of the assembled residual at the lying state, on the DOFs of
     nodes in contact."""
-    import dsfem.analysis.statics as S
+    import dsfem.model.statics as S
     from dsfem.model import assembly
 
     model = Model(load_config(INCLINED))
@@ -253,7 +253,7 @@ def test_a_top_drive_string_has_the_same_static_buckling_load():
     """With a top drive the string may turn as a whole (K singular in torsion): the statics hold
     that rotation, so the buckling WOB is the rotary table's (it was 0 before: every tangent
     looked indefinite)."""
-    from dsfem.analysis.statics import static_state
+    from dsfem.model.statics import static_state
     from dsfem.model.drillstring import load
 
     model = load(EXAMPLES / "soft_speed.toml")

@@ -208,10 +208,18 @@ def add_config_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def load_model(path: str):
-    """Validated Model from a config file; unreadable/invalid files raise ConfigError."""
+    """Validated Model from a config file; unreadable/invalid files raise ConfigError. A real
+    well (survey or hole intervals) is refused: the finite-element commands model a straight
+    hole, and only ``dsfem well`` and ``dsfem torque-drag`` follow the path (load_config)."""
     from dsfem.model.drillstring import load
 
-    return load(path)
+    model = load(path)
+    wb = model.config.wellbore
+    if wb.stations or wb.intervals:
+        raise CLIError(f"{path}: has a survey or [[wellbore.intervals]]: `dsfem well` and "
+                       "`dsfem torque-drag` use them; this command models a straight hole "
+                       "(wellbore.inclination_deg, the sections' hole_diameter)")
+    return model
 
 
 def check_output_dir(path: str, name: str = "--out") -> Path:
@@ -792,7 +800,7 @@ def _static_arguments(parser: argparse.ArgumentParser) -> None:
 def run_static(args: argparse.Namespace) -> int:
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
-    from dsfem.analysis.statics import write_static
+    from dsfem.model.statics import write_static
 
     write_static(model, out=out, json_stdout=args.json)
     return 0

@@ -29,7 +29,7 @@ from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
 from dsfem.io.results import Result, json_number, json_ready
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model
-from dsfem.analysis.statics import static_state
+from dsfem.model.statics import static_state
 from dsfem.analysis.whirl import lateral_summary, monitored_nodes, wall_forces
 from dsfem.model.options import check_start, check_times
 

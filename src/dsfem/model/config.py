@@ -24,12 +24,14 @@ import numpy as np
 
 from dsfem.errors import ConfigError, InputError  # noqa: F401  (raised here; importable from here)
 from dsfem.model.options import CONTROLLERS, FRICTION_LAWS, MAX_RPM, bound_violation
+from dsfem.model.units import SIValue, si_config
+from dsfem.model.well import HoleInterval, check_stations, interval_index, read_survey_csv
 
 __all__ = [
     "InputError",
     "ConfigError", "Material", "Environment", "Section", "Controller", "Top", "Friction",
     "Bit", "Damping", "Config", "load_config", "config_from_dict",
-    "Contact", "Wellbore", "Stabilizer",
+    "Contact", "Wellbore", "Stabilizer", "HoleInterval",
 ]
 
 
@@ -59,6 +61,7 @@ class Section:
     material: Material      # resolved: the section's own table merged over [material]
     hole_diameter: float | None = None  # m; None: no borehole wall along this section
     imbalance: float = 0.0  # kg m, mass eccentricity turning with the string (dynamics)
+    tool_joint_diameter: float | None = None  # m; None: the pipe body touches the wall
 
     @property
     def area(self) -> float:
@@ -155,6 +158,14 @@ class Wellbore:
     # the defaults of the one schema, _CONTACT (defined below: read when a Wellbore is made)
     contact: Contact = dataclasses.field(
         default_factory=lambda: Contact(**{k: f.default for k, f in _CONTACT.items()}))
+    # a real well (docs/guide/wells.md): survey stations (md m, inclination deg, azimuth deg)
+    # and the hole by depth; () = the straight hole of inclination_deg
+    stations: tuple[tuple[float, float, float], ...] = ()
+    intervals: tuple[HoleInterval, ...] = ()
+
+    @property
+    def has_survey(self) -> bool:
+        return bool(self.stations)
 
     @property
     def inclination(self) -> float:
@@ -265,6 +276,7 @@ class Config:
             wellbore = _table_of(self.wellbore)
             if "contact" in wellbore:
                 wellbore["contact"] = _table_of(wellbore["contact"])
+            _well_to_dict(wellbore)
             out["wellbore"] = wellbore
         if self.stabilizers:
             out["stabilizers"] = [_table_of(s) for s in self.stabilizers]
@@ -338,6 +350,7 @@ _SECTION = {
     "elements": _F("int", lo=1),
     "hole_diameter": _pos("m", None),
     "imbalance": _nonneg("kg m", 0.0),
+    "tool_joint_diameter": _pos("m", None),
 }
 _TOP = {
     "lateral": _LATERAL,
@@ -466,7 +479,7 @@ def _table(parent: Mapping, key: str, path: str) -> Mapping:
 # ----------------------------------------------------------------------------- building
 
 
-def _build(data: Any) -> tuple:
+def _build(data: Any, source: str | None = None) -> tuple:
     if not isinstance(data, Mapping):
         raise ConfigError(f"config = {_show(data)}: must be a table")
     _known(data, _TOP_LEVEL, "")
@@ -498,8 +511,13 @@ def _build(data: Any) -> tuple:
                 f"unless every section has its own [sections.material]; {path} has none")
         else:
             material = base
+        joint = geometry["tool_joint_diameter"]
+        if joint is not None and joint <= geometry["outer_diameter"]:
+            raise ConfigError(
+                f"{path}.tool_joint_diameter = {_show(raw['tool_joint_diameter'])}: must be > "
+                f"outer_diameter ({_num(geometry['outer_diameter'])} m)")
         hole = geometry["hole_diameter"]
-        if hole is not None and hole <= geometry["outer_diameter"]:
+        if hole is not None and hole <= max(geometry["outer_diameter"], joint or 0.0):
             raise ConfigError(
                 f"{path}.hole_diameter = {_show(raw['hole_diameter'])}: must be > outer_diameter "
                 f"({_num(geometry['outer_diameter'])} m)")
@@ -540,7 +558,7 @@ def _build(data: Any) -> tuple:
             f"and <= {upper} ({_num(params[upper])} {schema[upper].unit})")
 
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
-    wellbore, stabilizers = _borehole(data, sections)
+    wellbore, stabilizers = _borehole(data, sections, source)
     output = _output(data, sum(s.elements for s in sections) + 1)
     return (title, base, environment, tuple(sections), Top(**top, controller=controller),
             Bit(**bit, friction=Friction(law, tuple(params.items()))), damping, wellbore,
@@ -565,14 +583,19 @@ def _output(data: Mapping, n_nodes: int) -> Output:
     return Output(tuple(raw))
 
 
-def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[Stabilizer, ...]]:
+def _borehole(data: Mapping, sections: list[Section],
+              source: str | None = None) -> tuple[Wellbore, tuple[Stabilizer, ...]]:
     """[wellbore], [wellbore.contact] and [[stabilizers]] (REFERENCE §12)."""
     table = _table(data, "wellbore", "")
-    inclination = _fields(table, _WELLBORE, "wellbore", subtables=("contact",))["inclination_deg"]
+    inclination = _fields(table, _WELLBORE, "wellbore", subtables=("contact", *_WELL_KEYS))["inclination_deg"]
     if inclination > 90.0:
         raise ConfigError(f"wellbore.inclination_deg = {_show(table['inclination_deg'])}: "
                           "must be a number >= 0 and <= 90")
     contact = Contact(**_fields(_table(table, "contact", "wellbore"), _CONTACT, "wellbore.contact"))
+    stations, intervals = _well(table, sections, source)
+    if stations and "inclination_deg" in table:
+        raise ConfigError("wellbore.inclination_deg: give either the straight-hole inclination_deg "
+                          "or a survey (survey / stations), not both")
     raw = data.get("stabilizers", [])
     if not isinstance(raw, (list, tuple)):
         raise ConfigError(f"stabilizers = {_show(raw)}: must be an array of [[stabilizers]] tables")
@@ -593,22 +616,147 @@ def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[S
             if stab.distance_from_bit <= below + s.length:
                 break
             below += s.length
-        if section.hole_diameter is None:
+        if intervals:
+            hole = intervals[int(interval_index(intervals, depth))].diameter
+        elif section.hole_diameter is None:
             raise ConfigError(f"{path}: section {section.name!r} at {_num(depth)} m depth has no "
                               "hole_diameter (a stabilizer needs a wall)")
-        if not section.outer_diameter < stab.diameter < section.hole_diameter:
+        else:
+            hole = section.hole_diameter
+        if not section.outer_diameter < stab.diameter < hole:
             raise ConfigError(
                 f"{path}.diameter = {_show(entry['diameter'])}: must be > the section's "
-                f"outer_diameter ({_num(section.outer_diameter)} m) and < its hole_diameter "
-                f"({_num(section.hole_diameter)} m)")
+                f"outer_diameter ({_num(section.outer_diameter)} m) and < the hole diameter "
+                f"there ({_num(hole)} m)")
         stabilizers.append(stab)
-    return Wellbore(inclination, contact), tuple(stabilizers)
+    return Wellbore(inclination, contact, stations, intervals), tuple(stabilizers)
+
+
+# ----------------------------------------------------------------------------- the real well
+# [wellbore] survey / survey_depth_unit / stations and [[wellbore.intervals]]; tool joints
+# (docs/guide/wells.md). Quantity strings are already SI here (dsfem.model.units.si_config).
+
+_WELL_KEYS = ("survey", "survey_depth_unit", "stations", "intervals")
+_DEPTH_UNITS = {"m": 1.0, "ft": 0.3048}
+_INTERVAL = {"to_md": _pos("m"), "diameter": _pos("m"), "friction": _nonneg(""),
+             "static_friction": _nonneg("", None)}
+
+
+def _well(table: Mapping, sections: list[Section], source: str | None):
+    """(stations, intervals) of [wellbore]; checks the string against the survey's length and
+    every section's pipe and tool joints against the hole diameter along it."""
+    unit = table.get("survey_depth_unit", "m")
+    if unit not in _DEPTH_UNITS:
+        raise ConfigError(f"wellbore.survey_depth_unit = {_show(unit)}: must be one of \"m\", \"ft\"")
+    factor = _DEPTH_UNITS[unit]
+    if "survey" in table and "stations" in table:
+        raise ConfigError("wellbore.survey: give either a survey file or inline stations, not both")
+    rows, where = None, "wellbore.stations"
+    if "survey" in table:
+        name = table["survey"]
+        if not isinstance(name, str) or not name:
+            raise ConfigError(f"wellbore.survey = {_show(name)}: must be a CSV file name")
+        file = Path(name) if source is None or Path(name).is_absolute() else Path(source).parent / name
+        try:
+            rows = read_survey_csv(file, factor)
+        except OSError as err:
+            raise ConfigError(f"wellbore.survey = {_show(name)}: cannot read {file} "
+                              f"({err.strerror or err})") from None
+        except ValueError as err:
+            raise ConfigError(f"wellbore.survey: {err}") from None
+        where = f"wellbore.survey ({file})"
+    elif "stations" in table:
+        raw = table["stations"]
+        if not isinstance(raw, (list, tuple)):
+            raise ConfigError(f"wellbore.stations = {_show(raw)}: must be an array of "
+                              "[md, inclination_deg, azimuth_deg]")
+        rows = []
+        for i, row in enumerate(raw):
+            ok = isinstance(row, (list, tuple)) and len(row) == 3 and all(
+                isinstance(v, numbers.Real) and not isinstance(v, bool) for v in row)
+            if not ok:
+                raise ConfigError(f"wellbore.stations[{i}] = {_show(row)}: must be "
+                                  "[md, inclination_deg, azimuth_deg] (numbers; md may be a quantity)")
+            # a plain-number md is in survey_depth_unit; a quantity string is already SI
+            plain = not isinstance(row[0], SIValue)
+            rows.append((float(row[0]) * (factor if plain else 1.0), float(row[1]), float(row[2])))
+    stations = ()
+    if rows is not None:
+        try:
+            stations = check_stations(rows, where)
+        except ValueError as err:
+            raise ConfigError(str(err)) from None
+        length = sum(s.length for s in sections)
+        if length > stations[-1][0] * (1.0 + 1e-12):
+            raise ConfigError(f"{where}: the string ({_num(length)} m) is longer than the last "
+                              f"station's md ({_num(stations[-1][0])} m)")
+    intervals = _intervals(table, sections)
+    if stations or intervals:
+        for i, s in enumerate(sections):
+            if s.hole_diameter is not None:
+                raise ConfigError(f"sections[{i}].hole_diameter: a well with a survey or "
+                                  "[[wellbore.intervals]] gives the hole by depth; set diameter in "
+                                  "[[wellbore.intervals]] instead")
+    return stations, intervals
+
+
+def _intervals(table: Mapping, sections: list[Section]) -> tuple[HoleInterval, ...]:
+    raw = table.get("intervals", [])
+    if not isinstance(raw, (list, tuple)):
+        raise ConfigError(f"wellbore.intervals = {_show(raw)}: must be an array of "
+                          "[[wellbore.intervals]] tables")
+    out: list[HoleInterval] = []
+    for i, entry in enumerate(raw):
+        path = f"wellbore.intervals[{i}]"
+        if not isinstance(entry, Mapping):
+            raise ConfigError(f"{path} = {_show(entry)}: must be a table")
+        f = _fields(entry, _INTERVAL, path)
+        if out and f["to_md"] <= out[-1].to_md:
+            raise ConfigError(f"{path}.to_md = {_show(entry['to_md'])}: must be greater than the "
+                              f"interval above ({_num(out[-1].to_md)} m): intervals go from the top down")
+        static = f["friction"] if f["static_friction"] is None else f["static_friction"]
+        if static < f["friction"]:
+            raise ConfigError(f"{path}.static_friction = {_show(entry['static_friction'])}: must be "
+                              f">= friction ({_num(f['friction'])})")
+        out.append(HoleInterval(f["to_md"], f["diameter"], f["friction"], static))
+    if not out:
+        return ()
+    length = sum(s.length for s in sections)
+    if out[-1].to_md < length * (1.0 - 1e-12):
+        raise ConfigError(f"wellbore.intervals[{len(out) - 1}].to_md = {_num(out[-1].to_md)}: the "
+                          f"intervals must reach the bit ({_num(length)} m)")
+    top = 0.0
+    for i, s in enumerate(sections):  # the pipe and its joints fit the hole all along
+        widest = max(s.outer_diameter, s.tool_joint_diameter or 0.0)
+        bottom = top + s.length
+        for iv_index, iv in enumerate(out):
+            above = out[iv_index - 1].to_md if iv_index else 0.0
+            if above < bottom and iv.to_md > top and iv.diameter <= widest:
+                raise ConfigError(f"wellbore.intervals[{iv_index}].diameter = {_num(iv.diameter)}: "
+                                  f"must be > the widest diameter of sections[{i}] "
+                                  f"({s.name!r}, {_num(widest)} m) that runs through it")
+        top = bottom
+    return tuple(out)
+
+
+def _well_to_dict(wellbore: dict) -> None:
+    """The TOML shape of the well fields of a Wellbore table (in place)."""
+    if wellbore.get("stations"):
+        wellbore["stations"] = [list(row) for row in wellbore["stations"]]
+        wellbore.pop("inclination_deg", None)
+    else:
+        wellbore.pop("stations", None)
+    if wellbore.get("intervals"):
+        wellbore["intervals"] = [_table_of(iv) for iv in wellbore["intervals"]]
+    else:
+        wellbore.pop("intervals", None)
 
 
 def config_from_dict(data: Mapping[str, Any], source: str | None = None) -> Config:
-    """Validate a TOML-shaped dict into a Config; errors are prefixed with ``source`` if given."""
+    """Validate a TOML-shaped dict into a Config; errors are prefixed with ``source`` if given.
+    Quantity strings ("5 in", "10 ppg") of known keys are converted to SI first."""
     try:
-        parts = _build(data)
+        parts = _build(si_config(data) if isinstance(data, Mapping) else data, source)
     except ConfigError as err:
         if source is None:
             raise

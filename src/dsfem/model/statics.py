@@ -1,6 +1,6 @@
-"""Static state of the string at rest, with or without a borehole wall (REFERENCE §12).
+"""Static state of the string at rest, with or without a borehole wall (docs/theory/borehole.md).
 
-    state = dsfem.analysis.statics.static_state(model)      # at the config's W0
+    state = dsfem.model.statics.static_state(model)      # at the config's W0
     state.to_dict()["profile"]["side_force_n_per_m"]
     state.plot()
 
