@@ -806,6 +806,117 @@ def run_static(args: argparse.Namespace) -> int:
     return 0
 
 
+# ----------------------------------------------------------------------------- real wells
+
+UNIT_SYSTEMS = ("si", "field")
+
+
+def _load_well_config(path: str):
+    from dsfem.model.config import load_config
+
+    return load_config(path)
+
+
+def _units_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--units", choices=UNIT_SYSTEMS, default="si",
+                        help="print and plot in SI (m, kN, kN·m) or field units (ft, in, klbf, "
+                             "kft·lbf, ppg, °/100 ft); JSON and CSV stay SI (default si)")
+
+
+def _well_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_argument(parser)
+    parser.add_argument("--json", action="store_true",
+                        help='print {"stations": {"md_m": [...], ...}} (SI) instead of the table')
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="write well.json, well.csv, well_path.png (plan view, vertical "
+                             "section) and well_3d.png here")
+    _units_argument(parser)
+
+
+@command("well", "the well path from the survey by minimum curvature: TVD, north, east and "
+         "dogleg severity at the stations, plan / vertical-section / 3D views", _well_arguments)
+def run_well(args: argparse.Namespace) -> int:
+    out = None if args.out is None else check_output_dir(args.out)
+    config = _load_well_config(args.config)
+    from dsfem.analysis.wellpath import well_survey
+
+    survey = well_survey(config)
+    if args.json:
+        print(json.dumps(survey.to_dict(), indent=2))
+    else:
+        print(config.title)
+        print(survey.table(args.units))
+    if out is not None:
+        make_output_dir(out)
+        survey.write(out, units=args.units)
+        print(f"wrote {out}/well.json, well.csv, well_path.png, well_3d.png",
+              file=sys.stderr if args.json else sys.stdout)
+    return 0
+
+
+def _torque_drag_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_argument(parser)
+    parser.add_argument("--model", choices=("soft",), default="soft",
+                        help="soft: the continuous soft-string model (Johancsik); the stiff "
+                             "finite-element string in the curved hole is not available yet")
+    parser.add_argument("--friction", default="0.1:0.4:4", metavar="A:B:N",
+                        help="friction factors of the broomstick chart, the same on every "
+                             "interval (default 0.1:0.4:4)")
+    parser.add_argument("--depths", default=None, metavar="A:B:N",
+                        help="bit depths (m MD) of the broomstick chart (default 50 depths from "
+                             "1/50 of the string's length to the bit)")
+    parser.add_argument("--json", action="store_true",
+                        help='print {"operations", "profile", "model", ...} (SI) instead of the table')
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="write torque_drag.json, torque_drag_profile.csv, broomstick.csv and "
+                             "the figures here")
+    _units_argument(parser)
+
+
+@command("torque-drag", "torque and drag along a real well: hook load and surface torque of "
+         "pick-up, slack-off, rotating off bottom and drilling, profiles, broomstick chart",
+         _torque_drag_arguments)
+def run_torque_drag(args: argparse.Namespace) -> int:
+    frictions = parse_range(args.friction, "--friction")
+    depths = None if args.depths is None else parse_range(args.depths, "--depths")
+    if depths is not None and not np.all(depths > 0):
+        raise CLIError(f"--depths {args.depths}: depths must be > 0 m")
+    out = None if args.out is None else check_output_dir(args.out)
+    config = _load_well_config(args.config)
+    from dsfem.analysis.torque_drag import broomstick, torque_drag
+    from dsfem.model.units import display_factor
+
+    length = config.total_length
+    if depths is None:
+        depths = np.linspace(length / 50.0, length, 50)
+    td = torque_drag(config)
+    td.broomstick = broomstick(config, frictions, depths)
+    if args.json:
+        print(json.dumps(td.to_dict(), indent=2))
+    else:
+        fl, ll = display_factor("length", args.units)
+        ff, lf = display_factor("force", args.units)
+        fm, lm = display_factor("torque", args.units)
+        fn, ln = display_factor("force_per_length", args.units)
+        print(f"{config.title}: soft-string torque and drag, bit at {td.bit_depth * fl:.1f} {ll} MD, "
+              f"WOB {config.bit.wob * ff:.1f} {lf}, torque on bit {td.bit_torque_nm * fm:.2f} {lm}")
+        print(f"{'operation':<22}{'hook load (' + lf + ')':>18}{'surface torque (' + lm + ')':>24}"
+              f"{'max side force (' + ln + ')':>26}")
+        for op, v in td.operations.items():
+            print(f"{op:<22}{v['hook_load_n'] * ff:>18.1f}{v['surface_torque_nm'] * fm:>24.2f}"
+                  f"{np.max(td.side_force[op]) * fn:>26.1f}")
+        bs = td.broomstick
+        print(f"broomstick at {bs.depths[-1] * fl:.0f} {ll}: " + ", ".join(
+            f"mu {f:g}: pick-up {bs.hook_load['pick_up'][j, -1] * ff:.1f} / slack-off "
+            f"{bs.hook_load['slack_off'][j, -1] * ff:.1f} {lf}" for j, f in enumerate(bs.frictions)))
+    if out is not None:
+        make_output_dir(out)
+        td.write(out, units=args.units)
+        print(f"wrote {out}/torque_drag.json, torque_drag_profile.csv, broomstick.csv, "
+              "torque_drag_profiles.png, broomstick.png", file=sys.stderr if args.json else sys.stdout)
+    return 0
+
+
 # ----------------------------------------------------------------------------- report
 
 
