@@ -82,7 +82,7 @@ def test_config_round_trip_with_a_borehole():
 @pytest.mark.parametrize("change, message", [
     ({"wellbore": {"inclination_deg": 91}}, "wellbore.inclination_deg = 91: must be a number >= 0 and <= 90"),
     ({"wellbore": {"inclination_deg": -1}}, "wellbore.inclination_deg = -1: must be a number >= 0"),
-    ({"wellbore": {"azimuth": 3}}, "wellbore.azimuth: unknown key (allowed: contact, inclination_deg)"),
+    ({"wellbore": {"azimuth": 3}}, "wellbore.azimuth: unknown key (allowed: contact, inclination_deg, intervals, stations, survey, survey_depth_unit)"),
     ({"wellbore": {"contact": {"stiffness": 0}}}, "wellbore.contact.stiffness = 0: must be a number > 0"),
     ({"wellbore": {"contact": {"friction": -0.1}}}, "wellbore.contact.friction = -0.1: must be a number >= 0"),
     ({"wellbore": {"contact": {"regularisation_speed": 0}}},

@@ -618,16 +618,16 @@ def _borehole(data: Mapping, sections: list[Section],
             below += s.length
         if intervals:
             hole = intervals[int(interval_index(intervals, depth))].diameter
+            where = "the hole diameter there"
         elif section.hole_diameter is None:
             raise ConfigError(f"{path}: section {section.name!r} at {_num(depth)} m depth has no "
                               "hole_diameter (a stabilizer needs a wall)")
         else:
-            hole = section.hole_diameter
+            hole, where = section.hole_diameter, "its hole_diameter"
         if not section.outer_diameter < stab.diameter < hole:
             raise ConfigError(
                 f"{path}.diameter = {_show(entry['diameter'])}: must be > the section's "
-                f"outer_diameter ({_num(section.outer_diameter)} m) and < the hole diameter "
-                f"there ({_num(hole)} m)")
+                f"outer_diameter ({_num(section.outer_diameter)} m) and < {where} ({_num(hole)} m)")
         stabilizers.append(stab)
     return Wellbore(inclination, contact, stations, intervals), tuple(stabilizers)
 

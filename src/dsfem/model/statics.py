@@ -58,8 +58,15 @@ MAX_NEWTON = 200
 STEP_NEWTON = 40
 
 
-class StaticsError(ValueError):
-    """No static equilibrium was found (the message says where the continuation stopped)."""
+#: a lateral position this many clearances off the axis means Newton has left the hole
+DIVERGED_CLEARANCES = 100.0
+#: the WOB continuation gives up when its step falls below this share of the target WOB
+MIN_WOB_STEP = 1e-3
+
+
+class StaticsError(InputError):
+    """No static equilibrium was found (the message says where the continuation stopped and
+    why): an input outside what the model can hold at rest, shown as one line."""
 
 
 @dataclass
@@ -191,8 +198,21 @@ def _minimise(prob: _Problem, x: np.ndarray, escape: bool,
                     break
             a *= 0.5
         x = x + a * dx
+        _check_inside(s, x)
     raise StaticsError(f"Newton did not converge in {max_newton} iterations "
                        f"(largest residual {np.max(np.abs(prob.gradient(x)[0])):.3g} N)")
+
+
+def _check_inside(sys_: _System, x: np.ndarray) -> None:
+    """Raise StaticsError when an iterate is no number or has left the hole by far (Π is then
+    unbounded below: no equilibrium near, e.g. a span buckling between its contact nodes)."""
+    hole = sys_.hole
+    if not np.all(np.isfinite(x)):
+        raise StaticsError("Newton diverged (non-finite displacements)")
+    if hole.has_wall:
+        far = DIVERGED_CLEARANCES * float(np.max(hole.clearance[hole.active]))
+        if float(np.max(hole.radial_position(x))) > far:
+            raise StaticsError("Newton diverged (the string left the hole)")
 
 
 def _first_lateral_step(sys_: _System) -> float:
@@ -235,6 +255,7 @@ def _follow(prob: _Problem, x: np.ndarray, max_newton: int = MAX_NEWTON) -> tupl
                 break
             a *= 0.5
         x = x + a * dx
+        _check_inside(s, x)
     raise StaticsError(f"Newton did not converge in {max_newton} iterations along the branch")
 
 
@@ -266,11 +287,64 @@ def _continue(sys_: _System, wob: float, escape: bool = True, growth: float = 3.
         x, lam = x_new, target
         target = min(1.0, lam + step * (growth if its < 8 else 1.0))
     if wob > 0.0:
-        step = wob_step or max(wob / 10.0, 1.0)
-        n = max(1, int(math.ceil(wob / step)))
-        for w in np.linspace(0.0, wob, n + 1)[1:]:
-            x, stable, _ = _minimise(_Problem(sys_, 1.0, float(w)), x, escape)
+        x, stable = _continue_wob(sys_, x, stable, wob, escape, wob_step)
     return x, stable
+
+
+def _continue_wob(sys_: _System, x: np.ndarray, stable: bool, wob: float, escape: bool,
+                  wob_step: float | None) -> tuple[np.ndarray, bool]:
+    """Load continuation in W from 0 to wob: a step that fails (Newton diverges or stalls) is
+    cut by 4 and retried from the last equilibrium, a step that converges fast grows (up to the
+    first step). Below MIN_WOB_STEP of wob the continuation stops with a StaticsError naming the
+    largest WOB with an equilibrium and, where it is the cause, the span that buckles between
+    its contact nodes."""
+    first = wob_step or max(wob / 10.0, 1.0)
+    step, done = first, 0.0
+    while done < wob:
+        target = min(wob, done + step)
+        try:
+            x_new, ok, its = _minimise(_Problem(sys_, 1.0, target), x.copy(), escape)
+        except StaticsError as err:
+            step *= 0.25
+            if step < MIN_WOB_STEP * wob:
+                raise StaticsError(_no_equilibrium(sys_, done, target, str(err))) from None
+            continue
+        x, stable, done = x_new, ok, target
+        if its < 8:
+            step = min(first, 2.0 * step)
+    return x, stable
+
+
+def _no_equilibrium(sys_: _System, reached: float, failed: float, why: str) -> str:
+    """One line: the WOB reached, the one that failed and, if the rotations alone (nodes held,
+    where the wall acts) are unstable at it, the section whose elements are too long."""
+    model = sys_.model
+    text = (f"no static equilibrium of the string at rest found above WOB {reached / 1e3:.1f} kN "
+            f"(the continuation in WOB failed at {failed / 1e3:.1f} kN: {why})")
+    names = model.dof_names
+    rot = np.flatnonzero(np.isin(names, ("theta_y", "theta_z")))
+    if len(rot) and len(rot) <= 20000:
+        p = model.half_bandwidth
+        band = sys_.stiffness(failed)
+        n = band.shape[1]
+        dense = np.zeros((n, n))
+        for k in range(-p, p + 1):  # band row p + i - j holds A[i, j]
+            i = np.arange(max(0, -k), min(n, n - k))
+            dense[i, i + k] = band[p - k, i + k]
+        vals, vecs = np.linalg.eigh(dense[np.ix_(rot, rot)])
+        if vals[0] < 0.0:
+            node = int(model.dof_node[rot[int(np.argmax(np.abs(vecs[:, 0])))]])
+            el = min(node - 1, model.n_elements - 1)
+            sec = int(model.mesh.element_section[el])
+            lengths = np.diff(model.mesh.node_x)
+            text += (f"; at that WOB sections[{sec}] ({model.config.sections[sec].name!r}) buckles "
+                     f"between its nodes, where the wall acts (elements {lengths[el]:.3g} m long): "
+                     "give it more elements, or lower the WOB")
+    weight = float(model.hook_load + model.config.bit.wob)  # the string's weight along the hole
+    if failed >= weight:
+        text += (f"; that WOB exceeds the string's buoyed weight along the hole ({weight / 1e3:.1f} kN):"
+                 " the top would have to push")
+    return text
 
 
 def buckling_wob(sys_: _System, w_max: float = 1e9) -> float | None:
@@ -281,7 +355,10 @@ def buckling_wob(sys_: _System, w_max: float = 1e9) -> float | None:
     lo, x_lo, hi = 0.0, x0, None
     w = max(1e4, 1e-3 * abs(float(sys_.model.mesh.tension[0] + sys_.model.config.bit.wob)))
     while hi is None:  # bracket by doubling, each solve continued from the last stable state
-        x, ok, _ = _minimise(_Problem(sys_, 1.0, w), x_lo.copy(), escape=False)
+        try:
+            x, ok, _ = _minimise(_Problem(sys_, 1.0, w), x_lo.copy(), escape=False)
+        except StaticsError:
+            ok = False
         if ok:
             lo, x_lo, w = w, x, 2.0 * w
             if w > w_max:
