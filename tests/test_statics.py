@@ -260,3 +260,22 @@ def test_a_top_drive_string_has_the_same_static_buckling_load():
     state = static_state(model)
     assert state.stable
     assert state.buckling_wob == pytest.approx(model.buckling_wob, rel=1e-4)
+
+
+def test_no_equilibrium_far_past_buckling_is_one_line_with_the_limit(tmp_path, capsys):
+    """examples/bha_whirl.toml at 2 MN (twice the string's weight, the drill pipe in 55 m
+    elements): the WOB continuation stops at the largest WOB with an equilibrium and says which
+    span buckles between its contact nodes; the CLI exits 2 with that one line."""
+    from dsfem.cli import main
+
+    text = (Path(__file__).resolve().parents[1] / "examples" / "bha_whirl.toml").read_text()
+    text = text.replace("wob = 100e3", "wob = 2e6")
+    assert "wob = 2e6" in text
+    (tmp_path / "c.toml").write_text(text)
+    assert main(["static", str(tmp_path / "c.toml")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "no static equilibrium of the string at rest found above WOB" in err
+    assert "sections[0] ('drill pipe') buckles between its nodes" in err
+    reached = float(err.split("above WOB ")[1].split(" kN")[0])
+    assert 100.0 < reached < 2000.0
