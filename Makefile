@@ -52,6 +52,10 @@ run: $(STAMP)
 	# the BHA in a near-vertical (2 deg) 0.311 m hole with a stabilizer and a collar imbalance:
 	# lying on the low side, rocked by the imbalance (lateral numbers converged, README)
 	$(VENV)/bin/dsfem simulate examples/bha_whirl.toml --duration $(DURATION) --out results/bha_whirl
+	# a real well (J-shaped, 3000 m MD): its path, the soft-string torque and drag of the four
+	# operations and the broomstick chart, on the report page
+	$(VENV)/bin/dsfem well examples/j_well.toml --out results/j_well
+	$(VENV)/bin/dsfem torque-drag examples/j_well.toml --out results/j_well
 	$(VENV)/bin/dsfem report results
 
 bench: $(STAMP)

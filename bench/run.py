@@ -927,6 +927,16 @@ def table(res: dict) -> str:
                  f"{bh['imbalance_hole_over_no_hole']:.2f}x   aim >= 10x real time (stated): "
                  f"{_yes(bh['met_10x_stated'])}")
         L.append("")
+    if "wells" in res:
+        we = res["wells"]
+        L.append(f"9. real wells: soft-string torque and drag, {we['well_md_m']:.0f} m well, "
+                 f"{we['stations']} stations")
+        L.append(f"   four operations + profiles ({we['profile_points']} points)  {_t(we['soft_string_s'])}"
+                 f"   aim < 0.1 s: {_yes(we['met_soft_0.1s'])}")
+        L.append(f"   broomstick 4 frictions x 50 depths        {_t(we['broomstick_s'])}"
+                 f"   aim < 2 s: {_yes(we['met_broomstick_2s'])}")
+        L.append(f"   stiff string at rest in the curved hole: {we['stiff_string']}")
+        L.append("")
     L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
     return "\n".join(L)
 
@@ -1015,6 +1025,49 @@ def bench_borehole(duration: float) -> dict:
     return out
 
 
+# ------------------------------------------------------------------------------- 9. real wells
+def wells_case_config(depth: float = 5000.0, station_step: float = 30.0):
+    """A 5000 m J-well surveyed every 30 m (vertical to 1000 m, build 3°/30 m to 70°,
+    hold), with the drill string of examples/j_well.toml lengthened to the bit depth."""
+    from dsfem.model.config import config_from_dict, load_config
+
+    d = load_config(ROOT / "examples" / "j_well.toml").to_dict()
+    md = np.append(np.arange(0.0, depth, station_step), depth)
+    inc = np.clip((md - 1000.0) / 30.0 * 3.0, 0.0, 70.0)
+    d["wellbore"]["stations"] = [[float(m), float(i), 45.0] for m, i in zip(md, inc)]
+    d["wellbore"]["intervals"][-1]["to_md"] = depth
+    d["sections"][0]["length"] = depth - d["sections"][1]["length"]
+    d["sections"][0]["elements"] = int(d["sections"][0]["length"] // 20)
+    return config_from_dict(d)
+
+
+def bench_wells(repeats: int) -> dict:
+    """Soft-string torque and drag of a 5000 m well (the four operations with their profiles
+    every 10 m) against 0.1 s, and its broomstick of 4 friction factors x 50 depths against 2 s.
+    The stiff string at rest in the curved hole is not implemented (torque-drag --model soft)."""
+    from dsfem.analysis.torque_drag import broomstick, torque_drag
+
+    cfg = wells_case_config()
+    torque_drag(cfg)  # warm-up (numba cache load)
+    td, bs = [], []
+    depths = np.linspace(cfg.total_length / 50, cfg.total_length, 50)
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        res = torque_drag(cfg)
+        td.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        broomstick(cfg, [0.1, 0.2, 0.3, 0.4], depths)
+        bs.append(time.perf_counter() - t0)
+    out = {"well_md_m": cfg.total_length, "stations": len(cfg.wellbore.stations),
+           "soft_string_s": summary(td), "broomstick_s": summary(bs),
+           "profile_points": len(res.md),
+           "hook_load_pick_up_n": res.operations["pick_up"]["hook_load_n"],
+           "met_soft_0.1s": min(td) < 0.1, "met_broomstick_2s": min(bs) < 2.0,
+           "stiff_string": "not implemented"}
+    log(f"wells bench: soft {min(td) * 1e3:.1f} ms, broomstick {min(bs):.2f} s")
+    return out
+
+
 # ------------------------------------------------------------------------------------ main
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -1024,7 +1077,7 @@ def main(argv=None) -> int:
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
     ap.add_argument("--only", nargs="+",
                     choices=("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole"),
+                             "reduced", "borehole", "wells"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -1033,7 +1086,7 @@ def main(argv=None) -> int:
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
     only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole"))
+                             "reduced", "borehole", "wells"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -1058,6 +1111,8 @@ def main(argv=None) -> int:
                                          span, 5.0 if args.quick else T_TRANSIENT)
     if "borehole" in only:
         res["borehole"] = bench_borehole(10.0 if args.quick else T_STICKSLIP)
+    if "wells" in only:
+        res["wells"] = bench_wells(repeats)
     res["machine"]["loadavg_end"] = list(os.getloadavg())
     res["total_wall_s"] = time.perf_counter() - start
     text = table(res)

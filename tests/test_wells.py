@@ -377,3 +377,19 @@ def test_cli_torque_drag_bad_options_exit_2(argv, message, capsys):
 def test_finite_element_commands_refuse_a_real_well(capsys):
     assert main(["static", str(J_WELL)]) == 2
     assert "`dsfem well` and `dsfem torque-drag` use them" in capsys.readouterr().err
+
+
+def test_the_report_page_has_a_torque_and_drag_section(tmp_path, capsys):
+    from dsfem.io.report import build_report
+
+    assert main(["torque-drag", str(J_WELL), "--friction", "0.3", "--depths", "1000:3000:3",
+                 "--out", str(tmp_path)]) == 0
+    assert main(["well", str(J_WELL), "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    page = build_report(tmp_path)
+    data = json.loads((tmp_path / "torque_drag.json").read_text())
+    assert '<section id="torque-drag"><h2>Torque and drag</h2>' in page
+    hook = f"{data['operations']['pick_up']['hook_load_n'] / 1e3:.1f}"
+    assert f'data-key="operations.pick_up.hook_load_n" data-scale="0.001" data-fmt=".1f">{hook}<' in page
+    for name in ("broomstick.png", "torque_drag_profiles.png", "well_path.png", "well_3d.png"):
+        assert f'data-file="{name}"' in page

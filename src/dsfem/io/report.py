@@ -477,6 +477,44 @@ def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
     page.end()
 
 
+def _torque_drag_section(page: _Page, files: list[str]) -> None:
+    """Torque & drag of a real well (torque_drag.json of `dsfem torque-drag --out`): the four
+    operations from the result's summary, and the figures it lists (with the well's views when
+    `dsfem well --out` wrote them into the same folder)."""
+    docs = [(rel, page.load(rel)) for rel in files]
+    docs = [(rel, d) for rel, d in docs if isinstance(d, dict) and isinstance(d.get("operations"), dict)]
+    if not docs:
+        return
+    page.section("torque-drag", "Torque and drag", [rel for rel, _ in docs])
+    for rel, d in docs:
+        folder = rel.rpartition("/")[0]
+        prefix = folder + "/" if folder else ""
+        page.add(f"<h3>{page.text(rel, 'title')}</h3>")
+        page.add("<p>" + page.text(rel, "model") + "-string model, bit at "
+                 + page.num(rel, "bit_depth_m", ".1f") + " m MD (TVD " + page.num(rel, "tvd_bit_m", ".1f")
+                 + " m), WOB " + page.num(rel, "wob_n", ".1f", 1e-3) + " kN, torque on bit "
+                 + page.num(rel, "bit_torque_nm", ".2f", 1e-3) + " kN·m.</p>")
+        rows = [[_e(op.replace("_", " ")),
+                 page.num(rel, f"operations.{op}.hook_load_n", ".1f", 1e-3),
+                 page.num(rel, f"operations.{op}.surface_torque_nm", ".2f", 1e-3),
+                 page.num(rel, f"max_side_force_n_per_m.{op}", ".0f")]
+                for op in d["operations"]]
+        page.add(_table(["operation", "hook load (kN)", "surface torque (kN·m)",
+                         "largest side force (N/m)"], rows))
+        page.add('<div class="grid">')
+        for name in ("well_path.png", "well_3d.png"):
+            page.figure(prefix + name, "The well path: plan view and vertical section."
+                        if name == "well_path.png" else "The well path in 3D.")
+        for name in d.get("figures") or []:
+            caption = ("Broomstick chart: hook load against bit depth tripping out (pick-up) and in "
+                       "(slack-off) at each friction factor, and rotating off bottom."
+                       if "broomstick" in name else
+                       "Effective tension, torque and side force along the string, per operation.")
+            page.figure(prefix + str(name), caption)
+        page.add("</div>")
+    page.end()
+
+
 # ----------------------------------------------------------------------------- discovery
 
 
@@ -510,6 +548,7 @@ def build_report(results_dir) -> str:
         control.append((root.name or "stability", ""))
     convergence = sorted({p.relative_to(root).as_posix() for pattern in
                           ("convergence/**/*.json", "**/convergence.json") for p in root.glob(pattern)})
+    torque_drag = sorted(p.relative_to(root).as_posix() for p in root.glob("**/torque_drag.json"))
     modes = page.load("modes.json")
     operating = modes.get("rpm") if isinstance(modes, dict) else None
 
@@ -520,9 +559,10 @@ def build_report(results_dir) -> str:
     _stick_slip_section(page, stick)
     _convergence_section(page, convergence)
     _control_section(page, control)
+    _torque_drag_section(page, torque_drag)
     if not page.toc:
         raise NoResultsError(f"{root}: no dsfem results found (summary.json, modes.json, "
-                             "campbell.json, transient_*/, stickslip_*/, control/*/)")
+                             "campbell.json, transient_*/, stickslip_*/, control/*/, torque_drag.json)")
     title = top.get("title") or "dsfem results"
     stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     nav = " · ".join(f'<a href="#{i}">{_e(t)}</a>' for i, t in page.toc)
