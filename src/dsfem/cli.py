@@ -856,9 +856,10 @@ def run_well(args: argparse.Namespace) -> int:
 
 def _torque_drag_arguments(parser: argparse.ArgumentParser) -> None:
     add_config_argument(parser)
-    parser.add_argument("--model", choices=("soft",), default="soft",
-                        help="soft: the continuous soft-string model (Johancsik); the stiff "
-                             "finite-element string in the curved hole is not available yet")
+    parser.add_argument("--model", choices=("soft", "stiff"), default="soft",
+                        help="soft: the continuous soft-string model (Johancsik, default); stiff: "
+                             "the finite-element string at rest in the curved hole, contact at "
+                             "its nodes (the broomstick chart stays soft-string)")
     parser.add_argument("--friction", default="0.1:0.4:4", metavar="A:B:N",
                         help="friction factors of the broomstick chart, the same on every "
                              "interval (default 0.1:0.4:4)")
@@ -889,7 +890,7 @@ def run_torque_drag(args: argparse.Namespace) -> int:
     length = config.total_length
     if depths is None:
         depths = np.linspace(length / 50.0, length, 50)
-    td = torque_drag(config)
+    td = torque_drag(config, model=args.model)
     td.broomstick = broomstick(config, frictions, depths)
     if args.json:
         print(json.dumps(td.to_dict(), indent=2))
@@ -898,7 +899,7 @@ def run_torque_drag(args: argparse.Namespace) -> int:
         ff, lf = display_factor("force", args.units)
         fm, lm = display_factor("torque", args.units)
         fn, ln = display_factor("force_per_length", args.units)
-        print(f"{config.title}: soft-string torque and drag, bit at {td.bit_depth * fl:.1f} {ll} MD, "
+        print(f"{config.title}: {td.model}-string torque and drag, bit at {td.bit_depth * fl:.1f} {ll} MD, "
               f"WOB {config.bit.wob * ff:.1f} {lf}, torque on bit {td.bit_torque_nm * fm:.2f} {lm}")
         print(f"{'operation':<22}{'hook load (' + lf + ')':>18}{'surface torque (' + lm + ')':>24}"
               f"{'max side force (' + ln + ')':>26}")

@@ -43,6 +43,7 @@ from dsfem.io.plots import _pyplot, save
 from dsfem.io.results import Result, output_dir, write_json
 from dsfem.laws.bit import pack_law, torque_on_bit
 from dsfem.model.borehole import buoyed_weight_per_length
+from dsfem.model.stiff_string import StiffSetup, stiff_string
 from dsfem.model.units import display_factor
 from dsfem.model.well import WellPath, interval_index, path_of
 
@@ -57,7 +58,7 @@ OPERATIONS = {
 RTOL = 1e-9
 #: spacing of the profile's output depths (m); the stations and section ends are added
 PROFILE_STEP = 10.0
-MODELS = ("soft",)
+MODELS = ("soft", "stiff")
 
 
 # ----------------------------------------------------------------------------- the kernel
@@ -355,7 +356,7 @@ class TorqueDrag(Result):
         axes[0].legend(fontsize=8)
         axes[1].legend(fontsize=8)
         axes[0].invert_yaxis()
-        fig.suptitle(f"{self.config.title}\nsoft-string torque and drag, bit at "
+        fig.suptitle(f"{self.config.title}\n{self.model}-string torque and drag, bit at "
                      f"{self.bit_depth * fl:.0f} {ll} MD")
         return fig
 
@@ -386,10 +387,16 @@ class TorqueDrag(Result):
 
 
 def torque_drag(config, bit_depth: float | None = None, friction: float | None = None,
-                profile_step: float = PROFILE_STEP, rtol: float = RTOL) -> TorqueDrag:
-    """Soft-string torque and drag of the four operations with the bit at ``bit_depth`` (m MD;
-    default the string's length): hook load, surface torque and the profiles along MD
-    (``profile_step`` m apart, plus every station, section end and interval bottom)."""
+                profile_step: float = PROFILE_STEP, rtol: float = RTOL, model: str = "soft") -> TorqueDrag:
+    """Torque and drag of the four operations with the bit at ``bit_depth`` (m MD; default the
+    string's length): hook load, surface torque and the profiles along MD. model "soft": the
+    soft string, profiles ``profile_step`` m apart plus every station, section end and interval
+    bottom; "stiff": the finite-element string at rest in the curved hole
+    (dsfem.model.stiff_string; its bit at the end of the string, profiles at its nodes)."""
+    if model not in MODELS:
+        raise InputError(f"model {model!r}: must be one of {', '.join(MODELS)}")
+    if model == "stiff":
+        return _stiff_torque_drag(config, bit_depth, friction)
     path = path_of(config)
     depth = config.total_length if bit_depth is None else float(bit_depth)
     _check_depth(config, path, depth, "bit depth")
@@ -404,6 +411,22 @@ def torque_drag(config, bit_depth: float | None = None, friction: float | None =
         tension[op], torque[op], side[op] = t, m, n
         ops[op] = {"hook_load_n": float(t[0]), "surface_torque_nm": float(m[0])}
     return TorqueDrag(config, path, depth, md, tension, torque, side, ops, tob)
+
+
+def _stiff_torque_drag(config, bit_depth, friction) -> TorqueDrag:
+    path = path_of(config)
+    if bit_depth is not None and abs(float(bit_depth) - config.total_length) > 1e-9 * config.total_length:
+        raise InputError(f"bit depth {float(bit_depth):g}: the stiff string has its bit at the end "
+                         f"of the string ({config.total_length:g} m)")
+    setup = StiffSetup(config, path, friction)
+    tob = bit_torque(config)
+    tension, torque, side, ops = {}, {}, {}, {}
+    for op in OPERATIONS:
+        res = stiff_string(config, op, friction, tob, setup)
+        tension[op], torque[op], side[op] = res.node_tension, res.torque, res.side_force_per_length
+        ops[op] = {"hook_load_n": res.hook_load, "surface_torque_nm": res.surface_torque}
+    return TorqueDrag(config, path, config.total_length, setup.md.copy(), tension, torque, side, ops,
+                      tob, model="stiff")
 
 
 # ----------------------------------------------------------------------------- broomstick
