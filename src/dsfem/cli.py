@@ -906,6 +906,19 @@ def run_torque_drag(args: argparse.Namespace) -> int:
         for op, v in td.operations.items():
             print(f"{op:<22}{v['hook_load_n'] * ff:>18.1f}{v['surface_torque_nm'] * fm:>24.2f}"
                   f"{np.max(td.side_force[op]) * fn:>26.1f}")
+        if td.buckling is not None:
+            b = td.buckling
+            print(f"buckling (stiff string lying in the hole, drilling): WOB {b['wob_n'] * ff:.1f} {lf}, "
+                  f"starting at {b['md_m'] * fl:.0f} {ll} MD in {b['section']!r} (inclination "
+                  f"{b['inclination_deg']:.1f} deg); compression there {b['compression_n'] * ff:.1f} {lf}, "
+                  f"Dawson-Paslay {b['dawson_paslay_n'] * ff:.1f} {lf}, curved-hole criterion "
+                  f"{b['curved_hole_n'] * ff:.1f} {lf}")
+            if not b["resolved"]:
+                print(f"  (not resolved by the mesh: elements of {b['element_length_m']:.3g} m there, "
+                      f"longer than half the buckle's half-wavelength {b['half_wavelength_m']:.3g} m; "
+                      f"give {b['section']!r} more elements)")
+        elif td.model == "stiff":
+            print("buckling (stiff string lying in the hole, drilling): none found below 1e8 N")
         bs = td.broomstick
         print(f"broomstick at {bs.depths[-1] * fl:.0f} {ll}: " + ", ".join(
             f"mu {f:g}: pick-up {bs.hook_load['pick_up'][j, -1] * ff:.1f} / slack-off "

@@ -43,7 +43,7 @@ from dsfem.io.plots import _pyplot, save
 from dsfem.io.results import Result, output_dir, write_json
 from dsfem.laws.bit import pack_law, torque_on_bit
 from dsfem.model.borehole import buoyed_weight_per_length
-from dsfem.model.stiff_string import StiffSetup, stiff_string
+from dsfem.model.stiff_string import StiffSetup, buckling_wob, stiff_string
 from dsfem.model.units import display_factor
 from dsfem.model.well import WellPath, interval_index, path_of
 
@@ -296,6 +296,7 @@ class TorqueDrag(Result):
     operations: dict
     bit_torque_nm: float
     model: str = "soft"
+    buckling: dict | None = None
     broomstick: object = None
     figure_files: list = field(default_factory=list)
 
@@ -314,6 +315,7 @@ class TorqueDrag(Result):
             "bit_torque_nm": self.bit_torque_nm,
             "operations": self.operations,
             "max_side_force_n_per_m": {op: float(np.max(v)) for op, v in self.side_force.items()},
+            "buckling": self.buckling,
             "figures": [Path(f).name for f in self.figure_files],
         }
 
@@ -387,16 +389,19 @@ class TorqueDrag(Result):
 
 
 def torque_drag(config, bit_depth: float | None = None, friction: float | None = None,
-                profile_step: float = PROFILE_STEP, rtol: float = RTOL, model: str = "soft") -> TorqueDrag:
+                profile_step: float = PROFILE_STEP, rtol: float = RTOL, model: str = "soft",
+                buckling: bool = True) -> TorqueDrag:
     """Torque and drag of the four operations with the bit at ``bit_depth`` (m MD; default the
     string's length): hook load, surface torque and the profiles along MD. model "soft": the
     soft string, profiles ``profile_step`` m apart plus every station, section end and interval
     bottom; "stiff": the finite-element string at rest in the curved hole
-    (dsfem.model.stiff_string; its bit at the end of the string, profiles at its nodes)."""
+    (dsfem.model.stiff_string; its bit at the end of the string, profiles at its nodes; with
+    ``buckling`` also the WOB at which the string lying in the hole buckles, where it starts and
+    the closed-form criteria there)."""
     if model not in MODELS:
         raise InputError(f"model {model!r}: must be one of {', '.join(MODELS)}")
     if model == "stiff":
-        return _stiff_torque_drag(config, bit_depth, friction)
+        return _stiff_torque_drag(config, bit_depth, friction, buckling)
     path = path_of(config)
     depth = config.total_length if bit_depth is None else float(bit_depth)
     _check_depth(config, path, depth, "bit depth")
@@ -413,7 +418,7 @@ def torque_drag(config, bit_depth: float | None = None, friction: float | None =
     return TorqueDrag(config, path, depth, md, tension, torque, side, ops, tob)
 
 
-def _stiff_torque_drag(config, bit_depth, friction) -> TorqueDrag:
+def _stiff_torque_drag(config, bit_depth, friction, buckling: bool = True) -> TorqueDrag:
     path = path_of(config)
     if bit_depth is not None and abs(float(bit_depth) - config.total_length) > 1e-9 * config.total_length:
         raise InputError(f"bit depth {float(bit_depth):g}: the stiff string has its bit at the end "
@@ -425,8 +430,9 @@ def _stiff_torque_drag(config, bit_depth, friction) -> TorqueDrag:
         res = stiff_string(config, op, friction, tob, setup)
         tension[op], torque[op], side[op] = res.node_tension, res.torque, res.side_force_per_length
         ops[op] = {"hook_load_n": res.hook_load, "surface_torque_nm": res.surface_torque}
+    crit = buckling_wob(config, setup) if buckling else None
     return TorqueDrag(config, path, config.total_length, setup.md.copy(), tension, torque, side, ops,
-                      tob, model="stiff")
+                      tob, model="stiff", buckling=crit)
 
 
 # ----------------------------------------------------------------------------- broomstick

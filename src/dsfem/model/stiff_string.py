@@ -45,6 +45,8 @@ P1, P2 = PROP_NAMES.index("P1"), PROP_NAMES.index("P2")
 #: of the largest tension
 TENSION_RTOL = 1e-8
 MAX_OUTER = 200
+#: the bit's held directions: a spring this many times the largest diagonal of K
+BIT_HOLD = 1e2
 MAX_NEWTON = 60
 
 
@@ -180,6 +182,7 @@ class StiffSetup:
         self.mu = (np.full(len(s), float(friction)) if friction is not None else
                    np.array([iv.friction for iv in intervals])[interval_index(intervals, s)])
         self.k_wall = config.wellbore.contact.stiffness
+        self.reach = 2.0 * float(np.max(self.clearance))
         self.free = np.arange(DOFS, self.n)   # the top node is held
         self.p = 2 * DOFS - 1                   # half-bandwidth, node-major numbering
 
@@ -191,12 +194,26 @@ class StiffSetup:
         keep = (i >= 0) & (j >= 0)
         self._scatter = (keep, self.p + i[keep] - j[keep], j[keep])
 
-    def stiffness(self, tension: np.ndarray) -> np.ndarray:
-        """Global K(T) of the free DOFs in band storage, band[p + i − j, j] = K[i, j]."""
+    def stiffness(self, tension: np.ndarray, hold_bit: bool = False) -> np.ndarray:
+        """Global K(T) of the free DOFs in band storage, band[p + i − j, j] = K[i, j]; with
+        ``hold_bit`` (the bit on bottom) the bit's lateral condition of the config (bit.lateral:
+        "clamped" holds its displacement across the hole and its bending rotations, "pinned" the
+        displacement, "free" neither: the wall alone); off bottom the bit is free in the hole."""
         k = self.ke + tension[:, None, None] * (self.kg1 + self.kg2)
         keep, rows, cols = self._scatter
         band = np.zeros((2 * self.p + 1, self.n - DOFS))
         np.add.at(band, (rows, cols), k[keep])
+        lateral = self.config.bit.lateral
+        if hold_bit and lateral != "free":
+            t = self.tangent[-1]
+            across = np.eye(3) - np.outer(t, t)
+            hold = BIT_HOLD * float(np.max(np.abs(band[self.p])))
+            blocks = [0, 3] if lateral == "clamped" else [0]
+            base = self.n - DOFS - DOFS
+            for off in blocks:
+                for a in range(3):
+                    for b in range(3):
+                        band[self.p + a - b, base + off + b] += hold * across[a, b]
         return band
 
 
@@ -243,7 +260,8 @@ def _band_matvec(band, x, p):
 
 
 def stiff_string(config, operation: str, friction: float | None = None, bit_torque: float = 0.0,
-                 setup: StiffSetup | None = None, tension_start: np.ndarray | None = None) -> StiffString:
+                 setup: StiffSetup | None = None, start: StiffString | None = None,
+                 wob: float | None = None) -> StiffString:
     """Equilibrium of the finite-element string at rest in the curved hole for one operation
     (OPERATIONS), the bit at the end of the string (module doc). ``bit_torque`` (N m): the
     torque on bit while drilling (the bit law's, from the caller)."""
@@ -252,22 +270,23 @@ def stiff_string(config, operation: str, friction: float | None = None, bit_torq
     st = setup or StiffSetup(config, friction=friction)
     a, rotating = OPERATIONS[operation]
     n_nodes = len(st.md)
-    wob = config.bit.wob if operation == "drilling" else 0.0
+    if wob is None:
+        wob = config.bit.wob if operation == "drilling" else 0.0
     f_ext = np.zeros((n_nodes, 6))
     f_ext[:, 2] = st.node_weight
     f_ext[-1, :3] += -wob * st.tangent[-1]
     # start: the tension of the string hanging along the path, without friction
-    if tension_start is None:
+    if start is None:
         below = np.concatenate([np.cumsum((st.weight * (st.x[1:, 2] - st.x[:-1, 2]))[::-1])[::-1]])
         tension = below - 0.5 * st.weight * (st.x[1:, 2] - st.x[:-1, 2]) - wob
-    else:
-        tension = tension_start.copy()
-    d = np.zeros((n_nodes, 6))
-    normal = np.zeros(n_nodes)
+        d = _lying(st)
+        normal = np.zeros(n_nodes)
+    else:  # warm start from a neighbouring equilibrium (same setup)
+        tension, d, normal = start.tension.copy(), start.displacement.copy(), start.contact_force.copy()
     p = st.p
     scale = float(np.max(np.abs(st.node_weight)) + abs(wob) + 1.0)
     for outer in range(MAX_OUTER):
-        band_k = st.stiffness(tension)
+        band_k = st.stiffness(tension, hold_bit=operation == "drilling")
         friction_load = np.zeros((n_nodes, 6))
         friction_load[:, :3] = (a * st.mu * normal)[:, None] * st.tangent
         load = (f_ext + friction_load).reshape(-1)[DOFS:]
@@ -278,14 +297,21 @@ def stiff_string(config, operation: str, friction: float | None = None, bit_torq
             fc, _ = _contact(st, full, tb)
             res = _band_matvec(band_k, x, p) - load - np.concatenate([fc, np.zeros((n_nodes, 3))], axis=1).reshape(-1)[DOFS:]
             r0 = float(np.max(np.abs(res)))
-            if r0 <= 1e-9 * scale:
+            # the residual's round-off: K's largest entries times the displacements
+            floor = 1e-14 * float(np.max(np.abs(band_k[p]))) * float(np.max(np.abs(x)) + 1e-30)
+            if r0 <= 1e-9 * scale + floor:
                 break
             try:
                 dx = -solve_banded((p, p), tb, res, check_finite=False)
             except (np.linalg.LinAlgError, ValueError):
                 raise StiffStringError(f"stiff string, {operation}: singular tangent (the string "
                                        "buckles in the hole)") from None
-            step = 1.0
+            # a step moves no node across more than the hole: Newton from a string off the wall
+            # would otherwise see no wall and sag it by kilometres
+            move = np.concatenate([np.zeros(DOFS), dx]).reshape(n_nodes, 6)[:, :3]
+            move -= np.sum(move * st.tangent, axis=1)[:, None] * st.tangent  # across the hole only
+            moves = np.linalg.norm(move, axis=1)
+            step = min(1.0, st.reach / max(float(np.max(moves)), 1e-300))
             while step > 1e-6:
                 trial = x + step * dx
                 ft, _ = _contact(st, np.concatenate([np.zeros(DOFS), trial]).reshape(n_nodes, 6), None)
@@ -319,3 +345,151 @@ def stiff_string(config, operation: str, friction: float | None = None, bit_torq
     return StiffString(operation, st.md, tension, normal, st.tributary, hook, surface, torque,
                        d, outer + 1)
 
+
+def _lying(st: StiffSetup) -> np.ndarray:
+    """Start: every node off the vertical resting on the low side of the hole (the clearance
+    plus the penetration of its buoyed weight across the hole); the top node held."""
+    d = np.zeros((len(st.md), DOFS))
+    t = st.tangent
+    low = np.array([0.0, 0.0, 1.0])[None, :] - t[:, 2:3] * t
+    size = np.linalg.norm(low, axis=1)
+    on = size > 1e-6
+    depth = st.clearance + st.node_weight * size / st.k_wall
+    d[on, :3] = (depth[on] / size[on])[:, None] * low[on]
+    d[0] = 0.0
+    return d
+
+
+def tangent_band(setup: StiffSetup, state: StiffString) -> np.ndarray:
+    """The tangent stiffness K(T) + the wall's penalty tangent at an equilibrium (band)."""
+    band = setup.stiffness(state.tension, hold_bit=state.operation == "drilling")
+    _contact(setup, state.displacement, band)
+    return band
+
+
+def _positive_definite(band: np.ndarray, p: int) -> bool:
+    from scipy.linalg import cholesky_banded
+
+    try:
+        cholesky_banded(band[: p + 1], lower=False, check_finite=False)  # rows i <= j: upper form
+    except np.linalg.LinAlgError:
+        return False
+    return True
+
+
+#: relative accuracy of the stiff string's buckling WOB
+BUCKLING_RTOL = 1e-4
+
+
+def buckling_wob(config, setup: StiffSetup | None = None, w_max: float = 1e8) -> dict | None:
+    """The WOB (N) at which the string lying in the curved hole, drilling (rotation aside, at
+    rest), first buckles: the smallest W whose equilibrium has a tangent that is not positive
+    definite (bisection; a W without equilibrium counts as buckled). Returns {"wob_n", "md_m",
+    "section", "node"} of where the lowest mode is largest, or None below w_max."""
+    st = setup or StiffSetup(config)
+    p = st.p
+
+    def stable(w):
+        try:
+            state = stiff_string(config, "drilling", setup=st, wob=w)
+        except StiffStringError:
+            return False, None
+        return _positive_definite(tangent_band(st, state), p), state
+
+    last = [None]
+    unstable = {}
+
+    def stable(w):  # noqa: F811 - warm-started from the last stable equilibrium
+        try:
+            state = stiff_string(config, "drilling", setup=st, wob=w, start=last[0])
+        except StiffStringError:
+            return False, None
+        ok = _positive_definite(tangent_band(st, state), p)
+        if ok:
+            last[0] = state
+        else:
+            unstable[w] = state
+        return ok, state
+
+    ok, _ = stable(0.0)
+    if not ok:
+        return {"wob_n": 0.0, "md_m": float(st.md[-1]), "section": config.sections[-1].name, "node": len(st.md) - 1}
+    lo, hi, w = 0.0, None, 1e4
+    while hi is None:
+        ok, _ = stable(w)
+        if ok:
+            lo, w = w, 2.0 * w
+            if w > w_max:
+                return None
+        else:
+            hi = w
+    while hi - lo > BUCKLING_RTOL * hi:
+        mid = 0.5 * (lo + hi)
+        ok, _ = stable(mid)
+        lo, hi = (mid, hi) if ok else (lo, mid)
+    # where it starts: the lowest (negative) mode of the tangent just past the critical WOB (the
+    # softest mode below it may sit elsewhere); without an equilibrium there, the last stable one
+    state = unstable.get(hi) or last[0] or stable(lo)[1]
+    from scipy.linalg import eig_banded
+
+    band = tangent_band(st, state)
+    lower = np.zeros((p + 1, band.shape[1]))
+    for k in range(p + 1):
+        lower[k, : band.shape[1] - k] = band[p + k, : band.shape[1] - k]
+    _, vec = eig_banded(lower, lower=True, select="i", select_range=(0, 0))
+    lateral = vec[:, 0].reshape(-1, DOFS)[:, :3]
+    t = st.tangent[1:]
+    lateral = lateral - np.sum(lateral * t, axis=1)[:, None] * t
+    node = int(np.argmax(np.linalg.norm(lateral, axis=1))) + 1
+    el = min(node, len(st.section)) - 1
+    sec = config.sections[int(st.section[el])]
+    ei = sec.material.youngs_modulus * sec.second_moment
+    t_node = st.tangent[node]
+    w_across = st.weight[el] * (np.array([0.0, 0.0, 1.0]) - t_node[2] * t_node)
+    kappa = st.path.curvature(st.md[node])[0]
+    crit_local = float(curved_hole_buckling(ei, w_across, kappa, st.clearance[node]))
+    press = float(np.linalg.norm(w_across - crit_local * kappa))
+    # the sinusoidal buckle's half-wavelength π (E I r_c / q)^¼ under the wall load q: an element
+    # longer than half of it cannot carry the buckle on its nodal contacts
+    half_wave = float(np.pi * (ei * st.clearance[node] / max(press, 1e-12)) ** 0.25)
+    return {"wob_n": 0.5 * (lo + hi), "md_m": float(st.md[node]),
+            "element_length_m": float(st.length[el]), "half_wavelength_m": half_wave,
+            "resolved": bool(st.length[el] <= 0.5 * half_wave),
+            "section": sec.name, "node": node,
+            "compression_n": float(-state.node_tension[node]),
+            "inclination_deg": float(np.degrees(np.arccos(np.clip(t_node[2], -1, 1)))),
+            "curvature_deg_per_30m": float(np.degrees(np.linalg.norm(kappa)) * 30.0),
+            "dawson_paslay_n": float(2.0 * np.sqrt(ei * np.linalg.norm(w_across) / st.clearance[node])),
+            "curved_hole_n": float(curved_hole_buckling(ei, w_across, kappa, st.clearance[node]))}
+
+
+def dawson_paslay(ei: float, w: float, inclination: float, clearance: float) -> float:
+    """Sinusoidal buckling force of a string lying in a straight inclined hole (N; Dawson &
+    Paslay 1984): 2 √(E I w sin I / r_c)."""
+    return 2.0 * np.sqrt(ei * w * np.sin(inclination) / clearance)
+
+
+def curved_hole_buckling(ei: float, weight_across, curvature_vector, clearance: float) -> float:
+    """Sinusoidal buckling force in a curved hole (N): Dawson–Paslay with the weight across the
+    hole replaced by the whole load that presses the pipe on the wall, weight plus the push of
+    the compression F along the curve, |w_⊥ − F κ| (κ the curvature vector, pointing to the
+    centre): the smallest F with F² = (4 E I / r_c) |w_⊥ − F κ|. In a build (κ and w_⊥ opposite)
+    F = (2 E I κ / r_c)(1 + √(1 + r_c w sin I / (E I κ²))); as κ → 0 it is Dawson–Paslay, with
+    no weight 4 E I κ / r_c (docs/theory/wells.md)."""
+    w = np.asarray(weight_across, float)
+    k = np.asarray(curvature_vector, float)
+    c = 4.0 * ei / clearance
+
+    def excess(f):
+        return f * f - c * float(np.linalg.norm(w - f * k))
+
+    hi = max(1.0, 2.0 * np.sqrt(c * float(np.linalg.norm(w))), 2.0 * c * float(np.linalg.norm(k)))
+    while excess(hi) < 0.0:
+        hi *= 2.0
+    lo = 0.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if excess(mid) < 0.0 else (lo, mid)
+        if hi - lo <= 1e-12 * hi:
+            break
+    return 0.5 * (lo + hi)
