@@ -935,7 +935,13 @@ def table(res: dict) -> str:
                  f"   aim < 0.1 s: {_yes(we['met_soft_0.1s'])}")
         L.append(f"   broomstick 4 frictions x 50 depths        {_t(we['broomstick_s'])}"
                  f"   aim < 2 s: {_yes(we['met_broomstick_2s'])}")
-        L.append(f"   stiff string at rest in the curved hole: {we['stiff_string']}")
+        L.append(f"   stiff string, {we['stiff_md_m']:.0f} m, {we['stiff_elements']} elements, four operations "
+                 f"{_t(we['stiff_four_operations_s'])}   aim < 10 s: {_yes(we['met_stiff_10s'])}")
+        L.append(f"   stiff with its buckling WOB {_t(we['stiff_with_buckling_s'])}: "
+                 + (f"{we['buckling']['wob_n'] / 1e3:.1f} kN at {we['buckling']['md_m']:.0f} m"
+                    if we["buckling"] else "none"))
+        L.append("   stiff / soft hook load: " + ", ".join(f"{op} {v:.4f}" for op, v in
+                                                        we["stiff_over_soft_hook_load"].items()))
         L.append("")
     L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
     return "\n".join(L)
@@ -1043,9 +1049,10 @@ def wells_case_config(depth: float = 5000.0, station_step: float = 30.0):
 
 def bench_wells(repeats: int) -> dict:
     """Soft-string torque and drag of a 5000 m well (the four operations with their profiles
-    every 10 m) against 0.1 s, and its broomstick of 4 friction factors x 50 depths against 2 s.
-    The stiff string at rest in the curved hole is not implemented (torque-drag --model soft)."""
+    every 10 m) against 0.1 s, its broomstick of 4 friction factors x 50 depths against 2 s, and
+    the stiff string of examples/j_well.toml (3000 m, 300 elements) at rest against 10 s."""
     from dsfem.analysis.torque_drag import broomstick, torque_drag
+    from dsfem.model.config import load_config
 
     cfg = wells_case_config()
     torque_drag(cfg)  # warm-up (numba cache load)
@@ -1058,13 +1065,28 @@ def bench_wells(repeats: int) -> dict:
         t0 = time.perf_counter()
         broomstick(cfg, [0.1, 0.2, 0.3, 0.4], depths)
         bs.append(time.perf_counter() - t0)
+    # the stiff string of examples/j_well.toml: 3000 m, 300 elements, the four operations at rest
+    jw = load_config(ROOT / "examples" / "j_well.toml")
+    stiff, buck = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        st = torque_drag(jw, model="stiff", buckling=False)
+        stiff.append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    with_buckling = torque_drag(jw, model="stiff")
+    buck.append(time.perf_counter() - t0)
+    soft_jw = torque_drag(jw)
     out = {"well_md_m": cfg.total_length, "stations": len(cfg.wellbore.stations),
            "soft_string_s": summary(td), "broomstick_s": summary(bs),
            "profile_points": len(res.md),
            "hook_load_pick_up_n": res.operations["pick_up"]["hook_load_n"],
            "met_soft_0.1s": min(td) < 0.1, "met_broomstick_2s": min(bs) < 2.0,
-           "stiff_string": "not implemented"}
-    log(f"wells bench: soft {min(td) * 1e3:.1f} ms, broomstick {min(bs):.2f} s")
+           "stiff_elements": jw.n_elements, "stiff_md_m": jw.total_length,
+           "stiff_four_operations_s": summary(stiff), "met_stiff_10s": min(stiff) < 10.0,
+           "stiff_with_buckling_s": summary(buck), "buckling": with_buckling.buckling,
+           "stiff_over_soft_hook_load": {op: st.operations[op]["hook_load_n"]
+                                         / soft_jw.operations[op]["hook_load_n"] for op in st.operations}}
+    log(f"wells bench: soft {min(td) * 1e3:.1f} ms, broomstick {min(bs):.2f} s, stiff {min(stiff):.2f} s")
     return out
 
 

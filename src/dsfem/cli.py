@@ -915,7 +915,7 @@ def run_torque_drag(args: argparse.Namespace) -> int:
                   f"{b['curved_hole_n'] * ff:.1f} {lf}")
             if not b["resolved"]:
                 print(f"  (not resolved by the mesh: elements of {b['element_length_m']:.3g} m there, "
-                      f"longer than half the buckle's half-wavelength {b['half_wavelength_m']:.3g} m; "
+                      f"longer than the buckle's half-wavelength {b['half_wavelength_m']:.3g} m; "
                       f"give {b['section']!r} more elements)")
         elif td.model == "stiff":
             print("buckling (stiff string lying in the hole, drilling): none found below 1e8 N")

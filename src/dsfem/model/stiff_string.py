@@ -250,6 +250,17 @@ def _contact(setup: StiffSetup, d: np.ndarray, tangent_band: np.ndarray | None):
     return force, normal
 
 
+def _potential(st: StiffSetup, band: np.ndarray, load: np.ndarray, x: np.ndarray) -> float:
+    """Π(x) of the free DOFs: strain and geometric energy, minus the loads' work, plus the wall's
+    penalty energy."""
+    n_nodes = len(st.md)
+    u = np.concatenate([np.zeros(DOFS), x]).reshape(n_nodes, 6)[:, :3]
+    t = st.tangent
+    rho = np.linalg.norm(u - np.sum(u * t, axis=1)[:, None] * t, axis=1)
+    pen = np.maximum(rho - st.clearance, 0.0)
+    return float(0.5 * x @ _band_matvec(band, x, st.p) - load @ x + 0.5 * st.k_wall * pen @ pen)
+
+
 def _band_matvec(band, x, p):
     n = len(x)
     out = np.zeros(n)
@@ -312,12 +323,16 @@ def stiff_string(config, operation: str, friction: float | None = None, bit_torq
             move -= np.sum(move * st.tangent, axis=1)[:, None] * st.tangent  # across the hole only
             moves = np.linalg.norm(move, axis=1)
             step = min(1.0, st.reach / max(float(np.max(moves)), 1e-300))
-            while step > 1e-6:
+            # line search on the potential Π = ½ xᵀKx − loadᵀx + Σ k/2 (ρ − c)²₊ (the loads
+            # are fixed inside the fixed point, K symmetric): a descent direction while K(T)
+            # with the wall is positive definite, where the residual alone can cycle between
+            # contact states
+            e0, slope = _potential(st, band_k, load, x), float(res @ dx)
+            if r0 < 1e-3 * scale:  # near the solution Π changes below its round-off: plain Newton
+                slope = 0.0
+            while step > 1e-10:
                 trial = x + step * dx
-                ft, _ = _contact(st, np.concatenate([np.zeros(DOFS), trial]).reshape(n_nodes, 6), None)
-                rt = (_band_matvec(band_k, trial, p) - load
-                      - np.concatenate([ft, np.zeros((n_nodes, 3))], axis=1).reshape(-1)[DOFS:])
-                if float(np.max(np.abs(rt))) < (1.0 - 1e-4 * step) * r0 or r0 < 1e-6 * scale:
+                if slope >= 0.0 or _potential(st, band_k, load, trial) <= e0 + 1e-4 * step * slope:
                     break
                 step *= 0.5
             x = trial
@@ -330,8 +345,10 @@ def stiff_string(config, operation: str, friction: float | None = None, bit_torq
         du = d[1:, :3] - d[:-1, :3]
         new_tension = st.ea_over_l * np.einsum("ij,ij->i", du, st.frames[:, 0, :])
         change = float(np.max(np.abs(new_tension - tension)))
+        change_normal = float(np.max(np.abs(new_normal - normal))) if a else 0.0
         tension, normal = new_tension, new_normal
-        if change <= TENSION_RTOL * max(float(np.max(np.abs(tension))), scale) and outer > 0:
+        if (change <= TENSION_RTOL * max(float(np.max(np.abs(tension))), scale)
+                and change_normal <= TENSION_RTOL * scale and outer > 0):
             break
     else:
         raise StiffStringError(f"stiff string, {operation}: the tensions did not settle in "
@@ -450,11 +467,12 @@ def buckling_wob(config, setup: StiffSetup | None = None, w_max: float = 1e8) ->
     crit_local = float(curved_hole_buckling(ei, w_across, kappa, st.clearance[node]))
     press = float(np.linalg.norm(w_across - crit_local * kappa))
     # the sinusoidal buckle's half-wavelength π (E I r_c / q)^¼ under the wall load q: an element
-    # longer than half of it cannot carry the buckle on its nodal contacts
+    # longer than it cannot carry the buckle on its nodal contacts (the J-well's drill pipe gives
+    # the same buckling WOB with 10 m and 5 m elements, and far less with 20 m: half-wave 14.5 m)
     half_wave = float(np.pi * (ei * st.clearance[node] / max(press, 1e-12)) ** 0.25)
     return {"wob_n": 0.5 * (lo + hi), "md_m": float(st.md[node]),
             "element_length_m": float(st.length[el]), "half_wavelength_m": half_wave,
-            "resolved": bool(st.length[el] <= 0.5 * half_wave),
+            "resolved": bool(st.length[el] <= half_wave),
             "section": sec.name, "node": node,
             "compression_n": float(-state.node_tension[node]),
             "inclination_deg": float(np.degrees(np.arccos(np.clip(t_node[2], -1, 1)))),
