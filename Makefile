@@ -56,6 +56,8 @@ run: $(STAMP)
 	# operations and the broomstick chart, on the report page
 	$(VENV)/bin/dsfem well examples/j_well.toml --out results/j_well
 	$(VENV)/bin/dsfem torque-drag examples/j_well.toml --out results/j_well
+	# the same well with the stiff string at rest in the curved hole, and where it buckles
+	$(VENV)/bin/dsfem torque-drag examples/j_well.toml --model stiff --out results/j_well_stiff
 	$(VENV)/bin/dsfem report results
 
 bench: $(STAMP)

@@ -19,7 +19,8 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "dsfem"
 #: bottom to top
 LAYERS = ["errors", "generated", "io", "model", "laws", "dynamics", "analysis", "cli"]
 #: third-party modules that may be imported inside a function (heavy, and not always needed)
-DEFERRED_OK = ("matplotlib", "dask", "distributed", "scipy.sparse", "scipy.integrate")
+DEFERRED_OK = ("matplotlib", "dask", "distributed", "scipy.sparse", "scipy.integrate",
+               "pint")  # pint: ~1.5 s to import and build its registry, only for quantity strings
 #: modules that may import dsfem inside functions, and why
 LAZY_DSFEM_OK = {
     "dsfem": "the package façade loads its public names on first use",

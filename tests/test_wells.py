@@ -393,3 +393,16 @@ def test_the_report_page_has_a_torque_and_drag_section(tmp_path, capsys):
     assert f'data-key="operations.pick_up.hook_load_n" data-scale="0.001" data-fmt=".1f">{hook}<' in page
     for name in ("broomstick.png", "torque_drag_profiles.png", "well_path.png", "well_3d.png"):
         assert f'data-file="{name}"' in page
+
+
+def test_the_tutorial_runs(tmp_path):
+    import subprocess
+    import sys
+
+    script = ROOT / "docs" / "tutorials" / "real_wells.py"
+    out = subprocess.run([sys.executable, str(script), str(tmp_path)], capture_output=True,
+                         text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert "buoyed weight x TVD" in out.stdout
+    for name in ("well_path.png", "torque_drag_profiles.png", "broomstick.png"):
+        assert (tmp_path / name).exists()

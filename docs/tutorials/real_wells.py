@@ -47,6 +47,13 @@ i = np.searchsorted(td.md, 1200.0)
 print(f"side force at {td.md[i]:.0f} m: pick-up {td.side_force['pick_up'][i]:.0f} N/m, "
       f"slack-off {td.side_force['slack_off'][i]:.0f} N/m")
 
+# the stiff string at rest in the curved hole (the config's 300 elements): within 1 % of the soft
+# string where tension dominates
+stiff = torque_drag(config, model="stiff", buckling=False)
+for op in ("pick_up", "slack_off"):
+    ratio = stiff.operations[op]["hook_load_n"] / td.operations[op]["hook_load_n"]
+    print(f"{op}: stiff / soft hook load {ratio:.4f}")
+
 # 3. The broomstick chart: hook load while tripping, four friction factors
 bs = broomstick(config, [0.1, 0.2, 0.3, 0.4], np.linspace(100.0, 3000.0, 30))
 print("pick-up at the bottom:", ", ".join(f"mu {f:g}: {bs.hook_load['pick_up'][j, -1] / 1e3:.0f} kN"

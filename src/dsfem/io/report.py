@@ -501,6 +501,16 @@ def _torque_drag_section(page: _Page, files: list[str]) -> None:
                 for op in d["operations"]]
         page.add(_table(["operation", "hook load (kN)", "surface torque (kN·m)",
                          "largest side force (N/m)"], rows))
+        if isinstance(d.get("buckling"), dict):
+            page.add("<p>Buckling of the string lying in the hole (stiff string, drilling): WOB "
+                     + page.num(rel, "buckling.wob_n", ".1f", 1e-3) + " kN, starting at "
+                     + page.num(rel, "buckling.md_m", ".0f") + " m MD in " + page.text(rel, "buckling.section")
+                     + "; compression there " + page.num(rel, "buckling.compression_n", ".1f", 1e-3)
+                     + " kN against Dawson–Paslay " + page.num(rel, "buckling.dawson_paslay_n", ".1f", 1e-3)
+                     + " kN and the curved-hole criterion " + page.num(rel, "buckling.curved_hole_n", ".1f", 1e-3)
+                     + " kN" + ("" if d["buckling"].get("resolved") else
+                               " (not resolved by the mesh: elements longer than the buckle's half-wavelength)")
+                     + ".</p>")
         page.add('<div class="grid">')
         for name in ("well_path.png", "well_3d.png"):
             page.figure(prefix + name, "The well path: plan view and vertical section."

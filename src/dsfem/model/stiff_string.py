@@ -28,7 +28,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import solve_banded
+from scipy.linalg import cholesky_banded, eig_banded, solve_banded
 
 from dsfem.errors import InputError
 from dsfem.generated.element_kernels import PROP_NAMES, stiffness_elastic, stiffness_geometric
@@ -385,8 +385,6 @@ def tangent_band(setup: StiffSetup, state: StiffString) -> np.ndarray:
 
 
 def _positive_definite(band: np.ndarray, p: int) -> bool:
-    from scipy.linalg import cholesky_banded
-
     try:
         cholesky_banded(band[: p + 1], lower=False, check_finite=False)  # rows i <= j: upper form
     except np.linalg.LinAlgError:
@@ -447,7 +445,6 @@ def buckling_wob(config, setup: StiffSetup | None = None, w_max: float = 1e8) ->
     # where it starts: the lowest (negative) mode of the tangent just past the critical WOB (the
     # softest mode below it may sit elsewhere); without an equilibrium there, the last stable one
     state = unstable.get(hi) or last[0] or stable(lo)[1]
-    from scipy.linalg import eig_banded
 
     band = tangent_band(st, state)
     lower = np.zeros((p + 1, band.shape[1]))
