@@ -406,3 +406,26 @@ def test_the_tutorial_runs(tmp_path):
     assert "buoyed weight x TVD" in out.stdout
     for name in ("well_path.png", "torque_drag_profiles.png", "broomstick.png"):
         assert (tmp_path / name).exists()
+
+
+@pytest.mark.parametrize("text, kind, si", [
+    ("5 in", "length", 0.127), ("3000 ft", "length", 914.4), ("19.5 lb/ft", "mass_per_length", 29.0191969),
+    ("10 ppg", "density", 1198.2642732), ("25 klbf", "force", 111205.5404), ("207 GPa", "pressure", 207e9),
+    ("15 kft*lbf", "torque", 20337.2692), ("1e8 N/m", "stiffness", 1e8),
+])
+def test_quantity_strings_in_si(text, kind, si):
+    from dsfem.model.units import to_si
+
+    assert to_si(text, kind, "key") == pytest.approx(si, rel=1e-8)
+    assert to_si(12.5, kind, "key") == 12.5  # a plain number is SI already
+
+
+def test_field_quantities_reach_every_kind_of_key():
+    data = load_config(J_WELL).to_dict()
+    data["top"]["torque_limit"] = "15 kft*lbf"
+    data["wellbore"]["contact"] = {"stiffness": "5.71e5 lbf/in"}
+    data["stabilizers"] = [{"distance_from_bit": "10 ft", "diameter": "12 in"}]
+    cfg = config_from_dict(data)
+    assert cfg.top.torque_limit == pytest.approx(20337.2692, rel=1e-8)
+    assert cfg.wellbore.contact.stiffness == pytest.approx(5.71e5 * 4.4482216152605 / 0.0254, rel=1e-9)
+    assert cfg.stabilizers[0].distance_from_bit == pytest.approx(3.048)

@@ -44,8 +44,8 @@ KEY_KINDS = {
     # densities, moduli
     "density": "density", "mud_density": "density",
     "youngs_modulus": "pressure", "shear_modulus": "pressure", "intrinsic_energy": "pressure",
-    # mass per length (a pipe's nominal weight), stiffness, mass moments
-    "linear_mass": "mass_per_length",
+    # stiffness, mass moments (the kind "mass_per_length", e.g. "19.5 lb/ft", is ready for the
+    # first key of that kind: the config has none yet)
     "formation_stiffness": "stiffness", "stiffness": "stiffness",
     "imbalance": "mass_moment", "inertia": "inertia",
 }

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dsfem.errors import InputError
+
 #: below this dogleg (rad) an arc is treated as straight (series limits, RF = 1 + β²/12)
 STRAIGHT_DOGLEG = 1e-9
 
@@ -173,34 +175,34 @@ def path_of(config) -> WellPath:
 
 def check_stations(rows, path: str) -> tuple[tuple[float, float, float], ...]:
     """Validate survey rows (md m, inclination deg, azimuth deg): at least two, finite, MD
-    increasing from 0, inclination in [0, 180]. Raises ValueError with a one-line message
+    increasing from 0, inclination in [0, 180]. Raises InputError with a one-line message
     (the config reader prefixes the key)."""
     out = []
     for i, row in enumerate(rows):
         if len(row) < 3:
-            raise ValueError(f"{path}[{i}]: must be [md, inclination_deg, azimuth_deg]")
+            raise InputError(f"{path}[{i}]: must be [md, inclination_deg, azimuth_deg]")
         md, inc, azi = (float(v) for v in row[:3])
         for name, v in (("md", md), ("inclination_deg", inc), ("azimuth_deg", azi)):
             if not math.isfinite(v):
-                raise ValueError(f"{path}[{i}].{name} = {v}: must be a finite number")
+                raise InputError(f"{path}[{i}].{name} = {v}: must be a finite number")
         if not 0.0 <= inc <= 180.0:
-            raise ValueError(f"{path}[{i}].inclination_deg = {inc:g}: must be >= 0 and <= 180")
+            raise InputError(f"{path}[{i}].inclination_deg = {inc:g}: must be >= 0 and <= 180")
         if i == 0 and md != 0.0:
-            raise ValueError(f"{path}[0].md = {md:g}: the first station must be at md 0 (the tie-in "
+            raise InputError(f"{path}[0].md = {md:g}: the first station must be at md 0 (the tie-in "
                              "at the surface)")
         if i > 0 and md <= out[-1][0]:
-            raise ValueError(f"{path}[{i}].md = {md:g}: must be greater than the station above "
+            raise InputError(f"{path}[{i}].md = {md:g}: must be greater than the station above "
                              f"({out[-1][0]:g} m)")
         out.append((md, inc, azi))
     if len(out) < 2:
-        raise ValueError(f"{path}: needs at least two stations, got {len(out)}")
+        raise InputError(f"{path}: needs at least two stations, got {len(out)}")
     return tuple(out)
 
 
 def read_survey_csv(file, depth_factor: float = 1.0) -> list[tuple[float, float, float]]:
     """Rows (md m, inclination deg, azimuth deg) of a survey CSV with a header naming the columns
     md, inclination_deg and azimuth_deg (others ignored); MDs times ``depth_factor`` (ft -> m).
-    A missing column or an entry that is no number raises ValueError (one line)."""
+    A missing column or an entry that is no number raises InputError (one line)."""
     import csv
 
     with open(file, newline="", encoding="utf-8-sig") as handle:
@@ -208,7 +210,7 @@ def read_survey_csv(file, depth_factor: float = 1.0) -> list[tuple[float, float,
         names = [n.strip() for n in (reader.fieldnames or [])]
         missing = [c for c in ("md", "inclination_deg", "azimuth_deg") if c not in names]
         if missing:
-            raise ValueError(f"{file}: missing column(s) {', '.join(missing)} (the header has "
+            raise InputError(f"{file}: missing column(s) {', '.join(missing)} (the header has "
                              f"{', '.join(names) or 'nothing'})")
         rows = []
         for line, raw in enumerate(reader, start=2):
@@ -216,7 +218,7 @@ def read_survey_csv(file, depth_factor: float = 1.0) -> list[tuple[float, float,
             try:
                 md, inc, azi = (float(row[c]) for c in ("md", "inclination_deg", "azimuth_deg"))
             except (TypeError, ValueError):
-                raise ValueError(f"{file}:{line}: md, inclination_deg and azimuth_deg must be "
+                raise InputError(f"{file}:{line}: md, inclination_deg and azimuth_deg must be "
                                  "numbers") from None
             rows.append((md * depth_factor, inc, azi))
     return rows
