@@ -136,3 +136,18 @@ def test_curved_hole_criterion_in_a_build_and_its_limits():
     assert f == pytest.approx(closed, rel=1e-9)
     assert curved_hole_buckling(ei, [0.0, 0.0, across], [0.0, 0.0, -1e-9], r_c) == pytest.approx(
         dawson_paslay(ei, w, inc, r_c), rel=1e-6)
+
+
+def test_on_a_straight_inclined_hole_it_buckles_where_dsfem_static_says():
+    """examples/inclined_well.toml (a straight 30° hole, the sections' hole_diameter): the
+    stiff string along the path in global coordinates and the straight-hole statics of
+    `dsfem static` (its own frame, its own solver) find the same buckling WOB and hook load."""
+    from dsfem.model.drillstring import Model
+    from dsfem.model.statics import static_state
+
+    cfg = load_config(Path(__file__).resolve().parents[1] / "examples" / "inclined_well.toml")
+    state = static_state(Model(cfg))
+    td = TD.torque_drag(cfg, model="stiff")
+    assert td.buckling["wob_n"] == pytest.approx(state.buckling_wob, rel=2e-4)
+    assert td.operations["drilling"]["hook_load_n"] == pytest.approx(state.model.hook_load, rel=1e-6)
+    assert td.buckling["section"] == "drill pipe"

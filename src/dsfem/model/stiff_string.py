@@ -170,17 +170,24 @@ class StiffSetup:
         node_section = np.concatenate([self.section, [self.section[-1]]])
         contact_d = np.array([s.tool_joint_diameter or s.outer_diameter for s in secs])[node_section]
         intervals = config.wellbore.intervals
-        if not intervals:
+        if intervals:
+            hole = np.array([iv.diameter for iv in intervals])[interval_index(intervals, s)]
+        elif all(sec.hole_diameter is not None for sec in secs):  # a straight hole's wall
+            hole = np.array([sec.hole_diameter for sec in secs])[node_section]
+        else:
             raise InputError("the stiff string needs the hole: give [[wellbore.intervals]] "
                              "(diameter and friction by depth)")
-        hole = np.array([iv.diameter for iv in intervals])[interval_index(intervals, s)]
         for stab in config.stabilizers:
             j = int(np.argmin(np.abs(s - (s[-1] - stab.distance_from_bit))))
             contact_d[j] = stab.diameter
         self.clearance = 0.5 * (hole - contact_d)
         self.contact_radius = 0.5 * contact_d
-        self.mu = (np.full(len(s), float(friction)) if friction is not None else
-                   np.array([iv.friction for iv in intervals])[interval_index(intervals, s)])
+        if friction is not None:
+            self.mu = np.full(len(s), float(friction))
+        elif intervals:
+            self.mu = np.array([iv.friction for iv in intervals])[interval_index(intervals, s)]
+        else:
+            self.mu = np.full(len(s), config.wellbore.contact.friction)
         self.k_wall = config.wellbore.contact.stiffness
         self.reach = 2.0 * float(np.max(self.clearance))
         self.free = np.arange(DOFS, self.n)   # the top node is held
