@@ -15,13 +15,17 @@ import pytest
 
 import dsfem
 from conftest import EXAMPLES, PAPER
-from dsfem.analysis import converge, modes, severity, stability, statics, stickslip, transient
+from dsfem.analysis import (converge, modes, severity, stability, stickslip, torque_drag,
+                            transient, wellpath)
 from dsfem.dynamics.integrate import Response
 from dsfem.io import results as io_results
 from dsfem.io.plots import _pyplot
 from dsfem.io.results import Result
+from dsfem.model import statics
+from dsfem.model.config import load_config
 
-ANALYSES = (modes, stability, stickslip, transient, statics, severity, converge)
+ANALYSES = (modes, stability, stickslip, transient, statics, severity, converge, torque_drag,
+            wellpath)
 
 
 def _coarse(src, dst):
@@ -58,6 +62,10 @@ def made(tmp_path_factory):
         "SeverityMap": sweep,
         "Recommendation": rec,
     }
+    well = load_config(EXAMPLES / "j_well.toml")
+    td = torque_drag.torque_drag(well)
+    td.broomstick = torque_drag.broomstick(well, [0.2, 0.3], [1000.0, 3000.0])
+    out |= {"TorqueDrag": td, "Broomstick": td.broomstick, "WellSurvey": wellpath.well_survey(well)}
     return out
 
 
@@ -135,6 +143,9 @@ DOCUMENTED = {
     "ConvergenceResult": lambda d, r: list(json.loads((d / "convergence.json").read_text())["levels"][0]),
     "Recommendation": lambda d, r: list(next(iter(json.loads(
         (d / "recommendation.json").read_text())["controllers"].values()))),
+    "TorqueDrag": lambda d, r: _csv_header(d / "torque_drag_profile.csv"),
+    "Broomstick": lambda d, r: _csv_header(d / "broomstick.csv"),
+    "WellSurvey": lambda d, r: _csv_header(d / "well.csv"),
 }
 
 

@@ -302,7 +302,14 @@ class TorqueDrag(Result):
 
     @property
     def columns(self):
-        return dict(PROFILE_COLUMNS)
+        """{name: (unit, meaning)} of torque_drag_profile.csv: MD, then each quantity of
+        PROFILE_COLUMNS per operation."""
+        cols = {"md_m": PROFILE_COLUMNS["md_m"]}
+        for q in ("tension_n", "torque_nm", "side_force_n_per_m"):
+            unit, meaning = PROFILE_COLUMNS[q]
+            for op in OPERATIONS:
+                cols[f"{q}_{op}"] = (unit, meaning.replace("per operation", op.replace("_", " ")))
+        return cols
 
     def summary(self) -> dict:
         """The operations, the model, the bit depth and the largest side force (no profile)."""
@@ -372,8 +379,7 @@ class TorqueDrag(Result):
         """torque_drag.json (to_dict), torque_drag_profile.csv (full precision, SI), the figures
         (in ``units``) and, with a broomstick, broomstick.csv."""
         out = output_dir(out_dir)
-        header = ["md_m"] + [f"{q}_{op}" for q in ("tension_n", "torque_nm", "side_force_n_per_m")
-                             for op in OPERATIONS]
+        header = list(self.columns)
         cols = [self.md] + [d[op] for d in (self.tension, self.torque, self.side_force)
                             for op in OPERATIONS]
         lines = [",".join(header)] + [",".join(repr(float(c[i])) for c in cols)
@@ -452,21 +458,28 @@ class Broomstick(Result):
 
     @property
     def columns(self):
-        return {"bit_depth_m": ("m", "bit depth (MD)"),
-                "hook_load_n_<op>_mu<f>": ("N", "hook load of an operation at friction factor f")}
+        """{name: (unit, meaning)} of broomstick.csv: the bit depth, then the hook load of
+        pick-up and slack-off at each friction factor and of rotating off bottom."""
+        cols = {"bit_depth_m": ("m", "bit depth (MD)")}
+        for op in BROOMSTICK_OPERATIONS:
+            if op == "rotating_off_bottom":
+                cols[f"hook_load_n_{op}"] = ("N", "hook load rotating off bottom (no axial friction)")
+                continue
+            for f in self.frictions:
+                cols[f"hook_load_n_{op}_mu{f:g}"] = ("N", f"hook load, {op.replace('_', ' ')}, friction {f:g}")
+        return cols
 
     def to_dict(self) -> dict:
         return {"frictions": self.frictions.tolist(), "bit_depth_m": self.depths.tolist(),
                 "hook_load_n": {op: v.tolist() for op, v in self.hook_load.items()}}
 
     def write_csv(self, file) -> Path:
-        header = ["bit_depth_m"]
+        header = list(self.columns)
         cols = [self.depths]
         for op in BROOMSTICK_OPERATIONS:
-            for j, f in enumerate(self.frictions):
+            for j in range(len(self.frictions)):
                 if op == "rotating_off_bottom" and j:
                     continue  # no axial friction: the same at every factor
-                header.append(f"hook_load_n_{op}" + ("" if op == "rotating_off_bottom" else f"_mu{f:g}"))
                 cols.append(self.hook_load[op][j])
         lines = [",".join(header)] + [",".join(repr(float(c[i])) for c in cols)
                                       for i in range(len(self.depths))]
@@ -500,9 +513,11 @@ class Broomstick(Result):
     def figures(self, units: str = "si") -> dict:
         return {"broomstick": self.plot(units=units)}
 
-    def write(self, out_dir) -> list[Path]:
+    def write(self, out_dir, units: str = "si") -> list[Path]:
+        """broomstick.csv (SI), broomstick.json (to_dict) and broomstick.png (in ``units``)."""
         out = output_dir(out_dir)
-        return [self.write_csv(out / "broomstick.csv"), write_json(out / "broomstick.json", self.to_dict())]
+        return [self.write_csv(out / "broomstick.csv"), write_json(out / "broomstick.json", self.to_dict()),
+                save(self.plot(units=units), out / "broomstick.png")]
 
 
 def broomstick(config, frictions, depths, rtol: float = RTOL) -> Broomstick:

@@ -27,7 +27,10 @@ STATION_COLUMNS = {
 
 @dataclass
 class WellSurvey(Result):
-    """The config's well path (WellPath) and its title; to_dict() is ``dsfem well --json``."""
+    """The config's well path (a WellPath: the survey stations with their minimum-curvature
+    positions, tangents and doglegs) and its title. to_dict() is ``dsfem well --json`` (the
+    stations in SI, STATION_COLUMNS); table() the printed table in SI or field units; write(dir)
+    writes well.json, well.csv and the plan / vertical-section and 3D figures."""
 
     title: str
     path: WellPath = field(repr=False)
