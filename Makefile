@@ -55,6 +55,12 @@ run: $(STAMP)
 	# the regenerative PDC bit on the damped string: linear stability of steady drilling with the
 	# delay (docs/theory/regenerative_bit.md); the time simulation waits for the integrators
 	$(VENV)/bin/dsfem stability examples/rgd_pdc.toml --rop 2:60:50 --rpm 30:250:50 --out results/rgd/rgd_pdc
+	# a real well (J-shaped, 3000 m MD): its path, the soft-string torque and drag of the four
+	# operations and the broomstick chart, on the report page
+	$(VENV)/bin/dsfem well examples/j_well.toml --out results/j_well
+	$(VENV)/bin/dsfem torque-drag examples/j_well.toml --out results/j_well
+	# the same well with the stiff string at rest in the curved hole, and where it buckles
+	$(VENV)/bin/dsfem torque-drag examples/j_well.toml --model stiff --out results/j_well_stiff
 	$(VENV)/bin/dsfem report results
 
 bench: $(STAMP)

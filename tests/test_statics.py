@@ -27,7 +27,7 @@ import pytest
 from dsfem.cli import main
 from dsfem.model.config import ConfigError, Wellbore, config_from_dict, load_config
 from dsfem.model.drillstring import Model
-from dsfem.analysis.statics import static_state
+from dsfem.model.statics import static_state
 from conftest import EXAMPLES, PAPER
 
 INCLINED = EXAMPLES / "inclined_well.toml"
@@ -82,7 +82,7 @@ def test_config_round_trip_with_a_borehole():
 @pytest.mark.parametrize("change, message", [
     ({"wellbore": {"inclination_deg": 91}}, "wellbore.inclination_deg = 91: must be a number >= 0 and <= 90"),
     ({"wellbore": {"inclination_deg": -1}}, "wellbore.inclination_deg = -1: must be a number >= 0"),
-    ({"wellbore": {"azimuth": 3}}, "wellbore.azimuth: unknown key (allowed: contact, inclination_deg)"),
+    ({"wellbore": {"azimuth": 3}}, "wellbore.azimuth: unknown key (allowed: contact, inclination_deg, intervals, stations, survey, survey_depth_unit)"),
     ({"wellbore": {"contact": {"stiffness": 0}}}, "wellbore.contact.stiffness = 0: must be a number > 0"),
     ({"wellbore": {"contact": {"friction": -0.1}}}, "wellbore.contact.friction = -0.1: must be a number >= 0"),
     ({"wellbore": {"contact": {"regularisation_speed": 0}}},
@@ -228,7 +228,7 @@ def test_newton_tangent_is_the_derivative_of_the_assembled_residual():
     """The band tangent Newton uses (K − ∂Q/∂x, generated contact stiffness scattered per node)
     equals central differences of the assembled residual at the lying state, on the DOFs of
     nodes in contact."""
-    import dsfem.analysis.statics as S
+    import dsfem.model.statics as S
     from dsfem.model import assembly
 
     model = Model(load_config(INCLINED))
@@ -253,10 +253,29 @@ def test_a_top_drive_string_has_the_same_static_buckling_load():
     """With a top drive the string may turn as a whole (K singular in torsion): the statics hold
     that rotation, so the buckling WOB is the rotary table's (it was 0 before: every tangent
     looked indefinite)."""
-    from dsfem.analysis.statics import static_state
+    from dsfem.model.statics import static_state
     from dsfem.model.drillstring import load
 
     model = load(EXAMPLES / "soft_speed.toml")
     state = static_state(model)
     assert state.stable
     assert state.buckling_wob == pytest.approx(model.buckling_wob, rel=1e-4)
+
+
+def test_no_equilibrium_far_past_buckling_is_one_line_with_the_limit(tmp_path, capsys):
+    """examples/bha_whirl.toml at 2 MN (twice the string's weight, the drill pipe in 55 m
+    elements): the WOB continuation stops at the largest WOB with an equilibrium and says which
+    span buckles between its contact nodes; the CLI exits 2 with that one line."""
+    from dsfem.cli import main
+
+    text = (Path(__file__).resolve().parents[1] / "examples" / "bha_whirl.toml").read_text()
+    text = text.replace("wob = 100e3", "wob = 2e6")
+    assert "wob = 2e6" in text
+    (tmp_path / "c.toml").write_text(text)
+    assert main(["static", str(tmp_path / "c.toml")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "no static equilibrium of the string at rest found above WOB" in err
+    assert "sections[0] ('drill pipe') buckles between its nodes" in err
+    reached = float(err.split("above WOB ")[1].split(" kN")[0])
+    assert 100.0 < reached < 2000.0
