@@ -150,10 +150,10 @@ class PlainReduced(_PlainForces):
 
     def __init__(self, model, modes, families=("torsional", "axial"), **kw):
         super().__init__(model, **kw)
-        from dsfem.dynamics.integrate import reduced_basis
+        from dsfem.reduction import reduced_basis
 
         # the basis dsfem's reduced stick-slip model uses: retained modes plus the residual
-        # static modes of the bit's WOB and TOB (dsfem.dynamics.integrate.Dynamics, static_correction)
+        # static modes of the bit's WOB and TOB (dsfem.dynamics.integrate.Dynamics, static_correction; dsfem.reduction)
         n = self.n
         patterns = [np.eye(n)[d] for d in (self.bu, self.bphi) if d >= 0]
         basis = reduced_basis(model, self.omega, modes, families, load_patterns=patterns)

@@ -1,4 +1,4 @@
-"""Generalized-α (dsfem.dynamics.implicit) against SUNDIALS IDA (scikit-sundae, band solver) on the damped
+"""Generalized-α (dsfem.dynamics.schemes.generalized_alpha) against SUNDIALS IDA (scikit-sundae, band solver) on the damped
 example: same compiled forces, same tolerances, steps and wall time at k = 1, 2, 4, 8 times the
 paper's elements. Run: .venv/bin/python bench/ida_compare.py [--duration S] [--levels N]
 (needs `pip install scikit-sundae`; not a dependency of dsfem).
@@ -22,7 +22,7 @@ from numba import njit
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from dsfem.dynamics import rhs as D  # noqa: E402
+from dsfem.dynamics import rhs  # noqa: E402
 from dsfem.dynamics import system  # noqa: E402
 from dsfem.model.assembly import band_matvec_add  # noqa: E402
 from dsfem.model.config import load_config  # noqa: E402
@@ -38,12 +38,12 @@ def ida_residual(t, y, yp, res, sys, ws, e, ed, acc, f, diag, cs):
         e[i] = y[2 * i]
         ed[i] = y[2 * i + 1]
         acc[i] = yp[2 * i + 1]
-    D.physical_forces(t, e, ed, cs, sys, f, ws, diag)
+    rhs.physical_forces(t, e, ed, cs, sys, f, ws, diag)
     for i in range(n):
         f[i] = -f[i]
     band_matvec_add(sys.mats[system.M_MASS], acc, 1.0, f)
-    if sys.iflags[system.F_MC_ACTIVE] != 0:
-        band_matvec_add(sys.mats[system.M_WORK], acc, 1.0, f)
+    if ws[system.W_SCALARS, system.WS_MC_ACTIVE] != 0.0:
+        band_matvec_add(system.workspace_mc(sys, ws), acc, 1.0, f)
     for i in range(n):
         res[2 * i] = yp[2 * i] - ed[i]
         res[2 * i + 1] = f[i]

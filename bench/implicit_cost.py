@@ -97,9 +97,10 @@ def pieces(n_calls: int) -> None:
     """µs per call of each piece of a generalized-α step, at the state a 60 s run reaches."""
     from numba import njit
 
-    from dsfem.dynamics.implicit import band_lu, band_lu_solve, element_scratch, newton_matrix
+    from dsfem.dynamics.schemes.generalized_alpha import band_lu, band_lu_solve, element_scratch, newton_matrix
     from dsfem.dynamics.rhs import physical_forces
-    from dsfem.dynamics.system import D_HOLD, D_MOTOR, M_MASS, N_DIAG, workspace
+    from dsfem.dynamics.system import (D_HOLD, D_MOTOR, M_MASS, N_DIAG, W_SCALARS, WS_MC_ACTIVE,
+                                       workspace, workspace_mc)
     from dsfem.model.assembly import band_matvec_add
 
     @njit
@@ -108,11 +109,12 @@ def pieces(n_calls: int) -> None:
             physical_forces(1.0, e, ed, cs, sys, f, ws, diag)
 
     @njit
-    def time_matrix(sys, e, ed, acc, S, diag, count):
+    def time_matrix(sys, e, ed, acc, S, diag, ws, count):
         loc, loc_ed, loc_a, unit, buf, buf2 = element_scratch()
         for _ in range(count):
             newton_matrix(1.0, e, ed, acc, sys, 1e-3, 1e-6, S, loc, buf, diag[D_HOLD],
-                          diag[D_MOTOR], loc_ed, loc_a, unit, buf2)
+                          diag[D_MOTOR], loc_ed, loc_a, unit, buf2, workspace_mc(sys, ws),
+                          ws[W_SCALARS, WS_MC_ACTIVE] != 0.0)
 
     @njit
     def time_lu(S, p, lu, count):
@@ -152,7 +154,7 @@ def pieces(n_calls: int) -> None:
         acc = np.zeros(n)
         rv = np.zeros(n)
         tf = us(time_forces, sys_, e, ed, cs, f, ws, diag)
-        tm = us(time_matrix, sys_, e, ed, acc, S, diag)
+        tm = us(time_matrix, sys_, e, ed, acc, S, diag, ws)
         tl = us(time_lu, S, p, lu)
         tsolve = us(time_solve, lu, p, rv)
         tmv = us(time_matvec, sys_.mats[M_MASS], ed, rv)

@@ -482,9 +482,9 @@ def bench_implicit(duration: float, levels: int, span: float, transient_s: float
     ref = dyn.run(tt, e0, ed0, method="fast", rtol=1e-11, atol=1e-14).e[:, v3]
     rms_ref = float(np.sqrt(np.mean(ref ** 2)))
     tr = {}
-    for label, method, tol in (("implicit", "implicit", TRANSIENT_TOLERANCES["implicit"]),
+    for label, method, tol in (("implicit", "implicit", TRANSIENT_TOLERANCES["generalized_alpha"]),
                                ("implicit_1e-8", "implicit", (RTOL_T, ATOL_T)),
-                               ("fast", "fast", TRANSIENT_TOLERANCES["fast"])):
+                               ("fast", "fast", TRANSIENT_TOLERANCES["dopri5"])):
         dyn.run(tt[:3], e0, ed0, method=method)
         walls = []
         for _ in range(3):
@@ -512,14 +512,15 @@ def _rhs_cost(dyn, y, n_calls: int = 20000) -> float:
     """Microseconds per compiled right-hand-side call, in a compiled loop (no dispatch)."""
     from numba import njit
 
-    from dsfem.dynamics import rhs as D
+    from dsfem.dynamics import rhs
+    from dsfem.dynamics.system import N_DIAG
 
     @njit
     def loop(sys, y, out, ws, diag, count):
         for i in range(count):
-            D.rhs(1e-3 * i, y, sys, out, ws, diag)
+            rhs.rhs(1e-3 * i, y, sys, out, ws, diag)
 
-    out, diag = np.empty_like(y), np.zeros(D.N_DIAG)
+    out, diag = np.empty_like(y), np.zeros(N_DIAG)
     loop(dyn.sys, y, out, dyn.ws, diag, 10)
     best = np.inf
     for _ in range(3):
@@ -541,7 +542,7 @@ def bench_reduced(repeats: int, duration_ss: float, duration_tr: float) -> dict:
     for case_name, path in (("damped", DAMPED_CASE), ("paper", CASE)):
         model = dsfem.load(path)
         runs, full_best = {}, np.nan
-        # the reduced model's default integrator is the exponential one (dsfem.dynamics.expo);
+        # the reduced model's default integrator is the exponential one (dsfem.dynamics.schemes.exponential);
         # the DOPRI5 rows (method "fast", rtol 1e-7) are the reference it replaced
         for label, modes, sc, method in (
                 ("full", None, True, "implicit"),

@@ -1,4 +1,4 @@
-"""The compiled DOP853 (dsfem.dynamics.dop853):
+"""The compiled DOP853 (dsfem.dynamics.schemes.dop853):
 
 - its tables are SciPy's (Hairer's dop853.f);
 - on a linear modal problem it matches the closed-form solution to its tolerance, at the step
@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dsfem.dynamics import dop853 as P8
-from dsfem.dynamics import integrate as INT
+from dsfem.dynamics.schemes import dop853
+from dsfem.dynamics import integrate
 from dsfem.dynamics import system
 from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
 from dsfem.analysis.transient import excitation
@@ -25,17 +25,17 @@ def test_tables_are_scipys():
     from scipy.integrate._ivp import dop853_coefficients as ref
 
     n = ref.N_STAGES
-    assert (P8.N_STAGES, P8.N_STAGES_EXTENDED) == (n, ref.N_STAGES_EXTENDED)
-    assert np.array_equal(P8._C, ref.C)
-    assert np.array_equal(P8._A, ref.A)
-    assert np.array_equal(P8._B, ref.B)
-    assert np.array_equal(P8._E3, ref.E3)
-    assert np.array_equal(P8._E5, ref.E5)
-    assert np.array_equal(P8._D, ref.D)
+    assert (dop853.N_STAGES, dop853.N_STAGES_EXTENDED) == (n, ref.N_STAGES_EXTENDED)
+    assert np.array_equal(dop853._C, ref.C)
+    assert np.array_equal(dop853._A, ref.A)
+    assert np.array_equal(dop853._B, ref.B)
+    assert np.array_equal(dop853._E3, ref.E3)
+    assert np.array_equal(dop853._E5, ref.E5)
+    assert np.array_equal(dop853._D, ref.D)
     # order conditions a compiled table must keep: consistency and the weights' first moments
-    assert np.allclose(P8._A[:n, :n].sum(axis=1), P8._C[:n], atol=1e-14)
+    assert np.allclose(dop853._A[:n, :n].sum(axis=1), dop853._C[:n], atol=1e-14)
     for q in range(8):
-        assert P8._B @ P8._C[:n] ** q == pytest.approx(1.0 / (q + 1), abs=1e-14)
+        assert dop853._B @ dop853._C[:n] ** q == pytest.approx(1.0 / (q + 1), abs=1e-14)
 
 
 @pytest.fixture(scope="module")
@@ -68,7 +68,7 @@ def test_linear_oscillator_to_its_tolerance(linear):
     scale = np.abs(exact(t)).max()
     errs = []
     for rtol in (1e-6, 1e-9):
-        Y, stats, status = P8.dop853(dyn.sys, y0, t, rtol, rtol * scale, 0.0, 1e300, 10**6,
+        Y, stats, status = dop853.dop853(dyn.sys, y0, t, rtol, rtol * scale, 0.0, 1e300, 10**6,
                                      dyn.ws)
         assert status == system.STATUS_OK
         errs.append(np.abs(Y - exact(t)).max() / scale)
@@ -87,7 +87,7 @@ def test_order_8_under_step_halving(linear):
     for steps in (40, 80):
         h = t_end / steps
         t = np.linspace(0.0, t_end, steps + 1)
-        Y, stats, status = P8.dop853(dyn.sys, y0, t, 1.0, 1.0, h, h, 10**6, dyn.ws)
+        Y, stats, status = dop853.dop853(dyn.sys, y0, t, 1.0, 1.0, h, h, 10**6, dyn.ws)
         assert status == system.STATUS_OK and stats[system.S_REJECTED] == 0
         assert stats[system.S_STEPS] == steps
         errs.append(np.abs(Y[-1] - exact(t)[-1]).max())
@@ -131,7 +131,7 @@ def test_chunked_run_equals_one_call(transient, monkeypatch):
     dyn, e0, ed0, node3 = transient
     t = np.linspace(0.0, 20.0, 4001)
     y0 = dyn.physical_to_state(e0, ed0)
-    Y, stats, status = P8.dop853(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300, 10**6, dyn.ws)
+    Y, stats, status = dop853.dop853(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300, 10**6, dyn.ws)
     assert status == system.STATUS_OK
     one = dyn.state_to_physical(Y)[:, node3]
     peak = np.abs(one).max()
@@ -140,7 +140,7 @@ def test_chunked_run_equals_one_call(transient, monkeypatch):
     # the cut steps at chunk ends cost a few steps, not one per chunk
     assert chunked.stats["steps"] <= stats[system.S_STEPS] + 4
     assert np.abs(chunked.y[:, node3] - one).max() < 1e-7 * peak
-    monkeypatch.setattr(INT, "CHUNK_WORK", 3 * dyn.state_size)
+    monkeypatch.setattr(integrate, "CHUNK_WORK", 3 * dyn.state_size)
     seen = []
     many = dyn.run(t, e0, ed0, rtol=1e-8, atol=1e-11, progress=lambda tr, te: seen.append(tr))
     assert many.ok and len(seen) > 8

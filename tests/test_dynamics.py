@@ -530,7 +530,7 @@ def test_output_chunks_grow_only_while_they_are_cheap(steps_per_output):
     less work (steps × state size) than GROW_BELOW_WORK gives the next one 4 to 64 times its
     outputs (the factor that brings its work to GROW_BELOW_WORK), an expensive one does not
     (dsfem.dynamics.integrate._run_chunked)."""
-    from dsfem.dynamics import integrate as G
+    from dsfem.dynamics import integrate
     from dsfem.dynamics.system import S_H, S_STEPS, S_T, STATUS_OK
 
     m = 10
@@ -547,13 +547,13 @@ def test_output_chunks_grow_only_while_they_are_cheap(steps_per_output):
         stats = np.zeros(8 + m)
         stats[S_STEPS], stats[S_T], stats[S_H] = steps, t_chunk[done], 1e-3
         stats[8:] = 1.0
-        return Y, stats, STATUS_OK if done == rows else G.STATUS_MAX_STEPS
+        return Y, stats, STATUS_OK if done == rows else integrate.STATUS_MAX_STEPS
 
-    Y, total, t_now, status = G.Dynamics._run_chunked(chunk, np.ones(m), t, 1e-3, 10**9, None,
+    Y, total, t_now, status = integrate.Dynamics._run_chunked(chunk, np.ones(m), t, 1e-3, 10**9, None,
                                                       "raise", 8)
     assert status == STATUS_OK and t_now == t[-1] and np.all(Y == 1.0)
     assert sum(sizes) == t.size - 1 and sizes[0] == 100
-    cheap = 100 * steps_per_output * m < G.GROW_BELOW_WORK
+    cheap = 100 * steps_per_output * m < integrate.GROW_BELOW_WORK
     if cheap:  # 100 (work 1 000: 18x), 1 800 (work 18 000: at least 4x), then the rest
         assert sizes == [100, 1800, 3100]
     else:  # budget-sized pieces of each fiftieth, never more than a fiftieth of the outputs

@@ -1,4 +1,4 @@
-"""The exponential integrator of the reduced stick-slip model (dsfem.dynamics.expo, issue 12).
+"""The exponential integrator of the reduced stick-slip model (dsfem.dynamics.schemes.exponential, issue 12).
 
 - it is what a reduced stick-slip run uses by default, DOPRI5 what a basis with bending uses;
 - on a damped stick-slip case it follows DOPRI5 at tight tolerances;
@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from dsfem.analysis.stickslip import simulate
-from dsfem.dynamics import expo as X
-from dsfem.dynamics import integrate as INT
+from dsfem.dynamics.schemes import exponential
+from dsfem.dynamics import integrate
 from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
 from dsfem.laws.bit import pack_law, torque_on_bit, torque_on_bit_wob_slope
 from dsfem.model.config import config_from_dict, load_config
@@ -139,7 +139,7 @@ def test_chunks_continue_where_they_stopped(damped_dyn, monkeypatch):
     one chunk to 1e-7 rad/s in bit speed (measured 2.5e-9): the history crosses in aux."""
     t = np.linspace(0.0, 5.0, 501)
     one = damped_dyn.run(t, method="exponential", rtol=1e-7, atol=1e-9)
-    monkeypatch.setattr(INT, "CHUNK_WORK", 500 * damped_dyn.state_size)
+    monkeypatch.setattr(integrate, "CHUNK_WORK", 500 * damped_dyn.state_size)
     seen = []
     many = damped_dyn.run(t, method="exponential", rtol=1e-7, atol=1e-9,
                           progress=lambda tr, te: seen.append(tr))
@@ -162,8 +162,8 @@ def test_phi_functions_series_and_closed_form_meet():
     """Either side of |z| = 1 (series inside, closed form outside) the φ-functions agree."""
     for d in (1.0 + 0.0j, -0.5 + 0.86j, 1j, -1.0 + 0.0j):
         d = d / abs(d)
-        inside = np.array(X.phi_functions(d * (1 - 1e-9)))
-        outside = np.array(X.phi_functions(d * (1 + 1e-9)))
+        inside = np.array(exponential.phi_functions(d * (1 - 1e-9)))
+        outside = np.array(exponential.phi_functions(d * (1 + 1e-9)))
         assert np.abs(inside - outside).max() < 1e-8
         z = d * (1 - 1e-9)
         assert abs(inside[0] - np.exp(z)) < 1e-15

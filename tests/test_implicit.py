@@ -1,4 +1,4 @@
-"""Generalized-α integrator (dsfem.dynamics.implicit) against DOPRI5 and against its own theory.
+"""Generalized-α integrator (dsfem.dynamics.schemes.generalized_alpha) against DOPRI5 and against its own theory.
 
 - Agreement with DOPRI5 at tight tolerance on a damped case with every coupling working
   (whirl + stick-slip start): the state to 1e-6 of its peak, family by family.
@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from dsfem.dynamics import implicit as I
-from dsfem.dynamics import rhs as D
+from dsfem.dynamics.schemes import generalized_alpha
+from dsfem.dynamics import rhs
 from dsfem.dynamics import system
 from dsfem.model.config import config_from_dict, load_config
 from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
@@ -62,13 +62,13 @@ def test_band_lu_matches_dense_solve():
         for j in range(max(0, i - p), min(n, i + p + 1)):
             ab[p + i - j, j] = A[i, j]
     lu = np.zeros((n, 2 * p + 1))
-    assert I.band_lu(ab, p, lu)
+    assert generalized_alpha.band_lu(ab, p, lu)
     b = rng.standard_normal(n)
     x = b.copy()
-    I.band_lu_solve(lu, p, x)
+    generalized_alpha.band_lu_solve(lu, p, x)
     assert np.allclose(x, np.linalg.solve(A, b), rtol=0, atol=1e-12 * np.abs(x).max())
     ab[p, 3] = -1.0  # a non-positive pivot is refused, not divided by
-    assert not I.band_lu(ab, p, lu)
+    assert not generalized_alpha.band_lu(ab, p, lu)
 
 
 def test_implicit_equals_dopri5_at_tight_tolerance(damped_small):
@@ -315,7 +315,7 @@ def test_generated_coupling_tangent_matches_finite_differences_of_the_force():
 def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
     """S = ∂r/∂ë_{n+1} of r = (M0 + Mc(e)) ë − f(t, e, ė) with e = e* + ck ë, ė = ė* + cg ë, at a
     whirl state with the paper bit law on (all couplings, gyroscopic, damping, bit slopes):
-    the band matrix of dsfem.dynamics.implicit against central differences of the compiled forces."""
+    the band matrix of dsfem.dynamics.schemes.generalized_alpha against central differences of the compiled forces."""
     model = damped_small
     dyn = Dynamics(model)
     n = model.n_dof
@@ -330,11 +330,11 @@ def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
 
     def residual(x):
         e, ed = e0 + ck * x, ed0 + cg * x
-        D.physical_forces(t, e, ed, cs, dyn.sys, f, dyn.ws, diag)
+        rhs.physical_forces(t, e, ed, cs, dyn.sys, f, dyn.ws, diag)
         r = -f.copy()
         r += model.mass @ x
-        mc = dyn.sys.mats[system.M_WORK]
-        if dyn.sys.iflags[system.F_MC_ACTIVE]:
+        mc = system.workspace_mc(dyn.sys, dyn.ws)
+        if dyn.ws[system.W_SCALARS, system.WS_MC_ACTIVE]:
             from dsfem.model.assembly import band_to_dense
             r += band_to_dense(mc) @ x
         return r
@@ -342,9 +342,10 @@ def test_newton_matrix_is_the_jacobian_of_the_residual(damped_small):
     residual(x0)  # fills Mc(e) for the Newton matrix
     S = np.empty((2 * p + 1, n))
     e, ed = e0 + ck * x0, ed0 + cg * x0
-    held = I.newton_matrix(t, e, ed, x0, dyn.sys, cg, ck, S, np.empty(12), np.empty((12, 12)),
+    held = generalized_alpha.newton_matrix(t, e, ed, x0, dyn.sys, cg, ck, S, np.empty(12), np.empty((12, 12)),
                            diag[system.D_HOLD], diag[system.D_MOTOR], np.empty(12), np.empty(12),
-                           np.empty(12), np.empty((12, 12)))
+                           np.empty(12), np.empty((12, 12)), system.workspace_mc(dyn.sys, dyn.ws),
+                           dyn.ws[system.W_SCALARS, system.WS_MC_ACTIVE] != 0.0)
     assert held == 0
     from dsfem.model.assembly import band_to_dense
     dense = band_to_dense(S)
@@ -474,14 +475,14 @@ def test_one_iteration_stop_while_bending_changes_the_state_below_the_tolerance(
     y0 = dyn.physical_to_state(e0, ed0)
     t = np.linspace(0.0, 0.2, 11)
     # compiled first: numba freezes the module constant when it compiles (never the patched one)
-    yc, sc, _ = I.generalized_alpha(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300, 10**6, dyn.ws, 0.8,
-                                    np.zeros(I.aux_size(dyn.n)))
+    yc, sc, _ = generalized_alpha.generalized_alpha(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300, 10**6, dyn.ws, 0.8,
+                                    np.zeros(generalized_alpha.aux_size(dyn.n)))
     runs = {}
-    for label, growth in (("stop", I.CONTRACTION_GROWTH), ("iterate", 0.0)):
-        monkeypatch.setattr(I, "CONTRACTION_GROWTH", growth)
-        runs[label] = I.generalized_alpha.py_func(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300,
+    for label, growth in (("stop", generalized_alpha.CONTRACTION_GROWTH), ("iterate", 0.0)):
+        monkeypatch.setattr(generalized_alpha, "CONTRACTION_GROWTH", growth)
+        runs[label] = generalized_alpha.generalized_alpha.py_func(dyn.sys, y0, t, 1e-8, 1e-11, 0.0, 1e300,
                                                   10**6, dyn.ws, 0.8,
-                                                  np.zeros(I.aux_size(dyn.n)))
+                                                  np.zeros(generalized_alpha.aux_size(dyn.n)))
     (ys, ss, sts), (yi, si, sti) = runs["stop"], runs["iterate"]
     assert sts == sti == system.STATUS_OK
     assert ss[system.S_STEPS] == si[system.S_STEPS] > 100

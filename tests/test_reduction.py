@@ -15,11 +15,13 @@ import json
 import numpy as np
 import pytest
 
-from dsfem.dynamics import rhs as D
+from dsfem.dynamics import rhs
+from dsfem.dynamics.schemes import dopri5
 from dsfem.dynamics import system
 from dsfem.cli import main
 from dsfem.model.config import config_from_dict, load_config
-from dsfem.dynamics.integrate import Dynamics, DynamicsOptions, reduced_basis
+from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+from dsfem.reduction import reduced_basis
 from dsfem.model.drillstring import Model
 from dsfem.analysis.stickslip import reduction_error, simulate
 from dsfem.analysis.transient import excitation, run_transient
@@ -36,7 +38,7 @@ def damped_model():
 
 def rhs_and_diag(dyn, t, y):
     out, diag = np.empty_like(y), np.zeros(system.N_DIAG)
-    D.rhs(t, y, dyn.sys, out, dyn.ws, diag)
+    rhs.rhs(t, y, dyn.sys, out, dyn.ws, diag)
     return out, diag[[system.D_WOB, system.D_TOB, system.D_BIT_SPEED, system.D_HOLD]].copy()
 
 
@@ -111,7 +113,7 @@ def test_local_rhs_equals_full_projection_all_couplings():
     rng = np.random.default_rng(5)
     states = rng.standard_normal((8, local.state_size)) * 1e-2
     local.rhs(0.0, states[0])
-    assert local.sys.iflags[system.F_MC_ACTIVE] == 1  # the inertia-coupling mass is in play
+    assert local.ws[system.W_SCALARS, system.WS_MC_ACTIVE] == 1  # the inertia-coupling mass is in play
     assert_same_rhs(local, ref, np.linspace(0.0, 3.0, 8), states)
 
 
@@ -312,7 +314,7 @@ def test_chunked_run_of_large_steps_costs_about_the_steps_of_one_call():
     dyn = Dynamics(model, opts, modes=8)
     t = np.linspace(0.0, 20.0, 4001)
     chunked = dyn.run(t, e0, ed0, method="fast", rtol=1e-8, atol=1e-11)
-    _, stats, status = D.dopri5(dyn.sys, dyn.physical_to_state(e0, ed0), t, 1e-8, 1e-11, 0.0,
+    _, stats, status = dopri5.dopri5(dyn.sys, dyn.physical_to_state(e0, ed0), t, 1e-8, 1e-11, 0.0,
                                 np.inf, 10**7, dyn.ws)
     assert chunked.ok and status == system.STATUS_OK
     one_call = int(stats[system.S_STEPS])

@@ -321,16 +321,19 @@ def run_campbell(args: argparse.Namespace) -> int:
 
 # ----------------------------------------------------------------------------- integrator
 
-#: --integrator name -> Dynamics.run method
-INTEGRATORS = {"implicit": "implicit", "dopri5": "fast", "dop853": "dop853", "scipy": "scipy"}
+#: --integrator name -> Dynamics.run method (the registry's names, and the alias "implicit")
+INTEGRATORS = {name: name for name in ("implicit", "generalized_alpha", "exponential", "dopri5",
+                                       "dop853", "scipy")}
 
 
 def add_integrator_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--integrator", choices=tuple(INTEGRATORS), default="implicit",
-                        help="implicit: generalized-alpha with banded Newton (default; reduced "
-                             "models: the exponential integrator or DOP853); dopri5: the explicit "
-                             "Dormand-Prince reference; dop853: its 8th-order sibling in numba; "
-                             "scipy: solve_ivp DOP853")
+                        help="implicit (default): generalized_alpha on the full model, on a "
+                             "reduced one exponential or, where that does not apply, dop853; "
+                             "generalized_alpha: generalized-alpha with banded Newton; "
+                             "exponential: the reduced stick-slip model's exponential "
+                             "integrator; dopri5: the explicit Dormand-Prince reference; dop853: "
+                             "its 8th-order sibling in numba; scipy: solve_ivp DOP853")
 
 
 def integrator_method(args: argparse.Namespace) -> str:

@@ -42,6 +42,7 @@ from dsfem.model.config import config_from_dict
 from dsfem.model.drillstring import Model
 from dsfem.model.options import check_times
 from dsfem.analysis.stickslip import DEFAULT_TOLERANCES, simulate
+from dsfem.dynamics.registry import resolve
 from dsfem.analysis.whirl import lateral_summary, wall_forces
 
 #: metric keys of a level row that the verdict compares, relative change unless noted
@@ -344,8 +345,9 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
     check_times(duration, window, names=("duration", "window", "dt_out"))
     if not tighten >= 1.0:
         raise InputError(f"tighten = {tighten}: must be >= 1")
-    r0 = DEFAULT_TOLERANCES[method][0] if rtol is None else rtol
-    a0 = DEFAULT_TOLERANCES[method][1] if atol is None else atol
+    scheme = resolve(method, reduced=False, exponential=False)  # the full model's scheme
+    r0 = DEFAULT_TOLERANCES[scheme][0] if rtol is None else rtol
+    a0 = DEFAULT_TOLERANCES[scheme][1] if atol is None else atol
     rows = []
     for i in range(levels):
         factor = 2 ** i

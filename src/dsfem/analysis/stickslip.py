@@ -24,6 +24,7 @@ import numpy as np
 from dsfem.errors import InputError
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
+from dsfem.dynamics.registry import METHODS
 from dsfem.analysis.metrics import stick_slip_metrics
 from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
 from dsfem.io.results import Result, json_number, json_ready
@@ -157,10 +158,10 @@ class StickSlipResult(Result):
 #: default output step of the time series, s
 DT_OUT = 0.01
 #: (rtol, atol) per integrator when simulate() is not given them
-DEFAULT_TOLERANCES = {"implicit": (1e-5, 1e-7), "fast": (1e-7, 1e-9), "scipy": (1e-7, 1e-9),
-                      "exponential": (1e-2, 1e-4), "dop853": (1e-7, 1e-9)}
+DEFAULT_TOLERANCES = {"generalized_alpha": (1e-5, 1e-7), "dopri5": (1e-7, 1e-9),
+                      "scipy": (1e-7, 1e-9), "exponential": (1e-2, 1e-4), "dop853": (1e-7, 1e-9)}
 #: the exponential integrator's tolerances bound the local error of its order-2 companion while
-#: it advances with order 3 (dsfem.dynamics.expo): at 1e-2 its metrics are within 2e-5 of DOPRI5's
+#: it advances with order 3 (dsfem.dynamics.schemes.exponential): at 1e-2 its metrics are within 2e-5 of DOPRI5's
 #: at 1e-10 on the damped example (README, "Reduced models")
 
 
@@ -171,10 +172,10 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
              on_interrupt: str = "raise", static_correction: bool = True) -> StickSlipResult:
     """Run the bit-rock interaction.
 
-    method: "implicit" (generalized-α, dsfem.dynamics.implicit; default; a reduced model runs the
-    exponential integrator of dsfem.dynamics.expo then, or DOPRI5 where that does not apply),
-    "fast" (DOPRI5), "dop853", "exponential" (reduced models only) or "scipy". summary()["integrator"]
-    says which one ran.
+    method: an integrator of dsfem.dynamics.registry by name ("generalized_alpha", "dopri5",
+    "dop853", "exponential": reduced models only, "scipy") or an alias: "implicit" (the default:
+    generalized-α, on a reduced model the exponential integrator or DOP853 where that does not
+    apply) and "fast" (DOPRI5). summary()["integrator"] says which one ran.
     rtol, atol: None takes each method's default (DEFAULT_TOLERANCES): the 2nd-order implicit
     scheme at 1e-5 / 1e-7 reproduces DOPRI5's metrics at 1e-7 / 1e-9 to 1e-4 on the damped
     example (README, "Integrators").
@@ -188,7 +189,7 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     computed and summary()["solver_status"] is "interrupted" (dsfem.dynamics.integrate.Dynamics.run).
 
     static_correction (reduced models): add the residual static modes of the bit's WOB and TOB
-    (dsfem.dynamics.integrate.ReducedBasis), so that the bit's static twist and stretch are exact.
+    (dsfem.reduction.ReducedBasis), so that the bit's static twist and stretch are exact.
     """
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
@@ -204,8 +205,8 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
                         f"{type(progress).__name__}")
     if model.bit_torsion_dof < 0:
         raise InputError("the bit's torsional DOF is fixed: stick-slip needs it free")
-    if method not in DEFAULT_TOLERANCES:
-        raise InputError(f"method = {method!r}: must be one of {', '.join(DEFAULT_TOLERANCES)}")
+    if method not in METHODS:
+        raise InputError(f"method = {method!r}: must be one of {', '.join(METHODS)}")
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
                    families=("torsional", "axial") if modes is not None else None,
                    static_correction=static_correction)
@@ -302,7 +303,7 @@ def select_modes(model, tolerance: float = 0.02, check_s: float = 40.0, window_s
     # the reference runs on the reduced models' integrator (DOPRI5) at their tolerances, so the
     # difference measured is the reduction's, not the integrators'
     full = simulate(model, duration=check_s, window_s=window_s, start=start, options=options,
-                    method="fast")
+                    method="dopri5")
     tried = []
     for k in range(1, max_modes + 1):
         try:

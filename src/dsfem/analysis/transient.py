@@ -114,7 +114,8 @@ DT_OUT = 0.005
 #: errors of the 5- and 8-mode models against the full run, three decimals) are those of 1e-8 /
 #: 1e-11 in all three cases at 10 s and 20 s; the full run's own RMS deviation from DOPRI5 at
 #: 1e-11 is 5e-4 there against 2e-5 (README, "The bending transient")
-TRANSIENT_TOLERANCES = {"implicit": (1e-6, 1e-9), "fast": (1e-8, 1e-11), "dop853": (1e-8, 1e-11),
+TRANSIENT_TOLERANCES = {"generalized_alpha": (1e-6, 1e-9), "dopri5": (1e-8, 1e-11),
+                        "dop853": (1e-8, 1e-11),
                         "scipy": (1e-8, 1e-11), "exponential": (1e-8, 1e-11)}
 
 
@@ -136,7 +137,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
 
     static_correction: the reduced models carry the residual static mode of the excitation's
     load pattern (a unit lateral force at excite_node: the shape of the initial deflection, of
-    the impulse and of the constant force), see dsfem.dynamics.integrate.ReducedBasis.
+    the impulse and of the constant force), see dsfem.reduction.ReducedBasis.
 
     on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
     computed (the full run's rows so far; reduced runs only if the full one finished, up to the

@@ -1,4 +1,4 @@
-"""Mass imbalance in the equations of motion (REFERENCE §12), compiled; the wall contact's
+"""Mass imbalance in the equations of motion (docs/theory/borehole.md), compiled; the wall contact's
 node loops are dsfem.model.borehole.add_contact_forces / add_contact_tangent (statics and
 integrators share them).
 

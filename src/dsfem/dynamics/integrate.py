@@ -1,17 +1,20 @@
-"""Time integration of the full and reduced models: system set-up, fast and reference paths.
+"""Time integration of the full and reduced models: set-up, the integrators by name, chunks.
 
     sim = Dynamics(model, DynamicsOptions(...), modes=None)   # full order
     sim = Dynamics(model, opts, modes=8)                        # 8 complex modes retained
-    resp = sim.run(y0=None, t=np.linspace(0, 20, 2001))   # method="implicit" | "fast" | "scipy"
+    resp = sim.run(t=np.linspace(0, 20, 2001), method="generalized_alpha")
 
-`method="implicit"` (the default) is generalized-α with Newton on the banded effective matrix,
-all in numba (dsfem.dynamics.implicit): its step is set by accuracy, not by the highest element mode.
-`method="fast"` runs the whole DOPRI5 loop in numba (dsfem.dynamics.rhs.dopri5), `method="dop853"`
-the 8th-order DOP853 (dsfem.dynamics.dop853); `method="scipy"` is the reference:
-scipy.integrate.solve_ivp (DOP853 by default) on the same compiled right-hand side. A reduced
-model without lateral couplings in play (the stick-slip basis) runs, under "implicit", the
-exponential integrator of dsfem.dynamics.expo (also `method="exponential"`), any other reduced
-model (the transients' bases with bending rows) DOP853.
+Set-up, one call per stage: the reduced basis (dsfem.reduction, reduced models only) → the
+compiled system (system.build_system: read-only constants) → the axial-torsional restriction
+(system.axial_torsional_restriction) → the workspace (system.workspace: all scratch).
+
+The integrators are those of dsfem.dynamics.registry, called by name: "dopri5", "dop853",
+"generalized_alpha" (generalized-α with Newton on the banded effective matrix: its step is set
+by accuracy, not by the highest element mode), "exponential" (the reduced stick-slip model) and
+"scipy" (the reference: scipy.integrate.solve_ivp, DOP853 by default, on the same compiled
+right-hand side). Two aliases say what they run: "fast" is DOPRI5; "implicit" (the default) is
+generalized-α on a full model and, on a reduced one, the exponential integrator where it
+applies, else DOP853 (Dynamics.scheme). docs/theory/integrators.md describes them.
 """
 
 from __future__ import annotations
@@ -19,17 +22,15 @@ from __future__ import annotations
 import signal
 import threading
 import time
-import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as sla
 
 from dsfem.errors import InputError
-from dsfem.dynamics import rhs as D
-from dsfem.dynamics import implicit as I
-from dsfem.dynamics import expo as X
-from dsfem.dynamics import dop853 as P8
+from dsfem.dynamics import registry
+from dsfem.dynamics.rhs import diagnostics as compiled_diagnostics
+from dsfem.dynamics.rhs import rhs as compiled_rhs
+from dsfem.dynamics.schemes import exponential as exponential_scheme
 from dsfem.dynamics.system import (
     needs_borehole,
     F_LAW,
@@ -38,13 +39,10 @@ from dsfem.dynamics.system import (
     P_W0,
     REDUCED_RHS,
     S_H,
-    S_JACOBIANS,
-    S_NEWTON,
-    S_NFEV,
-    S_REJECTED,
     S_STEPS,
     S_SUMMED,
     S_T,
+    STATS_STATE,
     STATUS_INTERRUPTED,
     STATUS_MAX_STEPS,
     STATUS_OK,
@@ -58,9 +56,10 @@ from dsfem.dynamics.system import (
     workspace,
 )
 from dsfem.model.assembly import axial_bending_energy_total, band_to_dense, mass_coupling_band
-from dsfem.model.eigen import FAMILIES, complex_modes, energy_fractions
 from dsfem.laws.control import tune
 from dsfem.laws.bit import torque_on_bit
+# the reduced bases live in dsfem.reduction; importable from here as before
+from dsfem.reduction import ReducedBasis, reduced_basis  # noqa: F401
 
 
 def _compiled(fn, *args):
@@ -138,175 +137,6 @@ class DynamicsOptions:
 
 
 @dataclass
-class ReducedBasis:
-    """k complex modes (Im λ > 0), right/left vectors with LᵀAR = I.
-
-    Without a static correction these are the `retained` lowest modes of the model. With one
-    (reduced_basis(..., load_patterns=...), see _static_correction) the retained modes come
-    first, unchanged, followed by `static_vectors` residual static modes (one oscillator per
-    load pattern, or two real modes if it is overdamped) that carry the truncated modes' static
-    flexibility. A real eigenvalue is stored as a mode with a real shape and half its left
-    vector, so that 2 Re(R q) still rebuilds it.
-    """
-
-    eigenvalues: np.ndarray  # (k,)
-    right: np.ndarray  # (2n, k), rows [velocities; displacements]
-    left: np.ndarray  # (2n, k)
-    families: list[str]
-    A: np.ndarray = field(repr=False)  # state-space A of REFERENCE §4
-    retained: int = 0  # modes asked for (k without a static correction)
-    static_vectors: int = 0  # modes added by the static correction
-
-    @property
-    def k(self) -> int:
-        return self.eigenvalues.shape[0]
-
-    def project(self, y_phys: np.ndarray) -> np.ndarray:
-        """Modal coordinates q of a physical state y = [ė; e]: q = Lᵀ A y (by LᵀAR = I)."""
-        return self.left.T @ (self.A @ y_phys)
-
-    def to_physical(self, q: np.ndarray) -> np.ndarray:
-        return 2.0 * np.real(self.right @ q)
-
-
-def _family_blocks_decoupled(model) -> bool:
-    """True when M, K, G and C couple no two families (axial, lateral, torsional): then every
-    non-degenerate mode lives in one family and its other rows are zero but for round-off."""
-    fam = model.dof_family
-    off = fam[:, None] != fam[None, :]
-    for mat in (model.mass, model.stiffness, model.gyroscopic, model.damping):
-        scale = np.abs(mat).max()
-        if scale > 0 and np.abs(mat[off]).max() > 1e-12 * scale:
-            return False
-    return True
-
-
-def _clean_families(model, right, left, A, families):
-    """Zero the round-off rows of each mode outside its family (when the families decouple) and
-    keep each lᵀAr (1, or ½ for a real mode): the reduced model then sees exactly zero lateral
-    state in a torsional-axial basis, so its local right-hand side skips the lateral couplings
-    exactly."""
-    if not _family_blocks_decoupled(model):
-        return right, left
-    fam2 = np.tile(model.dof_family, 2)
-    right, left = right.copy(), left.copy()
-    for j, f in enumerate(families):
-        other = fam2 != f
-        before = left[:, j] @ (A @ right[:, j])
-        for vec in (right[:, j], left[:, j]):
-            size = np.abs(vec).max()
-            if size > 0 and np.abs(vec[other]).max() <= 1e-8 * size:
-                vec[other] = 0.0
-        left[:, j] *= before / (left[:, j] @ (A @ right[:, j]))
-    return right, left
-
-
-_COMPLEX_MODES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
-def reduced_basis(model, omega: float, count: int, families=None,
-                  load_patterns=None) -> ReducedBasis:
-    """The `count` lowest modes, optionally only of the given families (e.g. torsional, axial).
-
-    load_patterns: force vectors b (n each) whose static response K⁻¹ b must be represented
-    exactly (static, residual-flexibility correction): each adds the part of K⁻¹ b outside the
-    retained shapes to the basis (REFERENCE §4; see ReducedBasis).
-    """
-    if count < 1:
-        raise InputError(f"modes = {count}: must be an integer >= 1")
-    # one eigen-solution per model and speed: --modes auto builds many bases of one model
-    per_model = _COMPLEX_MODES.setdefault(model, {})
-    if float(omega) not in per_model:
-        per_model.clear()
-        per_model[float(omega)] = complex_modes(model, omega)
-    cm = per_model[float(omega)]
-    n = model.n_dof
-    frac = energy_fractions(model, cm.right[n:])
-    fam = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
-    idx = [i for i, f in enumerate(fam) if families is None or f in families]
-    if count > len(idx):
-        raise InputError(f"modes = {count}: the model has only {len(idx)} modes"
-                         + (f" of families {', '.join(families)}" if families else ""))
-    idx = np.array(idx[:count])
-    fams = [fam[i] for i in idx]
-    right, left = _clean_families(model, cm.right[:, idx], cm.left[:, idx], cm.A, fams)
-    basis = ReducedBasis(cm.eigenvalues[idx], right, left, fams, cm.A, retained=count)
-    if load_patterns is not None and len(load_patterns):
-        basis = _static_correction(model, cm, basis,
-                                   np.asarray(load_patterns, float).reshape(-1, n))
-    return basis
-
-
-def _static_correction(model, cm, basis: ReducedBasis, patterns: np.ndarray) -> ReducedBasis:
-    """Add residual static modes: state-space Petrov-Galerkin on span{retained modes, P[0; d],
-    P[d; 0]} for each static shape d = K⁻¹ b, P the projector that removes the retained modes
-    (P y = y − 2 Re(R Lᵀ A y)).
-
-    The static state y* = [0; d] lies in the span, so the reduced statics are exact; the extra
-    vectors are A-orthogonal to the retained left vectors and the test vectors to the retained
-    right ones, so the retained modes (eigenvalues and shapes) stay exactly as they were and the
-    extra block is a small separate pencil (2 states per pattern: an oscillator whose
-    frequency is the static shape's, after the retained modes are taken out)."""
-    n = model.n_dof
-    A, B = cm.A, cm.B
-    Rk, Lk = basis.right, basis.left
-    static = np.linalg.solve(model.stiffness, patterns.T)  # n x s
-    raw = []
-    for d in static.T:
-        if np.any(d != 0.0):
-            z = np.zeros(n)
-            raw += [np.concatenate([z, d]), np.concatenate([d, z])]  # [0; d] first: the statics
-    if not raw:
-        return basis
-    raw = np.array(raw).T  # 2n x 2s
-    V, W = raw.copy(), raw.copy()
-    for _ in range(2):  # twice: one pass leaves cancellation errors of the large K block
-        V -= 2.0 * np.real(Rk @ (Lk.T @ (A @ V)))
-        W -= 2.0 * np.real(Lk @ (Rk.T @ (A.T @ W)))
-    # keep only new directions: not carried by the retained modes (e.g. when every mode is
-    # kept) nor by an earlier pattern (e.g. an extra pattern parallel to the external force)
-    keep, ortho = [], []
-    for j in range(V.shape[1]):
-        v = V[:, j] / np.linalg.norm(raw[:, j])
-        size = np.linalg.norm(v)
-        for _ in range(2):
-            for o in ortho:
-                v = v - o * (o @ v)
-        if np.linalg.norm(v) > 1e-8 * max(size, 1e-300) and size > 1e-8:
-            keep.append(j)
-            ortho.append(v / np.linalg.norm(v))
-    if not keep:
-        return basis
-    V, W = V[:, keep], W[:, keep]
-    A_s, B_s = W.T @ A @ V, W.T @ B @ V
-    mu, vl, vr = sla.eig(B_s, A_s, left=True, right=True)
-    lam = -mu
-    tol = 1e-9 * max(1.0, np.abs(lam).max())
-    real = np.abs(lam.imag) <= tol
-    idx = np.nonzero((lam.imag > tol) | real)[0]
-    lam, vl, vr, real = lam[idx], vl[:, idx], vr[:, idx], real[idx]
-    l_s = vl.conj()
-    for j in np.nonzero(real)[0]:  # real shapes and left vectors for a real eigenvalue
-        lam[j] = lam[j].real
-        for vec in (vr[:, j], l_s[:, j]):
-            big = vec[np.argmax(np.abs(vec))]
-            vec /= big / abs(big)
-            vec.imag = 0.0
-    l_s = l_s / np.einsum("im,ij,jm->m", l_s, A_s, vr)
-    l_s[:, real] *= 0.5  # y = 2 Re(r q) rebuilds a real mode too
-    if np.any(lam.real > 1e-9 * np.abs(lam).max()):
-        raise RuntimeError("static correction: the residual modes are unstable "
-                           f"(eigenvalues {lam}); use static_correction=False")
-    right_s, left_s = V @ vr, W @ l_s
-    frac = energy_fractions(model, right_s[n:])
-    fams_s = [FAMILIES[int(k)] for k in np.argmax(frac, axis=1)]
-    right_s, left_s = _clean_families(model, right_s, left_s, A, fams_s)
-    return ReducedBasis(np.concatenate([basis.eigenvalues, lam]), np.hstack([Rk, right_s]),
-                        np.hstack([Lk, left_s]), basis.families + fams_s, A,
-                        retained=basis.retained, static_vectors=int(lam.size))
-
-
-@dataclass
 class Response:
     """What Dynamics.run returns: the motion at the output times and how the solver did.
 
@@ -374,7 +204,7 @@ class Dynamics:
         cfg = model.config
         if not cfg.has_wall:
             # past buckling a string in empty space has no valid state; inside a hole the wall
-            # holds it (REFERENCE §12)
+            # holds it (docs/theory/borehole.md)
             model.check_buckling()
         self.model = model
         self.options = options = options or DynamicsOptions()
@@ -424,19 +254,20 @@ class Dynamics:
         self.axial_torsional_restriction = True
         self._restriction = axial_torsional_restriction(self.sys)
         #: the exponential integrator applies (a reduced model that is linear diagonal plus the
-        #: bit's two scalars: dsfem.dynamics.expo.applies)
-        self.exponential = self.reduced and X.applies(self.sys)
+        #: bit's two scalars: dsfem.dynamics.schemes.exponential.applies)
+        self.exponential = self.reduced and exponential_scheme.applies(self.sys)
+        #: the exponential integrator's order and fixed-step level (_run_exponential, tests)
+        self._exponential_order, self._exponential_level = 3, -1
 
     def scheme(self, method: str) -> str:
-        """The integrator that run(method=...) uses: "implicit" (generalized-α), "exponential",
-        "fast" (DOPRI5), "dop853" or "scipy". A reduced model asked for "implicit" runs the
-        exponential integrator where it applies (self.exponential) and DOP853 otherwise (a basis
-        with bending rows and the lateral couplings on: smooth and non-stiff, where the
-        8th-order scheme needs 2.2-4.2x fewer evaluations than DOPRI5 from rtol 1e-5 to 1e-10,
-        measured on the 8-mode transients; README, "Reduced models")."""
-        if method == "implicit" and self.reduced:
-            return "exponential" if self.exponential else "dop853"
-        return method
+        """The scheme (a dsfem.dynamics.registry.SCHEMES name) that run(method=...) uses:
+        "dopri5", "dop853", "generalized_alpha", "exponential" or "scipy" as named, and for the
+        aliases "fast" DOPRI5 and "implicit" generalized-α on a full model; a reduced model asked
+        for "implicit" runs the exponential integrator where it applies (self.exponential) and
+        DOP853 otherwise (a basis with bending rows and the lateral couplings on: smooth and
+        non-stiff, where the 8th-order scheme needs 2.2-4.2x fewer evaluations than DOPRI5 from
+        rtol 1e-5 to 1e-10, measured on the 8-mode transients; docs/theory/integrators.md)."""
+        return registry.resolve(method, self.reduced, self.exponential)
 
     # ------------------------------------------------------------------------------ states
     @property
@@ -468,7 +299,7 @@ class Dynamics:
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         out = np.empty_like(y)
-        D.rhs(t, y, self.sys, out, self.ws, np.zeros(N_DIAG))
+        compiled_rhs(t, y, self.sys, out, self.ws, np.zeros(N_DIAG))
         return out
 
     # ------------------------------------------------------------------------------ run
@@ -502,11 +333,11 @@ class Dynamics:
         """Integrate over the output times `t` (s) from the static state plus (e0, ė0), and
         with a top drive from the controller states c0 (default zero: motor torque 0).
 
-        method: "implicit" (generalized-α with banded Newton, dsfem.dynamics.implicit; a reduced
-        model is integrated by the exponential integrator then when it applies (self.exponential:
-        no lateral coupling in play, dsfem.dynamics.expo), else by DOP853), "fast" (DOPRI5 in
-        numba), "dop853" (DOP853 in numba, dsfem.dynamics.dop853), "exponential"
-        (dsfem.dynamics.expo; reduced models where it applies) or "scipy" (solve_ivp).
+        method: a scheme of dsfem.dynamics.registry by name, "dopri5", "dop853",
+        "generalized_alpha" (full models), "exponential" (reduced models where it applies,
+        self.exponential) or "scipy" (solve_ivp), or an alias: "fast" runs DOPRI5, "implicit"
+        (the default) generalized-α on a full model and on a reduced one the exponential
+        integrator where it applies, else DOP853 (Dynamics.scheme says which).
         Response.stats["integrator"] says which one ran.
         rho_inf: generalized-α's spectral radius at ωh → ∞; first_step: its first step (0: an
         estimate).
@@ -527,45 +358,22 @@ class Dynamics:
         zero = np.zeros(self.n)
         y0 = self.physical_to_state(zero if e0 is None else np.asarray(e0, float),
                                     zero if ed0 is None else np.asarray(ed0, float), c0)
+        scheme = registry.SCHEMES[self.scheme(method)]
+        if scheme.name == "exponential" and not self.exponential:
+            raise InputError('method = "exponential": only for a reduced model whose basis '
+                             "has no bending rows or no lateral coupling on (the stick-slip "
+                             "basis); use method='dopri5'")
+        if scheme.name == "generalized_alpha" and not (0.0 <= rho_inf <= 1.0):
+            raise InputError(f"rho_inf = {rho_inf}: must be in [0, 1]")
         start = time.perf_counter()
-        scheme = self.scheme(method)
-        if scheme in ("fast", "dop853"):
-            Y, stats, status = self._run_fast(y0, t, rtol, atol, max_step, max_steps, progress,
-                                              on_interrupt, scheme)
-            stats["integrator"] = (("dopri5" if scheme == "fast" else "dop853")
-                                   + (" (reduced model)" if self.reduced else ""))
-            message = STATUS_TEXT[int(status)]
-        elif scheme == "exponential":
-            if not self.exponential:
-                raise InputError('method = "exponential": only for a reduced model whose basis '
-                                 "has no bending rows or no lateral coupling on (the stick-slip "
-                                 "basis); use method='fast'")
-            Y, stats, status = self._run_exponential(y0, t, rtol, atol, max_step, max_steps,
-                                                     progress, on_interrupt, first_step)
-            message = STATUS_TEXT[int(status)]
-        elif scheme == "implicit":
-            Y, stats, status = self._run_implicit(y0, t, rtol, atol, max_step, max_steps,
-                                                  progress, rho_inf, first_step, on_interrupt)
-            message = STATUS_TEXT[int(status)]
-        elif scheme == "scipy":
-            # deferred: scipy.integrate (with scipy.special and .optimize) is ~0.3 s of start-up
-            # that every compiled run would pay for this reference path
-            from scipy.integrate import solve_ivp
-
-            sol = solve_ivp(self.rhs, (t[0], t[-1]), y0, method=scipy_method, t_eval=t, rtol=rtol,
-                            atol=atol, max_step=max_step)
-            Y = np.full((t.size, y0.size), np.nan)
-            Y[: sol.y.shape[1]] = sol.y.T
-            status = _scipy_status(sol)
-            stats = {"steps": None, "rejected": None, "rhs_evaluations": int(sol.nfev),
-                     "t_reached": float(sol.t[-1]) if sol.t.size else float(t[0])}
-            message = (STATUS_TEXT[status] if status == STATUS_OK
-                       else f"{STATUS_TEXT[status]} ({sol.message})")
+        if scheme.function is None:
+            Y, stats, status, message = self._run_scipy(y0, t, rtol, atol, max_step, scipy_method)
         else:
-            raise InputError(f"method = {method!r}: must be 'implicit', 'fast', 'dop853', "
-                             "'exponential' or 'scipy'")
+            Y, stats, status = self._run_scheme(scheme, y0, t, rtol, atol, max_step, max_steps,
+                                                progress, on_interrupt, first_step, rho_inf)
+            message = STATUS_TEXT[int(status)]
         wall = time.perf_counter() - start
-        diag = _compiled(D.diagnostics, self.sys, t, Y, self.ws)
+        diag = _compiled(compiled_diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
                         status=int(status), message=message, wall_time_s=wall, n_dof=self.n,
                         reduced_modes=self.basis.retained if self.reduced else None,
@@ -573,75 +381,77 @@ class Dynamics:
                         q=Y if self.reduced else None,
                         control=Y[:, 2 * self.n:] if self.n_control else None)
 
-    def _run_fast(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt,
-                  scheme="fast"):
-        """The compiled DOPRI5 (scheme "fast") or DOP853 (scheme "dop853", dsfem.dynamics.dop853,
-        the same contract), in chunks (see _run_chunked)."""
+    def _run_scipy(self, y0, t, rtol, atol, max_step, scipy_method):
+        """The reference: scipy.integrate.solve_ivp on the compiled right-hand side."""
+        # deferred: scipy.integrate (with scipy.special and .optimize) is ~0.3 s of start-up
+        # that every compiled run would pay for this reference path
+        from scipy.integrate import solve_ivp
+
+        sol = solve_ivp(self.rhs, (t[0], t[-1]), y0, method=scipy_method, t_eval=t, rtol=rtol,
+                        atol=atol, max_step=max_step)
+        Y = np.full((t.size, y0.size), np.nan)
+        Y[: sol.y.shape[1]] = sol.y.T
+        status = _scipy_status(sol)
+        stats = {"steps": None, "rejected": None, "rhs_evaluations": int(sol.nfev),
+                 "t_reached": float(sol.t[-1]) if sol.t.size else float(t[0])}
+        message = (STATUS_TEXT[status] if status == STATUS_OK
+                   else f"{STATUS_TEXT[status]} ({sol.message})")
+        return Y, stats, status, message
+
+    def _run_scheme(self, scheme, y0, t, rtol, atol, max_step, max_steps, progress,
+                    on_interrupt, first_step, rho_inf):
+        """A compiled scheme of the registry, in chunks (see _run_chunked), with the history it
+        carries between chunks (scheme.aux_size) and the counters it reports (scheme.stats)."""
         max_step = float(min(max_step, 1e300))
-        integrator = D.dopri5 if scheme == "fast" else P8.dop853
+        sys, y, ws, cols, h0 = self.sys, y0, self.ws, None, 0.0
+        args = ()
+        if scheme.name == "generalized_alpha":
+            h0 = float(first_step)
+            if self.axial_torsional_restriction and self._restriction is not None:
+                n = self.n
+                lateral = self.sys.vecs[V_BENDING] != 0.0
+                if not (np.any(y0[:n][lateral] != 0.0) or np.any(y0[n:2 * n][lateral] != 0.0)):
+                    # on the axis and nothing lateral acts: it stays there exactly (see
+                    # system.axial_torsional_restriction), so integrate the other DOFs alone
+                    sys, at, ws = self._restriction
+                    cols = np.concatenate([at, n + at, 2 * n + np.arange(self.n_control)])
+                    y = y0[cols]
+            args = (float(rho_inf), np.zeros(scheme.aux_size(sys.mats.shape[2])))
+        elif scheme.name == "exponential":
+            h0 = float(first_step)
+            args = ((np.zeros(scheme.aux_size(self.n)),)
+                    + exponential_scheme.coefficient_cache(self.basis.k)
+                    + (int(self._exponential_order), int(self._exponential_level)))
+        function = scheme.function
 
         def chunk(y, t_chunk, h, budget):
-            return integrator(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws)
+            return function(sys, y, t_chunk, rtol, atol, h, max_step, budget, ws, *args)
 
-        state_at = D.STATS_STATE if scheme == "fast" else P8.STATS_STATE
-        Y, total, t_now, status = self._run_chunked(chunk, y0, t, 0.0, max_steps, progress,
-                                                    on_interrupt, state_at)
-        return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
-                   "rhs_evaluations": int(total[S_NFEV]), "t_reached": t_now}, int(status)
+        Y, total, t_now, status = self._run_chunked(chunk, y0 if cols is None else y, t, h0,
+                                                    max_steps, progress, on_interrupt,
+                                                    STATS_STATE, work_size=y0.size, columns=cols)
+        stats = {key: int(total[slot]) for key, slot in scheme.stats}
+        stats["t_reached"] = t_now
+        if scheme.name == "generalized_alpha":
+            stats["integrator"] = f"generalized-alpha (rho_inf={rho_inf:g})"
+            stats["dofs_integrated"] = int(sys.mats.shape[2])
+        elif scheme.name == "exponential":
+            stats["integrator"] = f"exponential (reduced model, order {self._exponential_order})"
+        else:
+            stats["integrator"] = scheme.name + (" (reduced model)" if self.reduced else "")
+        return Y, stats, int(status)
 
     def _run_exponential(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt,
                          first_step=0.0, order: int = 3, level: int = -1):
-        """The compiled exponential integrator of the reduced model (dsfem.dynamics.expo), in
-        chunks (see _run_chunked); its history (the last bit forces and step, the stick state)
-        carries over between chunks in `aux`. level >= 0: fixed steps Δ/2^level (tests)."""
-        max_step = float(min(max_step, 1e300))
-        aux = np.zeros(X.aux_size())
-        coef, ro, valid = X.coefficient_cache(self.basis.k)
-
-        def chunk(y, t_chunk, h, budget):
-            return X.exponential(self.sys, y, t_chunk, rtol, atol, h, max_step, budget, self.ws,
-                                 aux, coef, ro, valid, int(order), int(level))
-
-        Y, total, t_now, status = self._run_chunked(chunk, y0, t, float(first_step), max_steps,
-                                                    progress, on_interrupt, X.STATS_STATE)
-        return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
-                   "rhs_evaluations": int(total[S_NFEV]),
-                   "newton_iterations": int(total[S_NEWTON]),
-                   "coefficient_sets": int(total[S_JACOBIANS]), "t_reached": t_now,
-                   "integrator": f"exponential (reduced model, order {order})"}, int(status)
-
-    def _run_implicit(self, y0, t, rtol, atol, max_step, max_steps, progress, rho_inf,
-                      first_step=0.0, on_interrupt="raise"):
-        """The compiled generalized-α (dsfem.dynamics.implicit), in chunks (see _run_chunked); its
-        history (previous step, the α-acceleration) carries over between chunks in `aux`."""
-        if not (0.0 <= rho_inf <= 1.0):
-            raise InputError(f"rho_inf = {rho_inf}: must be in [0, 1]")
-        max_step = float(min(max_step, 1e300))
-        sys, y, ws, cols = self.sys, y0, self.ws, None
-        if self.axial_torsional_restriction and self._restriction is not None:
-            n = self.n
-            lateral = self.sys.vecs[V_BENDING] != 0.0
-            if not (np.any(y0[:n][lateral] != 0.0) or np.any(y0[n:2 * n][lateral] != 0.0)):
-                # on the axis and nothing lateral acts: it stays there exactly (see
-                # system.axial_torsional_restriction), so integrate the other DOFs alone
-                sys, at, ws = self._restriction
-                cols = np.concatenate([at, n + at, 2 * n + np.arange(self.n_control)])
-                y = y0[cols]
-        aux = np.zeros(I.aux_size(sys.mats.shape[2]))
-
-        def chunk(y, t_chunk, h, budget):
-            return I.generalized_alpha(sys, y, t_chunk, rtol, atol, h, max_step, budget, ws,
-                                       float(rho_inf), aux)
-
-        Y, total, t_now, status = self._run_chunked(chunk, y, t, float(first_step), max_steps,
-                                                    progress, on_interrupt, I.STATS_STATE,
-                                                    work_size=y0.size, columns=cols)
-        return Y, {"steps": int(total[S_STEPS]), "rejected": int(total[S_REJECTED]),
-                   "rhs_evaluations": int(total[S_NFEV]),
-                   "newton_iterations": int(total[S_NEWTON]),
-                   "newton_matrices": int(total[S_JACOBIANS]), "t_reached": t_now,
-                   "integrator": f"generalized-alpha (rho_inf={rho_inf:g})",
-                   "dofs_integrated": int(sys.mats.shape[2])}, int(status)
+        """The exponential integrator with its order (3, or 2: the exponential trapezoid) and,
+        for level >= 0, fixed steps Δ/2^level (tests of the order); returns (Y, stats,
+        status)."""
+        self._exponential_order, self._exponential_level = order, level
+        try:
+            return self._run_scheme(registry.SCHEMES["exponential"], y0, t, rtol, atol, max_step,
+                                    max_steps, progress, on_interrupt, first_step, 0.8)
+        finally:
+            self._exponential_order, self._exponential_level = 3, -1
 
     @staticmethod
     def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at,
@@ -708,7 +518,7 @@ class Dynamics:
 
     # ------------------------------------------------------------------------------ energy
     def energy(self, e: np.ndarray, ed: np.ndarray) -> float:
-        """T + U about the static state: ½ėᵀ(M0 + Mc(e))ė + ½eᵀKe + U_nl(e) (REFERENCE §3).
+        """T + U about the static state: ½ėᵀ(M0 + Mc(e))ė + ½eᵀKe + U_nl(e) (docs/theory/energies.md).
 
         Conserved with Ω = 0, no damping and the bit law off (Jacobi integral; also at constant
         Ω, where the gyroscopic forces do no work)."""

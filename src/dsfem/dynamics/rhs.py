@@ -1,4 +1,4 @@
-"""Equations of motion and the compiled integrator (REFERENCE §3-5).
+"""Equations of motion: the compiled right-hand side (docs/theory/equations.md).
 
 Full model, measured from the static equilibrium under gravity and W0:
 
@@ -13,7 +13,7 @@ With a top drive (dsfem.laws.control) the top's torsional DOF is free, J_td is p
 motor torque of top_drive() acts on that DOF and the controller's N_CONTROL states follow e, ė in
 the integrator state (full model only).
 
-Reduced model (REFERENCE §4): y = [ė; e] ≈ 2 Re(R q) with k retained complex modes (Im λ > 0;
+Reduced model (docs/theory/equations.md, the reduction): y = [ė; e] ≈ 2 Re(R q) with k retained complex modes (Im λ > 0;
 their conjugates are implied), q̇ = Λ q + L1ᵀ (f_nonlinear − Mc(e) ë), L1 the velocity rows of L.
 
 The reduced right-hand side (_reduced_local) costs what the nonlinearity costs: the constant
@@ -36,13 +36,10 @@ Cholesky of M0, ë ← M0⁻¹(f − Mc ë). Mc is O(θy) ≪ M0, so this conver
 does not within MAX_FIXED_POINT sweeps, M0 + Mc is factorised directly. Either way the result
 is the exact solution to round-off.
 
-Integrator: Dormand-Prince 5(4) (Hairer, Nørsett & Wanner, DOPRI5) with its 4th-order dense
-output at the requested times and a PI step-size controller, all inside numba. Why this scheme:
-explicit, embedded error estimate, FSAL (6 right-hand sides per step), the standard
-non-stiff method; the undamped model's highest frequencies (~540 rad/s for the paper mesh) and
-the friction slope at stick bound the step through stability in stick-slip runs. The 8th-order
-DOP853 (dsfem.dynamics.dop853, the same contract) runs the reduced transients, where it needs
-2-4x fewer evaluations.
+The integrators that call it are dsfem.dynamics.schemes (DOPRI5, DOP853, generalized-α, the
+exponential integrator), sharing dsfem.dynamics.stepping (docs/theory/integrators.md). Everything
+the right-hand side writes is in the workspace (system.workspace: the Mc(e) band and its flag,
+the element scratch, e, ė, f, ë); the System it reads is never written.
 """
 
 from __future__ import annotations
@@ -96,7 +93,6 @@ from dsfem.dynamics.system import (
     F_INERTIA,
     F_KARNOPP,
     F_LAW,
-    F_MC_ACTIVE,
     F_RED_LATERAL,
     F_RED_TORSION,
     F_REDUCED,
@@ -105,7 +101,6 @@ from dsfem.dynamics.system import (
     M_MASS,
     M_RATE,
     M_STIFF,
-    M_WORK,
     N_CONTROL,
     N_DIAG,
     N_DIAGNOSTICS,
@@ -121,15 +116,6 @@ from dsfem.dynamics.system import (
     P_W0,
     P_X0,
     REDUCED_LOCAL,
-    S_H,
-    S_NFEV,
-    S_REJECTED,
-    S_STEPS,
-    S_T,
-    STATUS_MAX_STEPS,
-    STATUS_NONFINITE,
-    STATUS_OK,
-    STATUS_STEP_UNDERFLOW,
     V_BENDING,
     V_EXT,
     V_STATIC,
@@ -144,7 +130,10 @@ from dsfem.dynamics.system import (
     W_LOC_MAT,
     W_LOC_VEC,
     W_MASS_TMP,
+    W_SCALARS,
+    WS_MC_ACTIVE,
     workspace_bands,
+    workspace_mc,
 )
 
 MAX_FIXED_POINT = 30
@@ -152,7 +141,7 @@ MAX_FIXED_POINT = 30
 
 @njit(cache=True)
 def _mass_solve(sys, f, acc, ws):
-    """Solve (M0 + Mc(e)) acc = f, Mc(e) the current mats[M_WORK]. Returns the number of
+    """Solve (M0 + Mc(e)) acc = f, Mc(e) the current workspace_mc band. Returns the number of
     fixed-point sweeps (−1 = direct)."""
     chol, mats, iflags = sys.chol, sys.mats, sys.iflags
     p = chol.shape[0] - 1
@@ -162,9 +151,9 @@ def _mass_solve(sys, f, acc, ws):
     band_cholesky_solve(chol, p, acc)
     if iflags[F_INERTIA] == 0:
         return 0
-    if iflags[F_MC_ACTIVE] == 0:
+    if ws[W_SCALARS, WS_MC_ACTIVE] == 0.0:
         return 0
-    mc = mats[M_WORK]
+    mc = workspace_mc(sys, ws)
     tmp = ws[W_MASS_TMP]
     for sweep in range(MAX_FIXED_POINT):
         for i in range(n):
@@ -198,7 +187,7 @@ def _mass_solve(sys, f, acc, ws):
 
 @njit(cache=True)
 def top_drive(e, ed, cs, iflags, fpar, diag):
-    """Motor torque of the top drive's controller (REFERENCE §8), and the controller's rates.
+    """Motor torque of the top drive's controller (docs/theory/control.md), and the controller's rates.
 
     Speed error ε = ω_cmd − ω_td with ω_td = Ω + φ̇_top and ω_cmd = Ω − g (T_s − T_lp): g = 1/ζ
     for torque feedback (0 otherwise), T_s = GJ/l (φ_top − φ_2) the string torque at the top and
@@ -237,7 +226,7 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
     for the reduced model only the part not already in Λ (no K e, ΩG ė, C ė).
 
     cs: the controller states (see N_CONTROL; ignored without a top drive).
-    Also fills mats[M_WORK] with Mc(e). diag (N_DIAG) receives WOB, TOB, bit speed, hold
+    Also fills the workspace's Mc band (system.workspace_mc) with Mc(e). diag (N_DIAG) receives WOB, TOB, bit speed, hold
     torque (D_WOB...D_HOLD) and, with a top drive, what top_drive reports.
     """
     mats, vecs, iflags, fpar = sys.mats, sys.vecs, sys.iflags, sys.fpar
@@ -264,10 +253,10 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
             for j in range(n):
                 s += c_dense[i, j] * ed[j]
             f[i] -= s
-    mc = mats[M_WORK]
-    if iflags[F_MC_ACTIVE] != 0:
+    mc = workspace_mc(sys, ws)
+    if ws[W_SCALARS, WS_MC_ACTIVE] != 0.0:
         mc[:, :] = 0.0
-    iflags[F_MC_ACTIVE] = 0
+    ws[W_SCALARS, WS_MC_ACTIVE] = 0.0
     # both vanish without bending: one scan of the bending DOFs instead of the element loop
     if (iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0) and bending:
         if add_state_terms(sys.props, sys.dofmap, p, e, ed, iflags[F_INERTIA] != 0,
@@ -275,7 +264,7 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
                            ws[W_LOC_ED, :ELEMENT_DOFS],
                            ws[W_LOC_MAT:W_LOC_MAT + ELEMENT_DOFS, :ELEMENT_DOFS],
                            ws[W_LOC_VEC, :ELEMENT_DOFS]):
-            iflags[F_MC_ACTIVE] = 1
+            ws[W_SCALARS, WS_MC_ACTIVE] = 1.0
     if iflags[F_TOP] >= 0:
         f[iflags[F_TOP]] += top_drive(e, ed, cs, iflags, fpar, diag)
     # the borehole wall and the mass imbalance (before the bit: the hold torque sees them);
@@ -357,7 +346,7 @@ def rhs(t, y, sys, out, ws, diag):
     modal_to_physical(R, y, k, n, e, ed)
     physical_forces(t, e, ed, y[2 * k:], sys, f, ws, diag)
     # q̇ = Λq + L1ᵀ(f − Mc ë), ë = 2 Re(R1 q̇): fixed point (Mc ≪ M0); Mc = 0 without bending
-    mc = mats[M_WORK]
+    mc = workspace_mc(sys, ws)
     _, _, g, prev, _ = workspace_bands(sys, ws)
     for i in range(n):
         g[i] = f[i]
@@ -370,7 +359,7 @@ def rhs(t, y, sys, out, ws, diag):
                 ai += L1[i, j].imag * g[i]
             out[j] = ar
             out[k + j] = ai
-        if iflags[F_MC_ACTIVE] == 0:
+        if ws[W_SCALARS, WS_MC_ACTIVE] == 0.0:
             break
         # ë from the current q̇, then g = f − Mc ë
         for i in range(n):
@@ -484,10 +473,11 @@ def _reduced_inertia(y, sys, out, ws):
     for i in range(n):
         f[i] = 0.0
     if add_state_terms(sys.props, sys.dofmap, p, e, ed, True, False,
-                       mats[M_WORK], f, ws[W_LOC_E, :ELEMENT_DOFS], ws[W_LOC_ED, :ELEMENT_DOFS],
+                       workspace_mc(sys, ws), f, ws[W_LOC_E, :ELEMENT_DOFS],
+                       ws[W_LOC_ED, :ELEMENT_DOFS],
                        ws[W_LOC_MAT:W_LOC_MAT + ELEMENT_DOFS, :ELEMENT_DOFS],
                        ws[W_LOC_VEC, :ELEMENT_DOFS]):
-        sys.iflags[F_MC_ACTIVE] = 1
+        ws[W_SCALARS, WS_MC_ACTIVE] = 1.0
     for i in range(n):
         fi = f[i]
         if fi != 0.0:
@@ -515,9 +505,9 @@ def _reduced_local(t, y, sys, out, ws, diag):
         out[k + j] = lam[j].real * qi + lam[j].imag * qr + L1[n, j].imag
     inertia = iflags[F_INERTIA] != 0 and iflags[F_RED_TORSION] != 0
     # array views cost reference counting (~0.1 µs each here): taken only where needed
-    if iflags[F_MC_ACTIVE] != 0:
-        mats[M_WORK, :, :] = 0.0
-    iflags[F_MC_ACTIVE] = 0
+    if ws[W_SCALARS, WS_MC_ACTIVE] != 0.0:
+        workspace_mc(sys, ws)[:, :] = 0.0
+    ws[W_SCALARS, WS_MC_ACTIVE] = 0.0
     # lateral couplings: they vanish without bending, so only a basis with bending rows needs
     # them (sys.ab_proj is empty otherwise); the inertia coupling (torsion x bending) also needs
     # torsional rows to project on
@@ -564,10 +554,10 @@ def _reduced_local(t, y, sys, out, ws, diag):
             out[j] -= L1[bphi, j].real * tob
             out[k + j] -= L1[bphi, j].imag * tob
     _report_bit(diag, wob, tob, bit_speed, hold)
-    if iflags[F_MC_ACTIVE] == 0:
+    if ws[W_SCALARS, WS_MC_ACTIVE] == 0.0:
         return
     # q̇ = z0 − L1ᵀ Mc ë, ë = 2 Re(R1 q̇): fixed point in modal space (Mc ≪ M0)
-    mc = mats[M_WORK]
+    mc = workspace_mc(sys, ws)
     acc = ws[W_ACC]
     _, _, g, z0r, z0i = workspace_bands(sys, ws)
     for j in range(k):
@@ -597,151 +587,6 @@ def _reduced_local(t, y, sys, out, ws, diag):
             out[k + j] = ai
         if diff <= 1e-14 * scale:
             break
-
-
-# ------------------------------------------------------------------------------------ DOPRI5
-# Dormand & Prince (1980) coefficients; dense output from Hairer's DOPRI5 (order 4).
-_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
-_A = np.zeros((7, 7))
-_A[1, 0] = 1 / 5
-_A[2, :2] = [3 / 40, 9 / 40]
-_A[3, :3] = [44 / 45, -56 / 15, 32 / 9]
-_A[4, :4] = [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729]
-_A[5, :5] = [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656]
-_A[6, :6] = [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]
-_E = np.array([71 / 57600, 0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
-_D = np.array([-12715105075 / 11282082432, 0, 87487479700 / 32700410799, -10690763975 / 1880347072,
-               701980252875 / 199316789632, -1453857185 / 822651844, 69997945 / 29380423])
-
-#: index in dopri5's returned stats where the state reached begins (after the counters S_STEPS
-#: ... S_H)
-STATS_STATE = S_H + 1
-
-
-@njit(cache=True)
-def initial_step(x, xdot, rtol, atol, max_step, span, count=0):
-    """Hairer's starting step from a state x and its rate (both integrators use it); count > 0:
-    the RMS norms count that many values (the zeros of DOFs left out of x included)."""
-    d0 = 0.0
-    d1 = 0.0
-    for i in range(x.shape[0]):
-        sc = atol + rtol * abs(x[i])
-        d0 += (x[i] / sc) ** 2
-        d1 += (xdot[i] / sc) ** 2
-    m = count if count > 0 else x.shape[0]
-    d0 = np.sqrt(d0 / m)
-    d1 = np.sqrt(d1 / m)
-    h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    return min(h, max_step, span)
-
-
-@njit(cache=True)
-def step_limit(steps, max_steps, h, t):
-    """STATUS_MAX_STEPS or STATUS_STEP_UNDERFLOW when a run must stop before its next step,
-    else STATUS_OK (both integrators' loop guard)."""
-    if steps >= max_steps:
-        return STATUS_MAX_STEPS
-    if h < 1e-14 * max(1.0, abs(t)):
-        return STATUS_STEP_UNDERFLOW
-    return STATUS_OK
-
-
-@njit(cache=True)
-def dopri5(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
-    """Integrate from t_out[0] and write y at every t_out into the returned array.
-
-    Returns (Y, stats, status): stats = [steps, rejected, rhs evaluations, last t reached,
-    last step size, then the state at the last t reached] (to continue a run stopped by
-    max_steps: start again from that t and state with the last step size as h0).
-    On failure the rows computed so far are kept; the rest are NaN.
-    """
-    m = y0.shape[0]
-    n_out = t_out.shape[0]
-    Y = np.full((n_out, m), np.nan)
-    K = np.zeros((7, m))
-    ytmp = np.empty(m)
-    ynew = np.empty(m)
-    diag = np.zeros(N_DIAG)
-    y = y0.copy()
-    t = t_out[0]
-    t_end = t_out[-1]
-    Y[0] = y
-    rhs(t, y, sys, K[0], ws, diag)
-    nfev = 1
-    # initial step (Hairer's heuristic) unless given
-    h = h0 if h0 > 0.0 else initial_step(y, K[0], rtol, atol, max_step, t_end - t)
-    steps = 0
-    rejected = 0
-    err_old = 1e-4
-    k_out = 1
-    status = STATUS_OK
-    while k_out < n_out:
-        status = step_limit(steps, max_steps, h, t)
-        if status != STATUS_OK:
-            break
-        if t + h > t_end:
-            h = t_end - t
-        for s in range(1, 7):
-            for i in range(m):
-                acc = y[i]
-                for r in range(s):
-                    acc += h * _A[s, r] * K[r, i]
-                ytmp[i] = acc
-            rhs(t + _C[s] * h, ytmp, sys, K[s], ws, diag)
-        nfev += 6
-        for i in range(m):
-            ynew[i] = ytmp[i]  # stage 7 is evaluated at y_{n+1} (FSAL)
-        err = 0.0
-        finite = True
-        for i in range(m):
-            ei = 0.0
-            for s in range(7):
-                ei += _E[s] * K[s, i]
-            sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
-            err += (h * ei / sc) ** 2
-            if not np.isfinite(ynew[i]):
-                finite = False
-        err = np.sqrt(err / m)
-        if not finite or not np.isfinite(err):
-            if h < 1e-10:
-                status = STATUS_NONFINITE
-                break
-            h *= 0.25
-            rejected += 1
-            continue
-        if err <= 1.0:
-            # accepted: dense output on (t, t+h]
-            t_new = t + h
-            while k_out < n_out and t_out[k_out] <= t_new + 1e-12 * abs(t_new):
-                th = (t_out[k_out] - t) / h
-                th1 = 1.0 - th
-                for i in range(m):
-                    dy = ynew[i] - y[i]
-                    bspl = h * K[0, i] - dy
-                    r4 = 0.0
-                    for s in range(7):
-                        r4 += _D[s] * K[s, i]
-                    r4 *= h
-                    Y[k_out, i] = y[i] + th * (dy + th1 * (bspl + th * (dy - h * K[6, i] - bspl
-                                                                         + th1 * r4)))
-                k_out += 1
-            for i in range(m):
-                y[i] = ynew[i]
-                K[0, i] = K[6, i]
-            t = t_new
-            steps += 1
-            fac = 0.9 * err ** (-0.7 / 5.0) * err_old ** (0.4 / 5.0) if err > 0 else 10.0
-            fac = min(10.0, max(0.2, fac))
-            err_old = max(err, 1e-4)
-            h = min(h * fac, max_step)
-        else:
-            rejected += 1
-            h *= max(0.2, 0.9 * err ** (-0.2))
-    stats = np.empty(STATS_STATE + m)
-    stats[S_STEPS], stats[S_REJECTED], stats[S_NFEV] = float(steps), float(rejected), float(nfev)
-    stats[S_T], stats[S_H] = t, h
-    stats[STATS_STATE:] = y
-    return Y, stats, status
 
 
 @njit(cache=True)

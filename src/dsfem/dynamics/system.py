@@ -1,14 +1,18 @@
-"""The compiled system and its scratch space, addressed by name.
+"""The compiled system (read-only) and its workspace (all scratch), addressed by name.
 
     sys = build_system(model, options, omega, gains, basis)   # what the compiled code reads
-    ws = workspace(n, p, k)                                    # its scratch rows
+    ws = workspace(n, p, k)                                    # what it writes
 
 System is a NamedTuple of arrays, which numba compiles (and caches) like a plain tuple; every
-compiled function reads its fields by name (``sys.iflags[F_TOP]``). The layouts of the small
-arrays inside it (iflags, fpar, mats, vecs), of the workspace's rows (W_*, workspace_bands), of
-the diagnostics the right-hand side reports, and the integrators' status codes are named here,
-once, for the right-hand side (dsfem.dynamics.rhs), the implicit integrator
-(dsfem.dynamics.implicit) and the driver (dsfem.dynamics.integrate).
+compiled function reads its fields by name (``sys.iflags[F_TOP]``) and none writes it, so one
+System can be shared by runs, tests and threads that each hold their own workspace. The layouts
+of the small arrays inside it (IFLAGS, FPAR, MATS, VECS), of the workspace's rows (WORKSPACE,
+SCALARS, workspace_mc, workspace_bands), of the diagnostics the right-hand side reports (DIAG),
+of the stats every integrator returns (STATS) and the status codes (STATUS) are declared here,
+once each, by name (dsfem.dynamics.layout.Layout: the lengths follow), for the right-hand side
+(dsfem.dynamics.rhs), the schemes (dsfem.dynamics.schemes), their shared stepping code
+(dsfem.dynamics.stepping) and the driver (dsfem.dynamics.integrate); docs/theory/integrators.md
+lists them.
 
 Note on the numba cache: the constants below are frozen into the compiled functions that read
 them, and numba's cache only watches the file of each function: after changing this file run
@@ -36,75 +40,142 @@ from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.laws.bit import LAW_KARNOPP, pack_law
 from dsfem.model.borehole import Borehole, nodal_imbalance
 from dsfem.generated.contact_kernels import PROP_NAMES as CONTACT_PROP_NAMES
+from dsfem.dynamics.layout import Layout
 
 # ------------------------------------------------------------------------------ iflags layout
+IFLAGS = Layout("iflags", "F_", [
+    ("F_INERTIA", "1: the torsional-transverse inertia coupling (Mc(e) and its forces) is on"),
+    ("F_AXIAL_BENDING", "1: the nonlinear axial-bending coupling is on"),
+    ("F_BIT", "1: the bit law acts (WOB ripple and TOB); 0: constant W0, no torque"),
+    ("F_LAW", "the bit law's id (dsfem.laws.bit.pack_law)"),
+    ("F_BIT_U", "the bit's axial DOF (−1: held)"),
+    ("F_BIT_PHI", "the bit's torsional DOF (−1: held)"),
+    ("F_REDUCED", "0: full model; REDUCED_LOCAL: the reduced model whose right-hand side visits "
+                  "only the DOFs where forces act; REDUCED_FULL_PROJECTION: the reference that "
+                  "rebuilds every DOF and projects the whole force vector"),
+    ("F_DENSE_C", "1: a dense (modal) damping part c_dense is added"),
+    ("F_KARNOPP", "1: the bit law is Karnopp's (stick band, hold torque)"),
+    ("F_DAMPED", "1: the band damping C is not zero"),
+    ("F_TOP", "the top's torsional DOF when a top drive turns the string (−1: constant-speed "
+              "table)"),
+    ("F_TOP2", "the torsional DOF of the node below the top (the top element's torque is the "
+               "string torque)"),
+    ("F_RED_LATERAL", "1: the reduced basis has bending rows (not all zero)"),
+    ("F_RED_TORSION", "1: the reduced basis has torsional rows"),
+    ("F_CONTACT", "1: some node has a borehole wall (dsfem.model.borehole)"),
+    ("F_IMBALANCE", "1: some node carries a mass imbalance"),
+    ("F_AT_ROWS", "how many band rows (diagonals) follow the flags, iflags[N_IFLAGS:]: those on "
+                  "which M0, K or ΩG + C reach a non-bending column (the only ones their products "
+                  "need while the lateral state is exactly zero)"),
+    ("F_NORM_N", "the DOFs the implicit integrator's error and Newton norms count (RMS over "
+                 "2·F_NORM_N values): the model's own n, also in its axial-torsional restriction"),
+    ("F_LAW_STATE", "how many values of committed law state the laws keep in the workspace row "
+                    "W_LAW_COMMITTED (0: no law carries a history)"),
+])
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
- F_DAMPED, F_MC_ACTIVE, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT,
- F_IMBALANCE, F_AT_ROWS, F_NORM_N) = range(19)
-N_IFLAGS = 19  # F_MC_ACTIVE is scratch: set by physical_forces when Mc(e) != 0
-# F_CONTACT: some node has a borehole wall (dsfem.dynamics.contact); F_IMBALANCE: some node
-# carries a mass imbalance
-# F_AT_ROWS: how many band rows (diagonals) follow the flags, iflags[N_IFLAGS:]: those on which
-# M0, K or ΩG + C reach a non-bending column (assembly.band_rows_reaching), the only ones their
-# products need while the lateral state is exactly zero (the axial-torsional stick-slip runs)
-# F_NORM_N: the DOFs the implicit integrator's error and Newton norms count (RMS over 2·F_NORM_N
-# values): the model's own n, also in its axial-torsional restriction (below), whose lateral
-# values are exact zeros that the norm of the whole model counts
-# F_REDUCED: 0 full model; REDUCED_LOCAL the reduced model whose right-hand side visits only the
-# DOFs where forces act (_reduced_local); REDUCED_FULL_PROJECTION the reference that rebuilds
-# every physical DOF and projects the whole force vector (kept to test the first against).
-# F_RED_LATERAL / F_RED_TORSION: the reduced basis has bending / torsional rows (not all zero).
+ F_DAMPED, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT, F_IMBALANCE, F_AT_ROWS,
+ F_NORM_N, F_LAW_STATE) = IFLAGS
+IFLAGS.check(globals())
+N_IFLAGS = IFLAGS.size
 REDUCED_LOCAL, REDUCED_FULL_PROJECTION = 1, 2
 #: Dynamics(reduced_rhs=...) -> iflags[F_REDUCED]
 REDUCED_RHS = {"local": REDUCED_LOCAL, "full_projection": REDUCED_FULL_PROJECTION}
-# F_TOP: the top's torsional DOF when a top drive turns the string (−1: constant-speed table);
-# F_TOP2: the torsional DOF of the node below it (the top element's torque is the string torque)
 
 # -------------------------------------------------------------------------------- fpar layout
-# table / set-point speed, bit law, and the top-drive controller (dsfem.laws.control)
-(P_OMEGA, P_W0, P_KF, P_X0, P_KP, P_KI, P_FB, P_TLIM, P_TAUF, P_GJL) = range(10)
-N_FPAR = 10
+FPAR = Layout("fpar", "P_", [
+    ("P_OMEGA", "table speed Ω (rad/s), the top drive's set point"),
+    ("P_W0", "static weight on bit W0 (N)"),
+    ("P_KF", "formation stiffness kf (N/m)"),
+    ("P_X0", "depth-of-cut amplitude x0 (m): WOB = W0 + kf x0 sin φ_b"),
+    ("P_KP", "top-drive controller's proportional gain (N m s/rad)"),
+    ("P_KI", "its integral gain (N m/rad)"),
+    ("P_FB", "its torque-feedback gain (rad/(N m s))"),
+    ("P_TLIM", "its motor torque limit (N m)"),
+    ("P_TAUF", "the time constant of its string-torque low-pass (s)"),
+    ("P_GJL", "GJ/l of the top element (N m/rad): the string torque at the top"),
+])
+(P_OMEGA, P_W0, P_KF, P_X0, P_KP, P_KI, P_FB, P_TLIM, P_TAUF, P_GJL) = FPAR
+FPAR.check(globals())
+N_FPAR = FPAR.size
 
 # ------------------------------------------------------------------ mats (band) and vecs layout
-M_MASS, M_STIFF, M_GYRO, M_DAMP, M_WORK, M_RATE = range(6)  # M_WORK: Mc(e), filled by physical_forces
-N_MATS = 6  # M_RATE: ΩG + C, the full model's velocity band, summed once (one pass per force)
-V_STATIC, V_EXT, V_ZBIT, V_BENDING = range(4)  # V_ZBIT: M0⁻¹ e_b, the bit's column of the inverse mass
-N_VECS = 4  # V_BENDING: 1 on the bending DOFs (dsfem.model.assembly.bending_mask)
+MATS = Layout("mats", "M_", [
+    ("M_MASS", "the constant mass band M0"),
+    ("M_STIFF", "the stiffness band K"),
+    ("M_GYRO", "the gyroscopic band G (per unit Ω)"),
+    ("M_DAMP", "the damping band C"),
+    ("M_RATE", "ΩG + C, the full model's velocity band, summed once (one pass per force)"),
+])
+(M_MASS, M_STIFF, M_GYRO, M_DAMP, M_RATE) = MATS
+MATS.check(globals())
+N_MATS = MATS.size
+VECS = Layout("vecs", "V_", [
+    ("V_STATIC", "gravity − prestress (+ the inclined hole's lateral load), N"),
+    ("V_EXT", "the constant external force, N"),
+    ("V_ZBIT", "M0⁻¹ e_b, the bit's column of the inverse mass"),
+    ("V_BENDING", "1 on the bending DOFs (dsfem.model.assembly.bending_mask)"),
+])
+(V_STATIC, V_EXT, V_ZBIT, V_BENDING) = VECS
+VECS.check(globals())
+N_VECS = VECS.size
 
 #: controller states appended to the integrator state with a top drive: ∫ speed error dt (rad)
 #: and the low-passed string torque (N m) whose difference from the string torque is fed back
 N_CONTROL = 2
 
 # -------------------------------------------------------------------------------- diag layout
-#: what the right-hand side reports beside ẏ: WOB, TOB, bit speed, hold torque, motor torque,
-#: string torque, then the controller states' rates (N_CONTROL)
-D_WOB, D_TOB, D_BIT_SPEED, D_HOLD, D_MOTOR, D_STRING, D_RATES = range(7)
-N_DIAG = D_RATES + N_CONTROL
+DIAG = Layout("diag", "D_", [
+    ("D_WOB", "weight on bit (N)"),
+    ("D_TOB", "torque on bit (N m)"),
+    ("D_BIT_SPEED", "absolute bit speed Ω + φ̇_b (rad/s)"),
+    ("D_HOLD", "the Karnopp hold torque (N m)"),
+    ("D_MOTOR", "the top drive's motor torque (N m)"),
+    ("D_STRING", "the string torque at the top (N m)"),
+    ("D_RATES", "the controller states' rates", N_CONTROL),
+])
+(D_WOB, D_TOB, D_BIT_SPEED, D_HOLD, D_MOTOR, D_STRING, D_RATES) = DIAG
+DIAG.check(globals())
+#: what the right-hand side reports beside ẏ
+N_DIAG = DIAG.size
 #: diagnostics() columns: the diag entries before the controller rates
 N_DIAGNOSTICS = D_RATES
 
 # ----------------------------------------------------------------------------- stats layout
-#: the counters at the head of the stats array the integrators return: steps, rejected steps,
-#: right-hand side (force) evaluations, the t reached and the last step size, then (generalized
-#: α only) Newton iterations and Newton matrices; the state reached follows (STATS_STATE of each)
-S_STEPS, S_REJECTED, S_NFEV, S_T, S_H, S_NEWTON, S_JACOBIANS = range(7)
+STATS = Layout("stats", "S_", [
+    ("S_STEPS", "accepted steps"),
+    ("S_REJECTED", "rejected steps"),
+    ("S_NFEV", "right-hand side (force) evaluations; the exponential integrator's bit-law "
+               "evaluations"),
+    ("S_T", "the t reached (s)"),
+    ("S_H", "the step size to continue with (s)"),
+    ("S_NEWTON", "Newton iterations (0 for the explicit schemes)"),
+    ("S_JACOBIANS", "Newton matrices factorised; the exponential integrator's coefficient sets "
+                    "(0 for the explicit schemes)"),
+])
+(S_STEPS, S_REJECTED, S_NFEV, S_T, S_H, S_NEWTON, S_JACOBIANS) = STATS
+STATS.check(globals())
+#: where the state reached begins in every integrator's returned stats
+STATS_STATE = STATS.size
 #: the counters summed over chunks (S_T and S_H are the last chunk's)
 S_SUMMED = (S_STEPS, S_REJECTED, S_NFEV, S_NEWTON, S_JACOBIANS)
 
 # ------------------------------------------------------------------------------- status codes
 #: Response.status and the integrators' returned status
-(STATUS_OK, STATUS_MAX_STEPS, STATUS_STEP_UNDERFLOW, STATUS_NONFINITE, STATUS_NEWTON,
- STATUS_INTERRUPTED, STATUS_STEP_FAILED) = range(7)
 STATUS_TEXT = {
-    STATUS_OK: "ok",
-    STATUS_MAX_STEPS: "stopped: the maximum number of steps was reached",
-    STATUS_STEP_UNDERFLOW: "stopped: the step size fell below round-off (the problem is too stiff "
-                           "for the explicit integrator at this tolerance)",
-    STATUS_NONFINITE: "stopped: the state became non-finite (unstable or diverging response)",
-    STATUS_NEWTON: "stopped: Newton's iteration did not converge at the smallest step",
-    STATUS_INTERRUPTED: "interrupted",
-    STATUS_STEP_FAILED: "stopped: the integration step failed",  # scipy's solve_ivp (status -1)
+    "STATUS_OK": "ok",
+    "STATUS_MAX_STEPS": "stopped: the maximum number of steps was reached",
+    "STATUS_STEP_UNDERFLOW": "stopped: the step size fell below round-off (the problem is too "
+                             "stiff for the explicit integrator at this tolerance)",
+    "STATUS_NONFINITE": "stopped: the state became non-finite (unstable or diverging response)",
+    "STATUS_NEWTON": "stopped: Newton's iteration did not converge at the smallest step",
+    "STATUS_INTERRUPTED": "interrupted",
+    "STATUS_STEP_FAILED": "stopped: the integration step failed",  # scipy's solve_ivp (−1)
 }
+STATUS = Layout("status", "STATUS_", list(STATUS_TEXT.items()))
+(STATUS_OK, STATUS_MAX_STEPS, STATUS_STEP_UNDERFLOW, STATUS_NONFINITE, STATUS_NEWTON,
+ STATUS_INTERRUPTED, STATUS_STEP_FAILED) = STATUS
+STATUS.check(globals())
+STATUS_TEXT = {code: text for code, text in zip(STATUS, STATUS_TEXT.values())}
 
 
 class System(NamedTuple):
@@ -136,37 +207,73 @@ class System(NamedTuple):
 
 
 # ------------------------------------------------------------------------- workspace rows
-# ws = workspace(n, p, k): one 2-D array whose rows are the right-hand side's scratch (one array,
-# not a tuple of them: every compiled function that receives a tuple of arrays pays a reference
-# count per member on each call, which costs the reduced right-hand side ~50 %)
-W_MASS_TMP = 0  # fixed-point iterate of the mass solve
-W_LOC_E, W_LOC_ED = 1, 2  # one element's e, ė (their first ELEMENT_DOFS entries)
-W_LOC_MAT = 3  # ELEMENT_DOFS rows: one element's matrix
-W_LOC_VEC = W_LOC_MAT + ELEMENT_DOFS  # one element's force
-W_HOLD = W_LOC_VEC + 1  # M0⁻¹ f of the Karnopp hold torque
-W_E, W_ED, W_F, W_ACC = W_HOLD + 1, W_HOLD + 2, W_HOLD + 3, W_HOLD + 4  # e, ė, f, ë
-#: then the band of M0 + Mc (2p + 1 rows), its Cholesky factor (p + 1 rows) and the reduced
-#: model's fixed point (N_MODAL_ROWS rows): see workspace_bands
-W_BANDS = W_ACC + 1
+# ws = workspace(n, p, k): one 2-D array whose rows are ALL the scratch that the right-hand side
+# and the integrators' shared stepping code write (System stays read-only). One array, not a
+# tuple of them: every compiled function that receives a tuple of arrays pays a reference count
+# per member on each call, which costs the reduced right-hand side ~50 %.
+WORKSPACE = Layout("ws", "W_", [
+    ("W_SCALARS", "single values, one per column: WS_* below"),
+    ("W_LAW_TRIAL", "law state written by the right-hand side at trial states (iflags[F_LAW_STATE] "
+                    "values)"),
+    ("W_LAW_COMMITTED", "law state as of the last accepted step, copied from W_LAW_TRIAL by "
+                        "dsfem.dynamics.stepping.commit_step (the laws read it)"),
+    ("W_MASS_TMP", "fixed-point iterate of the mass solve"),
+    ("W_LOC_E", "one element's e (its first ELEMENT_DOFS entries)"),
+    ("W_LOC_ED", "one element's ė"),
+    ("W_LOC_MAT", "one element's matrix", ELEMENT_DOFS),
+    ("W_LOC_VEC", "one element's force"),
+    ("W_HOLD", "M0⁻¹ f of the Karnopp hold torque"),
+    ("W_E", "e of the right-hand side (the reduced axial-bending force: its field DOFs)"),
+    ("W_ED", "ė of the right-hand side"),
+    ("W_F", "the force f (the reduced axial-bending force: on its field DOFs)"),
+    ("W_ACC", "the acceleration ë"),
+])
+(W_SCALARS, W_LAW_TRIAL, W_LAW_COMMITTED, W_MASS_TMP, W_LOC_E, W_LOC_ED, W_LOC_MAT, W_LOC_VEC,
+ W_HOLD, W_E, W_ED, W_F, W_ACC) = WORKSPACE
+WORKSPACE.check(globals())
+#: then, sized by the model: the band of Mc(e) (2p + 1 rows, workspace_mc), the band of
+#: M0 + Mc (2p + 1 rows), its Cholesky factor (p + 1 rows) and the reduced model's fixed point
+#: (N_MODAL_ROWS rows): see workspace_bands
+W_BANDS = WORKSPACE.size
 N_MODAL_ROWS = 3
+#: the columns of the row W_SCALARS
+SCALARS = Layout("ws[W_SCALARS]", "WS_", [
+    ("WS_MC_ACTIVE", "1 when the Mc(e) band (workspace_mc) holds non-zero entries: set by the "
+                     "right-hand side, so that the next call clears it and the mass solve "
+                     "iterates"),
+    ("WS_COMMITS", "accepted steps committed since the workspace was made (commit_step)"),
+])
+(WS_MC_ACTIVE, WS_COMMITS) = SCALARS
+SCALARS.check(globals())
 
 
 def workspace(n: int, p: int, k: int = 0, fields: int = 0) -> np.ndarray:
-    """Scratch rows of the right-hand side (W_* above) for n DOF, half-bandwidth p, k retained
-    modes and a reduced axial-bending force on `fields` field DOFs (sys.ab_proj's rows; rows
-    W_E, W_F hold fields + 1 values, see axial_bending_quadrature)."""
-    return np.zeros((W_BANDS + (2 * p + 1) + (p + 1) + N_MODAL_ROWS,
-                     max(n, ELEMENT_DOFS, k, fields + 1 if fields else 0)))
+    """Scratch rows (W_* above) for n DOF, half-bandwidth p, k retained modes and a reduced
+    axial-bending force on `fields` field DOFs (sys.ab_proj's rows; rows W_E, W_F hold
+    fields + 1 values, see axial_bending_quadrature). The Mc(e) band starts marked active, so
+    that the first right-hand side clears it."""
+    ws = np.zeros((W_BANDS + 2 * (2 * p + 1) + (p + 1) + N_MODAL_ROWS,
+                   max(n, ELEMENT_DOFS, k, fields + 1 if fields else 0)))
+    ws[W_SCALARS, WS_MC_ACTIVE] = 1.0
+    return ws
+
+
+@njit(cache=True)
+def workspace_mc(sys, ws):
+    """The band of the inertia-coupling mass Mc(e) in ws (2p + 1 rows, the shape of sys.mats'
+    bands), filled by the right-hand side."""
+    return ws[W_BANDS:W_BANDS + sys.mats.shape[1]]
 
 
 @njit(cache=True)
 def workspace_bands(sys, ws):
-    """Views of the rows of ws after W_BANDS: (band of M0 + Mc, its Cholesky factor, the
+    """Views of the rows of ws after the Mc band: (band of M0 + Mc, its Cholesky factor, the
     reduced model's fixed-point rows: f − Mc ë, and the previous ë or the real and imaginary
     parts of q̇ without Mc ë)."""
-    mass = W_BANDS + sys.mats.shape[1]
+    mass = W_BANDS + 2 * sys.mats.shape[1]
     modal = mass + sys.chol.shape[0]
-    return ws[W_BANDS:mass], ws[mass:modal], ws[modal], ws[modal + 1], ws[modal + 2]
+    return (ws[W_BANDS + sys.mats.shape[1]:mass], ws[mass:modal], ws[modal], ws[modal + 1],
+            ws[modal + 2])
 
 
 #: Gauss-Legendre points per element of the reduced axial-bending quadrature: U_nl's integrand
@@ -287,7 +394,6 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     iflags[F_BIT_U] = bu
     iflags[F_BIT_PHI] = bphi
     iflags[F_DAMPED] = int(np.any(model.damping_band != 0.0))
-    iflags[F_MC_ACTIVE] = 1  # forces the first clear of the Mc work band
     c_dense = np.zeros((0, 0))
     if cfg.damping.modal_ratio > 0:
         iflags[F_DENSE_C] = 1

@@ -118,7 +118,7 @@ def karnopp_sliding(params, wob, sgn, omega):
     """(TOB, dTOB/dω, dTOB/dWOB) of the Karnopp law's Stribeck branch of direction sgn (±1):
     TOB = max(WOB, 0)·sgn·(mu_kinetic + (mu_static − mu_kinetic)·exp(−sgn·ω/stribeck_speed)).
     For sgn = sign(ω) outside the stick band this is the sliding law; the exponential integrator
-    (dsfem.dynamics.expo) also evaluates it past the band, one smooth branch for its Newton."""
+    (dsfem.dynamics.schemes.exponential) also evaluates it past the band, one smooth branch for its Newton."""
     mu_s, mu_c, v_s = params[KARNOPP_MU_S], params[KARNOPP_MU_C], params[KARNOPP_STRIBECK]
     contact = max(wob, 0.0)  # a lifted bit (WOB < 0) carries no friction
     decay = math.exp(-(sgn * omega) / v_s)
@@ -215,7 +215,7 @@ def torque_on_bit_wob_slope(law, params, wob, omega):
     paper: mu_k*f(omega) (TOB is linear in WOB); karnopp: sign(omega)*(mu_kinetic +
     (mu_static - mu_kinetic)*exp(-|omega|/stribeck_speed)) for WOB > 0, else 0; detournay:
     a*mu*gamma/2*tanh(omega/regularization_speed) while the frictional weight WOB - Wc is
-    positive, else 0. The exponential integrator of the reduced model (dsfem.dynamics.expo)
+    positive, else 0. The exponential integrator of the reduced model (dsfem.dynamics.schemes.exponential)
     uses it in its Newton iteration on (WOB, TOB).
     """
     if law == LAW_PAPER:

@@ -2,10 +2,10 @@
 
     Y, stats, status = dop853(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws)
 
-The same contract as dsfem.dynamics.rhs.dopri5 (arguments, returned (Y, stats, status), the
-stats layout S_STEPS ... S_H then the state reached from STATS_STATE, the status codes, and a
-run stopped by max_steps continues from the state and step it returned), so the chunked driver
-(Dynamics._run_chunked) runs either.
+The same contract as dsfem.dynamics.schemes.dopri5 (arguments, returned (Y, stats, status),
+the stats layout dsfem.dynamics.system.STATS, the status codes, and a run stopped by max_steps
+continues from the state and step it returned), so the chunked driver (Dynamics._run_chunked)
+runs either.
 
 The scheme is Hairer's DOP853: 12 stages of order 8 with the first-same-as-last evaluation
 (12 right-hand sides per step), the error estimate that combines the embedded 5th- and 3rd-order
@@ -13,21 +13,21 @@ differences, err = h·‖e5‖² / sqrt(‖e5‖² + 0.01 ‖e3‖²) (RMS norms
 the 7th-order continuous extension, which costs 3 more right-hand sides on a step that has an
 output inside it (counted in S_NFEV). The coefficients are those of Hairer's dop853.f, copied
 from SciPy's table (scipy/integrate/_ivp/dop853_coefficients.py, SciPy 1.17) and checked against
-it by tests/test_dop853.py. Step control: the PI controller of dopri5 with the exponents for
-order 8 and dop853.f's defaults (β = 0, safety 0.9, the step changed by a factor within
-[1/3, 6]); the first step is Hairer's HINIT for order 8.
+it by tests/test_dop853.py. Step control: the controller of dsfem.dynamics.stepping with the
+exponents for order 8 and dop853.f's defaults (β = 0, safety 0.9, the step changed by a factor
+within [1/3, 6]); the first step is Hairer's HINIT for order 8.
 
 Why it is here: the reduced transients (bending rows, axial-bending coupling, rtol 1e-8) are
 smooth and non-stiff, so at tight tolerance the 8th-order scheme needs about a third of DOPRI5's
 evaluations (Dynamics.scheme: a reduced model that the exponential integrator does not carry
-runs it under method="implicit"; README, "Reduced models").
+runs it under the alias method="implicit"; docs/theory/integrators.md).
 
 A chunk ends on its last output time, which cuts the step there: the step size returned after
 such a cut step is the one the controller had chosen before the cut (when larger), so the next
 chunk does not restart from the cut's small step.
 
-Note on the numba cache: this module inlines nothing, but it calls rhs.rhs; after changing
-rhs.py or system.py run `make clean-cache`.
+Note on the numba cache: this module inlines nothing, but it calls rhs.rhs and the stepping
+helpers; after changing rhs.py, stepping.py or system.py run `make clean-cache`.
 """
 
 from __future__ import annotations
@@ -35,20 +35,25 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from dsfem.dynamics.rhs import initial_step, rhs, step_limit
-from dsfem.dynamics.system import (
-    N_DIAG,
-    S_H,
-    S_NFEV,
-    S_REJECTED,
-    S_STEPS,
-    S_T,
-    STATUS_NONFINITE,
-    STATUS_OK,
+from dsfem.dynamics.rhs import rhs
+from dsfem.dynamics.stepping import (
+    ERR_OLD_FLOOR,
+    NONFINITE_SHRINK,
+    accepted_factor,
+    commit_step,
+    cut_at_end,
+    error_scale,
+    initial_step,
+    next_step,
+    nonfinite_stop,
+    pack_stats,
+    reaches,
+    rejected_factor,
+    step_limit,
 )
+from dsfem.dynamics.system import F_LAW_STATE, N_DIAG, STATS_STATE, STATUS_NONFINITE, STATUS_OK
 
-#: index in the returned stats where the state reached begins (as dopri5's)
-STATS_STATE = S_H + 1
+ORDER = 8
 
 # ------------------------------------------------------------------------ Hairer's DOP853 tables
 # (as in SciPy's dop853_coefficients.py, from Hairer's dop853.f)
@@ -224,15 +229,20 @@ _D[3, 13] = 0.96324553959188282948394950600e+2
 _D[3, 14] = -0.39177261675615439165231486172e+2
 _D[3, 15] = -0.14972683625798562581422125276e+3
 
-#: step control, dop853.f's defaults: safe = 0.9, the factor within [fac1, fac2] = [0.333, 6],
-#: h_new = h · safe · err^(−ALPHA) · err_old^BETA with ALPHA = 1/8 − 0.75 BETA and BETA = 0 (the
+#: step control, dop853.f's defaults: the factor within [fac1, fac2] = [0.333, 6],
+#: h_new = h · SAFETY · err^(−ALPHA) · err_old^BETA with ALPHA = 1/8 − 0.75 BETA and BETA = 0 (the
 #: PI form of dopri5, whose stabilising β dop853.f leaves at 0 by default). Measured on the
-#: 8-mode reduced transient at rtol 1e-8 (README, "Reduced models"): 392 evaluations in one call,
-#: as SciPy's DOP853; dopri5's exponents 0.7/8, 0.4/8 aim at err ≈ 0.06 instead of ≈ 0.4 and took
-#: 542 (global error 6e-10 against 7e-9 of the peak, both within the tolerance asked)
-SAFETY, FAC_MIN, FAC_MAX = 0.9, 0.333, 6.0
+#: 8-mode reduced transient at rtol 1e-8: 392 evaluations in one call, as SciPy's DOP853;
+#: dopri5's exponents 0.7/8, 0.4/8 aim at err ≈ 0.06 instead of ≈ 0.4 and took 542 (global
+#: error 6e-10 against 7e-9 of the peak, both within the tolerance asked)
+FAC_MIN, FAC_MAX = 0.333, 6.0
 BETA = 0.0
 ALPHA = 1.0 / 8.0 - 0.75 * BETA
+#: after a rejected step: err^(−1/ORDER)
+REJECT_EXPONENT = 1.0 / 8.0
+#: a step cut at a chunk's end leaves the next chunk the step wanted before the cut
+#: (dsfem.dynamics.stepping.next_step)
+KEEP_STEP_BEFORE_CUT = True
 
 
 @njit(cache=True)
@@ -277,13 +287,13 @@ def _initial_step(sys, t, y, f0, rtol, atol, max_step, span, ws, diag, ytmp, f1)
 def dop853(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
     """Integrate from t_out[0] and write y at every t_out into the returned array.
 
-    Returns (Y, stats, status) exactly as dsfem.dynamics.rhs.dopri5: stats = [steps, rejected,
-    rhs evaluations (the dense output's included), last t reached, the step size to continue
-    with, then the state at the last t reached]. On failure the rows computed so far are kept;
+    Returns (Y, stats, status) exactly as dsfem.dynamics.schemes.dopri5 (the STATS layout; the
+    rhs evaluations include the dense output's). On failure the rows computed so far are kept;
     the rest are NaN.
     """
     m = y0.shape[0]
     n_out = t_out.shape[0]
+    law_state = sys.iflags[F_LAW_STATE]
     Y = np.full((n_out, m), np.nan)
     K = np.zeros((N_STAGES_EXTENDED, m))
     F = np.zeros((7, m))
@@ -303,18 +313,15 @@ def dop853(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
         nfev += 1
     steps = 0
     rejected = 0
-    err_old = 1e-4
+    err_old = ERR_OLD_FLOOR
     k_out = 1
     status = STATUS_OK
-    h_wanted = 0.0  # the step before a cut at t_end (0: the last step was not cut)
     while k_out < n_out:
         status = step_limit(steps, max_steps, h, t)
         if status != STATUS_OK:
             break
-        h_wanted = 0.0
-        if t + h > t_end:
-            h_wanted = h
-            h = t_end - t
+        # h_wanted: the step before a cut at t_end (0: not cut)
+        h, h_wanted = cut_at_end(t, h, t_end)
         for s in range(1, N_STAGES):
             _stage(y, h, K, s, m, ytmp)
             rhs(t + _C[s] * h, ytmp, sys, K[s], ws, diag)
@@ -334,7 +341,7 @@ def dop853(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
             for s in range(N_STAGES):
                 e5 += _E5[s] * K[s, i]
                 e3 += _E3[s] * K[s, i]
-            sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+            sc = error_scale(atol, rtol, y[i], ynew[i])
             err5 += (e5 / sc) ** 2
             err3 += (e3 / sc) ** 2
             if not (np.isfinite(ynew[i]) and np.isfinite(K[N_STAGES, i])):
@@ -344,15 +351,17 @@ def dop853(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
         else:
             err = abs(h) * err5 / np.sqrt((err5 + 0.01 * err3) * m)
         if not finite or not np.isfinite(err):
-            if h < 1e-10:
+            if nonfinite_stop(h):
                 status = STATUS_NONFINITE
                 break
-            h *= 0.25
+            h *= NONFINITE_SHRINK
             rejected += 1
             continue
         if err <= 1.0:
+            # stage 13 was evaluated at the accepted state; the dense output's stages follow
+            commit_step(ws, law_state)
             t_new = t + h
-            if k_out < n_out and t_out[k_out] <= t_new + 1e-12 * abs(t_new):
+            if k_out < n_out and reaches(t_out[k_out], t_new):
                 # continuous extension of order 7: three more stages (dop853.f's contd8)
                 for s in range(N_STAGES + 1, N_STAGES_EXTENDED):
                     _stage(y, h, K, s, m, ytmp)
@@ -368,7 +377,7 @@ def dop853(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
                         for s in range(N_STAGES_EXTENDED):
                             acc += _D[r, s] * K[s, i]
                         F[3 + r, i] = h * acc
-                while k_out < n_out and t_out[k_out] <= t_new + 1e-12 * abs(t_new):
+                while k_out < n_out and reaches(t_out[k_out], t_new):
                     x = (t_out[k_out] - t) / h
                     x1 = 1.0 - x
                     for i in range(m):
@@ -380,15 +389,12 @@ def dop853(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws):
                 K[0, i] = K[N_STAGES, i]
             t = t_new
             steps += 1
-            fac = SAFETY * err ** (-ALPHA) * err_old ** BETA if err > 0 else FAC_MAX
-            fac = min(FAC_MAX, max(FAC_MIN, fac))
-            err_old = max(err, 1e-4)
-            h = min(max(h * fac, h_wanted), max_step)
+            fac = accepted_factor(err, err_old, ALPHA, BETA, FAC_MIN, FAC_MAX)
+            err_old = max(err, ERR_OLD_FLOOR)
+            h = next_step(h, fac, h_wanted, max_step, KEEP_STEP_BEFORE_CUT)
         else:
             rejected += 1
-            h *= max(FAC_MIN, SAFETY * err ** (-1.0 / 8.0))
-    stats = np.empty(STATS_STATE + m)
-    stats[S_STEPS], stats[S_REJECTED], stats[S_NFEV] = float(steps), float(rejected), float(nfev)
-    stats[S_T], stats[S_H] = t, h
+            h *= rejected_factor(err, REJECT_EXPONENT, FAC_MIN)
+    stats = pack_stats(m, steps, rejected, nfev, t, h, 0, 0)
     stats[STATS_STATE:] = y
     return Y, stats, status

@@ -1,4 +1,4 @@
-"""Exponential integrator of the reduced stick-slip model (issue 12).
+"""Exponential integrator of the reduced stick-slip model (docs/theory/integrators.md).
 
 When the reduced basis has no bending rows (or no lateral coupling is on), the model of
 _reduced_local (dsfem.dynamics.rhs) is linear and diagonal plus a nonlinearity that reads two
@@ -26,7 +26,7 @@ friction feedback (dTOB/dω of ~10⁴ N m s/rad through the bit's modal complian
 
 Error estimate: ψ g'' (the quadratic term itself, i.e. the local error of the order-2 scheme,
 a conservative estimate for the order-3 one that advances), in the weighted RMS norm of DOPRI5 on
-y = [Re q; Im q]; step ratio 0.9·err^(−1/3) in [0.2, 2].
+y = [Re q; Im q]; the controller of dsfem.dynamics.stepping, err^(−1/3) within [0.2, 2].
 
 Step sizes are quantised so that the e^{λh}, φ-coefficients are computed once per size, not per
 step (the cost of a step is then O(k) complex multiply-adds and the scalar Newton): with Δ the
@@ -43,8 +43,9 @@ end inside the band or reverse, the bit sticks: TOB makes ω_{n+1} = 0 (clamped 
 The continuous model (DOPRI5) holds the bit where it enters the band instead of at zero: a
 difference below the band (1e-3 rad/s by default).
 
-Chunks: the call takes max_steps and an aux array (aux_size) that carries the history (the last
-two bit forces, the last step, the stick state) between calls.
+Chunks: the call takes max_steps and an aux array (AUX, aux_size) that carries the history (the
+last two bit forces, the last step, the stick state) between calls. Its steps land on the
+output times by construction, so a chunk's end cuts no step.
 """
 
 from __future__ import annotations
@@ -62,7 +63,18 @@ from dsfem.laws.bit import (
     torque_on_bit,
     torque_on_bit_wob_slope,
 )
-from dsfem.dynamics.rhs import initial_step, rhs
+from dsfem.dynamics.layout import Layout
+from dsfem.dynamics.rhs import rhs
+from dsfem.dynamics.stepping import (
+    NONFINITE_SHRINK,
+    accepted_factor,
+    commit_step,
+    error_scale,
+    initial_step,
+    nonfinite_stop,
+    pack_stats,
+    rejected_factor,
+)
 from dsfem.dynamics.system import (
     D_TOB,
     D_WOB,
@@ -73,6 +85,7 @@ from dsfem.dynamics.system import (
     F_INERTIA,
     F_KARNOPP,
     F_LAW,
+    F_LAW_STATE,
     F_RED_LATERAL,
     F_RED_TORSION,
     F_REDUCED,
@@ -83,13 +96,7 @@ from dsfem.dynamics.system import (
     P_W0,
     P_X0,
     REDUCED_LOCAL,
-    S_H,
-    S_JACOBIANS,
-    S_NEWTON,
-    S_NFEV,
-    S_REJECTED,
-    S_STEPS,
-    S_T,
+    STATS_STATE,
     STATUS_MAX_STEPS,
     STATUS_NEWTON,
     STATUS_NONFINITE,
@@ -103,16 +110,29 @@ MMAX = 32
 JMIN = 30
 N_SLOTS = MMAX + JMIN
 MAX_NEWTON = 30
-#: counters as the other integrators (steps, rejected, bit-law evaluations, t, h), then Newton
-#: iterations and coefficient sets computed; the state reached follows
-STATS_STATE = S_JACOBIANS + 1
-#: aux layout: [valid, WOB_n, TOB_n, WOB_{n−1}, TOB_{n−1}, h_{n−1} (0: no history), stuck,
-#: the output interval the cached coefficients are for]
-AUX_SIZE = 8
+ORDER = 3
+#: the step-size controller (dsfem.dynamics.stepping): err^(−1/3) within [0.2, 2]
+ALPHA, BETA = 1.0 / 3.0, 0.0
+FAC_MIN, FAC_MAX = 0.2, 2.0
+REJECT_EXPONENT = 1.0 / 3.0
+#: the history that exponential carries between chunks (its aux array)
+AUX = Layout("aux (exponential)", "X_", [
+    ("X_VALID", "1 when aux holds a run's history (0: a new run)"),
+    ("X_WOB", "WOB at the last step, WOB_n (N)"),
+    ("X_TOB", "TOB at the last step, TOB_n (N m)"),
+    ("X_WOB_PREV", "WOB_{n−1} (N)"),
+    ("X_TOB_PREV", "TOB_{n−1} (N m)"),
+    ("X_H_PREV", "the last step h_{n−1} (s; 0: no history, the next step is a trapezoid)"),
+    ("X_STUCK", "1 while the Karnopp bit is stuck"),
+    ("X_DELTA", "the output interval the cached coefficients are for (s; −1: none)"),
+])
+(X_VALID, X_WOB, X_TOB, X_WOB_PREV, X_TOB_PREV, X_H_PREV, X_STUCK, X_DELTA) = AUX
+AUX.check(globals())
 
 
 def aux_size() -> int:
-    return AUX_SIZE
+    """The size of exponential's aux (AUX)."""
+    return AUX.size
 
 
 def coefficient_cache(k: int):
@@ -274,9 +294,10 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, co
 
     order: 3 (exponential Adams-Moulton, default) or 2 (exponential trapezoid). level: −1 for
     adaptive steps, else the fixed step Δ/2^level (Δ the output interval; tests of the order).
-    Returns (Y, stats, status) as dopri5 (stats: STATS_STATE layout of this module); aux carries
-    the history between chunks (set aux[0] = 0 for a new run), and (coef, ro, valid) of
-    coefficient_cache the coefficient sets computed so far.
+    Returns (Y, stats, status) as dopri5 (the STATS layout: S_NFEV counts bit-law evaluations,
+    S_JACOBIANS coefficient sets); aux (AUX) carries the history between chunks (set
+    aux[X_VALID] = 0 for a new run), and (coef, ro, valid) of coefficient_cache the coefficient
+    sets computed so far.
     """
     iflags, fpar, lam, R, L1 = sys.iflags, sys.fpar, sys.lam, sys.R, sys.L1
     n = sys.mats.shape[2]
@@ -318,21 +339,22 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, co
     diag = np.zeros(N_DIAG)
     ydot = np.empty(m2)
     ytmp = np.empty(m2)
-    if aux[0] == 0.0:  # a new run: the bit forces of the initial state (the continuous law)
+    law_state = iflags[F_LAW_STATE]
+    if aux[X_VALID] == 0.0:  # a new run: the bit forces of the initial state (the continuous law)
         rhs(t, y0, sys, ydot, ws, diag)
         nfev += 1
-        aux[1], aux[2] = diag[D_WOB], (diag[D_TOB] if torsion else 0.0)
-        aux[3], aux[4], aux[5] = 0.0, 0.0, 0.0
+        aux[X_WOB], aux[X_TOB] = diag[D_WOB], (diag[D_TOB] if torsion else 0.0)
+        aux[X_WOB_PREV], aux[X_TOB_PREV], aux[X_H_PREV] = 0.0, 0.0, 0.0
         sp = omega + _readout(rv, q)
-        aux[6] = 1.0 if (karnopp and abs(sp) <= band) else 0.0
-        aux[7] = -1.0  # no coefficients yet
+        aux[X_STUCK] = 1.0 if (karnopp and abs(sp) <= band) else 0.0
+        aux[X_DELTA] = -1.0  # no coefficients yet
         valid[:] = False
-        aux[0] = 1.0
+        aux[X_VALID] = 1.0
         if h0 <= 0.0:
             h0 = initial_step(y0, ydot, rtol, atol, max_step, t_out[-1] - t)
-    w0, tau0, wm, taum, hp = aux[1], aux[2], aux[3], aux[4], aux[5]
-    stuck = aux[6] != 0.0
-    slot_delta = aux[7]
+    w0, tau0, wm, taum, hp = aux[X_WOB], aux[X_TOB], aux[X_WOB_PREV], aux[X_TOB_PREV], aux[X_H_PREV]
+    stuck = aux[X_STUCK] != 0.0
+    slot_delta = aux[X_DELTA]
     h_des = h0 if h0 > 0.0 else 1e-6
     steps = 0
     rejected = 0
@@ -484,23 +506,24 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, co
                 ej = du * cw + dv * ct
             else:
                 ej = 0.5 * (fu * cw + fv * ct)
-            sr = atol + rtol * max(abs(q[j].real), abs(x.real))
-            si = atol + rtol * max(abs(q[j].imag), abs(x.imag))
+            sr = error_scale(atol, rtol, q[j].real, x.real)
+            si = error_scale(atol, rtol, q[j].imag, x.imag)
             err += (ej.real / sr) ** 2 + (ej.imag / si) ** 2
             if not (np.isfinite(x.real) and np.isfinite(x.imag)):
                 finite = False
         err = math.sqrt(err / m2)
         if not finite or not np.isfinite(err):
-            if h < 1e-10 or level >= 0:
+            if nonfinite_stop(h) or level >= 0:
                 status = STATUS_NONFINITE
                 break
             rejected += 1
-            h_des = 0.25 * h
+            h_des = NONFINITE_SHRINK * h
             continue
         if level < 0 and err > 1.0:
             rejected += 1
-            h_des = h * max(0.2, 0.9 * err ** (-1.0 / 3.0))
+            h_des = h * rejected_factor(err, REJECT_EXPONENT, FAC_MIN)
             continue
+        commit_step(ws, law_state)
         # accepted: outputs passed (dense, from the same polynomial g) and the one reached
         if mult > 1:
             for i in range(1, mult):
@@ -559,18 +582,14 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, co
                 Y[kk - 1, j] = q[j].real
                 Y[kk - 1, k + j] = q[j].imag
         if level < 0:
-            fac = 2.0 if err <= 0.0 else min(2.0, max(0.2, 0.9 * err ** (-1.0 / 3.0)))
-            h_des = h * fac
+            h_des = h * accepted_factor(err, 1.0, ALPHA, BETA, FAC_MIN, FAC_MAX)
     # a chunk that stopped inside an output interval continues from t (its t_chunk[0])
     if pos != 0:
         t = t_out[kk - 1] + pos * ((t_out[kk] - t_out[kk - 1]) / full)
-    aux[1], aux[2], aux[3], aux[4], aux[5] = w0, tau0, wm, taum, hp
-    aux[6] = 1.0 if stuck else 0.0
-    aux[7] = slot_delta
-    stats = np.empty(STATS_STATE + m2)
-    stats[S_STEPS], stats[S_REJECTED], stats[S_NFEV] = float(steps), float(rejected), float(nfev)
-    stats[S_T], stats[S_H] = t, h_des
-    stats[S_NEWTON], stats[S_JACOBIANS] = float(iters[0]), float(jac)
+    aux[X_WOB], aux[X_TOB], aux[X_WOB_PREV], aux[X_TOB_PREV], aux[X_H_PREV] = w0, tau0, wm, taum, hp
+    aux[X_STUCK] = 1.0 if stuck else 0.0
+    aux[X_DELTA] = slot_delta
+    stats = pack_stats(m2, steps, rejected, nfev, t, h_des, iters[0], jac)
     for j in range(k):
         stats[STATS_STATE + j] = q[j].real
         stats[STATS_STATE + k + j] = q[j].imag

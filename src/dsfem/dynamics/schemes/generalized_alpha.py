@@ -81,7 +81,20 @@ from dsfem.model.assembly import (
 from dsfem.laws.bit import karnopp_holds, torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_imbalance_tangent
 from dsfem.model.borehole import add_contact_tangent
-from dsfem.dynamics.rhs import _mass_solve, initial_step, physical_forces, step_limit
+from dsfem.dynamics.rhs import _mass_solve, physical_forces
+from dsfem.dynamics.layout import Layout
+from dsfem.dynamics.stepping import (
+    NONFINITE_SHRINK,
+    accepted_factor,
+    commit_step,
+    cut_at_end,
+    initial_step,
+    next_step,
+    pack_stats,
+    reaches,
+    rejected_factor,
+    step_limit,
+)
 from dsfem.dynamics.system import (
     D_HOLD,
     D_MOTOR,
@@ -96,14 +109,12 @@ from dsfem.dynamics.system import (
     F_INERTIA,
     F_KARNOPP,
     F_LAW,
-    F_MC_ACTIVE,
     F_NORM_N,
     F_TOP,
     F_TOP2,
     M_MASS,
     M_RATE,
     M_STIFF,
-    M_WORK,
     N_CONTROL,
     N_DIAG,
     N_IFLAGS,
@@ -115,17 +126,15 @@ from dsfem.dynamics.system import (
     P_TLIM,
     P_W0,
     P_X0,
-    S_H,
-    S_JACOBIANS,
-    S_NEWTON,
-    S_NFEV,
-    S_REJECTED,
-    S_STEPS,
-    S_T,
+    F_LAW_STATE,
+    STATS_STATE,
     STATUS_NEWTON,
     STATUS_OK,
     V_BENDING,
     V_ZBIT,
+    W_SCALARS,
+    WS_MC_ACTIVE,
+    workspace_mc,
 )
 from dsfem.generated import (
     DOF_NAMES,
@@ -152,16 +161,45 @@ CONTRACTION_FLOOR = 1e-16
 #: local indices of θy at both nodes: the only coordinates the coupling mass Mc(e) depends on
 #: (linearly), so ∂(Mc(e) ë)/∂e has these two columns only (derive/symbolic.py)
 _THETA_Y_LOCAL = (DOF_NAMES.index("theta_y1"), DOF_NAMES.index("theta_y2"))
-#: index in the returned stats where the state reached begins (after the counters S_STEPS ...
-#: S_JACOBIANS)
-STATS_STATE = S_JACOBIANS + 1
+ORDER = 2
+#: the step-size controller (dsfem.dynamics.stepping): err^(−1/3) within [0.2, 2] (β = 0: the
+#: previous error is not used)
+ALPHA, BETA = 1.0 / 3.0, 0.0
+FAC_MIN, FAC_MAX = 0.2, 2.0
+REJECT_EXPONENT = 1.0 / 3.0
+#: the step is kept (and with it the factorised Newton matrix) while the controller's factor is
+#: within [1, KEEP_FACTOR_BELOW]
+KEEP_FACTOR_BELOW = 1.2
+#: a step cut at a chunk's end leaves the next chunk the cut step's successor, not the step
+#: wanted before the cut (dsfem.dynamics.stepping.next_step; docs/theory/integrators.md)
+KEEP_STEP_BEFORE_CUT = False
+
+#: the history that generalized_alpha carries between chunks (its aux array): these scalars,
+#: then the AUX_VECTORS, n values each (aux_vector)
+AUX = Layout("aux (generalized-α)", "GA_", [
+    ("GA_VALID", "1 when aux holds a valid history (0: start from a = ë0)"),
+    ("GA_H_OLD", "the last accepted step (s)"),
+    ("GA_RATE_DIFF", "the controller states' last rate difference", N_CONTROL),
+])
+(GA_VALID, GA_H_OLD, GA_RATE_DIFF) = AUX
+AUX.check(globals())
+#: the per-DOF blocks after AUX: the pseudo-acceleration a, the last difference of ë
+AUX_VECTORS = ("pseudo_acceleration", "acceleration_difference")
+GA_PSEUDO_ACC, GA_ACC_DIFF = range(len(AUX_VECTORS))
+#: where the per-DOF blocks begin
+GA_VECTORS = AUX.size
 
 
 def aux_size(n: int) -> int:
-    """Size of generalized_alpha's aux for n DOF. Layout: [0:n] pseudo-acceleration a, [n:2n]
-    last ë difference, [2n] last step, [2n+1] 1 when aux holds a valid history (0: start from
-    a = ë0), then the controller states' last rate difference (N_CONTROL)."""
-    return 2 * n + 2 + N_CONTROL
+    """Size of generalized_alpha's aux for n DOF: AUX, then AUX_VECTORS of n values each."""
+    return AUX.size + len(AUX_VECTORS) * n
+
+
+@njit(cache=True)
+def aux_vector(aux, n, block):
+    """The n values of the aux block (GA_PSEUDO_ACC or GA_ACC_DIFF) after the AUX scalars."""
+    start = GA_VECTORS + block * n
+    return aux[start:start + n]
 
 
 @njit(cache=True)
@@ -267,10 +305,10 @@ def element_scratch():
 
 @njit(cache=True)
 def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, loc_a, unit,
-                  buf2):
+                  buf2, mc, mc_active):
     """S = M0 + Mc + cg·C_t + ck·K_t (band) at the state (e, ė) and acceleration acc (the
-    iterate ë, for ∂(Mc(e) ë)/∂e); Mc must be current in
-    mats[M_WORK] (physical_forces fills it), hold and motor are the hold and motor torques of
+    iterate ë, for ∂(Mc(e) ë)/∂e); Mc must be current in the workspace's Mc band
+    (physical_forces fills it; `mc`, its ws flag `mc_active`), hold and motor are the hold and motor torques of
     that call (diag[D_HOLD], diag[D_MOTOR]).
     Returns 1 if the bit is stuck and held by Karnopp friction
     (its row is then replaced, see the module docstring), else 0."""
@@ -279,8 +317,8 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
     p = (mats.shape[1] - 1) // 2
     omega = fpar[P_OMEGA]
     _linear_band(mats[M_MASS], mats[M_STIFF], mats[M_RATE], ck, cg, S)  # M_RATE = ΩG + C
-    if iflags[F_MC_ACTIVE] != 0:
-        _add_band(S, mats[M_WORK], 1.0)
+    if mc_active:
+        _add_band(S, mc, 1.0)
     # the state-dependent blocks vanish without bending (one scan instead of their loops)
     bending = any_bending(sys.vecs[V_BENDING], e, ed)
     if iflags[F_INERTIA] != 0 and bending:
@@ -480,13 +518,15 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     for i in range(nc):
         crate[i] = diag[D_RATES + i]
     nfev = 1
-    if aux[2 * n + 1] != 0.0:
+    aux_a = aux_vector(aux, n, GA_PSEUDO_ACC)
+    aux_dacc = aux_vector(aux, n, GA_ACC_DIFF)
+    if aux[GA_VALID] != 0.0:
         for i in range(n):
-            a[i] = aux[i]
-            dacc_old[i] = aux[n + i]
+            a[i] = aux_a[i]
+            dacc_old[i] = aux_dacc[i]
         for i in range(nc):
-            drate_old[i] = aux[2 * n + 2 + i]
-        h_old = aux[2 * n]
+            drate_old[i] = aux[GA_RATE_DIFF + i]
+        h_old = aux[GA_H_OLD]
     else:
         for i in range(n):
             a[i] = acc[i]
@@ -497,14 +537,15 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     rejected = 0
     n_newton = 0
     n_jac = 0
+    law_state = iflags[F_LAW_STATE]
+    mc = workspace_mc(sys, ws)
     k_out = 1
     status = STATUS_OK
     while k_out < n_out:
         status = step_limit(steps, max_steps, h, t)
         if status != STATUS_OK:
             break
-        if t + h > t_end:
-            h = t_end - t
+        h, h_wanted = cut_at_end(t, h, t_end)
         if h != jac_h or karnopp:
             refresh = True
         t_new = t + h
@@ -540,12 +581,12 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 band_matvec_add(mats[M_MASS], accn, -1.0, r)
             else:  # ë without bending: only the diagonals that reach the other DOFs
                 band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
-            if iflags[F_MC_ACTIVE] != 0:
-                band_matvec_add(mats[M_WORK], accn, -1.0, r)
+            if ws[W_SCALARS, WS_MC_ACTIVE] != 0.0:
+                band_matvec_add(mc, accn, -1.0, r)
             if it == 0 and refresh:
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
-                              loc_ed, loc_a, unit, buf2)
+                              loc_ed, loc_a, unit, buf2, mc, ws[W_SCALARS, WS_MC_ACTIVE] != 0.0)
                 n_jac += 1
                 refresh = False
                 jac_h = h
@@ -576,7 +617,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
             if h < 1e-10 * max(1.0, abs(t)):
                 status = STATUS_NEWTON
                 break
-            h *= 0.25
+            h *= NONFINITE_SHRINK
             continue
         # final state from the converged ë_{n+1}
         _alpha_state(accn, acc, a, e, ed, h, am, af, gamma, beta, an, en, edn)
@@ -592,14 +633,16 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         err = np.sqrt(err / (2 * nn + nc))
         if not np.isfinite(err):
             rejected += 1
-            h *= 0.25
+            h *= NONFINITE_SHRINK
             continue
         if err > 1.0:
             rejected += 1
-            h *= max(0.2, 0.9 * err ** (-1.0 / 3.0))
+            h *= rejected_factor(err, REJECT_EXPONENT, FAC_MIN)
             continue
-        # accepted: cubic Hermite output for e (slopes ė) and for ė (slopes ë); linear for cs
-        while k_out < n_out and t_out[k_out] <= t_new + 1e-12 * abs(t_new):
+        # accepted (the step's last force evaluation was at its last Newton iterate)
+        commit_step(ws, law_state)
+        # cubic Hermite output for e (slopes ė) and for ė (slopes ë); linear for cs
+        while k_out < n_out and reaches(t_out[k_out], t_new):
             s = (t_out[k_out] - t) / h
             h00 = (1.0 + 2.0 * s) * (1.0 - s) ** 2
             h10 = s * (1.0 - s) ** 2
@@ -624,23 +667,19 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         h_old = h
         t = t_new
         steps += 1
-        fac = 0.9 * err ** (-1.0 / 3.0) if err > 0.0 else 2.0
-        fac = min(2.0, max(0.2, fac))
-        if fac < 1.0 or fac > 1.2:  # keep the factorised step unless it pays to change it
-            h = min(h * fac, max_step)
+        fac = accepted_factor(err, 1.0, ALPHA, BETA, FAC_MIN, FAC_MAX)
+        if fac < 1.0 or fac > KEEP_FACTOR_BELOW:  # keep the factorised step unless it pays
+            h = next_step(h, fac, h_wanted, max_step, KEEP_STEP_BEFORE_CUT)
     for i in range(n):
-        aux[i] = a[i]
-        aux[n + i] = dacc_old[i]
+        aux_a[i] = a[i]
+        aux_dacc[i] = dacc_old[i]
     for i in range(nc):
-        aux[2 * n + 2 + i] = drate_old[i]
-    aux[2 * n] = h_old
-    aux[2 * n + 1] = 1.0 if steps > 0 else aux[2 * n + 1]
+        aux[GA_RATE_DIFF + i] = drate_old[i]
+    aux[GA_H_OLD] = h_old
+    aux[GA_VALID] = 1.0 if steps > 0 else aux[GA_VALID]
     # the state reached follows the counters, so a chunk stopped by its step budget mid-interval
     # can continue from it (dsfem.dynamics.integrate)
-    stats = np.empty(STATS_STATE + m)
-    stats[S_STEPS], stats[S_REJECTED], stats[S_NFEV] = float(steps), float(rejected), float(nfev)
-    stats[S_T], stats[S_H] = t, h
-    stats[S_NEWTON], stats[S_JACOBIANS] = float(n_newton), float(n_jac)
+    stats = pack_stats(m, steps, rejected, nfev, t, h, n_newton, n_jac)
     for i in range(n):
         stats[STATS_STATE + i] = e[i]
         stats[STATS_STATE + n + i] = ed[i]
