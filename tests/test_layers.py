@@ -17,7 +17,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "dsfem"
 
 #: bottom to top
-LAYERS = ["errors", "generated", "io", "model", "laws", "dynamics", "analysis", "cli"]
+LAYERS = ["errors", "generated", "io", "model", "laws", "reduction", "dynamics", "analysis", "cli"]
 #: third-party modules that may be imported inside a function (heavy, and not always needed)
 DEFERRED_OK = ("matplotlib", "dask", "distributed", "scipy.sparse", "scipy.integrate")
 #: modules that may import dsfem inside functions, and why

@@ -5,7 +5,8 @@ The package is layered; each layer imports only the ones below it (tests/test_la
     dsfem.io        files and figures: result formats, plots, the sweep engine, the HTML report
     dsfem.model     config, mesh and assembly, static state, buckling, borehole, eigenproblems
     dsfem.laws      bit-rock friction laws and top-drive control
-    dsfem.dynamics  the compiled system, its integrators and reduced modal models
+    dsfem.reduction reduced bases: retained complex modes and residual static modes
+    dsfem.dynamics  the compiled system, its workspace, the integrators by name, the driver
     dsfem.analysis  modes, stability, transients, stick-slip, statics, severity maps, convergence
     dsfem.cli       the ``dsfem`` command: parses arguments, calls one analysis, writes its result
 
