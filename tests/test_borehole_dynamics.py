@@ -1,4 +1,4 @@
-"""Stick-slip in a borehole (issue 13): what simulate, the sweeps and the CLI report about the
+"""Stick-slip in a borehole (docs/theory/borehole.md): what simulate, the sweeps and the CLI report about the
 lateral motion, and that a wall lets a string past its free buckling load be simulated."""
 
 from __future__ import annotations

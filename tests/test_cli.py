@@ -313,11 +313,14 @@ def test_usage_error_exit_2(capsys):
     assert "usage:" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("name, ran", [("dop853", "dop853"), ("dopri5", "dopri5")])
-def test_integrator_choice_is_the_one_that_runs(name, ran, capsys):
+@pytest.mark.parametrize("name, ran, extra", [("dop853", "dop853", []), ("dopri5", "dopri5", []),
+                                             ("generalized_alpha", "generalized-alpha", []),
+                                             ("exponential", "exponential",
+                                              ["--model", "reduced"])])
+def test_integrator_choice_is_the_one_that_runs(name, ran, extra, capsys):
     """--integrator names the integrator that runs (summary's integrator says so)."""
-    assert main(["simulate", str(PAPER), "--no-lateral", "--duration", "4", "--integrator", name,
-                 "--json"]) == 0
+    assert main(["simulate", str(PAPER), "--duration", "4", "--integrator", name, "--json"]
+                + (extra or ["--no-lateral"])) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["integrator"].startswith(ran)
     assert 1.5 < data["peak_ratio"] < 3.5

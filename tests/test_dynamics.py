@@ -1,5 +1,6 @@
 """Coupled nonlinear dynamics: rest state, conservation, weak-nonlinearity limits, reduction,
-integrator cross-checks and failure handling (REFERENCE §3-5).
+integrator cross-checks and failure handling (docs/theory/equations.md, docs/theory/bit.md,
+docs/theory/integrators.md).
 
 The physics checks integrate with DOPRI5 (method="fast"), the high-order reference, at tight
 tolerances; the default implicit path is checked against it in tests/test_implicit.py.
@@ -36,7 +37,7 @@ from dsfem.analysis.transient import excitation
 from conftest import PAPER as PAPER_TOML
 
 
-# Table 1 (REFERENCE §7), restated so that the weight scale does not come from dsfem
+# Table 1 of Khulief, Al-Sulaiman & Bashmal (2007), restated so that the weight scale does not come from dsfem
 RHO, GRAV, W0 = 7850.0, 9.81, 100e3
 PIPE_AREA = math.pi / 4 * (0.127**2 - 0.095**2)
 COLLAR_AREA = math.pi / 4 * (0.2286**2 - 0.0762**2)
@@ -115,7 +116,7 @@ def test_static_tension_counted_once(paper):
     """The Jacobian of the full right-hand side at the static state is −M⁻¹(Ke + Kg) w.r.t. e and
     −M⁻¹ΩG w.r.t. ė: the nonlinear internal forces add no linear stiffness there.
 
-    Guard against the classic error of counting the static tension twice (REFERENCE §3): if the
+    Guard against the classic error of counting the static tension twice (docs/theory/energies.md): if the
     axial-bending force used the total strain u_s′ + ũ′ instead of ũ′, the Jacobian would be
     −M⁻¹(Ke + 2Kg). The lateral stiffness of the paper string is dominated by the tension (Kg ≫
     bending), so the difference is of the size of M⁻¹Kg itself, and the test measures the error

@@ -1,4 +1,5 @@
-"""The exponential integrator of the reduced stick-slip model (dsfem.dynamics.schemes.exponential, issue 12).
+"""The exponential integrator of the reduced stick-slip model (dsfem.dynamics.schemes.exponential;
+docs/theory/integrators.md).
 
 - it is what a reduced stick-slip run uses by default, DOPRI5 what a basis with bending uses;
 - on a damped stick-slip case it follows DOPRI5 at tight tolerances;

@@ -128,7 +128,7 @@ def _metrics_agree(a, b, rel):
 def test_stick_slip_metrics_agree_on_the_paper_case():
     """Axial-torsional paper case (undamped), 60 s, metrics over the last 20 s, both at rtol 1e-7
     (DOPRI5's default): they agree to 1.5 %. The undamped case is not mesh-converged (the bit
-    pumps the highest modes, REFERENCE §11), so the 2nd-order scheme's numerical dissipation of
+    pumps the highest modes, docs/theory/damping.md), so the 2nd-order scheme's numerical dissipation of
     those modes moves its metrics with the tolerance (measured, 60 s: peak ratio 2.41 / 2.36 /
     2.34 at rtol 1e-5 / 1e-6 / 1e-7 against DOPRI5's 2.32); this test pins the tight end. (At
     30 s the limit cycle has not settled and the period detector returns 0.07-0.09 s.)"""

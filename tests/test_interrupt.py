@@ -1,4 +1,4 @@
-"""Long runs that show progress and stop on Ctrl-C (issue 9, part 2).
+"""Long runs that show progress and stop on Ctrl-C.
 
 The compiled integration returns to Python after a step budget per chunk (CHUNK_WORK //
 state size, a fraction of a second), continues from the state it reached, shows a progress line on a terminal, and on Ctrl-C stops, keeps what it computed and
@@ -147,7 +147,7 @@ def _read_until(fd, marker: bytes, timeout: float) -> bytes:
 
 
 def test_sigint_stress_simulate_at_a_terminal_stops_within_2_s(tmp_path):
-    """The issue's stress test: `dsfem simulate` of a deliberately slow case at a terminal
+    """The stress test: `dsfem simulate` of a deliberately slow case at a terminal
     (stderr a pseudo-terminal, so the progress line shows), SIGINT a second into the
     integration: it stops within 2 s, exit 130, no traceback, and writes the rows it computed
     with solver_status = "interrupted"."""

@@ -1,4 +1,5 @@
-"""Reduced (complex modal) models that pay for themselves (REFERENCE §4).
+"""Reduced (complex modal) models that pay for themselves (docs/theory/equations.md, the
+reduction; dsfem.reduction).
 
 - the local right-hand side (bit rows only; lateral couplings only when the basis bends) equals
   the reference that rebuilds every DOF and projects the whole force vector, on the same states;

@@ -46,13 +46,13 @@ def test_derived_lengths():
 
 
 def test_layout_refuses_a_bad_declaration():
-    with pytest.raises(ValueError, match="twice"):
+    with pytest.raises(RuntimeError, match="twice"):
         Layout("x", "A_", [("A_ONE", "one"), ("A_ONE", "again")])
-    with pytest.raises(ValueError, match="starting with"):
+    with pytest.raises(RuntimeError, match="starting with"):
         Layout("x", "A_", [("B_ONE", "one")])
-    with pytest.raises(ValueError, match="description"):
+    with pytest.raises(RuntimeError, match="description"):
         Layout("x", "A_", [("A_ONE", "")])
-    with pytest.raises(ValueError, match="offset"):
+    with pytest.raises(RuntimeError, match="offset"):
         Layout("x", "A_", [("A_ONE", "one"), ("A_TWO", "two")]).check({"A_ONE": 1, "A_TWO": 0})
 
 

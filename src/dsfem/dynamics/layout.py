@@ -27,18 +27,19 @@ class Layout:
         self.sizes: list[int] = []
         self.offsets: list[int] = []
         offset = 0
+        # a bad declaration is a bug in dsfem, not bad input: RuntimeError
         for entry in entries:
             name, doc, size = (tuple(entry) + (1,))[:3]
             if not (name.isidentifier() and not keyword.iskeyword(name)
                     and name.startswith(prefix) and name.isupper()):
-                raise ValueError(f"{array}: slot name {name!r} must be an upper-case identifier "
+                raise RuntimeError(f"{array}: slot name {name!r} must be an upper-case identifier "
                                  f"starting with {prefix!r}")
             if name in self.names:
-                raise ValueError(f"{array}: slot {name!r} declared twice")
+                raise RuntimeError(f"{array}: slot {name!r} declared twice")
             if not isinstance(size, int) or size < 1:
-                raise ValueError(f"{array}: slot {name!r} has size {size!r}; must be >= 1")
+                raise RuntimeError(f"{array}: slot {name!r} has size {size!r}; must be >= 1")
             if not doc:
-                raise ValueError(f"{array}: slot {name!r} needs a description")
+                raise RuntimeError(f"{array}: slot {name!r} needs a description")
             self.names.append(name)
             self.docs.append(doc)
             self.sizes.append(size)
@@ -56,11 +57,12 @@ class Layout:
         return self.offsets[self.names.index(name)]
 
     def check(self, namespace: dict) -> None:
-        """Raise unless every declared name is bound in namespace to its offset (the unpacking
-        that makes the module constants lists the slots in their declared order)."""
+        """Raise RuntimeError (a bug in a declaration) unless every declared name is bound in
+        namespace to its offset (the unpacking that makes the module constants lists the slots
+        in their declared order)."""
         for name, offset in zip(self.names, self.offsets):
             if namespace.get(name) != offset:
-                raise ValueError(f"{self.array}: {name} is {namespace.get(name)!r}, declared at "
+                raise RuntimeError(f"{self.array}: {name} is {namespace.get(name)!r}, declared at "
                                  f"offset {offset}")
 
     def markdown(self) -> str:

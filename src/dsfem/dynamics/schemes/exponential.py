@@ -139,7 +139,7 @@ def coefficient_cache(k: int):
     """(coef, ro, valid): the per-step-size coefficients of k modes (C_* rows, readouts, which
     slots are filled), kept by the caller for a whole run so that a run in chunks computes each
     set once, as a run in one call does."""
-    return (np.zeros((N_SLOTS, N_COEF, k), dtype=np.complex128), np.zeros((N_SLOTS, 8)),
+    return (np.zeros((N_SLOTS, N_COEF, k), dtype=np.complex128), np.zeros((N_SLOTS, N_READOUTS)),
             np.zeros(N_SLOTS, dtype=np.bool_))
 
 
@@ -178,11 +178,39 @@ def phi_functions(z):
     return ez, p1, p2, p3
 
 
-#: per-slot vectors (coef[slot, C_*, :], per mode): e^{λh}; hφ1·c; (hφ1 − hφ2)·u, ·v (the
-#: weights of g_n); ψ·u, ψ·v (of g''); hφ2·u, ·v (of g_{n+1}); hφ1·u, ·v and hφ3·u, ·v (the dense
-#: output inside a longer step)
-(C_E, C_B, C_CU, C_CV, C_DU, C_DV, C_FU, C_FV, C_P1U, C_P1V, C_P3U, C_P3V) = range(12)
-N_COEF = 12
+#: per-slot vectors (coef[slot, C_*, :], per mode)
+COEF = Layout("coef (exponential)", "C_", [
+    ("C_E", "e^{λh}"),
+    ("C_B", "hφ1·c"),
+    ("C_CU", "(hφ1 − hφ2)·u, the weight of WOB_n"),
+    ("C_CV", "(hφ1 − hφ2)·v, the weight of TOB_n"),
+    ("C_DU", "ψ·u, of WOB''"),
+    ("C_DV", "ψ·v, of TOB''"),
+    ("C_FU", "hφ2·u, of WOB_{n+1}"),
+    ("C_FV", "hφ2·v, of TOB_{n+1}"),
+    ("C_P1U", "hφ1·u (the dense output inside a longer step)"),
+    ("C_P1V", "hφ1·v"),
+    ("C_P3U", "hφ3·u"),
+    ("C_P3V", "hφ3·v"),
+])
+(C_E, C_B, C_CU, C_CV, C_DU, C_DV, C_FU, C_FV, C_P1U, C_P1V, C_P3U, C_P3V) = COEF
+COEF.check(globals())
+N_COEF = COEF.size
+#: per-slot readouts (ro[slot, R_*]): 2 Re of r·(coefficient) for the bit's angle r_d and speed
+#: r_v, which make φ_b and φ̇_b at the step's end affine in (WOB_{n+1}, TOB_{n+1})
+READOUTS = Layout("ro (exponential)", "R_", [
+    ("R_DU", "2 Re r_d·(hφ2 u)"),
+    ("R_DV", "2 Re r_d·(hφ2 v)"),
+    ("R_VU", "2 Re r_v·(hφ2 u)"),
+    ("R_VV", "2 Re r_v·(hφ2 v)"),
+    ("R_PSI_DU", "2 Re r_d·(ψ u)"),
+    ("R_PSI_DV", "2 Re r_d·(ψ v)"),
+    ("R_PSI_VU", "2 Re r_v·(ψ u)"),
+    ("R_PSI_VV", "2 Re r_v·(ψ v)"),
+])
+(R_DU, R_DV, R_VU, R_VV, R_PSI_DU, R_PSI_DV, R_PSI_VU, R_PSI_VV) = READOUTS
+READOUTS.check(globals())
+N_READOUTS = READOUTS.size
 
 
 @njit(cache=True)
@@ -191,7 +219,7 @@ def _fill_slot(lam, h, coef, slot, rd, rv, u, v, c, ro):
     readouts ro[slot] = 2 Re of r_d·(hφ2 u), r_d·(hφ2 v), r_v·(hφ2 u), r_v·(hφ2 v), then the
     same four of ψ."""
     k = lam.shape[0]
-    for i in range(8):
+    for i in range(N_READOUTS):
         ro[slot, i] = 0.0
     for j in range(k):
         ez, p1, p2, p3 = phi_functions(lam[j] * h)
@@ -209,14 +237,14 @@ def _fill_slot(lam, h, coef, slot, rd, rv, u, v, c, ro):
         coef[slot, C_P1V, j] = p1 * v[j]
         coef[slot, C_P3U, j] = p3 * u[j]
         coef[slot, C_P3V, j] = p3 * v[j]
-        ro[slot, 0] += 2.0 * (rd[j] * p2 * u[j]).real
-        ro[slot, 1] += 2.0 * (rd[j] * p2 * v[j]).real
-        ro[slot, 2] += 2.0 * (rv[j] * p2 * u[j]).real
-        ro[slot, 3] += 2.0 * (rv[j] * p2 * v[j]).real
-        ro[slot, 4] += 2.0 * (rd[j] * psi * u[j]).real
-        ro[slot, 5] += 2.0 * (rd[j] * psi * v[j]).real
-        ro[slot, 6] += 2.0 * (rv[j] * psi * u[j]).real
-        ro[slot, 7] += 2.0 * (rv[j] * psi * v[j]).real
+        ro[slot, R_DU] += 2.0 * (rd[j] * p2 * u[j]).real
+        ro[slot, R_DV] += 2.0 * (rd[j] * p2 * v[j]).real
+        ro[slot, R_VU] += 2.0 * (rv[j] * p2 * u[j]).real
+        ro[slot, R_VV] += 2.0 * (rv[j] * p2 * v[j]).real
+        ro[slot, R_PSI_DU] += 2.0 * (rd[j] * psi * u[j]).real
+        ro[slot, R_PSI_DV] += 2.0 * (rd[j] * psi * v[j]).real
+        ro[slot, R_PSI_VU] += 2.0 * (rv[j] * psi * u[j]).real
+        ro[slot, R_PSI_VV] += 2.0 * (rv[j] * psi * v[j]).real
 
 
 @njit(cache=True)
@@ -431,10 +459,10 @@ def exponential(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, aux, co
         bd *= 2.0
         bv *= 2.0
         cq = c1 if quad else 0.0
-        adu = ro[slot, 0] + cq * ro[slot, 4]
-        adv = ro[slot, 1] + cq * ro[slot, 5]
-        avu = ro[slot, 2] + cq * ro[slot, 6]
-        avv = ro[slot, 3] + cq * ro[slot, 7]
+        adu = ro[slot, R_DU] + cq * ro[slot, R_PSI_DU]
+        adv = ro[slot, R_DV] + cq * ro[slot, R_PSI_DV]
+        avu = ro[slot, R_VU] + cq * ro[slot, R_PSI_VU]
+        avv = ro[slot, R_VV] + cq * ro[slot, R_PSI_VV]
         # the bit forces at t1
         ok = True
         stuck1 = False

@@ -57,9 +57,10 @@ the residual restricted to that branch, so the iteration does not chatter betwee
 
 Error estimate (per step, weighted RMS with rtol, atol as DOPRI5): displacement
 h²|β − 1/6|·|ë_{n+1} − ë_n| (Zienkiewicz & Xie 1991), velocity h³/12·|ë⁗| from the second
-difference of ë over the last two steps. Step ratio 0.9·err^(−1/3), bounded to [0.2, 2].
+difference of ë over the last two steps. The step-size controller is dsfem.dynamics.stepping's,
+err^(−1/3) within [0.2, 2], the step kept while the factor is within [1, 1.2].
 
-Chunks: the call takes max_steps and an aux array (pseudo-acceleration, last ë difference,
+Chunks: the call takes max_steps and an aux array (AUX: pseudo-acceleration, last ë difference,
 last step) that it updates, and returns the last t and step size, so a caller can continue a run
 from the last row exactly where it stopped.
 """
