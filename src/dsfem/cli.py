@@ -330,7 +330,8 @@ def add_integrator_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--integrator", choices=tuple(INTEGRATORS), default="implicit",
                         help="implicit (default): generalized_alpha on the full model, on a "
                              "reduced one exponential or, where that does not apply, dop853; "
-                             "generalized_alpha: generalized-alpha with banded Newton; "
+                             "generalized_alpha: generalized-alpha with banded Newton (full "
+                             "models only); "
                              "exponential: the reduced stick-slip model's exponential "
                              "integrator; dopri5: the explicit Dormand-Prince reference; dop853: "
                              "its 8th-order sibling in numba; scipy: solve_ivp DOP853")
