@@ -161,8 +161,8 @@ DT_OUT = 0.01
 DEFAULT_TOLERANCES = {"generalized_alpha": (1e-5, 1e-7), "dopri5": (1e-7, 1e-9),
                       "scipy": (1e-7, 1e-9), "exponential": (1e-2, 1e-4), "dop853": (1e-7, 1e-9)}
 #: the exponential integrator's tolerances bound the local error of its order-2 companion while
-#: it advances with order 3 (dsfem.dynamics.schemes.exponential): at 1e-2 its metrics are within 2e-5 of DOPRI5's
-#: at 1e-10 on the damped example (README, "Reduced models")
+#: it advances with order 3 (dsfem.dynamics.schemes.exponential): at 1e-2 its metrics are within
+#: 2e-5 of DOPRI5's at 1e-10 on the damped example (README, "Reduced models")
 
 
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = DT_OUT,

@@ -256,8 +256,6 @@ class Dynamics:
         #: the exponential integrator applies (a reduced model that is linear diagonal plus the
         #: bit's two scalars: dsfem.dynamics.schemes.exponential.applies)
         self.exponential = self.reduced and exponential_scheme.applies(self.sys)
-        #: the exponential integrator's order and fixed-step level (_run_exponential, tests)
-        self._exponential_order, self._exponential_level = 3, -1
 
     def scheme(self, method: str) -> str:
         """The scheme (a dsfem.dynamics.registry.SCHEMES name) that run(method=...) uses:
@@ -399,9 +397,10 @@ class Dynamics:
         return Y, stats, status, message
 
     def _run_scheme(self, scheme, y0, t, rtol, atol, max_step, max_steps, progress,
-                    on_interrupt, first_step, rho_inf):
+                    on_interrupt, first_step, rho_inf, order: int = 3, level: int = -1):
         """A compiled scheme of the registry, in chunks (see _run_chunked), with the history it
-        carries between chunks (scheme.aux_size) and the counters it reports (scheme.stats)."""
+        carries between chunks (scheme.aux_size) and the counters it reports (scheme.stats).
+        rho_inf: generalized-α's; order, level: the exponential integrator's (_run_exponential)."""
         max_step = float(min(max_step, 1e300))
         sys, y, ws, cols, h0 = self.sys, y0, self.ws, None, 0.0
         args = ()
@@ -421,7 +420,7 @@ class Dynamics:
             h0 = float(first_step)
             args = ((np.zeros(scheme.aux_size(self.n)),)
                     + exponential_scheme.coefficient_cache(self.basis.k)
-                    + (int(self._exponential_order), int(self._exponential_level)))
+                    + (int(order), int(level)))
         function = scheme.function
 
         def chunk(y, t_chunk, h, budget):
@@ -436,7 +435,7 @@ class Dynamics:
             stats["integrator"] = f"generalized-alpha (rho_inf={rho_inf:g})"
             stats["dofs_integrated"] = int(sys.mats.shape[2])
         elif scheme.name == "exponential":
-            stats["integrator"] = f"exponential (reduced model, order {self._exponential_order})"
+            stats["integrator"] = f"exponential (reduced model, order {order})"
         else:
             stats["integrator"] = scheme.name + (" (reduced model)" if self.reduced else "")
         return Y, stats, int(status)
@@ -446,12 +445,8 @@ class Dynamics:
         """The exponential integrator with its order (3, or 2: the exponential trapezoid) and,
         for level >= 0, fixed steps Δ/2^level (tests of the order); returns (Y, stats,
         status)."""
-        self._exponential_order, self._exponential_level = order, level
-        try:
-            return self._run_scheme(registry.SCHEMES["exponential"], y0, t, rtol, atol, max_step,
-                                    max_steps, progress, on_interrupt, first_step, 0.8)
-        finally:
-            self._exponential_order, self._exponential_level = 3, -1
+        return self._run_scheme(registry.SCHEMES["exponential"], y0, t, rtol, atol, max_step,
+                                max_steps, progress, on_interrupt, first_step, 0.8, order, level)
 
     @staticmethod
     def _run_chunked(chunk, y0, t, h0, max_steps, progress, on_interrupt, state_at,
