@@ -17,9 +17,12 @@ with α, β, q and the factor bounds given by each scheme (its order, and the PI
 A state or error that is not finite shrinks the step by NONFINITE_SHRINK and retries; below
 NONFINITE_MIN_STEP the explicit schemes stop with STATUS_NONFINITE.
 
+The small helpers are inlined into the schemes (numba's inline="always": a call per component
+or per step costs ~20 % of the exponential integrator's and DOP853's loops otherwise).
+
 Note on the numba cache: the constants below are frozen into the compiled schemes that call
 these helpers, and numba's cache only watches each function's own file: after changing this
-file run `make clean-cache`.
+file (constants or an inlined helper) run `make clean-cache`.
 """
 
 from __future__ import annotations
@@ -87,13 +90,13 @@ def step_limit(steps, max_steps, h, t):
     return STATUS_OK
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def error_scale(atol, rtol, before, after):
     """The weight of one component in the error norms: atol + rtol · max(|before|, |after|)."""
     return atol + rtol * max(abs(before), abs(after))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def accepted_factor(err, err_old, alpha, beta, fac_min, fac_max):
     """The step's factor after an accepted step with error err (the previous one err_old):
     SAFETY · err^(−α) · err_old^β within [fac_min, fac_max] (fac_max when err = 0)."""
@@ -101,26 +104,26 @@ def accepted_factor(err, err_old, alpha, beta, fac_min, fac_max):
     return min(fac_max, max(fac_min, fac))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rejected_factor(err, exponent, fac_min):
     """The step's factor after a step rejected with error err > 1: max(fac_min,
     SAFETY · err^(−exponent))."""
     return max(fac_min, SAFETY * err ** (-exponent))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def nonfinite_stop(h):
     """True when a step h (s) whose state or error is not finite is too small to retry."""
     return h < NONFINITE_MIN_STEP
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reaches(t_output, t_new):
     """True when the output time t_output (s) lies within a step ending at t_new."""
     return t_output <= t_new + OUTPUT_REACH * abs(t_new)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cut_at_end(t, h, t_end):
     """(the step, the step before the cut): a step h from t that would pass t_end ends there;
     the second value is h when it was cut, else 0."""
@@ -129,7 +132,7 @@ def cut_at_end(t, h, t_end):
     return h, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def next_step(h, fac, h_wanted, max_step, keep_cut):
     """The step after an accepted step h changed by fac, at most max_step; keep_cut: a step cut
     at a chunk's end (h_wanted > 0, cut_at_end) does not make the next one smaller than the
@@ -150,7 +153,7 @@ def pack_stats(m, steps, rejected, nfev, t, h, newton, jacobians):
     return stats
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def commit_step(ws, law_state):
     """Commit an accepted step: the law state that the right-hand side wrote at the accepted
     state (ws row W_LAW_TRIAL, its first law_state = iflags[F_LAW_STATE] values) becomes the

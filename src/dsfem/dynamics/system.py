@@ -258,10 +258,11 @@ def workspace(n: int, p: int, k: int = 0, fields: int = 0) -> np.ndarray:
     return ws
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def workspace_mc(sys, ws):
     """The band of the inertia-coupling mass Mc(e) in ws (2p + 1 rows, the shape of sys.mats'
-    bands), filled by the right-hand side."""
+    bands), filled by the right-hand side. Inlined: a call that passes the System tuple pays a
+    reference count per member."""
     return ws[W_BANDS:W_BANDS + sys.mats.shape[1]]
 
 
