@@ -1,5 +1,6 @@
 """Coupled nonlinear dynamics: rest state, conservation, weak-nonlinearity limits, reduction,
-integrator cross-checks and failure handling (REFERENCE §3-5).
+integrator cross-checks and failure handling (docs/theory/equations.md, docs/theory/bit.md,
+docs/theory/integrators.md).
 
 The physics checks integrate with DOPRI5 (method="fast"), the high-order reference, at tight
 tolerances; the default implicit path is checked against it in tests/test_implicit.py.
@@ -36,7 +37,7 @@ from dsfem.analysis.transient import excitation
 from conftest import PAPER as PAPER_TOML
 
 
-# Table 1 (REFERENCE §7), restated so that the weight scale does not come from dsfem
+# Table 1 of Khulief, Al-Sulaiman & Bashmal (2007), restated so that the weight scale does not come from dsfem
 RHO, GRAV, W0 = 7850.0, 9.81, 100e3
 PIPE_AREA = math.pi / 4 * (0.127**2 - 0.095**2)
 COLLAR_AREA = math.pi / 4 * (0.2286**2 - 0.0762**2)
@@ -115,7 +116,7 @@ def test_static_tension_counted_once(paper):
     """The Jacobian of the full right-hand side at the static state is −M⁻¹(Ke + Kg) w.r.t. e and
     −M⁻¹ΩG w.r.t. ė: the nonlinear internal forces add no linear stiffness there.
 
-    Guard against the classic error of counting the static tension twice (REFERENCE §3): if the
+    Guard against the classic error of counting the static tension twice (docs/theory/energies.md): if the
     axial-bending force used the total strain u_s′ + ũ′ instead of ũ′, the Jacobian would be
     −M⁻¹(Ke + 2Kg). The lateral stiffness of the paper string is dominated by the tension (Kg ≫
     bending), so the difference is of the size of M⁻¹Kg itself, and the test measures the error
@@ -530,7 +531,7 @@ def test_output_chunks_grow_only_while_they_are_cheap(steps_per_output):
     less work (steps × state size) than GROW_BELOW_WORK gives the next one 4 to 64 times its
     outputs (the factor that brings its work to GROW_BELOW_WORK), an expensive one does not
     (dsfem.dynamics.integrate._run_chunked)."""
-    from dsfem.dynamics import integrate as G
+    from dsfem.dynamics import integrate
     from dsfem.dynamics.system import S_H, S_STEPS, S_T, STATUS_OK
 
     m = 10
@@ -547,13 +548,13 @@ def test_output_chunks_grow_only_while_they_are_cheap(steps_per_output):
         stats = np.zeros(8 + m)
         stats[S_STEPS], stats[S_T], stats[S_H] = steps, t_chunk[done], 1e-3
         stats[8:] = 1.0
-        return Y, stats, STATUS_OK if done == rows else G.STATUS_MAX_STEPS
+        return Y, stats, STATUS_OK if done == rows else integrate.STATUS_MAX_STEPS
 
-    Y, total, t_now, status = G.Dynamics._run_chunked(chunk, np.ones(m), t, 1e-3, 10**9, None,
+    Y, total, t_now, status = integrate.Dynamics._run_chunked(chunk, np.ones(m), t, 1e-3, 10**9, None,
                                                       "raise", 8)
     assert status == STATUS_OK and t_now == t[-1] and np.all(Y == 1.0)
     assert sum(sizes) == t.size - 1 and sizes[0] == 100
-    cheap = 100 * steps_per_output * m < G.GROW_BELOW_WORK
+    cheap = 100 * steps_per_output * m < integrate.GROW_BELOW_WORK
     if cheap:  # 100 (work 1 000: 18x), 1 800 (work 18 000: at least 4x), then the rest
         assert sizes == [100, 1800, 3100]
     else:  # budget-sized pieces of each fiftieth, never more than a fiftieth of the outputs
