@@ -30,6 +30,9 @@ extensions = [
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 root_doc = "index"
 exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "tutorials/*.py"]
+# A code block that Pygments cannot lex as its stated language (JSON with "..." for elided
+# values) is shown without highlighting, not a failed build.
+suppress_warnings = ["misc.highlighting_failure"]
 # The toctrees of guide/, tutorials/, theory/ and validation/ end in a glob that picks up pages
 # added there; a glob that finds nothing new is not a warning (_EmptyGlob below).
 

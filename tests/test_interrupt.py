@@ -1,4 +1,4 @@
-"""Long runs that show progress and stop on Ctrl-C (docs/guide/stickslip.md, "Long runs").
+"""Long runs that show progress and stop on Ctrl-C.
 
 The compiled integration returns to Python after a step budget per chunk (CHUNK_WORK //
 state size, a fraction of a second), continues from the state it reached, shows a progress line on a terminal, and on Ctrl-C stops, keeps what it computed and
