@@ -663,7 +663,7 @@ def bench_sweep(repeats: int, points: int, duration: float, scaling: tuple[int, 
     import dsfem
     from distributed import Client, LocalCluster
 
-    from dsfem.io import sweep as engine
+    from dsfem.distributed import engine
     from dsfem.laws.control import with_controller
     from dsfem.model.drillstring import Model
     from dsfem.analysis.severity import SweepSettings, point_task

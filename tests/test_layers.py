@@ -17,7 +17,12 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "dsfem"
 
 #: bottom to top
-LAYERS = ["errors", "generated", "io", "model", "laws", "dynamics", "analysis", "cli"]
+LAYERS = ["errors", "generated", "io", "distributed", "model", "laws", "dynamics", "analysis", "cli",
+          "__main__"]
+#: the ground every layer may stand on: errors, files and figures, tasks; never a model
+GROUND = ("errors", "io", "distributed")
+#: the layers that know a drill string
+MODEL_LAYERS = ("model", "laws", "dynamics", "analysis", "cli", "__main__")
 #: third-party modules that may be imported inside a function (heavy, and not always needed)
 DEFERRED_OK = ("matplotlib", "dask", "distributed", "scipy.sparse", "scipy.integrate")
 #: modules that may import dsfem inside functions, and why
@@ -99,6 +104,41 @@ def test_imports_go_down_only(path):
         elif in_function:
             assert target.startswith(DEFERRED_OK) or target.split(".")[0] in sys.stdlib_module_names, (
                 f"{where}: {target} imported inside a function; only {DEFERRED_OK} may be deferred")
+
+
+@pytest.mark.parametrize("path", [p for p in _sources() if _module_name(p).split(".")[1:2]
+                                  and _module_name(p).split(".")[1] in GROUND],
+                         ids=lambda p: _module_name(p))
+def test_the_ground_layers_never_import_a_model(path):
+    module = _module_name(path)
+    tree = ast.parse(path.read_text(), str(path))
+    for target, line, _ in _imports(tree, module):
+        parts = target.split(".")
+        assert not (parts[0] == "dsfem" and len(parts) > 1 and parts[1] in MODEL_LAYERS), (
+            f"{path.relative_to(SRC.parent)}:{line}: {module} (ground layer) imports {target}")
+
+
+def test_every_error_type_is_defined_in_errors():
+    """One module defines the errors the CLI turns into one line; the others import them."""
+    for path in _sources():
+        if _module_name(path) == "dsfem.errors":
+            continue
+        tree = ast.parse(path.read_text(), str(path))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ClassDef) and (
+                    node.name.endswith(("Error", "Interrupted")) or any(
+                        isinstance(b, ast.Name) and b.id.endswith(("Error", "Exception"))
+                        for b in node.bases)):
+                assert _module_name(path) in ERRORS_ELSEWHERE, (
+                    f"{path.relative_to(SRC.parent)}:{node.lineno}: class {node.name} is an "
+                    "error type; define it in dsfem/errors.py and import it here")
+
+
+#: modules that still define an error of their own, and why
+ERRORS_ELSEWHERE = {
+    "dsfem.analysis.statics": "StaticsError: the module is being moved to dsfem.model.statics; "
+                              "dsfem.errors.StaticsError is the one to import after the move",
+}
 
 
 def test_the_check_catches_an_upward_import(tmp_path, monkeypatch):

@@ -226,7 +226,7 @@ def test_changed_window_on_resume_names_the_field_and_both_values(tmp_path, caps
 
 
 def test_meta_differences_are_not_cut():
-    from dsfem.io.sweep import _meta_differences
+    from dsfem.distributed.engine import _meta_differences
 
     old = {"settings": {"duration_s": 60.0, "dt_out_s": 0.01, "start": "rest", "window_s": 20.0},
            "config_sha256": "a" * 16}

@@ -1,4 +1,4 @@
-"""Sweep engine (dsfem.io.sweep): Dask and serial runs, failure records, interrupt and resume."""
+"""Sweep engine (dsfem.distributed.engine): Dask and serial runs, failure records, interrupt and resume."""
 
 import csv
 import json
@@ -16,7 +16,7 @@ import pytest
 distributed = pytest.importorskip("distributed")
 
 from conftest import ROOT, demo_task  # noqa: E402
-from dsfem.io.sweep import (  # noqa: E402
+from dsfem.distributed.engine import (  # noqa: E402
     SERIAL,
     SweepOutcome,
     load_records,
@@ -174,7 +174,7 @@ _CHILD = textwrap.dedent(
     import sys
     sys.path.insert(0, sys.argv[3])  # tests/, for conftest.demo_task (here and on the workers)
     from conftest import demo_task
-    from dsfem.io.sweep import run_sweep
+    from dsfem.distributed.engine import run_sweep
     scheduler = None if sys.argv[2] == "local" else sys.argv[2]
     points = [{"x": float(i), "sleep": 0.25} for i in range(8)]
     run_sweep(demo_task, points, sys.argv[1], meta={"m": 1}, scheduler=scheduler, n_workers=2)

@@ -2,7 +2,9 @@
 
 The package is layered; each layer imports only the ones below it (tests/test_layers.py):
 
-    dsfem.io        files and figures: result formats, plots, the sweep engine, the HTML report
+    dsfem.errors    every error type dsfem raises on purpose
+    dsfem.io        files and figures: result formats, plots, the HTML report
+    dsfem.distributed  the Dask sweep engine: locks, clusters, durable records, resume
     dsfem.model     config, mesh and assembly, static state, buckling, borehole, eigenproblems
     dsfem.laws      bit-rock friction laws and top-drive control
     dsfem.dynamics  the compiled system, its integrators and reduced modal models

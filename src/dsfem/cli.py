@@ -41,7 +41,8 @@ from pathlib import Path
 import numpy as np
 
 from dsfem import __version__
-from dsfem.model.config import MAX_RPM, InputError
+from dsfem.errors import CLIError, InputError, Interrupted  # noqa: F401  (CLIError: public here)
+from dsfem.model.config import MAX_RPM
 from dsfem.model.options import (ALL_CONTROLLERS, START_MODES, TRANSIENT_CASES, RangeError,
                                  check_grid, check_times)
 
@@ -51,13 +52,6 @@ __all__ = ["main", "build_parser", "command", "COMMANDS", "CLIError", "parse_ran
 EXIT_USAGE = 2  # bad input: same code as argparse's own usage errors
 EXIT_INTERNAL = 1  # a bug: short message and a hint to report it
 EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT), as a shell reports it
-
-
-class CLIError(InputError):
-    """Bad command-line input. The message is a single line."""
-
-    def __init__(self, message: str):
-        super().__init__(" ".join(str(message).split("\n")))
 
 
 # ----------------------------------------------------------------------------- registry
@@ -402,6 +396,9 @@ def run_transient_command(args: argparse.Namespace) -> int:
     amplitude = None if args.amplitude is None else parse_number(args.amplitude, "--amplitude")
     out = check_output_dir(args.out)
     model = load_model(args.config)
+    _check_reducible(model, "transient",
+                     "the transient compares reduced models against the full one, so it "
+                     "needs a config without them (use simulate for the full model)")
     from dsfem.analysis.transient import run_transient
 
     result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
@@ -415,9 +412,9 @@ def run_transient_command(args: argparse.Namespace) -> int:
     if stopped:
         sys.stderr.write("\n" if sys.stderr.isatty() else "")
         print(f"dsfem: interrupted (the full model reached t = "
-              f"{result.summary()['t_reached_s']:.3g} s of "
-              f"{duration:g} s; the computed part is in {out}/ (timeseries.csv, summary.json "
-              "with solver_status = \"interrupted\"; no figures)", file=sys.stderr)
+              f"{result.summary()['t_reached_s']:.3g} s of {duration:g} s); the computed part "
+              f"is in {out}/ (timeseries.csv, summary.json with solver_status = "
+              "\"interrupted\"; no figures)", file=sys.stderr)
         return EXIT_INTERRUPTED
     for p in paths:
         print(p, file=sys.stderr)
@@ -455,7 +452,7 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
               tolerance: float, static_correction: bool, method: str):
     """Run (and with ``out`` write) one stick-slip simulation; ``modes``: None (full model), a
     count, or "auto" (select_modes on a check run). Ctrl-C: writes the computed part, prints
-    the message and raises _Interrupted."""
+    the message and raises Interrupted."""
     from dsfem.analysis.stickslip import select_modes, simulate, terminal_progress
 
     selection = None
@@ -480,8 +477,22 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
         result.write(out, figures=not stopped)
     if stopped:
         _say_interrupted(result, duration, out)
-        raise _Interrupted(result)
+        raise Interrupted(result)
     return result
+
+
+def _check_reducible(model, option: str, instead: str) -> None:
+    """Refuse (one line naming the option) a reduced model of a config it cannot represent."""
+    from dsfem.dynamics.system import needs_borehole
+
+    if needs_borehole(model.config):
+        raise CLIError(f"{option}: the reduced models carry no wall contact, inclined-hole "
+                       f"gravity or mass imbalance ({model.config.source or 'the config'} has a "
+                       f"borehole); {instead}")
+    if model.has_top_drive:
+        raise CLIError(f'{option}: a reduced model needs the top twist held (top.model = '
+                       f'"constant_speed"; {model.config.source or "the config"} has a top '
+                       f"drive); {instead}")
 
 
 def _say_interrupted(result, duration: float, out: Path | None) -> None:
@@ -491,14 +502,6 @@ def _say_interrupted(result, duration: float, out: Path | None) -> None:
           + (f"; the computed part is in {out}/ (timeseries.csv, summary.json with "
              "solver_status = \"interrupted\"; no figures)"
              if out is not None else ""), file=sys.stderr)
-
-
-class _Interrupted(Exception):
-    """A simulation stopped by Ctrl-C after writing what it computed (exit 130)."""
-
-    def __init__(self, result):
-        super().__init__("interrupted")
-        self.result = result
 
 
 @command("simulate", "self-excited stick-slip at the bit (Figs 12-16) and its metrics",
@@ -516,6 +519,8 @@ def run_simulate(args: argparse.Namespace) -> int:
         raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
                        "torsional and axial modes already)")
     model = load_model(args.config)
+    if modes is not None:
+        _check_reducible(model, "--model reduced", "use --model full")
     if args.no_lateral:
         from dsfem.model.drillstring import Model
 
@@ -525,7 +530,7 @@ def run_simulate(args: argparse.Namespace) -> int:
                            start=args.start, tolerance=tolerance,
                            static_correction=not args.no_static_correction,
                            method=integrator_method(args))
-    except _Interrupted as stop:
+    except Interrupted as stop:
         if args.json:
             print(json.dumps(stop.result.summary(), indent=2))
         return EXIT_INTERRUPTED
@@ -767,12 +772,13 @@ def run_all(args: argparse.Namespace) -> int:
     from dsfem.analysis.paper import StickSlipInterrupted, run_paper_case
 
     try:
-        summary, report = run_paper_case(model, out, duration=duration, echo=print)
+        result = run_paper_case(model, out, duration=duration, echo=print)
     except StickSlipInterrupted as stop:
         _say_interrupted(stop.result, stop.duration, stop.out)
         return EXIT_INTERRUPTED
-    print(f"\nwrote {out}/ (figures, time series, summary.json) in {summary['wall_time_s']:.0f} s")
-    print(f"report: {report}")
+    print(f"\nwrote {out}/ (figures, time series, summary.json) in "
+          f"{result.summary()['wall_time_s']:.0f} s")
+    print(f"report: {result.report}")
     return 0
 
 
@@ -867,8 +873,19 @@ def run_converge(args: argparse.Namespace) -> int:
 # ----------------------------------------------------------------------------- entry point
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with its usage errors on one line, as every other error: ``dsfem: error:
+    simulate: the following arguments are required: CONFIG (dsfem simulate --help)``, exit 2."""
+
+    def error(self, message: str):
+        command = self.prog.removeprefix("dsfem").strip()
+        where = f"{command}: " if command else ""
+        self.exit(EXIT_USAGE, f"dsfem: error: {where}{' '.join(message.split())} "
+                              f"({self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="dsfem", description="Finite-element drill-string vibration toolkit.")
     parser.add_argument("--version", action="version", version=f"dsfem {__version__}")
     parser.add_argument("--traceback", action="store_true",
@@ -914,7 +931,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERRUPTED
     try:
         code = args.run(args)
-    except _Interrupted:  # the computed part is written, the message printed
+    except Interrupted:  # the computed part is written, the message printed
         return EXIT_INTERRUPTED
     except KeyboardInterrupt:
         if args.traceback:

@@ -3,7 +3,8 @@ computes it: modes and mode shapes, the Campbell diagram, the three lateral tran
 against 5 and 8 modes), stick-slip of the full model and of a reduced one, summary.json and the
 HTML report, all written into one folder.
 
-    summary = run_paper_case(dsfem.load("examples/khulief2007.toml"), "results", duration=60.0)
+    result = run_paper_case(dsfem.load("examples/khulief2007.toml"), "results", duration=60.0)
+    result.summary()["stick_slip"]["full"]["ssi"], result.report
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -19,8 +21,9 @@ from dsfem.analysis import modes as modal
 from dsfem.analysis.stickslip import (DT_OUT, StickSlipResult, simulate, summary_text,
                                       terminal_progress)
 from dsfem.analysis.transient import CASES, run_transient
+from dsfem.errors import Interrupted
 from dsfem.io.report import write_report
-from dsfem.io.results import write_json
+from dsfem.io.results import Result, write_json
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED
 from dsfem.model.drillstring import Model
 from dsfem.model.options import check_times
@@ -33,25 +36,66 @@ TRANSIENT_MODES = (5, 8)
 TRANSIENT_DURATION_S = 10.0
 
 
-class StickSlipInterrupted(Exception):
-    """Ctrl-C during a stick-slip run of the paper case: what it computed is written to
-    ``out`` (timeseries.csv, summary.json, no figures)."""
+#: Ctrl-C during a stick-slip run of the paper case (what it computed is written, no figures):
+#: the name the CLI and older scripts catch; it is dsfem.errors.Interrupted, whose ``result`` is
+#: the stick-slip result, ``out`` its folder and ``duration`` the time asked for
+StickSlipInterrupted = Interrupted
 
-    def __init__(self, result: StickSlipResult, duration: float, out: Path):
-        super().__init__("interrupted")
-        self.result, self.duration, self.out = result, duration, out
+
+@dataclass
+class PaperResult(Result):
+    """The paper case as run_paper_case computed and wrote it.
+
+    summary_data: summary.json (model, modes, transients, stick-slip, wall time); parts: the
+    results it was made of, {name: Result} (modes, campbell, transient_<case>,
+    stickslip_<kind>), each written into a folder of that name (modes and campbell into the top
+    folder); report: the HTML page's path (None until written)."""
+
+    summary_data: dict
+    parts: dict = field(default_factory=dict)
+    report: Path | None = None
+
+    def summary(self) -> dict:
+        return self.summary_data
+
+    def to_dict(self) -> dict:
+        return self.summary_data
+
+    @property
+    def columns(self) -> dict[str, tuple[str, str]]:
+        return {"wall_time_s": ("s", "wall time of the whole case")}
+
+    def plot(self, ax=None):
+        """The Campbell diagram (the case's overview figure)."""
+        return self.parts["campbell"].plot(ax)
+
+    def figures(self) -> dict:
+        """{part/name: Figure} of every part."""
+        return {f"{name}/{fig}": f for name, part in self.parts.items()
+                for fig, f in part.figures().items()}
+
+    def write(self, out_dir) -> list[Path]:
+        """Every part's files (as run_paper_case wrote them), summary.json and report.html."""
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        paths = []
+        for name, part in self.parts.items():
+            paths += part.write(out if name in ("modes", "campbell") else out / name)
+        paths.append(write_json(out / "summary.json", self.summary_data))
+        self.report = write_report(out)
+        return paths + [self.report]
 
 
 def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float = 20.0,
                    reduced_modes: int = 12, echo: Callable[[str], None] | None = None,
-                   ) -> tuple[dict, Path]:
-    """Compute the paper case into ``out_dir`` (created); return summary.json's content and the
-    path of the HTML report.
+                   ) -> PaperResult:
+    """Compute the paper case into ``out_dir`` (created), writing each part as it is done;
+    return the PaperResult (summary.json's content, the parts, the HTML report's path).
 
     duration, window: stick-slip time and the window of its metrics, s. reduced_modes: the
     torsional+axial modes of the reduced stick-slip model. echo: called with each line of the
     progress text (the CLI prints them). Ctrl-C in a stick-slip run raises
-    StickSlipInterrupted once the computed part is written."""
+    dsfem.errors.Interrupted (StickSlipInterrupted) once the computed part is written."""
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     duration, window, _ = check_times(duration, window, DT_OUT)  # before hours of work
@@ -63,6 +107,7 @@ def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float 
     modes.write(out)  # modes.json, mode_shapes.png
     camp = modal.campbell(model, CAMPBELL_RPM, orders=CAMPBELL_ORDERS)
     camp.write(out)
+    parts = {"modes": modes, "campbell": camp}
     say(f"{model!r}")
     say(modes.table())
     say("torsional and axial critical speeds (rpm): " + ", ".join(
@@ -81,6 +126,7 @@ def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float 
     for case in CASES:
         tr = run_transient(model, case, modes=TRANSIENT_MODES, duration=TRANSIENT_DURATION_S)
         tr.write(out / f"transient_{case}")
+        parts[f"transient_{case}"] = tr
         summary["transients"][case] = tr.summary()
         say(f"transient {case}: RMS error at node 3, reduced vs full: "
             + ", ".join(f"{k} modes {v:.3f}" for k, v in tr.summary()["rms_error_reduced_vs_full"].items()))
@@ -91,10 +137,13 @@ def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float 
         stopped = res.response.status == STATUS_INTERRUPTED
         res.write(out / f"stickslip_{kind}", figures=not stopped)
         if stopped:
-            raise StickSlipInterrupted(res, duration, out / f"stickslip_{kind}")
+            stop = Interrupted(res)
+            stop.duration, stop.out = duration, out / f"stickslip_{kind}"
+            raise stop
+        parts[f"stickslip_{kind}"] = res
         summary["stick_slip"][kind] = res.summary()
         say(f"\nstick-slip, {kind} model")
         say(summary_text(res.summary()))
     summary["wall_time_s"] = time.perf_counter() - start
     write_json(out / "summary.json", summary)
-    return summary, write_report(out)
+    return PaperResult(summary, parts, write_report(out))

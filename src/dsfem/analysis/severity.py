@@ -5,7 +5,7 @@
 
 Each (WOB, RPM) point is an independent nonlinear simulation (dsfem.analysis.stickslip.simulate, all
 axial and torsional DOFs; the lateral ones are left out because stick-slip of the vertical
-string never moves them, see dsfem.model.drillstring.Model) run on Dask distributed through dsfem.io.sweep: durable per-point records, resume, failures
+string never moves them, see dsfem.model.drillstring.Model) run on Dask distributed through dsfem.distributed.engine: durable per-point records, resume, failures
 recorded. The map of SSI is drawn with the linear stability boundary of the same controller
 (dsfem.analysis.stability) on it.
 
@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from dsfem.errors import InputError
-from dsfem.io import sweep as engine
+from dsfem.distributed import engine
 from dsfem.model.config import config_from_dict
 from dsfem.laws.control import with_controller
 from dsfem.model.options import ALL_CONTROLLERS, check_grid as _check_grid, check_start, check_times

@@ -22,6 +22,7 @@ parser reads it too.
 from __future__ import annotations
 
 import base64
+import contextlib
 import csv
 import datetime as _dt
 import html
@@ -33,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from dsfem import __version__
-from dsfem.errors import InputError
+from dsfem.errors import NoResultsError
 
 __all__ = ["write_report", "build_report", "NoResultsError"]
 
@@ -41,10 +42,6 @@ REPORT_NAME = "report.html"
 #: critical speeds within this share of the operating speed are highlighted
 NEAR_OPERATING = 0.10
 RPM_PER_RAD_S = 30.0 / math.pi
-
-
-class NoResultsError(InputError):
-    """The folder holds nothing a report could show."""
 
 
 # ----------------------------------------------------------------------------- reading
@@ -548,8 +545,13 @@ def write_report(results_dir, path=None) -> Path:
     text = build_report(results_dir)
     out = Path(results_dir) / REPORT_NAME if path is None else Path(path)
     tmp = out.with_name(out.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(out)
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        tmp.replace(out)
+    except OSError as err:  # name the file asked for, not the temporary one
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise OSError(err.errno, err.strerror or str(err), str(out)) from None
     return out
 
 

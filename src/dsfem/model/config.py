@@ -328,7 +328,16 @@ def _choice(*choices: str, default: Any = _REQUIRED) -> _F:
 
 _LATERAL = _choice("clamped", "pinned", "free", default="clamped")
 
-_MATERIAL = {"density": _pos("kg/m^3"), "youngs_modulus": _pos("Pa"), "shear_modulus": _pos("Pa")}
+#: moduli above this are no solid's (diamond: E ~1.2e12 Pa); larger ones overflow the element
+#: matrices' products (E I / l^3 squared in the eigensolvers)
+MAX_MODULUS = 1e13
+#: contact penalties above this (N/m per node) are stiffer than the steel they press on (EA/l of
+#: a 1 m collar element is ~1e10 N/m): the contact then only shortens the stable step and
+#: spoils the Newton tangent, it models nothing more
+MAX_CONTACT_STIFFNESS = 1e12
+_MATERIAL = {"density": _pos("kg/m^3"),
+             "youngs_modulus": _F("num", _REQUIRED, 0.0, True, MAX_MODULUS, unit="Pa"),
+             "shear_modulus": _F("num", _REQUIRED, 0.0, True, MAX_MODULUS, unit="Pa")}
 _ENVIRONMENT = {"gravity": _nonneg("m/s^2", 9.81), "mud_density": _nonneg("kg/m^3", 0.0)}
 _SECTION = {
     "name": _F("str"),
@@ -375,7 +384,7 @@ _TOP_LEVEL = ("title", "material", "environment", "sections", "top", "bit", "dam
               "wellbore", "stabilizers", "output")
 _WELLBORE = {"inclination_deg": _nonneg("deg", 0.0)}  # and <= 90, checked in _borehole
 _CONTACT = {  # defaults: a stiff steel-on-rock penalty, undamped, open-hole friction
-    "stiffness": _pos("N/m", 1e8),
+    "stiffness": _F("num", 1e8, 0.0, True, MAX_CONTACT_STIFFNESS, unit="N/m"),
     "damping": _nonneg("N s/m", 0.0),
     "friction": _nonneg("", 0.3),
     "regularisation_speed": _pos("m/s", 0.01),
@@ -540,7 +549,7 @@ def _build(data: Any) -> tuple:
             f"and <= {upper} ({_num(params[upper])} {schema[upper].unit})")
 
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
-    wellbore, stabilizers = _borehole(data, sections)
+    wellbore, stabilizers = _borehole(data, sections, top["lateral"], bit["lateral"])
     output = _output(data, sum(s.elements for s in sections) + 1)
     return (title, base, environment, tuple(sections), Top(**top, controller=controller),
             Bit(**bit, friction=Friction(law, tuple(params.items()))), damping, wellbore,
@@ -565,8 +574,31 @@ def _output(data: Mapping, n_nodes: int) -> Output:
     return Output(tuple(raw))
 
 
-def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[Stabilizer, ...]]:
-    """[wellbore], [wellbore.contact] and [[stabilizers]] (REFERENCE §12)."""
+def _stabilizer_node(sections: list[Section], distance: float, top_lateral: str,
+                     bit_lateral: str, path: str, value: Any) -> int:
+    """The mesh node a stabilizer acts at (the nearest one, as dsfem.model.borehole places it),
+    refused in one line naming ``path`` when the boundary conditions hold that node laterally
+    (the stabilizer would do nothing there)."""
+    node_x = np.concatenate([[0.0], np.cumsum(np.concatenate(
+        [np.full(s.elements, s.length / s.elements) for s in sections]))])
+    depth = node_x[-1] - distance
+    node = int(np.argmin(np.abs(node_x - depth)))
+    ends = {0: ("top", top_lateral, sections[0]), node_x.size - 1: ("bit", bit_lateral, sections[-1])}
+    if node in ends and ends[node][1] != "free":
+        end, lateral, section = ends[node]
+        half = 0.5 * section.length / section.elements
+        bound = (f">= {_num(half)} m (half the bottom element: the nearest node the bit's "
+                 "boundary conditions leave free)" if end == "bit" else
+                 f"<= {_num(node_x[-1] - half)} m (the nearest node below the top)")
+        raise ConfigError(f"{path}.distance_from_bit = {_show(value)}: the nearest node is the "
+                          f'{end}, held laterally by {end}.lateral = "{lateral}", so the stabilizer '
+                          f"would do nothing; must be {bound}")
+    return node
+
+
+def _borehole(data: Mapping, sections: list[Section], top_lateral: str = "clamped",
+              bit_lateral: str = "clamped") -> tuple[Wellbore, tuple[Stabilizer, ...]]:
+    """[wellbore], [wellbore.contact] and [[stabilizers]] (docs/theory/borehole.md)."""
     table = _table(data, "wellbore", "")
     inclination = _fields(table, _WELLBORE, "wellbore", subtables=("contact",))["inclination_deg"]
     if inclination > 90.0:
@@ -577,7 +609,7 @@ def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[S
     if not isinstance(raw, (list, tuple)):
         raise ConfigError(f"stabilizers = {_show(raw)}: must be an array of [[stabilizers]] tables")
     length = sum(s.length for s in sections)
-    stabilizers = []
+    stabilizers, nodes = [], {}
     for i, entry in enumerate(raw):
         path = f"stabilizers[{i}]"
         if not isinstance(entry, Mapping):
@@ -601,6 +633,13 @@ def _borehole(data: Mapping, sections: list[Section]) -> tuple[Wellbore, tuple[S
                 f"{path}.diameter = {_show(entry['diameter'])}: must be > the section's "
                 f"outer_diameter ({_num(section.outer_diameter)} m) and < its hole_diameter "
                 f"({_num(section.hole_diameter)} m)")
+        node = _stabilizer_node(sections, stab.distance_from_bit, top_lateral, bit_lateral, path,
+                                entry["distance_from_bit"])
+        if node in nodes:
+            raise ConfigError(f"{path}.distance_from_bit = {_show(entry['distance_from_bit'])}: "
+                              f"its nearest node already carries stabilizers[{nodes[node]}]; give "
+                              "that section more elements")
+        nodes[node] = i
         stabilizers.append(stab)
     return Wellbore(inclination, contact), tuple(stabilizers)
 

@@ -22,6 +22,7 @@ from scipy.linalg import eigh
 from dsfem.model import assembly
 from dsfem.model.assembly import DOFS_PER_NODE, ELEMENT_DOFS, NODE_DOFS
 from dsfem.generated import PROP_NAMES
+from dsfem.errors import BucklingError, MemoryLimitError  # noqa: F401  (public here too)
 from dsfem.model.config import Config, ConfigError, InputError, load_config
 
 FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
@@ -33,10 +34,6 @@ LATERAL_FIXED = {"clamped": assembly.BENDING_DOFS, "pinned": ("v", "w"), "free":
 MAX_ELEMENT_LENGTH_RATIO = 1e3
 #: relative accuracy of the buckling WOB found by bisection
 BUCKLING_RTOL = 1e-7
-
-
-class MemoryLimitError(InputError):
-    """A dense computation would need more memory than this machine has available."""
 
 
 def available_memory() -> float:
@@ -65,11 +62,6 @@ def check_dense_memory(n: int, copies: float, what: str, instead: str) -> None:
         raise MemoryLimitError(
             f"{what} of {n} x {n} needs about {need / 2**30:.1f} GiB of memory, "
             f"{have / 2**30:.1f} GiB are available; {instead}")
-
-
-class BucklingError(InputError):
-    """The static state is not stable: the lateral stiffness Ke + Kg with the static tension is not
-    positive definite (REFERENCE §12). Past buckling the model has no valid state."""
 
 
 def load(path: str | Path) -> "Model":

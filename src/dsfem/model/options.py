@@ -26,24 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dsfem.errors import InputError
+from dsfem.errors import InputError, RangeError  # noqa: F401  (RangeError: public here)
 
 #: table speeds are bounded (rev/min, exclusive) so that Ω and Ω G never overflow
 MAX_RPM = 1e5
-
-
-class RangeError(InputError):
-    """A value outside its allowed range. ``field`` is the name in the message, ``value`` the
-    offending value, ``rule`` one of "finite" (a finite number), "positive" (> 0), "minimum"
-    (>= ``bound``), "below" (< ``bound``), "at least" (>= the field ``bound_field`` =
-    ``bound``), "at most" (<= the field ``bound_field`` = ``bound``) or "unique"; ``unit``
-    the unit of the bound."""
-
-    def __init__(self, message: str, field: str, value=None, rule: str = "", bound: float | None = None,
-                 bound_field: str | None = None, unit: str = ""):
-        super().__init__(message)
-        self.field, self.value, self.rule = field, value, rule
-        self.bound, self.bound_field, self.unit = bound, bound_field, unit
 
 
 # ----------------------------------------------------------------------------- friction laws

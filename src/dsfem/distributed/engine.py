@@ -36,7 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from dsfem.errors import InputError
+from dsfem.errors import RESERVED_STATUSES, InputError, PointStatus, _valid_status
 from dsfem.io.results import json_default
 
 try:  # POSIX advisory lock against two sweeps writing the same folder at once
@@ -63,35 +63,13 @@ MANIFEST = "sweep.json"
 POINTS_DIR = "points"
 
 _MANIFEST_FORMAT = 1
-_STATUSES = ("ok", "error")  # plus the statuses tasks give through PointStatus
+_STATUSES = RESERVED_STATUSES  # plus the statuses tasks give through PointStatus
 _SAFE_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-+")
 #: keys longer than this are cut and completed with a hash, to stay well below NAME_MAX (255)
 _MAX_KEY_LEN = 180
 _TMP_SUFFIX = ".tmp"
 
 ProgressFn = Callable[[int, int, "dict | None"], Any]
-
-
-class PointStatus(Exception):
-    """Raised by a task for a point with a definite outcome that is not a set of metrics, e.g. a
-    point outside the model's domain. Its record gets ``status`` (a lower-case word other than
-    "ok" and "error") and the message as ``error``; it is finished (resume and --retry-failed
-    keep it) and does not count as failed."""
-
-    def __init__(self, status: str, message: str):
-        if not _valid_status(status) or status in _STATUSES:
-            raise InputError(f"status = {status!r}: must be a lower-case word other than "
-                             f"{' and '.join(map(repr, _STATUSES))}")
-        super().__init__(status, message)
-        self.status, self.message = status, message
-
-    def __str__(self) -> str:
-        return self.message
-
-
-def _valid_status(status: Any) -> bool:
-    return isinstance(status, str) and 0 < len(status) <= 40 and all(
-        c.isascii() and (c.islower() or c == "_") for c in status)
 
 
 # --------------------------------------------------------------------------------------------
