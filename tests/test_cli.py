@@ -307,10 +307,18 @@ def test_registry_lists_subcommands():
     assert {"modes", "campbell"} <= set(COMMANDS)
 
 
-def test_usage_error_exit_2(capsys):
+def test_usage_error_exit_2_in_one_line(capsys):
+    """argparse's usage errors are one line each, as every other error, naming the command and
+    where its help is."""
     assert main([]) == 2
+    assert capsys.readouterr().err == ("dsfem: error: the following arguments are required: "
+                                       "COMMAND (dsfem --help)\n")
     assert main(["modes"]) == 2
-    assert "usage:" in capsys.readouterr().err
+    assert capsys.readouterr().err == ("dsfem: error: modes: the following arguments are "
+                                       "required: CONFIG (dsfem modes --help)\n")
+    assert main(["simulate", str(PAPER), "--integrator", "euler"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "invalid choice: 'euler'" in err, err
 
 
 @pytest.mark.parametrize("name, ran", [("dop853", "dop853"), ("dopri5", "dopri5")])
