@@ -214,7 +214,7 @@ def test_transient_interrupted_writes_the_computed_part(tmp_path, monkeypatch, c
     assert summary["solver_status"] == "interrupted" and summary["modes"] == []
     assert 0.0 < summary["t_reached_s"] < 20.0
     assert not list(out.glob("*.png"))
-    rows = (out / "timeseries.csv").read_text().splitlines()
-    values = [line.split(",") for line in rows if line and line[0].isdigit()]
-    finite = [r for r in values if r[1] not in ("nan", "")]
-    assert 2 <= len(finite) < len(values)
+    rows = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1, ndmin=2)
+    # only the computed rows, as simulate writes them: no NaN padding up to 20 s
+    assert 2 <= rows.shape[0] < 20.0 / 0.005 and np.all(np.isfinite(rows))
+    assert rows[-1, 0] <= summary["t_reached_s"] + 1e-9

@@ -201,11 +201,32 @@ def add_config_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("config", metavar="CONFIG", help="TOML model configuration (see examples/)")
 
 
-def load_model(path: str):
-    """Validated Model from a config file; unreadable/invalid files raise ConfigError."""
-    from dsfem.model.drillstring import load
+#: models above this many DOF are announced before they are built (BUILD_SECONDS_PER_DOF:
+#: measured 5.2 us per DOF at 200 000 elements on the project's 2-core machine)
+LARGE_MODEL_DOF = 100_000
+BUILD_SECONDS_PER_DOF = 5.2e-6
 
-    return load(path)
+
+def load_model(path: str, *, outputs: int | None = None, what: str = "", instead: str = "",
+               per_dof: float = 0.0):
+    """Validated Model from a config file; unreadable/invalid files raise ConfigError. Before
+    the model is built (seconds to minutes for a large mesh) its memory is estimated from the
+    config and refused in one line if it cannot fit: the model with ``per_dof`` bytes per DOF
+    of work, and a time history of ``outputs`` rows of every state (``what`` names the run,
+    ``instead`` what to do)."""
+    from dsfem.model.config import load_config
+    from dsfem.model.drillstring import (Model, check_history_memory, check_model_memory,
+                                         estimated_dof)
+
+    config = load_config(path)
+    if outputs is not None:
+        check_history_memory(outputs, 2 * estimated_dof(config), what, instead)
+    check_model_memory(config, per_dof, instead=instead or "use fewer elements")
+    n = estimated_dof(config)
+    if n > LARGE_MODEL_DOF:  # seconds to minutes before any other output: say so at once
+        print(f"dsfem: {n - 6} DOF: building the model takes about "
+              f"{max(1.0, n * BUILD_SECONDS_PER_DOF):.0f} s", file=sys.stderr, flush=True)
+    return Model(config)
 
 
 def check_output_dir(path: str, name: str = "--out") -> Path:
@@ -257,8 +278,10 @@ def _modes_arguments(parser: argparse.ArgumentParser) -> None:
 def run_modes(args: argparse.Namespace) -> int:
     rpm = None if args.rpm is None else parse_rpm(args.rpm)
     count = check_count(args.count)
-    model = load_model(args.config)
-    from dsfem.analysis.modes import modes
+    from dsfem.analysis.modes import SPARSE_MODES_BYTES_PER_DOF, modes
+
+    model = load_model(args.config, per_dof=SPARSE_MODES_BYTES_PER_DOF,
+                       instead="use fewer elements")
 
     result = modes(model, rpm=rpm, count=count)
     if args.json:
@@ -395,7 +418,9 @@ def run_transient_command(args: argparse.Namespace) -> int:
     tolerance = parse_tolerance(args.tolerance)
     amplitude = None if args.amplitude is None else parse_number(args.amplitude, "--amplitude")
     out = check_output_dir(args.out)
-    model = load_model(args.config)
+    model = load_model(args.config, outputs=int(round(duration / DT_OUT)) + 1,
+                       what=f"transient --duration {args.duration}",
+                       instead="ask for a shorter --duration, or use fewer elements")
     _check_reducible(model, "transient",
                      "the transient compares reduced models against the full one, so it "
                      "needs a config without them (use simulate for the full model)")
@@ -518,7 +543,10 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.no_lateral and modes is not None:
         raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
                        "torsional and axial modes already)")
-    model = load_model(args.config)
+    model = load_model(args.config, outputs=int(round(duration / DT_OUT)) + 1,
+                       what=f"simulate --duration {args.duration}",
+                       instead="simulate a shorter --duration (the metrics need only the last "
+                               "--window), or use fewer elements")
     if modes is not None:
         _check_reducible(model, "--model reduced", "use --model full")
     if args.no_lateral:

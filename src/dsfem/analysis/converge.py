@@ -39,15 +39,25 @@ from dsfem.io.results import Result, json_ready, output_dir, write_json
 from dsfem.io.window import last_window
 from dsfem.model.borehole import Borehole
 from dsfem.model.config import config_from_dict
-from dsfem.model.drillstring import Model
+from dsfem.dynamics.integrate import STATUS_INTERRUPTED
+from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.options import check_times
-from dsfem.analysis.stickslip import DEFAULT_TOLERANCES, simulate
+from dsfem.analysis.stickslip import DEFAULT_TOLERANCES, DT_OUT, simulate
 from dsfem.analysis.whirl import lateral_summary, wall_forces
 
 #: metric keys of a level row that the verdict compares, relative change unless noted
 METRICS = ("peak_ratio", "ssi", "stick_fraction", "period_s", "tob_mean_nm",
            "dominant_frequency_hz")
 THRESHOLD = 0.01
+#: a run stops before its last level (stop_early) once a metric moved by this many times
+#: THRESHOLD between two levels: the answer is already far from converged, and each finer level
+#: costs several times the last one
+STOP_FACTOR = 10.0
+#: the most levels a run may ask for: 2**9 = 512 times the elements of every section
+MAX_LEVELS = 10
+#: cost of a level over the one before when only one is known: twice the DOF, and at least
+#: twice the steps (explicit schemes: the highest element mode rises; implicit: the tolerance)
+FIRST_GROWTH = 4.0
 #: string-wide lateral metrics of a level in a borehole (row["lateral"]), relative change
 LATERAL_METRICS = ("contact_fraction", "impacts_per_s", "max_contact_force_n")
 
@@ -134,6 +144,10 @@ class ConvergenceResult(Result):
     verdict: str
     reason: str
     changes: dict
+    #: levels asked for (more than len(levels) when the run stopped early or was interrupted)
+    levels_requested: int | None = None
+    #: "ok", "stopped early" (stop_early) or "interrupted" (Ctrl-C: the finished levels only)
+    status: str = "ok"
 
     #: `dsfem converge --out` writes the JSON and the table only, as before plot() existed
     writes_figures = False
@@ -146,13 +160,17 @@ class ConvergenceResult(Result):
 
     def to_dict(self) -> dict:
         """JSON-ready: NaN and infinite numbers become None."""
-        return json_ready({"levels": self.levels, "verdict": self.verdict, "reason": self.reason,
-                           "changes_last_two_levels": self.changes})
+        out = {"levels": self.levels, "verdict": self.verdict, "reason": self.reason,
+               "changes_last_two_levels": self.changes}
+        if self.status != "ok":  # a finished run's file stays as it was
+            out.update(status=self.status, levels_requested=self.levels_requested)
+        return json_ready(out)
 
     def summary(self) -> dict:
         """The verdict, its reason, the changes and the finest level's DOF."""
         return json_ready({"verdict": self.verdict, "reason": self.reason,
-                           "levels": len(self.levels),
+                           "levels": len(self.levels), "status": self.status,
+                           "levels_requested": self.levels_requested or len(self.levels),
                            "finest_dof": self.levels[-1]["dof"] if self.levels else None,
                            "changes_last_two_levels": self.changes})
 
@@ -185,6 +203,9 @@ class ConvergenceResult(Result):
             lines.append("change between the last two levels: " + ", ".join(
                 f"{k} {v * 100:.3g} %" if k != "stick_fraction" else f"{k} {v:.3g}"
                 for k, v in self.changes.items()))
+        if self.status == "interrupted":
+            lines.append(f"interrupted: {len(self.levels)} of {self.levels_requested} levels "
+                         "finished (the rows above)")
         lines.append(f"verdict: {self.verdict}" + (f" ({self.reason})" if self.reason else ""))
         return "\n".join(lines)
 
@@ -334,31 +355,98 @@ def _verdict(rows: list[dict]) -> tuple[str, str, dict]:
     return "not converged", "; ".join(reasons), changes
 
 
+def predicted_wall_time(walls: list[float]) -> float | None:
+    """Predicted wall time (s) of the next level from those of the levels run: the last one
+    times the growth between the last two (FIRST_GROWTH after one level); None before any."""
+    if not walls:
+        return None
+    growth = FIRST_GROWTH if len(walls) < 2 or walls[-2] <= 0 else max(walls[-1] / walls[-2], 1.0)
+    return walls[-1] * growth
+
+
+def _far_moved(rows: list[dict]) -> list[str]:
+    """The metrics (METRICS) that moved by STOP_FACTOR x THRESHOLD or more between the last two
+    levels, with the change, e.g. ["peak_ratio 12.9 %"]."""
+    if len(rows) < 2:
+        return []
+    out = []
+    for k in METRICS:
+        c = change(k, rows[-2][k], rows[-1][k])
+        limit = STOP_FACTOR * THRESHOLD
+        if c >= limit:
+            out.append(f"{k} {c:.3g}" if k == "stick_fraction" else
+                       f"{k} {'inf' if not np.isfinite(c) else f'{100 * c:.3g}'} %")
+    return out
+
+
+def check_levels(config, levels: int, duration: float, dt_out: float, lateral: bool = True) -> None:
+    """Refuse (one line) a level count above MAX_LEVELS, or whose finest level's stored time
+    history (outputs x states) would not fit in the available memory."""
+    if not 1 <= levels <= MAX_LEVELS:
+        raise InputError(f"levels = {levels}: must be between 1 and {MAX_LEVELS} "
+                         f"({2 ** (MAX_LEVELS - 1)}x the elements at the finest)")
+    base = Model(config, lateral=lateral)
+    finest_dof = base.n_dof * 2 ** (levels - 1)  # DOF grow with the nodes: about twice a level
+    check_history_memory(int(round(duration / dt_out)) + 1, 2 * finest_dof,
+                         f"level {levels} ({2 ** (levels - 1)}x the elements, about "
+                         f"{finest_dof} DOF)", "ask for fewer levels or a shorter duration")
+
+
 def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20.0,
              method: str = "implicit", rtol: float | None = None, atol: float | None = None,
-             tighten: float = 10.0, lateral: bool = True, progress=None) -> ConvergenceResult:
+             tighten: float = 10.0, lateral: bool = True, progress=None,
+             before_level=None, level_progress=None, stop_early: bool = True,
+             on_interrupt: str = "raise") -> ConvergenceResult:
     """Run the stick-slip case at 2**i times the elements, i = 0 .. levels-1, the tolerance
-    divided by tighten**i (from rtol, atol, default the method's), and judge convergence."""
-    if levels < 1:
-        raise InputError(f"levels = {levels}: must be >= 1")
+    divided by tighten**i (from rtol, atol, default the method's), and judge convergence.
+
+    progress(row): called with each finished level's row. before_level(info): called before
+    each level with {"level", "levels", "factor", "elements", "dof", "rtol", "predicted_s"}
+    (predicted_wall_time of the levels run so far; None for the first). level_progress(level):
+    returns the simulate progress callable(t_reached, t_end) of that level, or None.
+    stop_early: stop after a level at which a metric moved by STOP_FACTOR x THRESHOLD or more
+    (verdict "not converged", the reason names the metrics and the levels left out).
+    on_interrupt: Ctrl-C raises KeyboardInterrupt ("raise"), or ("stop") returns the finished
+    levels with status "interrupted"."""
+    if not isinstance(levels, (int, np.integer)) or isinstance(levels, bool):
+        raise InputError(f"levels = {levels!r}: must be an integer between 1 and {MAX_LEVELS}")
+    if on_interrupt not in ("raise", "stop"):
+        raise InputError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
     check_times(duration, window, names=("duration", "window", "dt_out"))
     if not tighten >= 1.0:
         raise InputError(f"tighten = {tighten}: must be >= 1")
+    check_levels(config, int(levels), duration, DT_OUT, lateral)
     r0 = DEFAULT_TOLERANCES[method][0] if rtol is None else rtol
     a0 = DEFAULT_TOLERANCES[method][1] if atol is None else atol
-    rows = []
+    rows, walls, status, stop_reason = [], [], "ok", ""
     for i in range(levels):
         factor = 2 ** i
         cfg = refined(config, factor)
         model = Model(cfg, lateral=lateral)
         rt, at = r0 / tighten ** i, a0 / tighten ** i
+        elements = sum(x.elements for x in cfg.sections)
+        if before_level is not None:
+            before_level({"level": i + 1, "levels": levels, "factor": factor,
+                          "elements": elements, "dof": model.n_dof, "rtol": rt,
+                          "predicted_s": predicted_wall_time(walls)})
         start = time.perf_counter()
-        res = simulate(model, duration=duration, window_s=window, method=method, rtol=rt, atol=at)
+        try:
+            res = simulate(model, duration=duration, window_s=window, method=method, rtol=rt,
+                           atol=at, on_interrupt="stop",
+                           progress=None if level_progress is None else level_progress(i + 1))
+        except KeyboardInterrupt:  # before anything worth keeping of this level
+            res = None
+        if res is None or res.response.status == STATUS_INTERRUPTED:
+            if on_interrupt == "raise":
+                raise KeyboardInterrupt
+            status = "interrupted"
+            break
         wall = time.perf_counter() - start
+        walls.append(wall)
         m = res.metrics
         s = res.series
         keep = last_window(s["t_s"], m["window_s"]) & np.isfinite(s["bit_speed_rad_s"])
-        row = {"level": i + 1, "factor": factor, "elements": sum(x.elements for x in cfg.sections),
+        row = {"level": i + 1, "factor": factor, "elements": elements,
                "dof": model.n_dof, "rtol": rt, "atol": at,
                "peak_ratio": float(m["peak_ratio"]), "ssi": float(m["ssi"]),
                "stick_fraction": float(m["stick_fraction"]), "period_s": float(m["period_s"]),
@@ -373,5 +461,26 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
         rows.append(row)
         if progress is not None:
             progress(row)
-    verdict, reason, changes = _verdict(rows)
-    return ConvergenceResult(levels=rows, verdict=verdict, reason=reason, changes=changes)
+        far = _far_moved(rows)
+        if stop_early and far and i + 1 < levels:
+            status = "stopped early"
+            left = levels - (i + 1)
+            cost = predicted_wall_time(walls)
+            stop_reason = (f"stopped after level {i + 1} of {levels}: between levels {i} and "
+                           f"{i + 1} {', '.join(far)} moved, more than {STOP_FACTOR:g}x the "
+                           f"{100 * THRESHOLD:g} % tolerance, so the answer is far from "
+                           f"converged; the {left} finer level{'s' if left > 1 else ''} left out "
+                           f"would have cost about {cost:.3g} s for the next alone")
+            break
+    if not rows:
+        verdict, reason, changes = "not converged", "interrupted before the first level finished", {}
+    else:
+        verdict, reason, changes = _verdict(rows)
+    if status == "stopped early":
+        reason = stop_reason + ("; " + reason if reason else "")
+        verdict = "not converged"
+    elif status == "interrupted" and rows:
+        reason = (f"interrupted during level {len(rows) + 1} of {levels}"
+                  + ("; " + reason if reason else ""))
+    return ConvergenceResult(levels=rows, verdict=verdict, reason=reason, changes=changes,
+                             levels_requested=int(levels), status=status)

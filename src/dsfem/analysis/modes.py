@@ -22,7 +22,7 @@ from dsfem.io.plots import plot_campbell, plot_mode_shapes
 from dsfem.io.results import Result, json_number, output_dir, write_json
 from dsfem.model.config import MAX_RPM
 from dsfem.model.drillstring import BucklingError  # noqa: F401  (raised by modes; kept importable from here)
-from dsfem.model.drillstring import Model, check_dense_memory
+from dsfem.model.drillstring import Model, check_dense_memory, check_model_memory
 from dsfem.model.eigen import (DENSE_STATE_COPIES, FAMILIES, ComplexModes, check_stable_statics,  # noqa: F401
                                complex_modes, energy_fractions, require_finite, state_space,
                                whirl_directions)
@@ -236,6 +236,9 @@ CRITICAL_SPEED_COLUMNS = {
 
 #: above this many free DOFs, modes() with a count uses the sparse shift-invert solver
 SPARSE_MIN_DOF = 1500
+#: bytes per DOF the sparse (ARPACK shift-invert) modes of a spinning string hold at their peak,
+#: beyond the model's own (measured: 2.05 GB in all at 50 000 elements, 300 000 DOF)
+SPARSE_MODES_BYTES_PER_DOF = 6e3
 def modes(model, rpm: float | None = None, count: int | None = None,
           solver: str = "auto") -> ModalResult:
     """Natural frequencies and labelled modes at table speed `rpm` (default: the config's).
@@ -275,6 +278,8 @@ def modes(model, rpm: float | None = None, count: int | None = None,
         sparse = False  # ARPACK needs k < n; a model this small is cheap dense anyway
     gyro = not (omega == 0 and not model.damped)
     if sparse:
+        check_model_memory(model.config, SPARSE_MODES_BYTES_PER_DOF, "the sparse eigenproblem",
+                           "use fewer elements")
         freqs, shapes, zetas = _sparse_modes(model, omega, count, gyro)
     else:
         check_dense_memory(2 * n if gyro else n, DENSE_STATE_COPIES if gyro else 5.0,

@@ -28,7 +28,7 @@ from dsfem.analysis.metrics import stick_slip_metrics
 from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
 from dsfem.io.results import Result, json_number, json_ready
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
-from dsfem.model.drillstring import Model
+from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.analysis.statics import static_state
 from dsfem.analysis.whirl import lateral_summary, monitored_nodes, wall_forces
 from dsfem.model.options import check_start, check_times
@@ -206,13 +206,16 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         raise InputError("the bit's torsional DOF is fixed: stick-slip needs it free")
     if method not in DEFAULT_TOLERANCES:
         raise InputError(f"method = {method!r}: must be one of {', '.join(DEFAULT_TOLERANCES)}")
+    n_out = int(round(duration / dt_out)) + 1
+    # the stored history is physical (outputs x [e, e-dot]) for a reduced model too
+    check_history_memory(n_out, 2 * model.n_dof, f"simulate of {duration:g} s every {dt_out:g} s",
+                         "simulate a shorter duration, or fewer elements")
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
                    families=("torsional", "axial") if modes is not None else None,
                    static_correction=static_correction)
     tol = DEFAULT_TOLERANCES[dyn.scheme(method)]  # the tolerances of the integrator that runs
     rtol = tol[0] if rtol is None else rtol
     atol = tol[1] if atol is None else atol
-    n_out = int(round(duration / dt_out)) + 1
     t = np.linspace(0.0, duration, n_out)
     e0 = ed0 = c0 = None
     if start == "steady":

@@ -22,7 +22,7 @@ from dsfem.errors import InputError
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
 from dsfem.io.plots import plot_transient, transient_panels
 from dsfem.io.results import Result, json_number, json_ready
-from dsfem.model.drillstring import Model
+from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.options import TRANSIENT_CASES as CASES, check_times
 
 DEFAULT_FORCE_N = 100.0  # N: about 5 cm static deflection at node 10 of the paper string
@@ -55,9 +55,14 @@ class TransientResult(Result):
         """summary.json (see the class docstring)."""
         return self.summary_data
 
+    def _computed(self) -> dict[str, np.ndarray]:
+        """The series' computed rows (all of them unless the full run was interrupted)."""
+        done = np.isfinite(self.series["lateral_full_m"])
+        return {k: v[done] for k, v in self.series.items()}
+
     def to_dict(self) -> dict:
-        """summary() and the series ({column: list}, NaN as null)."""
-        return {**self.summary(), "series": json_ready(self.series)}
+        """summary() and the computed rows of the series ({column: list})."""
+        return {**self.summary(), "series": json_ready(self._computed())}
 
     def plot(self, ax=None):
         """Lateral response at the observed node, full against each reduced model."""
@@ -79,9 +84,9 @@ class TransientResult(Result):
         return {n: (u, m) for n, u, m in cols}
 
     def write(self, out_dir, figures: bool = True) -> list[Path]:
-        """timeseries.csv with timeseries.columns.txt, summary.json and (figures=True) the
-        figures as <name>.png."""
-        return self._write_time_series(out_dir, self.series, figures)
+        """timeseries.csv (the computed rows only) with timeseries.columns.txt, summary.json and
+        (figures=True) the figures as <name>.png."""
+        return self._write_time_series(out_dir, self._computed(), figures)
 
 
 def excitation(model, case: str, amplitude: float | None = None, node: int = 10):
@@ -157,6 +162,9 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     if auto and not (np.isfinite(tolerance) and tolerance > 0):
         raise InputError(f"tolerance = {tolerance}: must be a finite number > 0")
     modes = () if auto else tuple(int(k) for k in modes)
+    check_history_memory(int(round(duration / dt_out)) + 1, 2 * model.n_dof,
+                         f"transient of {duration:g} s every {dt_out:g} s",
+                         "ask for a shorter duration, or fewer elements")
     e0, ed0, force = excitation(model, case, amplitude, excite_node)
     pattern = np.zeros(model.n_dof)
     pattern[model.dof(excite_node, "v")] = 1.0

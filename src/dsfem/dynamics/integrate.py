@@ -349,11 +349,46 @@ class Response:
         return self.y[:, self.n_dof:]
 
 
-def _scipy_status(sol) -> int:
-    """Response.status of a solve_ivp result. Its only failure is status −1, a failed step (the
-    step size fell below the spacing of floats, e.g. where the right-hand side turned
-    non-finite); it has no step limit, and no events are passed (status 1)."""
-    return STATUS_OK if sol.success else STATUS_STEP_FAILED
+def _run_scipy(rhs, y0, t, method, rtol, atol, max_step, progress, on_interrupt):
+    """solve_ivp's stepping loop (the same OdeSolver, steps and dense output at the output
+    times, so the same rows as solve_ivp(..., t_eval=t)), run here so that Ctrl-C keeps the rows
+    computed so far as the compiled integrators do: SIGINT only sets a flag (see _sigint_flag),
+    seen after each step. Returns (Y, stats, status, detail); rows not reached are NaN."""
+    import scipy.integrate as si  # deferred, see Dynamics.run
+
+    solver_class = getattr(si, method, None)
+    if not (isinstance(solver_class, type) and issubclass(solver_class, si.OdeSolver)):
+        raise InputError(f"scipy_method = {method!r}: must name a scipy.integrate OdeSolver "
+                         "(DOP853, RK45, Radau, BDF, LSODA, ...)")
+    Y = np.full((t.size, y0.size), np.nan)
+    Y[0] = y0
+    k, status, detail = 1, STATUS_OK, ""
+    with _sigint_flag() as interrupted:
+        solver = solver_class(rhs, float(t[0]), y0, float(t[-1]), rtol=rtol, atol=atol,
+                              max_step=max_step)
+        steps = 0
+        while solver.status == "running" and k < t.size:
+            message = solver.step()
+            steps += 1
+            if solver.status == "failed":
+                status, detail = STATUS_STEP_FAILED, message
+                break
+            j = int(np.searchsorted(t, solver.t, side="right"))
+            if j > k:
+                Y[k:j] = solver.dense_output()(t[k:j]).T
+                k = j
+            if progress is not None and steps % 200 == 0:
+                progress(float(solver.t), float(t[-1]))
+            if interrupted and k < t.size:
+                status = STATUS_INTERRUPTED
+                break
+    if progress is not None:
+        progress(float(solver.t), float(t[-1]))
+    stats = {"steps": steps, "rejected": None, "rhs_evaluations": int(solver.nfev),
+             "t_reached": float(min(solver.t, t[-1]))}
+    if status == STATUS_INTERRUPTED and on_interrupt == "raise":
+        raise KeyboardInterrupt
+    return Y, stats, status, detail
 
 
 class Dynamics:
@@ -550,17 +585,9 @@ class Dynamics:
         elif scheme == "scipy":
             # deferred: scipy.integrate (with scipy.special and .optimize) is ~0.3 s of start-up
             # that every compiled run would pay for this reference path
-            from scipy.integrate import solve_ivp
-
-            sol = solve_ivp(self.rhs, (t[0], t[-1]), y0, method=scipy_method, t_eval=t, rtol=rtol,
-                            atol=atol, max_step=max_step)
-            Y = np.full((t.size, y0.size), np.nan)
-            Y[: sol.y.shape[1]] = sol.y.T
-            status = _scipy_status(sol)
-            stats = {"steps": None, "rejected": None, "rhs_evaluations": int(sol.nfev),
-                     "t_reached": float(sol.t[-1]) if sol.t.size else float(t[0])}
-            message = (STATUS_TEXT[status] if status == STATUS_OK
-                       else f"{STATUS_TEXT[status]} ({sol.message})")
+            Y, stats, status, detail = _run_scipy(self.rhs, y0, t, scipy_method, rtol, atol,
+                                                  max_step, progress, on_interrupt)
+            message = STATUS_TEXT[status] + (f" ({detail})" if detail else "")
         else:
             raise InputError(f"method = {method!r}: must be 'implicit', 'fast', 'dop853', "
                              "'exponential' or 'scipy'")

@@ -64,6 +64,49 @@ def check_dense_memory(n: int, copies: float, what: str, instead: str) -> None:
             f"{have / 2**30:.1f} GiB are available; {instead}")
 
 
+#: float64 copies of the stored time history (outputs x states) a time integration holds at
+#: its peak: the integrator's rows, their physical copy and the series and CSV built from them
+HISTORY_COPIES = 3.0
+
+
+def check_history_memory(n_out: int, n_state: int, what: str, instead: str) -> float:
+    """Refuse (one line, MemoryLimitError) a time integration whose stored history, n_out
+    output times of n_state values (HISTORY_COPIES copies of it), would not fit in 80 % of the
+    available memory. Returns the bytes it needs."""
+    need = 8.0 * HISTORY_COPIES * float(n_out) * float(n_state)
+    have = available_memory()
+    if need > 0.8 * have:
+        raise MemoryLimitError(
+            f"{what}: storing {n_out:.4g} output times of {n_state} states needs about "
+            f"{need / 2**30:.3g} GiB of memory, {have / 2**30:.1f} GiB are available; {instead}")
+    return need
+
+
+#: bytes a Model holds per free DOF (mesh, numbering, banded matrices and their dense copies
+#: made on demand); measured 1.3 kB at 200 000 elements
+MODEL_BYTES_PER_DOF = 1.5e3
+
+
+def estimated_dof(config: Config) -> int:
+    """An upper bound of the model's free DOF from its config alone (six per node), to refuse
+    work before the model is built."""
+    return DOFS_PER_NODE * (sum(s.elements for s in config.sections) + 1)
+
+
+def check_model_memory(config: Config, per_dof: float = 0.0, what: str = "the model",
+                       instead: str = "use fewer elements") -> None:
+    """Refuse (one line, MemoryLimitError) a model whose build, plus ``per_dof`` bytes per DOF
+    of the work asked of it, would not fit in 80 % of the available memory."""
+    n = estimated_dof(config)
+    need = (MODEL_BYTES_PER_DOF + per_dof) * n
+    have = available_memory()
+    if need > 0.8 * have:
+        raise MemoryLimitError(
+            f"{what} of {sum(s.elements for s in config.sections)} elements (about {n} DOF) "
+            f"needs about {need / 2**30:.3g} GiB of memory, {have / 2**30:.1f} GiB are "
+            f"available; {instead}")
+
+
 def load(path: str | Path) -> "Model":
     """Read a TOML config and build the model."""
     return Model(load_config(path))
@@ -92,6 +135,7 @@ class Model:
                             f"{type(config).__name__}")
         self.config = config
         self.lateral = bool(lateral)
+        check_model_memory(config)
         check_element_lengths(config)
         self.mesh = build_mesh(config)
         fixed = boundary_fixed(config, self.n_nodes, lateral=self.lateral)
