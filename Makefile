@@ -42,8 +42,10 @@ run: $(STAMP)
 	$(VENV)/bin/dsfem converge examples/khulief2007_damped.toml --duration $(DURATION) --out results/converge_damped
 	# the undamped paper case: DOPRI5 at its tolerance (the implicit path with the tolerance
 	# tightened tenfold per level costs hours on the undamped 8x mesh), axial-torsional (exact)
+	# --all-levels: the table shows how far it moves at every level (by default converge stops
+	# once a metric moved 10x the tolerance, here after level 2)
 	$(VENV)/bin/dsfem converge examples/khulief2007.toml --duration $(DURATION) --integrator dopri5 \
-	  --tighten 1 --no-lateral --out results/converge_paper
+	  --tighten 1 --no-lateral --all-levels --out results/converge_paper
 	for c in $(CONTROL_EXAMPLES); do \
 	  $(VENV)/bin/dsfem simulate examples/$$c.toml --duration $(DURATION) --out results/control/$$c || exit 1; \
 	  $(VENV)/bin/dsfem stability examples/$$c.toml --wob 0:250e3:50 --rpm 20:220:50 --out results/control/$$c || exit 1; \

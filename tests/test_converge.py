@@ -103,7 +103,7 @@ def test_not_converged_on_the_paper_example_full_check():
     numerical dissipation to hide a mode). The finest mesh's bit speed is dominated by a
     high-frequency mode, so the dominant frequency rises."""
     r = converge(load_config(PAPER), levels=4, duration=60.0, lateral=False, method="fast",
-                 tighten=1.0)
+                 tighten=1.0, stop_early=False)  # as make run: every level (--all-levels)
     assert r.verdict == "not converged"
     assert "rises with refinement" in r.reason, r.table()
 

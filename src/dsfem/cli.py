@@ -858,7 +858,11 @@ def run_report(args: argparse.Namespace) -> int:
 def _converge_arguments(parser: argparse.ArgumentParser) -> None:
     add_config_argument(parser)
     parser.add_argument("--levels", type=int, default=4, metavar="N",
-                        help="mesh levels: 1x, 2x, 4x, ... the elements of every section (default 4)")
+                        help="mesh levels: 1x, 2x, 4x, ... the elements of every section "
+                             "(default 4, at most 10)")
+    parser.add_argument("--all-levels", action="store_true",
+                        help="run every level even when the answer already moved by more than "
+                             "10x the tolerance (default: stop there, not converged)")
     parser.add_argument("--duration", default="60", metavar="S", help="stick-slip time, s (default 60)")
     parser.add_argument("--window", default="20", metavar="S",
                         help="metrics over the last S seconds (default 20)")
@@ -876,25 +880,53 @@ def _converge_arguments(parser: argparse.ArgumentParser) -> None:
          _converge_arguments)
 def run_converge(args: argparse.Namespace) -> int:
     levels = check_count(args.levels, "--levels")
+    from dsfem.analysis.converge import MAX_LEVELS
+
+    if levels > MAX_LEVELS:
+        raise CLIError(f"--levels {levels}: must be at most {MAX_LEVELS} ({2 ** (MAX_LEVELS - 1)}x "
+                       "the elements at the finest level)")
     from dsfem.analysis.stickslip import DT_OUT
 
     duration, window = parse_times(args.duration, args.window, dt_out=DT_OUT)
     tighten = parse_number(args.tighten, "--tighten", minimum=1.0)
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
-    from dsfem.analysis.converge import converge
+    from dsfem.analysis.converge import check_levels, converge
+    from dsfem.io.results import terminal_progress, tenths_progress
+
+    try:
+        check_levels(model.config, levels, duration, DT_OUT, lateral=not args.no_lateral)
+    except InputError as err:
+        raise CLIError(f"--levels {levels}: {str(err).partition(': ')[2] or err}") from None
+
+    def before(info):
+        cost = ("" if info["predicted_s"] is None else
+                f", predicted about {info['predicted_s']:.3g} s from the levels before")
+        print(f"dsfem converge: level {info['level']} of {info['levels']}: {info['dof']} DOF, "
+              f"rtol {info['rtol']:.0e}{cost}", file=sys.stderr, flush=True)
 
     def progress(row):
         print(f"dsfem converge: level {row['level']}: {row['dof']} DOF, rtol {row['rtol']:.0e}, "
               f"{row['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
 
+    def level_progress(level):
+        label = f"level {level}"
+        return terminal_progress(label) or tenths_progress(f"dsfem converge: {label}")
+
     result = converge(model.config, levels=levels, duration=duration, window=window,
                       method=integrator_method(args), tighten=tighten,
-                      lateral=not args.no_lateral, progress=progress)
-    if out is not None:
+                      lateral=not args.no_lateral, progress=progress, before_level=before,
+                      level_progress=level_progress, stop_early=not args.all_levels,
+                      on_interrupt="stop")
+    if out is not None and result.levels:
         make_output_dir(out)
         result.write(out)
     print(json.dumps(result.to_dict(), indent=2) if args.json else result.table())
+    if result.status == "interrupted":
+        print(f"dsfem: interrupted; {len(result.levels)} of {levels} levels finished"
+              + (f", written to {out}/convergence.json" if out is not None and result.levels
+                 else ""), file=sys.stderr)
+        return EXIT_INTERRUPTED
     return 0
 
 

@@ -374,8 +374,8 @@ def _far_moved(rows: list[dict]) -> list[str]:
         c = change(k, rows[-2][k], rows[-1][k])
         limit = STOP_FACTOR * THRESHOLD
         if c >= limit:
-            out.append(f"{k} {c:.3g}" if k == "stick_fraction" else
-                       f"{k} {'inf' if not np.isfinite(c) else f'{100 * c:.3g}'} %")
+            out.append(f"{k} (n/a at one of them)" if not np.isfinite(c) else
+                       f"{k} {c:.3g}" if k == "stick_fraction" else f"{k} {100 * c:.3g} %")
     return out
 
 

@@ -34,7 +34,7 @@ import numpy as np
 from dsfem.io import plots
 
 __all__ = ["Result", "json_default", "json_number", "json_ready", "dumps", "write_json",
-           "write_csv", "output_dir", "terminal_progress", "count_progress"]
+           "write_csv", "output_dir", "terminal_progress", "tenths_progress", "count_progress"]
 
 
 # ----------------------------------------------------------------------------- JSON
@@ -148,6 +148,23 @@ def terminal_progress(label: str = "simulating"):
         eta = f"{(t_end - t_reached) / rate:7.0f} s" if rate > 0 else "      ? s"
         _bar(label, frac, f"{100 * frac:5.1f}%  t = {t_reached:8.3f} s  {rate:9.3g} s/s  "
                           f"ETA {eta}  ({wall:6.1f} s wall) ")
+
+    return report
+
+
+def tenths_progress(label: str):
+    """``progress(t_reached, t_end)`` for a time integration off a terminal: one line on stderr
+    per tenth of the simulated time reached, ``label: 30 % (t = 18 s of 60 s, 4.2 s wall)``."""
+    start = time.perf_counter()
+    last = [0]
+
+    def report(t_reached: float, t_end: float) -> None:
+        tenth = int(10 * min(1.0, t_reached / t_end)) if t_end > 0 else 10
+        if tenth > last[0]:
+            last[0] = tenth
+            sys.stderr.write(f"{label}: {10 * tenth} % (t = {t_reached:.3g} s of {t_end:.3g} s, "
+                             f"{time.perf_counter() - start:.1f} s wall)\n")
+            sys.stderr.flush()
 
     return report
 
