@@ -123,6 +123,31 @@ TRANSIENT_TOLERANCES = {"implicit": (1e-6, 1e-9), "fast": (1e-8, 1e-11), "dop853
                         "scipy": (1e-8, 1e-11), "exponential": (1e-8, 1e-11)}
 
 
+def static_modes_at_rest(dyn, e0, ed0):
+    """The initial state (e0, ė0) of a reduced run with its residual static modes at rest: the
+    part of the state the retained modes carry (2 Re(R q) with the static modes' q set to 0),
+    unchanged without a static correction.
+
+    Why: a static mode carries the static response of its load pattern (the constant force's
+    mean deflection is then exact), but the part of an initial state outside the retained modes
+    is dynamic: in the full model it rings at the cut modes' frequencies. Put into the static
+    mode it rings at that mode's one frequency instead, uncorrelated with the cut modes' motion,
+    so it adds to the RMS error rather than removing any: measured at node 3 of the paper case
+    (10 s), initial velocity 0.713 / 0.830 at 5 / 8 modes against the plain truncation's 0.776 /
+    0.755, initial displacement 0.260 / 0.298 against 0.304 / 0.269, the same with the
+    nonlinear couplings off (a linear effect). With the static modes at rest those runs are the
+    plain truncation's, and the constant force keeps the correction's gain (0.160 / 0.184
+    against 0.208 / 0.272)."""
+    basis = getattr(dyn, "basis", None)
+    if basis is None or basis.static_vectors == 0 or not (np.any(e0) or np.any(ed0)):
+        return e0, ed0
+    n = e0.size
+    q = basis.project(np.concatenate([ed0, e0]))
+    q[basis.retained:] = 0.0
+    y = basis.to_physical(q)
+    return y[n:], y[:n]
+
+
 def _rms_error(v, ref) -> float:
     rms_ref = float(np.sqrt(np.mean(ref**2)))
     return float(np.sqrt(np.mean((v - ref) ** 2)) / rms_ref) if rms_ref > 0 else float("nan")
@@ -140,8 +165,10 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     is within `tolerance`, tried upwards from 1 (so one fewer is not), up to max_modes.
 
     static_correction: the reduced models carry the residual static mode of the excitation's
-    load pattern (a unit lateral force at excite_node: the shape of the initial deflection, of
-    the impulse and of the constant force), see dsfem.dynamics.integrate.ReducedBasis.
+    load pattern (a unit lateral force at excite_node: the shape of the constant force's static
+    deflection), see dsfem.dynamics.integrate.ReducedBasis; it starts at rest
+    (static_modes_at_rest), so it acts on the constant force's response only and the
+    initial-displacement and initial-velocity runs are the plain truncation's.
 
     on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
     computed (the full run's rows so far; reduced runs only if the full one finished, up to the
@@ -182,7 +209,8 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
         return {"rtol": r0 if rtol is None else rtol, "atol": a0 if atol is None else atol}
 
     def run(dyn):
-        return dyn.run(t, e0, ed0, method=method, on_interrupt=on_interrupt, **tolerances(dyn))
+        a, b = static_modes_at_rest(dyn, e0, ed0)
+        return dyn.run(t, a, b, method=method, on_interrupt=on_interrupt, **tolerances(dyn))
 
     full_dyn = Dynamics(model, opts)
     full = run(full_dyn)
@@ -236,7 +264,8 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                         "integrator": full.stats.get("integrator", full_dyn.scheme(method)),
                         **tolerances(full_dyn)},
                "rms_error_reduced_vs_full": {}, "reduced": {},
-               "static_correction": bool(static_correction)}
+               "static_correction": bool(static_correction),
+               "static_modes_start": "at rest"}
     done_modes = []
     for k in modes:
         if interrupted:
