@@ -35,7 +35,7 @@ import numpy as np
 
 from dsfem.errors import InputError
 from dsfem.io.plots import plot_convergence
-from dsfem.io.results import Result, json_ready, output_dir, write_json
+from dsfem.io.results import ReportSpec, Result, json_ready, output_dir, write_json
 from dsfem.io.window import last_window
 from dsfem.model.borehole import Borehole
 from dsfem.model.config import config_from_dict
@@ -151,6 +151,13 @@ class ConvergenceResult(Result):
 
     #: `dsfem converge --out` writes the JSON and the table only, as before plot() existed
     writes_figures = False
+    kind = "convergence"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("convergence", "Mesh convergence", "convergence.json")
+
+    def write_status(self) -> str:
+        return self.status
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:

@@ -19,7 +19,7 @@ import scipy.linalg as sla
 
 from dsfem.errors import InputError
 from dsfem.io.plots import plot_campbell, plot_mode_shapes
-from dsfem.io.results import Result, json_number, output_dir, write_json
+from dsfem.io.results import ReportSpec, Result, json_number, output_dir, write_json
 from dsfem.model.config import MAX_RPM
 from dsfem.model.drillstring import BucklingError  # noqa: F401  (raised by modes; kept importable from here)
 from dsfem.model.drillstring import Model, check_dense_memory, check_model_memory
@@ -58,6 +58,7 @@ class ModalResult(Result):
     dof: int
     frequencies_hz: np.ndarray
     families: list[str]
+    kind = "modes"
     whirl: list[str | None]
     shapes: np.ndarray  # (n, m) displacement part of the mode shapes (real for Ω = 0)
     damping_ratios: np.ndarray
@@ -92,6 +93,11 @@ class ModalResult(Result):
 
     def figures(self) -> dict:
         return {"mode_shapes": self.plot()}
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("modes", "Natural frequencies", "modes.json", figures=(
+            ("mode_shapes.png", "Mode shapes of the lowest modes against depth (dominant "
+                                "component, unit maximum)."),))
 
     def write(self, out_dir) -> list[Path]:
         """modes.json (to_dict) and mode_shapes.png (the first 6 modes)."""
@@ -212,6 +218,12 @@ class CampbellResult(Result):
 
     def figures(self) -> dict:
         return {"campbell": self.plot()}
+
+    kind = "campbell"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("campbell", "Campbell diagram and critical speeds", "campbell.json",
+                          figures=(("campbell.png", "Campbell diagram"),))
 
     def write(self, out_dir) -> list[Path]:
         """campbell.csv, critical_speeds.csv, campbell.json, campbell.png (``dsfem campbell``)."""

@@ -23,7 +23,7 @@ from dsfem.analysis.stickslip import (DT_OUT, StickSlipResult, simulate, summary
 from dsfem.analysis.transient import CASES, run_transient
 from dsfem.errors import Interrupted
 from dsfem.io.report import write_report
-from dsfem.io.results import Result, write_json
+from dsfem.io.results import ReportSpec, Result, record_files, write_json
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED
 from dsfem.model.drillstring import Model
 from dsfem.model.options import check_times
@@ -54,6 +54,10 @@ class PaperResult(Result):
     summary_data: dict
     parts: dict = field(default_factory=dict)
     report: Path | None = None
+    kind = "paper"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("model", "Model", "summary.json")
 
     def summary(self) -> dict:
         return self.summary_data
@@ -75,15 +79,16 @@ class PaperResult(Result):
                 for fig, f in part.figures().items()}
 
     def write(self, out_dir) -> list[Path]:
-        """Every part's files (as run_paper_case wrote them), summary.json and report.html."""
+        """Every part's files (as run_paper_case wrote them) and summary.json (write_report
+        then builds the page)."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         paths = []
         for name, part in self.parts.items():
             paths += part.write(out if name in ("modes", "campbell") else out / name)
         paths.append(write_json(out / "summary.json", self.summary_data))
-        self.report = write_report(out)
-        return paths + [self.report]
+        # the manifest entry is recorded by write's wrapper, then the page is built from it
+        return paths
 
 
 def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float = 20.0,
@@ -145,5 +150,8 @@ def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float 
         say(f"\nstick-slip, {kind} model")
         say(summary_text(res.summary()))
     summary["wall_time_s"] = time.perf_counter() - start
-    write_json(out / "summary.json", summary)
-    return PaperResult(summary, parts, write_report(out))
+    result = PaperResult(summary, parts)
+    record_files(out, result.kind, [write_json(out / "summary.json", summary)],
+                 result.report_spec())
+    result.report = write_report(out)
+    return result

@@ -43,7 +43,7 @@ from dsfem.io.plots import plot_severity
 from dsfem.analysis.stability import stability_map
 from dsfem.model.config import Config
 from dsfem.io.plots import plot_envelopes
-from dsfem.io.results import Result, json_number, json_ready, output_dir, write_json
+from dsfem.io.results import ReportSpec, Result, Row, json_number, json_ready, output_dir, write_json
 from dsfem.io.window import last_window
 
 BOUNDARY_GRID = 60  # the linear stability boundary on the SSI map: 60 x 60 eigenproblems (~2 s)
@@ -228,6 +228,27 @@ class SeverityMap(Result):
             "stick_fraction": self.stick_fraction, "free": self.free,
             "status": self.status.tolist(), "records": self.records})}
 
+    kind = "severity"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec(
+            "severity", "Stick-slip severity over WOB × rpm (sweep)",
+            intro="One simulation per grid point; a point is free of stick-slip when its bit "
+                  "never sticks in the metrics window and its SSI is below the criterion.",
+            rows=(Row("controller", "controller", None), Row("points", "points", "d"),
+                  Row("computed in the last run", "computed", "d"),
+                  Row("already done (resumed)", "skipped", "d"), Row("failed", "failed", "d"),
+                  Row("buckled (outside the model)", "buckled_points", "d"),
+                  Row("buckling WOB", "buckling_wob_n", ".1f", 1e-3, " kN"),
+                  Row("with stick-slip", "stick_slip_points", "d"),
+                  Row("free of stick-slip", "free_points", "d"),
+                  Row("SSI criterion", "ssi_max", ".3g"),
+                  Row("linearly unstable", "linearly_unstable_points", "d"),
+                  Row("simulated time per point", "settings.duration_s", ".3g", 1.0, " s"),
+                  Row("metrics window", "settings.window_s", ".3g", 1.0, " s"),
+                  Row("wall time", "wall_time_s", ".1f", 1.0, " s")),
+            figures=(("ssi_map.png", "SSI over WOB × rpm with the linear stability boundary."),))
+
     def write(self, out_dir) -> list[Path]:
         """severity.csv, stability.csv, ssi_map.png and summary.json."""
         out = output_dir(out_dir)
@@ -377,6 +398,26 @@ class Recommendation(Result):
 
     def figures(self) -> dict:
         return {"envelopes": self.plot()}
+
+    kind = "recommendation"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec(
+            "recommendation", "Recommended operating point per controller",
+            "recommendation.json",
+            intro="Per controller the envelope free of stick-slip and, inside it, the point with "
+                  "the largest ROP proxy (WOB × rpm).",
+            rows=(Row("best controller", "best_controller", None),
+                  Row("buckling WOB", "buckling_wob_n", ".1f", 1e-3, " kN"))
+            + tuple(r for name in self.maps for r in (
+                Row(f"{name}: free points", f"controllers.{name}.free_points", "d"),
+                Row(f"{name}: recommended WOB", f"controllers.{name}.recommended.wob_n", ".0f",
+                    1e-3, " kN"),
+                Row(f"{name}: recommended speed", f"controllers.{name}.recommended.rpm", ".0f",
+                    1.0, " rpm"),
+                Row(f"{name}: SSI there", f"controllers.{name}.recommended.ssi", ".2f"))),
+            figures=(("envelopes.png", "Stick-slip envelopes per controller with the "
+                                       "recommended points."),))
 
     def write(self, out_dir) -> list[Path]:
         """recommendation.json and envelopes.png."""

@@ -25,7 +25,7 @@ from dsfem.laws.bit import friction_slope, pack_law
 from dsfem.model.subsystems import torsional_subsystem  # noqa: F401  (part of this module's API)
 from dsfem.io.plots import plot_stability
 from dsfem.model.options import check_grid
-from dsfem.io.results import Result, json_ready, output_dir
+from dsfem.io.results import ReportSpec, Result, json_ready, output_dir
 from dsfem.model.drillstring import Model
 from dsfem.laws.control import tune
 from dsfem.model.subsystems import string_torque_coefficient
@@ -114,6 +114,13 @@ class StabilityMap(Result):
 
     def figures(self) -> dict:
         return {"stability": self.plot()}
+
+    kind = "stability"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("control", "Top-drive control and stability maps", "stability.csv",
+                          figures=(("stability.png", "Linear stability map: growth rate over "
+                                                     "WOB × rpm (red unstable, black boundary)."),))
 
     def write(self, out_dir) -> list[Path]:
         """stability.csv and stability.png (``dsfem stability --out``)."""

@@ -26,7 +26,7 @@ from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.analysis.metrics import stick_slip_metrics
 from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
-from dsfem.io.results import Result, json_number, json_ready
+from dsfem.io.results import ReportSpec, Result, Row, json_number, json_ready
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.analysis.statics import static_state
@@ -98,6 +98,8 @@ class StickSlipResult(Result):
             "duration_s": float(self.series["t_s"][np.isfinite(self.series["bit_speed_rad_s"])][-1]
                                 - self.series["t_s"][0]),
             "solver_status": self.response.message,
+            **({} if self.response.status == 0 else
+               {"duration_requested_s": float(self.series["t_s"][-1])}),
             "t_reached_s": float(self.response.stats.get("t_reached", self.series["t_s"][-1])),
             "solver_steps": self.response.stats.get("steps"),
             "integrator": self.response.stats.get("integrator"),
@@ -148,11 +150,71 @@ class StickSlipResult(Result):
             figs.update(plot_borehole(self))
         return figs
 
+    kind = "stickslip"
+
+    def report_spec(self) -> ReportSpec:
+        """The stick-slip section (REPORT_ROWS, Figs 12-16), or with a top drive the control
+        section (CONTROL_REPORT_ROWS, the top drive's figure)."""
+        if self.gains is not None:
+            return ReportSpec("control", "Top-drive control and stability maps",
+                              rows=CONTROL_REPORT_ROWS,
+                              figures=(("top_drive.png", "Top drive: speeds and torques."),))
+        return ReportSpec("stickslip", "Stick-slip at the bit", rows=REPORT_ROWS, figures=(
+            ("fig14_bit_speed.png", "Bit and table speed over the metrics window (rad/s, rpm "
+                                    "on the right)."),
+            ("fig16_phase_plane.png", "Phase plane of the bit: the limit cycle."),
+            ("fig15_torque_on_bit.png", "Torque on bit."),
+            ("bit_axial_motion.png", "Axial bit motion about the static state.")), details=(
+            ("fig12_table_speed.png", "Speed at the rotary table."),
+            ("fig13_speed_200m_above_bit.png", "Speed 200 m above the bit (cf. Fig. 13).")))
+
+    def write_status(self) -> str:
+        return "ok" if self.response.status == 0 else self.response.message
+
     def write(self, out_dir, figures: bool = True) -> list[Path]:
         """timeseries.csv (the computed rows only) with timeseries.columns.txt, summary.json and,
         with `figures`, the figures as <name>.png (an interrupted run skips them to stop at once)."""
         return self._write_time_series(out_dir, self._computed(), figures)
 
+
+#: the numbers the report page quotes of a stick-slip run (summary.json keys; rpm from rad/s)
+_RPM = 30.0 / np.pi
+REPORT_ROWS = (
+    Row("regime", "regime", None),
+    Row("model DOF (or retained modes)", "dof", "d"),
+    Row("SSI = (ω_max − ω_min) / (2 ω_mean)", "ssi", ".2f"),
+    Row("SSI, peak to peak", "ssi_peak_to_peak", ".2f"),
+    Row("stick fraction", "stick_fraction", ".3f"),
+    Row("limit-cycle period", "period_s", ".2f", 1.0, " s"),
+    Row("peak bit speed / table speed", "peak_ratio", ".2f"),
+    Row("table speed", "table_speed_rad_s", ".2f", 1.0, " rad/s"),
+    Row("table speed", "table_speed_rad_s", ".1f", _RPM, " rpm"),
+    Row("bit speed, min", "bit_speed_min_rad_s", ".1f", _RPM, " rpm"),
+    Row("bit speed, max", "bit_speed_max_rad_s", ".1f", _RPM, " rpm"),
+    Row("bit speed, mean", "bit_speed_mean_rad_s", ".1f", _RPM, " rpm"),
+    Row("torque on bit, mean", "tob_mean_nm", ".2f", 1e-3, " kN·m"),
+    Row("torque on bit, min", "tob_min_nm", ".2f", 1e-3, " kN·m"),
+    Row("torque on bit, max", "tob_max_nm", ".2f", 1e-3, " kN·m"),
+    Row("metrics window (last)", "window_s", ".3g", 1.0, " s"),
+    Row("simulated time", "duration_s", ".3g", 1.0, " s"),
+    Row("solver status", "solver_status", None),
+    Row("time reached", "t_reached_s", ".4g", 1.0, " s"),
+    Row("wall time", "wall_time_s", ".1f", 1.0, " s"),
+)
+#: the same with a top drive (its controller and motor)
+CONTROL_REPORT_ROWS = (
+    Row("controller", "controller.type", None),
+    Row("kp", "controller.kp", ".4g", 1.0, " N·m·s/rad"),
+    Row("ki", "controller.ki", ".4g", 1.0, " N·m/rad"),
+    Row("regime", "regime", None),
+    Row("SSI", "ssi", ".2f"),
+    Row("stick fraction", "stick_fraction", ".3f"),
+    Row("peak bit speed / set point", "peak_ratio", ".2f"),
+    Row("bit speed, min", "bit_speed_min_rad_s", ".1f", _RPM, " rpm"),
+    Row("peak motor torque", "motor_torque_max_nm", ".2f", 1e-3, " kN·m"),
+    Row("torque on bit, mean", "tob_mean_nm", ".2f", 1e-3, " kN·m"),
+    Row("solver status", "solver_status", None),
+)
 
 #: default output step of the time series, s
 DT_OUT = 0.01

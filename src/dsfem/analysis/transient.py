@@ -21,7 +21,7 @@ import numpy as np
 from dsfem.errors import InputError
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
 from dsfem.io.plots import plot_transient, transient_panels
-from dsfem.io.results import Result, json_number, json_ready
+from dsfem.io.results import ReportSpec, Result, json_number, json_ready
 from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.options import TRANSIENT_CASES as CASES, check_times
 
@@ -82,6 +82,17 @@ class TransientResult(Result):
                  ("torsion_full_rad", "rad", "bit twist φ relative to the table, full order"),
                  ("lateral_excited_node_m", "m", f"v at node {self.excite_node}, full order")]
         return {n: (u, m) for n, u, m in cols}
+
+    kind = "transient"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("transients", "Transient response to lateral excitation", figures=(
+            ("lateral_node.png", f"Lateral response, full against reduced ({self.case})."),),
+            details=(("axial_response.png", f"Axial bit motion ({self.case})."),
+                     ("torsional_response.png", f"Torsional bit motion ({self.case}).")))
+
+    def write_status(self) -> str:
+        return self.summary_data.get("solver_status", "ok")
 
     def write(self, out_dir, figures: bool = True) -> list[Path]:
         """timeseries.csv (the computed rows only) with timeseries.columns.txt, summary.json and
@@ -303,6 +314,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     summary["solver_status"] = "interrupted" if interrupted else "ok"
     if interrupted:
         summary["t_reached_s"] = float(full.stats["t_reached"])
+        summary["duration_requested_s"] = duration
     return TransientResult(case=case, series=series, reduced_modes=tuple(done_modes),
                            observe_node=observe_node,
                            excite_node=excite_node, summary_data=summary)

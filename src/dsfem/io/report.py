@@ -35,6 +35,7 @@ import numpy as np
 
 from dsfem import __version__
 from dsfem.errors import NoResultsError
+from dsfem.io.results import MANIFEST, ReportSpec, Row, read_manifest
 
 __all__ = ["write_report", "build_report", "NoResultsError"]
 
@@ -48,10 +49,19 @@ RPM_PER_RAD_S = 30.0 / math.pi
 
 
 def _read_json(path: Path):
+    """The JSON document at ``path``; None if there is no such file. A file that exists but
+    is not valid JSON (truncated, edited) raises NoResultsError naming it and the error."""
     try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
+        text = path.read_text()
+    except FileNotFoundError:
         return None
+    except OSError as err:
+        raise NoResultsError(f"{path}: cannot read it ({err.strerror or err})") from None
+    try:
+        return json.loads(text)
+    except ValueError as err:
+        raise NoResultsError(f"{path}: not valid JSON ({err}); run the command that wrote it "
+                             "again, or remove it") from None
 
 
 def _read_csv(path: Path) -> list[dict]:
@@ -89,11 +99,41 @@ class _Page:
         self.parts: list[str] = []
         self.toc: list[tuple[str, str]] = []
         self.sources: dict[str, object] = {}
+        self.manifests: dict[str, dict] = {}  # folder prefix ("" or "a/b/") -> manifest
+
+    # --- what the folders' manifests list
+    def manifest(self, prefix: str) -> dict | None:
+        if prefix not in self.manifests:
+            try:
+                self.manifests[prefix] = read_manifest(self.root / prefix)
+            except ValueError as err:
+                raise NoResultsError(str(err)) from None
+        return self.manifests[prefix]
+
+    def listed(self, rel: str) -> bool:
+        """Whether the page may show file ``rel``: in a folder with a manifest only the files
+        it lists (an older run's leftovers are not this run's results); any file elsewhere."""
+        prefix, _, name = rel.rpartition("/")
+        prefix = f"{prefix}/" if prefix else ""
+        m = self.manifest(prefix)
+        if m is None:
+            return True
+        return any(name in e.get("files", ()) for e in m["results"].values() if isinstance(e, dict))
+
+    def entry(self, prefix: str, kind: str) -> dict | None:
+        """The manifest entry of ``kind`` in folder ``prefix`` (None without one)."""
+        m = self.manifest(prefix)
+        e = None if m is None else m["results"].get(kind)
+        return e if isinstance(e, dict) else None
+
+    def spec(self, prefix: str, kind: str) -> ReportSpec | None:
+        e = self.entry(prefix, kind)
+        return ReportSpec.from_dict(e["report"]) if e and isinstance(e.get("report"), dict) else None
 
     # --- quoting data
     def load(self, rel: str):
         if rel not in self.sources:
-            self.sources[rel] = _read_json(self.root / rel)
+            self.sources[rel] = _read_json(self.root / rel) if self.listed(rel) else None
         return self.sources[rel]
 
     def value(self, rel: str, key: str):
@@ -123,7 +163,8 @@ class _Page:
     def section(self, ident: str, title: str, sources: list[str]) -> None:
         self.toc.append((ident, title))
         files = ", ".join(f"<code>{_e(s)}</code>" for s in sources)
-        times = [(self.root / s).stat().st_mtime for s in sources if (self.root / s).exists()]
+        sources = [s for s in sources if (self.root / s).exists() and self.listed(s)]
+        times = [(self.root / s).stat().st_mtime for s in sources]
         written = ""
         if times:  # so that results left in the folder by an older run show as such
             lo, hi = (_dt.datetime.fromtimestamp(t, _dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
@@ -139,6 +180,8 @@ class _Page:
         self.parts.append(markup)
 
     def figure(self, rel: str, caption: str) -> bool:
+        if not self.listed(rel):
+            return False
         path = self.root / rel
         try:
             data = path.read_bytes()
@@ -305,15 +348,20 @@ def _transient_section(page: _Page, folders: list[tuple[str, str]]) -> None:
                  [f"{p}summary.json" for _, p in folders])
     first = folders[0][1] + "summary.json"
     ks = [str(k) for k in (page.load(first) or {}).get("modes", [])]
-    head = ["case", "amplitude", "full model DOF", "full model wall time (s)"]
+    head = ["case", "amplitude", "full model DOF", "full model wall time (s)", "solver status"]
     head += [f"RMS error, {page.num(first, f'modes.{j}', 'd')} modes" for j in range(len(ks))]
     rows = []
     for case, p in folders:
         rel = p + "summary.json"
+        status = page.text(rel, "solver_status", "ok")
+        if page.value(rel, "t_reached_s") is not None:
+            status += " at t = " + page.num(rel, "t_reached_s", ".4g") + _fixed(" s")
         rows.append([page.text(rel, "case"),
                      page.num(rel, "amplitude", ".3g") + " " + page.text(rel, "amplitude_unit", ""),
-                     page.num(rel, "full.dof", "d"), page.num(rel, "full.wall_time_s", ".2f")]
+                     page.num(rel, "full.dof", "d"), page.num(rel, "full.wall_time_s", ".2f"),
+                     status]
                     + [page.num(rel, f"rms_error_reduced_vs_full.{k}", ".3f") for k in ks])
+        page.add(_interrupted_note(page, rel))
     page.add("<p>Lateral displacement at the observed node: the full model against reduced "
              "models that keep the lowest complex modes. The error is the RMS of the difference "
              "over the RMS of the full response (" + _fixed("0 = identical") + ").</p>")
@@ -352,8 +400,39 @@ STICK_SLIP_ROWS = [
     ("torque on bit, max", "tob_max_nm", ".2f", 1e-3, " kN·m"),
     ("metrics window (last)", "window_s", ".3g", 1.0, " s"),
     ("simulated time", "duration_s", ".3g", 1.0, " s"),
+    ("solver status", "solver_status", None, 1.0, ""),
+    ("time reached", "t_reached_s", ".4g", 1.0, " s"),
     ("wall time", "wall_time_s", ".1f", 1.0, " s"),
 ]
+#: (the rows of folders written before manifests: a result declares its own, ReportSpec)
+
+
+def _rows_of(page: "_Page", prefix: str, kind: str, legacy) -> list[tuple]:
+    """(label, key, format, scale, unit) of a section: what the folder's result declared in its
+    manifest, else ``legacy`` (folders written before manifests)."""
+    spec = page.spec(prefix, kind)
+    if spec is None or not spec.rows:
+        return list(legacy)
+    return [(r.label, r.key, r.fmt, r.scale, r.unit) for r in spec.rows]
+
+
+def _interrupted_note(page: "_Page", rel: str) -> str:
+    """A warning paragraph when the run in ``rel`` (its summary) stopped before its end."""
+    status = page.value(rel, "solver_status")
+    if status in (None, "ok"):
+        return ""
+    reached = page.value(rel, "t_reached_s")
+    asked = page.value(rel, "duration_requested_s")
+    at = ("" if reached is None else " at t = " + page.num(rel, "t_reached_s", ".4g") + _fixed(" s")
+          + ("" if asked is None else " of " + page.num(rel, "duration_requested_s", ".4g")
+             + _fixed(" s")))
+    return (f'<p class="warn"><b>{_e(_folder_name(rel))}: the run stopped{at}</b> (solver '
+            f"status: {page.text(rel, 'solver_status')}); its numbers cover the computed part "
+            "and it drew no figures.</p>")
+
+
+def _folder_name(rel: str) -> str:
+    return rel.rpartition("/")[0] or "this run"
 
 
 def _metric_cell(page: _Page, rel: str, key: str, fmt, scale, unit) -> str:
@@ -369,9 +448,12 @@ def _stick_slip_section(page: _Page, folders: list[tuple[str, str]]) -> None:
     page.section("stickslip", "Stick-slip at the bit", [f"{p}summary.json" for _, p in folders])
     page.add("<p>Self-excited torsional oscillation driven by the velocity-weakening bit; metrics "
              "over the last part of the run (the window).</p>")
+    spec = _rows_of(page, folders[0][1], "stickslip", STICK_SLIP_ROWS)
     rows = [[_fixed(label)] + [_metric_cell(page, p + "summary.json", key, fmt, scale, unit)
                                for _, p in folders]
-            for label, key, fmt, scale, unit in STICK_SLIP_ROWS]
+            for label, key, fmt, scale, unit in spec]
+    for _, p in folders:
+        page.add(_interrupted_note(page, p + "summary.json"))
     page.add(_table(["metric"] + [_e(name) for name, _ in folders], rows))
     for name, p in folders:
         page.add(f'<h3>{_e(name)}</h3><div class="grid">')
@@ -464,6 +546,8 @@ def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
         else:
             stab.append('<span class="na">n/a</span>')
     rows.append(["linearly unstable map points"] + stab)
+    # a folder with only a stability map (or only a simulation) shows only what it has
+    rows = [r for r in rows if any("n/a" not in c for c in r[1:])]
     page.add(_table(["", *(_e(name) for name, _ in folders)], rows))
     for name, p in folders:
         page.add(f'<h3>{_e(name)}</h3><div class="grid">')
@@ -477,12 +561,66 @@ def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
 # ----------------------------------------------------------------------------- discovery
 
 
-def _subfolders(root: Path, pattern: str) -> list[tuple[str, str]]:
+def _subfolders(page: "_Page", pattern: str) -> list[tuple[str, str]]:
+    root = page.root
     out = []
     for d in sorted(root.glob(pattern)):
-        if d.is_dir() and (d / "summary.json").exists():
-            out.append((d.name, d.relative_to(root).as_posix() + "/"))
+        prefix = d.relative_to(root).as_posix() + "/"
+        if d.is_dir() and (d / "summary.json").exists() and page.listed(prefix + "summary.json"):
+            out.append((d.name, prefix))
     return out
+
+
+#: section ids the page has a layout of its own for (any other is drawn from its ReportSpec)
+LAYOUTS = ("model", "modes", "campbell", "transients", "stickslip", "convergence", "control")
+#: how deep below the folder the page looks for manifests (a recommend folder: one per controller)
+MANIFEST_DEPTH = 3
+
+
+def _manifest_entries(page: "_Page") -> list[tuple[str, str, dict]]:
+    """(folder prefix, kind, entry) of every manifest in the folder and below it."""
+    found = []
+    for path in sorted(page.root.rglob(MANIFEST)):
+        rel = path.parent.relative_to(page.root)
+        if len(rel.parts) > MANIFEST_DEPTH:
+            continue
+        prefix = "" if not rel.parts else rel.as_posix() + "/"
+        for kind, entry in (page.manifest(prefix) or {"results": {}})["results"].items():
+            if isinstance(entry, dict):
+                found.append((prefix, kind, entry))
+    return found
+
+
+def _declared_section(page: "_Page", items: list[tuple[str, ReportSpec]]) -> None:
+    """A section drawn from what results declared (ReportSpec): one column of quoted rows per
+    folder, then each folder's figures. ``items``: (folder prefix, spec), one section id."""
+    first = items[0][1]
+    page.section(first.section, first.title, [p + spec.summary for p, spec in items])
+    if first.intro:
+        page.add(f"<p>{_e(first.intro)}</p>")
+    for p, spec in items:
+        page.add(_interrupted_note(page, p + spec.summary))
+    names = [_e(p.rstrip("/") or (page.root.name or "results")) for p, _ in items]
+    rows = []
+    for r in first.rows:
+        rows.append([_fixed(r.label)] + [_metric_cell(page, p + spec.summary, r.key, r.fmt,
+                                                      r.scale, r.unit) for p, spec in items])
+    rows = [r for r in rows if any("n/a" not in c for c in r[1:])]
+    if rows:
+        page.add(_table(["", *names] if len(items) > 1 else ["", ""], rows, "kv"))
+    for (p, spec), name in zip(items, names):
+        if len(items) > 1 and (spec.figures or spec.details):
+            page.add(f"<h3>{name}</h3>")
+        page.add('<div class="grid">')
+        for file, caption in spec.figures:
+            page.figure(p + file, _e(caption))
+        page.add("</div>")
+        if any(page.listed(p + f) and (page.root / (p + f)).exists() for f, _ in spec.details):
+            page.add('<details><summary>more figures</summary><div class="grid">')
+            for file, caption in spec.details:
+                page.figure(p + file, _e(caption))
+            page.add("</div></details>")
+    page.end()
 
 
 def build_report(results_dir) -> str:
@@ -493,17 +631,23 @@ def build_report(results_dir) -> str:
     page = _Page(root)
     top = page.load("summary.json")
     top = top if isinstance(top, dict) else {}
-    transients = [(name.removeprefix("transient_"), p) for name, p in _subfolders(root, "transient_*")]
+    entries = _manifest_entries(page)
+    kinds = {kind for p, kind, _ in entries if p == ""}
+    transients = [(name.removeprefix("transient_"), p) for name, p in _subfolders(page, "transient_*")]
     stick = [(name.removeprefix("stickslip_") + " model", p)
-             for name, p in _subfolders(root, "stickslip_*")]
-    control = _subfolders(root, "control/*")
+             for name, p in _subfolders(page, "stickslip_*")]
+    control = _subfolders(page, "control/*")
     control += [(d.name, d.relative_to(root).as_posix() + "/") for d in sorted(root.glob("control/*"))
-                if d.is_dir() and not (d / "summary.json").exists() and (d / "stability.csv").exists()]
+                if d.is_dir() and not (d / "summary.json").exists() and (d / "stability.csv").exists()
+                and page.listed(d.relative_to(root).as_posix() + "/stability.csv")]
+    declared_here = any(p == "" and e.get("report", {}).get("section") not in LAYOUTS
+                        for p, _, e in entries if isinstance(e.get("report"), dict))
     if "case" in top:  # a `dsfem transient --out DIR` folder
         transients.append((top["case"], ""))
     elif "ssi" in top or "regime" in top:  # a `dsfem simulate --out DIR` folder
         (control if top.get("controller") else stick).append((root.name or "run", ""))
-    elif (root / "stability.csv").exists():
+    elif (root / "stability.csv").exists() and page.listed("stability.csv") and not declared_here \
+            and "free_points" not in top and "stability" in (kinds or {"stability"}):
         control.append((root.name or "stability", ""))
     convergence = sorted({p.relative_to(root).as_posix() for pattern in
                           ("convergence/**/*.json", "**/convergence.json") for p in root.glob(pattern)})
@@ -517,9 +661,16 @@ def build_report(results_dir) -> str:
     _stick_slip_section(page, stick)
     _convergence_section(page, convergence)
     _control_section(page, control)
+    declared: dict[str, list[tuple[str, ReportSpec]]] = {}
+    for prefix, kind, entry in entries:
+        spec = page.spec(prefix, kind)
+        if spec is not None and spec.section not in LAYOUTS:
+            declared.setdefault(spec.section, []).append((prefix, spec))
+    for items in declared.values():
+        _declared_section(page, items)
     if not page.toc:
-        raise NoResultsError(f"{root}: no dsfem results found (summary.json, modes.json, "
-                             "campbell.json, transient_*/, stickslip_*/, control/*/)")
+        raise NoResultsError(f"{root}: no dsfem results found (manifest.json, summary.json, "
+                             "modes.json, campbell.json, transient_*/, stickslip_*/, control/*/)")
     title = top.get("title") or "dsfem results"
     stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     nav = " · ".join(f'<a href="#{i}">{_e(t)}</a>' for i, t in page.toc)
@@ -581,6 +732,7 @@ figure{margin:10px 0 16px}
 figure img{max-width:100%;height:auto;border:1px solid #e3e7ec}
 figcaption{font-size:.85em;color:#445}
 details{margin:8px 0}
+p.warn{background:#fff4e0;border-left:4px solid #e0a030;padding:4px 10px}
 summary{cursor:pointer;color:#1f3a5a}
 code{font-size:.9em}
 """

@@ -14,26 +14,41 @@ all of them with ``figures``; a result that draws several panels in one figure (
 profile) makes its own figure when ``ax`` is None. ``write`` writes the files the CLI writes, and
 nothing else, so a results folder is the same whichever way it was made.
 
+Each result also declares how the report page shows it (``report_spec()``, a ReportSpec: the
+section, its title, the JSON file its numbers are quoted from, the rows quoted and the figures
+with their captions). ``write`` records what it wrote, with that declaration, in the folder's
+manifest (``manifest.json``, one entry per kind of result): the report page reads only the
+files a manifest lists, so figures left in a folder by an earlier run are never shown beside a
+new run's numbers, and the files an earlier write of the same kind made there that the new one
+did not rewrite (the figures of an interrupted run) are removed. A new analysis declares its
+ReportSpec and needs no edit in dsfem.io.report.
+
 This module is the bottom of the package (stdlib, numpy, dsfem.errors, dsfem.io.plots): the
 analyses use it, it knows none of them.
 """
 
 from __future__ import annotations
 
+import contextlib
+import datetime as _dt
+import functools
 import json
 import math
 import os
 import sys
 import time
 from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from dsfem import __version__
 from dsfem.io import plots
 
-__all__ = ["Result", "json_default", "json_number", "json_ready", "dumps", "write_json",
+__all__ = ["Result", "ReportSpec", "Row", "MANIFEST", "read_manifest", "record_files",
+           "json_default", "json_number", "json_ready", "dumps", "write_json",
            "write_csv", "output_dir", "terminal_progress", "tenths_progress", "count_progress"]
 
 
@@ -196,6 +211,130 @@ def output_dir(out_dir) -> Path:
     return out
 
 
+# ----------------------------------------------------------------------------- the manifest
+
+#: the file in each results folder that lists what each result wrote there
+MANIFEST = "manifest.json"
+MANIFEST_FORMAT = 1
+
+
+@dataclass(frozen=True)
+class Row:
+    """One quoted number (or text) of a report section: ``label``, the ``key`` in the section's
+    summary file (dots into dicts and lists), its format (None: text), a scale applied before
+    formatting and the unit shown after it."""
+
+    label: str
+    key: str
+    fmt: str | None = ".4g"
+    scale: float = 1.0
+    unit: str = ""
+
+
+@dataclass(frozen=True)
+class ReportSpec:
+    """How the report page shows a result: ``section`` (the id results of one kind share, e.g.
+    "stickslip"), ``title``, ``summary`` (the JSON file, in the result's folder, the numbers
+    are quoted from), ``intro`` (a sentence above them), ``rows`` (Row: the numbers quoted),
+    ``figures`` ((file, caption) embedded in order) and ``details`` (figures folded away).
+    The page draws a section of its own for a section id it has no layout for, from this
+    declaration alone."""
+
+    section: str
+    title: str
+    summary: str = "summary.json"
+    intro: str = ""
+    rows: tuple[Row, ...] = ()
+    figures: tuple[tuple[str, str], ...] = ()
+    details: tuple[tuple[str, str], ...] = ()
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["rows"] = [asdict(r) for r in self.rows]
+        d["figures"] = [list(f) for f in self.figures]
+        d["details"] = [list(f) for f in self.details]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "ReportSpec":
+        return cls(section=str(d["section"]), title=str(d["title"]),
+                   summary=str(d.get("summary", "summary.json")), intro=str(d.get("intro", "")),
+                   rows=tuple(Row(**r) for r in d.get("rows", ())),
+                   figures=tuple((str(a), str(b)) for a, b in d.get("figures", ())),
+                   details=tuple((str(a), str(b)) for a, b in d.get("details", ())))
+
+
+def read_manifest(folder) -> dict | None:
+    """The manifest of ``folder`` ({"format", "results": {kind: entry}}), None if it has none.
+    A manifest that is not valid JSON raises ValueError naming the file."""
+    path = Path(folder) / MANIFEST
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        return None
+    try:
+        data = json.loads(text)
+    except ValueError as err:
+        raise ValueError(f"{path}: not valid JSON ({err})") from None
+    if not isinstance(data, dict) or not isinstance(data.get("results"), dict):
+        raise ValueError(f"{path}: not a dsfem manifest (no \"results\" table)")
+    return data
+
+
+def record_files(folder, kind: str, paths, spec: ReportSpec | None = None,
+                 status: str = "ok") -> Path:
+    """Record in ``folder``'s manifest that a result of ``kind`` wrote ``paths`` (those inside
+    the folder are kept, relative), with its report declaration and status ("ok" or e.g.
+    "interrupted"). The files an earlier entry of the same kind listed that these paths do not
+    rewrite are removed (they belong to an older run). Returns the manifest's path."""
+    folder = Path(folder)
+    try:
+        data = read_manifest(folder) or {}
+    except ValueError:  # a broken manifest is rewritten
+        data = {}
+    results = data.get("results", {}) if isinstance(data.get("results"), dict) else {}
+    names = []
+    for p in paths:
+        p = Path(p)
+        with contextlib.suppress(ValueError):
+            rel = p.resolve().relative_to(folder.resolve()).as_posix()
+            if rel not in names and rel != MANIFEST:
+                names.append(rel)
+    old = results.get(kind, {}).get("files", []) if isinstance(results.get(kind), dict) else []
+    kept = {f for k, e in results.items() if k != kind and isinstance(e, dict)
+            for f in e.get("files", [])}
+    for stale in set(old) - set(names) - kept:
+        if "/" not in stale and not stale.startswith("."):
+            with contextlib.suppress(OSError):
+                (folder / stale).unlink()
+    results[kind] = {"files": names, "status": status,
+                     "written": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                     **({"report": spec.to_dict()} if spec is not None else {})}
+    path = folder / MANIFEST
+    tmp = path.with_name(f".{MANIFEST}.tmp")
+    tmp.write_text(dumps({"format": MANIFEST_FORMAT, "written_by": f"dsfem {__version__}",
+                          "results": results}))
+    tmp.replace(path)
+    return path
+
+
+def _recording(write):
+    """Wrap a Result subclass's write(out_dir, ...) so that it records its files (record_files)
+    in out_dir's manifest under the result's kind, with its report declaration."""
+
+    @functools.wraps(write)
+    def wrapper(self, out_dir, *args, **kwargs):
+        paths = write(self, out_dir, *args, **kwargs)
+        if self.kind:
+            manifest = record_files(out_dir, self.kind, paths, self.report_spec(),
+                                    self.write_status())
+            paths = [*paths, manifest] if manifest not in paths else paths
+        return paths
+
+    wrapper.__wrapped_write__ = True
+    return wrapper
+
+
 # ----------------------------------------------------------------------------- the contract
 
 
@@ -209,6 +348,23 @@ class Result:
     #: whether write() saves figures() as <name>.png (a result whose files predate its figure
     #: keeps its file set)
     writes_figures: bool = True
+    #: the manifest entry write() records ("" records none), one per kind of result in a folder
+    kind: str = ""
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        write = cls.__dict__.get("write")
+        if write is not None and not getattr(write, "__wrapped_write__", False):
+            cls.write = _recording(write)
+
+    def report_spec(self) -> ReportSpec | None:
+        """How the report page shows this result (None: it does not)."""
+        return None
+
+    def write_status(self) -> str:
+        """What the manifest records of the write: "ok", or "interrupted" for a run stopped by
+        Ctrl-C whose computed part was written."""
+        return "ok"
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
