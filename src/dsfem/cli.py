@@ -685,6 +685,11 @@ def _sweep_settings(args):
     return SweepSettings(duration_s=duration, window_s=window, start=args.start), ssi_max
 
 
+def _notice(text: str) -> None:
+    """A line on stderr that says what the command is doing while nothing else moves."""
+    print(f"dsfem: {text}", file=sys.stderr, flush=True)
+
+
 def sweep_progress(label: str):
     """Progress of a sweep: a bar on a terminal, a line per tenth of the points otherwise."""
     from dsfem.io.results import count_progress
@@ -706,7 +711,7 @@ def run_sweep_command(args: argparse.Namespace) -> int:
         res = severity_sweep(model.config, wob, rpm, controller, out, settings,
                              scheduler=args.scheduler, n_workers=args.workers,
                              progress=sweep_progress(f"sweep ({controller})"),
-                             retry_failed=args.retry_failed, ssi_max=ssi_max)
+                             retry_failed=args.retry_failed, ssi_max=ssi_max, notice=_notice)
     except KeyboardInterrupt:
         print(f"dsfem: interrupted; finished points are kept in {out}/points/, "
               "run the same command again to resume", file=sys.stderr)
@@ -758,7 +763,8 @@ def run_recommend(args: argparse.Namespace) -> int:
 
     try:
         rec = recommend(model.config, controllers, wob, rpm, out, settings, ssi_max=ssi_max,
-                        scheduler=args.scheduler, n_workers=args.workers, progress=progress)
+                        scheduler=args.scheduler, n_workers=args.workers, progress=progress,
+                        notice=_notice)
     except KeyboardInterrupt:
         print(f"dsfem: interrupted; finished points are kept in {out}/, run again to resume",
               file=sys.stderr)

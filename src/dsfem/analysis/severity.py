@@ -264,10 +264,43 @@ def _is_free(metrics: dict, ssi_max: float) -> bool:
             and not metrics.get("torque_limited", False))
 
 
+#: seconds of a warm-up after which the sweep says it is compiling
+WARM_UP_NOTICE_S = 1.0
+
+
+def warm_up(config, point: dict, settings: SweepSettings, notice=None) -> None:
+    """Run one point for a few output steps in this process before the workers start, so that
+    the compiled integrators are in numba's cache (cache=True) and every worker loads them
+    instead of compiling them itself (on a fresh install each worker would sit at "0/N points"
+    for a minute or two). Measured 0.2 s with a warm cache. notice(text) is called once if it
+    takes longer than WARM_UP_NOTICE_S (it is compiling)."""
+    import threading
+
+    short = SweepSettings(duration_s=5 * settings.dt_out_s, window_s=5 * settings.dt_out_s,
+                          start=settings.start, dt_out_s=settings.dt_out_s)
+    timer = None
+    if notice is not None:
+        timer = threading.Timer(WARM_UP_NOTICE_S, notice, args=(
+            "compiling the integrators, once per machine (a minute or two; the numba cache "
+            "keeps them), before the workers start",))
+        timer.daemon = True
+        timer.start()
+    try:
+        point_task(point, config.to_dict(), asdict(short))
+    except Exception:  # noqa: BLE001 - the point itself is judged by the sweep, not here
+        pass
+    finally:
+        if timer is not None:
+            timer.cancel()
+
+
 def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSettings | None = None,
                    *, scheduler: str | None = None, n_workers: int = 2, progress=None,
-                   retry_failed: bool = False, ssi_max: float = 0.5) -> SeverityMap:
-    """Simulate every (WOB, RPM) with `controller`; write records, CSV, map and summary."""
+                   retry_failed: bool = False, ssi_max: float = 0.5,
+                   notice=None) -> SeverityMap:
+    """Simulate every (WOB, RPM) with `controller`; write records, CSV, map and summary.
+    notice(text): told, when compiling the integrators for this machine keeps the sweep from
+    starting for more than a second (see warm_up)."""
     if not isinstance(config, Config):
         raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
                         f"{type(config).__name__}")
@@ -289,6 +322,8 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     meta = {"config_sha256": config_digest(config), "controller": controller,
             "settings": asdict(settings)}
     task = functools.partial(point_task, config=config.to_dict(), settings=asdict(settings))
+    if scheduler != engine.SERIAL:
+        warm_up(config, points[0], settings, notice)
     outcome = engine.run_sweep(task, points, out, meta=meta, scheduler=scheduler,
                                n_workers=n_workers, progress=progress, retry_failed=retry_failed)
     by_key = {engine.point_key(r["point"]): r for r in outcome.records}
@@ -440,7 +475,7 @@ RECOMMENDATION_COLUMNS = {
 
 def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | None = None, *,
               ssi_max: float = 0.5, scheduler: str | None = None, n_workers: int = 2,
-              progress=None) -> Recommendation:
+              progress=None, notice=None) -> Recommendation:
     """Sweep each controller (resumable, out_dir/<controller>/), then envelopes and best points."""
     controllers = list(dict.fromkeys(controllers))
     if not controllers:
@@ -452,6 +487,7 @@ def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | 
     maps, best = {}, {}
     for c in controllers:
         m = severity_sweep(config, wob, rpm, c, out / c, settings, scheduler=scheduler,
+                           notice=notice,
                            n_workers=n_workers, ssi_max=ssi_max,
                            progress=None if progress is None else functools.partial(progress, c))
         maps[c] = m

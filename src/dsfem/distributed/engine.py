@@ -27,6 +27,7 @@ import json
 import logging
 import math
 import os
+import signal
 import socket
 import sys
 import time
@@ -645,11 +646,30 @@ def _run_dask(
         for key, point in todo:
             fut = client.submit(_run_point, task, point, key=f"sweep-{token}-{key}", pure=False)
             futures[fut] = point
-        for fut in as_completed(list(futures), loop=client.loop):
-            point = futures.pop(fut)
-            try:
-                record = fut.result()
-            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the worker died on it
-                record = _lost_record(point, exc)
-            fut.release()
-            finish(record)
+        try:
+            for fut in as_completed(list(futures), loop=client.loop):
+                point = futures.pop(fut)
+                try:
+                    record = fut.result()
+                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the worker died on it
+                    record = _lost_record(point, exc)
+                fut.release()
+                finish(record)
+        except KeyboardInterrupt:
+            if scheduler is None:
+                _stop_workers_now(cluster)
+            raise
+
+
+def _stop_workers_now(cluster) -> None:
+    """Kill the private LocalCluster's worker processes (SIGKILL), so that closing it after
+    Ctrl-C does not wait for each busy worker to finish its point or for the nannies' grace
+    periods (3-4.6 s measured with two workers; the finished points are already on disk, the
+    points running are lost either way). Their nannies are told first not to restart them."""
+    for nanny in list(getattr(cluster, "workers", {}).values()):
+        with contextlib.suppress(Exception):
+            nanny.auto_restart = False
+            process = getattr(nanny, "process", None)
+            pid = getattr(process, "pid", None)
+            if pid:
+                os.kill(pid, getattr(signal, "SIGKILL", signal.SIGTERM))
