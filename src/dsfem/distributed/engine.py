@@ -657,8 +657,30 @@ def _run_dask(
                 finish(record)
         except KeyboardInterrupt:
             if scheduler is None:
-                _stop_workers_now(cluster)
+                with _quiet_distributed():
+                    _stop_workers_now(cluster)
+                    cancel_outstanding()
+                    futures.clear()
+                    with contextlib.suppress(Exception):
+                        client.close(timeout=2)
+                    with contextlib.suppress(Exception):
+                        cluster.close(timeout=2)
             raise
+
+
+@contextlib.contextmanager
+def _quiet_distributed():
+    """Silence Dask's loggers while the killed cluster is torn down: its comms report the
+    workers' broken connections (as tracebacks), which is what killing them means."""
+    loggers = [logging.getLogger(name) for name in ("distributed", "tornado", "asyncio")]
+    levels = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for lg, level in zip(loggers, levels):
+            lg.setLevel(level)
 
 
 def _stop_workers_now(cluster) -> None:
