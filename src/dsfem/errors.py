@@ -11,7 +11,6 @@ BucklingError``, ``dsfem.model.options.RangeError``, ``dsfem.io.report.NoResults
       CLIError            bad command-line input
       RangeError          a value outside its range (field, rule and bound as attributes)
       MemoryLimitError    a computation that would not fit in the available memory
-      CostLimitError      a computation refused up front because of its predicted run time
       BucklingError       the static state is not stable (the lateral stiffness is indefinite)
       NoResultsError      a folder holds nothing a report could show (or a broken result file)
     StaticsError          no static equilibrium was found (a ValueError)
@@ -22,7 +21,7 @@ BucklingError``, ``dsfem.model.options.RangeError``, ``dsfem.io.report.NoResults
 from __future__ import annotations
 
 __all__ = ["InputError", "ConfigError", "CLIError", "RangeError", "MemoryLimitError",
-           "CostLimitError", "BucklingError", "NoResultsError", "StaticsError", "PointStatus",
+           "BucklingError", "NoResultsError", "StaticsError", "PointStatus",
            "Interrupted", "one_line"]
 
 
@@ -66,11 +65,6 @@ class RangeError(InputError):
 
 class MemoryLimitError(InputError):
     """A computation would need more memory than this machine has available."""
-
-
-class CostLimitError(InputError):
-    """A computation refused before it starts: its predicted run time is beyond what can be
-    asked of one run (the message says how long and what to do instead)."""
 
 
 class BucklingError(InputError):
