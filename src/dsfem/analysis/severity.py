@@ -39,7 +39,7 @@ from dsfem.model.drillstring import Model
 from dsfem.dynamics.system import needs_borehole
 from dsfem.analysis.stickslip import simulate
 from dsfem.model.drillstring import BucklingError
-from dsfem.io.plots import plot_severity
+from dsfem.io.plots import EnvelopeData, GrowthMap, SeverityData, plot_severity
 from dsfem.analysis.stability import stability_map
 from dsfem.model.config import Config
 from dsfem.io.plots import plot_envelopes
@@ -203,7 +203,11 @@ class SeverityMap(Result):
 
     def plot(self, ax=None):
         """The SSI map with the linear stability boundary (plots.plot_severity)."""
-        return plot_severity(self, ax=ax)
+        lin = self.boundary if self.boundary is not None else self.stability
+        return plot_severity(SeverityData(
+            self.wob, self.rpm, self.ssi, self.stick_fraction, self.status, self.controller,
+            self.buckling_wob, GrowthMap(lin.wob, lin.rpm, lin.growth_rate),
+            bool(self.stability.stable.all())), ax=ax)
 
     def figures(self) -> dict:
         return {"ssi_map": self.plot()}
@@ -429,7 +433,11 @@ class Recommendation(Result):
 
     def plot(self, ax=None):
         """The envelopes per controller with the recommended points (plots.plot_envelopes)."""
-        return plot_envelopes(self, ax=ax)
+        maps = list(self.maps.values())
+        return plot_envelopes(EnvelopeData(
+            {name: (m.rpm, m.envelope(), self.best[name]) for name, m in self.maps.items()},
+            min(m.buckling_wob for m in maps), float(np.min(maps[0].wob)),
+            float(np.max(maps[0].wob)), self.ssi_max), ax=ax)
 
     def figures(self) -> dict:
         return {"envelopes": self.plot()}

@@ -23,7 +23,7 @@ import scipy.linalg as sla
 from dsfem.errors import InputError
 from dsfem.laws.bit import friction_slope, pack_law
 from dsfem.model.subsystems import torsional_subsystem  # noqa: F401  (part of this module's API)
-from dsfem.io.plots import plot_stability
+from dsfem.io.plots import StabilityData, plot_stability
 from dsfem.model.options import check_grid
 from dsfem.io.results import ReportSpec, Result, json_ready, output_dir
 from dsfem.model.drillstring import Model
@@ -110,7 +110,8 @@ class StabilityMap(Result):
 
     def plot(self, ax=None):
         """Growth rate over WOB x rpm with the stability boundary (plots.plot_stability)."""
-        return plot_stability(self, ax=ax)
+        return plot_stability(StabilityData(self.wob, self.rpm, self.growth_rate, self.controller,
+                                            self.buckling_wob), ax=ax)
 
     def figures(self) -> dict:
         return {"stability": self.plot()}

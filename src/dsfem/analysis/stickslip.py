@@ -25,7 +25,8 @@ from dsfem.errors import InputError
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.analysis.metrics import stick_slip_metrics
-from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
+from dsfem.io.plots import (BoreholeData, StickSlipData, plot_borehole, plot_stick_slip,
+                            stick_slip_panels)
 from dsfem.io.results import ReportSpec, Result, Row, json_number, json_ready
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model, check_history_memory
@@ -140,14 +141,19 @@ class StickSlipResult(Result):
 
     def plot(self, ax=None):
         """The bit speed against the table's over the metrics window (cf. Fig. 14)."""
-        return stick_slip_panels(self)["fig14_bit_speed"](ax)
+        return stick_slip_panels(self.figure_data())["fig14_bit_speed"](ax)
+
+    def figure_data(self) -> StickSlipData:
+        """What the figures draw (dsfem.io.plots.StickSlipData)."""
+        return StickSlipData(self.series, self.metrics.get("window_s", 20.0),
+                             None if self.gains is None else self.gains.type)
 
     def figures(self) -> dict:
         """{name: Figure}: Figs 12-16 analogues, the axial bit motion, the top drive's and, in a
         borehole, the monitored nodes' orbits inside the hole and their contact forces."""
-        figs = plot_stick_slip(self)
+        figs = plot_stick_slip(self.figure_data())
         if self.lateral is not None:
-            figs.update(plot_borehole(self))
+            figs.update(plot_borehole(BoreholeData(self.series, self.lateral)))
         return figs
 
     kind = "stickslip"

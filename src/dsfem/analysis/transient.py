@@ -20,7 +20,7 @@ import numpy as np
 
 from dsfem.errors import InputError
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
-from dsfem.io.plots import plot_transient, transient_panels
+from dsfem.io.plots import TransientData, plot_transient, transient_panels
 from dsfem.io.results import ReportSpec, Result, json_number, json_ready
 from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.options import TRANSIENT_CASES as CASES, check_times
@@ -66,10 +66,14 @@ class TransientResult(Result):
 
     def plot(self, ax=None):
         """Lateral response at the observed node, full against each reduced model."""
-        return transient_panels(self)["lateral_node"](ax)
+        return transient_panels(self.figure_data())["lateral_node"](ax)
+
+    def figure_data(self) -> TransientData:
+        """What the figures draw (dsfem.io.plots.TransientData)."""
+        return TransientData(self.series, self.case, self.observe_node, self.reduced_modes)
 
     def figures(self) -> dict:
-        return plot_transient(self)
+        return plot_transient(self.figure_data())
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:

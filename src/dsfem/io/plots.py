@@ -12,8 +12,9 @@ writes a PNG and closes the figure.
 from __future__ import annotations
 
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -22,7 +23,9 @@ from dsfem.io.window import last_window
 
 __all__ = ["figure_and_axes", "save", "time_series_figure", "plot_mode_shapes", "plot_campbell",
            "plot_stick_slip", "plot_transient", "plot_stability", "plot_severity", "plot_envelopes",
-           "plot_convergence", "stick_slip_panels", "transient_panels"]
+           "plot_convergence", "stick_slip_panels", "transient_panels", "plot_borehole",
+           "StickSlipData", "TransientData", "BoreholeData", "GrowthMap", "StabilityData",
+           "SeverityData", "EnvelopeData"]
 
 DPI = 120
 FAMILY_COLOR = {"axial": "tab:blue", "lateral": "tab:orange", "torsional": "tab:green"}
@@ -312,12 +315,43 @@ def _largest_whirl_split(result) -> float | None:
 # ----------------------------------------------------------------------------- time responses
 
 
-def stick_slip_panels(result) -> dict:
+class StickSlipData(NamedTuple):
+    """What the stick-slip figures draw: ``series`` {column: (nt,) array} (t_s, the table,
+    bit and 200 m speeds in rad/s, tob_nm, bit_axial_m, bit_twist_rad and, with a top drive,
+    motor_torque_nm and surface_torque_nm), ``window_s`` the metrics window (s) and
+    ``controller`` the top drive's controller type (None for a rotary table)."""
+
+    series: Mapping[str, np.ndarray]
+    window_s: float = 20.0
+    controller: str | None = None
+
+
+class TransientData(NamedTuple):
+    """What the transient figures draw: ``series`` (t_s, lateral_full_m, lateral_reduced<k>_m
+    for each of ``reduced_modes``, axial_full_m, torsion_full_rad), the excitation ``case`` and
+    the ``observe_node`` (paper numbering)."""
+
+    series: Mapping[str, np.ndarray]
+    case: str
+    observe_node: int
+    reduced_modes: Sequence[int] = ()
+
+
+class BoreholeData(NamedTuple):
+    """What the borehole figures draw: ``series`` (t_s, v_node<k>_m, w_node<k>_m,
+    contact_force_node<k>_n) and ``lateral`` (analysis.whirl.lateral_summary: window_s and
+    nodes {k: {node, depth_m, clearance_m, whirl, whirl_frequency_hz}})."""
+
+    series: Mapping[str, np.ndarray]
+    lateral: Mapping
+
+
+def stick_slip_panels(data: StickSlipData) -> dict:
     """{name: draw(ax=None) -> Figure} of the stick-slip figures (plot_stick_slip), drawn only
     when called: a result's plot() draws its main one alone."""
-    s = result.series
+    s = data.series
     t = s["t_s"]
-    window = result.metrics.get("window_s", 20.0)
+    window = data.window_s
     last = last_window(t, window)
 
     def speed(series, title, time_mask=slice(None)):
@@ -355,14 +389,14 @@ def stick_slip_panels(result) -> dict:
         "fig16_phase_plane": phase_plane,
     }
     if "motor_torque_nm" in s:  # a top drive: what the controller does
-        panels["top_drive"] = lambda ax=None: _top_drive_figure(result, ax)
+        panels["top_drive"] = lambda ax=None: _top_drive_figure(data, ax)
     return panels
 
 
-def _top_drive_figure(result, ax=None):
+def _top_drive_figure(data: StickSlipData, ax=None):
     """Top-drive speed over the bit's, and motor, string and bit torques (two stacked axes;
     ``ax``: a pair of axes to draw into)."""
-    s = result.series
+    s = data.series
     t = s["t_s"]
     if ax is None:
         fig, (a1, a2) = _pyplot().subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
@@ -382,55 +416,106 @@ def _top_drive_figure(result, ax=None):
     a2.legend(fontsize=8)
     for a in (a1, a2):
         a.grid(True, alpha=0.3)
-    gains = getattr(result, "gains", None)
-    a1.set_title("Top drive" + (f": {gains.type.replace('_', ' ')} control" if gains else ""))
+    controller = data.controller
+    a1.set_title("Top drive" + (f": {controller.replace('_', ' ')} control" if controller else ""))
     return fig
 
 
-def plot_stick_slip(result) -> dict:
+def plot_stick_slip(data: StickSlipData) -> dict:
     """Analogues of the paper's Figs 12-16 plus the axial bit motion: {name: Figure}."""
-    return {name: draw() for name, draw in stick_slip_panels(result).items()}
+    return {name: draw() for name, draw in stick_slip_panels(data).items()}
 
 
-def transient_panels(result) -> dict:
+def transient_panels(data: TransientData) -> dict:
     """{name: draw(ax=None) -> Figure} of the transient figures (plot_transient)."""
-    s = result.series
+    s = data.series
     t = s["t_s"]
-    node = result.observe_node
+    node = data.observe_node
+    case = data.case
     lateral = {"full order": 1e3 * s["lateral_full_m"]}
-    for k in result.reduced_modes:
+    for k in data.reduced_modes:
         lateral[f"reduced, {k} modes"] = 1e3 * s[f"lateral_reduced{k}_m"]
     return {
         "lateral_node": lambda ax=None: time_series_figure(
             t, lateral, f"lateral displacement v at node {node} (mm)",
-            f"Transient lateral response at node {node}: {result.case} (cf. Figs 3-5)", ax=ax),
+            f"Transient lateral response at node {node}: {case} (cf. Figs 3-5)", ax=ax),
         "axial_response": lambda ax=None: time_series_figure(
             t, {"full order": 1e6 * s["axial_full_m"]}, "axial bit displacement (µm)",
-            f"Axial response to lateral {result.case} (cf. Figs 6-8)", ax=ax),
+            f"Axial response to lateral {case} (cf. Figs 6-8)", ax=ax),
         "torsional_response": lambda ax=None: time_series_figure(
             t, {"full order": 1e6 * s["torsion_full_rad"]}, "bit twist φ (µrad)",
-            f"Torsional response to lateral {result.case} (cf. Figs 9-11)", ax=ax),
+            f"Torsional response to lateral {case} (cf. Figs 9-11)", ax=ax),
     }
 
 
-def plot_transient(result) -> dict:
+def plot_transient(data: TransientData) -> dict:
     """Lateral response at the observed node, full vs each reduced model (cf. Figs 3-5), and
     the axial and torsional responses caused by the lateral excitation (cf. Figs 6-11).
     Returns {name: Figure}."""
-    return {name: draw() for name, draw in transient_panels(result).items()}
+    return {name: draw() for name, draw in transient_panels(data).items()}
 
 
-def plot_stability(result, ax=None):
+class GrowthMap(NamedTuple):
+    """A growth-rate map: ``wob`` (nw,) N, ``rpm`` (nr,) rev/min, ``growth_rate`` (nw, nr) 1/s
+    (> 0: unstable; NaN where buckled)."""
+
+    wob: np.ndarray
+    rpm: np.ndarray
+    growth_rate: np.ndarray
+
+
+class StabilityData(NamedTuple):
+    """What plot_stability draws: the GrowthMap's arrays, the ``controller`` name and the
+    string's ``buckling_wob`` (N; inf if it does not buckle)."""
+
+    wob: np.ndarray
+    rpm: np.ndarray
+    growth_rate: np.ndarray
+    controller: str
+    buckling_wob: float = np.inf
+
+
+class SeverityData(NamedTuple):
+    """What plot_severity draws: the grid (``wob`` N, ``rpm`` rev/min), per point ``ssi``,
+    ``stick_fraction`` and ``status`` ("ok", "error", "buckled"), the ``controller``, the
+    ``buckling_wob`` (N), the linear ``boundary`` (a GrowthMap) and whether the linear map is
+    stable everywhere (``linearly_stable``)."""
+
+    wob: np.ndarray
+    rpm: np.ndarray
+    ssi: np.ndarray
+    stick_fraction: np.ndarray
+    status: np.ndarray
+    controller: str
+    buckling_wob: float
+    boundary: GrowthMap
+    linearly_stable: bool
+
+
+class EnvelopeData(NamedTuple):
+    """What plot_envelopes draws: per controller (``curves``: {name: (rpm, envelope_wob_n,
+    recommended point {"rpm", "wob_n"} or None)}), the ``buckling_wob`` (N), the grid's largest
+    WOB ``wob_max`` (N) and the criterion's ``ssi_max``."""
+
+    curves: Mapping[str, tuple]
+    buckling_wob: float
+    wob_min: float
+    wob_max: float
+    ssi_max: float
+
+
+def plot_stability(data: StabilityData, ax=None):
     """Growth rate of the least stable torsional mode over WOB x rpm, with the boundary."""
     fig, ax = figure_and_axes(ax)
+    result = data
     W, R = np.meshgrid(result.rpm, result.wob / 1e3)
     g = result.growth_rate
     lim = (float(np.nanmax(np.abs(g))) if np.isfinite(g).any() else 0.0) or 1.0
     mesh = ax.pcolormesh(W, R, np.ma.masked_invalid(g), cmap="RdBu_r", vmin=-lim, vmax=lim,
                          shading="auto")
     fig.colorbar(mesh, ax=ax, label="growth rate of the least stable mode (1/s)")
-    _stability_boundary(ax, result, linestyle="-")
-    _buckling_line(ax, getattr(result, "buckling_wob", np.inf), result.wob)
+    _stability_boundary(ax, GrowthMap(data.wob, data.rpm, data.growth_rate), linestyle="-")
+    _buckling_line(ax, data.buckling_wob, data.wob)
     ax.set_xlabel("rotary speed (rpm)")
     ax.set_ylabel("weight on bit W0 (kN)")
     ax.set_title(f"Linear stability of steady drilling, {result.controller.replace('_', ' ')}\n"
@@ -446,8 +531,9 @@ def _buckling_line(ax, buckling_wob: float, wob) -> None:
                    label=f"buckling WOB {buckling_wob / 1e3:.1f} kN")
 
 
-def _stability_boundary(ax, stab, label: str = "linear stability boundary", linestyle: str = "--"):
-    """Contour growth rate = 0 of a StabilityMap (rpm on x, kN on y), if it crosses zero."""
+def _stability_boundary(ax, stab: GrowthMap, label: str = "linear stability boundary",
+                        linestyle: str = "--"):
+    """Contour growth rate = 0 of a GrowthMap (rpm on x, kN on y), if it crosses zero."""
     g = stab.growth_rate
     if (g.shape[0] > 1 and g.shape[1] > 1 and np.isfinite(g).any()
             and np.nanmin(g) < 0 < np.nanmax(g)):
@@ -458,7 +544,7 @@ def _stability_boundary(ax, stab, label: str = "linear stability boundary", line
     return False
 
 
-def plot_severity(res, ax=None):
+def plot_severity(res: SeverityData, ax=None):
     """SSI of each simulated point over WOB x rpm, failed points crossed, stick-slip points
     ringed, with the linear stability boundary of the same controller dashed."""
     fig, ax = figure_and_axes(ax)
@@ -478,9 +564,9 @@ def plot_severity(res, ax=None):
     if buckled.any():
         ax.plot(R[buckled], W[buckled], "s", mfc="none", mec="tab:orange", ms=9,
                 label="buckled (outside the model)")
-    _buckling_line(ax, getattr(res, "buckling_wob", np.inf), res.wob)
-    if not _stability_boundary(ax, res.boundary if res.boundary is not None else res.stability):
-        state = "stable" if res.stability.stable.all() else "unstable"
+    _buckling_line(ax, res.buckling_wob, res.wob)
+    if not _stability_boundary(ax, res.boundary):
+        state = "stable" if res.linearly_stable else "unstable"
         ax.plot([], [], " ", label=f"linearly {state} everywhere")
     ax.set_xlabel("rotary speed (rpm)")
     ax.set_ylabel("weight on bit W0 (kN)")
@@ -489,26 +575,22 @@ def plot_severity(res, ax=None):
     return fig
 
 
-def plot_envelopes(rec, ax=None):
+def plot_envelopes(data: EnvelopeData, ax=None):
     """Stick-slip envelopes (largest stick-slip-free WOB at each rpm) per controller, with the
     recommended operating points."""
     fig, ax = figure_and_axes(ax)
     colors = ["tab:gray", "tab:blue", "tab:green", "tab:purple", "tab:orange"]
-    for k, (name, m) in enumerate(rec.maps.items()):
+    for k, (name, (rpm, env, b)) in enumerate(data.curves.items()):
         c = colors[k % len(colors)]
-        env = m.envelope()
-        ax.plot(m.rpm, env / 1e3, "-o", color=c, label=f"{name.replace('_', ' ')}")
-        b = rec.best[name]
+        ax.plot(rpm, env / 1e3, "-o", color=c, label=f"{name.replace('_', ' ')}")
         if b is not None:
             ax.plot(b["rpm"], b["wob_n"] / 1e3, "*", color=c, ms=22 - 4 * k, mec="k", zorder=3 + k)
     ax.plot([], [], "*", color="w", mec="k", ms=12, label="recommended (max WOB x RPM)")
-    _buckling_line(ax, min(m.buckling_wob for m in rec.maps.values()),
-                   next(iter(rec.maps.values())).wob)
+    _buckling_line(ax, data.buckling_wob, np.array([data.wob_min, data.wob_max]))
     ax.set_xlabel("rotary speed (rpm)")
     ax.set_ylabel("largest WOB free of stick-slip (kN)")
-    m0 = next(iter(rec.maps.values()))
-    ax.set_ylim(0, m0.wob.max() / 1e3 * 1.08)
-    ax.set_title(f"Stick-slip envelopes (free: no sticking and SSI < {rec.ssi_max:g})")
+    ax.set_ylim(0, data.wob_max / 1e3 * 1.08)
+    ax.set_title(f"Stick-slip envelopes (free: no sticking and SSI < {data.ssi_max:g})")
     ax.legend(fontsize=8)
     return fig
 
@@ -535,14 +617,14 @@ def plot_convergence(levels, metrics, ax=None):
     return fig
 
 
-def plot_borehole(result) -> dict:
+def plot_borehole(data: BoreholeData) -> dict:
     """{name: Figure} of a stick-slip run in a borehole: the orbits of the monitored nodes over
     the metrics window inside their hole circle (clearance; the low side is +v), and their
-    wall contact forces against time. ``result.lateral`` (analysis.whirl.lateral_summary) names
+    wall contact forces against time. ``data.lateral`` (analysis.whirl.lateral_summary) names
     the nodes; the series hold v_node<k>_m, w_node<k>_m and contact_force_node<k>_n."""
-    s = result.series
+    s = data.series
     t = s["t_s"]
-    lat = result.lateral
+    lat = data.lateral
     last = last_window(t, lat["window_s"])
     nodes = list(lat["nodes"].values())
     plt = _pyplot()
