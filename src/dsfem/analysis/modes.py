@@ -18,7 +18,8 @@ import numpy as np
 import scipy.linalg as sla
 
 from dsfem.errors import InputError
-from dsfem.io.plots import plot_campbell, plot_mode_shapes
+from dsfem.io.plots import (BranchLine, CampbellData, MeshDofs, ModeShapeData, plot_campbell,
+                            plot_mode_shapes)
 from dsfem.io.results import ReportSpec, Result, json_number, output_dir, write_json
 from dsfem.model.config import MAX_RPM
 from dsfem.model.drillstring import BucklingError  # noqa: F401  (raised by modes; kept importable from here)
@@ -58,12 +59,12 @@ class ModalResult(Result):
     dof: int
     frequencies_hz: np.ndarray
     families: list[str]
-    kind = "modes"
     whirl: list[str | None]
     shapes: np.ndarray  # (n, m) displacement part of the mode shapes (real for Ω = 0)
     damping_ratios: np.ndarray
     energy_fractions: np.ndarray  # (m, 3) kinetic energy share axial/lateral/torsional
     model: object = field(repr=False, default=None)
+    kind = "modes"
 
     def to_dict(self) -> dict:
         return {
@@ -89,7 +90,12 @@ class ModalResult(Result):
 
     def plot(self, ax=None, count: int = 6):
         """Mode shapes of the first `count` modes along the string (dominant component)."""
-        return plot_mode_shapes(self, count=count, ax=ax)
+        if self.model is None:
+            raise InputError("plot: the ModalResult has no model (needed for the mesh)")
+        m = self.model
+        mesh = MeshDofs(np.asarray(m.mesh.node_x), m.dof_names, m.dof_node, m.n_nodes)
+        return plot_mode_shapes(ModeShapeData(self.rpm, self.frequencies_hz, self.families,
+                                              self.whirl, self.shapes, mesh), count=count, ax=ax)
 
     def figures(self) -> dict:
         return {"mode_shapes": self.plot()}
@@ -214,7 +220,10 @@ class CampbellResult(Result):
 
     def plot(self, ax=None):
         """The Campbell diagram (dsfem.io.plots.plot_campbell)."""
-        return plot_campbell(self, ax=ax)
+        return plot_campbell(CampbellData(
+            self.rpm, self.orders, self.fmax_hz,
+            [BranchLine(b.family, b.whirl, b.number, b.frequencies_hz) for b in self.branches],
+            self.critical_speeds()), ax=ax)
 
     def figures(self) -> dict:
         return {"campbell": self.plot()}

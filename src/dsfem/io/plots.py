@@ -25,7 +25,8 @@ __all__ = ["figure_and_axes", "save", "time_series_figure", "plot_mode_shapes", 
            "plot_stick_slip", "plot_transient", "plot_stability", "plot_severity", "plot_envelopes",
            "plot_convergence", "stick_slip_panels", "transient_panels", "plot_borehole",
            "StickSlipData", "TransientData", "BoreholeData", "GrowthMap", "StabilityData",
-           "SeverityData", "EnvelopeData"]
+           "SeverityData", "EnvelopeData", "MeshDofs", "ModeShapeData", "BranchLine",
+           "CampbellData"]
 
 DPI = 120
 FAMILY_COLOR = {"axial": "tab:blue", "lateral": "tab:orange", "torsional": "tab:green"}
@@ -113,7 +114,51 @@ def _lateral_deflection(v: np.ndarray, w: np.ndarray) -> np.ndarray:
     return v * np.cos(angle) + w * np.sin(angle)
 
 
-def _nodal(model, shape: np.ndarray, name: str) -> np.ndarray:
+class MeshDofs(NamedTuple):
+    """The mesh a mode shape lives on: ``node_x`` (N+1,) depth of each node (m), and per free
+    DOF its coordinate name (``dof_names``, e.g. "v") and paper node number (``dof_node``)."""
+
+    node_x: np.ndarray
+    dof_names: np.ndarray
+    dof_node: np.ndarray
+    n_nodes: int
+
+
+class ModeShapeData(NamedTuple):
+    """What plot_mode_shapes draws: the table speed ``rpm``, per mode its frequency (Hz),
+    family and whirl, the ``shapes`` (n, m) on the free DOFs and the ``mesh`` (MeshDofs)."""
+
+    rpm: float
+    frequencies_hz: np.ndarray
+    families: Sequence[str]
+    whirl: Sequence[str | None]
+    shapes: np.ndarray
+    mesh: MeshDofs
+
+
+class BranchLine(NamedTuple):
+    """One mode followed across the speeds of a Campbell diagram: family, whirl (lateral),
+    number within them and frequencies_hz at each speed (NaN where it does not exist)."""
+
+    family: str
+    whirl: str | None
+    number: int
+    frequencies_hz: np.ndarray
+
+
+class CampbellData(NamedTuple):
+    """What plot_campbell draws: the speeds ``rpm`` (rev/min), the excitation ``orders``, the
+    window's top ``fmax_hz``, the ``branches`` (BranchLine) and the ``crossings`` (critical
+    speeds: dicts with rpm, frequency_hz, order, mode, family, whirl)."""
+
+    rpm: np.ndarray
+    orders: Sequence[float]
+    fmax_hz: float
+    branches: Sequence[BranchLine]
+    crossings: Sequence[Mapping]
+
+
+def _nodal(model: MeshDofs, shape: np.ndarray, name: str) -> np.ndarray:
     """Coordinate ``name`` of a free-DOF vector at every node, zero where it is fixed."""
     out = np.zeros(model.n_nodes, dtype=shape.dtype)
     pick = model.dof_names == name
@@ -127,9 +172,9 @@ def _unit_max(x: np.ndarray) -> np.ndarray:
     return x / x[k] if x[k] != 0 else x
 
 
-def mode_component(result, index: int) -> tuple[str, np.ndarray]:
+def mode_component(result: ModeShapeData, index: int) -> tuple[str, np.ndarray]:
     """(component name, nodal values normalised to unit max) of mode ``index`` (0-based)."""
-    model = result.model
+    model = result.mesh
     family = result.families[index]
     shape = result.shapes[:, index]
     if family == "lateral":
@@ -147,15 +192,13 @@ def _mode_label(k: int, frequency: float, family: str, whirl: str | None) -> str
     return f"mode {k}: {frequency:#.4g} Hz ({kind})"
 
 
-def plot_mode_shapes(result, count: int = 6, ax=None):
-    """Dominant displacement (axial u, lateral v, torsional φ) of the first ``count`` modes of a
-    ModalResult against depth, each normalised to unit maximum."""
-    if result.model is None:
-        raise InputError("plot_mode_shapes: the ModalResult has no model (needed for the mesh)")
+def plot_mode_shapes(result: ModeShapeData, count: int = 6, ax=None):
+    """Dominant displacement (axial u, lateral v, torsional φ) of the first ``count`` modes
+    against depth, each normalised to unit maximum."""
     count = min(int(count), len(result.frequencies_hz))
     if count < 1:
         raise InputError(f"count = {count}: must be an integer >= 1")
-    depth = np.asarray(result.model.mesh.node_x)
+    depth = np.asarray(result.mesh.node_x)
     fig, ax = figure_and_axes(ax, figsize=(6.0, 7.0))
     components = []
     for i in range(count):
@@ -203,7 +246,7 @@ CROSSING_MARKER = {"forward": "^", "backward": "v", None: "o"}
 
 
 def _draw_campbell(ax, result, crossings, low, high, fmax, labels=True):
-    """Branches, order lines and crossings of a CampbellResult into ``ax``."""
+    """Branches, order lines and crossings of a CampbellData into ``ax``."""
     rpm = np.asarray(result.rpm, dtype=float)
     seen = set()
     for b in result.branches:
@@ -246,8 +289,8 @@ def _draw_campbell(ax, result, crossings, low, high, fmax, labels=True):
     ax.grid(True, alpha=0.3)
 
 
-def plot_campbell(result, ax=None):
-    """Campbell diagram of a CampbellResult: every mode branch of its frequency window against
+def plot_campbell(result: CampbellData, ax=None):
+    """Campbell diagram (CampbellData): every mode branch of its frequency window against
     rotary speed, coloured by family, lateral forward whirl solid and backward dashed, the
     excitation orders f = order · rpm / 60 in black, each crossing (critical speed) marked and
     the torsional and axial ones labelled with mode and rpm. When lateral modes crowd the
@@ -258,7 +301,7 @@ def plot_campbell(result, ax=None):
     if high == low:
         low, high = 0.0, max(high, 1.0) * 1.1
     fmax = float(result.fmax_hz)
-    crossings = result.critical_speeds()
+    crossings = list(result.crossings)
     _draw_campbell(ax, result, crossings, low, high, fmax)
     ax.plot([], [], "o", ms=8, mfc="white", mec="0.3", mew=2.0,
             label="critical speed (torsional/axial: mode, rpm)")
