@@ -4,10 +4,20 @@
     write_report("results")          # what `dsfem run` calls last, and `dsfem report results`
 
 The page reads only what the folder holds (JSON summaries, CSV tables and PNG figures written by
-`dsfem run`, `simulate`, `transient`, `campbell`, `stability` and `converge`) and shows a section
-for each part it finds: model summary, mode table, Campbell diagram with critical speeds,
-transients with their error table, stick-slip figures and metrics, mesh convergence, controller
-comparison with stability maps. Figures are embedded as base64 PNG, there is no script, style
+`dsfem run`, `simulate`, `transient`, `campbell`, `stability`, `converge`, `sweep` and
+`recommend`) and shows a section for each part it finds: model summary, mode table, Campbell
+diagram with critical speeds, transients with their error table, stick-slip figures and
+metrics, mesh convergence, controller comparison with stability maps, and a section drawn from
+its own declaration for any other result.
+
+What each part is comes from the manifests (``manifest.json``, dsfem.io.results.record_files)
+of the folder and its subfolders: each result that wrote there declared its section, title,
+summary file, quoted rows and figures (a ReportSpec). Sections with a layout of their own
+(LAYOUTS) take their rows and figures from those declarations where the layout quotes a
+result's own rows; any other section id is drawn from its declaration alone, so a new analysis
+needs no edit here. In a folder with a manifest only the files it lists are read (an older
+run's leftovers never show beside a newer run's numbers); folders written before manifests are
+read by their file names. A result file that is not valid JSON is an error naming it. Figures are embedded as base64 PNG, there is no script, style
 sheet or font from outside: the file opens anywhere, offline.
 
 Every number on the page is written by ``_Page.num`` into a ``<span class="q">`` that names the
