@@ -272,6 +272,34 @@ def test_interrupted_simulate_into_a_full_runs_folder(tmp_path, capsys, monkeypa
     assert "time reached" in page
 
 
+def test_interrupted_paper_case_leaves_no_earlier_run_beside_it(tmp_path, capsys, monkeypatch):
+    """dsfem run into the folder of an earlier full run, stopped in the full stick-slip run: the
+    earlier summary and reduced stick-slip files are gone, the page shows only this run."""
+    from dsfem.analysis import paper
+
+    cfg = coarse_paper(tmp_path)
+    out = tmp_path / "results"
+    monkeypatch.setattr(paper, "TRANSIENT_DURATION_S", 0.5)  # the case, made cheap
+    monkeypatch.setattr(paper, "CAMPBELL_RPM", np.linspace(0, 200, 3))
+    assert main(["run", str(cfg), "--duration", "2", "--out", str(out)]) == 0
+    assert (out / "summary.json").exists() and (out / "stickslip_reduced" / "summary.json").exists()
+    monkeypatch.setattr(paper, "terminal_progress", lambda label: sigint_after(3))
+    assert main(["run", str(cfg), "--duration", "200", "--out", str(out)]) == 130
+    capsys.readouterr()
+    assert not (out / "summary.json").exists()
+    left = sorted(p.name for p in (out / "stickslip_reduced").iterdir())
+    assert left == ["manifest.json"], left  # which records that this run did not reach it
+    manifest = json.loads((out / "stickslip_reduced" / "manifest.json").read_text())
+    assert manifest["results"]["stickslip"] == {**manifest["results"]["stickslip"],
+                                                "files": [], "status": "not run"}
+    assert json.loads((out / "stickslip_full" / "summary.json").read_text())["solver_status"] \
+        == "interrupted"
+    assert main(["report", str(out)]) == 0
+    page = (out / "report.html").read_text()
+    assert "stickslip_reduced" not in page and sections(page)[0] == "modes"
+    assert "the run stopped" in page
+
+
 def test_transient_interrupt_line_is_balanced(tmp_path, capsys, monkeypatch):
     original = Dynamics.run
 

@@ -331,7 +331,7 @@ def run_campbell(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_dict(), indent=2))
     if out is not None:
         make_output_dir(out)
-        for p in result.write(out):
+        for p in _result_files(result.write(out)):
             print(p, file=sys.stderr if args.json else sys.stdout)
     return 0
 
@@ -441,7 +441,7 @@ def run_transient_command(args: argparse.Namespace) -> int:
               f"is in {out}/ (timeseries.csv, summary.json with solver_status = "
               "\"interrupted\"; no figures)", file=sys.stderr)
         return EXIT_INTERRUPTED
-    for p in paths:
+    for p in _result_files(paths):
         print(p, file=sys.stderr)
     return 0
 
@@ -504,6 +504,11 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
         _say_interrupted(result, duration, out)
         raise Interrupted(result)
     return result
+
+
+def _result_files(paths):
+    """The files a result wrote, without the folder's manifest (bookkeeping, not a result)."""
+    return [p for p in paths if Path(p).name != "manifest.json"]
 
 
 def _check_reducible(model, option: str, instead: str) -> None:
@@ -636,7 +641,7 @@ def run_stability(args: argparse.Namespace) -> int:
              if n_buckled else ""))
     if out is not None:
         make_output_dir(out)
-        for p in result.write(out):
+        for p in _result_files(result.write(out)):
             print(p)
     return 0
 

@@ -23,7 +23,7 @@ from dsfem.analysis.stickslip import (DT_OUT, StickSlipResult, simulate, summary
 from dsfem.analysis.transient import CASES, run_transient
 from dsfem.errors import Interrupted
 from dsfem.io.report import write_report
-from dsfem.io.results import ReportSpec, Result, record_files, write_json
+from dsfem.io.results import MANIFEST, ReportSpec, Result, record_files, write_json
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED
 from dsfem.model.drillstring import Model
 from dsfem.model.options import check_times
@@ -135,13 +135,21 @@ def run_paper_case(model: Model, out_dir, duration: float = 60.0, window: float 
         summary["transients"][case] = tr.summary()
         say(f"transient {case}: RMS error at node 3, reduced vs full: "
             + ", ".join(f"{k} modes {v:.3f}" for k, v in tr.summary()["rms_error_reduced_vs_full"].items()))
-    for kind in ("full", "reduced"):
+    kinds = ("full", "reduced")
+    for n, kind in enumerate(kinds):
         res = simulate(model, duration=duration, modes=None if kind == "full" else reduced_modes,
                        window_s=window, progress=terminal_progress(f"stick-slip ({kind})"),
                        on_interrupt="stop")
         stopped = res.response.status == STATUS_INTERRUPTED
         res.write(out / f"stickslip_{kind}", figures=not stopped)
         if stopped:
+            # what an earlier run left for the parts this one did not reach is not its result:
+            # the summary and the later stick-slip folder's files go (their manifests say so)
+            for later in kinds[n + 1:]:
+                folder = out / f"stickslip_{later}"
+                if (folder / MANIFEST).exists():
+                    record_files(folder, "stickslip", [], status="not run")
+            record_files(out, PaperResult.kind, [], status="interrupted")
             stop = Interrupted(res)
             stop.duration, stop.out = duration, out / f"stickslip_{kind}"
             raise stop
