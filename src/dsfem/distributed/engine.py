@@ -616,6 +616,7 @@ def _run_dask(
     from distributed import Client, LocalCluster, as_completed
 
     with contextlib.ExitStack() as stack:
+        quiet = stack.enter_context(_QuietOnInterrupt())
         if scheduler is None:
             cluster = stack.enter_context(_workers_ignore_sigint(lambda: LocalCluster(
                     n_workers=n_workers,
@@ -657,30 +658,33 @@ def _run_dask(
                 finish(record)
         except KeyboardInterrupt:
             if scheduler is None:
-                with _quiet_distributed():
-                    _stop_workers_now(cluster)
-                    cancel_outstanding()
-                    futures.clear()
-                    with contextlib.suppress(Exception):
-                        client.close(timeout=2)
-                    with contextlib.suppress(Exception):
-                        cluster.close(timeout=2)
+                quiet.arm()
+                _stop_workers_now(cluster)
             raise
 
 
-@contextlib.contextmanager
-def _quiet_distributed():
-    """Silence Dask's loggers while the killed cluster is torn down: its comms report the
-    workers' broken connections (as tracebacks), which is what killing them means."""
-    loggers = [logging.getLogger(name) for name in ("distributed", "tornado", "asyncio")]
-    levels = [lg.level for lg in loggers]
-    for lg in loggers:
-        lg.setLevel(logging.CRITICAL + 1)
-    try:
-        yield
-    finally:
-        for lg, level in zip(loggers, levels):
-            lg.setLevel(level)
+class _QuietOnInterrupt:
+    """Entered first in _run_dask's ExitStack (so left last): once armed (Ctrl-C, the workers
+    killed), Dask's loggers are silent while the cluster is torn down, since its comms report
+    the killed workers' broken connections as tracebacks; their levels are restored on exit."""
+
+    NAMES = ("distributed", "tornado", "asyncio")
+
+    def __enter__(self):
+        self.levels = None
+        return self
+
+    def arm(self) -> None:
+        loggers = [logging.getLogger(name) for name in self.NAMES]
+        self.levels = [lg.level for lg in loggers]
+        for lg in loggers:
+            lg.setLevel(logging.CRITICAL + 1)
+
+    def __exit__(self, *exc):
+        if self.levels is not None:
+            for name, level in zip(self.NAMES, self.levels):
+                logging.getLogger(name).setLevel(level)
+        return False
 
 
 def _stop_workers_now(cluster) -> None:
