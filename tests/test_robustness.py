@@ -103,8 +103,8 @@ def test_dense_problem_too_large_for_memory_is_refused_in_one_line(tmp_path, mon
                      "--out", str(out)]) == 2
     assert "the dense state-space eigenproblem of 280 x 280 needs about" in one_error_line(capsys)
     assert not out.exists()
-    big = Model(refined(m.config, 4000))
     monkeypatch.setattr(model_module, "available_memory", lambda: 4e9)
+    big = Model(refined(m.config, 4000))  # (with 1 MB its own 36 MB are refused: hostile tests)
     with pytest.raises(MemoryLimitError, match="a dense matrix of 23996 x 23996 needs about 4.3 GiB"):
         big.stiffness  # noqa: B018
 

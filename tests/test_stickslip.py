@@ -326,7 +326,8 @@ def test_write_outputs(full_run, tmp_path):
     assert summary["window_s"] == pytest.approx(WINDOW_S)
     assert summary["wall_time_s"] > 0
 
-    figures = {p.stem: p for p in paths[3:]}
+    assert paths[-1] == tmp_path / "manifest.json"  # what it wrote, for the report page
+    figures = {p.stem: p for p in paths[3:-1]}
     assert {"fig12_table_speed", "fig13_speed_200m_above_bit", "fig14_bit_speed",
             "fig15_torque_on_bit", "fig16_phase_plane"} <= set(figures)
     for path in figures.values():

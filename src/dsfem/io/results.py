@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from dsfem import __version__
+from dsfem.errors import NoResultsError
 from dsfem.io import plots
 
 __all__ = ["Result", "ReportSpec", "Row", "MANIFEST", "read_manifest", "record_files",
@@ -266,7 +267,7 @@ class ReportSpec:
 
 def read_manifest(folder) -> dict | None:
     """The manifest of ``folder`` ({"format", "results": {kind: entry}}), None if it has none.
-    A manifest that is not valid JSON raises ValueError naming the file."""
+    A manifest that is not valid JSON raises NoResultsError naming the file."""
     path = Path(folder) / MANIFEST
     try:
         text = path.read_text()
@@ -275,9 +276,9 @@ def read_manifest(folder) -> dict | None:
     try:
         data = json.loads(text)
     except ValueError as err:
-        raise ValueError(f"{path}: not valid JSON ({err})") from None
+        raise NoResultsError(f"{path}: not valid JSON ({err})") from None
     if not isinstance(data, dict) or not isinstance(data.get("results"), dict):
-        raise ValueError(f"{path}: not a dsfem manifest (no \"results\" table)")
+        raise NoResultsError(f"{path}: not a dsfem manifest (no \"results\" table)")
     return data
 
 
