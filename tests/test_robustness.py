@@ -103,8 +103,8 @@ def test_dense_problem_too_large_for_memory_is_refused_in_one_line(tmp_path, mon
                      "--out", str(out)]) == 2
     assert "the dense state-space eigenproblem of 280 x 280 needs about" in one_error_line(capsys)
     assert not out.exists()
-    big = Model(refined(m.config, 4000))
     monkeypatch.setattr(model_module, "available_memory", lambda: 4e9)
+    big = Model(refined(m.config, 4000))  # (with 1 MB its own 36 MB are refused: hostile tests)
     with pytest.raises(MemoryLimitError, match="a dense matrix of 23996 x 23996 needs about 4.3 GiB"):
         big.stiffness  # noqa: B018
 
@@ -226,7 +226,7 @@ def test_changed_window_on_resume_names_the_field_and_both_values(tmp_path, caps
 
 
 def test_meta_differences_are_not_cut():
-    from dsfem.io.sweep import _meta_differences
+    from dsfem.distributed.engine import _meta_differences
 
     old = {"settings": {"duration_s": 60.0, "dt_out_s": 0.01, "start": "rest", "window_s": 20.0},
            "config_sha256": "a" * 16}

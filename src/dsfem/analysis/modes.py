@@ -18,11 +18,12 @@ import numpy as np
 import scipy.linalg as sla
 
 from dsfem.errors import InputError
-from dsfem.io.plots import plot_campbell, plot_mode_shapes
-from dsfem.io.results import Result, json_number, output_dir, write_json
+from dsfem.io.plots import (BranchLine, CampbellData, MeshDofs, ModeShapeData, plot_campbell,
+                            plot_mode_shapes)
+from dsfem.io.results import ReportSpec, Result, json_number, output_dir, write_json
 from dsfem.model.config import MAX_RPM
 from dsfem.model.drillstring import BucklingError  # noqa: F401  (raised by modes; kept importable from here)
-from dsfem.model.drillstring import Model, check_dense_memory
+from dsfem.model.drillstring import Model, check_dense_memory, check_model_memory
 from dsfem.model.eigen import (DENSE_STATE_COPIES, FAMILIES, ComplexModes, check_stable_statics,  # noqa: F401
                                complex_modes, energy_fractions, require_finite, state_space,
                                whirl_directions)
@@ -63,6 +64,7 @@ class ModalResult(Result):
     damping_ratios: np.ndarray
     energy_fractions: np.ndarray  # (m, 3) kinetic energy share axial/lateral/torsional
     model: object = field(repr=False, default=None)
+    kind = "modes"
 
     def to_dict(self) -> dict:
         return {
@@ -88,10 +90,20 @@ class ModalResult(Result):
 
     def plot(self, ax=None, count: int = 6):
         """Mode shapes of the first `count` modes along the string (dominant component)."""
-        return plot_mode_shapes(self, count=count, ax=ax)
+        if self.model is None:
+            raise InputError("plot: the ModalResult has no model (needed for the mesh)")
+        m = self.model
+        mesh = MeshDofs(np.asarray(m.mesh.node_x), m.dof_names, m.dof_node, m.n_nodes)
+        return plot_mode_shapes(ModeShapeData(self.rpm, self.frequencies_hz, self.families,
+                                              self.whirl, self.shapes, mesh), count=count, ax=ax)
 
     def figures(self) -> dict:
         return {"mode_shapes": self.plot()}
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("modes", "Natural frequencies", "modes.json", figures=(
+            ("mode_shapes.png", "Mode shapes of the lowest modes against depth (dominant "
+                                "component, unit maximum)."),))
 
     def write(self, out_dir) -> list[Path]:
         """modes.json (to_dict) and mode_shapes.png (the first 6 modes)."""
@@ -208,10 +220,19 @@ class CampbellResult(Result):
 
     def plot(self, ax=None):
         """The Campbell diagram (dsfem.io.plots.plot_campbell)."""
-        return plot_campbell(self, ax=ax)
+        return plot_campbell(CampbellData(
+            self.rpm, self.orders, self.fmax_hz,
+            [BranchLine(b.family, b.whirl, b.number, b.frequencies_hz) for b in self.branches],
+            self.critical_speeds()), ax=ax)
 
     def figures(self) -> dict:
         return {"campbell": self.plot()}
+
+    kind = "campbell"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("campbell", "Campbell diagram and critical speeds", "campbell.json",
+                          figures=(("campbell.png", "Campbell diagram"),))
 
     def write(self, out_dir) -> list[Path]:
         """campbell.csv, critical_speeds.csv, campbell.json, campbell.png (``dsfem campbell``)."""
@@ -236,6 +257,9 @@ CRITICAL_SPEED_COLUMNS = {
 
 #: above this many free DOFs, modes() with a count uses the sparse shift-invert solver
 SPARSE_MIN_DOF = 1500
+#: bytes per DOF the sparse (ARPACK shift-invert) modes of a spinning string hold at their peak,
+#: beyond the model's own (measured: 2.05 GB in all at 50 000 elements, 300 000 DOF)
+SPARSE_MODES_BYTES_PER_DOF = 6e3
 def modes(model, rpm: float | None = None, count: int | None = None,
           solver: str = "auto") -> ModalResult:
     """Natural frequencies and labelled modes at table speed `rpm` (default: the config's).
@@ -275,6 +299,8 @@ def modes(model, rpm: float | None = None, count: int | None = None,
         sparse = False  # ARPACK needs k < n; a model this small is cheap dense anyway
     gyro = not (omega == 0 and not model.damped)
     if sparse:
+        check_model_memory(model.config, SPARSE_MODES_BYTES_PER_DOF, "the sparse eigenproblem",
+                           "use fewer elements")
         freqs, shapes, zetas = _sparse_modes(model, omega, count, gyro)
     else:
         check_dense_memory(2 * n if gyro else n, DENSE_STATE_COPIES if gyro else 5.0,

@@ -6,7 +6,7 @@ metrics.md).
 
 Each (WOB, RPM) point is an independent nonlinear simulation (dsfem.analysis.stickslip.simulate, all
 axial and torsional DOFs; the lateral ones are left out because stick-slip of the vertical
-string never moves them, see dsfem.model.drillstring.Model) run on Dask distributed through dsfem.io.sweep: durable per-point records, resume, failures
+string never moves them, see dsfem.model.drillstring.Model) run on Dask distributed through dsfem.distributed.engine: durable per-point records, resume, failures
 recorded. The map of SSI is drawn with the linear stability boundary of the same controller
 (dsfem.analysis.stability) on it.
 
@@ -33,7 +33,7 @@ import numpy as np
 
 from dsfem.errors import InputError
 from dsfem.laws.rock import check_not_regenerative
-from dsfem.io import sweep as engine
+from dsfem.distributed import engine
 from dsfem.model.config import config_from_dict
 from dsfem.laws.control import with_controller
 from dsfem.model.options import ALL_CONTROLLERS, check_grid as _check_grid, check_start, check_times
@@ -41,11 +41,11 @@ from dsfem.model.drillstring import Model
 from dsfem.dynamics.system import needs_borehole
 from dsfem.analysis.stickslip import simulate
 from dsfem.model.drillstring import BucklingError
-from dsfem.io.plots import plot_severity
+from dsfem.io.plots import EnvelopeData, GrowthMap, SeverityData, plot_severity
 from dsfem.analysis.stability import stability_map
 from dsfem.model.config import Config
 from dsfem.io.plots import plot_envelopes
-from dsfem.io.results import Result, json_number, json_ready, output_dir, write_json
+from dsfem.io.results import ReportSpec, Result, Row, json_number, json_ready, output_dir, write_json
 from dsfem.io.window import last_window
 
 BOUNDARY_GRID = 60  # the linear stability boundary on the SSI map: 60 x 60 eigenproblems (~2 s)
@@ -206,7 +206,11 @@ class SeverityMap(Result):
 
     def plot(self, ax=None):
         """The SSI map with the linear stability boundary (plots.plot_severity)."""
-        return plot_severity(self, ax=ax)
+        lin = self.boundary if self.boundary is not None else self.stability
+        return plot_severity(SeverityData(
+            self.wob, self.rpm, self.ssi, self.stick_fraction, self.status, self.controller,
+            self.buckling_wob, GrowthMap(lin.wob, lin.rpm, lin.growth_rate),
+            bool(self.stability.stable.all())), ax=ax)
 
     def figures(self) -> dict:
         return {"ssi_map": self.plot()}
@@ -231,6 +235,27 @@ class SeverityMap(Result):
             "stick_fraction": self.stick_fraction, "free": self.free,
             "status": self.status.tolist(), "records": self.records})}
 
+    kind = "severity"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec(
+            "severity", "Stick-slip severity over WOB × rpm (sweep)",
+            intro="One simulation per grid point; a point is free of stick-slip when its bit "
+                  "never sticks in the metrics window and its SSI is below the criterion.",
+            rows=(Row("controller", "controller", None), Row("points", "points", "d"),
+                  Row("computed in the last run", "computed", "d"),
+                  Row("already done (resumed)", "skipped", "d"), Row("failed", "failed", "d"),
+                  Row("buckled (outside the model)", "buckled_points", "d"),
+                  Row("buckling WOB", "buckling_wob_n", ".1f", 1e-3, " kN"),
+                  Row("with stick-slip", "stick_slip_points", "d"),
+                  Row("free of stick-slip", "free_points", "d"),
+                  Row("SSI criterion", "ssi_max", ".3g"),
+                  Row("linearly unstable", "linearly_unstable_points", "d"),
+                  Row("simulated time per point", "settings.duration_s", ".3g", 1.0, " s"),
+                  Row("metrics window", "settings.window_s", ".3g", 1.0, " s"),
+                  Row("wall time", "wall_time_s", ".1f", 1.0, " s")),
+            figures=(("ssi_map.png", "SSI over WOB × rpm with the linear stability boundary."),))
+
     def write(self, out_dir) -> list[Path]:
         """severity.csv, stability.csv, ssi_map.png and summary.json."""
         out = output_dir(out_dir)
@@ -246,10 +271,43 @@ def _is_free(metrics: dict, ssi_max: float) -> bool:
             and not metrics.get("torque_limited", False))
 
 
+#: seconds of a warm-up after which the sweep says it is compiling
+WARM_UP_NOTICE_S = 1.0
+
+
+def warm_up(config, point: dict, settings: SweepSettings, notice=None) -> None:
+    """Run one point for a few output steps in this process before the workers start, so that
+    the compiled integrators are in numba's cache (cache=True) and every worker loads them
+    instead of compiling them itself (on a fresh install each worker would sit at "0/N points"
+    for a minute or two). Measured 0.2 s with a warm cache. notice(text) is called once if it
+    takes longer than WARM_UP_NOTICE_S (it is compiling)."""
+    import threading
+
+    short = SweepSettings(duration_s=5 * settings.dt_out_s, window_s=5 * settings.dt_out_s,
+                          start=settings.start, dt_out_s=settings.dt_out_s)
+    timer = None
+    if notice is not None:
+        timer = threading.Timer(WARM_UP_NOTICE_S, notice, args=(
+            "compiling the integrators, once per machine (a minute or two; the numba cache "
+            "keeps them), before the workers start",))
+        timer.daemon = True
+        timer.start()
+    try:
+        point_task(point, config.to_dict(), asdict(short))
+    except Exception:  # noqa: BLE001 - the point itself is judged by the sweep, not here
+        pass
+    finally:
+        if timer is not None:
+            timer.cancel()
+
+
 def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSettings | None = None,
                    *, scheduler: str | None = None, n_workers: int = 2, progress=None,
-                   retry_failed: bool = False, ssi_max: float = 0.5) -> SeverityMap:
-    """Simulate every (WOB, RPM) with `controller`; write records, CSV, map and summary."""
+                   retry_failed: bool = False, ssi_max: float = 0.5,
+                   notice=None) -> SeverityMap:
+    """Simulate every (WOB, RPM) with `controller`; write records, CSV, map and summary.
+    notice(text): told, when compiling the integrators for this machine keeps the sweep from
+    starting for more than a second (see warm_up)."""
     check_not_regenerative(config, "sweep")
     if not isinstance(config, Config):
         raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
@@ -272,6 +330,8 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     meta = {"config_sha256": config_digest(config), "controller": controller,
             "settings": asdict(settings)}
     task = functools.partial(point_task, config=config.to_dict(), settings=asdict(settings))
+    if scheduler != engine.SERIAL:
+        warm_up(config, points[0], settings, notice)
     outcome = engine.run_sweep(task, points, out, meta=meta, scheduler=scheduler,
                                n_workers=n_workers, progress=progress, retry_failed=retry_failed)
     by_key = {engine.point_key(r["point"]): r for r in outcome.records}
@@ -377,10 +437,34 @@ class Recommendation(Result):
 
     def plot(self, ax=None):
         """The envelopes per controller with the recommended points (plots.plot_envelopes)."""
-        return plot_envelopes(self, ax=ax)
+        maps = list(self.maps.values())
+        return plot_envelopes(EnvelopeData(
+            {name: (m.rpm, m.envelope(), self.best[name]) for name, m in self.maps.items()},
+            min(m.buckling_wob for m in maps), float(np.min(maps[0].wob)),
+            float(np.max(maps[0].wob)), self.ssi_max), ax=ax)
 
     def figures(self) -> dict:
         return {"envelopes": self.plot()}
+
+    kind = "recommendation"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec(
+            "recommendation", "Recommended operating point per controller",
+            "recommendation.json",
+            intro="Per controller the envelope free of stick-slip and, inside it, the point with "
+                  "the largest ROP proxy (WOB × rpm).",
+            rows=(Row("best controller", "best_controller", None),
+                  Row("buckling WOB", "buckling_wob_n", ".1f", 1e-3, " kN"))
+            + tuple(r for name in self.maps for r in (
+                Row(f"{name}: free points", f"controllers.{name}.free_points", "d"),
+                Row(f"{name}: recommended WOB", f"controllers.{name}.recommended.wob_n", ".0f",
+                    1e-3, " kN"),
+                Row(f"{name}: recommended speed", f"controllers.{name}.recommended.rpm", ".0f",
+                    1.0, " rpm"),
+                Row(f"{name}: SSI there", f"controllers.{name}.recommended.ssi", ".2f"))),
+            figures=(("envelopes.png", "Stick-slip envelopes per controller with the "
+                                       "recommended points."),))
 
     def write(self, out_dir) -> list[Path]:
         """recommendation.json and envelopes.png."""
@@ -403,7 +487,7 @@ RECOMMENDATION_COLUMNS = {
 
 def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | None = None, *,
               ssi_max: float = 0.5, scheduler: str | None = None, n_workers: int = 2,
-              progress=None) -> Recommendation:
+              progress=None, notice=None) -> Recommendation:
     """Sweep each controller (resumable, out_dir/<controller>/), then envelopes and best points."""
     check_not_regenerative(config, "recommend")
     controllers = list(dict.fromkeys(controllers))
@@ -416,6 +500,7 @@ def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | 
     maps, best = {}, {}
     for c in controllers:
         m = severity_sweep(config, wob, rpm, c, out / c, settings, scheduler=scheduler,
+                           notice=notice,
                            n_workers=n_workers, ssi_max=ssi_max,
                            progress=None if progress is None else functools.partial(progress, c))
         maps[c] = m

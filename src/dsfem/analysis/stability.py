@@ -23,9 +23,9 @@ import scipy.linalg as sla
 from dsfem.errors import InputError
 from dsfem.laws.bit import friction_slope, pack_law
 from dsfem.model.subsystems import torsional_subsystem  # noqa: F401  (part of this module's API)
-from dsfem.io.plots import plot_stability
+from dsfem.io.plots import StabilityData, plot_stability
 from dsfem.model.options import check_grid
-from dsfem.io.results import Result, json_ready, output_dir
+from dsfem.io.results import ReportSpec, Result, json_ready, output_dir
 from dsfem.model.drillstring import Model
 from dsfem.laws.control import tune
 from dsfem.model.subsystems import string_torque_coefficient
@@ -110,10 +110,18 @@ class StabilityMap(Result):
 
     def plot(self, ax=None):
         """Growth rate over WOB x rpm with the stability boundary (plots.plot_stability)."""
-        return plot_stability(self, ax=ax)
+        return plot_stability(StabilityData(self.wob, self.rpm, self.growth_rate, self.controller,
+                                            self.buckling_wob), ax=ax)
 
     def figures(self) -> dict:
         return {"stability": self.plot()}
+
+    kind = "stability"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("control", "Top-drive control and stability maps", "stability.csv",
+                          figures=(("stability.png", "Linear stability map: growth rate over "
+                                                     "WOB × rpm (red unstable, black boundary)."),))
 
     def write(self, out_dir) -> list[Path]:
         """stability.csv and stability.png (``dsfem stability --out``)."""

@@ -27,10 +27,11 @@ from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.dynamics.registry import METHODS
 from dsfem.analysis.metrics import stick_slip_metrics
-from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
-from dsfem.io.results import Result, json_number, json_ready
+from dsfem.io.plots import (BoreholeData, StickSlipData, plot_borehole, plot_stick_slip,
+                            stick_slip_panels)
+from dsfem.io.results import ReportSpec, Result, Row, json_number, json_ready
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
-from dsfem.model.drillstring import Model
+from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.statics import static_state
 from dsfem.analysis.whirl import lateral_summary, monitored_nodes, wall_forces
 from dsfem.model.options import check_start, check_times
@@ -100,6 +101,8 @@ class StickSlipResult(Result):
             "duration_s": float(self.series["t_s"][np.isfinite(self.series["bit_speed_rad_s"])][-1]
                                 - self.series["t_s"][0]),
             "solver_status": self.response.message,
+            **({} if self.response.status == 0 else
+               {"duration_requested_s": float(self.series["t_s"][-1])}),
             "t_reached_s": float(self.response.stats.get("t_reached", self.series["t_s"][-1])),
             "solver_steps": self.response.stats.get("steps"),
             "integrator": self.response.stats.get("integrator"),
@@ -140,21 +143,86 @@ class StickSlipResult(Result):
 
     def plot(self, ax=None):
         """The bit speed against the table's over the metrics window (cf. Fig. 14)."""
-        return stick_slip_panels(self)["fig14_bit_speed"](ax)
+        return stick_slip_panels(self.figure_data())["fig14_bit_speed"](ax)
+
+    def figure_data(self) -> StickSlipData:
+        """What the figures draw (dsfem.io.plots.StickSlipData)."""
+        return StickSlipData(self.series, self.metrics.get("window_s", 20.0),
+                             None if self.gains is None else self.gains.type)
 
     def figures(self) -> dict:
         """{name: Figure}: Figs 12-16 analogues, the axial bit motion, the top drive's and, in a
         borehole, the monitored nodes' orbits inside the hole and their contact forces."""
-        figs = plot_stick_slip(self)
+        figs = plot_stick_slip(self.figure_data())
         if self.lateral is not None:
-            figs.update(plot_borehole(self))
+            figs.update(plot_borehole(BoreholeData(self.series, self.lateral)))
         return figs
+
+    kind = "stickslip"
+
+    def report_spec(self) -> ReportSpec:
+        """The stick-slip section (REPORT_ROWS, Figs 12-16), or with a top drive the control
+        section (CONTROL_REPORT_ROWS, the top drive's figure)."""
+        if self.gains is not None:
+            return ReportSpec("control", "Top-drive control and stability maps",
+                              rows=CONTROL_REPORT_ROWS,
+                              figures=(("top_drive.png", "Top drive: speeds and torques."),))
+        return ReportSpec("stickslip", "Stick-slip at the bit", rows=REPORT_ROWS, figures=(
+            ("fig14_bit_speed.png", "Bit and table speed over the metrics window (rad/s, rpm "
+                                    "on the right)."),
+            ("fig16_phase_plane.png", "Phase plane of the bit: the limit cycle."),
+            ("fig15_torque_on_bit.png", "Torque on bit."),
+            ("bit_axial_motion.png", "Axial bit motion about the static state.")), details=(
+            ("fig12_table_speed.png", "Speed at the rotary table."),
+            ("fig13_speed_200m_above_bit.png", "Speed 200 m above the bit (cf. Fig. 13).")))
+
+    def write_status(self) -> str:
+        return "ok" if self.response.status == 0 else self.response.message
 
     def write(self, out_dir, figures: bool = True) -> list[Path]:
         """timeseries.csv (the computed rows only) with timeseries.columns.txt, summary.json and,
         with `figures`, the figures as <name>.png (an interrupted run skips them to stop at once)."""
         return self._write_time_series(out_dir, self._computed(), figures)
 
+
+#: the numbers the report page quotes of a stick-slip run (summary.json keys; rpm from rad/s)
+_RPM = 30.0 / np.pi
+REPORT_ROWS = (
+    Row("regime", "regime", None),
+    Row("model DOF (or retained modes)", "dof", "d"),
+    Row("SSI = (ω_max − ω_min) / (2 ω_mean)", "ssi", ".2f"),
+    Row("SSI, peak to peak", "ssi_peak_to_peak", ".2f"),
+    Row("stick fraction", "stick_fraction", ".3f"),
+    Row("limit-cycle period", "period_s", ".2f", 1.0, " s"),
+    Row("peak bit speed / table speed", "peak_ratio", ".2f"),
+    Row("table speed", "table_speed_rad_s", ".2f", 1.0, " rad/s"),
+    Row("table speed", "table_speed_rad_s", ".1f", _RPM, " rpm"),
+    Row("bit speed, min", "bit_speed_min_rad_s", ".1f", _RPM, " rpm"),
+    Row("bit speed, max", "bit_speed_max_rad_s", ".1f", _RPM, " rpm"),
+    Row("bit speed, mean", "bit_speed_mean_rad_s", ".1f", _RPM, " rpm"),
+    Row("torque on bit, mean", "tob_mean_nm", ".2f", 1e-3, " kN·m"),
+    Row("torque on bit, min", "tob_min_nm", ".2f", 1e-3, " kN·m"),
+    Row("torque on bit, max", "tob_max_nm", ".2f", 1e-3, " kN·m"),
+    Row("metrics window (last)", "window_s", ".3g", 1.0, " s"),
+    Row("simulated time", "duration_s", ".3g", 1.0, " s"),
+    Row("solver status", "solver_status", None),
+    Row("time reached", "t_reached_s", ".4g", 1.0, " s"),
+    Row("wall time", "wall_time_s", ".1f", 1.0, " s"),
+)
+#: the same with a top drive (its controller and motor)
+CONTROL_REPORT_ROWS = (
+    Row("controller", "controller.type", None),
+    Row("kp", "controller.kp", ".4g", 1.0, " N·m·s/rad"),
+    Row("ki", "controller.ki", ".4g", 1.0, " N·m/rad"),
+    Row("regime", "regime", None),
+    Row("SSI", "ssi", ".2f"),
+    Row("stick fraction", "stick_fraction", ".3f"),
+    Row("peak bit speed / set point", "peak_ratio", ".2f"),
+    Row("bit speed, min", "bit_speed_min_rad_s", ".1f", _RPM, " rpm"),
+    Row("peak motor torque", "motor_torque_max_nm", ".2f", 1e-3, " kN·m"),
+    Row("torque on bit, mean", "tob_mean_nm", ".2f", 1e-3, " kN·m"),
+    Row("solver status", "solver_status", None),
+)
 
 #: default output step of the time series, s
 DT_OUT = 0.01
@@ -209,13 +277,16 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         raise InputError("the bit's torsional DOF is fixed: stick-slip needs it free")
     if method not in METHODS:
         raise InputError(f"method = {method!r}: must be one of {', '.join(METHODS)}")
+    n_out = int(round(duration / dt_out)) + 1
+    # the stored history is physical (outputs x [e, e-dot]) for a reduced model too
+    check_history_memory(n_out, 2 * model.n_dof, f"simulate of {duration:g} s every {dt_out:g} s",
+                         "simulate a shorter duration, or fewer elements")
     dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
                    families=("torsional", "axial") if modes is not None else None,
                    static_correction=static_correction)
     tol = DEFAULT_TOLERANCES[dyn.scheme(method)]  # the tolerances of the integrator that runs
     rtol = tol[0] if rtol is None else rtol
     atol = tol[1] if atol is None else atol
-    n_out = int(round(duration / dt_out)) + 1
     t = np.linspace(0.0, duration, n_out)
     e0 = ed0 = c0 = None
     if start == "steady":

@@ -21,9 +21,9 @@ import numpy as np
 from dsfem.errors import InputError
 from dsfem.laws.rock import check_not_regenerative
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions
-from dsfem.io.plots import plot_transient, transient_panels
-from dsfem.io.results import Result, json_number, json_ready
-from dsfem.model.drillstring import Model
+from dsfem.io.plots import TransientData, plot_transient, transient_panels
+from dsfem.io.results import ReportSpec, Result, json_number, json_ready
+from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.options import TRANSIENT_CASES as CASES, check_times
 
 DEFAULT_FORCE_N = 100.0  # N: about 5 cm static deflection at node 10 of the paper string
@@ -56,16 +56,25 @@ class TransientResult(Result):
         """summary.json (see the class docstring)."""
         return self.summary_data
 
+    def _computed(self) -> dict[str, np.ndarray]:
+        """The series' computed rows (all of them unless the full run was interrupted)."""
+        done = np.isfinite(self.series["lateral_full_m"])
+        return {k: v[done] for k, v in self.series.items()}
+
     def to_dict(self) -> dict:
-        """summary() and the series ({column: list}, NaN as null)."""
-        return {**self.summary(), "series": json_ready(self.series)}
+        """summary() and the computed rows of the series ({column: list})."""
+        return {**self.summary(), "series": json_ready(self._computed())}
 
     def plot(self, ax=None):
         """Lateral response at the observed node, full against each reduced model."""
-        return transient_panels(self)["lateral_node"](ax)
+        return transient_panels(self.figure_data())["lateral_node"](ax)
+
+    def figure_data(self) -> TransientData:
+        """What the figures draw (dsfem.io.plots.TransientData)."""
+        return TransientData(self.series, self.case, self.observe_node, self.reduced_modes)
 
     def figures(self) -> dict:
-        return plot_transient(self)
+        return plot_transient(self.figure_data())
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
@@ -79,10 +88,21 @@ class TransientResult(Result):
                  ("lateral_excited_node_m", "m", f"v at node {self.excite_node}, full order")]
         return {n: (u, m) for n, u, m in cols}
 
+    kind = "transient"
+
+    def report_spec(self) -> ReportSpec:
+        return ReportSpec("transients", "Transient response to lateral excitation", figures=(
+            ("lateral_node.png", f"Lateral response, full against reduced ({self.case})."),),
+            details=(("axial_response.png", f"Axial bit motion ({self.case})."),
+                     ("torsional_response.png", f"Torsional bit motion ({self.case}).")))
+
+    def write_status(self) -> str:
+        return self.summary_data.get("solver_status", "ok")
+
     def write(self, out_dir, figures: bool = True) -> list[Path]:
-        """timeseries.csv with timeseries.columns.txt, summary.json and (figures=True) the
-        figures as <name>.png."""
-        return self._write_time_series(out_dir, self.series, figures)
+        """timeseries.csv (the computed rows only) with timeseries.columns.txt, summary.json and
+        (figures=True) the figures as <name>.png."""
+        return self._write_time_series(out_dir, self._computed(), figures)
 
 
 def excitation(model, case: str, amplitude: float | None = None, node: int = 10):
@@ -120,6 +140,31 @@ TRANSIENT_TOLERANCES = {"generalized_alpha": (1e-6, 1e-9), "dopri5": (1e-8, 1e-1
                         "scipy": (1e-8, 1e-11), "exponential": (1e-8, 1e-11)}
 
 
+def static_modes_at_rest(dyn, e0, ed0):
+    """The initial state (e0, ė0) of a reduced run with its residual static modes at rest: the
+    part of the state the retained modes carry (2 Re(R q) with the static modes' q set to 0),
+    unchanged without a static correction.
+
+    Why: a static mode carries the static response of its load pattern (the constant force's
+    mean deflection is then exact), but the part of an initial state outside the retained modes
+    is dynamic: in the full model it rings at the cut modes' frequencies. Put into the static
+    mode it rings at that mode's one frequency instead, uncorrelated with the cut modes' motion,
+    so it adds to the RMS error rather than removing any: measured at node 3 of the paper case
+    (10 s), initial velocity 0.713 / 0.830 at 5 / 8 modes against the plain truncation's 0.776 /
+    0.755, initial displacement 0.260 / 0.298 against 0.304 / 0.269, the same with the
+    nonlinear couplings off (a linear effect). With the static modes at rest those runs are the
+    plain truncation's, and the constant force keeps the correction's gain (0.160 / 0.184
+    against 0.208 / 0.272)."""
+    basis = getattr(dyn, "basis", None)
+    if basis is None or basis.static_vectors == 0 or not (np.any(e0) or np.any(ed0)):
+        return e0, ed0
+    n = e0.size
+    q = basis.project(np.concatenate([ed0, e0]))
+    q[basis.retained:] = 0.0
+    y = basis.to_physical(q)
+    return y[n:], y[:n]
+
+
 def _rms_error(v, ref) -> float:
     rms_ref = float(np.sqrt(np.mean(ref**2)))
     return float(np.sqrt(np.mean((v - ref) ** 2)) / rms_ref) if rms_ref > 0 else float("nan")
@@ -137,8 +182,10 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     is within `tolerance`, tried upwards from 1 (so one fewer is not), up to max_modes.
 
     static_correction: the reduced models carry the residual static mode of the excitation's
-    load pattern (a unit lateral force at excite_node: the shape of the initial deflection, of
-    the impulse and of the constant force), see dsfem.reduction.ReducedBasis.
+    load pattern (a unit lateral force at excite_node: the shape of the constant force's static
+    deflection), see dsfem.reduction.ReducedBasis; it starts at rest
+    (static_modes_at_rest), so it acts on the constant force's response only and the
+    initial-displacement and initial-velocity runs are the plain truncation's.
 
     on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
     computed (the full run's rows so far; reduced runs only if the full one finished, up to the
@@ -160,6 +207,9 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     if auto and not (np.isfinite(tolerance) and tolerance > 0):
         raise InputError(f"tolerance = {tolerance}: must be a finite number > 0")
     modes = () if auto else tuple(int(k) for k in modes)
+    check_history_memory(int(round(duration / dt_out)) + 1, 2 * model.n_dof,
+                         f"transient of {duration:g} s every {dt_out:g} s",
+                         "ask for a shorter duration, or fewer elements")
     e0, ed0, force = excitation(model, case, amplitude, excite_node)
     pattern = np.zeros(model.n_dof)
     pattern[model.dof(excite_node, "v")] = 1.0
@@ -177,7 +227,8 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
         return {"rtol": r0 if rtol is None else rtol, "atol": a0 if atol is None else atol}
 
     def run(dyn):
-        return dyn.run(t, e0, ed0, method=method, on_interrupt=on_interrupt, **tolerances(dyn))
+        a, b = static_modes_at_rest(dyn, e0, ed0)
+        return dyn.run(t, a, b, method=method, on_interrupt=on_interrupt, **tolerances(dyn))
 
     full_dyn = Dynamics(model, opts)
     full = run(full_dyn)
@@ -231,7 +282,8 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                         "integrator": full.stats.get("integrator", full_dyn.scheme(method)),
                         **tolerances(full_dyn)},
                "rms_error_reduced_vs_full": {}, "reduced": {},
-               "static_correction": bool(static_correction)}
+               "static_correction": bool(static_correction),
+               "static_modes_start": "at rest"}
     done_modes = []
     for k in modes:
         if interrupted:
@@ -269,6 +321,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     summary["solver_status"] = "interrupted" if interrupted else "ok"
     if interrupted:
         summary["t_reached_s"] = float(full.stats["t_reached"])
+        summary["duration_requested_s"] = duration
     return TransientResult(case=case, series=series, reduced_modes=tuple(done_modes),
                            observe_node=observe_node,
                            excite_node=excite_node, summary_data=summary)

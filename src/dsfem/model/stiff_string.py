@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import cholesky_banded, eig_banded, solve_banded
 
-from dsfem.errors import InputError
+from dsfem.errors import InputError, StiffStringError  # noqa: F401
 from dsfem.generated.element_kernels import PROP_NAMES, stiffness_elastic, stiffness_geometric
 from dsfem.model.borehole import buoyed_weight_per_length
 from dsfem.model.drillstring import build_mesh
@@ -48,10 +48,6 @@ MAX_OUTER = 200
 #: the bit's held directions: a spring this many times the largest diagonal of K
 BIT_HOLD = 1e2
 MAX_NEWTON = 60
-
-
-class StiffStringError(InputError):
-    """No equilibrium of the stiff string in the hole was found (one line)."""
 
 
 def _transport(directions: np.ndarray) -> np.ndarray:
