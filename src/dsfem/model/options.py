@@ -13,7 +13,7 @@ numpy (and dsfem.errors), so that building the CLI parser never loads numba or s
 - :func:`check_grid`: the WOB x RPM grid of stability maps and sweeps.
 - :func:`check_times`: duration, metrics window and output step of a time integration.
 
-The checks raise :class:`RangeError`, a ValueError (an InputError) that names the field and the
+The checks raise :class:`~dsfem.errors.RangeError`, a ValueError (an InputError) that names the field and the
 allowed range, and carries them as attributes so that the CLI can word the same rule for its
 ``--option``.
 """
