@@ -424,8 +424,10 @@ def test_field_quantities_reach_every_kind_of_key():
     data = load_config(J_WELL).to_dict()
     data["top"]["torque_limit"] = "15 kft*lbf"
     data["wellbore"]["contact"] = {"stiffness": "5.71e5 lbf/in"}
-    data["stabilizers"] = [{"distance_from_bit": "10 ft", "diameter": "12 in"}]
+    # 30 ft: nearer the node above the bit than the bit's own node (the collar's elements are
+    # 10 m), which the bit's clamped boundary conditions hold laterally (refused there)
+    data["stabilizers"] = [{"distance_from_bit": "30 ft", "diameter": "12 in"}]
     cfg = config_from_dict(data)
     assert cfg.top.torque_limit == pytest.approx(20337.2692, rel=1e-8)
     assert cfg.wellbore.contact.stiffness == pytest.approx(5.71e5 * 4.4482216152605 / 0.0254, rel=1e-9)
-    assert cfg.stabilizers[0].distance_from_bit == pytest.approx(3.048)
+    assert cfg.stabilizers[0].distance_from_bit == pytest.approx(9.144)
