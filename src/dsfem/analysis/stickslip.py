@@ -16,12 +16,13 @@ carry no energy (they stay exactly zero in the full model too).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from dsfem.errors import InputError
+from dsfem.generated import PROP_NAMES
 from dsfem.laws.rock import check_not_regenerative
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
@@ -29,6 +30,7 @@ from dsfem.dynamics.registry import METHODS
 from dsfem.analysis.metrics import stick_slip_metrics
 from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
 from dsfem.io.results import Result, json_number, json_ready
+from dsfem.io.window import last_window
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model
 from dsfem.model.statics import static_state
@@ -46,6 +48,7 @@ COLUMNS = (
     ("bit_twist_rad", "rad", "bit angle relative to the table (φ_bit − φ_top)"),
     ("bit_axial_m", "m", "axial bit displacement from the static state (positive down)"),
     ("surface_torque_nm", "N m", "string torque at the top, GJ (φ1 − φ2)/l of the top element (positive drilling)"),
+    ("hook_load_n", "N", "axial force the top carries: the static tension at the top plus EA (u2 − u1)/l of the top element"),
 )
 #: extra columns with a top drive (top.model = "drive")
 DRIVE_COLUMNS = (
@@ -79,6 +82,7 @@ class StickSlipResult(Result):
     start: str = "rest"
     reduction: dict | None = None  # how --modes auto chose the count (select_modes)
     lateral: dict | None = None  # in a borehole: whirl and wall contact (analysis.whirl)
+    on_bottom: bool = True  # False: bit.on_bottom = false, the bit law was off
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
@@ -105,7 +109,9 @@ class StickSlipResult(Result):
             "integrator": self.response.stats.get("integrator"),
             "start": self.start,
             "top": "drive" if self.gains is not None else "constant_speed",
+            "bit_law": "on" if self.on_bottom else "off (bit.on_bottom = false: no bit force or torque)",
         })
+        out.update(surface_torque_metrics(self.series, self.metrics.get("window_s")))
         if self.response.reduced_modes is not None:
             out["modes"] = int(self.response.reduced_modes)
             out["static_modes"] = int(self.response.static_modes)
@@ -209,7 +215,11 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         raise InputError("the bit's torsional DOF is fixed: stick-slip needs it free")
     if method not in METHODS:
         raise InputError(f"method = {method!r}: must be one of {', '.join(METHODS)}")
-    dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
+    options = options or DynamicsOptions()
+    if start == "standstill":
+        check_standstill(model, modes)
+        options = replace(options, ramp_s=model.config.top.ramp_time)
+    dyn = Dynamics(model, options, modes=modes,
                    families=("torsional", "axial") if modes is not None else None,
                    static_correction=static_correction)
     tol = DEFAULT_TOLERANCES[dyn.scheme(method)]  # the tolerances of the integrator that runs
@@ -218,6 +228,8 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     n_out = int(round(duration / dt_out)) + 1
     t = np.linspace(0.0, duration, n_out)
     e0 = ed0 = c0 = None
+    if start == "standstill":
+        ed0 = np.where(model.dof_family == "torsional", -dyn.omega, 0.0)  # relative to Ω t
     if start == "steady":
         e0, ed0, c0 = dyn.steady_state()
         if dyn.reduced:
@@ -248,7 +260,49 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         series.update(node_series(hole, resp, forces, monitored_nodes(model, hole)))
     return StickSlipResult(series=series, metrics=metrics, response=resp,
                            model_kind="full" if modes is None else "reduced", gains=dyn.gains,
-                           start=start, lateral=lateral)
+                           start=start, lateral=lateral, on_bottom=model.config.bit.on_bottom)
+
+
+def check_standstill(model, modes=None) -> None:
+    """Refuse a start from standstill (one line, InputError) that the model cannot make: it
+    needs a top drive to start the string (a constant-speed table turns at Ω from t = 0), a wall
+    to hold the string at rest, and the full model (a reduced one holds the top twist)."""
+    cfg = model.config
+    if not model.has_top_drive:
+        raise InputError('start = "standstill": needs a top drive that can start the string '
+                         '(top.model = "drive"; a constant-speed table turns at top.rpm from t = 0)')
+    if not cfg.has_wall:
+        raise InputError('start = "standstill": needs a wall that holds the string at rest '
+                         '(sections[].hole_diameter or [wellbore.intervals])')
+    if modes is not None:
+        raise InputError('start = "standstill": only with the full model (modes = None)')
+
+
+def axial_stiffness_top(model) -> float:
+    """EA/l of the top element (N/m): the dynamic part of the hook load is EA/l (u2 − u1)."""
+    p = model.mesh.props[0]
+    names = PROP_NAMES
+    return float(p[names.index("E")] * p[names.index("A")] / p[names.index("l")])
+
+
+def surface_torque_metrics(series: dict, window_s) -> dict:
+    """summary.json's surface-torque keys (N m): mean, min and max of the string torque at the
+    top over the metrics window (the last window_s seconds of the computed part), the peak
+    |torque| over the whole run (from a standstill start: the break-away torque), and the mean
+    hook load over the window (N)."""
+    keys = ("surface_torque_mean_nm", "surface_torque_min_nm", "surface_torque_max_nm",
+            "surface_torque_peak_nm", "hook_load_mean_n")
+    torque = series["surface_torque_nm"]
+    done = np.isfinite(torque)
+    if done.sum() < 1:
+        return dict.fromkeys(keys)
+    t = series["t_s"][done]
+    keep = last_window(t, float(window_s) if window_s is not None else float(t[-1] - t[0]))
+    window = torque[done][keep]
+    hook = series["hook_load_n"][done][keep]
+    return dict(zip(keys, (json_number(window.mean()), json_number(window.min()),
+                           json_number(window.max()), json_number(np.abs(torque[done]).max()),
+                           json_number(hook.mean()))))
 
 
 def node_columns(node: int) -> dict[str, tuple[str, str]]:
@@ -353,6 +407,8 @@ def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndar
         "bit_twist_rad": coord(n_bit, "phi", e) - coord(1, "phi", e),
         "bit_axial_m": coord(n_bit, "u", e),
         "surface_torque_nm": gj_over_l * (coord(1, "phi", e) - coord(2, "phi", e)),
+        "hook_load_n": model.hook_load + axial_stiffness_top(model) * (coord(2, "u", e)
+                                                                          - coord(1, "u", e)),
     }
     if model.has_top_drive:
         series["motor_torque_nm"] = resp.diagnostics[:, 4]

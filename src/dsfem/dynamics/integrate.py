@@ -22,6 +22,7 @@ from __future__ import annotations
 import signal
 import threading
 import time
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -134,6 +135,7 @@ class DynamicsOptions:
     bit: bool = True  # WOB fluctuation kf x0 sin(φb) and TOB; off: constant W0, no torque
     rpm: float | None = None  # table speed; None = the config's top.rpm
     external_force: np.ndarray | None = field(default=None, compare=False)  # constant, on free DOFs
+    ramp_s: float = 0.0  # s: the top drive's set speed ramps from 0 to Ω over it (0: no ramp)
 
 
 @dataclass
@@ -207,7 +209,14 @@ class Dynamics:
             # holds it (docs/theory/borehole.md)
             model.check_buckling()
         self.model = model
-        self.options = options = options or DynamicsOptions()
+        options = options or DynamicsOptions()
+        if not cfg.bit.on_bottom:  # off bottom: no bit force or torque at all
+            options = dataclasses.replace(options, bit=False)
+        if not (np.isfinite(options.ramp_s) and options.ramp_s >= 0.0):
+            raise InputError(f"ramp_s = {options.ramp_s!r}: must be a finite number >= 0 (s)")
+        if options.ramp_s > 0.0 and not model.has_top_drive:
+            raise InputError("ramp_s: a ramped set speed needs a top drive (top.model = \"drive\")")
+        self.options = options
         if modes is not None and needs_borehole(cfg):
             raise InputError("modes: the reduced models carry no wall contact, inclined-hole "
                              "gravity or mass imbalance; use the full model (modes = None)")

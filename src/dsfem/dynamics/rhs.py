@@ -107,6 +107,7 @@ from dsfem.dynamics.system import (
     N_IFLAGS,
     P_FB,
     P_GJL,
+    P_RAMP,
     P_KF,
     P_KI,
     P_KP,
@@ -186,12 +187,13 @@ def _mass_solve(sys, f, acc, ws):
 
 
 @njit(cache=True)
-def top_drive(e, ed, cs, iflags, fpar, diag):
+def top_drive(t, e, ed, cs, iflags, fpar, diag):
     """Motor torque of the top drive's controller (docs/theory/control.md), and the controller's rates.
 
     Speed error ε = ω_cmd − ω_td with ω_td = Ω + φ̇_top and ω_cmd = Ω − g (T_s − T_lp): g = 1/ζ
     for torque feedback (0 otherwise), T_s = GJ/l (φ_top − φ_2) the string torque at the top and
-    T_lp its low-pass (time constant τ), so only the dynamic torque moves the set point.
+    T_lp its low-pass (time constant τ), so only the dynamic torque moves the set point. With a
+    ramp (fpar[P_RAMP] > 0, a start from standstill) Ω in ω_cmd is Ω t / ramp until t = ramp.
     T_motor = sat(kp ε + ki ∫ε dt) at ± the torque limit; the integrator is clamped while the
     motor saturates in the direction of the error (anti-windup). Returns T_motor; diag receives
     T_motor (D_MOTOR), T_s (D_STRING) and the rates d/dt ∫ε, d/dt T_lp (from D_RATES).
@@ -199,6 +201,9 @@ def top_drive(e, ed, cs, iflags, fpar, diag):
     top, top2 = iflags[F_TOP], iflags[F_TOP2]
     ts = fpar[P_GJL] * (e[top] - (e[top2] if top2 >= 0 else 0.0))
     err = -ed[top] - fpar[P_FB] * (ts - cs[1])
+    ramp = fpar[P_RAMP]
+    if ramp > 0.0 and t < ramp:  # a start from standstill: ω_cmd = Ω t / ramp_time
+        err -= fpar[P_OMEGA] * (1.0 - t / ramp)
     raw = fpar[P_KP] * err + fpar[P_KI] * cs[0]
     lim = fpar[P_TLIM]
     tm = min(lim, max(-lim, raw))
@@ -266,7 +271,7 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
                            ws[W_LOC_VEC, :ELEMENT_DOFS]):
             ws[W_SCALARS, WS_MC_ACTIVE] = 1.0
     if iflags[F_TOP] >= 0:
-        f[iflags[F_TOP]] += top_drive(e, ed, cs, iflags, fpar, diag)
+        f[iflags[F_TOP]] += top_drive(t, e, ed, cs, iflags, fpar, diag)
     # the borehole wall and the mass imbalance (before the bit: the hold torque sees them);
     # a node touches only off the axis, so without bending nothing touches
     if iflags[F_CONTACT] != 0 and bending:

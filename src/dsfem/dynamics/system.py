@@ -93,8 +93,10 @@ FPAR = Layout("fpar", "P_", [
     ("P_TLIM", "its motor torque limit (N m)"),
     ("P_TAUF", "the time constant of its string-torque low-pass (s)"),
     ("P_GJL", "GJ/l of the top element (N m/rad): the string torque at the top"),
+    ("P_RAMP", "the time over which the top drive's set speed ramps from 0 to Ω from t = 0 (s; "
+               "0: no ramp, the set speed is Ω throughout)"),
 ])
-(P_OMEGA, P_W0, P_KF, P_X0, P_KP, P_KI, P_FB, P_TLIM, P_TAUF, P_GJL) = FPAR
+(P_OMEGA, P_W0, P_KF, P_X0, P_KP, P_KI, P_FB, P_TLIM, P_TAUF, P_GJL, P_RAMP) = FPAR
 FPAR.check(globals())
 N_FPAR = FPAR.size
 
@@ -401,7 +403,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         c_dense = model.damping - band_to_dense(model.damping_band)  # modal part only
     fpar = np.zeros(N_FPAR)
     fpar[P_OMEGA] = omega
-    fpar[P_W0] = cfg.bit.wob
+    fpar[P_W0] = cfg.bit.applied_wob
     fpar[P_KF] = cfg.bit.formation_stiffness
     fpar[P_X0] = cfg.bit.depth_of_cut
     iflags[F_TOP] = model.top_torsion_dof
@@ -410,6 +412,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         fpar[P_KP], fpar[P_KI], fpar[P_FB] = gains.kp, gains.ki, gains.feedback_gain
         fpar[P_TLIM], fpar[P_TAUF] = min(gains.torque_limit, 1e300), gains.filter_time_s
         fpar[P_GJL] = string_torque_coefficient(model)
+        fpar[P_RAMP] = options.ramp_s
     lam = np.zeros(0, dtype=np.complex128)
     ab_fields, ab_proj = np.zeros((0, 0)), np.zeros((0, 0))
     ab_local, ab_gauss = np.zeros((0, ELEMENT_DOFS), np.int64), np.zeros((5, AB_POINTS))

@@ -96,6 +96,7 @@ class Top:
     torque_limit: float     # N m, motor torque saturation (inf: none)
     controller: Controller | None  # set exactly when model == "drive"
     feed: str | None = None  # "rate" | "weight" with [bit.rock] and bit.axial = "free", else None
+    ramp_time: float = 5.0  # s, how long a start from standstill ramps the set speed from 0 to rpm
 
     @property
     def omega(self) -> float:
@@ -159,6 +160,13 @@ class Bit:
     friction: Friction      # the velocity-weakening law; unused (the default) when rock is set
     rock: Rock | None = None  # [bit.rock]: the regenerative bit law instead of [bit.friction]
     rop_m_per_h: float | None = None  # m/h, prescribed rate of penetration (see _regenerative)
+    # false: the bit hangs free off bottom (no bit force or torque; the bit-law keys stay unused)
+    on_bottom: bool = True
+
+    @property
+    def applied_wob(self) -> float:
+        """The static weight on bit the model applies (N): wob on bottom, 0 off bottom."""
+        return self.wob if self.on_bottom else 0.0
 
     @property
     def rop(self) -> float | None:
@@ -343,7 +351,7 @@ _REQUIRED = object()
 
 @dataclass(frozen=True)
 class _F:
-    """One field: kind ("num", "int", "str", "choice"), default, range [lo, hi) and unit."""
+    """One field: kind ("num", "int", "str", "choice", "bool"), default, range [lo, hi) and unit."""
 
     kind: str
     default: Any = _REQUIRED
@@ -358,6 +366,8 @@ class _F:
             return "one of " + ", ".join(f'"{c}"' for c in self.choices)
         if self.kind == "str":
             return "a string"
+        if self.kind == "bool":
+            return "true or false"
         words = ["an integer" if self.kind == "int" else "a finite number" if finite else "a number"]
         if self.lo > -math.inf:
             words.append(f"{'>' if self.lo_open else '>='} {_num(self.lo)}")
@@ -398,6 +408,7 @@ _TOP = {
     "model": _choice("constant_speed", "drive", default="constant_speed"),
     "inertia": _pos("kg m^2", None),
     "torque_limit": _pos("N m", math.inf),
+    "ramp_time": _pos("s", 5.0),
 }
 _CONTROLLER = {
     "type": _choice(*CONTROLLERS, default=CONTROLLERS[0]),
@@ -410,6 +421,7 @@ _BIT = {
     "wob": _nonneg("N", 0.0),
     "formation_stiffness": _nonneg("N/m", 0.0),
     "depth_of_cut": _nonneg("m", 0.0),
+    "on_bottom": _F("bool", True),
 }
 _FRICTION_LAW = _choice(*FRICTION_LAWS, default="paper")
 _FRICTION = {  # REFERENCE §5; the table is dsfem.model.options.FRICTION_LAWS
@@ -473,6 +485,9 @@ def _check(value: Any, spec: _F, path: str) -> Any:
         ok = isinstance(value, str)
     elif spec.kind == "choice":
         ok = isinstance(value, str) and value in spec.choices
+    elif spec.kind == "bool":
+        ok = isinstance(value, (bool, np.bool_))
+        value = bool(value) if ok else value
     elif isinstance(value, (bool, np.bool_)):
         ok = False  # TOML true is not a number
     elif spec.kind == "int":
@@ -598,6 +613,9 @@ def _build(data: Any, source: str | None = None) -> tuple:
             f"and <= {upper} ({_num(params[upper])} {schema[upper].unit})")
 
     rock, rop, feed = _regenerative(bit_table, top_table, bit["axial"], bit["wob"])
+    if not bit["on_bottom"] and rock is not None:
+        raise ConfigError("bit.on_bottom = false: not with [bit.rock] (the regenerative bit cuts "
+                          "on bottom; remove [bit.rock] to hang the bit free)")
 
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
     wellbore, stabilizers = _borehole(data, sections, source)

@@ -249,7 +249,7 @@ class Model:
         grav, pre = self.static_loads
         r = grav - pre
         if self.bit_axial_dof >= 0:
-            r[self.bit_axial_dof] -= self.config.bit.wob
+            r[self.bit_axial_dof] -= self.config.bit.applied_wob
         return r
 
     @property
@@ -282,7 +282,7 @@ class Model:
         n = int((~fixed).sum())
         p = assembly.half_bandwidth(dofmap)
         props = self.mesh.props.copy()
-        weight = self.mesh.tension + cfg.bit.wob  # tension at W0 = 0
+        weight = self.mesh.tension + cfg.bit.applied_wob  # tension at W0 = 0
         props[:, PROP_TENSION_1], props[:, PROP_TENSION_2] = weight[:-1], weight[1:]
         lin = assembly.assemble_linear(props, dofmap, n, p)
         k_weight = (lin[LINEAR_MATRICES_INDEX["stiffness_elastic"]]
@@ -312,7 +312,7 @@ class Model:
         k_weight, _, _ = self._lateral_pencil
         if k_weight.shape[1] == 0 or not self.lateral_stable(0.0):
             return 0.0 if k_weight.shape[1] else math.inf
-        lo, hi = 0.0, max(1e3, abs(float(self.mesh.tension[0] + self.config.bit.wob)))
+        lo, hi = 0.0, max(1e3, abs(float(self.mesh.tension[0] + self.config.bit.applied_wob)))
         while self.lateral_stable(hi):
             lo, hi = hi, 2.0 * hi
             if hi > 1e15:
@@ -325,7 +325,7 @@ class Model:
     @property
     def buckled(self) -> bool:
         """True if the string buckles under W0 and its weight (the model has no valid state)."""
-        return not self.lateral_stable(self.config.bit.wob)
+        return not self.lateral_stable(self.config.bit.applied_wob)
 
     def compression_start(self) -> str:
         """Where the compressed part of the string begins at W0, in words (for messages)."""
@@ -345,7 +345,7 @@ class Model:
         this (modes, simulate, transient, stability; sweeps record such points as buckled)."""
         if not self.buckled:
             return
-        wob, crit = self.config.bit.wob, self.buckling_wob
+        wob, crit = self.config.bit.applied_wob, self.buckling_wob
         raise BucklingError(
             f"bit.wob = {wob:g} N: the string buckles (buckling WOB {crit / 1e3:.1f} kN for these "
             f"sections, mud and boundary conditions; {self.compression_start()}); the model has "
@@ -451,7 +451,7 @@ def build_mesh(config: Config) -> Mesh:
     node_x = np.concatenate([[0.0], np.cumsum(lengths)])
     # tension from the bit up: P(L) = −W0, dP/dx = −w
     below = np.concatenate([np.cumsum((load * lengths)[::-1])[::-1], [0.0]])
-    tension = below - config.bit.wob
+    tension = below - config.bit.applied_wob
     props[:, PROP_TENSION_1] = tension[:-1]
     props[:, PROP_TENSION_2] = tension[1:]
     return Mesh(node_x=node_x, element_section=np.array(sec_index), props=props,

@@ -115,6 +115,8 @@ def bound_violation(law: str, values: Mapping[str, float]) -> tuple[str, str] | 
 START_MODES: dict[str, str] = {
     "rest": "the paper's start, turning untwisted at the table speed",
     "steady": "steady drilling at W0",
+    "standstill": "the string at rest in the hole, the top drive ramping its set speed over "
+                  "top.ramp_time",
 }
 
 #: top-drive controllers (dsfem.laws.control, REFERENCE §8); ALL_CONTROLLERS adds the table

@@ -80,7 +80,7 @@ class _System:
     force_tol: float
 
     def stiffness(self, wob: float) -> np.ndarray:
-        return self.k_base - (wob - self.model.config.bit.wob) * self.k_unit
+        return self.k_base - (wob - self.model.config.bit.applied_wob) * self.k_unit
 
 
 def _system(model: Model) -> _System:
@@ -91,7 +91,7 @@ def _system(model: Model) -> _System:
     lengths = np.diff(model.mesh.node_x)
     w = buoyed_weight_per_length(model.config)[model.mesh.element_section]
     weight = float(np.max(np.abs(w) * lengths)) if len(lengths) else 1.0
-    tol = FORCE_RTOL * max(weight, abs(model.config.bit.wob), 1.0)
+    tol = FORCE_RTOL * max(weight, abs(model.config.bit.applied_wob), 1.0)
     k_base = model.stiffness_band.copy()
     if model.has_top_drive:  # the string may turn as a whole: hold that rotation (at rest)
         k_unit = k_unit.copy()
@@ -340,7 +340,7 @@ def _no_equilibrium(sys_: _System, reached: float, failed: float, why: str) -> s
             text += (f"; at that WOB sections[{sec}] ({model.config.sections[sec].name!r}) buckles "
                      f"between its nodes, where the wall acts (elements {lengths[el]:.3g} m long): "
                      "give it more elements, or lower the WOB")
-    weight = float(model.hook_load + model.config.bit.wob)  # the string's weight along the hole
+    weight = float(model.hook_load + model.config.bit.applied_wob)  # the string's weight along the hole
     if failed >= weight:
         text += (f"; that WOB exceeds the string's buoyed weight along the hole ({weight / 1e3:.1f} kN):"
                  " the top would have to push")
@@ -353,7 +353,7 @@ def buckling_wob(sys_: _System, w_max: float = 1e9) -> float | None:
     if not stable:
         return 0.0
     lo, x_lo, hi = 0.0, x0, None
-    w = max(1e4, 1e-3 * abs(float(sys_.model.mesh.tension[0] + sys_.model.config.bit.wob)))
+    w = max(1e4, 1e-3 * abs(float(sys_.model.mesh.tension[0] + sys_.model.config.bit.applied_wob)))
     while hi is None:  # bracket by doubling, each solve continued from the last stable state
         try:
             x, ok, _ = _minimise(_Problem(sys_, 1.0, w), x_lo.copy(), escape=False)
@@ -530,7 +530,7 @@ def static_state(model: Model, buckling: bool = True, wob_step: float | None = N
     if not model.lateral:
         raise InputError("the static state with a borehole needs the lateral DOFs (Model(config, lateral=True))")
     sys_ = _system(model)
-    wob = model.config.bit.wob
+    wob = model.config.bit.applied_wob
     x, stable = _continue(sys_, wob, escape=True, wob_step=wob_step)
     crit = buckling_wob(sys_) if buckling else None
     return StaticState(model, x, wob, stable, crit, sys_.hole)

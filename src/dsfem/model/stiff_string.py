@@ -289,7 +289,7 @@ def stiff_string(config, operation: str, friction: float | None = None, bit_torq
     a, rotating = OPERATIONS[operation]
     n_nodes = len(st.md)
     if wob is None:
-        wob = config.bit.wob if operation == "drilling" else 0.0
+        wob = config.bit.applied_wob if operation == "drilling" else 0.0
     f_ext = np.zeros((n_nodes, 6))
     f_ext[:, 2] = st.node_weight
     f_ext[-1, :3] += -wob * st.tangent[-1]
