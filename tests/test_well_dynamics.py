@@ -13,7 +13,7 @@ import dsfem
 from dsfem.analysis.stickslip import COLUMNS, simulate
 from dsfem.cli import main
 from dsfem.errors import InputError
-from dsfem.model.config import ConfigError
+from dsfem.model.config import ConfigError, load_config
 from conftest import EXAMPLES
 
 STIFF_PI = (EXAMPLES / "stiff_pi.toml").read_text()
@@ -137,3 +137,39 @@ def test_cli_writes_surface_torque_and_hook_load(tmp_path, capsys):
     header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
     assert "surface_torque_nm" in header and "hook_load_n" in header
     assert "hook_load_n" in [name for name, _, _ in COLUMNS]
+
+
+def test_breakaway_torque_is_the_soft_strings_static_rotating_torque(tmp_path):
+    """In a straight inclined hole the break-away torque is μs r w L sin I per section (the
+    soft string's closed form, docs/theory/wells.md); with intervals each one's static_friction
+    counts, not its kinetic friction."""
+    from dsfem.analysis.torque_drag import breakaway_torque
+    from dsfem.model.borehole import buoyed_weight_per_length
+
+    path = tmp_path / "i.toml"
+    path.write_text((EXAMPLES / "inclined_well.toml").read_text())
+    cfg = dsfem.load(path).config
+    w = buoyed_weight_per_length(cfg)
+    inc = np.radians(cfg.wellbore.inclination_deg)
+    expected = sum(cfg.wellbore.contact.friction * 0.5 * s.outer_diameter * w[i] * s.length
+                   * np.sin(inc) for i, s in enumerate(cfg.sections))
+    assert breakaway_torque(cfg) == pytest.approx(expected, rel=1e-6)
+    text = (EXAMPLES / "j_well.toml").read_text()
+    assert "static_friction = 0.4" in text
+    (tmp_path / "static.toml").write_text(text)
+    (tmp_path / "kinetic.toml").write_text(text.replace("static_friction = 0.4", ""))
+    static = breakaway_torque(load_config(tmp_path / "static.toml"))
+    kinetic = breakaway_torque(load_config(tmp_path / "kinetic.toml"))
+    assert kinetic > 0.0 and static > kinetic
+
+
+def test_standstill_refuses_a_top_drive_too_weak_to_start_the_string(tmp_path):
+    text = (EXAMPLES / "inclined_well.toml").read_text()
+    text = text.replace('model = "constant_speed"', 'model = "drive"\ninertia = 500\n'
+                        'torque_limit = 1000\n[top.controller]\ntype = "stiff"', 1)
+    text = text.replace("wob = 100e3", "wob = 100e3\non_bottom = false", 1)
+    path = tmp_path / "weak.toml"
+    path.write_text(text)
+    model = dsfem.load(path)
+    with pytest.raises(InputError, match=r"top.torque_limit = 1000 N m: the top drive cannot start"):
+        simulate(model, duration=1.0, window_s=0.5, start="standstill")

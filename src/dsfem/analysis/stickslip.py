@@ -16,6 +16,7 @@ carry no energy (they stay exactly zero in the full model too).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -28,6 +29,7 @@ from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.dynamics.registry import METHODS
 from dsfem.analysis.metrics import stick_slip_metrics
+from dsfem.analysis.torque_drag import breakaway_torque
 from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
 from dsfem.io.results import Result, json_number, json_ready
 from dsfem.io.window import last_window
@@ -265,8 +267,10 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
 
 def check_standstill(model, modes=None) -> None:
     """Refuse a start from standstill (one line, InputError) that the model cannot make: it
-    needs a top drive to start the string (a constant-speed table turns at Ω from t = 0), a wall
-    to hold the string at rest, and the full model (a reduced one holds the top twist)."""
+    needs a top drive to start the string (a constant-speed table turns at Ω from t = 0) whose
+    torque limit is above the break-away torque μs Σ N r of the string at rest
+    (dsfem.analysis.torque_drag.breakaway_torque), a wall to hold the string at rest, and the full
+    model (a reduced one holds the top twist)."""
     cfg = model.config
     if not model.has_top_drive:
         raise InputError('start = "standstill": needs a top drive that can start the string '
@@ -276,6 +280,13 @@ def check_standstill(model, modes=None) -> None:
                          '(sections[].hole_diameter or [wellbore.intervals])')
     if modes is not None:
         raise InputError('start = "standstill": only with the full model (modes = None)')
+    limit = cfg.top.torque_limit
+    if math.isfinite(limit):
+        needed = breakaway_torque(cfg)
+        if limit <= needed:
+            raise InputError(f"top.torque_limit = {limit:g} N m: the top drive cannot start the "
+                             f"string (break-away torque μs Σ N r = {needed:.4g} N m at rest, "
+                             "soft string); must be above it")
 
 
 def axial_stiffness_top(model) -> float:

@@ -31,6 +31,8 @@ torque at the table speed).
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -250,6 +252,24 @@ def integrate(placed: StringInWell, operation: str, tension_bit: float = 0.0,
                 rtol, scale, out_t, out_m, out_n)
     md = np.concatenate([placed.s_top, [placed.bit_depth]])
     return md, out_t, out_m, out_n
+
+
+def breakaway_torque(config, bit_depth: float | None = None, rtol: float = RTOL) -> float:
+    """The torque (N m) that starts the string at rest off bottom turning: the soft string's
+    rotating torque μs Σ N r with each interval's static coefficient (static_friction; the
+    kinetic one where none is given, and the wall's contact friction in a hole without
+    intervals), the bit at ``bit_depth`` (default the string's length)."""
+    path = path_of(config)
+    depth = config.total_length if bit_depth is None else float(bit_depth)
+    _check_depth(config, path, depth, "bit depth")
+    placed = place_string(config, path, depth)
+    intervals = config.wellbore.intervals
+    if intervals:
+        mid = 0.5 * (placed.s_top + placed.s_bot)
+        static = np.array([iv.static_friction for iv in intervals])[interval_index(intervals, mid)]
+        placed = dataclasses.replace(placed, mu=static)
+    _, _, torque, _ = integrate(placed, "rotating_off_bottom", 0.0, 0.0, rtol)
+    return float(torque[0])
 
 
 def bit_torque(config) -> float:
