@@ -173,3 +173,41 @@ def test_standstill_refuses_a_top_drive_too_weak_to_start_the_string(tmp_path):
     model = dsfem.load(path)
     with pytest.raises(InputError, match=r"top.torque_limit = 1000 N m: the top drive cannot start"):
         simulate(model, duration=1.0, window_s=0.5, start="standstill")
+
+
+def inclined_drive_text(rpm: float) -> str:
+    """examples/inclined_well.toml off bottom, turned by a top drive (J = 2900 kg m^2, the field
+    rig of Aarsnes & Shor; stiff PI loop) at `rpm`."""
+    text = (EXAMPLES / "inclined_well.toml").read_text()
+    for old, new in (('model = "constant_speed"',
+                      'model = "drive"\ninertia = 2900\n[top.controller]\ntype = "stiff"'),
+                     ("wob = 100e3", "wob = 100e3\non_bottom = false"),
+                     ("rpm = 110 ", f"rpm = {rpm:g} ")):
+        assert old in text
+        text = text.replace(old, new, 1)
+    return text
+
+
+def test_standstill_in_an_inclined_hole_breaks_away_and_slides_at_the_soft_strings_torque(tmp_path):
+    """From standstill in the 30° hole (full lateral model, the wall's one friction coefficient)
+    the surface torque reaches the break-away torque μ Σ N r of the soft string before the bit
+    moves, and once the whole string slides its mean is the soft string's rotating torque plus
+    the mud's torsional drag within 2 % (docs/theory/well_dynamics.md)."""
+    from dsfem.analysis.torque_drag import breakaway_torque
+
+    path = tmp_path / "incl.toml"
+    path.write_text(inclined_drive_text(60))
+    model = dsfem.load(path)
+    cfg = model.config
+    result = simulate(model, duration=30.0, window_s=10.0, start="standstill",
+                      method="generalized_alpha")
+    assert result.response.ok
+    s, summary = result.series, result.summary()
+    soft = breakaway_torque(cfg)
+    mud = cfg.damping.mud_torsional * cfg.total_length * cfg.top.omega
+    # stuck while the top winds the string up: the bit has not turned at 3 s
+    early = s["t_s"] <= 3.0
+    assert np.all(np.abs(s["bit_speed_rad_s"][early]) < 0.1 * cfg.top.omega)
+    assert summary["surface_torque_peak_nm"] >= soft
+    assert summary["stick_fraction"] == 0.0  # the window is all sliding
+    assert summary["surface_torque_mean_nm"] == pytest.approx(soft + mud, rel=0.02)
