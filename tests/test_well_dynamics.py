@@ -211,3 +211,22 @@ def test_standstill_in_an_inclined_hole_breaks_away_and_slides_at_the_soft_strin
     assert summary["surface_torque_peak_nm"] >= soft
     assert summary["stick_fraction"] == 0.0  # the window is all sliding
     assert summary["surface_torque_mean_nm"] == pytest.approx(soft + mud, rel=0.02)
+
+
+def test_sticking_map_and_its_figure(tmp_path):
+    """From standstill every node starts stuck (speed 0) and, with the string turning at the set
+    speed, none is; the figure of where it sticks is written."""
+    model, _ = load(tmp_path, on_bottom="false", ramp=1.0)
+    result = simulate(model, duration=3.0, window_s=1.0, start="standstill",
+                      method="generalized_alpha")
+    sticking = result.sticking
+    assert sticking["md_m"].shape == (model.n_nodes,)
+    assert sticking["md_m"][-1] == pytest.approx(model.mesh.node_x[-1])
+    speed = sticking["speed_rad_s"]
+    assert np.all(speed[0] == 0.0)
+    assert np.allclose(speed[:, -1], result.series["bit_speed_rad_s"])
+    assert np.allclose(speed[:, 0], result.series["table_speed_rad_s"])
+    paths = result.write(tmp_path / "out")
+    assert (tmp_path / "out" / "sticking.png") in [p for p in paths]
+    on, _ = load(tmp_path, "on.toml")
+    assert simulate(on, duration=0.5, window_s=0.2).sticking is None

@@ -30,7 +30,7 @@ from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptio
 from dsfem.dynamics.registry import METHODS
 from dsfem.analysis.metrics import stick_slip_metrics
 from dsfem.analysis.torque_drag import breakaway_torque
-from dsfem.io.plots import plot_borehole, plot_stick_slip, stick_slip_panels
+from dsfem.io.plots import plot_borehole, plot_stick_slip, plot_sticking, stick_slip_panels
 from dsfem.io.results import Result, json_number, json_ready
 from dsfem.io.window import last_window
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
@@ -85,6 +85,9 @@ class StickSlipResult(Result):
     reduction: dict | None = None  # how --modes auto chose the count (select_modes)
     lateral: dict | None = None  # in a borehole: whirl and wall contact (analysis.whirl)
     on_bottom: bool = True  # False: bit.on_bottom = false, the bit law was off
+    # off bottom or from standstill: {"md_m": (nodes,), "speed_rad_s": (nt, nodes) absolute
+    # angular speed of each node} for the figure of where the string sticks (sticking_map)
+    sticking: dict | None = field(default=None, repr=False)
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
@@ -156,6 +159,8 @@ class StickSlipResult(Result):
         figs = plot_stick_slip(self)
         if self.lateral is not None:
             figs.update(plot_borehole(self))
+        if self.sticking is not None:
+            figs["sticking"] = plot_sticking(self)
         return figs
 
     def write(self, out_dir, figures: bool = True) -> list[Path]:
@@ -260,9 +265,25 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         lateral = lateral_summary(model, hole, resp.t, resp.e, forces,
                                   window_s=min(window_s, float(t[done][-1])))
         series.update(node_series(hole, resp, forces, monitored_nodes(model, hole)))
+    sticking = None
+    if start == "standstill" or not model.config.bit.on_bottom:
+        sticking = sticking_map(model, dyn, resp)
     return StickSlipResult(series=series, metrics=metrics, response=resp,
                            model_kind="full" if modes is None else "reduced", gains=dyn.gains,
-                           start=start, lateral=lateral, on_bottom=model.config.bit.on_bottom)
+                           start=start, lateral=lateral, on_bottom=model.config.bit.on_bottom,
+                           sticking=sticking)
+
+
+def sticking_map(model, dyn: Dynamics, resp: Response) -> dict:
+    """{"md_m": the nodes' depths along the string (m), "speed_rad_s": (nt, nodes) each node's
+    absolute angular speed Ω + φ̇ (rad/s; a held torsional DOF turns at Ω)}: where along the
+    string it sticks (|speed| below the stick threshold) and when."""
+    speed = np.full((resp.t.size, model.n_nodes), dyn.omega)
+    for node in range(1, model.n_nodes + 1):
+        k = model.dof(node, "phi")
+        if k >= 0:
+            speed[:, node - 1] += resp.ed[:, k]
+    return {"md_m": np.asarray(model.mesh.node_x, float), "speed_rad_s": speed}
 
 
 def check_standstill(model, modes=None) -> None:

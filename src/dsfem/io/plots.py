@@ -535,6 +535,38 @@ def plot_convergence(levels, metrics, ax=None):
     return fig
 
 
+def plot_sticking(result):
+    """Where along the string it sticks: a map of depth along the string against time, dark
+    where a node's absolute angular speed is below the stick threshold (stuck) and light where
+    it slides, over the surface torque and the bit speed against time. ``result.sticking``
+    holds the nodes' depths and speeds (dsfem.analysis.stickslip.sticking_map)."""
+    s = result.series
+    t = s["t_s"]
+    md = result.sticking["md_m"]
+    speed = result.sticking["speed_rad_s"]
+    threshold = result.metrics.get("stick_threshold_rad_s") or 0.1
+    done = np.isfinite(speed[:, 0])
+    stuck = (np.abs(speed[done]) < threshold).astype(float)
+    plt = _pyplot()
+    fig, (a0, a1, a2) = plt.subplots(3, 1, sharex=True, figsize=(7.0, 8.0), layout="constrained",
+                                     height_ratios=(2, 1, 1))
+    a0.pcolormesh(t[done], md, stuck.T, cmap="Greys", vmin=0.0, vmax=1.0, shading="nearest",
+                  rasterized=True)
+    a0.invert_yaxis()
+    a0.set_ylabel("depth along the string (m)")
+    a0.set_title(f"Stuck (dark: |ω| < {threshold:g} rad/s) or sliding along the string")
+    a1.plot(t, s["surface_torque_nm"] / 1e3, linewidth=0.8)
+    a1.set_ylabel("surface torque (kN·m)")
+    a2.plot(t, s["bit_speed_rad_s"], label="bit", linewidth=0.8)
+    a2.plot(t, s["table_speed_rad_s"], label="top", linewidth=0.8, alpha=0.8)
+    a2.set_ylabel("angular speed (rad/s)")
+    a2.set_xlabel("time (s)")
+    a2.legend(fontsize=8)
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3)
+    return fig
+
+
 def plot_borehole(result) -> dict:
     """{name: Figure} of a stick-slip run in a borehole: the orbits of the monitored nodes over
     the metrics window inside their hole circle (clearance; the low side is +v), and their
