@@ -5,14 +5,14 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 DURATION ?= 60
 
-.PHONY: all venv derive check-derive audit test test-slow run bench clean clean-cache
+.PHONY: all venv derive check-derive audit test test-slow run bench docs clean clean-cache
 
 all: test
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[test]"
+	$(PY) -m pip install --quiet -e ".[test,docs]"
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -32,6 +32,12 @@ audit: $(STAMP)
 test: $(STAMP) check-derive
 	$(PY) -m pytest -m "not slow" -q
 
+# The documentation site, offline: warnings are errors (-W), every reference checked (-n).
+# tests/test_docs.py runs the same build (and every docs/tutorials/*.py) in `make test`.
+docs: $(STAMP)
+	$(PY) -m sphinx -E -W -n --keep-going -q -b html docs build/docs
+	@echo "open build/docs/index.html"
+
 test-slow: $(STAMP)
 	$(PY) -m pytest -m slow -q
 
@@ -50,7 +56,8 @@ run: $(STAMP)
 	done
 	$(VENV)/bin/dsfem static examples/inclined_well.toml --out results/inclined_well
 	# the BHA in a near-vertical (2 deg) 0.311 m hole with a stabilizer and a collar imbalance:
-	# lying on the low side, rocked by the imbalance (lateral numbers converged, README)
+	# lying on the low side, rocked by the imbalance (lateral numbers converged:
+	# docs/validation/mesh_convergence.md)
 	$(VENV)/bin/dsfem simulate examples/bha_whirl.toml --duration $(DURATION) --out results/bha_whirl
 	# the regenerative PDC bit on the damped string: linear stability of steady drilling with the
 	# delay (docs/theory/regenerative_bit.md); the time simulation waits for the integrators
@@ -70,4 +77,4 @@ clean-cache:
 	find src generated -name '*.nbi' -delete -o -name '*.nbc' -delete
 
 clean: clean-cache
-	rm -rf $(VENV) results build *.egg-info src/*.egg-info
+	rm -rf $(VENV) results build docs/_api *.egg-info src/*.egg-info

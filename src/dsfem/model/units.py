@@ -5,7 +5,7 @@ A config value may be a plain number (SI) or a quantity string: ``"5 in"``, ``"3
 ``"15 kft*lbf"``. :func:`to_si` turns one into the SI float of its kind or raises a one-line
 ConfigError naming the key. :func:`si_config` walks a TOML-shaped dict and converts every key
 whose kind is known (:data:`KEY_KINDS`), so the rest of the config reader sees only numbers.
-The field units of ``--units field`` are :data:`FIELD_UNITS` and :func:`to_field`.
+The field units of ``--units field`` are :data:`FIELD_UNITS`, and :func:`display_factor` converts to them.
 
 pint is loaded on the first quantity string, so a config of plain numbers never imports it.
 """
