@@ -31,9 +31,14 @@ from dsfem.dynamics import registry
 from dsfem.dynamics.rhs import diagnostics as compiled_diagnostics
 from dsfem.dynamics.rhs import rhs as compiled_rhs
 from dsfem.dynamics.schemes import exponential as exponential_scheme
+from dsfem.dynamics import rock_bit
+from dsfem.dynamics.rock_pack import rock_workspace_width
 from dsfem.dynamics.system import (
     needs_borehole,
+    D_MOTOR,
     F_LAW,
+    F_TOP,
+    N_DIAGNOSTICS,
     N_CONTROL,
     N_DIAG,
     P_W0,
@@ -211,6 +216,10 @@ class Dynamics:
         if modes is not None and needs_borehole(cfg):
             raise InputError("modes: the reduced models carry no wall contact, inclined-hole "
                              "gravity or mass imbalance; use the full model (modes = None)")
+        self.rock = getattr(cfg.bit, "rock", None) is not None and options.bit
+        if modes is not None and self.rock:
+            raise InputError("modes: the reduced models do not carry the [bit.rock] regenerative "
+                             "bit's rock profile; use the full model (modes = None)")
         if modes is not None and model.has_top_drive:
             raise InputError('modes: a reduced model needs the top twist held (top.model = '
                              '"constant_speed"); with a top drive use the full model (modes = None)')
@@ -246,7 +255,8 @@ class Dynamics:
         self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs,
                                 self.hole)
         self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0,
-                            self.sys.ab_proj.shape[0])
+                            self.sys.ab_proj.shape[0],
+                            rock_workspace_width(self.sys.law_params) if self.rock else 0)
         self.n = n
         #: the implicit integrator runs a state on the axis on the axial-torsional DOFs alone
         #: where that is exact (system.axial_torsional_restriction); False: on every DOF (the
@@ -313,10 +323,19 @@ class Dynamics:
         bphi = m.bit_torsion_dof
         if bphi < 0 or not self.options.bit:
             return e, np.zeros(self.n), c
-        tob0, _ = torque_on_bit(int(sys.iflags[F_LAW]), sys.law_params, sys.fpar[P_W0],
-                                self.omega, 0.0)
-        idx = np.nonzero((m.dof_family == "torsional") & (np.arange(self.n) != m.top_torsion_dof))[0]
         f = np.zeros(self.n)
+        if self.rock:
+            # the regenerative bit at depth of cut d0 = 2π V/Ω: TOB0 = ½ ε a² d0 + ½ μ γ a σ a l,
+            # and the WOB of steady drilling, W_c + σ a l, replaces W0 at the bit
+            wob0, tob0 = rock_bit.steady_forces(sys.law_params, self.omega)
+            if m.bit_axial_dof >= 0:
+                f[m.bit_axial_dof] = sys.fpar[P_W0] - wob0
+            family = (m.dof_family == "torsional") | (m.dof_family == "axial")
+        else:
+            tob0, _ = torque_on_bit(int(sys.iflags[F_LAW]), sys.law_params, sys.fpar[P_W0],
+                                    self.omega, 0.0)
+            family = m.dof_family == "torsional"
+        idx = np.nonzero(family & (np.arange(self.n) != m.top_torsion_dof))[0]
         f[bphi] = -tob0
         e[idx] = np.linalg.solve(m.stiffness[np.ix_(idx, idx)], f[idx])
         if m.has_top_drive:
@@ -363,6 +382,13 @@ class Dynamics:
                              "basis); use method='dopri5'")
         if scheme.name == "generalized_alpha" and not (0.0 <= rho_inf <= 1.0):
             raise InputError(f"rho_inf = {rho_inf}: must be in [0, 1]")
+        if self.rock:
+            if scheme.function is None:
+                raise InputError('method = "scipy": solve_ivp cannot commit the [bit.rock] '
+                                 "profile on accepted steps only; use 'dopri5', 'dop853' or "
+                                 "'generalized_alpha'")
+            # a step turns the bit through at most a quarter of a blade sector at 4 Ω
+            max_step = min(max_step, self.rock_max_step)
         start = time.perf_counter()
         if scheme.function is None:
             Y, stats, status, message = self._run_scipy(y0, t, rtol, atol, max_step, scipy_method)
@@ -371,7 +397,10 @@ class Dynamics:
                                                 progress, on_interrupt, first_step, rho_inf)
             message = STATUS_TEXT[int(status)]
         wall = time.perf_counter() - start
-        diag = _compiled(compiled_diagnostics, self.sys, t, Y, self.ws)
+        if self.rock:
+            diag = self._rock_diagnostics(t, Y)
+        else:
+            diag = _compiled(compiled_diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
                         status=int(status), message=message, wall_time_s=wall, n_dof=self.n,
                         reduced_modes=self.basis.retained if self.reduced else None,
@@ -422,6 +451,8 @@ class Dynamics:
                     + exponential_scheme.coefficient_cache(self.basis.k)
                     + (int(order), int(level)))
         function = scheme.function
+        if self.rock:  # the surface of steady drilling under the starting state
+            rock_bit.start_rock(sys, ws, float(t[0]), y if cols is not None else y0)
 
         def chunk(y, t_chunk, h, budget):
             return function(sys, y, t_chunk, rtol, atol, h, max_step, budget, ws, *args)
@@ -439,6 +470,35 @@ class Dynamics:
         else:
             stats["integrator"] = scheme.name + (" (reduced model)" if self.reduced else "")
         return Y, stats, int(status)
+
+    @property
+    def rock_max_step(self) -> float:
+        """The largest step (s) with the regenerative bit: a quarter of the time a blade sector
+        takes at 4 Ω (dsfem.laws.rock.commit assumes a step turns the bit through less than one
+        sector; a slipping bit turns at up to ~3 Ω)."""
+        blades = int(self.sys.law_params[0])
+        return 0.25 * (2 * np.pi / blades) / (4.0 * self.omega)
+
+    def _rock_diagnostics(self, t: np.ndarray, Y: np.ndarray) -> np.ndarray:
+        """diagnostics() of a regenerative-bit run: the forces at each output state against the
+        profile as the blades left it up to there, rebuilt from the steady surface under Y[0] by
+        committing the output states in turn (the profile between two outputs is then the
+        commit's U linear in Φ over the output interval, not over the run's steps)."""
+        ws = self.ws.copy()
+        rock_bit.start_rock(self.sys, ws, float(t[0]), Y[0])
+        out = np.full((Y.shape[0], N_DIAGNOSTICS), np.nan)
+        tmp = np.empty(Y.shape[1])
+        diag = np.zeros(N_DIAG)
+        drive = self.sys.iflags[F_TOP] >= 0
+        for k in range(Y.shape[0]):
+            if not np.isfinite(Y[k, 0]):
+                break
+            compiled_rhs(t[k], Y[k], self.sys, tmp, ws, diag)
+            out[k, :D_MOTOR] = diag[:D_MOTOR]
+            if drive:
+                out[k, D_MOTOR:N_DIAGNOSTICS] = diag[D_MOTOR:N_DIAGNOSTICS]
+            rock_bit.commit_rock(ws)
+        return out
 
     def _run_exponential(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt,
                          first_step=0.0, order: int = 3, level: int = -1):

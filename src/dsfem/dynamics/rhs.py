@@ -59,6 +59,7 @@ from dsfem.model.assembly import (
 )
 from dsfem.laws.bit import torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_imbalance_forces
+from dsfem.dynamics.rock_bit import rock_bit_forces
 from dsfem.model.borehole import add_contact_forces
 from dsfem.dynamics.system import (
     AB_A,
@@ -96,6 +97,7 @@ from dsfem.dynamics.system import (
     F_RED_LATERAL,
     F_RED_TORSION,
     F_REDUCED,
+    F_ROCK,
     F_TOP,
     F_TOP2,
     M_MASS,
@@ -273,6 +275,9 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
         add_contact_forces(sys.contact_props, sys.contact_dofs, sys.contact_active, e, ed, f)
     if iflags[F_IMBALANCE] != 0:
         add_imbalance_forces(sys.imbalance, sys.contact_dofs, omega, t, e, ed, f)
+    if iflags[F_ROCK] != 0 and iflags[F_BIT] != 0:  # the regenerative bit (dynamics.rock_bit)
+        rock_bit_forces(t, e, ed, sys, f, ws, diag)
+        return
     bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
     wob = fpar[P_W0]
     tob = 0.0

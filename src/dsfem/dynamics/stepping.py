@@ -46,7 +46,9 @@ from dsfem.dynamics.system import (
     W_LAW_TRIAL,
     W_SCALARS,
     WS_COMMITS,
+    WS_ROCK,
 )
+from dsfem.dynamics.rock_bit import commit_rock
 
 #: the controller's safety factor (every scheme)
 SAFETY = 0.9
@@ -165,3 +167,6 @@ def commit_step(ws, law_state):
     ws[W_SCALARS, WS_COMMITS] += 1.0
     for i in range(law_state):
         ws[W_LAW_COMMITTED, i] = ws[W_LAW_TRIAL, i]
+    # the regenerative bit's rock profile is lowered where the blades passed (dynamics.rock_bit)
+    if ws[W_SCALARS, WS_ROCK] != 0.0:
+        commit_rock(ws)

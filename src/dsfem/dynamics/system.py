@@ -41,6 +41,7 @@ from dsfem.laws.bit import LAW_KARNOPP, pack_law
 from dsfem.model.borehole import Borehole, nodal_imbalance
 from dsfem.generated.contact_kernels import PROP_NAMES as CONTACT_PROP_NAMES
 from dsfem.dynamics.layout import Layout
+from dsfem.dynamics.rock_pack import RB_Z_AXIAL, pack_rock_system, rock_workspace_width
 
 # ------------------------------------------------------------------------------ iflags layout
 IFLAGS = Layout("iflags", "F_", [
@@ -71,10 +72,12 @@ IFLAGS = Layout("iflags", "F_", [
                  "2·F_NORM_N values): the model's own n, also in its axial-torsional restriction"),
     ("F_LAW_STATE", "how many values of committed law state the laws keep in the workspace row "
                     "W_LAW_COMMITTED (0: no law carries a history)"),
+    ("F_ROCK", "1: the bit law is the regenerative one (dsfem.dynamics.rock_bit: law_params is "
+               "its packed array, the rock profile is in the workspace block at WS_ROCK)"),
 ])
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
  F_DAMPED, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT, F_IMBALANCE, F_AT_ROWS,
- F_NORM_N, F_LAW_STATE) = IFLAGS
+ F_NORM_N, F_LAW_STATE, F_ROCK) = IFLAGS
 IFLAGS.check(globals())
 N_IFLAGS = IFLAGS.size
 REDUCED_LOCAL, REDUCED_FULL_PROJECTION = 1, 2
@@ -242,19 +245,27 @@ SCALARS = Layout("ws[W_SCALARS]", "WS_", [
                      "right-hand side, so that the next call clears it and the mass solve "
                      "iterates"),
     ("WS_COMMITS", "accepted steps committed since the workspace was made (commit_step)"),
+    ("WS_ROCK", "where the regenerative bit's block starts in the flattened workspace (rows "
+                "after the model's, dsfem.dynamics.rock_bit: its trial values, then the rock "
+                "profile as of the last accepted step); 0: no such block"),
 ])
-(WS_MC_ACTIVE, WS_COMMITS) = SCALARS
+(WS_MC_ACTIVE, WS_COMMITS, WS_ROCK) = SCALARS
 SCALARS.check(globals())
 
 
-def workspace(n: int, p: int, k: int = 0, fields: int = 0) -> np.ndarray:
+def workspace(n: int, p: int, k: int = 0, fields: int = 0, law_width: int = 0) -> np.ndarray:
     """Scratch rows (W_* above) for n DOF, half-bandwidth p, k retained modes and a reduced
     axial-bending force on `fields` field DOFs (sys.ab_proj's rows; rows W_E, W_F hold
-    fields + 1 values, see axial_bending_quadrature). The Mc(e) band starts marked active, so
-    that the first right-hand side clears it."""
-    ws = np.zeros((W_BANDS + 2 * (2 * p + 1) + (p + 1) + N_MODAL_ROWS,
-                   max(n, ELEMENT_DOFS, k, fields + 1 if fields else 0)))
+    fields + 1 values, see axial_bending_quadrature); law_width: the values the regenerative bit's
+    block needs (dsfem.dynamics.rock_pack.rock_workspace_width), whole rows after the model's. The Mc(e) band
+    starts marked active, so that the first right-hand side clears it."""
+    rows = W_BANDS + 2 * (2 * p + 1) + (p + 1) + N_MODAL_ROWS
+    width = max(n, ELEMENT_DOFS, k, fields + 1 if fields else 0)
+    law_rows = -(-law_width // width)  # whole rows after the model's, read flattened
+    ws = np.zeros((rows + law_rows, width))
     ws[W_SCALARS, WS_MC_ACTIVE] = 1.0
+    if law_rows:
+        ws[W_SCALARS, WS_ROCK] = float(rows * width)
     return ws
 
 
@@ -381,6 +392,14 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         band_cholesky_solve(chol, p, z)
         vecs[V_ZBIT] = z
     law_id, law_params = pack_law(cfg.bit.friction.law, cfg.bit.friction.as_dict())
+    rock = getattr(cfg.bit, "rock", None)
+    if rock is not None:  # the regenerative bit (dsfem.dynamics.rock_bit) replaces the friction law
+        law_params = pack_rock_system(model, rock)
+        if bu >= 0:  # the axial hold force's compliance: the bit's entry of M0⁻¹ e_u
+            z = np.zeros(n)
+            z[bu] = 1.0
+            band_cholesky_solve(chol, p, z)
+            law_params[RB_Z_AXIAL] = z[bu]
     at_rows = band_rows_reaching((mats[M_MASS], mats[M_STIFF], mats[M_RATE]),
                                  vecs[V_BENDING] == 0.0)
     iflags = np.zeros(N_IFLAGS + at_rows.size, dtype=np.int64)
@@ -391,7 +410,8 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     iflags[F_AXIAL_BENDING] = int(options.axial_bending)
     iflags[F_BIT] = int(options.bit)
     iflags[F_LAW] = law_id
-    iflags[F_KARNOPP] = int(law_id == LAW_KARNOPP)
+    iflags[F_KARNOPP] = int(law_id == LAW_KARNOPP and rock is None)
+    iflags[F_ROCK] = int(rock is not None)
     iflags[F_BIT_U] = bu
     iflags[F_BIT_PHI] = bphi
     iflags[F_DAMPED] = int(np.any(model.damping_band != 0.0))
@@ -545,7 +565,8 @@ def axial_torsional_restriction(sys: System) -> Restriction | None:
                               contact_dofs=sys.contact_dofs[:0],
                               contact_active=sys.contact_active[:0],
                               imbalance=sys.imbalance[:0])
-    return Restriction(restricted, at, workspace(nc, pc))
+    law_width = rock_workspace_width(sys.law_params) if f[F_ROCK] != 0 else 0
+    return Restriction(restricted, at, workspace(nc, pc, law_width=law_width))
 
 
 def needs_borehole(config) -> bool:

@@ -83,6 +83,7 @@ from dsfem.laws.bit import karnopp_holds, torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_imbalance_tangent
 from dsfem.model.borehole import add_contact_tangent
 from dsfem.dynamics.rhs import _mass_solve, physical_forces
+from dsfem.dynamics.rock_bit import add_rock_tangent
 from dsfem.dynamics.layout import Layout
 from dsfem.dynamics.stepping import (
     NONFINITE_SHRINK,
@@ -111,6 +112,7 @@ from dsfem.dynamics.system import (
     F_KARNOPP,
     F_LAW,
     F_NORM_N,
+    F_ROCK,
     F_TOP,
     F_TOP2,
     M_MASS,
@@ -379,7 +381,7 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
                 _add_entry(S, p, top, iflags[F_TOP2], -ck * kp * g)
     held = 0
     bu, bphi = iflags[F_BIT_U], iflags[F_BIT_PHI]
-    if iflags[F_BIT] != 0 and bphi >= 0:
+    if iflags[F_BIT] != 0 and bphi >= 0 and iflags[F_ROCK] == 0:  # (rock: add_rock_tangent)
         phi_abs = omega * t + e[bphi]
         wob = weight_on_bit(fpar[P_W0], fpar[P_KF], fpar[P_X0], phi_abs)
         dwob = fpar[P_KF] * fpar[P_X0] * np.cos(phi_abs)
@@ -505,10 +507,12 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     # the extrapolated predictor and the one-iteration stop need smooth forces (neither the
     # wall's contact nor the Karnopp stick band, whose branches switch within a step) and no
     # controller states (their trapezoidal rule takes the rates of the last iterate evaluated)
-    smooth = iflags[F_KARNOPP] == 0 and iflags[F_CONTACT] == 0 and nc == 0
+    # (the regenerative bit's stick, lift-off and piecewise-linear profile switch branches too)
+    rock = iflags[F_ROCK] != 0 and iflags[F_BIT] != 0
+    smooth = iflags[F_KARNOPP] == 0 and iflags[F_CONTACT] == 0 and nc == 0 and not rock
     mask = sys.vecs[V_BENDING]
     refresh = True
-    karnopp = iflags[F_KARNOPP] != 0
+    karnopp = iflags[F_KARNOPP] != 0 or rock  # a fresh Newton matrix every step
     loc, loc_ed, loc_a, unit, buf, buf2 = element_scratch()
     t = t_out[0]
     t_end = t_out[-1]
@@ -588,6 +592,8 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
                               loc_ed, loc_a, unit, buf2, mc, ws[W_SCALARS, WS_MC_ACTIVE] != 0.0)
+                if rock:  # the law's tangents at this iterate (dynamics.rock_bit)
+                    add_rock_tangent(S, p, ck, sys, ws)
                 n_jac += 1
                 refresh = False
                 jac_h = h
