@@ -22,7 +22,6 @@ from pathlib import Path
 import numpy as np
 
 from dsfem.errors import InputError
-from dsfem.laws.rock import check_not_regenerative
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.dynamics.registry import METHODS
@@ -192,7 +191,6 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     static_correction (reduced models): add the residual static modes of the bit's WOB and TOB
     (dsfem.reduction.ReducedBasis), so that the bit's static twist and stretch are exact.
     """
-    check_not_regenerative(getattr(model, "config", None), "simulate")
     if not isinstance(model, Model):
         raise TypeError(f"model: expected a dsfem Model (dsfem.load), got {type(model).__name__}")
     check_start(start)

@@ -147,7 +147,8 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     rtol, atol: None takes, for each run, the default of the integrator that runs it
     (TRANSIENT_TOLERANCES; summary()["full"] and ["reduced"] say which and at what tolerance).
     """
-    check_not_regenerative(getattr(model, "config", None), "transient")
+    if options is not None and options.bit:  # the bit is off by default: its law does not act
+        check_not_regenerative(getattr(model, "config", None), "transient with the bit law on")
     if on_interrupt not in ("raise", "stop"):
         raise InputError(f"on_interrupt = {on_interrupt!r}: must be 'raise' or 'stop'")
     if not isinstance(model, Model):

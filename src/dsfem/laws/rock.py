@@ -247,8 +247,10 @@ def commit(U, Phi, profile, params):
 
 
 def check_not_regenerative(config, what: str) -> None:
-    """Refuse a [bit.rock] config in an analysis whose time integrators do not yet carry the
-    regenerative bit's profile (one-line InputError naming ``what``)."""
+    """Refuse a [bit.rock] config in an analysis that does not take the regenerative bit (the
+    severity maps over WOB x RPM: its steady WOB follows from the ROP), one-line InputError
+    naming ``what``."""
     if getattr(getattr(config, "bit", None), "rock", None) is not None:
-        raise InputError(f"{what}: the [bit.rock] regenerative law is not in the time integrators "
-                         "yet (dsfem stability maps it); use a [bit.friction] law here")
+        raise InputError(f"{what}: the [bit.rock] regenerative law is not in the WOB x RPM "
+                         "severity maps (dsfem simulate runs it, dsfem stability maps it over "
+                         "--rop x --rpm); use a [bit.friction] law here")
