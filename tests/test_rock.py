@@ -309,12 +309,11 @@ def test_feed_and_rate_need_the_rock_table(paper):
         config_from_dict({**d, "bit": {**d["bit"], "rop_m_per_h": 5.0}})
 
 
-def test_time_simulation_refuses_the_rock_law_in_one_line():
-    import dsfem
-    from dsfem.analysis.stickslip import simulate
+def test_the_severity_maps_refuse_the_rock_law_in_one_line():
+    from dsfem.analysis.severity import SweepSettings, severity_sweep
 
-    with pytest.raises(InputError, match="simulate: the .bit.rock. regenerative law is not in the time integrators"):
-        simulate(dsfem.model.drillstring.Model(_rock_config(), lateral=False), duration=1.0)
+    with pytest.raises(InputError, match="sweep: the .bit.rock. regenerative law is not in the WOB x RPM"):
+        severity_sweep(_rock_config(), [1e4], [100.0], "stiff", "unused", SweepSettings())
 
 
 # ----------------------------------------------------------------------------- law vs linear theory
