@@ -53,8 +53,11 @@ run: $(STAMP)
 	# lying on the low side, rocked by the imbalance (lateral numbers converged, README)
 	$(VENV)/bin/dsfem simulate examples/bha_whirl.toml --duration $(DURATION) --out results/bha_whirl
 	# the regenerative PDC bit on the damped string: linear stability of steady drilling with the
-	# delay (docs/theory/regenerative_bit.md); the time simulation waits for the integrators
+	# delay (docs/theory/regenerative_bit.md), its time simulation at 110 rpm and 20 m/h, and the
+	# same string at 60 m/h and 70 rpm, where the law winds it into stick-slip
 	$(VENV)/bin/dsfem stability examples/rgd_pdc.toml --rop 2:60:50 --rpm 30:250:50 --out results/rgd/rgd_pdc
+	$(VENV)/bin/dsfem simulate examples/rgd_pdc.toml --duration $(DURATION) --out results/rgd/rgd_pdc_simulate
+	$(VENV)/bin/dsfem simulate examples/rgd_pdc_stickslip.toml --duration $(DURATION) --out results/rgd/rgd_pdc_stickslip
 	# a real well (J-shaped, 3000 m MD): its path, the soft-string torque and drag of the four
 	# operations and the broomstick chart, on the report page
 	$(VENV)/bin/dsfem well examples/j_well.toml --out results/j_well

@@ -944,6 +944,15 @@ def table(res: dict) -> str:
         L.append("   stiff / soft hook load: " + ", ".join(f"{op} {v:.4f}" for op, v in
                                                         we["stiff_over_soft_hook_load"].items()))
         L.append("")
+    if "rock" in res:
+        ro = res["rock"]
+        L.append(f"10. the regenerative bit, {ro['duration_s']:.0f} s on the damped string "
+                 f"(full model, {ro['integrator']})")
+        L.append(f"   paper law (khulief2007_damped)  {_t(ro['paper_s'])}   {ro['paper_steps']} steps")
+        L.append(f"   regenerative (rgd_pdc)          {_t(ro['rgd_s'])}   {ro['rgd_steps']} steps")
+        L.append(f"   ratio rgd / paper (best) {ro['ratio_best']:.2f}, (median) {ro['ratio_median']:.2f}"
+                 f"   aim <= 1.5: {_yes(ro['met_1.5x'])}")
+        L.append("")
     L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
     return "\n".join(L)
 
@@ -1091,6 +1100,41 @@ def bench_wells(repeats: int) -> dict:
     return out
 
 
+# ------------------------------------------------------------------------- 10. regenerative bit
+RGD_CASE = ROOT / "examples" / "rgd_pdc.toml"
+DAMPED_CASE = ROOT / "examples" / "khulief2007_damped.toml"
+
+
+def bench_rock(repeats: int, duration: float) -> dict:
+    """A `duration` s simulate() of the damped string with the regenerative PDC bit
+    (examples/rgd_pdc.toml) against the same run with the paper's law
+    (examples/khulief2007_damped.toml): full model, default integrator and tolerances, from
+    rest; repeats interleaved, each ratio from this one process."""
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.model.drillstring import load
+
+    paper, rgd = load(DAMPED_CASE), load(RGD_CASE)
+    simulate(paper, duration=1.0)  # warm-up: numba cache load
+    simulate(rgd, duration=1.0)
+    tp, tr = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        rp = simulate(paper, duration=duration)
+        tp.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        rr = simulate(rgd, duration=duration)
+        tr.append(time.perf_counter() - t0)
+    best = min(tr) / min(tp)
+    median = statistics.median(tr) / statistics.median(tp)
+    out = {"duration_s": duration, "integrator": rr.response.stats["integrator"],
+           "paper_s": summary(tp), "rgd_s": summary(tr),
+           "paper_steps": rp.response.stats["steps"], "rgd_steps": rr.response.stats["steps"],
+           "ratio_best": best, "ratio_median": median, "met_1.5x": best <= 1.5,
+           "rgd_metrics": {k: rr.metrics.get(k) for k in ("peak_ratio", "ssi", "stick_fraction")}}
+    log(f"rock bench: paper {min(tp):.2f} s, rgd {min(tr):.2f} s, ratio {best:.2f}")
+    return out
+
+
 # ------------------------------------------------------------------------------------ main
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -1100,7 +1144,7 @@ def main(argv=None) -> int:
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
     ap.add_argument("--only", nargs="+",
                     choices=("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells"),
+                             "reduced", "borehole", "wells", "rock"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -1109,7 +1153,7 @@ def main(argv=None) -> int:
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
     only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells"))
+                             "reduced", "borehole", "wells", "rock"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -1136,6 +1180,8 @@ def main(argv=None) -> int:
         res["borehole"] = bench_borehole(10.0 if args.quick else T_STICKSLIP)
     if "wells" in only:
         res["wells"] = bench_wells(repeats)
+    if "rock" in only:
+        res["rock"] = bench_rock(repeats, 10.0 if args.quick else T_STICKSLIP)
     res["machine"]["loadavg_end"] = list(os.getloadavg())
     res["total_wall_s"] = time.perf_counter() - start
     text = table(res)

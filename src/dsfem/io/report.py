@@ -370,8 +370,9 @@ def _stick_slip_section(page: _Page, folders: list[tuple[str, str]]) -> None:
     if not folders:
         return
     page.section("stickslip", "Stick-slip at the bit", [f"{p}summary.json" for _, p in folders])
-    page.add("<p>Self-excited torsional oscillation driven by the velocity-weakening bit; metrics "
-             "over the last part of the run (the window).</p>")
+    page.add("<p>Self-excited torsional oscillation driven by the bit law (the velocity-weakening "
+             "law, or the regenerative bit's delay: the runs named regenerative); metrics over the "
+             "last part of the run (the window).</p>")
     rows = [[_fixed(label)] + [_metric_cell(page, p + "summary.json", key, fmt, scale, unit)
                                for _, p in folders]
             for label, key, fmt, scale, unit in STICK_SLIP_ROWS]
@@ -596,6 +597,9 @@ def build_report(results_dir) -> str:
         control.append((root.name or "stability", ""))
     regenerative = _regenerative_folders(root)
     control = [c for c in control if c not in regenerative]
+    # `dsfem simulate` runs of a [bit.rock] config under rgd/ (make run): with the stick-slip runs
+    stick += [("regenerative " + name, p) for name, p in _subfolders(root, "rgd/*")
+              if not (root / p / "stability.csv").exists()]
     convergence = sorted({p.relative_to(root).as_posix() for pattern in
                           ("convergence/**/*.json", "**/convergence.json") for p in root.glob(pattern)})
     torque_drag = sorted(p.relative_to(root).as_posix() for p in root.glob("**/torque_drag.json"))
