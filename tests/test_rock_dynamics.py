@@ -188,3 +188,26 @@ def test_the_bit_held_axially_drills_at_the_rate():
     wob0, _ = rock_bit.steady_forces(dyn.sys.law_params, dyn.omega)
     # the WOB follows the depth of cut only (the bit's U is V t): within 1 % of steady
     np.testing.assert_allclose(r.diagnostics[:, 0], wob0, rtol=1e-2)
+
+
+def test_stick_slip_with_the_law_in_every_full_model_scheme():
+    """examples/rgd_pdc_stickslip.toml from rest: the law winds the string into stick-slip (no
+    velocity-weakening friction), the stuck bit held at zero speed by the hold torque; the three
+    full-model schemes give the same metrics (measured: within 1e-5)."""
+    from dsfem.analysis.stickslip import simulate
+
+    model = Model(load_config(EXAMPLES / "rgd_pdc_stickslip.toml"), lateral=False)
+    metrics = {}
+    for method, rtol, atol in (("generalized_alpha", 1e-7, 1e-9), ("dopri5", 1e-8, 1e-10),
+                               ("dop853", 1e-9, 1e-11)):
+        r = simulate(model, duration=30.0, window_s=20.0, method=method, rtol=rtol, atol=atol)
+        assert r.response.ok
+        speed = r.series["bit_speed_rad_s"][r.series["t_s"] > 10.0]
+        assert np.mean(np.abs(speed) <= 1e-3) > 0.02  # held: within the law's stick band
+        assert speed.min() > -1e-3  # no backward spin
+        metrics[method] = r.metrics
+    ga = metrics["generalized_alpha"]
+    assert ga["stick_fraction"] > 0.03 and ga["peak_ratio"] > 1.8
+    for other in ("dopri5", "dop853"):
+        for key in ("peak_ratio", "ssi", "period_s", "stick_fraction"):
+            assert metrics[other][key] == pytest.approx(ga[key], rel=1e-4, abs=1e-3), (other, key)

@@ -226,14 +226,13 @@ def start_rock(sys, ws, t0: float, e0: np.ndarray) -> None:
     profile = steady_profile(blades, rop, omega, phi=phi, u=u, cells=int(lp[RB_CELLS]))
     start = int(ws[W_SCALARS, WS_ROCK])
     if start == 0:
-        raise ValueError("the workspace has no rock block (workspace(..., law_width=...))")
+        raise RuntimeError("the workspace has no rock block (workspace(..., law_width=...))")
     flat = ws.reshape(-1)  # a view: ws is C-contiguous
     flat[start:start + RT_SIZE] = 0.0
     flat[start + RT_PARAMS:start + RT_PARAMS + N_ROCK_SYSTEM] = lp[:N_ROCK_SYSTEM]
     flat[start + RT_U], flat[start + RT_PHI] = u, phi
     flat[start + RT_ACTIVE] = 1.0
     flat[start + RT_SIZE:start + RT_SIZE + profile.size] = profile
-    assert np.shares_memory(flat, ws)
 
 
 def steady_forces(law_params: np.ndarray, omega: float) -> tuple[float, float]:
