@@ -5,14 +5,14 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 DURATION ?= 60
 
-.PHONY: all venv derive check-derive audit test test-slow run bench clean clean-cache
+.PHONY: all venv derive check-derive audit test test-slow run bench docs clean clean-cache
 
 all: test
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[test]"
+	$(PY) -m pip install --quiet -e ".[test,docs]"
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -32,6 +32,12 @@ audit: $(STAMP)
 test: $(STAMP) check-derive
 	$(PY) -m pytest -m "not slow" -q
 
+# The documentation site, offline: warnings are errors (-W), every reference checked (-n).
+# tests/test_docs.py runs the same build (and every docs/tutorials/*.py) in `make test`.
+docs: $(STAMP)
+	$(PY) -m sphinx -E -W -n --keep-going -q -b html docs build/docs
+	@echo "open build/docs/index.html"
+
 test-slow: $(STAMP)
 	$(PY) -m pytest -m slow -q
 
@@ -42,15 +48,18 @@ run: $(STAMP)
 	$(VENV)/bin/dsfem converge examples/khulief2007_damped.toml --duration $(DURATION) --out results/converge_damped
 	# the undamped paper case: DOPRI5 at its tolerance (the implicit path with the tolerance
 	# tightened tenfold per level costs hours on the undamped 8x mesh), axial-torsional (exact)
+	# --all-levels: the table shows how far it moves at every level (by default converge stops
+	# once a metric moved 10x the tolerance, here after level 2)
 	$(VENV)/bin/dsfem converge examples/khulief2007.toml --duration $(DURATION) --integrator dopri5 \
-	  --tighten 1 --no-lateral --out results/converge_paper
+	  --tighten 1 --no-lateral --all-levels --out results/converge_paper
 	for c in $(CONTROL_EXAMPLES); do \
 	  $(VENV)/bin/dsfem simulate examples/$$c.toml --duration $(DURATION) --out results/control/$$c || exit 1; \
 	  $(VENV)/bin/dsfem stability examples/$$c.toml --wob 0:250e3:50 --rpm 20:220:50 --out results/control/$$c || exit 1; \
 	done
 	$(VENV)/bin/dsfem static examples/inclined_well.toml --out results/inclined_well
 	# the BHA in a near-vertical (2 deg) 0.311 m hole with a stabilizer and a collar imbalance:
-	# lying on the low side, rocked by the imbalance (lateral numbers converged, README)
+	# lying on the low side, rocked by the imbalance (lateral numbers converged:
+	# docs/validation/mesh_convergence.md)
 	$(VENV)/bin/dsfem simulate examples/bha_whirl.toml --duration $(DURATION) --out results/bha_whirl
 	# the regenerative PDC bit on the damped string: linear stability of steady drilling with the
 	# delay (docs/theory/regenerative_bit.md), its time simulation at 110 rpm and 20 m/h, and the
@@ -73,4 +82,4 @@ clean-cache:
 	find src generated -name '*.nbi' -delete -o -name '*.nbc' -delete
 
 clean: clean-cache
-	rm -rf $(VENV) results build *.egg-info src/*.egg-info
+	rm -rf $(VENV) results build docs/_api *.egg-info src/*.egg-info

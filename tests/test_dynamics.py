@@ -37,7 +37,8 @@ from dsfem.analysis.transient import excitation
 from conftest import PAPER as PAPER_TOML
 
 
-# Table 1 of Khulief, Al-Sulaiman & Bashmal (2007), restated so that the weight scale does not come from dsfem
+# Table 1 of Khulief, Al-Sulaiman & Bashmal (2007), restated so that the weight scale does
+# not come from dsfem
 RHO, GRAV, W0 = 7850.0, 9.81, 100e3
 PIPE_AREA = math.pi / 4 * (0.127**2 - 0.095**2)
 COLLAR_AREA = math.pi / 4 * (0.2286**2 - 0.0762**2)

@@ -41,7 +41,8 @@ from pathlib import Path
 import numpy as np
 
 from dsfem import __version__
-from dsfem.model.config import MAX_RPM, InputError
+from dsfem.errors import CLIError, InputError, Interrupted  # noqa: F401  (CLIError: public here)
+from dsfem.model.config import MAX_RPM
 from dsfem.model.options import (ALL_CONTROLLERS, START_MODES, TRANSIENT_CASES, RangeError,
                                  check_grid, check_times)
 
@@ -51,13 +52,6 @@ __all__ = ["main", "build_parser", "command", "COMMANDS", "CLIError", "parse_ran
 EXIT_USAGE = 2  # bad input: same code as argparse's own usage errors
 EXIT_INTERNAL = 1  # a bug: short message and a hint to report it
 EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT), as a shell reports it
-
-
-class CLIError(InputError):
-    """Bad command-line input. The message is a single line."""
-
-    def __init__(self, message: str):
-        super().__init__(" ".join(str(message).split("\n")))
 
 
 # ----------------------------------------------------------------------------- registry
@@ -207,19 +201,39 @@ def add_config_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("config", metavar="CONFIG", help="TOML model configuration (see examples/)")
 
 
-def load_model(path: str):
-    """Validated Model from a config file; unreadable/invalid files raise ConfigError. A real
-    well (survey or hole intervals) is refused: the finite-element commands model a straight
-    hole, and only ``dsfem well`` and ``dsfem torque-drag`` follow the path (load_config)."""
-    from dsfem.model.drillstring import load
+#: models above this many DOF are announced before they are built (BUILD_SECONDS_PER_DOF:
+#: measured 5.2 us per DOF at 200 000 elements on the project's 2-core machine)
+LARGE_MODEL_DOF = 100_000
+BUILD_SECONDS_PER_DOF = 5.2e-6
 
-    model = load(path)
-    wb = model.config.wellbore
+
+def load_model(path: str, *, outputs: int | None = None, what: str = "", instead: str = "",
+               per_dof: float = 0.0):
+    """Validated Model from a config file; unreadable/invalid files raise ConfigError. Before
+    the model is built (seconds to minutes for a large mesh) its memory is estimated from the
+    config and refused in one line if it cannot fit: the model with ``per_dof`` bytes per DOF
+    of work, and a time history of ``outputs`` rows of every state (``what`` names the run,
+    ``instead`` what to do). A real well (survey or hole intervals) is refused: the
+    finite-element commands model a straight hole, and only ``dsfem well`` and
+    ``dsfem torque-drag`` follow the path."""
+    from dsfem.model.config import load_config
+    from dsfem.model.drillstring import (Model, check_history_memory, check_model_memory,
+                                         estimated_dof)
+
+    config = load_config(path)
+    wb = config.wellbore
     if wb.stations or wb.intervals:
         raise CLIError(f"{path}: has a survey or [[wellbore.intervals]]: `dsfem well` and "
                        "`dsfem torque-drag` use them; this command models a straight hole "
                        "(wellbore.inclination_deg, the sections' hole_diameter)")
-    return model
+    if outputs is not None:
+        check_history_memory(outputs, 2 * estimated_dof(config), what, instead)
+    check_model_memory(config, per_dof, instead=instead or "use fewer elements")
+    n = estimated_dof(config)
+    if n > LARGE_MODEL_DOF:  # seconds to minutes before any other output: say so at once
+        print(f"dsfem: {n - 6} DOF: building the model takes about "
+              f"{max(1.0, n * BUILD_SECONDS_PER_DOF):.0f} s", file=sys.stderr, flush=True)
+    return Model(config)
 
 
 def check_output_dir(path: str, name: str = "--out") -> Path:
@@ -271,8 +285,10 @@ def _modes_arguments(parser: argparse.ArgumentParser) -> None:
 def run_modes(args: argparse.Namespace) -> int:
     rpm = None if args.rpm is None else parse_rpm(args.rpm)
     count = check_count(args.count)
-    model = load_model(args.config)
-    from dsfem.analysis.modes import modes
+    from dsfem.analysis.modes import SPARSE_MODES_BYTES_PER_DOF, modes
+
+    model = load_model(args.config, per_dof=SPARSE_MODES_BYTES_PER_DOF,
+                       instead="use fewer elements")
 
     result = modes(model, rpm=rpm, count=count)
     if args.json:
@@ -322,7 +338,7 @@ def run_campbell(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_dict(), indent=2))
     if out is not None:
         make_output_dir(out)
-        for p in result.write(out):
+        for p in _result_files(result.write(out)):
             print(p, file=sys.stderr if args.json else sys.stdout)
     return 0
 
@@ -413,7 +429,12 @@ def run_transient_command(args: argparse.Namespace) -> int:
     tolerance = parse_tolerance(args.tolerance)
     amplitude = None if args.amplitude is None else parse_number(args.amplitude, "--amplitude")
     out = check_output_dir(args.out)
-    model = load_model(args.config)
+    model = load_model(args.config, outputs=int(round(duration / DT_OUT)) + 1,
+                       what=f"transient --duration {args.duration}",
+                       instead="ask for a shorter --duration, or use fewer elements")
+    _check_reducible(model, "transient",
+                     "the transient compares reduced models against the full one, so it "
+                     "needs a config without them (use simulate for the full model)")
     from dsfem.analysis.transient import run_transient
 
     result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
@@ -427,11 +448,11 @@ def run_transient_command(args: argparse.Namespace) -> int:
     if stopped:
         sys.stderr.write("\n" if sys.stderr.isatty() else "")
         print(f"dsfem: interrupted (the full model reached t = "
-              f"{result.summary()['t_reached_s']:.3g} s of "
-              f"{duration:g} s; the computed part is in {out}/ (timeseries.csv, summary.json "
-              "with solver_status = \"interrupted\"; no figures)", file=sys.stderr)
+              f"{result.summary()['t_reached_s']:.3g} s of {duration:g} s); the computed part "
+              f"is in {out}/ (timeseries.csv, summary.json with solver_status = "
+              "\"interrupted\"; no figures)", file=sys.stderr)
         return EXIT_INTERRUPTED
-    for p in paths:
+    for p in _result_files(paths):
         print(p, file=sys.stderr)
     return 0
 
@@ -467,7 +488,7 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
               tolerance: float, static_correction: bool, method: str):
     """Run (and with ``out`` write) one stick-slip simulation; ``modes``: None (full model), a
     count, or "auto" (select_modes on a check run). Ctrl-C: writes the computed part, prints
-    the message and raises _Interrupted."""
+    the message and raises Interrupted."""
     from dsfem.analysis.stickslip import select_modes, simulate, terminal_progress
 
     selection = None
@@ -492,8 +513,27 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
         result.write(out, figures=not stopped)
     if stopped:
         _say_interrupted(result, duration, out)
-        raise _Interrupted(result)
+        raise Interrupted(result)
     return result
+
+
+def _result_files(paths):
+    """The files a result wrote, without the folder's manifest (bookkeeping, not a result)."""
+    return [p for p in paths if Path(p).name != "manifest.json"]
+
+
+def _check_reducible(model, option: str, instead: str) -> None:
+    """Refuse (one line naming the option) a reduced model of a config it cannot represent."""
+    from dsfem.dynamics.system import needs_borehole
+
+    if needs_borehole(model.config):
+        raise CLIError(f"{option}: the reduced models carry no wall contact, inclined-hole "
+                       f"gravity or mass imbalance ({model.config.source or 'the config'} has a "
+                       f"borehole); {instead}")
+    if model.has_top_drive:
+        raise CLIError(f'{option}: a reduced model needs the top twist held (top.model = '
+                       f'"constant_speed"; {model.config.source or "the config"} has a top '
+                       f"drive); {instead}")
 
 
 def _say_interrupted(result, duration: float, out: Path | None) -> None:
@@ -503,14 +543,6 @@ def _say_interrupted(result, duration: float, out: Path | None) -> None:
           + (f"; the computed part is in {out}/ (timeseries.csv, summary.json with "
              "solver_status = \"interrupted\"; no figures)"
              if out is not None else ""), file=sys.stderr)
-
-
-class _Interrupted(Exception):
-    """A simulation stopped by Ctrl-C after writing what it computed (exit 130)."""
-
-    def __init__(self, result):
-        super().__init__("interrupted")
-        self.result = result
 
 
 @command("simulate", "self-excited stick-slip at the bit (Figs 12-16) and its metrics",
@@ -527,7 +559,12 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.no_lateral and modes is not None:
         raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
                        "torsional and axial modes already)")
-    model = load_model(args.config)
+    model = load_model(args.config, outputs=int(round(duration / DT_OUT)) + 1,
+                       what=f"simulate --duration {args.duration}",
+                       instead="simulate a shorter --duration (the metrics need only the last "
+                               "--window), or use fewer elements")
+    if modes is not None:
+        _check_reducible(model, "--model reduced", "use --model full")
     if args.no_lateral:
         from dsfem.model.drillstring import Model
 
@@ -537,7 +574,7 @@ def run_simulate(args: argparse.Namespace) -> int:
                            start=args.start, tolerance=tolerance,
                            static_correction=not args.no_static_correction,
                            method=integrator_method(args))
-    except _Interrupted as stop:
+    except Interrupted as stop:
         if args.json:
             print(json.dumps(stop.result.summary(), indent=2))
         return EXIT_INTERRUPTED
@@ -625,7 +662,7 @@ def run_stability(args: argparse.Namespace) -> int:
              if n_buckled else ""))
     if out is not None:
         make_output_dir(out)
-        for p in result.write(out):
+        for p in _result_files(result.write(out)):
             print(p)
     return 0
 
@@ -735,6 +772,11 @@ def _sweep_settings(args):
     return SweepSettings(duration_s=duration, window_s=window, start=args.start), ssi_max
 
 
+def _notice(text: str) -> None:
+    """A line on stderr that says what the command is doing while nothing else moves."""
+    print(f"dsfem: {text}", file=sys.stderr, flush=True)
+
+
 def sweep_progress(label: str):
     """Progress of a sweep: a bar on a terminal, a line per tenth of the points otherwise."""
     from dsfem.io.results import count_progress
@@ -756,7 +798,7 @@ def run_sweep_command(args: argparse.Namespace) -> int:
         res = severity_sweep(model.config, wob, rpm, controller, out, settings,
                              scheduler=args.scheduler, n_workers=args.workers,
                              progress=sweep_progress(f"sweep ({controller})"),
-                             retry_failed=args.retry_failed, ssi_max=ssi_max)
+                             retry_failed=args.retry_failed, ssi_max=ssi_max, notice=_notice)
     except KeyboardInterrupt:
         print(f"dsfem: interrupted; finished points are kept in {out}/points/, "
               "run the same command again to resume", file=sys.stderr)
@@ -808,7 +850,8 @@ def run_recommend(args: argparse.Namespace) -> int:
 
     try:
         rec = recommend(model.config, controllers, wob, rpm, out, settings, ssi_max=ssi_max,
-                        scheduler=args.scheduler, n_workers=args.workers, progress=progress)
+                        scheduler=args.scheduler, n_workers=args.workers, progress=progress,
+                        notice=_notice)
     except KeyboardInterrupt:
         print(f"dsfem: interrupted; finished points are kept in {out}/, run again to resume",
               file=sys.stderr)
@@ -850,12 +893,13 @@ def run_all(args: argparse.Namespace) -> int:
     from dsfem.analysis.paper import StickSlipInterrupted, run_paper_case
 
     try:
-        summary, report = run_paper_case(model, out, duration=duration, echo=print)
+        result = run_paper_case(model, out, duration=duration, echo=print)
     except StickSlipInterrupted as stop:
         _say_interrupted(stop.result, stop.duration, stop.out)
         return EXIT_INTERRUPTED
-    print(f"\nwrote {out}/ (figures, time series, summary.json) in {summary['wall_time_s']:.0f} s")
-    print(f"report: {report}")
+    print(f"\nwrote {out}/ (figures, time series, summary.json) in "
+          f"{result.summary()['wall_time_s']:.0f} s")
+    print(f"report: {result.report}")
     return 0
 
 
@@ -1032,7 +1076,11 @@ def run_report(args: argparse.Namespace) -> int:
 def _converge_arguments(parser: argparse.ArgumentParser) -> None:
     add_config_argument(parser)
     parser.add_argument("--levels", type=int, default=4, metavar="N",
-                        help="mesh levels: 1x, 2x, 4x, ... the elements of every section (default 4)")
+                        help="mesh levels: 1x, 2x, 4x, ... the elements of every section "
+                             "(default 4, at most 10)")
+    parser.add_argument("--all-levels", action="store_true",
+                        help="run every level even when the answer already moved by more than "
+                             "10x the tolerance (default: stop there, not converged)")
     parser.add_argument("--duration", default="60", metavar="S", help="stick-slip time, s (default 60)")
     parser.add_argument("--window", default="20", metavar="S",
                         help="metrics over the last S seconds (default 20)")
@@ -1050,33 +1098,72 @@ def _converge_arguments(parser: argparse.ArgumentParser) -> None:
          _converge_arguments)
 def run_converge(args: argparse.Namespace) -> int:
     levels = check_count(args.levels, "--levels")
+    from dsfem.analysis.converge import MAX_LEVELS
+
+    if levels > MAX_LEVELS:
+        raise CLIError(f"--levels {levels}: must be at most {MAX_LEVELS} ({2 ** (MAX_LEVELS - 1)}x "
+                       "the elements at the finest level)")
     from dsfem.analysis.stickslip import DT_OUT
 
     duration, window = parse_times(args.duration, args.window, dt_out=DT_OUT)
     tighten = parse_number(args.tighten, "--tighten", minimum=1.0)
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
-    from dsfem.analysis.converge import converge
+    from dsfem.analysis.converge import check_levels, converge
+    from dsfem.io.results import terminal_progress, tenths_progress
+
+    try:
+        check_levels(model.config, levels, duration, DT_OUT, lateral=not args.no_lateral)
+    except InputError as err:
+        raise CLIError(f"--levels {levels}: {str(err).partition(': ')[2] or err}") from None
+
+    def before(info):
+        cost = ("" if info["predicted_s"] is None else
+                f", predicted about {info['predicted_s']:.3g} s from the levels before")
+        print(f"dsfem converge: level {info['level']} of {info['levels']}: {info['dof']} DOF, "
+              f"rtol {info['rtol']:.0e}{cost}", file=sys.stderr, flush=True)
 
     def progress(row):
         print(f"dsfem converge: level {row['level']}: {row['dof']} DOF, rtol {row['rtol']:.0e}, "
               f"{row['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
 
+    def level_progress(level):
+        label = f"level {level}"
+        return terminal_progress(label) or tenths_progress(f"dsfem converge: {label}")
+
     result = converge(model.config, levels=levels, duration=duration, window=window,
                       method=integrator_method(args), tighten=tighten,
-                      lateral=not args.no_lateral, progress=progress)
-    if out is not None:
+                      lateral=not args.no_lateral, progress=progress, before_level=before,
+                      level_progress=level_progress, stop_early=not args.all_levels,
+                      on_interrupt="stop")
+    if out is not None and result.levels:
         make_output_dir(out)
         result.write(out)
     print(json.dumps(result.to_dict(), indent=2) if args.json else result.table())
+    if result.status == "interrupted":
+        print(f"dsfem: interrupted; {len(result.levels)} of {levels} levels finished"
+              + (f", written to {out}/convergence.json" if out is not None and result.levels
+                 else ""), file=sys.stderr)
+        return EXIT_INTERRUPTED
     return 0
 
 
 # ----------------------------------------------------------------------------- entry point
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with its usage errors on one line, as every other error: ``dsfem: error:
+    simulate: the following arguments are required: CONFIG (dsfem simulate --help)``, exit 2."""
+
+    def error(self, message: str):
+        command = self.prog.removeprefix("dsfem").strip()
+        where = f"{command}: " if command else ""
+        self.exit(EXIT_USAGE, f"dsfem: error: {where}{' '.join(message.split())} "
+                              f"({self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="dsfem", description="Finite-element drill-string vibration toolkit.")
     parser.add_argument("--version", action="version", version=f"dsfem {__version__}")
     parser.add_argument("--traceback", action="store_true",
@@ -1122,7 +1209,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERRUPTED
     try:
         code = args.run(args)
-    except _Interrupted:  # the computed part is written, the message printed
+    except Interrupted:  # the computed part is written, the message printed
         return EXIT_INTERRUPTED
     except KeyboardInterrupt:
         if args.traceback:

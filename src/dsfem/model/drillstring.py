@@ -5,8 +5,8 @@
     dsfem.modes(model, rpm=110) # modal analysis (dsfem.analysis.modes)
 
 Nodes are numbered as in the paper: 1 at the rotary table, n_elements + 1 at the bit. Each node
-has the six coordinates u, v, w, θy, θz, φ (REFERENCE §1); u is measured from the static
-equilibrium under gravity and W0, φ relative to the table's rigid rotation Ωt.
+has the six coordinates u, v, w, θy, θz, φ (docs/theory/kinematics.md); u is measured from the
+static equilibrium under gravity and W0, φ relative to the table's rigid rotation Ωt.
 """
 
 from __future__ import annotations
@@ -22,21 +22,18 @@ from scipy.linalg import eigh
 from dsfem.model import assembly
 from dsfem.model.assembly import DOFS_PER_NODE, ELEMENT_DOFS, NODE_DOFS
 from dsfem.generated import PROP_NAMES
+from dsfem.errors import BucklingError, MemoryLimitError  # noqa: F401  (public here too)
 from dsfem.model.config import Config, ConfigError, InputError, load_config
 
 FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
                  "theta_z": "lateral", "phi": "torsional"}
-#: lateral DOFs fixed by each lateral boundary option (REFERENCE §6)
+#: lateral DOFs fixed by each lateral boundary option (docs/theory/equations.md)
 LATERAL_FIXED = {"clamped": assembly.BENDING_DOFS, "pinned": ("v", "w"), "free": ()}
 #: largest length ratio of neighbouring elements: the bending stiffness scales as 1/l³, so a ratio
 #: r mixes terms r³ apart; past 1e3 (1e9 in K) the lowest eigenvalues are round-off
 MAX_ELEMENT_LENGTH_RATIO = 1e3
 #: relative accuracy of the buckling WOB found by bisection
 BUCKLING_RTOL = 1e-7
-
-
-class MemoryLimitError(InputError):
-    """A dense computation would need more memory than this machine has available."""
 
 
 def available_memory() -> float:
@@ -67,9 +64,47 @@ def check_dense_memory(n: int, copies: float, what: str, instead: str) -> None:
             f"{have / 2**30:.1f} GiB are available; {instead}")
 
 
-class BucklingError(InputError):
-    """The static state is not stable: the lateral stiffness Ke + Kg with the static tension is not
-    positive definite (REFERENCE §12). Past buckling the model has no valid state."""
+#: float64 copies of the stored time history (outputs x states) a time integration holds at
+#: its peak: the integrator's rows, their physical copy and the series and CSV built from them
+HISTORY_COPIES = 3.0
+
+
+def check_history_memory(n_out: int, n_state: int, what: str, instead: str) -> float:
+    """Refuse (one line, MemoryLimitError) a time integration whose stored history, n_out
+    output times of n_state values (HISTORY_COPIES copies of it), would not fit in 80 % of the
+    available memory. Returns the bytes it needs."""
+    need = 8.0 * HISTORY_COPIES * float(n_out) * float(n_state)
+    have = available_memory()
+    if need > 0.8 * have:
+        raise MemoryLimitError(
+            f"{what}: storing {n_out:.4g} output times of {n_state} states needs about "
+            f"{need / 2**30:.3g} GiB of memory, {have / 2**30:.1f} GiB are available; {instead}")
+    return need
+
+
+#: bytes a Model holds per free DOF (mesh, numbering, banded matrices and their dense copies
+#: made on demand); measured 1.3 kB at 200 000 elements
+MODEL_BYTES_PER_DOF = 1.5e3
+
+
+def estimated_dof(config: Config) -> int:
+    """An upper bound of the model's free DOF from its config alone (six per node), to refuse
+    work before the model is built."""
+    return DOFS_PER_NODE * (sum(s.elements for s in config.sections) + 1)
+
+
+def check_model_memory(config: Config, per_dof: float = 0.0, what: str = "the model",
+                       instead: str = "use fewer elements") -> None:
+    """Refuse (one line, MemoryLimitError) a model whose build, plus ``per_dof`` bytes per DOF
+    of the work asked of it, would not fit in 80 % of the available memory."""
+    n = estimated_dof(config)
+    need = (MODEL_BYTES_PER_DOF + per_dof) * n
+    have = available_memory()
+    if need > 0.8 * have:
+        raise MemoryLimitError(
+            f"{what} of {sum(s.elements for s in config.sections)} elements (about {n} DOF) "
+            f"needs about {need / 2**30:.3g} GiB of memory, {have / 2**30:.1f} GiB are "
+            f"available; {instead}")
 
 
 def load(path: str | Path) -> "Model":
@@ -100,6 +135,7 @@ class Model:
                             f"{type(config).__name__}")
         self.config = config
         self.lateral = bool(lateral)
+        check_model_memory(config)
         check_element_lengths(config)
         self.mesh = build_mesh(config)
         fixed = boundary_fixed(config, self.n_nodes, lateral=self.lateral)
@@ -157,8 +193,8 @@ class Model:
 
     @cached_property
     def mass_band(self) -> np.ndarray:
-        """M0 = Mt + Mr + Mφ (REFERENCE §4), plus the top drive's inertia J_td on the top's
-        torsional DOF when top.model = "drive" (REFERENCE §8)."""
+        """M0 = Mt + Mr + Mφ (docs/theory/equations.md), plus the top drive's inertia J_td on the
+        top's torsional DOF when top.model = "drive" (docs/theory/control.md)."""
         m = self.band("mass_translational") + self.band("mass_rotary") + self.band("mass_torsional")
         if self.top_torsion_dof >= 0:
             m[self.half_bandwidth, self.top_torsion_dof] += self.config.top.inertia
@@ -245,7 +281,8 @@ class Model:
 
     def static_residual(self) -> np.ndarray:
         """Gravity − prestress − W0 at the bit: zero to round-off when P(x) is the exact static
-        tension (REFERENCE §3, Decision). Any non-zero entry is a double-counted static load."""
+        tension (docs/theory/energies.md, Decision). Any non-zero entry is a double-counted static
+        load."""
         grav, pre = self.static_loads
         r = grav - pre
         if self.bit_axial_dof >= 0:
@@ -267,7 +304,8 @@ class Model:
         x0 = x[k] + (x[k + 1] - x[k]) * p[k] / (p[k] - p[k + 1])
         return float(x[-1] - x0)
 
-    # ------------------------------------------------------------------ buckling (REFERENCE §12)
+    # ------------------------------------------------------------------ buckling
+    # (docs/theory/borehole.md)
     @cached_property
     def _lateral_pencil(self):
         """Lateral stiffness in band storage, K(W0) = K_weight − W0·K_unit over the lateral DOFs
@@ -372,7 +410,8 @@ def unit_tension_geometric_band(props: np.ndarray, dofmap: np.ndarray, n: int, p
 
 
 def boundary_fixed(config: Config, n_nodes: int, lateral: bool = True) -> np.ndarray:
-    """(n_nodes, DOFS_PER_NODE) mask of the DOFs held by the boundary conditions (REFERENCE §6)."""
+    """(n_nodes, DOFS_PER_NODE) mask of the DOFs held by the boundary conditions
+    (docs/theory/equations.md)."""
     fixed = np.zeros((n_nodes, DOFS_PER_NODE), dtype=bool)
     top, bit = config.top, config.bit
     fixed[0, NODE_DOFS.index("u")] = True  # hook holds the string axially
@@ -424,11 +463,12 @@ def check_element_lengths(config: Config) -> None:
 def build_mesh(config: Config) -> Mesh:
     """Elements of each section (equal lengths), properties and the static tension P(x).
 
-    P is the buoyed weight of the string below x minus W0 (REFERENCE §3); it is linear within an
-    element, so the nodal values define it exactly.
+    P is the buoyed weight of the string below x minus W0 (docs/theory/energies.md); it is linear
+    within an element, so the nodal values define it exactly.
     """
     g, rho_mud = config.environment.gravity, config.environment.mud_density
-    g *= config.wellbore.axial_gravity_share  # cos α: only gravity along the hole loads P (REFERENCE §12)
+    # cos α: only gravity along the hole loads P (docs/theory/borehole.md)
+    g *= config.wellbore.axial_gravity_share
     rows, sec_index, lengths, load = [], [], [], []
     for k, s in enumerate(config.sections):
         m = s.material

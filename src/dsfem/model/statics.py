@@ -41,7 +41,7 @@ import numpy as np
 from scipy.linalg import solve_banded
 from scipy.linalg import eig_banded
 
-from dsfem.errors import InputError
+from dsfem.errors import InputError, StaticsError  # noqa: F401  (StaticsError raised here)
 from dsfem.model import assembly
 from dsfem.model.borehole import Borehole
 from dsfem.model.drillstring import Model
@@ -62,11 +62,6 @@ STEP_NEWTON = 40
 DIVERGED_CLEARANCES = 100.0
 #: the WOB continuation gives up when its step falls below this share of the target WOB
 MIN_WOB_STEP = 1e-3
-
-
-class StaticsError(InputError):
-    """No static equilibrium was found (the message says where the continuation stopped and
-    why): an input outside what the model can hold at rest, shown as one line."""
 
 
 @dataclass

@@ -27,6 +27,7 @@ import json
 import logging
 import math
 import os
+import signal
 import socket
 import sys
 import time
@@ -36,7 +37,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from dsfem.errors import InputError
+from dsfem.errors import RESERVED_STATUSES, InputError, PointStatus, _valid_status
 from dsfem.io.results import json_default
 
 try:  # POSIX advisory lock against two sweeps writing the same folder at once
@@ -63,35 +64,13 @@ MANIFEST = "sweep.json"
 POINTS_DIR = "points"
 
 _MANIFEST_FORMAT = 1
-_STATUSES = ("ok", "error")  # plus the statuses tasks give through PointStatus
+_STATUSES = RESERVED_STATUSES  # plus the statuses tasks give through PointStatus
 _SAFE_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-+")
 #: keys longer than this are cut and completed with a hash, to stay well below NAME_MAX (255)
 _MAX_KEY_LEN = 180
 _TMP_SUFFIX = ".tmp"
 
 ProgressFn = Callable[[int, int, "dict | None"], Any]
-
-
-class PointStatus(Exception):
-    """Raised by a task for a point with a definite outcome that is not a set of metrics, e.g. a
-    point outside the model's domain. Its record gets ``status`` (a lower-case word other than
-    "ok" and "error") and the message as ``error``; it is finished (resume and --retry-failed
-    keep it) and does not count as failed."""
-
-    def __init__(self, status: str, message: str):
-        if not _valid_status(status) or status in _STATUSES:
-            raise InputError(f"status = {status!r}: must be a lower-case word other than "
-                             f"{' and '.join(map(repr, _STATUSES))}")
-        super().__init__(status, message)
-        self.status, self.message = status, message
-
-    def __str__(self) -> str:
-        return self.message
-
-
-def _valid_status(status: Any) -> bool:
-    return isinstance(status, str) and 0 < len(status) <= 40 and all(
-        c.isascii() and (c.islower() or c == "_") for c in status)
 
 
 # --------------------------------------------------------------------------------------------
@@ -637,6 +616,7 @@ def _run_dask(
     from distributed import Client, LocalCluster, as_completed
 
     with contextlib.ExitStack() as stack:
+        quiet = stack.enter_context(_QuietOnInterrupt())
         if scheduler is None:
             cluster = stack.enter_context(_workers_ignore_sigint(lambda: LocalCluster(
                     n_workers=n_workers,
@@ -667,11 +647,55 @@ def _run_dask(
         for key, point in todo:
             fut = client.submit(_run_point, task, point, key=f"sweep-{token}-{key}", pure=False)
             futures[fut] = point
-        for fut in as_completed(list(futures), loop=client.loop):
-            point = futures.pop(fut)
-            try:
-                record = fut.result()
-            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the worker died on it
-                record = _lost_record(point, exc)
-            fut.release()
-            finish(record)
+        try:
+            for fut in as_completed(list(futures), loop=client.loop):
+                point = futures.pop(fut)
+                try:
+                    record = fut.result()
+                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the worker died on it
+                    record = _lost_record(point, exc)
+                fut.release()
+                finish(record)
+        except KeyboardInterrupt:
+            if scheduler is None:
+                quiet.arm()
+                _stop_workers_now(cluster)
+            raise
+
+
+class _QuietOnInterrupt:
+    """Entered first in _run_dask's ExitStack (so left last): once armed (Ctrl-C, the workers
+    killed), Dask's loggers are silent while the cluster is torn down, since its comms report
+    the killed workers' broken connections as tracebacks; their levels are restored on exit."""
+
+    NAMES = ("distributed", "tornado", "asyncio")
+
+    def __enter__(self):
+        self.levels = None
+        return self
+
+    def arm(self) -> None:
+        loggers = [logging.getLogger(name) for name in self.NAMES]
+        self.levels = [lg.level for lg in loggers]
+        for lg in loggers:
+            lg.setLevel(logging.CRITICAL + 1)
+
+    def __exit__(self, *exc):
+        if self.levels is not None:
+            for name, level in zip(self.NAMES, self.levels):
+                logging.getLogger(name).setLevel(level)
+        return False
+
+
+def _stop_workers_now(cluster) -> None:
+    """Kill the private LocalCluster's worker processes (SIGKILL), so that closing it after
+    Ctrl-C does not wait for each busy worker to finish its point or for the nannies' grace
+    periods (3-4.6 s measured with two workers; the finished points are already on disk, the
+    points running are lost either way). Their nannies are told first not to restart them."""
+    for nanny in list(getattr(cluster, "workers", {}).values()):
+        with contextlib.suppress(Exception):
+            nanny.auto_restart = False
+            process = getattr(nanny, "process", None)
+            pid = getattr(process, "pid", None)
+            if pid:
+                os.kill(pid, getattr(signal, "SIGKILL", signal.SIGTERM))
