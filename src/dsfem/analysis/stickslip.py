@@ -16,19 +16,23 @@ carry no energy (they stay exactly zero in the full model too).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import math
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from dsfem.errors import InputError
+from dsfem.generated import PROP_NAMES
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.dynamics.registry import METHODS
 from dsfem.analysis.metrics import stick_slip_metrics
-from dsfem.io.plots import (BoreholeData, StickSlipData, plot_borehole, plot_stick_slip,
-                            stick_slip_panels)
+from dsfem.analysis.torque_drag import breakaway_torque
+from dsfem.io.plots import (BoreholeData, StickingData, StickSlipData, plot_borehole,
+                            plot_stick_slip, plot_sticking, stick_slip_panels)
 from dsfem.io.results import ReportSpec, Result, Row, json_number, json_ready
+from dsfem.io.window import last_window
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.statics import static_state
@@ -46,6 +50,7 @@ COLUMNS = (
     ("bit_twist_rad", "rad", "bit angle relative to the table (φ_bit − φ_top)"),
     ("bit_axial_m", "m", "axial bit displacement from the static state (positive down)"),
     ("surface_torque_nm", "N m", "string torque at the top, GJ (φ1 − φ2)/l of the top element (positive drilling)"),
+    ("hook_load_n", "N", "axial force the top carries: the static tension at the top plus EA (u2 − u1)/l of the top element"),
 )
 #: extra columns with a top drive (top.model = "drive")
 DRIVE_COLUMNS = (
@@ -79,6 +84,10 @@ class StickSlipResult(Result):
     start: str = "rest"
     reduction: dict | None = None  # how --modes auto chose the count (select_modes)
     lateral: dict | None = None  # in a borehole: whirl and wall contact (analysis.whirl)
+    on_bottom: bool = True  # False: bit.on_bottom = false, the bit law was off
+    # off bottom or from standstill: {"md_m": (nodes,), "speed_rad_s": (nt, nodes) absolute
+    # angular speed of each node} for the figure of where the string sticks (sticking_map)
+    sticking: dict | None = field(default=None, repr=False)
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
@@ -107,7 +116,9 @@ class StickSlipResult(Result):
             "integrator": self.response.stats.get("integrator"),
             "start": self.start,
             "top": "drive" if self.gains is not None else "constant_speed",
+            "bit_law": "on" if self.on_bottom else "off (bit.on_bottom = false: no bit force or torque)",
         })
+        out.update(surface_torque_metrics(self.series, self.metrics.get("window_s")))
         if self.response.reduced_modes is not None:
             out["modes"] = int(self.response.reduced_modes)
             out["static_modes"] = int(self.response.static_modes)
@@ -155,6 +166,9 @@ class StickSlipResult(Result):
         figs = plot_stick_slip(self.figure_data())
         if self.lateral is not None:
             figs.update(plot_borehole(BoreholeData(self.series, self.lateral)))
+        if self.sticking is not None:
+            figs["sticking"] = plot_sticking(StickingData(
+                self.series, self.sticking, self.metrics.get("stick_threshold_rad_s") or 0.1))
         return figs
 
     kind = "stickslip"
@@ -279,7 +293,11 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     # the stored history is physical (outputs x [e, e-dot]) for a reduced model too
     check_history_memory(n_out, 2 * model.n_dof, f"simulate of {duration:g} s every {dt_out:g} s",
                          "simulate a shorter duration, or fewer elements")
-    dyn = Dynamics(model, options or DynamicsOptions(), modes=modes,
+    options = options or DynamicsOptions()
+    if start == "standstill":
+        check_standstill(model, modes)
+        options = replace(options, ramp_s=model.config.top.ramp_time)
+    dyn = Dynamics(model, options, modes=modes,
                    families=("torsional", "axial") if modes is not None else None,
                    static_correction=static_correction)
     tol = DEFAULT_TOLERANCES[dyn.scheme(method)]  # the tolerances of the integrator that runs
@@ -287,6 +305,8 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     atol = tol[1] if atol is None else atol
     t = np.linspace(0.0, duration, n_out)
     e0 = ed0 = c0 = None
+    if start == "standstill":
+        ed0 = np.where(model.dof_family == "torsional", -dyn.omega, 0.0)  # relative to Ω t
     if start == "steady":
         e0, ed0, c0 = dyn.steady_state()
         if dyn.reduced:
@@ -315,9 +335,76 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
         lateral = lateral_summary(model, hole, resp.t, resp.e, forces,
                                   window_s=min(window_s, float(t[done][-1])))
         series.update(node_series(hole, resp, forces, monitored_nodes(model, hole)))
+    sticking = None
+    if start == "standstill" or not model.config.bit.on_bottom:
+        sticking = sticking_map(model, dyn, resp)
     return StickSlipResult(series=series, metrics=metrics, response=resp,
                            model_kind="full" if modes is None else "reduced", gains=dyn.gains,
-                           start=start, lateral=lateral)
+                           start=start, lateral=lateral, on_bottom=model.config.bit.on_bottom,
+                           sticking=sticking)
+
+
+def sticking_map(model, dyn: Dynamics, resp: Response) -> dict:
+    """{"md_m": the nodes' depths along the string (m), "speed_rad_s": (nt, nodes) each node's
+    absolute angular speed Ω + φ̇ (rad/s; a held torsional DOF turns at Ω)}: where along the
+    string it sticks (|speed| below the stick threshold) and when."""
+    speed = np.full((resp.t.size, model.n_nodes), dyn.omega)
+    for node in range(1, model.n_nodes + 1):
+        k = model.dof(node, "phi")
+        if k >= 0:
+            speed[:, node - 1] += resp.ed[:, k]
+    return {"md_m": np.asarray(model.mesh.node_x, float), "speed_rad_s": speed}
+
+
+def check_standstill(model, modes=None) -> None:
+    """Refuse a start from standstill (one line, InputError) that the model cannot make: it
+    needs a top drive to start the string (a constant-speed table turns at Ω from t = 0) whose
+    torque limit is above the break-away torque μs Σ N r of the string at rest
+    (dsfem.analysis.torque_drag.breakaway_torque), a wall to hold the string at rest, and the full
+    model (a reduced one holds the top twist)."""
+    cfg = model.config
+    if not model.has_top_drive:
+        raise InputError('start = "standstill": needs a top drive that can start the string '
+                         '(top.model = "drive"; a constant-speed table turns at top.rpm from t = 0)')
+    if not cfg.has_wall:
+        raise InputError('start = "standstill": needs a wall that holds the string at rest '
+                         '(sections[].hole_diameter or [wellbore.intervals])')
+    if modes is not None:
+        raise InputError('start = "standstill": only with the full model (modes = None)')
+    limit = cfg.top.torque_limit
+    if math.isfinite(limit):
+        needed = breakaway_torque(cfg)
+        if limit <= needed:
+            raise InputError(f"top.torque_limit = {limit:g} N m: the top drive cannot start the "
+                             f"string (break-away torque μs Σ N r = {needed:.4g} N m at rest, "
+                             "soft string); must be above it")
+
+
+def axial_stiffness_top(model) -> float:
+    """EA/l of the top element (N/m): the dynamic part of the hook load is EA/l (u2 − u1)."""
+    p = model.mesh.props[0]
+    names = PROP_NAMES
+    return float(p[names.index("E")] * p[names.index("A")] / p[names.index("l")])
+
+
+def surface_torque_metrics(series: dict, window_s) -> dict:
+    """summary.json's surface-torque keys (N m): mean, min and max of the string torque at the
+    top over the metrics window (the last window_s seconds of the computed part), the peak
+    |torque| over the whole run (from a standstill start: the break-away torque), and the mean
+    hook load over the window (N)."""
+    keys = ("surface_torque_mean_nm", "surface_torque_min_nm", "surface_torque_max_nm",
+            "surface_torque_peak_nm", "hook_load_mean_n")
+    torque = series["surface_torque_nm"]
+    done = np.isfinite(torque)
+    if done.sum() < 1:
+        return dict.fromkeys(keys)
+    t = series["t_s"][done]
+    keep = last_window(t, float(window_s) if window_s is not None else float(t[-1] - t[0]))
+    window = torque[done][keep]
+    hook = series["hook_load_n"][done][keep]
+    return dict(zip(keys, (json_number(window.mean()), json_number(window.min()),
+                           json_number(window.max()), json_number(np.abs(torque[done]).max()),
+                           json_number(hook.mean()))))
 
 
 def node_columns(node: int) -> dict[str, tuple[str, str]]:
@@ -422,6 +509,8 @@ def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndar
         "bit_twist_rad": coord(n_bit, "phi", e) - coord(1, "phi", e),
         "bit_axial_m": coord(n_bit, "u", e),
         "surface_torque_nm": gj_over_l * (coord(1, "phi", e) - coord(2, "phi", e)),
+        "hook_load_n": model.hook_load + axial_stiffness_top(model) * (coord(2, "u", e)
+                                                                          - coord(1, "u", e)),
     }
     if model.has_top_drive:
         series["motor_torque_nm"] = resp.diagnostics[:, 4]
