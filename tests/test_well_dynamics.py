@@ -228,5 +228,8 @@ def test_sticking_map_and_its_figure(tmp_path):
     assert np.allclose(speed[:, 0], result.series["table_speed_rad_s"])
     paths = result.write(tmp_path / "out")
     assert (tmp_path / "out" / "sticking.png") in [p for p in paths]
+    from dsfem.io.report import build_report
+
+    assert 'data-file="sticking.png"' in build_report(tmp_path / "out")  # on the report page
     on, _ = load(tmp_path, "on.toml")
     assert simulate(on, duration=0.5, window_s=0.2).sticking is None

@@ -565,6 +565,8 @@ def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
         page.figure(p + "stability.png", f"Linear stability map, {_e(name)}: growth rate over WOB × "
                     "rpm (red unstable, black boundary).")
         page.figure(p + "top_drive.png", f"Top drive, {_e(name)}: speeds and torques.")
+        page.figure(p + "sticking.png", f"{_e(name)}: where along the string it sticks (depth "
+                    "against time, dark where stuck), the surface torque and the speeds.")
         page.add("</div>")
     page.end()
 
