@@ -350,15 +350,10 @@ class Model:
         k_weight, _, _ = self._lateral_pencil
         if k_weight.shape[1] == 0 or not self.lateral_stable(0.0):
             return 0.0 if k_weight.shape[1] else math.inf
-        lo, hi = 0.0, max(1e3, abs(float(self.mesh.tension[0] + self.config.bit.applied_wob)))
-        while self.lateral_stable(hi):
-            lo, hi = hi, 2.0 * hi
-            if hi > 1e15:
-                return math.inf
-        while hi - lo > BUCKLING_RTOL * hi:
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if self.lateral_stable(mid) else (lo, mid)
-        return 0.5 * (lo + hi)
+        bracket = first_unstable(self.lateral_stable,
+                                 max(1e3, abs(float(self.mesh.tension[0] + self.config.bit.applied_wob))),
+                                 1e15, BUCKLING_RTOL)
+        return math.inf if bracket is None else 0.5 * (bracket[0] + bracket[1])
 
     @property
     def buckled(self) -> bool:
@@ -496,3 +491,20 @@ def build_mesh(config: Config) -> Mesh:
     props[:, PROP_TENSION_2] = tension[1:]
     return Mesh(node_x=node_x, element_section=np.array(sec_index), props=props,
                 load_intensity=load, tension=tension)
+
+
+def first_unstable(stable, start: float, limit: float, rtol: float) -> tuple[float, float] | None:
+    """(lo, hi): a bracket, hi − lo <= rtol·hi, of the first load W (N) at which ``stable(W)`` is
+    False, given that it is True at 0: doubled from ``start`` until it fails, then bisected. None
+    when it still holds past ``limit``. ``stable`` may keep state between calls (a solve continued
+    from the last stable one): it is called with the loads in this order, and no other."""
+    lo, w = 0.0, start
+    while stable(w):
+        lo, w = w, 2.0 * w
+        if w > limit:
+            return None
+    hi = w
+    while hi - lo > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
+    return lo, hi

@@ -44,7 +44,7 @@ from scipy.linalg import eig_banded
 from dsfem.errors import InputError, StaticsError  # noqa: F401  (StaticsError raised here)
 from dsfem.model import assembly
 from dsfem.model.borehole import Borehole
-from dsfem.model.drillstring import Model
+from dsfem.model.drillstring import Model, first_unstable
 from dsfem.model.borehole import buoyed_weight_per_length
 from dsfem.io.plots import _pyplot
 from dsfem.io.results import Result, output_dir, write_json
@@ -347,30 +347,20 @@ def buckling_wob(sys_: _System, w_max: float = 1e9) -> float | None:
     x0, stable = _continue(sys_, 0.0, escape=False)
     if not stable:
         return 0.0
-    lo, x_lo, hi = 0.0, x0, None
-    w = max(1e4, 1e-3 * abs(float(sys_.model.mesh.tension[0] + sys_.model.config.bit.applied_wob)))
-    while hi is None:  # bracket by doubling, each solve continued from the last stable state
+    last = [x0]  # each solve continued from the last stable state
+
+    def stable(w):
         try:
-            x, ok, _ = _minimise(_Problem(sys_, 1.0, w), x_lo.copy(), escape=False)
+            x, ok, _ = _minimise(_Problem(sys_, 1.0, w), last[0].copy(), escape=False)
         except StaticsError:
-            ok = False
+            return False
         if ok:
-            lo, x_lo, w = w, x, 2.0 * w
-            if w > w_max:
-                return None
-        else:
-            hi = w
-    while hi - lo > BUCKLING_RTOL * hi:
-        mid = 0.5 * (lo + hi)
-        try:
-            x, ok, _ = _minimise(_Problem(sys_, 1.0, mid), x_lo.copy(), escape=False)
-        except StaticsError:
-            ok = False
-        if ok:
-            lo, x_lo = mid, x
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
+            last[0] = x
+        return ok
+
+    w0 = max(1e4, 1e-3 * abs(float(sys_.model.mesh.tension[0] + sys_.model.config.bit.applied_wob)))
+    bracket = first_unstable(stable, w0, w_max, BUCKLING_RTOL)
+    return None if bracket is None else 0.5 * (bracket[0] + bracket[1])
 
 
 #: keys of StaticState.to_dict()["profile"] and columns of static.csv, one row per node

@@ -33,7 +33,7 @@ from scipy.linalg import cholesky_banded, eig_banded, solve_banded
 from dsfem.errors import InputError, StiffStringError  # noqa: F401
 from dsfem.generated.element_kernels import PROP_NAMES, stiffness_elastic, stiffness_geometric
 from dsfem.model.borehole import buoyed_weight_per_length
-from dsfem.model.drillstring import build_mesh
+from dsfem.model.drillstring import build_mesh, first_unstable
 from dsfem.model.well import WellPath, interval_index, path_of
 
 #: operation -> (axial friction sign a: +1 pulling out, −1 running in, 0 rotating; rotating)
@@ -432,19 +432,10 @@ def buckling_wob(config, setup: StiffSetup | None = None, w_max: float = 1e8) ->
     ok, _ = stable(0.0)
     if not ok:
         return {"wob_n": 0.0, "md_m": float(st.md[-1]), "section": config.sections[-1].name, "node": len(st.md) - 1}
-    lo, hi, w = 0.0, None, 1e4
-    while hi is None:
-        ok, _ = stable(w)
-        if ok:
-            lo, w = w, 2.0 * w
-            if w > w_max:
-                return None
-        else:
-            hi = w
-    while hi - lo > BUCKLING_RTOL * hi:
-        mid = 0.5 * (lo + hi)
-        ok, _ = stable(mid)
-        lo, hi = (mid, hi) if ok else (lo, mid)
+    bracket = first_unstable(lambda w: stable(w)[0], 1e4, w_max, BUCKLING_RTOL)
+    if bracket is None:
+        return None
+    lo, hi = bracket
     # where it starts: the lowest (negative) mode of the tangent just past the critical WOB (the
     # softest mode below it may sit elsewhere); without an equilibrium there, the last stable one
     state = unstable.get(hi) or last[0] or stable(lo)[1]
