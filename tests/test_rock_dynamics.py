@@ -165,11 +165,75 @@ def test_simulate_runs_the_law_and_the_rest_refuse_in_one_line():
         dyn.run(np.linspace(0, 0.1, 3), method="scipy")
     with pytest.raises(InputError, match="sweep: the .bit.rock. regenerative law is not in the WOB x RPM"):
         severity_sweep(model.config, [1e4], [100.0], "stiff", "unused", SweepSettings())
+
+
+def _weight_fed(**top):
     d = load_config(RGD).to_dict()
     bit = {k: v for k, v in d["bit"].items() if k != "rop_m_per_h"}
-    weight = config_from_dict({**d, "bit": bit, "top": {**d["top"], "feed": "weight"}})
-    with pytest.raises(InputError, match='top.feed = "weight": the time integrators hold the top'):
-        Dynamics(Model(weight, lateral=False), DynamicsOptions())
+    return Model(config_from_dict({**d, "bit": bit, "top": {**d["top"], "feed": "weight", **top}}),
+                 lateral=False)
+
+
+def test_a_constant_hook_load_drills_at_the_wob_asked_for():
+    """top.feed = "weight": the top's axial DOF is free under the hook load (the buoyed weight
+    minus bit.wob), so the static state is a rest state; steady drilling cuts at the rate
+    V0 = Ω (W0 − σ a l)/(2π ζ ε a) and stays there with WOB = bit.wob; from rest (untwisted) the
+    string winds up and the WOB oscillates about bit.wob (its mean over each window is W0 within
+    0.1 %: measured 0.02-0.2 %, the momentum balance of the free string); the hook load is
+    constant; the mean torque is the steady one."""
+    from dsfem.analysis.stickslip import simulate
+
+    rate = _model()
+    model = _weight_fed(rpm=150.0)
+    assert rate.top_axial_dof < 0 and model.top_axial_dof >= 0
+    assert model.n_dof == rate.n_dof + 1
+    w0 = model.config.bit.wob
+    np.testing.assert_allclose(model.static_residual(), 0.0, atol=1e-12 * model.hook_load)
+    assert model.hook_force[model.top_axial_dof] == -model.hook_load
+    dyn = Dynamics(model, DynamicsOptions())
+    v0 = dyn.omega * (w0 - 60e6 * 0.108 * 1e-3) / (2 * math.pi * 0.6 * 60e6 * 0.108)
+    assert dyn.sys.law_params[rock_bit.RB_ROP] == pytest.approx(v0, rel=1e-12)
+    assert rock_bit.steady_forces(dyn.sys.law_params, dyn.omega)[0] == pytest.approx(w0, rel=1e-12)
+    e0, ed0, _ = dyn.steady_state()
+    r = dyn.run(np.linspace(0.0, 1.0, 101), e0=e0, ed0=ed0, method="generalized_alpha",
+                rtol=1e-8, atol=1e-11)
+    assert r.ok
+    np.testing.assert_allclose(r.diagnostics[:, 0], w0, rtol=1e-7)
+    assert np.abs(r.e[:, model.top_axial_dof]).max() < 1e-9  # m: nothing moves the top
+    res = simulate(model, duration=30.0)
+    t, wob = res.series["t_s"], res.series["wob_n"]
+    assert np.ptp(wob[t > 10.0]) > 1e-3 * w0  # the wind-up does move the bit axially
+    for a in (10.0, 20.0):
+        window = (t >= a) & (t < a + 10.0)
+        assert wob[window].mean() == pytest.approx(w0, rel=1e-3)
+    np.testing.assert_array_equal(res.series["hook_load_n"], model.hook_load)
+    # on the rock and turning forward throughout: T = a (W − σ a l)/(2ζ) + T_f, so the mean
+    # torque is the steady one as the mean weight is
+    tob0 = rock_bit.steady_forces(dyn.sys.law_params, dyn.omega)[1]
+    assert res.metrics["tob_mean_nm"] == pytest.approx(tob0, rel=1e-3)
+
+
+def test_a_kick_grows_at_the_weight_fed_linear_rate():
+    """90 rpm under the constant hook load of bit.wob: the delay analysis's least stable root
+    (dsfem stability --wob: delay_stability_map with wob) is an axial mode of the
+    bottom-hole assembly (Re s ≈ 0.43 /s, 4.1 Hz). A 1e-8 m/s kick of the bit's axial speed grows
+    in the FE string at that rate and frequency within 1 % with generalized-α and DOPRI5
+    (measured 0.06 % and 0.11 %), fitted once the next root (0.018 /s at 3.0 Hz) has fallen
+    behind."""
+    model = _weight_fed()
+    w0 = model.config.bit.wob
+    rpm = 90.0
+    mapped = ds.delay_stability_map(model, rpm=[rpm], wob=[w0], f_max_hz=1e4)
+    growth, freq = float(mapped.growth_rate[0, 0]), float(mapped.frequency_hz[0, 0])
+    assert 0.3 < growth < 0.6
+    for method, rtol, atol in (("generalized_alpha", 1e-9, 1e-12), ("dopri5", 1e-10, 1e-13)):
+        _, r = _perturbed(model, rpm, 1e-8, 16.0, method, rtol, atol)
+        assert r.ok
+        pt, pk = _peaks(r.t, r.ed[:, model.bit_axial_dof], after=8.0)
+        assert pk.max() < 1e-6  # m/s, against V0 = 4.6e-3: the linear regime
+        slope = np.polyfit(pt, np.log(pk), 1)[0]
+        assert slope == pytest.approx(growth, rel=0.01), (method, slope, growth)
+        assert 1 / np.mean(np.diff(pt)) == pytest.approx(freq, rel=0.01)
 
 
 def test_the_bit_held_axially_drills_at_the_rate():

@@ -355,7 +355,7 @@ def _sparse_modes(model, omega: float, count: int, gyro: bool):
         raise InputError("modes: modal damping (damping.modal_ratio > 0) needs the dense solver; "
                          "use fewer elements or Rayleigh / mud damping")
     Z = sp.csc_matrix((n, n))
-    if model.has_top_drive:
+    if model.floating:
         I = sp.identity(n, format="csc")
         A = sp.bmat([[M, Z], [Z, I]], format="csc")
         B = sp.bmat([[C, K], [-I, Z]], format="csc")

@@ -50,7 +50,7 @@ COLUMNS = (
     ("bit_twist_rad", "rad", "bit angle relative to the table (φ_bit − φ_top)"),
     ("bit_axial_m", "m", "axial bit displacement from the static state (positive down)"),
     ("surface_torque_nm", "N m", "string torque at the top, GJ (φ1 − φ2)/l of the top element (positive drilling)"),
-    ("hook_load_n", "N", "axial force the top carries: the static tension at the top plus EA (u2 − u1)/l of the top element"),
+    ("hook_load_n", "N", "axial force the top carries: the static tension at the top plus EA (u2 − u1)/l of the top element (constant under top.feed = \"weight\")"),
 )
 #: extra columns with a top drive (top.model = "drive")
 DRIVE_COLUMNS = (
@@ -512,6 +512,8 @@ def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndar
         "hook_load_n": model.hook_load + axial_stiffness_top(model) * (coord(2, "u", e)
                                                                           - coord(1, "u", e)),
     }
+    if model.top_axial_dof >= 0:  # a constant hook load (top.feed = "weight"): the hook carries it
+        series["hook_load_n"] = np.full(resp.t.shape, model.hook_load)
     if model.has_top_drive:
         series["motor_torque_nm"] = resp.diagnostics[:, 4]
         series["top_drive_speed_rpm"] = series["table_speed_rad_s"] * 60 / (2 * np.pi)

@@ -379,7 +379,10 @@ class Dynamics:
             tob0, _ = torque_on_bit(int(sys.iflags[F_LAW]), sys.law_params, sys.fpar[P_W0],
                                     self.omega, 0.0)
             family = m.dof_family == "torsional"
-        idx = np.nonzero(family & (np.arange(self.n) != m.top_torsion_dof))[0]
+        # a top drive's angle and, under a constant hook load, the axial drift are free: held at
+        # zero (the steady WOB is then W0 exactly, f is zero on the axial DOFs)
+        idx = np.nonzero(family & (np.arange(self.n) != m.top_torsion_dof)
+                         & (np.arange(self.n) != m.top_axial_dof))[0]
         f[bphi] = -tob0
         e[idx] = np.linalg.solve(m.stiffness[np.ix_(idx, idx)], f[idx])
         if m.has_top_drive:

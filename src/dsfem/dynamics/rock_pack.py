@@ -32,23 +32,41 @@ RT_PARAMS = RT_OUT + N_OUT
 RT_SIZE = RT_PARAMS + N_ROCK_SYSTEM
 
 
-def pack_rock_system(model, rock, cells: int = DEFAULT_CELLS) -> np.ndarray:
-    """law_params of a model with [bit.rock]: pack_rock(rock), then RB_ROP, RB_Z_AXIAL (filled by
-    build_system), RB_CELLS. A constant-hook-load feed (top.feed = "weight") is refused in one
-    line: the full model holds the top axially (only the stability analysis frees it)."""
+def pack_rock_system(model, rock, omega: float, cells: int = DEFAULT_CELLS) -> np.ndarray:
+    """law_params of a model with [bit.rock] turned at ``omega`` (rad/s): pack_rock(rock), then
+    RB_ROP, RB_Z_AXIAL (filled by build_system), RB_CELLS.
+
+    RB_ROP is the rate of steady drilling: bit.rop_m_per_h with bit.axial = "fixed" or
+    top.feed = "rate"; under a constant hook load (top.feed = "weight") the rate at which the
+    bit cuts bit.wob at this speed, V0 = Ω d0/(2π) with d0 = (W0 − σ a l)/(ζ ε a), and the
+    string's DOFs are measured in the frame lowered at V0 (docs/theory/regenerative_bit.md)."""
     cfg = model.config
     if cfg.bit.axial == "free" and getattr(cfg.top, "feed", None) == "weight":
-        raise InputError('top.feed = "weight": the time integrators hold the top axially; use '
-                         'feed = "rate" (dsfem stability maps the weight-fed string)')
-    rop = cfg.bit.rop
-    if rop is None or not (math.isfinite(rop) and rop > 0):
-        raise InputError(f"bit.rop_m_per_h = {cfg.bit.rop_m_per_h!r}: must be a finite number > 0 "
-                         "m/h with [bit.rock]")
+        rop = steady_rate(rock, cfg.bit.applied_wob, omega)
+    else:
+        rop = cfg.bit.rop
+        if rop is None or not (math.isfinite(rop) and rop > 0):
+            raise InputError(f"bit.rop_m_per_h = {cfg.bit.rop_m_per_h!r}: must be a finite number "
+                             "> 0 m/h with [bit.rock]")
     out = np.zeros(N_ROCK_SYSTEM)
     out[:N_PARAMS] = pack_rock(rock)
     out[RB_ROP] = rop
     out[RB_CELLS] = cells
     return out
+
+
+def steady_rate(rock, wob: float, omega: float) -> float:
+    """The rate of penetration (m/s) of steady drilling at weight on bit ``wob`` (N) and speed
+    ``omega`` (rad/s): W0 = ζ ε a d0 + σ a l with d0 = 2π V/Ω, so V = Ω (W0 − σ a l)/(2π ζ ε a).
+    One-line InputError when W0 <= σ a l (the wear flats carry it all: the bit does not cut)."""
+    flat = rock.wear_flat_weight
+    if not (math.isfinite(wob) and wob > flat):
+        raise InputError(f"bit.wob = {wob!r}: must be > the wear-flat force sigma a l = {flat:.6g} N "
+                         'with top.feed = "weight" (else the bit does not cut)')
+    if not (math.isfinite(omega) and omega > 0):
+        raise InputError(f"rpm = {omega * 30 / math.pi!r}: must be > 0 rev/min with [bit.rock]")
+    depth = (wob - flat) / (rock.cutting_ratio * rock.intrinsic_specific_energy * rock.radius)
+    return float(omega * depth / (2 * math.pi))
 
 
 def rock_workspace_width(law_params: np.ndarray) -> int:

@@ -384,7 +384,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         raise RuntimeError("the mass matrix is not positive definite")
     vecs = np.zeros((N_VECS, n))
     grav, pre = model.static_loads
-    vecs[V_STATIC] = grav - pre
+    vecs[V_STATIC] = grav - pre + model.hook_force  # the hook load: top.feed = "weight" only
     vecs[V_EXT] = external_force(options, n)
     vecs[V_BENDING] = bending_mask(model.dofmap, n)
     bphi, bu = model.bit_torsion_dof, model.bit_axial_dof
@@ -396,7 +396,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
     law_id, law_params = pack_law(cfg.bit.friction.law, cfg.bit.friction.as_dict())
     rock = getattr(cfg.bit, "rock", None)
     if rock is not None:  # the regenerative bit (dsfem.dynamics.rock_bit) replaces the friction law
-        law_params = pack_rock_system(model, rock)
+        law_params = pack_rock_system(model, rock, omega)
         if bu >= 0:  # the axial hold force's compliance: the bit's entry of M0⁻¹ e_u
             z = np.zeros(n)
             z[bu] = 1.0

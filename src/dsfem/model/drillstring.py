@@ -279,12 +279,34 @@ class Model:
     def has_top_drive(self) -> bool:
         return self.top_torsion_dof >= 0
 
+    @cached_property
+    def top_axial_dof(self) -> int:
+        """The top's axial DOF: free (≥ 0) only under a constant hook load (top.feed = "weight",
+        the regenerative bit), −1 where the hook holds the string axially."""
+        return self.dof(1, "u")
+
+    @property
+    def floating(self) -> bool:
+        """True when K is singular: the string can move as a whole (a top drive's free rotation,
+        a constant hook load's free axial drift), so K alone cannot be factored."""
+        return self.has_top_drive or self.top_axial_dof >= 0
+
+    @cached_property
+    def hook_force(self) -> np.ndarray:
+        """The constant hook load on the free DOFs (N, positive down the string): −(buoyed weight
+        − W0) on the top's axial DOF when top.feed = "weight", so that the static state is a rest
+        state with W0 at the bit; zero where the hook holds the top."""
+        f = np.zeros(self.n_dof)
+        if self.top_axial_dof >= 0:
+            f[self.top_axial_dof] = -self.hook_load
+        return f
+
     def static_residual(self) -> np.ndarray:
         """Gravity − prestress − W0 at the bit: zero to round-off when P(x) is the exact static
         tension (docs/theory/energies.md, Decision). Any non-zero entry is a double-counted static
         load."""
         grav, pre = self.static_loads
-        r = grav - pre
+        r = grav - pre + self.hook_force
         if self.bit_axial_dof >= 0:
             r[self.bit_axial_dof] -= self.config.bit.applied_wob
         return r
@@ -409,7 +431,9 @@ def boundary_fixed(config: Config, n_nodes: int, lateral: bool = True) -> np.nda
     (docs/theory/equations.md)."""
     fixed = np.zeros((n_nodes, DOFS_PER_NODE), dtype=bool)
     top, bit = config.top, config.bit
-    fixed[0, NODE_DOFS.index("u")] = True  # hook holds the string axially
+    # the hook holds the string axially, except under a constant hook load (top.feed = "weight",
+    # the regenerative bit: docs/theory/regenerative_bit.md), where the top moves axially
+    fixed[0, NODE_DOFS.index("u")] = getattr(top, "feed", None) != "weight"
     fixed[0, NODE_DOFS.index("phi")] = True  # constant-speed table: relative twist 0
     for name in LATERAL_FIXED[top.lateral]:
         fixed[0, NODE_DOFS.index(name)] = True

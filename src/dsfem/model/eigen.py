@@ -50,9 +50,10 @@ def state_space(model, omega: float):
     n = M.shape[0]
     Z = np.zeros((n, n))
     C = omega * G + (model.damping if model.damped else 0.0)
-    if model.has_top_drive:
-        # K is singular (the string turns freely as a whole): [[M, 0], [0, K]] would make the
-        # pencil singular, so the second row is the plain kinematic identity λ e − ė = 0 instead
+    if model.floating:
+        # K is singular (the string turns freely as a whole with a top drive, or drifts axially
+        # under a constant hook load): [[M, 0], [0, K]] would make the pencil singular, so the
+        # second row is the plain kinematic identity λ e − ė = 0 instead
         I = np.eye(n)
         return np.block([[M, Z], [Z, I]]), np.block([[C, K], [-I, Z]])
     A = np.block([[M, Z], [Z, K]])
@@ -129,6 +130,8 @@ def check_stable_statics(model) -> None:
     p = model.half_bandwidth
     if model.has_top_drive:
         hold_dof(k, p, model.top_torsion_dof)
+    if model.top_axial_dof >= 0:  # a constant hook load: the string may drift axially as a whole
+        hold_dof(k, p, model.top_axial_dof)
     if not band_cholesky(k, p, np.zeros((p + 1, k.shape[1]))):
         raise InputError("the stiffness matrix K = Ke + Kg is not positive definite though the "
                          "lateral buckling check passed: the model is numerically singular; "

@@ -92,6 +92,10 @@ def _system(model: Model) -> _System:
         k_unit = k_unit.copy()
         assembly.hold_dof(k_base, p, model.top_torsion_dof)
         assembly.hold_dof(k_unit, p, model.top_torsion_dof, diagonal=0.0)
+    if model.top_axial_dof >= 0:  # a constant hook load: hold the axial drift (at rest)
+        k_unit = k_unit.copy()
+        assembly.hold_dof(k_base, p, model.top_axial_dof)
+        assembly.hold_dof(k_unit, p, model.top_axial_dof, diagonal=0.0)
     return _System(model, hole, k_base, k_unit, hole.lateral_load, scale, tol)
 
 
