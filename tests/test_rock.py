@@ -309,11 +309,13 @@ def test_feed_and_rate_need_the_rock_table(paper):
         config_from_dict({**d, "bit": {**d["bit"], "rop_m_per_h": 5.0}})
 
 
-def test_the_severity_maps_refuse_the_rock_law_in_one_line():
-    from dsfem.analysis.severity import SweepSettings, severity_sweep
+def test_the_velocity_weakening_maps_point_to_the_rock_maps_in_one_line():
+    from dsfem.analysis.severity import SweepSettings, recommend, severity_sweep
 
-    with pytest.raises(InputError, match="sweep: the .bit.rock. regenerative law is not in the WOB x RPM"):
+    with pytest.raises(InputError, match=r"sweep: a \[bit.rock\] config .* rock_severity.rock_sweep"):
         severity_sweep(_rock_config(), [1e4], [100.0], "stiff", "unused", SweepSettings())
+    with pytest.raises(InputError, match=r"recommend: a \[bit.rock\] config .* rock_severity.rock_recommend"):
+        recommend(_rock_config(), ["stiff"], [1e4], [100.0], "unused", SweepSettings())
 
 
 # ----------------------------------------------------------------------------- law vs linear theory

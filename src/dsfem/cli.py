@@ -43,8 +43,8 @@ import numpy as np
 from dsfem import __version__
 from dsfem.errors import CLIError, InputError, Interrupted  # noqa: F401  (CLIError: public here)
 from dsfem.model.config import MAX_RPM
-from dsfem.model.options import (ALL_CONTROLLERS, START_MODES, TRANSIENT_CASES, RangeError,
-                                 check_grid, check_times)
+from dsfem.model.options import (ALL_CONTROLLERS, FRICTION_LAWS, START_MODES, TRANSIENT_CASES,
+                                 RangeError, check_grid, check_times)
 
 __all__ = ["main", "build_parser", "command", "COMMANDS", "CLIError", "parse_range",
            "parse_number", "parse_list", "load_model", "check_output_dir", "make_output_dir"]
@@ -733,9 +733,13 @@ def _run_regenerative_stability(args: argparse.Namespace) -> int:
 
 def _sweep_common_arguments(parser: argparse.ArgumentParser, wob: str | None, rpm: str | None) -> None:
     add_config_argument(parser)
-    kw = {"required": True} if wob is None else {"default": wob}
-    parser.add_argument("--wob", metavar="A:B:N", help="weights on bit W0, N"
-                        + ("" if wob is None else f" (default {wob})"), **kw)
+    # --wob: required, except for a [bit.rock] bit fed at a rate (--rop); its default applies in
+    # the command (_sweep_wob), so that a rate-fed [bit.rock] config can refuse it
+    parser.add_argument("--wob", metavar="A:B:N", default=None, help="weights on bit W0, N"
+                        + (" (required, except with a [bit.rock] bit fed at a rate: --rop)"
+                           if wob is None else f" (default {wob})"))
+    parser.set_defaults(wob_default=wob)
+    _rock_sweep_arguments(parser)
     kw = {"required": True} if rpm is None else {"default": rpm}
     parser.add_argument("--rpm", metavar="A:B:N", help="rotary speeds, rev/min"
                         + ("" if rpm is None else f" (default {rpm})"), **kw)
@@ -753,8 +757,125 @@ def _sweep_common_arguments(parser: argparse.ArgumentParser, wob: str | None, rp
                         help="workers of the LocalCluster (default 2)")
 
 
+# --- sweep and recommend with the regenerative bit ([bit.rock]: dsfem.analysis.rock_severity) ---
+
+
+def _rock_sweep_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--rop", default=None, metavar="A:B:N",
+                        help="[bit.rock] with bit.axial = fixed or top.feed = rate: rates of "
+                             "penetration, m/h (with top.feed = weight: --wob instead)")
+
+
+def _compare_law_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--compare-law", default=None, choices=tuple(FRICTION_LAWS),
+                        help="[bit.rock]: also sweep the same points (same speed and WOB) with "
+                             "this velocity-weakening law, in OUT/compare_LAW/, and draw both "
+                             "maps side by side (law_comparison.png)")
+
+
+def _rock_grid(args, config) -> tuple[np.ndarray, np.ndarray]:
+    """The [bit.rock] sweep's grid: --rop (m/h) for a bit fed at a rate, --wob (N) under a
+    constant hook load, and --rpm; one-line errors naming the option."""
+    from dsfem.analysis.rock_severity import check_rock_grid, rock_axis
+
+    by_weight = rock_axis(config) == "wob_n"
+    if by_weight and args.rop is not None:
+        raise CLIError('--rop: not with top.feed = "weight" (map over --wob, N)')
+    if not by_weight and args.wob is not None:
+        raise CLIError('--wob: only with top.feed = "weight"; this [bit.rock] bit is fed at a '
+                       "rate: map over --rop (m/h)")
+    flag, text = ("--wob", args.wob or args.wob_default) if by_weight else ("--rop", args.rop)
+    if text is None:
+        raise CLIError(f"{flag}: required for this [bit.rock] config "
+                       f"({'weights on bit, N' if by_weight else 'rates of penetration, m/h'}, as A:B:N)")
+    values = parse_range(text, flag, minimum=-math.inf)
+    rpm = parse_range(args.rpm, "--rpm", minimum=-math.inf)
+    try:
+        return check_rock_grid(config, values, rpm)
+    except RangeError as err:
+        shown = {"rpm": ("--rpm", args.rpm)}.get(err.field, (flag, text))
+        raise CLIError(f"{shown[0]} {shown[1]}: {str(err).partition(': ')[2]}") from None
+
+
+def _run_rock_sweep(args: argparse.Namespace, config) -> int:
+    from dsfem.analysis.rock_severity import rock_sweep
+
+    values, rpm = _rock_grid(args, config)
+    settings, ssi_max = _sweep_settings(args)
+    out = check_output_dir(args.out)
+    controller = args.controller or _controller_of(config)
+    try:
+        res = rock_sweep(config, values, rpm, controller, out, settings,
+                         compare_law=args.compare_law, scheduler=args.scheduler,
+                         n_workers=args.workers, progress=sweep_progress(f"sweep ({controller})"),
+                         retry_failed=args.retry_failed, ssi_max=ssi_max, notice=_notice,
+                         compare_progress=sweep_progress(f"sweep ({controller}, {args.compare_law} law)"))
+    except KeyboardInterrupt:
+        print(f"dsfem: interrupted; finished points are kept in {out}/points/ (and "
+              "compare_*/points/), run the same command again to resume", file=sys.stderr)
+        return 130
+    s = res.summary()
+    print(f"{controller}, regenerative bit over {res.axis} x rpm: {s['points']} points "
+          f"({res.computed} computed, {res.skipped} already done, {res.failed} failed) in "
+          f"{res.wall_time_s:.1f} s")
+    print(f"stick-slip at {s['stick_slip_points']}, bit bounce at {s['bounce_points']}, free of "
+          f"both at {s['free_points']}; linearly unstable (delay system) at "
+          f"{s['linearly_unstable_points']}")
+    failed = res.failed
+    if res.compare is not None:
+        c = res.compare
+        failed += c.failed
+        print(f"{c.law} law at the same points: stick-slip at {int(np.nansum(c.stick_fraction > 0))}, "
+              f"free at {int(c.free.sum())}, {c.failed} failed")
+    names = ["severity.csv", "ssi_map.png", "delay_stability.csv", "summary.json"]
+    names += ["law_comparison.png", f"compare_{res.compare.law}/severity.csv"] if res.compare else []
+    for name in names:
+        print(out / name)
+    return 1 if failed else 0
+
+
+def _refuse_rock_options(args: argparse.Namespace) -> None:
+    """--rop and --compare-law are for a [bit.rock] config: one-line errors otherwise."""
+    if args.rop is not None:
+        raise CLIError("--rop: only for a [bit.rock] config (the regenerative bit); map this law over --wob")
+    if getattr(args, "compare_law", None) is not None:
+        raise CLIError("--compare-law: only for a [bit.rock] config (the regenerative bit beside "
+                       "a velocity-weakening law)")
+
+
+def _run_rock_recommend(args: argparse.Namespace, config, controllers, progress) -> int:
+    from dsfem.analysis.rock_severity import rock_recommend
+
+    values, rpm = _rock_grid(args, config)
+    settings, ssi_max = _sweep_settings(args)
+    out = check_output_dir(args.out)
+    try:
+        rec = rock_recommend(config, controllers, values, rpm, out, settings, ssi_max=ssi_max,
+                             scheduler=args.scheduler, n_workers=args.workers, progress=progress,
+                             notice=_notice)
+    except KeyboardInterrupt:
+        print(f"dsfem: interrupted; finished points are kept in {out}/, run again to resume",
+              file=sys.stderr)
+        return 130
+    d = rec.to_dict()
+    axis, unit = d["axis"], d["axis_unit"]
+    print(f"criterion: {d['criterion']['free']}; recommended: {d['criterion']['recommended']}")
+    for name, c in d["controllers"].items():
+        b = c["recommended"]
+        best = (f"recommended {axis} = {b[axis]:.4g} {unit} at {b['rpm']:.0f} rpm (steady ROP "
+                f"{b['steady_rop_m_per_h']:.3g} m/h, WOB {b['steady_wob_n'] / 1e3:.1f} kN, SSI "
+                f"{b['ssi']:.2f})" if b else "no point free of stick-slip and bit bounce on this grid")
+        print(f"{name:16s} free at {c['free_points']}/{c['points']} points; {best}")
+    print(f"best: {d['best_controller']}")
+    print(out / "recommendation.json")
+    print(out / "envelopes.png")
+    return 0
+# --- end of the regenerative bit's sweep and recommend ----------------------------------------
+
+
 def _sweep_arguments(parser: argparse.ArgumentParser) -> None:
     _sweep_common_arguments(parser, None, None)
+    _compare_law_argument(parser)
     _controller_argument(parser)
     parser.add_argument("--retry-failed", action="store_true",
                         help="recompute points recorded as failed (finished points are always kept)")
@@ -787,6 +908,14 @@ def sweep_progress(label: str):
 @command("sweep", "stick-slip severity over WOB x rpm: one simulation per point on Dask, resumable",
          _sweep_arguments)
 def run_sweep_command(args: argparse.Namespace) -> int:
+    from dsfem.model.config import load_config
+
+    config = load_config(args.config)
+    if config.bit.rock is not None:  # the regenerative bit: over ROP or WOB x rpm
+        return _run_rock_sweep(args, config)
+    _refuse_rock_options(args)
+    if args.wob is None:
+        raise CLIError("--wob: required (weights on bit, N, as A:B:N)")
     wob, rpm = _grid(args)
     settings, ssi_max = _sweep_settings(args)
     out = check_output_dir(args.out)
@@ -831,22 +960,30 @@ def _recommend_arguments(parser: argparse.ArgumentParser) -> None:
 def run_recommend(args: argparse.Namespace) -> int:
     from dsfem.analysis.severity import recommend
 
-    wob, rpm = _grid(args)
-    settings, ssi_max = _sweep_settings(args)
+    from dsfem.model.config import load_config
+
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     for c in controllers:
         if c not in ALL_CONTROLLERS:
             raise CLIError(f"--controllers {args.controllers}: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
     if not controllers:
         raise CLIError(f"--controllers {args.controllers!r}: name at least one controller")
-    out = check_output_dir(args.out)
-    model = load_model(args.config)
     reporters: dict = {}
 
     def progress(controller, *state):
         if controller not in reporters:
             reporters[controller] = sweep_progress(f"sweep ({controller})")
         reporters[controller](*state)
+
+    config = load_config(args.config)
+    if config.bit.rock is not None:  # the regenerative bit: over ROP or WOB x rpm
+        return _run_rock_recommend(args, config, controllers, progress)
+    _refuse_rock_options(args)
+    args.wob = args.wob or args.wob_default
+    wob, rpm = _grid(args)
+    settings, ssi_max = _sweep_settings(args)
+    out = check_output_dir(args.out)
+    model = load_model(args.config)
 
     try:
         rec = recommend(model.config, controllers, wob, rpm, out, settings, ssi_max=ssi_max,

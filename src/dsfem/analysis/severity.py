@@ -32,7 +32,6 @@ from pathlib import Path
 import numpy as np
 
 from dsfem.errors import InputError
-from dsfem.laws.rock import check_not_regenerative
 from dsfem.distributed import engine
 from dsfem.model.config import config_from_dict
 from dsfem.laws.control import with_controller
@@ -275,12 +274,13 @@ def _is_free(metrics: dict, ssi_max: float) -> bool:
 WARM_UP_NOTICE_S = 1.0
 
 
-def warm_up(config, point: dict, settings: SweepSettings, notice=None) -> None:
+def warm_up(config, point: dict, settings: SweepSettings, notice=None, task=None) -> None:
     """Run one point for a few output steps in this process before the workers start, so that
     the compiled integrators are in numba's cache (cache=True) and every worker loads them
     instead of compiling them itself (on a fresh install each worker would sit at "0/N points"
     for a minute or two). Measured 0.2 s with a warm cache. notice(text) is called once if it
-    takes longer than WARM_UP_NOTICE_S (it is compiling)."""
+    takes longer than WARM_UP_NOTICE_S (it is compiling). task: the sweep's point task called as
+    task(point, settings=...) (default point_task with this config)."""
     import threading
 
     short = SweepSettings(duration_s=5 * settings.dt_out_s, window_s=5 * settings.dt_out_s,
@@ -293,7 +293,10 @@ def warm_up(config, point: dict, settings: SweepSettings, notice=None) -> None:
         timer.daemon = True
         timer.start()
     try:
-        point_task(point, config.to_dict(), asdict(short))
+        if task is None:
+            point_task(point, config.to_dict(), asdict(short))
+        else:
+            task(point, settings=asdict(short))
     except Exception:  # noqa: BLE001 - the point itself is judged by the sweep, not here
         pass
     finally:
@@ -308,7 +311,7 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
     """Simulate every (WOB, RPM) with `controller`; write records, CSV, map and summary.
     notice(text): told, when compiling the integrators for this machine keeps the sweep from
     starting for more than a second (see warm_up)."""
-    check_not_regenerative(config, "sweep")
+    _refuse_regenerative(config, "sweep")
     if not isinstance(config, Config):
         raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
                         f"{type(config).__name__}")
@@ -357,6 +360,17 @@ def severity_sweep(config, wob, rpm, controller: str, out_dir, settings: SweepSe
                       settings=settings, ssi_max=ssi_max)
     res.write(out)
     return res
+
+
+# --- the regenerative bit ([bit.rock]): its maps are dsfem.analysis.rock_severity's -----------
+def _refuse_regenerative(config, what: str) -> None:
+    """One-line InputError for a [bit.rock] config: its maps run over ROP or WOB x RPM in
+    dsfem.analysis.rock_severity (rock_sweep, rock_recommend; `dsfem sweep` and `dsfem
+    recommend` take either config)."""
+    if getattr(getattr(config, "bit", None), "rock", None) is not None:
+        raise InputError(f"{what}: a [bit.rock] config (the regenerative bit) is mapped over ROP "
+                         f"or WOB x RPM by dsfem.analysis.rock_severity.rock_{what}")
+# --- end of the regenerative bit's part ------------------------------------------------------
 
 
 def _envelope_rows(rpm, env) -> list[dict]:
@@ -489,7 +503,7 @@ def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | 
               ssi_max: float = 0.5, scheduler: str | None = None, n_workers: int = 2,
               progress=None, notice=None) -> Recommendation:
     """Sweep each controller (resumable, out_dir/<controller>/), then envelopes and best points."""
-    check_not_regenerative(config, "recommend")
+    _refuse_regenerative(config, "recommend")
     controllers = list(dict.fromkeys(controllers))
     if not controllers:
         raise InputError("controllers: name at least one of " + ", ".join(ALL_CONTROLLERS))

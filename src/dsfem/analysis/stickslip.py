@@ -27,6 +27,7 @@ from dsfem.generated import PROP_NAMES
 from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.dynamics.integrate import STATUS_INTERRUPTED, Dynamics, DynamicsOptions, Response
 from dsfem.dynamics.registry import METHODS
+from dsfem.dynamics.rock_pack import RB_ROP
 from dsfem.analysis.metrics import stick_slip_metrics
 from dsfem.analysis.torque_drag import breakaway_torque
 from dsfem.io.plots import (BoreholeData, StickingData, StickSlipData, plot_borehole,
@@ -51,6 +52,10 @@ COLUMNS = (
     ("bit_axial_m", "m", "axial bit displacement from the static state (positive down)"),
     ("surface_torque_nm", "N m", "string torque at the top, GJ (φ1 − φ2)/l of the top element (positive drilling)"),
     ("hook_load_n", "N", "axial force the top carries: the static tension at the top plus EA (u2 − u1)/l of the top element (constant under top.feed = \"weight\")"),
+)
+#: extra columns with the regenerative bit ([bit.rock], docs/theory/regenerative_bit.md)
+ROCK_COLUMNS = (
+    ("depth_of_cut_m", "m", "depth of cut per revolution d of the regenerative bit (0: off the rock, bit bounce)"),
 )
 #: extra columns with a top drive (top.model = "drive")
 DRIVE_COLUMNS = (
@@ -92,7 +97,8 @@ class StickSlipResult(Result):
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
         """{name: (unit, meaning)} of the series (timeseries.csv)."""
-        cols = COLUMNS + (DRIVE_COLUMNS if self.gains is not None else ())
+        cols = COLUMNS + (DRIVE_COLUMNS if self.gains is not None else ()) \
+            + (ROCK_COLUMNS if "depth_of_cut_m" in self.series else ())
         out = {n: (u, m) for n, u, m in cols}
         for node in (self.lateral or {}).get("nodes", {}):
             out.update(node_columns(int(node)))
@@ -329,6 +335,8 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
                                  series["table_speed_rad_s"][done], series["tob_nm"][done],
                                  window_s=min(window_s, float(t[done][-1])),
                                  stick_threshold=stick_threshold)
+    if "depth_of_cut_m" in series:
+        metrics.update(rock_metrics(model, dyn, series, metrics["window_s"]))
     lateral = None
     if hole is not None:
         forces = wall_forces(hole, resp.e, resp.ed)
@@ -342,6 +350,24 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
                            model_kind="full" if modes is None else "reduced", gains=dyn.gains,
                            start=start, lateral=lateral, on_bottom=model.config.bit.on_bottom,
                            sticking=sticking)
+
+
+def rock_metrics(model, dyn: Dynamics, series: dict, window_s: float) -> dict:
+    """Over the metrics window of a regenerative-bit run: ``bounce_fraction``, the share of the
+    output times at which the depth of cut is zero (the bit off the rock: bit bounce);
+    ``depth_of_cut_mean_m`` (m); ``rop_mean_m_per_h``, the bit's mean rate of penetration
+    (m/h: the steady rate V of the run plus the mean of the bit's axial DOF's rate, which is
+    zero when bit.axial = "fixed")."""
+    t = series["t_s"]
+    done = np.isfinite(series["bit_speed_rad_s"])
+    keep = last_window(t[done], window_s)
+    depth = series["depth_of_cut_m"][done][keep]
+    u = series["bit_axial_m"][done][keep]
+    tt = t[done][keep]
+    rate = dyn.sys.law_params[RB_ROP] + ((u[-1] - u[0]) / (tt[-1] - tt[0]) if tt.size > 1 else 0.0)
+    return {"bounce_fraction": float(np.mean(depth <= 0.0)),
+            "depth_of_cut_mean_m": float(np.mean(depth)),
+            "rop_mean_m_per_h": float(rate * 3600.0)}
 
 
 def sticking_map(model, dyn: Dynamics, resp: Response) -> dict:
@@ -514,6 +540,8 @@ def stick_slip_series(model, dyn: Dynamics, resp: Response) -> dict[str, np.ndar
     }
     if model.top_axial_dof >= 0:  # a constant hook load (top.feed = "weight"): the hook carries it
         series["hook_load_n"] = np.full(resp.t.shape, model.hook_load)
+    if resp.depth_of_cut is not None:
+        series["depth_of_cut_m"] = resp.depth_of_cut
     if model.has_top_drive:
         series["motor_torque_nm"] = resp.diagnostics[:, 4]
         series["top_drive_speed_rpm"] = series["table_speed_rad_s"] * 60 / (2 * np.pi)

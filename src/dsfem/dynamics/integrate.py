@@ -33,7 +33,8 @@ from dsfem.dynamics.rhs import diagnostics as compiled_diagnostics
 from dsfem.dynamics.rhs import rhs as compiled_rhs
 from dsfem.dynamics.schemes import exponential as exponential_scheme
 from dsfem.dynamics import rock_bit
-from dsfem.dynamics.rock_pack import rock_workspace_width
+from dsfem.dynamics.rock_pack import RT_OUT, rock_workspace_width
+from dsfem.laws.rock import O_DEPTH
 from dsfem.dynamics.system import (
     needs_borehole,
     D_MOTOR,
@@ -55,6 +56,8 @@ from dsfem.dynamics.system import (
     STATUS_STEP_FAILED,
     STATUS_TEXT,
     V_BENDING,
+    W_SCALARS,
+    WS_ROCK,
     axial_torsional_restriction,
     borehole,
     build_system,
@@ -172,6 +175,9 @@ class Response:
     q: np.ndarray | None = None  # modal coordinates for reduced models
     control: np.ndarray | None = None  # (nt, 2) top-drive controller states: ∫ε dt, T_lp
     static_modes: int = 0  # residual static modes added to the reduced_modes retained ones
+    #: (nt,) the regenerative bit's depth of cut per revolution d (m) at the output states (zero:
+    #: off the rock, bit bounce); None without [bit.rock]
+    depth_of_cut: np.ndarray | None = None
 
     @property
     def ok(self) -> bool:
@@ -448,8 +454,9 @@ class Dynamics:
                                                 progress, on_interrupt, first_step, rho_inf)
             message = STATUS_TEXT[int(status)]
         wall = time.perf_counter() - start
+        depth = None
         if self.rock:
-            diag = self._rock_diagnostics(t, Y)
+            diag, depth = self._rock_diagnostics(t, Y)
         else:
             diag = _compiled(compiled_diagnostics, self.sys, t, Y, self.ws)
         return Response(t=t, y=self.state_to_physical(Y), diagnostics=diag, stats=stats,
@@ -457,7 +464,8 @@ class Dynamics:
                         reduced_modes=self.basis.retained if self.reduced else None,
                         static_modes=self.basis.static_vectors if self.reduced else 0,
                         q=Y if self.reduced else None,
-                        control=Y[:, 2 * self.n:] if self.n_control else None)
+                        control=Y[:, 2 * self.n:] if self.n_control else None,
+                        depth_of_cut=depth)
 
     def _run_scheme(self, scheme, y0, t, rtol, atol, max_step, max_steps, progress,
                     on_interrupt, first_step, rho_inf, order: int = 3, level: int = -1):
@@ -517,10 +525,14 @@ class Dynamics:
         """diagnostics() of a regenerative-bit run: the forces at each output state against the
         profile as the blades left it up to there, rebuilt from the steady surface under Y[0] by
         committing the output states in turn (the profile between two outputs is then the
-        commit's U linear in Φ over the output interval, not over the run's steps)."""
+        commit's U linear in Φ over the output interval, not over the run's steps); and the
+        depth of cut d (m) there. Returns (diagnostics, depth)."""
         ws = self.ws.copy()
         rock_bit.start_rock(self.sys, ws, float(t[0]), Y[0])
         out = np.full((Y.shape[0], N_DIAGNOSTICS), np.nan)
+        depth = np.full(Y.shape[0], np.nan)
+        at_depth = int(ws[W_SCALARS, WS_ROCK]) + RT_OUT + O_DEPTH
+        flat = ws.reshape(-1)
         tmp = np.empty(Y.shape[1])
         diag = np.zeros(N_DIAG)
         drive = self.sys.iflags[F_TOP] >= 0
@@ -531,8 +543,9 @@ class Dynamics:
             out[k, :D_MOTOR] = diag[:D_MOTOR]
             if drive:
                 out[k, D_MOTOR:N_DIAGNOSTICS] = diag[D_MOTOR:N_DIAGNOSTICS]
+            depth[k] = flat[at_depth]
             rock_bit.commit_rock(ws)
-        return out
+        return out, depth
 
     def _run_exponential(self, y0, t, rtol, atol, max_step, max_steps, progress, on_interrupt,
                          first_step=0.0, order: int = 3, level: int = -1):

@@ -738,3 +738,139 @@ def plot_borehole(data: BoreholeData) -> dict:
     force = time_series_figure(t, series, "wall contact force (kN)",
                                "Wall contact force at the monitored nodes")
     return {"orbits": fig, "contact_force": force}
+
+
+# ----------------------------------------------------------------------------- regenerative bit maps
+# (dsfem.analysis.rock_severity: the [bit.rock] sweep over ROP or WOB x rpm)
+
+
+class RockSeverityData(NamedTuple):
+    """What plot_rock_severity draws: ``axis`` ("rop_m_per_h" or "wob_n"), the grid (``values``
+    in m/h or N, ``rpm`` rev/min), per point ``ssi``, ``stick_fraction``, ``bounce_fraction``
+    and ``status``, the ``controller``, the ``law`` (a title) and ``growth`` (axis values, rpm,
+    growth rate 1/s of the delay system, or None: no linear map)."""
+
+    axis: str
+    values: np.ndarray
+    rpm: np.ndarray
+    ssi: np.ndarray
+    stick_fraction: np.ndarray
+    bounce_fraction: np.ndarray
+    status: np.ndarray
+    controller: str
+    law: str
+    growth: tuple | None
+
+
+class RockEnvelopeData(NamedTuple):
+    """What plot_rock_envelopes draws: ``axis``, per controller ``curves`` ({name: (rpm,
+    envelope in the axis unit, recommended point or None)}), the grid's ``lowest`` and
+    ``highest`` axis values and the criterion's ``ssi_max``."""
+
+    axis: str
+    curves: Mapping[str, tuple]
+    lowest: float
+    highest: float
+    ssi_max: float
+
+
+def _rock_scale(axis: str) -> tuple[float, str]:
+    """(scale to the plotted unit, label) of a regenerative map's axis."""
+    if axis == "wob_n":
+        return 1e-3, "weight on bit W0 (kN)"
+    return 1.0, "rate of penetration (m/h)"
+
+
+def _ssi_top(*maps) -> float:
+    """The top of an SSI colour scale: 1, or the largest SSI of the maps."""
+    finite = [float(np.nanmax(m)) for m in maps if np.isfinite(m).any()]
+    return max([1.0, *finite])
+
+
+def _rock_panel(ax, data: RockSeverityData, what: str, fig, top: float | None = None) -> None:
+    scale, label = _rock_scale(data.axis)
+    R, V = np.meshgrid(data.rpm, data.values * scale)
+    if what == "ssi":
+        z, cmap, bar = data.ssi, "magma_r", "SSI = (ω_max − ω_min) / (2 ω_mean)"
+        top = _ssi_top(z) if top is None else top
+    else:
+        z, cmap, bar, top = data.bounce_fraction, "Blues", "share of time off the rock", 1.0
+    mesh = ax.pcolormesh(R, V, np.ma.masked_invalid(z), cmap=cmap, vmin=0.0, vmax=top,
+                         shading="auto")
+    fig.colorbar(mesh, ax=ax, label=bar)
+    stick = np.nan_to_num(data.stick_fraction) > 0
+    if stick.any():
+        ax.plot(R[stick], V[stick], "o", mfc="none", mec="tab:cyan", ms=9, label="bit sticks")
+    bounce = np.nan_to_num(data.bounce_fraction) > 0
+    if bounce.any() and what == "ssi":
+        ax.plot(R[bounce], V[bounce], "^", mfc="none", mec="tab:green", ms=7, label="bit bounce")
+    bad = data.status == "error"
+    if bad.any():
+        ax.plot(R[bad], V[bad], "x", color="tab:red", ms=9, label="simulation failed")
+    buckled = data.status == "buckled"
+    if buckled.any():
+        ax.plot(R[buckled], V[buckled], "s", mfc="none", mec="tab:orange", ms=9,
+                label="buckled (outside the model)")
+    if data.growth is not None:
+        values, rpm, g = data.growth
+        if g.shape[0] > 1 and g.shape[1] > 1 and np.isfinite(g).any() and np.nanmin(g) < 0 < np.nanmax(g):
+            Rg, Vg = np.meshgrid(rpm, np.asarray(values) * scale)
+            ax.contour(Rg, Vg, g, levels=[0.0], colors="k", linewidths=2.0, linestyles="--")
+            ax.plot([], [], color="k", ls="--", lw=2.0, label="delay system: stability boundary")
+        elif np.isfinite(g).any():
+            state = "unstable" if np.nanmax(g) > 0 else "stable"
+            ax.plot([], [], " ", label=f"delay system: linearly {state} everywhere")
+    ax.set_xlabel("rotary speed (rpm)")
+    ax.set_ylabel(label)
+    if ax.lines:
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=8,
+                  frameon=False)
+
+
+def plot_rock_severity(data: RockSeverityData, ax=None):
+    """SSI (left) and the share of time the bit is off the rock (right) over the axis x rpm,
+    stick-slip points ringed, bit-bounce points marked, with the delay system's stability
+    boundary dashed. With ``ax`` only the SSI panel is drawn into it."""
+    if ax is not None:
+        fig = ax.figure
+        _rock_panel(ax, data, "ssi", fig)
+        return fig
+    fig, (a0, a1) = _pyplot().subplots(1, 2, figsize=(12.0, 5.2), layout="constrained")
+    _rock_panel(a0, data, "ssi", fig)
+    _rock_panel(a1, data, "bounce", fig)
+    ctl = data.controller.replace("_", " ")
+    a0.set_title(f"Stick-slip severity, {data.law}, {ctl}")
+    a1.set_title(f"Bit bounce, {data.law}, {ctl}")
+    return fig
+
+
+def plot_law_comparison(first: RockSeverityData, second: RockSeverityData):
+    """The SSI maps of two bit laws at the same points, side by side on the same axes."""
+    fig, axes = _pyplot().subplots(1, 2, figsize=(12.0, 5.2), layout="constrained", sharey=True)
+    top = _ssi_top(first.ssi, second.ssi)  # one colour scale for both
+    for ax, data in zip(axes, (first, second)):
+        _rock_panel(ax, data, "ssi", fig, top)
+        ax.set_title(f"{data.law}, {data.controller.replace('_', ' ')}")
+    fig.suptitle("The same string, speed and weight on bit with each bit law")
+    return fig
+
+
+def plot_rock_envelopes(data: RockEnvelopeData, ax=None):
+    """Per controller the largest axis value free of stick-slip and bit bounce at each rpm,
+    with the recommended points (the largest rate of penetration inside the envelope)."""
+    fig, ax = figure_and_axes(ax)
+    scale, label = _rock_scale(data.axis)
+    colors = ["tab:gray", "tab:blue", "tab:green", "tab:purple", "tab:orange"]
+    for k, (name, (rpm, env, b)) in enumerate(data.curves.items()):
+        c = colors[k % len(colors)]
+        ax.plot(rpm, np.asarray(env) * scale, "-o", color=c, label=name.replace("_", " "))
+        if b is not None:
+            ax.plot(b["rpm"], b[data.axis] * scale, "*", color=c, ms=22 - 4 * k, mec="k",
+                    zorder=3 + k)
+    ax.plot([], [], "*", color="w", mec="k", ms=12, label="recommended (largest ROP)")
+    ax.set_xlabel("rotary speed (rpm)")
+    ax.set_ylabel(f"largest {label} free of stick-slip and bit bounce")
+    ax.set_ylim(0, data.highest * scale * 1.08)
+    ax.set_title(f"Regenerative bit: envelopes (free: no sticking, no bounce, SSI < {data.ssi_max:g})")
+    ax.legend(fontsize=8)
+    return fig

@@ -248,9 +248,8 @@ def commit(U, Phi, profile, params):
 
 def check_not_regenerative(config, what: str) -> None:
     """Refuse a [bit.rock] config in an analysis that does not take the regenerative bit (the
-    severity maps over WOB x RPM: its steady WOB follows from the ROP), one-line InputError
-    naming ``what``."""
+    transient with the bit law on), one-line InputError naming ``what``."""
     if getattr(getattr(config, "bit", None), "rock", None) is not None:
-        raise InputError(f"{what}: the [bit.rock] regenerative law is not in the WOB x RPM "
-                         "severity maps (dsfem simulate runs it, dsfem stability maps it over "
-                         "--rop x --rpm); use a [bit.friction] law here")
+        raise InputError(f"{what}: the [bit.rock] regenerative law is not in this analysis "
+                         "(dsfem simulate runs it, dsfem stability maps it, dsfem sweep and "
+                         "recommend map its severity); use a [bit.friction] law here")
