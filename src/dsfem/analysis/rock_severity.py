@@ -367,7 +367,9 @@ def _map_of(law, axis, controller, values, rpm, outcome, settings, ssi_max, buck
                 met = rec["metrics"]
                 ssi[i, j] = np.nan if met.get("ssi") is None else met["ssi"]
                 stick[i, j] = met["stick_fraction"]
-                bounce[i, j] = met.get("bounce_fraction") or 0.0
+                # a velocity-weakening law has no depth of cut: NaN (not modelled)
+                b = met.get("bounce_fraction")
+                bounce[i, j] = np.nan if b is None else b
                 free[i, j] = _is_free(met, ssi_max)
     return RockSeverityMap(law=law, axis=axis, controller=controller, values=values, rpm=rpm,
                            records=records, ssi=ssi, stick_fraction=stick, bounce_fraction=bounce,
