@@ -67,6 +67,10 @@ run: $(STAMP)
 	$(VENV)/bin/dsfem stability examples/rgd_pdc.toml --rop 2:60:50 --rpm 30:250:50 --out results/rgd/rgd_pdc
 	$(VENV)/bin/dsfem simulate examples/rgd_pdc.toml --duration $(DURATION) --out results/rgd/rgd_pdc_simulate
 	$(VENV)/bin/dsfem simulate examples/rgd_pdc_stickslip.toml --duration $(DURATION) --out results/rgd/rgd_pdc_stickslip
+	# its severity over ROP x rpm (few points, 20 s each) beside the paper's velocity-weakening law
+	# at the same points (same speed and WOB): ssi_map.png and law_comparison.png on the report page
+	$(VENV)/bin/dsfem sweep examples/rgd_pdc.toml --rop 20:60:3 --rpm 70:150:3 --duration 20 --window 10 \
+	  --compare-law paper --out results/rgd_sweep
 	# a real well (J-shaped, 3000 m MD): its path, the soft-string torque and drag of the four
 	# operations and the broomstick chart, on the report page
 	$(VENV)/bin/dsfem well examples/j_well.toml --out results/j_well

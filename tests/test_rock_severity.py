@@ -173,3 +173,24 @@ def test_the_cli_takes_the_axis_of_the_feed_in_one_line(tmp_path, capsys, weight
         assert cli.main(argv) == 2, argv
         assert text in error_line(capsys), argv
     assert not (tmp_path / "o").exists()
+
+
+def test_the_cli_sweep_and_its_section_on_the_report_page(tmp_path, capsys):
+    """`dsfem sweep` on a [bit.rock] config with --compare-law (as make run does, smaller): exit
+    0, its files, and the report page's declared section with both laws' columns and the maps."""
+    from dsfem.io.report import build_report
+
+    out = tmp_path / "rgd_sweep"
+    argv = ["sweep", str(RGD), "--rop", "20:40:2", "--rpm", "90:110:2", "--duration", "4",
+            "--window", "2", "--compare-law", "paper", "--scheduler", "serial", "--out", str(out)]
+    assert cli.main(argv) == 0
+    text = capsys.readouterr().out
+    assert "regenerative bit over rop_m_per_h x rpm: 4 points (4 computed" in text
+    assert "paper law at the same points" in text
+    page = build_report(tmp_path)
+    start = page.index('<section id="rock_severity">')
+    section = page[start:page.index("</section>", start)]
+    assert "rgd_sweep/summary.json" in section and "rgd_sweep/compare_paper/summary.json" in section
+    assert section.count("<img") == 3  # the rgd map, the comparison, the paper law's map
+    assert "law_comparison.png" in section or "same points" in section
+    assert 'id="regenerative"' not in page  # the sweep's delay map is not a `dsfem stability` map
