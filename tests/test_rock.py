@@ -312,9 +312,9 @@ def test_feed_and_rate_need_the_rock_table(paper):
 def test_the_velocity_weakening_maps_point_to_the_rock_maps_in_one_line():
     from dsfem.analysis.severity import SweepSettings, recommend, severity_sweep
 
-    with pytest.raises(InputError, match=r"sweep: a \[bit.rock\] config .* rock_severity.rock_sweep"):
+    with pytest.raises(InputError, match=r"sweep: a \[bit.rock\] config .*rock_severity.rock_sweep"):
         severity_sweep(_rock_config(), [1e4], [100.0], "stiff", "unused", SweepSettings())
-    with pytest.raises(InputError, match=r"recommend: a \[bit.rock\] config .* rock_severity.rock_recommend"):
+    with pytest.raises(InputError, match=r"recommend: a \[bit.rock\] config .*rock_severity.rock_recommend"):
         recommend(_rock_config(), ["stiff"], [1e4], [100.0], "unused", SweepSettings())
 
 

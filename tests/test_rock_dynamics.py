@@ -163,7 +163,7 @@ def test_simulate_runs_the_law_and_the_rest_refuse_in_one_line():
     dyn = Dynamics(model, DynamicsOptions())
     with pytest.raises(InputError, match='method = "scipy": solve_ivp cannot commit'):
         dyn.run(np.linspace(0, 0.1, 3), method="scipy")
-    with pytest.raises(InputError, match=r"sweep: a \[bit.rock\] config .* rock_severity"):
+    with pytest.raises(InputError, match=r"sweep: a \[bit.rock\] config .*rock_severity"):
         severity_sweep(model.config, [1e4], [100.0], "stiff", "unused", SweepSettings())
 
 
