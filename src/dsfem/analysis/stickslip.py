@@ -575,6 +575,10 @@ def summary_text(s: dict) -> str:
                               f"peak {e['max_contact_force_n']:.0f} N")
     else:
         lines_wall = []
+    if s.get("bounce_fraction") is not None:  # the regenerative bit ([bit.rock])
+        lines_wall.append(f"regenerative bit: off the rock (bit bounce) {num('bounce_fraction', '', '.3f')}"
+                          f" of the window; mean depth of cut {1e3 * s['depth_of_cut_mean_m']:.3f} mm, "
+                          f"mean ROP {num('rop_mean_m_per_h', ' m/h', '.2f')}")
     return "\n".join(lines + [
         f"model {s['model']} ({s['dof']} DOF), {s['duration_s']:g} s simulated in {s['wall_time_s']:.2f} s, "
         f"{s.get('start', 'rest')} start",
