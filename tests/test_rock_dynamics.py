@@ -186,6 +186,9 @@ def test_a_constant_hook_load_drills_at_the_wob_asked_for():
     rate = _model()
     model = _weight_fed(rpm=150.0)
     assert rate.top_axial_dof < 0 and model.top_axial_dof >= 0
+    # a velocity-weakening law's string keeps its top held, with no hook force: unchanged
+    paper = Model(load_config(EXAMPLES / "khulief2007_damped.toml"), lateral=False)
+    assert paper.top_axial_dof < 0 and not paper.floating and not paper.hook_force.any()
     assert model.n_dof == rate.n_dof + 1
     w0 = model.config.bit.wob
     np.testing.assert_allclose(model.static_residual(), 0.0, atol=1e-12 * model.hook_load)
