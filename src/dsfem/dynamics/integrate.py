@@ -231,6 +231,12 @@ def _run_scipy(rhs, y0, t, method, rtol, atol, max_step, progress, on_interrupt)
 class Dynamics:
     """The equations of motion of a model, ready to integrate."""
 
+    #: generalized-α runs a string on the wall with the Newton of the smooth forces (extrapolated
+    #: predictor, the stop on the measured contraction); False (on an instance, or here for every
+    #: run): each step of a contact run iterates from ë_n to the Newton tolerance, the reference it
+    #: is tested and benchmarked against (docs/theory/integrators.md, "A string on the wall")
+    contact_newton: bool = True
+
     def __init__(self, model, options: DynamicsOptions | None = None, modes: int | None = None,
                  families=None, static_correction: bool = True, load_patterns=None,
                  reduced_rhs: str = "local"):
@@ -475,7 +481,8 @@ class Dynamics:
                     sys, at, ws = self._restriction
                     cols = np.concatenate([at, n + at, 2 * n + np.arange(self.n_control)])
                     y = y0[cols]
-            args = (float(rho_inf), np.zeros(scheme.aux_size(sys.mats.shape[2])))
+            args = (float(rho_inf), np.zeros(scheme.aux_size(sys.mats.shape[2])),
+                    int(self.contact_newton))
         elif scheme.name == "exponential":
             h0 = float(first_step)
             args = ((np.zeros(scheme.aux_size(self.n)),)

@@ -462,8 +462,14 @@ def _error_sum(accn, acc, dacc_old, e, en, ed, edn, h, h_old, c_disp, atol, rtol
 
 
 @njit(cache=True)
-def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, rho_inf, aux):
+def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, rho_inf, aux,
+                      contact_newton=1):
     """Integrate the full model from t_out[0]; y = [e; ė; controller states].
+
+    contact_newton: 1 (the default) runs a string on the wall with the Newton of the smooth
+    forces (extrapolated predictor, the stop on the measured contraction; module docstring,
+    "Newton on the wall"); 0: every step of a contact run iterates from ë_n to |d| ≤ NEWTON_TOL
+    (the earlier iteration, kept as the reference it is tested against).
 
     Returns (Y, stats, status) like dynamics.dopri5: stats = [steps, rejected, force
     evaluations, last t reached, last step size, Newton iterations, Newton matrices, then the
@@ -509,7 +515,10 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     # controller states (their trapezoidal rule takes the rates of the last iterate evaluated)
     # (the regenerative bit's stick, lift-off and piecewise-linear profile switch branches too)
     rock = iflags[F_ROCK] != 0 and iflags[F_BIT] != 0
-    smooth = iflags[F_KARNOPP] == 0 and iflags[F_CONTACT] == 0 and nc == 0 and not rock
+    smooth = iflags[F_KARNOPP] == 0 and nc == 0 and not rock and (
+        iflags[F_CONTACT] == 0 or contact_newton != 0)
+    # on the wall, also stop a later iteration on its measured contraction (RADAU5's rule)
+    wall = smooth and iflags[F_CONTACT] != 0
     mask = sys.vecs[V_BENDING]
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0 or rock  # a fresh Newton matrix every step
@@ -614,6 +623,9 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 break
             if bends and it == 0 and 0.0 < theta < 1.0 and theta / (1.0 - theta) * dn <= NEWTON_TOL:
                 # the next update would be ~θ·dn: below the Newton tolerance already
+                converged = True
+                break
+            if wall and bends and it > 0 and theta < 1.0 and theta / (1.0 - theta) * dn <= NEWTON_TOL:
                 converged = True
                 break
         if not converged and not fresh:
