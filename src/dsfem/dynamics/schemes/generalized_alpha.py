@@ -173,6 +173,9 @@ REJECT_EXPONENT = 1.0 / 3.0
 #: the step is kept (and with it the factorised Newton matrix) while the controller's factor is
 #: within [1, KEEP_FACTOR_BELOW]
 KEEP_FACTOR_BELOW = 1.2
+#: on the wall (contact_newton), the step is kept from this factor up (a Newton matrix costs
+#: about two force evaluations there)
+KEEP_FACTOR_ABOVE_WALL = 0.9
 #: a step cut at a chunk's end leaves the next chunk the cut step's successor, not the step
 #: wanted before the cut (dsfem.dynamics.stepping.next_step; docs/theory/integrators.md)
 KEEP_STEP_BEFORE_CUT = False
@@ -324,45 +327,49 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
         _add_band(S, mc, 1.0)
     # the state-dependent blocks vanish without bending (one scan instead of their loops)
     bending = any_bending(sys.vecs[V_BENDING], e, ed)
-    if iflags[F_INERTIA] != 0 and bending:
-        # inertia coupling: r = (M0 + Mc(e)) ë − f_c(ė) − ...; ∂(Mc(e) ë)/∂e from Mc linear in θy
-        # (columns θy1, θy2: Mc(unit) ë) and the generated −∂f_c/∂ė
+    inertia = iflags[F_INERTIA] != 0
+    axial = iflags[F_AXIAL_BENDING] != 0
+    if (inertia or axial) and bending:
+        # one element loop and one scatter for both couplings (a scatter into the band costs
+        # about as much as a generated tangent): buf = ck ∂(Mc(e) ë)/∂e − cg ∂f_c/∂ė + ck K_nl
         for el in range(props.shape[0]):
             dofs = dofmap[el]
             gather(e, dofs, loc)
             gather(ed, dofs, loc_ed)
-            if not (has_bending(loc) or has_bending(loc_ed)):
+            bends_e = has_bending(loc)
+            do_inertia = inertia and (bends_e or has_bending(loc_ed))
+            do_axial = axial and bends_e
+            if not (do_inertia or do_axial):
                 continue
-            gather(acc, dofs, loc_a)
-            for a in range(ELEMENT_DOFS):  # ∂f_c/∂e ≡ 0 (derive/symbolic.py): only the mass term
-                for b in range(ELEMENT_DOFS):
-                    buf[a, b] = 0.0
-            for k in _THETA_Y_LOCAL:
+            if do_inertia:
+                # inertia coupling: r = (M0 + Mc(e)) ë − f_c(ė) − ...; the generated −∂f_c/∂ė
+                # (∂f_c/∂e ≡ 0, derive/symbolic.py) and ∂(Mc(e) ë)/∂e from Mc linear in θy
+                # (columns θy1, θy2: Mc(unit) ë)
+                coupling_force_tangent_rate(props[el], loc, loc_ed, buf)
                 for a in range(ELEMENT_DOFS):
-                    unit[a] = 0.0
-                unit[k] = 1.0
-                mass_coupling(props[el], unit, buf2)
-                for a in range(ELEMENT_DOFS):
-                    s = 0.0
                     for b in range(ELEMENT_DOFS):
-                        s += buf2[a, b] * loc_a[b]
-                    buf[a, k] += ck * s
+                        buf[a, b] *= -cg
+                gather(acc, dofs, loc_a)
+                for k in _THETA_Y_LOCAL:
+                    for a in range(ELEMENT_DOFS):
+                        unit[a] = 0.0
+                    unit[k] = 1.0
+                    mass_coupling(props[el], unit, buf2)
+                    for a in range(ELEMENT_DOFS):
+                        s = 0.0
+                        for b in range(ELEMENT_DOFS):
+                            s += buf2[a, b] * loc_a[b]
+                        buf[a, k] += ck * s
+            else:
+                for a in range(ELEMENT_DOFS):
+                    for b in range(ELEMENT_DOFS):
+                        buf[a, b] = 0.0
+            if do_axial:
+                axial_bending_tangent(props[el], loc, buf2)
+                for a in range(ELEMENT_DOFS):
+                    for b in range(ELEMENT_DOFS):
+                        buf[a, b] += ck * buf2[a, b]
             _scatter_matrix(buf, dofs, p, S)
-            coupling_force_tangent_rate(props[el], loc, loc_ed, buf)
-            for a in range(ELEMENT_DOFS):
-                for b in range(ELEMENT_DOFS):
-                    buf[a, b] *= -cg
-            _scatter_matrix(buf, dofs, p, S)
-    if iflags[F_AXIAL_BENDING] != 0 and bending:
-        for el in range(props.shape[0]):
-            gather(e, dofmap[el], loc)
-            if not has_bending(loc):
-                continue
-            axial_bending_tangent(props[el], loc, buf)
-            for a in range(ELEMENT_DOFS):
-                for b in range(ELEMENT_DOFS):
-                    buf[a, b] *= ck
-            _scatter_matrix(buf, dofmap[el], p, S)
     if iflags[F_CONTACT] != 0 and bending:  # off the axis only (as the forces)
         add_contact_tangent(sys.contact_props, sys.contact_dofs, sys.contact_active, e, ed, ck,
                             cg, S, p)
@@ -519,6 +526,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         iflags[F_CONTACT] == 0 or contact_newton != 0)
     # on the wall, also stop a later iteration on its measured contraction (RADAU5's rule)
     wall = smooth and iflags[F_CONTACT] != 0
+    keep_above = KEEP_FACTOR_ABOVE_WALL if wall else 1.0
     mask = sys.vecs[V_BENDING]
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0 or rock  # a fresh Newton matrix every step
@@ -687,7 +695,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         t = t_new
         steps += 1
         fac = accepted_factor(err, 1.0, ALPHA, BETA, FAC_MIN, FAC_MAX)
-        if fac < 1.0 or fac > KEEP_FACTOR_BELOW:  # keep the factorised step unless it pays
+        if fac < keep_above or fac > KEEP_FACTOR_BELOW:  # keep the factorised step unless it pays
             h = next_step(h, fac, h_wanted, max_step, KEEP_STEP_BEFORE_CUT)
     for i in range(n):
         aux_a[i] = a[i]
