@@ -954,6 +954,25 @@ def table(res: dict) -> str:
         L.append(f"   ratio rgd / paper (best) {ro['ratio_best']:.2f}, (median) {ro['ratio_median']:.2f}"
                  f"   aim <= 1.5: {_yes(ro['met_1.5x'])}")
         L.append("")
+    if "whirlspeed" in res:
+        ws = res["whirlspeed"]
+        L.append("11. a string on the wall: generalized-α's Newton on the wall against the old "
+                 "iteration (same process, interleaved)")
+        for name in ("bha_whirl_x8", "inclined_well"):
+            x = ws[name]
+            L.append(f"   {name:14s} {x['dof']} DOF, {x['duration_s']:g} s: old {_t(x['old_s'])} "
+                     f"({x['real_time_factor_old']:.2f}x real time), new {_t(x['new_s'])} "
+                     f"({x['real_time_factor_new']:.2f}x real time); old / new {x['speedup_best']:.2f} "
+                     f"(best), {x['speedup_median']:.2f} (median)")
+            for label in ("old", "new"):
+                c = x["counts"][label]
+                L.append(f"     {label}: per simulated second {c['steps_per_s']:.0f} steps, "
+                         f"{c['rejected_per_s']:.0f} rejected, {c['newton_iterations_per_s']:.0f} "
+                         f"Newton iterations, {c['newton_matrices_per_s']:.0f} Newton matrices; "
+                         f"SSI {c['ssi']:.5f}, peak side force {c['max_contact_force_n']:.1f} N")
+        L.append(f"   aim >= 5x real time (8x whirl case): {_yes(ws['met_5x_bha_x8'])}; inclined well "
+                 f">= 1x: {_yes(ws['met_1x_inclined'])}")
+        L.append("")
     L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
     return "\n".join(L)
 
@@ -1136,6 +1155,58 @@ def bench_rock(repeats: int, duration: float) -> dict:
     return out
 
 
+# ------------------------------------------------------------------------------- 11. whirlspeed
+def bench_whirlspeed(duration_bha: float, duration_inclined: float, repeats: int) -> dict:
+    """A string on the wall, full lateral model, generalized-α at its default tolerance: the
+    2780-DOF BHA whirl case (examples/bha_whirl.toml with every section's elements times 8) and
+    examples/inclined_well.toml (lying on the wall of a 30° hole), each with generalized-α's
+    Newton on the wall (the default) and with the old iteration (Dynamics.contact_newton =
+    False: every step from ë_n to the Newton tolerance, the step changed on any decrease), the
+    two interleaved in this process; the counts per simulated second say where the cost goes."""
+    from dsfem.analysis.converge import refined
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.dynamics.integrate import Dynamics
+    from dsfem.model.config import load_config
+    from dsfem.model.drillstring import Model
+
+    cases = {"bha_whirl_x8": (Model(refined(load_config(BHA_CASE), 8)), duration_bha),
+             "inclined_well": (Model(load_config(ROOT / "examples" / "inclined_well.toml")),
+                               duration_inclined)}
+    out = {}
+    try:
+        for name, (model, duration) in cases.items():
+            simulate(model, 0.05, window_s=0.02)  # warm-up (compilation)
+            runs = {"old": [], "new": []}
+            counts = {}
+            for _ in range(repeats):
+                for label in ("old", "new"):
+                    Dynamics.contact_newton = label == "new"
+                    res = simulate(model, duration, window_s=duration / 2)
+                    runs[label].append(res.response.wall_time_s)
+                    st = res.response.stats
+                    s = res.summary()
+                    counts[label] = {
+                        **{f"{k}_per_s": st[k] / duration for k in
+                           ("steps", "rejected", "rhs_evaluations", "newton_iterations",
+                            "newton_matrices")},
+                        "ssi": s.get("ssi"), "max_contact_force_n": s.get("max_contact_force_n"),
+                        "impacts_per_s": s.get("impacts_per_s"),
+                        "contact_fraction": s.get("contact_fraction")}
+                    log(f"whirlspeed {name} {label}: {res.response.wall_time_s:.2f} s")
+            old, new = summary(runs["old"]), summary(runs["new"])
+            out[name] = {"dof": model.n_dof, "duration_s": duration, "old_s": old, "new_s": new,
+                         "real_time_factor_old": duration / old["best"],
+                         "real_time_factor_new": duration / new["best"],
+                         "speedup_best": ratio(old["best"], new["best"]),
+                         "speedup_median": ratio(old["median"], new["median"]),
+                         "counts": counts}
+    finally:
+        Dynamics.contact_newton = True
+    out["met_5x_bha_x8"] = out["bha_whirl_x8"]["real_time_factor_new"] >= 5.0
+    out["met_1x_inclined"] = out["inclined_well"]["real_time_factor_new"] >= 1.0
+    return out
+
+
 # ------------------------------------------------------------------------------------ main
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -1145,7 +1216,7 @@ def main(argv=None) -> int:
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
     ap.add_argument("--only", nargs="+",
                     choices=("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells", "rock"),
+                             "reduced", "borehole", "wells", "rock", "whirlspeed"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -1154,7 +1225,7 @@ def main(argv=None) -> int:
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
     only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells", "rock"))
+                             "reduced", "borehole", "wells", "rock", "whirlspeed"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -1183,6 +1254,9 @@ def main(argv=None) -> int:
         res["wells"] = bench_wells(repeats)
     if "rock" in only:
         res["rock"] = bench_rock(repeats, 10.0 if args.quick else T_STICKSLIP)
+    if "whirlspeed" in only:
+        res["whirlspeed"] = bench_whirlspeed(2.0 if args.quick else 10.0, 2.0 if args.quick else 10.0,
+                                             1 if args.quick else 2)
     res["machine"]["loadavg_end"] = list(os.getloadavg())
     res["total_wall_s"] = time.perf_counter() - start
     text = table(res)

@@ -1,7 +1,7 @@
 """generalized-α with the string on the wall (docs/theory/integrators.md, "A string on the
 wall"): the Newton of the smooth forces (extrapolated predictor, the stop on the measured
-contraction) and the step kept through small decreases must cut the iterations and the Newton
-matrices of a contact run without moving its answer beyond the tolerance: both iterations are
+contraction) must cut the iterations of a contact run without moving its answer beyond the
+tolerance: both iterations are
 measured against the same tight reference, on examples/bha_whirl.toml (the string lying on the
 low side of a 2° hole, its collar rocked by an imbalance)."""
 
@@ -44,15 +44,14 @@ def test_the_run_touches_the_wall(runs):
     assert out["wall"].summary()["contact_fraction"] > 0.5
 
 
-def test_wall_newton_takes_fewer_iterations_and_matrices(runs):
+def test_wall_newton_takes_fewer_iterations(runs):
     _, out = runs
     old, new = out["iterate"], out["wall"]
     # every step of the old iteration makes two updates at least (the second one shows the
     # first converged); the stop on the measured contraction makes about one (measured over
-    # 1 s: 2.31 -> 1.42 iterations and 0.32 -> 0.17 Newton matrices per step)
+    # 1 s: 2.31 -> 1.42 iterations per step)
     assert _per_step(old, "newton_iterations") >= 2.0
     assert _per_step(new, "newton_iterations") <= 1.6
-    assert new.response.stats["newton_matrices"] <= 0.7 * old.response.stats["newton_matrices"]
     # the steps themselves are set by the error estimate, which neither changes
     assert 0.8 <= new.response.stats["steps"] / old.response.stats["steps"] <= 1.2
 

@@ -74,6 +74,7 @@ from dsfem.model.assembly import (
     ELEMENT_DOFS,
     _scatter_matrix,
     any_bending,
+    band_matvec2_sub,
     band_matvec_add,
     band_matvec_add_rows,
     gather,
@@ -173,9 +174,6 @@ REJECT_EXPONENT = 1.0 / 3.0
 #: the step is kept (and with it the factorised Newton matrix) while the controller's factor is
 #: within [1, KEEP_FACTOR_BELOW]
 KEEP_FACTOR_BELOW = 1.2
-#: on the wall (contact_newton), the step is kept from this factor up (a Newton matrix costs
-#: about two force evaluations there)
-KEEP_FACTOR_ABOVE_WALL = 0.9
 #: a step cut at a chunk's end leaves the next chunk the cut step's successor, not the step
 #: wanted before the cut (dsfem.dynamics.stepping.next_step; docs/theory/integrators.md)
 KEEP_STEP_BEFORE_CUT = False
@@ -526,7 +524,6 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         iflags[F_CONTACT] == 0 or contact_newton != 0)
     # on the wall, also stop a later iteration on its measured contraction (RADAU5's rule)
     wall = smooth and iflags[F_CONTACT] != 0
-    keep_above = KEEP_FACTOR_ABOVE_WALL if wall else 1.0
     mask = sys.vecs[V_BENDING]
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0 or rock  # a fresh Newton matrix every step
@@ -599,12 +596,16 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 crate_n[i] = diag[D_RATES + i]
             for i in range(n):  # −r = f − (M0 + Mc) ë, the right-hand side of the update
                 r[i] = f[i]
-            if any_bending(sys.vecs[V_BENDING], accn, accn):
-                band_matvec_add(mats[M_MASS], accn, -1.0, r)
-            else:  # ë without bending: only the diagonals that reach the other DOFs
-                band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
-            if ws[W_SCALARS, WS_MC_ACTIVE] != 0.0:
-                band_matvec_add(mc, accn, -1.0, r)
+            mc_on = ws[W_SCALARS, WS_MC_ACTIVE] != 0.0
+            if mc_on and wall:  # (M0 + Mc) ë in one pass over the two bands
+                band_matvec2_sub(mats[M_MASS], accn, mc, accn, r)
+            else:
+                if any_bending(sys.vecs[V_BENDING], accn, accn):
+                    band_matvec_add(mats[M_MASS], accn, -1.0, r)
+                else:  # ë without bending: only the diagonals that reach the other DOFs
+                    band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
+                if mc_on:
+                    band_matvec_add(mc, accn, -1.0, r)
             if it == 0 and refresh:
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
@@ -695,7 +696,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
         t = t_new
         steps += 1
         fac = accepted_factor(err, 1.0, ALPHA, BETA, FAC_MIN, FAC_MAX)
-        if fac < keep_above or fac > KEEP_FACTOR_BELOW:  # keep the factorised step unless it pays
+        if fac < 1.0 or fac > KEEP_FACTOR_BELOW:  # keep the factorised step unless it pays
             h = next_step(h, fac, h_wanted, max_step, KEEP_STEP_BEFORE_CUT)
     for i in range(n):
         aux_a[i] = a[i]
