@@ -37,7 +37,7 @@ factorisation is a band LU without pivoting (S is M0 plus
 positive semidefinite symmetric terms plus a skew gyroscopic part and the small bit terms, so its
 pivots stay positive; a non-positive or non-finite pivot rejects the step).
 
-Newton while the string bends (smooth forces: no wall contact, no Karnopp law; no top-drive
+Newton while the string bends (smooth forces: no Karnopp law or regenerative bit; no top-drive
 controller, whose states take the rates of the last iterate evaluated): the predictor
 extrapolates ë linearly from the last two steps, ë_{n+1} ≈ ë_n + (h/h_old)(ë_n − ë_{n−1}), and
 the iteration may stop after one update d when the contraction θ of the last iteration measured
@@ -47,8 +47,16 @@ the lateral transient θ ≈ 5e-7 and the first update ≈ 4 (in units of the er
 the iterate stopped at is ~2e-6 of the tolerance from the converged one, where two updates were
 made before; force evaluations per step 2.05 -> 1.15, and the run's error against a tight
 reference (DOPRI5 at rtol 1e-12) the same to three digits. Otherwise (no bending: the
-axial-torsional stick-slip runs; contact, Karnopp or a top drive) the predictor is ë_n and every
-step iterates to |d| ≤ NEWTON_TOL, as before (results unchanged to the bit).
+axial-torsional stick-slip runs; Karnopp, the regenerative bit or a top drive) the predictor is
+ë_n and every step iterates to |d| ≤ NEWTON_TOL, as before (results unchanged to the bit).
+
+Newton on the wall: the wall's contact law is C¹ in the penetration (its quadratic onset) and
+smooth in the sliding speed (tanh), so a contact run takes the same Newton (contact_newton = 1,
+the default), and also stops a later iteration when θ/(1 − θ)·|d| ≤ NEWTON_TOL with θ measured
+in that step. On the 8× mesh of examples/bha_whirl.toml over 8 s: Newton iterations per step
+2.90 -> 1.64, the same steps, the answer unchanged beyond a tenth of what a tenfold tighter
+tolerance moves it (docs/theory/integrators.md, "A string on the wall"). contact_newton = 0
+iterates every step of a contact run from ë_n to |d| ≤ NEWTON_TOL (the reference).
 
 Karnopp stick: while the bit is inside the stick band and friction holds it (|hold| ≤ μs WOB),
 TOB is the hold torque of physical_forces, which makes the bit's acceleration zero; Newton's
@@ -474,7 +482,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     contact_newton: 1 (the default) runs a string on the wall with the Newton of the smooth
     forces (extrapolated predictor, the stop on the measured contraction; module docstring,
     "Newton on the wall"); 0: every step of a contact run iterates from ë_n to |d| ≤ NEWTON_TOL
-    (the earlier iteration, kept as the reference it is tested against).
+    (the reference it is tested against).
 
     Returns (Y, stats, status) like dynamics.dopri5: stats = [steps, rejected, force
     evaluations, last t reached, last step size, Newton iterations, Newton matrices, then the
@@ -515,10 +523,11 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     at_rows = iflags[N_IFLAGS:N_IFLAGS + iflags[F_AT_ROWS]]
     jac_h = 0.0  # step the factor lu was made for (0: none)
     theta = 0.0  # carried contraction estimate of the Newton iteration (0: none yet)
-    # the extrapolated predictor and the one-iteration stop need smooth forces (neither the
-    # wall's contact nor the Karnopp stick band, whose branches switch within a step) and no
-    # controller states (their trapezoidal rule takes the rates of the last iterate evaluated)
-    # (the regenerative bit's stick, lift-off and piecewise-linear profile switch branches too)
+    # the extrapolated predictor and the one-iteration stop need smooth forces (not the
+    # Karnopp stick band, whose branches switch within a step; the wall's law is C¹ and takes
+    # them unless contact_newton = 0) and no controller states (their trapezoidal rule takes
+    # the rates of the last iterate evaluated) (the regenerative bit's stick, lift-off and
+    # piecewise-linear profile switch branches too)
     rock = iflags[F_ROCK] != 0 and iflags[F_BIT] != 0
     smooth = iflags[F_KARNOPP] == 0 and nc == 0 and not rock and (
         iflags[F_CONTACT] == 0 or contact_newton != 0)
