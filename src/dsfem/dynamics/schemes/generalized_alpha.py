@@ -37,7 +37,7 @@ factorisation is a band LU without pivoting (S is M0 plus
 positive semidefinite symmetric terms plus a skew gyroscopic part and the small bit terms, so its
 pivots stay positive; a non-positive or non-finite pivot rejects the step).
 
-Newton while the string bends (smooth forces: no wall contact, no Karnopp law; no top-drive
+Newton while the string bends (smooth forces: no Karnopp law or regenerative bit; no top-drive
 controller, whose states take the rates of the last iterate evaluated): the predictor
 extrapolates ë linearly from the last two steps, ë_{n+1} ≈ ë_n + (h/h_old)(ë_n − ë_{n−1}), and
 the iteration may stop after one update d when the contraction θ of the last iteration measured
@@ -47,8 +47,16 @@ the lateral transient θ ≈ 5e-7 and the first update ≈ 4 (in units of the er
 the iterate stopped at is ~2e-6 of the tolerance from the converged one, where two updates were
 made before; force evaluations per step 2.05 -> 1.15, and the run's error against a tight
 reference (DOPRI5 at rtol 1e-12) the same to three digits. Otherwise (no bending: the
-axial-torsional stick-slip runs; contact, Karnopp or a top drive) the predictor is ë_n and every
-step iterates to |d| ≤ NEWTON_TOL, as before (results unchanged to the bit).
+axial-torsional stick-slip runs; Karnopp, the regenerative bit or a top drive) the predictor is
+ë_n and every step iterates to |d| ≤ NEWTON_TOL, as before (results unchanged to the bit).
+
+Newton on the wall: the wall's contact law is C¹ in the penetration (its quadratic onset) and
+smooth in the sliding speed (tanh), so a contact run takes the same Newton (contact_newton = 1,
+the default), and also stops a later iteration when θ/(1 − θ)·|d| ≤ NEWTON_TOL with θ measured
+in that step. On the 8× mesh of examples/bha_whirl.toml over 8 s: Newton iterations per step
+2.90 -> 1.64, the same steps, the answer unchanged beyond a tenth of what a tenfold tighter
+tolerance moves it (docs/theory/integrators.md, "A string on the wall"). contact_newton = 0
+iterates every step of a contact run from ë_n to |d| ≤ NEWTON_TOL (the reference).
 
 Karnopp stick: while the bit is inside the stick band and friction holds it (|hold| ≤ μs WOB),
 TOB is the hold torque of physical_forces, which makes the bit's acceleration zero; Newton's
@@ -74,6 +82,7 @@ from dsfem.model.assembly import (
     ELEMENT_DOFS,
     _scatter_matrix,
     any_bending,
+    band_matvec2_sub,
     band_matvec_add,
     band_matvec_add_rows,
     gather,
@@ -324,45 +333,49 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
         _add_band(S, mc, 1.0)
     # the state-dependent blocks vanish without bending (one scan instead of their loops)
     bending = any_bending(sys.vecs[V_BENDING], e, ed)
-    if iflags[F_INERTIA] != 0 and bending:
-        # inertia coupling: r = (M0 + Mc(e)) ë − f_c(ė) − ...; ∂(Mc(e) ë)/∂e from Mc linear in θy
-        # (columns θy1, θy2: Mc(unit) ë) and the generated −∂f_c/∂ė
+    inertia = iflags[F_INERTIA] != 0
+    axial = iflags[F_AXIAL_BENDING] != 0
+    if (inertia or axial) and bending:
+        # one element loop and one scatter for both couplings (a scatter into the band costs
+        # about as much as a generated tangent): buf = ck ∂(Mc(e) ë)/∂e − cg ∂f_c/∂ė + ck K_nl
         for el in range(props.shape[0]):
             dofs = dofmap[el]
             gather(e, dofs, loc)
             gather(ed, dofs, loc_ed)
-            if not (has_bending(loc) or has_bending(loc_ed)):
+            bends_e = has_bending(loc)
+            do_inertia = inertia and (bends_e or has_bending(loc_ed))
+            do_axial = axial and bends_e
+            if not (do_inertia or do_axial):
                 continue
-            gather(acc, dofs, loc_a)
-            for a in range(ELEMENT_DOFS):  # ∂f_c/∂e ≡ 0 (derive/symbolic.py): only the mass term
-                for b in range(ELEMENT_DOFS):
-                    buf[a, b] = 0.0
-            for k in _THETA_Y_LOCAL:
+            if do_inertia:
+                # inertia coupling: r = (M0 + Mc(e)) ë − f_c(ė) − ...; the generated −∂f_c/∂ė
+                # (∂f_c/∂e ≡ 0, derive/symbolic.py) and ∂(Mc(e) ë)/∂e from Mc linear in θy
+                # (columns θy1, θy2: Mc(unit) ë)
+                coupling_force_tangent_rate(props[el], loc, loc_ed, buf)
                 for a in range(ELEMENT_DOFS):
-                    unit[a] = 0.0
-                unit[k] = 1.0
-                mass_coupling(props[el], unit, buf2)
-                for a in range(ELEMENT_DOFS):
-                    s = 0.0
                     for b in range(ELEMENT_DOFS):
-                        s += buf2[a, b] * loc_a[b]
-                    buf[a, k] += ck * s
+                        buf[a, b] *= -cg
+                gather(acc, dofs, loc_a)
+                for k in _THETA_Y_LOCAL:
+                    for a in range(ELEMENT_DOFS):
+                        unit[a] = 0.0
+                    unit[k] = 1.0
+                    mass_coupling(props[el], unit, buf2)
+                    for a in range(ELEMENT_DOFS):
+                        s = 0.0
+                        for b in range(ELEMENT_DOFS):
+                            s += buf2[a, b] * loc_a[b]
+                        buf[a, k] += ck * s
+            else:
+                for a in range(ELEMENT_DOFS):
+                    for b in range(ELEMENT_DOFS):
+                        buf[a, b] = 0.0
+            if do_axial:
+                axial_bending_tangent(props[el], loc, buf2)
+                for a in range(ELEMENT_DOFS):
+                    for b in range(ELEMENT_DOFS):
+                        buf[a, b] += ck * buf2[a, b]
             _scatter_matrix(buf, dofs, p, S)
-            coupling_force_tangent_rate(props[el], loc, loc_ed, buf)
-            for a in range(ELEMENT_DOFS):
-                for b in range(ELEMENT_DOFS):
-                    buf[a, b] *= -cg
-            _scatter_matrix(buf, dofs, p, S)
-    if iflags[F_AXIAL_BENDING] != 0 and bending:
-        for el in range(props.shape[0]):
-            gather(e, dofmap[el], loc)
-            if not has_bending(loc):
-                continue
-            axial_bending_tangent(props[el], loc, buf)
-            for a in range(ELEMENT_DOFS):
-                for b in range(ELEMENT_DOFS):
-                    buf[a, b] *= ck
-            _scatter_matrix(buf, dofmap[el], p, S)
     if iflags[F_CONTACT] != 0 and bending:  # off the axis only (as the forces)
         add_contact_tangent(sys.contact_props, sys.contact_dofs, sys.contact_active, e, ed, ck,
                             cg, S, p)
@@ -462,8 +475,14 @@ def _error_sum(accn, acc, dacc_old, e, en, ed, edn, h, h_old, c_disp, atol, rtol
 
 
 @njit(cache=True)
-def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, rho_inf, aux):
+def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, rho_inf, aux,
+                      contact_newton=1):
     """Integrate the full model from t_out[0]; y = [e; ė; controller states].
+
+    contact_newton: 1 (the default) runs a string on the wall with the Newton of the smooth
+    forces (extrapolated predictor, the stop on the measured contraction; module docstring,
+    "Newton on the wall"); 0: every step of a contact run iterates from ë_n to |d| ≤ NEWTON_TOL
+    (the reference it is tested against).
 
     Returns (Y, stats, status) like dynamics.dopri5: stats = [steps, rejected, force
     evaluations, last t reached, last step size, Newton iterations, Newton matrices, then the
@@ -504,12 +523,16 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     at_rows = iflags[N_IFLAGS:N_IFLAGS + iflags[F_AT_ROWS]]
     jac_h = 0.0  # step the factor lu was made for (0: none)
     theta = 0.0  # carried contraction estimate of the Newton iteration (0: none yet)
-    # the extrapolated predictor and the one-iteration stop need smooth forces (neither the
-    # wall's contact nor the Karnopp stick band, whose branches switch within a step) and no
-    # controller states (their trapezoidal rule takes the rates of the last iterate evaluated)
-    # (the regenerative bit's stick, lift-off and piecewise-linear profile switch branches too)
+    # the extrapolated predictor and the one-iteration stop need smooth forces (not the
+    # Karnopp stick band, whose branches switch within a step; the wall's law is C¹ and takes
+    # them unless contact_newton = 0) and no controller states (their trapezoidal rule takes
+    # the rates of the last iterate evaluated) (the regenerative bit's stick, lift-off and
+    # piecewise-linear profile switch branches too)
     rock = iflags[F_ROCK] != 0 and iflags[F_BIT] != 0
-    smooth = iflags[F_KARNOPP] == 0 and iflags[F_CONTACT] == 0 and nc == 0 and not rock
+    smooth = iflags[F_KARNOPP] == 0 and nc == 0 and not rock and (
+        iflags[F_CONTACT] == 0 or contact_newton != 0)
+    # on the wall, also stop a later iteration on its measured contraction (RADAU5's rule)
+    wall = smooth and iflags[F_CONTACT] != 0
     mask = sys.vecs[V_BENDING]
     refresh = True
     karnopp = iflags[F_KARNOPP] != 0 or rock  # a fresh Newton matrix every step
@@ -582,12 +605,16 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 crate_n[i] = diag[D_RATES + i]
             for i in range(n):  # −r = f − (M0 + Mc) ë, the right-hand side of the update
                 r[i] = f[i]
-            if any_bending(sys.vecs[V_BENDING], accn, accn):
-                band_matvec_add(mats[M_MASS], accn, -1.0, r)
-            else:  # ë without bending: only the diagonals that reach the other DOFs
-                band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
-            if ws[W_SCALARS, WS_MC_ACTIVE] != 0.0:
-                band_matvec_add(mc, accn, -1.0, r)
+            mc_on = ws[W_SCALARS, WS_MC_ACTIVE] != 0.0
+            if mc_on and wall:  # (M0 + Mc) ë in one pass over the two bands
+                band_matvec2_sub(mats[M_MASS], accn, mc, accn, r)
+            else:
+                if any_bending(sys.vecs[V_BENDING], accn, accn):
+                    band_matvec_add(mats[M_MASS], accn, -1.0, r)
+                else:  # ë without bending: only the diagonals that reach the other DOFs
+                    band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
+                if mc_on:
+                    band_matvec_add(mc, accn, -1.0, r)
             if it == 0 and refresh:
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
@@ -614,6 +641,9 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 break
             if bends and it == 0 and 0.0 < theta < 1.0 and theta / (1.0 - theta) * dn <= NEWTON_TOL:
                 # the next update would be ~θ·dn: below the Newton tolerance already
+                converged = True
+                break
+            if wall and bends and it > 0 and theta < 1.0 and theta / (1.0 - theta) * dn <= NEWTON_TOL:
                 converged = True
                 break
         if not converged and not fresh:
