@@ -59,10 +59,25 @@ def figure_and_axes(ax=None, figsize: tuple[float, float] = (7.0, 5.0)):
 
 
 def save(fig, path: str | Path) -> Path:
-    """Write ``fig`` as a PNG at 120 dpi and close it. Returns the path."""
+    """Write ``fig`` as a PNG at 120 dpi and close it. Returns the path.
+
+    A figure on the Agg canvas (every figure dsfem draws, unless an interactive backend was
+    chosen before) is laid out and drawn once, and its pixels written as they are: the same
+    PNG that ``fig.savefig`` writes, without the extra layout pass savefig makes before it draws
+    (a third of the time of a simple figure). Any other canvas goes through savefig."""
     path = Path(path)
     try:
-        fig.savefig(path, dpi=DPI, format="png")
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        if type(fig.canvas) is FigureCanvasAgg:
+            import matplotlib.image
+
+            fig.set_dpi(DPI)
+            fig.canvas.draw()  # runs the layout engine first, then draws
+            matplotlib.image.imsave(path, fig.canvas.buffer_rgba(), format="png",
+                                    origin="upper", dpi=DPI)
+        else:
+            fig.savefig(path, dpi=DPI, format="png")
     finally:
         _pyplot().close(fig)
     return path
