@@ -17,8 +17,8 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-# Regenerate generated/ from derive/. The numba cache of runtime modules that inline the kernels
-# does not see changes in generated/, so it is cleared too.
+# Regenerate generated/ from derive/ (a changed kernel gets a new numba cache folder by itself,
+# docs/guide/developing.md; the old one is cleared too).
 derive: $(STAMP)
 	$(PY) derive/generate.py
 	$(MAKE) clean-cache
@@ -78,7 +78,10 @@ run: $(STAMP)
 bench: $(STAMP)
 	$(PY) bench/run.py
 
+# numba's cache: .numba_cache/<hash of the compiled sources> in a checkout (docs/guide/developing.md),
+# and the files an older checkout left beside the sources
 clean-cache:
+	rm -rf .numba_cache
 	find src generated -name '*.nbi' -delete -o -name '*.nbc' -delete
 
 clean: clean-cache

@@ -19,7 +19,13 @@ fast (numba and the kernels load with the first model).
     dsfem.modes(model, rpm=110, count=12).plot()
 """
 
+import hashlib
 import importlib
+import os
+import re
+import shutil
+import sys
+from pathlib import Path
 
 __version__ = "0.1.0"
 
@@ -43,3 +49,150 @@ def __getattr__(name):
     if name in _API:
         return getattr(importlib.import_module(_API[name]), name)
     raise AttributeError(f"module 'dsfem' has no attribute {name!r}")
+
+
+# ----------------------------------------------------------------------------- the numba cache
+#
+# numba keys a compiled function's on-disk cache on its own file only: a kernel that calls a
+# compiled function (or reads a constant) from another module keeps running the old code after
+# that module changed. In a developer checkout the cache therefore lives in a folder named by a
+# hash of every source numba compiles, set before numba is configured
+# (docs/guide/developing.md): a changed source gives a new, empty folder, never a stale entry.
+
+#: the folders of earlier source hashes kept beside the current one (switching branches back)
+NUMBA_CACHE_KEEP = 4
+#: where the package records the NUMBA_CACHE_DIR it chose (one it did not choose is the user's)
+_CACHE_MARK = "DSFEM_NUMBA_CACHE_DIR"
+_IMPORT = re.compile(r"^[ \t]*(?:from[ \t]+(\.*[\w.]*)[ \t]+import[ \t]+\(?([\w, \t]+)"
+                     r"|import[ \t]+([\w.]+))", re.M)
+#: layers numba never compiles nor reads from (files and figures: no physics lives there)
+_NOT_COMPILED = ("dsfem.io",)
+_NUMBA = re.compile(r"^[ \t]*(?:from|import)[ \t]+numba\b", re.M)
+
+
+def checkout_root(package: Path | None = None) -> Path | None:
+    """The source checkout this package runs from (src/dsfem beside generated/ and
+    pyproject.toml, as in an editable install), or None for an installed package."""
+    package = Path(__file__).resolve().parent if package is None else package
+    root = package.parent.parent
+    if package.parent.name == "src" and (root / "pyproject.toml").is_file() \
+            and (root / "generated").is_dir():
+        return root
+    return None
+
+
+def _module_files(root: Path) -> dict[str, Path]:
+    """{module name: file} of the runtime's sources in a checkout (dsfem.generated is
+    root/generated)."""
+    files = {}
+    for base, prefix in ((root / "src" / "dsfem", "dsfem"), (root / "generated", "dsfem.generated")):
+        for path in base.rglob("*.py"):
+            parts = list(path.relative_to(base).with_suffix("").parts)
+            if parts[-1] == "__init__":
+                parts.pop()
+            files[".".join([prefix, *parts])] = path
+    return files
+
+
+def compiled_sources(root: Path) -> list[Path]:
+    """The sources numba compiles in the checkout at ``root``: every module that imports numba
+    and, recursively, every dsfem module those import (their functions and constants are
+    compiled into the kernels that use them), except dsfem.io (files and figures, which
+    compiled code never calls). Sorted."""
+    files = _module_files(root)
+    names = {path: name for name, path in files.items()}
+    texts = {path: path.read_text(encoding="utf-8") for path in files.values()}
+    todo = [path for path, text in texts.items() if _NUMBA.search(text)]
+    seen = set(todo)
+    while todo:
+        path = todo.pop()
+        name = names[path]
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        for frm, what, plain in _IMPORT.findall(texts[path]):
+            if plain:
+                targets = [plain]
+            else:
+                dots = len(frm) - len(frm.lstrip("."))
+                base = frm
+                if dots:
+                    anchor = package.split(".")
+                    anchor = anchor[:len(anchor) - (dots - 1)] if dots > 1 else anchor
+                    base = ".".join([*anchor, frm[dots:]] if frm[dots:] else anchor)
+                targets = [base] + [f"{base}.{w.strip()}" for w in what.split(",") if w.strip()]
+            for target in targets:
+                found = files.get(target)
+                if found is not None and found not in seen and not target.startswith(_NOT_COMPILED):
+                    seen.add(found)
+                    todo.append(found)
+    return sorted(seen)
+
+
+def source_key(root: Path) -> str:
+    """A hash of the compiled sources of the checkout at ``root`` (their paths and bytes)."""
+    digest = hashlib.sha256()
+    for path in compiled_sources(root):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
+
+
+def _prune(folder: Path, keep: Path) -> None:
+    """Remove all but the NUMBA_CACHE_KEEP most recently used cache folders beside ``keep``."""
+    try:
+        others = sorted((d for d in folder.iterdir() if d.is_dir() and d != keep),
+                        key=lambda d: d.stat().st_mtime, reverse=True)
+    except OSError:
+        return
+    for old in others[NUMBA_CACHE_KEEP:]:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _stamped_key(root: Path, folder: Path) -> str:
+    """source_key(root), reused from ``folder/key.txt`` while no runtime source's size or
+    modification time changed (a stat of each file instead of reading them all)."""
+    stats = hashlib.sha256()
+    for path in sorted(_module_files(root).values()):
+        st = path.stat()
+        stats.update(f"{path}\0{st.st_mtime_ns}\0{st.st_size}\0".encode())
+    stamp = stats.hexdigest()[:16]
+    record = folder / "key.txt"
+    try:
+        saved_stamp, saved_key = record.read_text().split()
+        if saved_stamp == stamp:
+            return saved_key
+    except (OSError, ValueError):
+        pass
+    key = source_key(root)
+    folder.mkdir(parents=True, exist_ok=True)
+    tmp = record.with_name(f".key.{os.getpid()}.tmp")
+    tmp.write_text(f"{stamp} {key}\n")
+    tmp.replace(record)
+    return key
+
+
+def configure_numba_cache(root: Path | None = None) -> Path | None:
+    """In a developer checkout, point numba's on-disk cache at ``.numba_cache/<source_key>``
+    under the checkout (created; older folders pruned) and return it. A NUMBA_CACHE_DIR the
+    user set is left alone, and so is an installed package (its sources do not change): None."""
+    chosen = os.environ.get("NUMBA_CACHE_DIR")
+    if chosen and chosen != os.environ.get(_CACHE_MARK):
+        return None
+    root = checkout_root() if root is None else root
+    if root is None:
+        return None
+    try:
+        folder = root / ".numba_cache"
+        cache = folder / _stamped_key(root, folder)
+        cache.mkdir(parents=True, exist_ok=True)
+        os.utime(cache)  # most recently used: kept by _prune
+    except OSError:  # a read-only checkout: numba's default (stale-prone) cache, as before
+        return None
+    _prune(folder, cache)
+    os.environ["NUMBA_CACHE_DIR"] = os.environ[_CACHE_MARK] = str(cache)
+    numba = sys.modules.get("numba")
+    if numba is not None:  # numba read its configuration already: set it there too
+        numba.config.CACHE_DIR = str(cache)
+    return cache
+
+
+configure_numba_cache()
