@@ -247,7 +247,7 @@ def test_scipy_rows_are_solve_ivps_and_survive_ctrl_c(paper):
 def test_interrupted_simulate_into_a_full_runs_folder(tmp_path, capsys, monkeypatch):
     """The older run's figures go (the new run did not rewrite them), the page says where the
     run stopped and shows no figure."""
-    from dsfem.analysis import stickslip
+    from dsfem.io import results as io_results
 
     cfg = coarse_paper(tmp_path)
     out = tmp_path / "run"
@@ -255,11 +255,11 @@ def test_interrupted_simulate_into_a_full_runs_folder(tmp_path, capsys, monkeypa
                  "--out", str(out)]) == 0
     assert (out / "fig14_bit_speed.png").exists()
     capsys.readouterr()
-    original = stickslip.terminal_progress
-    monkeypatch.setattr(stickslip, "terminal_progress", lambda label: sigint_after(3))
+    original = io_results.run_progress
+    monkeypatch.setattr(io_results, "run_progress", lambda label: sigint_after(3))
     assert main(["simulate", str(cfg), "--duration", "200", "--window", "1", "--no-lateral",
                  "--out", str(out)]) == 130
-    monkeypatch.setattr(stickslip, "terminal_progress", original)
+    monkeypatch.setattr(io_results, "run_progress", original)
     capsys.readouterr()
     assert not list(out.glob("*.png"))
     summary = json.loads((out / "summary.json").read_text())
@@ -457,3 +457,47 @@ def test_sweep_ctrl_c_exits_within_about_a_second(tmp_path):
     assert proc.returncode == 130, err
     assert "Traceback" not in err
     assert elapsed < 2.0, f"{elapsed:.2f} s from Ctrl-C to exit"
+
+
+class _FastClock:
+    """In place of dsfem.io.results' time module: every reading is 0.7 s after the last, so a
+    run of a coarse model looks long without being so."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def perf_counter(self):
+        self.now += 0.7
+        return self.now
+
+
+@pytest.mark.parametrize("command", ["simulate", "transient"])
+def test_a_long_run_says_how_long_and_how_far_off_a_terminal(tmp_path, capsys, monkeypatch,
+                                                             command):
+    """Off a terminal (a log, CI), a run predicted to take long says so a wall second into the
+    integration, then reports each tenth; a large model announces what comes before its
+    set-up (the thresholds lowered to the coarse model's size and its run time)."""
+    from dsfem import cli
+    from dsfem.io import results as io_results
+
+    monkeypatch.delenv("CI", raising=False)
+    monkeypatch.setattr("sys.stderr.isatty", lambda: False)
+    monkeypatch.setattr(io_results, "time", _FastClock())
+    monkeypatch.setattr(cli, "LARGE_MODEL_DOF", 10)
+    monkeypatch.setattr(io_results, "LONG_RUN_S", 1.0)
+    cfg = coarse_paper(tmp_path)
+    args = (["simulate", str(cfg), "--duration", "4", "--window", "1", "--no-lateral"]
+            if command == "simulate" else
+            ["transient", str(cfg), "--case", "initial-velocity", "--duration", "4",
+             "--out", str(tmp_path / "out")])
+    assert main(args) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert re.fullmatch(r"dsfem: \d+ DOF: building the model takes about \d+ s", err[0]), err
+    assert re.fullmatch(rf"dsfem {command}: \d+ DOF over [\d.]+ s: the static state, then the "
+                        r"integration, whose time is predicted a second after it starts", err[1])
+    label = "stick-slip \\(full\\)" if command == "simulate" else "dsfem transient \\(full\\)"
+    predicted = [line for line in err if re.fullmatch(
+        rf"{label}: about \d+ (s|min|h) in all at \S+ simulated s per wall s \(t = .*\)", line)]
+    assert len(predicted) == 1, err
+    tenths = [line for line in err if re.match(rf"{label}: \d+ % \(t = ", line)]
+    assert tenths and tenths[-1].startswith(label.replace("\\", "") + ": 100 % ("), err

@@ -176,6 +176,62 @@ def test_static_state_draws_its_panels_into_three_axes(made):
     _pyplot().close("all")
 
 
+class _Clock:
+    """A wall clock the test moves, in place of dsfem.io.results' time module."""
+
+    def __init__(self):
+        self.now = 1000.0
+
+    def perf_counter(self):
+        return self.now
+
+
+def test_run_progress_predicts_a_long_run_and_reports_off_a_terminal(monkeypatch, capsys):
+    """A run of 600 simulated s at 0.5 simulated s per wall s: about 20 min, said a wall second
+    after its first chunk; then a line per tenth and at least every PROGRESS_EVERY_S."""
+    monkeypatch.delenv("CI", raising=False)
+    monkeypatch.setattr("sys.stderr.isatty", lambda: False)
+    clock = _Clock()
+    monkeypatch.setattr(io_results, "time", clock)
+    report = io_results.run_progress("stick-slip (full)")
+    clock.now += 50.0  # set-up (static state) before the first chunk: not in the rate
+    report(0.1, 600.0)  # more than PROGRESS_EVERY_S since the start: the run has begun
+    assert capsys.readouterr().err == "stick-slip (full): 0 % (t = 0.1 s of 600 s, 50.0 s wall)\n"
+    clock.now += 2.0
+    report(1.1, 600.0)  # 1 simulated s in 2 wall s
+    lines = capsys.readouterr().err.splitlines()
+    # 52 s so far + 598.9 s / 0.5 s/s left = 1250 s
+    assert lines == ["stick-slip (full): about 21 min in all at 0.5 simulated s per wall s "
+                     "(t = 1.1 s of 600 s after 52.0 s)"]
+    clock.now += io_results.PROGRESS_EVERY_S
+    report(16.1, 600.0)  # no new tenth, but PROGRESS_EVERY_S passed
+    line = capsys.readouterr().err
+    assert line.startswith("stick-slip (full): 3 % (t = 16.1 s of 600 s, 82.0 s wall, about ")
+    assert line.endswith(" min to go)\n")
+    clock.now += 1.0
+    report(60.0, 600.0)  # a tenth
+    assert capsys.readouterr().err.startswith("stick-slip (full): 10 % (t = 60 s of 600 s")
+    clock.now += 1.0
+    report(61.0, 600.0)
+    assert capsys.readouterr().err == ""
+    clock.now += 1.0
+    report(600.0, 600.0)
+    assert capsys.readouterr().err.startswith("stick-slip (full): 100 % (t = 600 s of 600 s, ")
+
+
+def test_run_progress_says_nothing_of_a_short_run(monkeypatch, capsys):
+    monkeypatch.delenv("CI", raising=False)
+    monkeypatch.setattr("sys.stderr.isatty", lambda: True)
+    clock = _Clock()
+    monkeypatch.setattr(io_results, "time", clock)
+    report = io_results.run_progress("stick-slip (full)")
+    for k in range(1, 11):
+        clock.now += 0.5
+        report(6.0 * k, 60.0)  # 12 simulated s per wall s: 5 s in all
+    err = capsys.readouterr().err
+    assert "in all" not in err and err.count("\r") == 10  # the bar alone
+
+
 def test_json_helpers():
     from pathlib import Path
 

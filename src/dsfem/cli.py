@@ -436,11 +436,13 @@ def run_transient_command(args: argparse.Namespace) -> int:
                      "the transient compares reduced models against the full one, so it "
                      "needs a config without them (use simulate for the full model)")
     from dsfem.analysis.transient import run_transient
+    from dsfem.io.results import run_progress
 
+    _say_large(model, "transient", duration)
     result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
                            method=integrator_method(args),
                            static_correction=not args.no_static_correction, tolerance=tolerance,
-                           on_interrupt="stop")
+                           on_interrupt="stop", progress=run_progress("dsfem transient (full)"))
     stopped = result.summary()["solver_status"] == "interrupted"
     make_output_dir(out)
     paths = result.write(out, figures=not stopped)
@@ -489,7 +491,8 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
     """Run (and with ``out`` write) one stick-slip simulation; ``modes``: None (full model), a
     count, or "auto" (select_modes on a check run). Ctrl-C: writes the computed part, prints
     the message and raises Interrupted."""
-    from dsfem.analysis.stickslip import select_modes, simulate, terminal_progress
+    from dsfem.analysis.stickslip import select_modes, simulate
+    from dsfem.io.results import run_progress
 
     selection = None
     if modes == "auto":
@@ -501,8 +504,9 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
         except ValueError as exc:
             raise CLIError(str(exc)) from None
         modes = selection["modes"]
+    _say_large(model, "simulate", duration)
     result = simulate(model, duration=duration, modes=modes, window_s=window,
-                      progress=terminal_progress(
+                      progress=run_progress(
                           f"stick-slip ({'full' if modes is None else 'reduced'})"),
                       start=start, on_interrupt="stop", method=method,
                       static_correction=static_correction)
@@ -520,6 +524,16 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
 def _result_files(paths):
     """The files a result wrote, without the folder's manifest (bookkeeping, not a result)."""
     return [p for p in paths if Path(p).name != "manifest.json"]
+
+
+def _say_large(model, command: str, duration: float) -> None:
+    """Before a large model's run: what comes, so that minutes of set-up are not silent (its
+    run time is predicted from the rate of the integration's first second, run_progress)."""
+    n = model.n_dof
+    if n > LARGE_MODEL_DOF:
+        print(f"dsfem {command}: {n} DOF over {duration:g} s: the static state, then the "
+              "integration, whose time is predicted a second after it starts",
+              file=sys.stderr, flush=True)
 
 
 def _check_reducible(model, option: str, instead: str) -> None:
@@ -1110,7 +1124,7 @@ def run_converge(args: argparse.Namespace) -> int:
     out = None if args.out is None else check_output_dir(args.out)
     model = load_model(args.config)
     from dsfem.analysis.converge import check_levels, converge
-    from dsfem.io.results import terminal_progress, tenths_progress
+    from dsfem.io.results import run_progress
 
     try:
         check_levels(model.config, levels, duration, DT_OUT, lateral=not args.no_lateral)
@@ -1128,8 +1142,7 @@ def run_converge(args: argparse.Namespace) -> int:
               f"{row['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
 
     def level_progress(level):
-        label = f"level {level}"
-        return terminal_progress(label) or tenths_progress(f"dsfem converge: {label}")
+        return run_progress(f"dsfem converge: level {level}")
 
     result = converge(model.config, levels=levels, duration=duration, window=window,
                       method=integrator_method(args), tighten=tighten,

@@ -176,7 +176,7 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
                   method: str = "implicit",
                   options: DynamicsOptions | None = None, static_correction: bool = True,
                   tolerance: float = 0.02, max_modes: int = 80,
-                  on_interrupt: str = "raise") -> TransientResult:
+                  on_interrupt: str = "raise", progress=None) -> TransientResult:
     """Full model against reduced ones with each count of `modes`, or modes="auto": the fewest
     modes whose RMS error at the observed node (against the full run, which is computed anyway)
     is within `tolerance`, tried upwards from 1 (so one fewer is not), up to max_modes.
@@ -190,6 +190,9 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
     on_interrupt (Ctrl-C): "raise" KeyboardInterrupt, or "stop": the result holds what was
     computed (the full run's rows so far; reduced runs only if the full one finished, up to the
     one interrupted) and summary()["solver_status"] is "interrupted".
+
+    progress: None, or a callable(t_reached, t_end) (s) called as the full model's run goes on
+    (dsfem.io.results.run_progress); the reduced runs take a fraction of its time.
 
     rtol, atol: None takes, for each run, the default of the integrator that runs it
     (TRANSIENT_TOLERANCES; summary()["full"] and ["reduced"] say which and at what tolerance).
@@ -227,12 +230,13 @@ def run_transient(model, case: str, modes=(5, 8), duration: float = 10.0, dt_out
         r0, a0 = TRANSIENT_TOLERANCES[dyn.scheme(method)]
         return {"rtol": r0 if rtol is None else rtol, "atol": a0 if atol is None else atol}
 
-    def run(dyn):
+    def run(dyn, progress=None):
         a, b = static_modes_at_rest(dyn, e0, ed0)
-        return dyn.run(t, a, b, method=method, on_interrupt=on_interrupt, **tolerances(dyn))
+        return dyn.run(t, a, b, method=method, on_interrupt=on_interrupt, progress=progress,
+                       **tolerances(dyn))
 
     full_dyn = Dynamics(model, opts)
-    full = run(full_dyn)
+    full = run(full_dyn, progress)
     interrupted = full.status == STATUS_INTERRUPTED
     if interrupted:
         modes, auto = (), False  # what follows needs the whole full run

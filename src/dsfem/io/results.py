@@ -50,7 +50,8 @@ from dsfem.io import plots
 
 __all__ = ["Result", "ReportSpec", "Row", "MANIFEST", "read_manifest", "record_files",
            "json_default", "json_number", "json_ready", "dumps", "write_json",
-           "write_csv", "output_dir", "terminal_progress", "tenths_progress", "count_progress"]
+           "write_csv", "output_dir", "terminal_progress", "tenths_progress", "count_progress",
+           "run_progress"]
 
 
 # ----------------------------------------------------------------------------- JSON
@@ -180,6 +181,70 @@ def tenths_progress(label: str):
             last[0] = tenth
             sys.stderr.write(f"{label}: {10 * tenth} % (t = {t_reached:.3g} s of {t_end:.3g} s, "
                              f"{time.perf_counter() - start:.1f} s wall)\n")
+            sys.stderr.flush()
+
+    return report
+
+
+#: a run predicted to take longer than this (wall s) says so as soon as its rate is known
+LONG_RUN_S = 30.0
+#: off a terminal, a long run prints a line at least this often (wall s)
+PROGRESS_EVERY_S = 30.0
+
+
+def _duration_text(seconds: float) -> str:
+    """``42 s``, ``12 min``, ``3.4 h``: a wall time as a person reads it."""
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def run_progress(label: str, *, long_run_s: float | None = None,
+                 every_s: float | None = None):
+    """``progress(t_reached, t_end)`` for a time integration, for the CLI: the bar of
+    terminal_progress on an interactive terminal; off one, a line per tenth of the simulated
+    time and at least every PROGRESS_EVERY_S wall seconds, each with the time left at the rate
+    so far. In both, once the rate is known (a wall second after the first call, which comes
+    after the first chunk of steps, a fraction of a second), a run predicted to take longer than LONG_RUN_S says so on a line of its own:
+    ``label: about 12 min in all at 0.083 simulated s per wall s (t = 1.2 s of 600 s after
+    14 s)``."""
+    long_run_s = LONG_RUN_S if long_run_s is None else long_run_s
+    every_s = PROGRESS_EVERY_S if every_s is None else every_s
+    bar = terminal_progress(label)
+    start = time.perf_counter()
+    state = {"predicted": False, "tenth": 0, "last": start, "first": None}
+
+    def report(t_reached: float, t_end: float) -> None:
+        now = time.perf_counter()
+        wall = now - start
+        frac = min(1.0, t_reached / t_end) if t_end > 0 else 1.0
+        if state["first"] is None:  # the rate is measured from here: set-up is not integration
+            state["first"] = (t_reached, now)
+        t0, w0 = state["first"]
+        rate = (t_reached - t0) / (now - w0) if now - w0 > 0 else 0.0
+        left = (t_end - t_reached) / rate if rate > 0 else math.inf
+        if not state["predicted"] and frac < 1.0 and rate > 0 and now - w0 >= 1.0:
+            state["predicted"] = True
+            if wall + left > long_run_s:
+                if bar is not None:
+                    sys.stderr.write("\n")
+                sys.stderr.write(f"{label}: about {_duration_text(wall + left)} in all at "
+                                 f"{rate:.3g} simulated s per wall s (t = {t_reached:.3g} s of "
+                                 f"{t_end:.3g} s after {wall:.1f} s)\n")
+                sys.stderr.flush()
+        if bar is not None:
+            bar(t_reached, t_end)
+            return
+        tenth = int(10 * frac)
+        if tenth > state["tenth"] or (now - state["last"] >= every_s and frac < 1.0):
+            state["tenth"] = max(tenth, state["tenth"])
+            state["last"] = now
+            rest = "" if frac >= 1.0 or not math.isfinite(left) else \
+                f", about {_duration_text(left)} to go"
+            sys.stderr.write(f"{label}: {100 * frac:.0f} % (t = {t_reached:.3g} s of "
+                             f"{t_end:.3g} s, {wall:.1f} s wall{rest})\n")
             sys.stderr.flush()
 
     return report
