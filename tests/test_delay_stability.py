@@ -240,6 +240,30 @@ def test_report_page_shows_the_regenerative_map(rgd, tmp_path):
     assert "Regenerative bit: linear stability with the delay" in page and "rgd/rgd_pdc/stability.csv" in page
 
 
+def test_the_regenerative_section_is_declared_and_reads_as_before(rgd, tmp_path):
+    """The section comes from the map's declaration (its manifest entry) and holds what the
+    hand-written layout drew (tests/legacy_report_sections.py), counts of unstable points
+    included, for two maps."""
+    from legacy_report_sections import (_regenerative_folders, _regenerative_section,
+                                        legacy_section, section_html)
+
+    from dsfem.io.report import build_report
+    from dsfem.io.results import read_manifest
+
+    result = ds.delay_stability_map(rgd, [40.0, 200.0], rop_m_per_h=[5.0, 40.0])
+    unstable = result.summary()["unstable_points"]
+    result.write(tmp_path / "rgd" / "rgd_pdc")
+    result.write(tmp_path / "rgd" / "again")
+    spec = read_manifest(tmp_path / "rgd" / "rgd_pdc")["results"]["stability"]["report"]
+    assert spec["section"] == "regenerative"
+    page = build_report(tmp_path)
+    folders = _regenerative_folders(tmp_path)
+    assert len(folders) == 2
+    assert section_html(page, "regenerative") == legacy_section(tmp_path, _regenerative_section,
+                                                                folders)
+    assert f'data-key="unstable_points" data-scale="1.0" data-fmt="d">{unstable}<' in page
+
+
 def test_cli_maps_a_weight_fed_bit_over_wob(tmp_path):
     text = RGD.read_text().replace('feed = "rate"', 'feed = "weight"').replace(
         "rop_m_per_h = 20 ", "# rop_m_per_h = 20 ")

@@ -395,6 +395,40 @@ def test_the_report_page_has_a_torque_and_drag_section(tmp_path, capsys):
         assert f'data-file="{name}"' in page
 
 
+def test_the_torque_and_drag_section_is_declared_and_reads_as_before(tmp_path, capsys):
+    """The section comes from the result's declaration (its manifest entry) and holds what the
+    hand-written layout drew (tests/legacy_report_sections.py): here for a soft-string run with
+    the well's views, and the same folder with a stiff-string buckling result, resolved and
+    not."""
+    import shutil
+
+    from legacy_report_sections import _torque_drag_section, legacy_section, section_html
+
+    from dsfem.io.report import build_report
+    from dsfem.io.results import read_manifest
+
+    soft = tmp_path / "soft"
+    assert main(["torque-drag", str(J_WELL), "--friction", "0.3", "--depths", "1000:3000:3",
+                 "--out", str(soft)]) == 0
+    assert main(["well", str(J_WELL), "--out", str(soft)]) == 0
+    capsys.readouterr()
+    entries = read_manifest(soft)["results"]
+    assert entries["torque-drag"]["report"]["section"] == "torque-drag"
+    assert {"well_path.png", "well_3d.png"} <= set(entries["well"]["files"])
+    for resolved in (True, False):
+        folder = tmp_path / f"stiff_{resolved}"
+        shutil.copytree(soft, folder)
+        data = json.loads((folder / "torque_drag.json").read_text())
+        data["buckling"] = {"wob_n": 291494.14, "md_m": 2650.0, "section": "drill pipe",
+                            "compression_n": 150e3, "dawson_paslay_n": 140e3,
+                            "curved_hole_n": 520e3, "resolved": resolved}
+        (folder / "torque_drag.json").write_text(json.dumps(data))
+    files = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.glob("**/torque_drag.json"))
+    page = build_report(tmp_path)
+    assert section_html(page, "torque-drag") == legacy_section(tmp_path, _torque_drag_section, files)
+    assert page.count("not resolved by the mesh") == 1 and page.count("Dawson–Paslay") == 2
+
+
 def test_the_tutorial_runs(tmp_path):
     import subprocess
     import sys

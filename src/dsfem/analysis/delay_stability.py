@@ -36,7 +36,7 @@ import scipy.linalg as sla
 from dsfem.errors import InputError
 from dsfem.io.blas import single_threaded_blas
 from dsfem.io.plots import figure_and_axes
-from dsfem.io.results import Result, json_ready, output_dir
+from dsfem.io.results import Part, Paragraph, ReportSpec, Result, json_ready, output_dir
 from dsfem.laws.control import tune
 from dsfem.model import assembly
 from dsfem.model.drillstring import (FAMILY_OF_DOF, LINEAR_MATRICES_INDEX, NODE_DOFS, Model,
@@ -294,9 +294,26 @@ class DelayStabilityMap(Result):
     modes: int
     case: str
 
+    kind = "stability"
+
     @property
     def stable(self) -> np.ndarray:
         return self.growth_rate < 0
+
+    def report_spec(self) -> ReportSpec:
+        """The report's regenerative section: its unstable points and the map."""
+        intro = (Part("Steady drilling with the regenerative (Richard, Germay & Detournay) bit: "
+                      "each blade cuts the surface the blade before it left, a delay that "
+                      "couples the axial and torsional motion. The maps give the growth rate of "
+                      "the least stable characteristic root of the delay system ("),
+                 Part("> 0: steady drilling is unstable", fixed=True), Part(")."))
+        counts = Paragraph((Part(key="unstable_points", fmt="d"), Part(" of "),
+                            Part(key="points", fmt="d"), Part(" points unstable.")))
+        return ReportSpec("regenerative", "Regenerative bit: linear stability with the delay",
+                          "stability.csv", intro_parts=intro, folder_heading=True,
+                          blocks=(counts,), figures=(("stability.png", (
+                              "Regenerative bit, {folder}: growth rate of the least stable root "
+                              "over the rate of penetration (or WOB) and rpm.")),))
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:

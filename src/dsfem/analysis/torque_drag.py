@@ -42,7 +42,8 @@ from numba import njit
 
 from dsfem.errors import InputError
 from dsfem.io.plots import _pyplot, save
-from dsfem.io.results import Result, output_dir, write_json
+from dsfem.io.results import (Paragraph, Part, ReportSpec, Result, Table, output_dir,
+                               write_json)
 from dsfem.laws.bit import pack_law, torque_on_bit
 from dsfem.model.borehole import buoyed_weight_per_length
 from dsfem.model.stiff_string import StiffSetup, buckling_wob, stiff_string
@@ -330,6 +331,46 @@ class TorqueDrag(Result):
             for op in OPERATIONS:
                 cols[f"{q}_{op}"] = (unit, meaning.replace("per operation", op.replace("_", " ")))
         return cols
+
+    kind = "torque-drag"
+
+    def report_spec(self) -> ReportSpec:
+        """The report's torque & drag section: the case, the four operations, the buckling of
+        the stiff string, the well's views (from `dsfem well` into the same folder) and the
+        figures this write made."""
+        def q(key, fmt=".1f", scale=1.0):
+            return Part(key=key, fmt=fmt, scale=scale)
+
+        case = Paragraph((Part(key="model", fmt=None), Part("-string model, bit at "),
+                          q("bit_depth_m"), Part(" m MD (TVD "), q("tvd_bit_m"),
+                          Part(" m), WOB "), q("wob_n", scale=1e-3),
+                          Part(" kN, torque on bit "), q("bit_torque_nm", ".2f", 1e-3),
+                          Part(" kN·m.")))
+        operations = Table(("operation", "hook load (kN)", "surface torque (kN·m)",
+                            "largest side force (N/m)"), "operations",
+                           (q("operations.{item}.hook_load_n", scale=1e-3),
+                            q("operations.{item}.surface_torque_nm", ".2f", 1e-3),
+                            q("max_side_force_n_per_m.{item}", ".0f")))
+        buckling = Paragraph((
+            Part("Buckling of the string lying in the hole (stiff string, drilling): WOB "),
+            q("buckling.wob_n", scale=1e-3), Part(" kN, starting at "), q("buckling.md_m", ".0f"),
+            Part(" m MD in "), Part(key="buckling.section", fmt=None),
+            Part("; compression there "), q("buckling.compression_n", scale=1e-3),
+            Part(" kN against Dawson–Paslay "), q("buckling.dawson_paslay_n", scale=1e-3),
+            Part(" kN and the curved-hole criterion "), q("buckling.curved_hole_n", scale=1e-3),
+            Part(" kN"), Part(" (not resolved by the mesh: elements longer than the buckle's "
+                              "half-wavelength)", unless="buckling.resolved"),
+            Part(".")), when="buckling")
+        figures = [("well_path.png", "The well path: plan view and vertical section."),
+                   ("well_3d.png", "The well path in 3D.")]
+        for name in (Path(f).name for f in self.figure_files):
+            figures.append((name, "Broomstick chart: hook load against bit depth tripping out "
+                                  "(pick-up) and in (slack-off) at each friction factor, and "
+                                  "rotating off bottom." if "broomstick" in name else
+                            "Effective tension, torque and side force along the string, per "
+                            "operation."))
+        return ReportSpec("torque-drag", "Torque and drag", "torque_drag.json", heading="title",
+                          blocks=(case, operations, buckling), figures=tuple(figures))
 
     def summary(self) -> dict:
         """The operations, the model, the bit depth and the largest side force (no profile)."""

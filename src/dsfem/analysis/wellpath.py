@@ -40,6 +40,9 @@ class WellSurvey(Result):
     def columns(self):
         return dict(STATION_COLUMNS)
 
+    #: its files go into the folder's manifest (the torque & drag section shows its figures)
+    kind = "well"
+
     def to_dict(self) -> dict:
         return {"stations": self.path.table()}
 

@@ -14,8 +14,9 @@ What each part is comes from the manifests (``manifest.json``, dsfem.io.results.
 of the folder and its subfolders: each result that wrote there declared its section, title,
 summary file, quoted rows and figures (a ReportSpec). Sections with a layout of their own
 (LAYOUTS) take their rows and figures from those declarations where the layout quotes a
-result's own rows; any other section id is drawn from its declaration alone, so a new analysis
-needs no edit here. In a folder with a manifest only the files it lists are read (an older
+result's own rows; any other section id (torque and drag, the regenerative bit's maps, a
+sweep's severity map, ...) is drawn from its declaration alone (rows, a heading, sentences and
+tables of quoted numbers, figures), so a new analysis needs no edit here. In a folder with a manifest only the files it lists are read (an older
 run's leftovers never show beside a newer run's numbers); folders written before manifests are
 read by their file names. A result file that is not valid JSON is an error naming it. Figures are embedded as base64 PNG, there is no script, style
 sheet or font from outside: the file opens anywhere, offline.
@@ -45,7 +46,7 @@ import numpy as np
 
 from dsfem import __version__
 from dsfem.errors import NoResultsError
-from dsfem.io.results import MANIFEST, ReportSpec, Row, read_manifest
+from dsfem.io.results import MANIFEST, ReportSpec, Row, Table, read_manifest
 
 __all__ = ["write_report", "build_report", "NoResultsError"]
 
@@ -87,6 +88,17 @@ def stability_counts(rows: list[dict]) -> dict:
     buckled = [r.get("buckled") == "1" for r in rows]
     return {"points": len(rows), "buckled_points": sum(buckled),
             "unstable_points": sum(r.get("stable") == "0" and not b for r, b in zip(rows, buckled))}
+
+
+def csv_counts(rows: list[dict]) -> dict:
+    """What the page quotes of a stability map's CSV: its points and unstable points (those of
+    a control map as stability_counts counts them; of a regenerative map, those with a finite
+    positive growth rate)."""
+    if rows and "stable" in rows[0]:
+        return stability_counts(rows)
+    unstable = sum(1 for r in rows if r.get("growth_rate_1_s") not in (None, "", "nan")
+                   and float(r["growth_rate_1_s"]) > 0)
+    return {"points": len(rows), "unstable_points": unstable}
 
 
 def _lookup(data, key: str):
@@ -143,7 +155,13 @@ class _Page:
     # --- quoting data
     def load(self, rel: str):
         if rel not in self.sources:
-            self.sources[rel] = _read_json(self.root / rel) if self.listed(rel) else None
+            if not self.listed(rel):
+                self.sources[rel] = None
+            elif rel.endswith(".csv"):  # a stability map: quoted by its counts
+                rows = _read_csv(self.root / rel)
+                self.sources[rel] = csv_counts(rows) if rows else None
+            else:
+                self.sources[rel] = _read_json(self.root / rel)
         return self.sources[rel]
 
     def value(self, rel: str, key: str):
@@ -571,29 +589,6 @@ def _control_section(page: _Page, folders: list[tuple[str, str]]) -> None:
     page.end()
 
 
-def _regenerative_section(page: _Page, folders: list[tuple[str, str]]) -> None:
-    """Stability maps of the regenerative bit (``dsfem stability`` on a [bit.rock] config):
-    their stability.csv has the column rop_m_per_h (docs/theory/regenerative_bit.md)."""
-    if not folders:
-        return
-    page.section("regenerative", "Regenerative bit: linear stability with the delay",
-                 [f"{p}stability.csv" for _, p in folders])
-    page.add("<p>Steady drilling with the regenerative (Richard, Germay &amp; Detournay) bit: each "
-             "blade cuts the surface the blade before it left, a delay that couples the axial and "
-             "torsional motion. The maps give the growth rate of the least stable characteristic "
-             "root of the delay system (" + _fixed("> 0: steady drilling is unstable") + ").</p>")
-    for name, p in folders:
-        rel = p + "stability.csv"
-        rows = _read_csv(page.root / rel)
-        unstable = sum(1 for r in rows if r.get("growth_rate_1_s") not in (None, "", "nan")
-                       and float(r["growth_rate_1_s"]) > 0)
-        page.add(f"<h3>{_e(name)}</h3><p>" + page.num(rel, "unstable_points", "d", value=unstable)
-                 + " of " + page.num(rel, "points", "d", value=len(rows)) + " points unstable.</p>")
-        page.figure(p + "stability.png", f"Regenerative bit, {_e(name)}: growth rate of the least "
-                    "stable root over the rate of penetration (or WOB) and rpm.")
-    page.end()
-
-
 def _regenerative_folders(root: Path) -> list[tuple[str, str]]:
     """Folders under ``root`` (itself included) whose stability.csv is a regenerative bit's."""
     out = []
@@ -607,54 +602,6 @@ def _regenerative_folders(root: Path) -> list[tuple[str, str]]:
             rel = csv_path.parent.relative_to(root).as_posix()
             out.append((csv_path.parent.name or "stability", "" if rel == "." else rel + "/"))
     return out
-
-
-def _torque_drag_section(page: _Page, files: list[str]) -> None:
-    """Torque & drag of a real well (torque_drag.json of `dsfem torque-drag --out`): the four
-    operations from the result's summary, and the figures it lists (with the well's views when
-    `dsfem well --out` wrote them into the same folder)."""
-    docs = [(rel, page.load(rel)) for rel in files]
-    docs = [(rel, d) for rel, d in docs if isinstance(d, dict) and isinstance(d.get("operations"), dict)]
-    if not docs:
-        return
-    page.section("torque-drag", "Torque and drag", [rel for rel, _ in docs])
-    for rel, d in docs:
-        folder = rel.rpartition("/")[0]
-        prefix = folder + "/" if folder else ""
-        page.add(f"<h3>{page.text(rel, 'title')}</h3>")
-        page.add("<p>" + page.text(rel, "model") + "-string model, bit at "
-                 + page.num(rel, "bit_depth_m", ".1f") + " m MD (TVD " + page.num(rel, "tvd_bit_m", ".1f")
-                 + " m), WOB " + page.num(rel, "wob_n", ".1f", 1e-3) + " kN, torque on bit "
-                 + page.num(rel, "bit_torque_nm", ".2f", 1e-3) + " kN·m.</p>")
-        rows = [[_e(op.replace("_", " ")),
-                 page.num(rel, f"operations.{op}.hook_load_n", ".1f", 1e-3),
-                 page.num(rel, f"operations.{op}.surface_torque_nm", ".2f", 1e-3),
-                 page.num(rel, f"max_side_force_n_per_m.{op}", ".0f")]
-                for op in d["operations"]]
-        page.add(_table(["operation", "hook load (kN)", "surface torque (kN·m)",
-                         "largest side force (N/m)"], rows))
-        if isinstance(d.get("buckling"), dict):
-            page.add("<p>Buckling of the string lying in the hole (stiff string, drilling): WOB "
-                     + page.num(rel, "buckling.wob_n", ".1f", 1e-3) + " kN, starting at "
-                     + page.num(rel, "buckling.md_m", ".0f") + " m MD in " + page.text(rel, "buckling.section")
-                     + "; compression there " + page.num(rel, "buckling.compression_n", ".1f", 1e-3)
-                     + " kN against Dawson–Paslay " + page.num(rel, "buckling.dawson_paslay_n", ".1f", 1e-3)
-                     + " kN and the curved-hole criterion " + page.num(rel, "buckling.curved_hole_n", ".1f", 1e-3)
-                     + " kN" + ("" if d["buckling"].get("resolved") else
-                               " (not resolved by the mesh: elements longer than the buckle's half-wavelength)")
-                     + ".</p>")
-        page.add('<div class="grid">')
-        for name in ("well_path.png", "well_3d.png"):
-            page.figure(prefix + name, "The well path: plan view and vertical section."
-                        if name == "well_path.png" else "The well path in 3D.")
-        for name in d.get("figures") or []:
-            caption = ("Broomstick chart: hook load against bit depth tripping out (pick-up) and in "
-                       "(slack-off) at each friction factor, and rotating off bottom."
-                       if "broomstick" in name else
-                       "Effective tension, torque and side force along the string, per operation.")
-            page.figure(prefix + str(name), caption)
-        page.add("</div>")
-    page.end()
 
 
 # ----------------------------------------------------------------------------- discovery
@@ -690,13 +637,52 @@ def _manifest_entries(page: "_Page") -> list[tuple[str, str, dict]]:
     return found
 
 
+def _truthy(page: "_Page", rel: str, key: str) -> bool:
+    v = page.value(rel, key)
+    return bool(v) and (not isinstance(v, (list, tuple)) or len(v) > 0)
+
+
+def _parts(page: "_Page", rel: str, parts, item: str | None = None) -> str:
+    """The markup of declared Parts quoted from ``rel`` (``item``: a table row's key)."""
+    out = []
+    for part in parts:
+        if part.unless and _truthy(page, rel, part.unless):
+            continue
+        if not part.key:
+            out.append(_fixed(part.text) if part.fixed else html.escape(part.text, quote=False))
+            continue
+        key = part.key if item is None else part.key.replace("{item}", item)
+        if part.fmt is None:
+            out.append(page.text(rel, key))
+        else:
+            out.append(page.num(rel, key, part.fmt, part.scale) + _e(part.unit))
+    return "".join(out)
+
+
+def _block(page: "_Page", rel: str, block) -> str:
+    """A declared Paragraph or Table of the result whose summary is ``rel``."""
+    if isinstance(block, Table):
+        items = page.value(rel, block.each)
+        if not isinstance(items, dict):
+            return ""
+        rows = [[_e(str(item).replace("_", " "))] + [_parts(page, rel, (c,), str(item))
+                                                      for c in block.cells] for item in items]
+        return _table(list(block.header), rows)
+    if block.when and not _truthy(page, rel, block.when):
+        return ""
+    return "<p>" + _parts(page, rel, block.parts) + "</p>"
+
+
 def _declared_section(page: "_Page", items: list[tuple[str, ReportSpec]]) -> None:
     """A section drawn from what results declared (ReportSpec): one column of quoted rows per
-    folder, then each folder's figures. ``items``: (folder prefix, spec), one section id."""
+    folder, then each folder's heading, paragraphs, tables and figures. ``items``: (folder
+    prefix, spec), one section id."""
     first = items[0][1]
     page.section(first.section, first.title, [p + spec.summary for p, spec in items])
     if first.intro:
         page.add(f"<p>{_e(first.intro)}</p>")
+    if first.intro_parts:
+        page.add("<p>" + _parts(page, items[0][0] + first.summary, first.intro_parts) + "</p>")
     for p, spec in items:
         page.add(_interrupted_note(page, p + spec.summary))
     names = [_e(p.rstrip("/") or (page.root.name or "results")) for p, _ in items]
@@ -708,18 +694,30 @@ def _declared_section(page: "_Page", items: list[tuple[str, ReportSpec]]) -> Non
     if rows:
         page.add(_table(["", *names] if len(items) > 1 else ["", ""], rows, "kv"))
     for (p, spec), name in zip(items, names):
-        if len(items) > 1 and (spec.figures or spec.details):
+        rel = p + spec.summary
+        folder = p.rstrip("/").rpartition("/")[2] or (page.root.name or "results")
+        if spec.heading:
+            page.add(f"<h3>{page.text(rel, spec.heading)}</h3>")
+        elif spec.folder_heading:
+            page.add(f"<h3>{_e(folder)}</h3>")
+        elif len(items) > 1 and (spec.figures or spec.details):
             page.add(f"<h3>{name}</h3>")
+        for block in spec.blocks:
+            page.add(_block(page, rel, block))
         page.add('<div class="grid">')
         for file, caption in spec.figures:
-            page.figure(p + file, _e(caption))
+            page.figure(p + file, _e(caption.replace("{folder}", folder)))
         page.add("</div>")
         if any(page.listed(p + f) and (page.root / (p + f)).exists() for f, _ in spec.details):
             page.add('<details><summary>more figures</summary><div class="grid">')
             for file, caption in spec.details:
-                page.figure(p + file, _e(caption))
+                page.figure(p + file, _e(caption.replace("{folder}", folder)))
             page.add("</div></details>")
     page.end()
+
+
+#: declared sections drawn first, in this order (then the others as the folders list them)
+DECLARED_ORDER = ("regenerative", "torque-drag")
 
 
 def build_report(results_dir) -> str:
@@ -755,7 +753,6 @@ def build_report(results_dir) -> str:
               if not (root / p / "stability.csv").exists()]
     convergence = sorted({p.relative_to(root).as_posix() for pattern in
                           ("convergence/**/*.json", "**/convergence.json") for p in root.glob(pattern)})
-    torque_drag = sorted(p.relative_to(root).as_posix() for p in root.glob("**/torque_drag.json"))
     modes = page.load("modes.json")
     operating = modes.get("rpm") if isinstance(modes, dict) else None
 
@@ -766,15 +763,14 @@ def build_report(results_dir) -> str:
     _stick_slip_section(page, stick)
     _convergence_section(page, convergence)
     _control_section(page, control)
-    _regenerative_section(page, regenerative)
-    _torque_drag_section(page, torque_drag)
     declared: dict[str, list[tuple[str, ReportSpec]]] = {}
     for prefix, kind, entry in entries:
         spec = page.spec(prefix, kind)
         if spec is not None and spec.section not in LAYOUTS:
             declared.setdefault(spec.section, []).append((prefix, spec))
-    for items in declared.values():
-        _declared_section(page, items)
+    order = {section: k for k, section in enumerate(DECLARED_ORDER)}
+    for section in sorted(declared, key=lambda x: order.get(x, len(order))):
+        _declared_section(page, declared[section])
     if not page.toc:
         raise NoResultsError(f"{root}: no dsfem results found (manifest.json, summary.json, "
                              "modes.json, campbell.json, transient_*/, stickslip_*/, control/*/, "

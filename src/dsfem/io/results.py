@@ -48,7 +48,7 @@ from dsfem import __version__
 from dsfem.errors import NoResultsError
 from dsfem.io import plots
 
-__all__ = ["Result", "ReportSpec", "Row", "MANIFEST", "read_manifest", "record_files",
+__all__ = ["Result", "ReportSpec", "Row", "Part", "Paragraph", "Table", "MANIFEST", "read_manifest", "record_files",
            "json_default", "json_number", "json_ready", "dumps", "write_json",
            "write_csv", "output_dir", "terminal_progress", "tenths_progress", "count_progress",
            "run_progress"]
@@ -298,13 +298,74 @@ class Row:
 
 
 @dataclass(frozen=True)
+class Part:
+    """A piece of a declared sentence or table cell: a quote of ``key`` in the summary file
+    (``fmt`` None: as text; else a number times ``scale``, then ``unit``), or, without a key,
+    the ``text`` itself (``fixed``: the page's own wording, e.g. a threshold with digits).
+    ``unless``: left out when the value at that key is true. A table's cells may name the row
+    as ``{item}`` in their key."""
+
+    text: str = ""
+    key: str = ""
+    fmt: str | None = ".4g"
+    scale: float = 1.0
+    unit: str = ""
+    fixed: bool = False
+    unless: str = ""
+
+
+@dataclass(frozen=True)
+class Paragraph:
+    """A declared sentence of Parts; ``when``: shown only if the value at that key is a
+    non-empty table (dict) or true."""
+
+    parts: tuple[Part, ...]
+    when: str = ""
+
+
+@dataclass(frozen=True)
+class Table:
+    """A declared table: one row per key of the dict at ``each`` in the summary (the first cell
+    is the key, "_" read as a space), then one cell per Part of ``cells``; ``header`` names the
+    columns."""
+
+    header: tuple[str, ...]
+    each: str
+    cells: tuple[Part, ...]
+
+
+def _part_dict(p: Part) -> dict:
+    return asdict(p)
+
+
+def _block_dict(b) -> dict:
+    if isinstance(b, Table):
+        return {"table": {"header": list(b.header), "each": b.each,
+                          "cells": [_part_dict(c) for c in b.cells]}}
+    return {"paragraph": {"parts": [_part_dict(p) for p in b.parts], "when": b.when}}
+
+
+def _block_from(d: Mapping):
+    if "table" in d:
+        t = d["table"]
+        return Table(tuple(str(h) for h in t["header"]), str(t["each"]),
+                     tuple(Part(**c) for c in t["cells"]))
+    p = d["paragraph"]
+    return Paragraph(tuple(Part(**x) for x in p["parts"]), str(p.get("when", "")))
+
+
+@dataclass(frozen=True)
 class ReportSpec:
     """How the report page shows a result: ``section`` (the id results of one kind share, e.g.
-    "stickslip"), ``title``, ``summary`` (the JSON file, in the result's folder, the numbers
-    are quoted from), ``intro`` (a sentence above them), ``rows`` (Row: the numbers quoted),
-    ``figures`` ((file, caption) embedded in order) and ``details`` (figures folded away).
-    The page draws a section of its own for a section id it has no layout for, from this
-    declaration alone."""
+    "stickslip"), ``title``, ``summary`` (the file, in the result's folder, the numbers are
+    quoted from: JSON, or a stability map's CSV, quoted by its counts "points" and
+    "unstable_points"), ``intro`` (a sentence above them; ``intro_parts``: one with quotes or
+    fixed wording), ``rows`` (Row: the numbers quoted, one column per folder), ``heading``
+    (a key quoted as each result's subheading; ``folder_heading``: the folder's name instead),
+    ``blocks`` (Paragraph and Table, in order, under each result's heading), ``figures``
+    ((file, caption) embedded in order; "{folder}" in a caption is the folder's name) and
+    ``details`` (figures folded away). The page draws a section of its own for a section id
+    it has no layout for, from this declaration alone."""
 
     section: str
     title: str
@@ -313,12 +374,24 @@ class ReportSpec:
     rows: tuple[Row, ...] = ()
     figures: tuple[tuple[str, str], ...] = ()
     details: tuple[tuple[str, str], ...] = ()
+    intro_parts: tuple[Part, ...] = ()
+    heading: str = ""
+    folder_heading: bool = False
+    blocks: tuple = ()
 
     def to_dict(self) -> dict:
-        d = asdict(self)
+        d = {f: getattr(self, f) for f in ("section", "title", "summary", "intro")}
         d["rows"] = [asdict(r) for r in self.rows]
         d["figures"] = [list(f) for f in self.figures]
         d["details"] = [list(f) for f in self.details]
+        if self.intro_parts:
+            d["intro_parts"] = [_part_dict(p) for p in self.intro_parts]
+        if self.heading:
+            d["heading"] = self.heading
+        if self.folder_heading:
+            d["folder_heading"] = True
+        if self.blocks:
+            d["blocks"] = [_block_dict(b) for b in self.blocks]
         return d
 
     @classmethod
@@ -327,7 +400,11 @@ class ReportSpec:
                    summary=str(d.get("summary", "summary.json")), intro=str(d.get("intro", "")),
                    rows=tuple(Row(**r) for r in d.get("rows", ())),
                    figures=tuple((str(a), str(b)) for a, b in d.get("figures", ())),
-                   details=tuple((str(a), str(b)) for a, b in d.get("details", ())))
+                   details=tuple((str(a), str(b)) for a, b in d.get("details", ())),
+                   intro_parts=tuple(Part(**p) for p in d.get("intro_parts", ())),
+                   heading=str(d.get("heading", "")),
+                   folder_heading=bool(d.get("folder_heading", False)),
+                   blocks=tuple(_block_from(b) for b in d.get("blocks", ())))
 
 
 def read_manifest(folder) -> dict | None:
