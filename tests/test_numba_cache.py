@@ -39,8 +39,9 @@ def test_this_checkout_is_one():
     assert {"src/dsfem/dynamics/stepping.py", "src/dsfem/dynamics/system.py",
             "src/dsfem/laws/rock.py", "generated/element_kernels.py",
             "src/dsfem/model/options.py"} <= names
-    # files and figures, the analyses that compile nothing, the CLI: not compiled
+    # files and figures, the analyses that compile nothing, the CLI, the package root: not
     assert not {"src/dsfem/io/report.py", "src/dsfem/io/plots.py", "src/dsfem/cli.py",
+                "src/dsfem/__init__.py",
                 "src/dsfem/analysis/stickslip.py"} & names
 
 

@@ -19,11 +19,9 @@ fast (numba and the kernels load with the first model).
     dsfem.modes(model, rpm=110, count=12).plot()
 """
 
-import hashlib
 import importlib
 import os
 import re
-import shutil
 import sys
 from pathlib import Path
 
@@ -63,11 +61,13 @@ def __getattr__(name):
 NUMBA_CACHE_KEEP = 4
 #: where the package records the NUMBA_CACHE_DIR it chose (one it did not choose is the user's)
 _CACHE_MARK = "DSFEM_NUMBA_CACHE_DIR"
-_IMPORT = re.compile(r"^[ \t]*(?:from[ \t]+(\.*[\w.]*)[ \t]+import[ \t]+\(?([\w, \t]+)"
-                     r"|import[ \t]+([\w.]+))", re.M)
-#: layers numba never compiles nor reads from (files and figures: no physics lives there)
+#: an import line, and a line importing numba (patterns, compiled when the key is computed)
+_IMPORT = (r"^[ \t]*(?:from[ \t]+(\.*[\w.]*)[ \t]+import[ \t]+\(?([\w, \t]+)"
+           r"|import[ \t]+([\w.]+))")
+#: layers numba never compiles nor reads from (files and figures: no physics lives there);
+#: the package root (its version and lazy names) is left out too
 _NOT_COMPILED = ("dsfem.io",)
-_NUMBA = re.compile(r"^[ \t]*(?:from|import)[ \t]+numba\b", re.M)
+_NUMBA = (r"^[ \t]*(?:from|import)[ \t]+numba\b")
 
 
 def checkout_root(package: Path | None = None) -> Path | None:
@@ -81,34 +81,45 @@ def checkout_root(package: Path | None = None) -> Path | None:
     return None
 
 
+def _source_files(root: Path) -> list[tuple[str, str]]:
+    """(module name, file) of the runtime's sources in a checkout (dsfem.generated is
+    root/generated), found with os.walk (caches and __pycache__ skipped): import-time work."""
+    found = []
+    for base, prefix in ((os.path.join(root, "src", "dsfem"), "dsfem"),
+                         (os.path.join(root, "generated"), "dsfem.generated")):
+        for folder, dirs, names in os.walk(base):
+            dirs[:] = sorted(d for d in dirs if d != "__pycache__" and not d.startswith("."))
+            rel = os.path.relpath(folder, base)
+            parts = [] if rel == "." else rel.split(os.sep)
+            for name in sorted(names):
+                if name.endswith(".py"):
+                    stem = name[:-3]
+                    module = ".".join([prefix, *parts] + ([] if stem == "__init__" else [stem]))
+                    found.append((module, os.path.join(folder, name)))
+    return found
+
+
 def _module_files(root: Path) -> dict[str, Path]:
-    """{module name: file} of the runtime's sources in a checkout (dsfem.generated is
-    root/generated)."""
-    files = {}
-    for base, prefix in ((root / "src" / "dsfem", "dsfem"), (root / "generated", "dsfem.generated")):
-        for path in base.rglob("*.py"):
-            parts = list(path.relative_to(base).with_suffix("").parts)
-            if parts[-1] == "__init__":
-                parts.pop()
-            files[".".join([prefix, *parts])] = path
-    return files
+    """{module name: file} of the runtime's sources in a checkout."""
+    return {name: Path(path) for name, path in _source_files(root)}
 
 
 def compiled_sources(root: Path) -> list[Path]:
     """The sources numba compiles in the checkout at ``root``: every module that imports numba
     and, recursively, every dsfem module those import (their functions and constants are
     compiled into the kernels that use them), except dsfem.io (files and figures, which
-    compiled code never calls). Sorted."""
+    compiled code never calls) and the package root. Sorted."""
+    import_line, numba_line = re.compile(_IMPORT, re.M), re.compile(_NUMBA, re.M)
     files = _module_files(root)
     names = {path: name for name, path in files.items()}
     texts = {path: path.read_text(encoding="utf-8") for path in files.values()}
-    todo = [path for path, text in texts.items() if _NUMBA.search(text)]
+    todo = [path for path, text in texts.items() if numba_line.search(text)]
     seen = set(todo)
     while todo:
         path = todo.pop()
         name = names[path]
         package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-        for frm, what, plain in _IMPORT.findall(texts[path]):
+        for frm, what, plain in import_line.findall(texts[path]):
             if plain:
                 targets = [plain]
             else:
@@ -121,7 +132,8 @@ def compiled_sources(root: Path) -> list[Path]:
                 targets = [base] + [f"{base}.{w.strip()}" for w in what.split(",") if w.strip()]
             for target in targets:
                 found = files.get(target)
-                if found is not None and found not in seen and not target.startswith(_NOT_COMPILED):
+                if (found is not None and found not in seen and target != "dsfem"
+                        and not target.startswith(_NOT_COMPILED)):
                     seen.add(found)
                     todo.append(found)
     return sorted(seen)
@@ -129,6 +141,8 @@ def compiled_sources(root: Path) -> list[Path]:
 
 def source_key(root: Path) -> str:
     """A hash of the compiled sources of the checkout at ``root`` (their paths and bytes)."""
+    import hashlib
+
     digest = hashlib.sha256()
     for path in compiled_sources(root):
         digest.update(path.relative_to(root).as_posix().encode() + b"\0")
@@ -143,29 +157,32 @@ def _prune(folder: Path, keep: Path) -> None:
                         key=lambda d: d.stat().st_mtime, reverse=True)
     except OSError:
         return
-    for old in others[NUMBA_CACHE_KEEP:]:
-        shutil.rmtree(old, ignore_errors=True)
+    if len(others) > NUMBA_CACHE_KEEP:
+        import shutil
+
+        for old in others[NUMBA_CACHE_KEEP:]:
+            shutil.rmtree(old, ignore_errors=True)
 
 
 def _stamped_key(root: Path, folder: Path) -> str:
     """source_key(root), reused from ``folder/key.txt`` while no runtime source's size or
     modification time changed (a stat of each file instead of reading them all)."""
-    stats = hashlib.sha256()
-    for path in sorted(_module_files(root).values()):
-        st = path.stat()
-        stats.update(f"{path}\0{st.st_mtime_ns}\0{st.st_size}\0".encode())
-    stamp = stats.hexdigest()[:16]
+    stats = []
+    for _, path in _source_files(root):
+        st = os.stat(path)
+        stats.append(f"{path} {st.st_mtime_ns} {st.st_size}")
+    stamp = "\n".join(stats)
     record = folder / "key.txt"
     try:
-        saved_stamp, saved_key = record.read_text().split()
-        if saved_stamp == stamp:
+        saved_key, _, saved_stamp = record.read_text().partition("\n")
+        if saved_stamp == stamp and saved_key:
             return saved_key
     except (OSError, ValueError):
         pass
     key = source_key(root)
     folder.mkdir(parents=True, exist_ok=True)
     tmp = record.with_name(f".key.{os.getpid()}.tmp")
-    tmp.write_text(f"{stamp} {key}\n")
+    tmp.write_text(f"{key}\n{stamp}")
     tmp.replace(record)
     return key
 
