@@ -219,9 +219,11 @@ def test_run_progress_predicts_a_long_run_and_reports_off_a_terminal(monkeypatch
     assert capsys.readouterr().err.startswith("stick-slip (full): 100 % (t = 600 s of 600 s, ")
 
 
-def test_run_progress_says_nothing_of_a_short_run(monkeypatch, capsys):
+@pytest.mark.parametrize("tty", [True, False])
+def test_run_progress_says_nothing_of_a_short_run(monkeypatch, capsys, tty):
+    """A 5 s run: the bar alone on a terminal, nothing off one (a log)."""
     monkeypatch.delenv("CI", raising=False)
-    monkeypatch.setattr("sys.stderr.isatty", lambda: True)
+    monkeypatch.setattr("sys.stderr.isatty", lambda: tty)
     clock = _Clock()
     monkeypatch.setattr(io_results, "time", clock)
     report = io_results.run_progress("stick-slip (full)")
@@ -229,7 +231,8 @@ def test_run_progress_says_nothing_of_a_short_run(monkeypatch, capsys):
         clock.now += 0.5
         report(6.0 * k, 60.0)  # 12 simulated s per wall s: 5 s in all
     err = capsys.readouterr().err
-    assert "in all" not in err and err.count("\r") == 10  # the bar alone
+    assert "in all" not in err
+    assert err.count("\r") == 10 if tty else err == ""
 
 
 def test_json_helpers():

@@ -204,9 +204,10 @@ def _duration_text(seconds: float) -> str:
 def run_progress(label: str, *, long_run_s: float | None = None,
                  every_s: float | None = None):
     """``progress(t_reached, t_end)`` for a time integration, for the CLI: the bar of
-    terminal_progress on an interactive terminal; off one, a line per tenth of the simulated
+    terminal_progress on an interactive terminal; off one, for a long run (predicted longer
+    than LONG_RUN_S, or running for PROGRESS_EVERY_S already) a line per tenth of the simulated
     time and at least every PROGRESS_EVERY_S wall seconds, each with the time left at the rate
-    so far. In both, once the rate is known (a wall second after the first call, which comes
+    so far, and nothing for a short one. In both, once the rate is known (a wall second after the first call, which comes
     after the first chunk of steps, a fraction of a second), a run predicted to take longer than LONG_RUN_S says so on a line of its own:
     ``label: about 12 min in all at 0.083 simulated s per wall s (t = 1.2 s of 600 s after
     14 s)``."""
@@ -214,7 +215,7 @@ def run_progress(label: str, *, long_run_s: float | None = None,
     every_s = PROGRESS_EVERY_S if every_s is None else every_s
     bar = terminal_progress(label)
     start = time.perf_counter()
-    state = {"predicted": False, "tenth": 0, "last": start, "first": None}
+    state = {"predicted": False, "long": False, "tenth": 0, "last": start, "first": None}
 
     def report(t_reached: float, t_end: float) -> None:
         now = time.perf_counter()
@@ -225,9 +226,12 @@ def run_progress(label: str, *, long_run_s: float | None = None,
         t0, w0 = state["first"]
         rate = (t_reached - t0) / (now - w0) if now - w0 > 0 else 0.0
         left = (t_end - t_reached) / rate if rate > 0 else math.inf
+        if wall >= every_s:  # a run that has taken this long is a long one, whatever comes
+            state["long"] = True
         if not state["predicted"] and frac < 1.0 and rate > 0 and now - w0 >= 1.0:
             state["predicted"] = True
             if wall + left > long_run_s:
+                state["long"] = True
                 if bar is not None:
                     sys.stderr.write("\n")
                 sys.stderr.write(f"{label}: about {_duration_text(wall + left)} in all at "
@@ -236,6 +240,8 @@ def run_progress(label: str, *, long_run_s: float | None = None,
                 sys.stderr.flush()
         if bar is not None:
             bar(t_reached, t_end)
+            return
+        if not state["long"]:  # a short run off a terminal stays silent, as a log should
             return
         tenth = int(10 * frac)
         if tenth > state["tenth"] or (now - state["last"] >= every_s and frac < 1.0):
