@@ -1,5 +1,6 @@
 """Time writing the paper case's stick-slip figures: matplotlib's savefig against
-dsfem.io.plots.save, alternating in one process (their ratio holds on a loaded machine).
+dsfem.io.plots.save, alternating in one process: wall time and this process's CPU time (the
+CPU time is the steadier on a shared machine), medians, and the ratio save/savefig.
 
     .venv/bin/python bench/figures.py [--repeats 5]
 """
@@ -31,17 +32,20 @@ def main() -> None:
         plt.close(fig)
 
     times = {"savefig": [], "save": []}
+    cpu = {"savefig": [], "save": []}
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(args.repeats):
             for name, write in (("savefig", savefig), ("save", plots.save)):
                 figures = result.figures()
-                start = time.perf_counter()
+                start, start_cpu = time.perf_counter(), time.process_time()
                 for fig_name, fig in figures.items():
                     write(fig, Path(tmp) / f"{fig_name}.png")
                 times[name].append(time.perf_counter() - start)
-    old, new = (statistics.median(times[k]) for k in ("savefig", "save"))
-    print(f"{len(figures)} figures, median of {args.repeats}: savefig {old:.2f} s, "
-          f"save {new:.2f} s, ratio save/savefig {new / old:.2f}")
+                cpu[name].append(time.process_time() - start_cpu)
+    for what, data in (("wall", times), ("CPU", cpu)):
+        old, new = (statistics.median(data[k]) for k in ("savefig", "save"))
+        print(f"{len(figures)} figures, {what} time, median of {args.repeats}: savefig "
+              f"{old:.2f} s, save {new:.2f} s, ratio save/savefig {new / old:.2f}")
 
 
 if __name__ == "__main__":
