@@ -42,7 +42,7 @@ import numpy as np
 
 from dsfem import __version__
 from dsfem.errors import CLIError, InputError, Interrupted  # noqa: F401  (CLIError: public here)
-from dsfem.model.config import MAX_RPM
+from dsfem.model.config import LATERAL_MODELS, MAX_RPM
 from dsfem.model.options import (ALL_CONTROLLERS, START_MODES, TRANSIENT_CASES, RangeError,
                                  check_grid, check_times)
 
@@ -208,21 +208,26 @@ BUILD_SECONDS_PER_DOF = 5.2e-6
 
 
 def load_model(path: str, *, outputs: int | None = None, what: str = "", instead: str = "",
-               per_dof: float = 0.0):
+               per_dof: float = 0.0, lateral: str | None = None):
     """Validated Model from a config file; unreadable/invalid files raise ConfigError. Before
     the model is built (seconds to minutes for a large mesh) its memory is estimated from the
     config and refused in one line if it cannot fit: the model with ``per_dof`` bytes per DOF
     of work, and a time history of ``outputs`` rows of every state (``what`` names the run,
-    ``instead`` what to do). A real well (survey or hole intervals) is refused: the
-    finite-element commands model a straight hole, and only ``dsfem well`` and
-    ``dsfem torque-drag`` follow the path."""
+    ``instead`` what to do). A real well (survey or hole intervals) is refused unless
+    ``lateral`` names the lateral model that runs it ("full": the full lateral model along the
+    path, dsfem.model.curved; `dsfem simulate` passes it); the other finite-element commands
+    model a straight hole, and ``dsfem well`` and ``dsfem torque-drag`` follow the path."""
     from dsfem.model.config import load_config
     from dsfem.model.drillstring import (Model, check_history_memory, check_model_memory,
                                          estimated_dof)
 
     config = load_config(path)
     wb = config.wellbore
-    if wb.stations or wb.intervals:
+    if (wb.stations or wb.intervals) and lateral == "full":
+        if not (wb.stations and wb.intervals):
+            raise CLIError(f"{path}: the full lateral model in a real well needs both the survey "
+                           "(wellbore.stations or survey) and the hole ([[wellbore.intervals]])")
+    elif wb.stations or wb.intervals:
         raise CLIError(f"{path}: has a survey or [[wellbore.intervals]]: `dsfem well` and "
                        "`dsfem torque-drag` use them; this command models a straight hole "
                        "(wellbore.inclination_deg, the sections' hole_diameter)")
@@ -481,6 +486,11 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-lateral", action="store_true",
                         help="hold the lateral DOFs (full model only): exact for stick-slip, whose "
                              "lateral motion is identically zero, and about 2x faster")
+    parser.add_argument("--lateral", choices=LATERAL_MODELS, default=None,
+                        help="the lateral model in a curved well (a survey and "
+                             "[[wellbore.intervals]]): full, every lateral DOF free with wall "
+                             "contact at every node, the reference along the path (default: the "
+                             "config's [dynamics] lateral, full)")
     add_integrator_argument(parser)
 
 
@@ -559,10 +569,16 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.no_lateral and modes is not None:
         raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
                        "torsional and axial modes already)")
+    from dsfem.model.config import load_config
+
+    lateral = args.lateral or load_config(args.config).dynamics.lateral
     model = load_model(args.config, outputs=int(round(duration / DT_OUT)) + 1,
                        what=f"simulate --duration {args.duration}",
                        instead="simulate a shorter --duration (the metrics need only the last "
-                               "--window), or use fewer elements")
+                               "--window), or use fewer elements", lateral=lateral)
+    if model.curve is not None and args.no_lateral:
+        raise CLIError("--no-lateral: not in a curved well (the string lies on the wall); use "
+                       "--lateral full")
     if modes is not None:
         _check_reducible(model, "--model reduced", "use --model full")
     if args.no_lateral:

@@ -36,6 +36,7 @@ from dsfem.io.window import last_window
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.statics import static_state
+from dsfem.model.curved_statics import rest_state
 from dsfem.analysis.whirl import lateral_summary, monitored_nodes, wall_forces
 from dsfem.model.options import check_start, check_times
 
@@ -313,7 +314,11 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
             c0 = None
     hole = dyn.hole  # (a reduced model refuses a borehole)
     if hole is not None:
-        if model.config.wellbore.inclination_deg > 0 and hole.has_wall:
+        if model.curve is not None:
+            # a curved well: the stiff string at rest, settled in the full model (node frames)
+            lying = rest_state(model).x
+            e0 = lying if e0 is None else e0 + lying
+        elif model.config.wellbore.inclination_deg > 0 and hole.has_wall:
             # start lying on the low side of the hole (the static state at rest), not falling
             lying = static_state(model, buckling=False).x
             e0 = lying if e0 is None else e0 + lying

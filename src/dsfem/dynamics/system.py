@@ -463,7 +463,7 @@ def build_system(model, options, omega: float, gains=None, basis=None,
         imbalance = nodal_imbalance(model)
         iflags[F_CONTACT] = int(hole.has_wall)
         iflags[F_IMBALANCE] = int(np.any(imbalance != 0.0))
-        if cfg.wellbore.inclination_deg > 0:  # w sin α towards the low side (+v)
+        if hole.has_lateral_load:  # w sin α towards the low side (+v), or the curved well's
             vecs[V_STATIC] += hole.lateral_load
             if basis is not None:
                 L1[n] = basis.left[:n].T @ (vecs[V_STATIC] + vecs[V_EXT])
@@ -573,6 +573,8 @@ def axial_torsional_restriction(sys: System) -> Restriction | None:
 
 
 def needs_borehole(config) -> bool:
-    """The config has a wall, an inclined hole (lateral gravity) or a mass imbalance."""
+    """The config has a wall, an inclined hole (lateral gravity), a curved well (a survey or
+    hole intervals) or a mass imbalance."""
     return (config.has_wall or config.wellbore.inclination_deg > 0
+            or bool(config.wellbore.stations) or bool(config.wellbore.intervals)
             or any(s.imbalance != 0.0 for s in config.sections))

@@ -86,6 +86,13 @@ class Borehole:
         n = model.n_nodes
         clearance = np.full(n, np.inf)
         radius = np.zeros(n)
+        friction = np.full(n, cfg.wellbore.contact.friction)
+        static_friction = friction.copy()
+        curve = getattr(model, "curve", None)
+        if curve is not None:  # a curved well: the hole by depth (dsfem.model.curved)
+            wall = curve.hole
+            clearance, radius = wall["clearance"].copy(), wall["radius"].copy()
+            friction, static_friction = wall["friction"], wall["static_friction"]
         for el, k in enumerate(model.mesh.element_section):
             s = cfg.sections[int(k)]
             if s.hole_diameter is None:
@@ -119,7 +126,7 @@ class Borehole:
         props = np.zeros((n, len(CONTACT_PROP_NAMES)))
         props[:, _P["stiffness"]] = c.stiffness
         props[:, _P["damping"]] = c.damping
-        props[:, _P["friction"]] = c.friction
+        props[:, _P["friction"]] = friction
         props[:, _P["regularisation_speed"]] = c.regularisation_speed
         props[:, _P["clearance"]] = np.where(self.active, clearance, 1.0)
         props[:, _P["outer_radius"]] = radius
@@ -143,11 +150,22 @@ class Borehole:
         out[1:] += 0.5 * lengths
         return out
 
+    @property
+    def has_lateral_load(self) -> bool:
+        """True if gravity (or, in a curved well, the tension's push) loads the string across
+        the hole: an inclined straight hole or a survey."""
+        cfg = self.model.config
+        return cfg.wellbore.inclination_deg > 0 or getattr(self.model, "curve", None) is not None
+
     @cached_property
     def lateral_load(self) -> np.ndarray:
-        """Consistent load (free DOFs) of w sin α per unit length towards the low side (+v)."""
+        """Consistent load (free DOFs) of w sin α per unit length towards the low side (+v); in
+        a curved well the weight across the hole and the tension × curvature push at each node
+        in its own frame (dsfem.model.curved.CurvedReference.lateral_load)."""
         model = self.model
         cfg = model.config
+        if getattr(model, "curve", None) is not None:
+            return model.curve.lateral_load(model, buoyed_weight_per_length(cfg)[model.mesh.element_section])
         share = cfg.wellbore.lateral_gravity_share
         w = buoyed_weight_per_length(cfg)[model.mesh.element_section] * share
         return _assemble_lateral_load(model.mesh.props, w, model.dofmap, model.n_dof)

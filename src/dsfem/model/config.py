@@ -246,6 +246,18 @@ class Output:
     nodes: tuple[int, ...] | None = None
 
 
+#: [dynamics] lateral: how the lateral DOFs of the finite-element dynamics are treated
+#: ("full": every lateral DOF free, contact at every node; docs/theory/well_dynamics_full.md)
+LATERAL_MODELS = ("full",)
+
+
+@dataclass(frozen=True)
+class DynamicsSettings:
+    """[dynamics]: ``lateral``, one of LATERAL_MODELS (default "full")."""
+
+    lateral: str = "full"
+
+
 @dataclass(frozen=True)
 class Config:
     title: str
@@ -260,6 +272,7 @@ class Config:
     stabilizers: tuple[Stabilizer, ...] = ()
     output: Output = Output()
     source: str | None = None   # file the config came from, if any
+    dynamics: DynamicsSettings = DynamicsSettings()
 
     @property
     def has_wall(self) -> bool:
@@ -331,6 +344,8 @@ class Config:
             out["stabilizers"] = [_table_of(s) for s in self.stabilizers]
         if self.output.nodes is not None:
             out["output"] = {"nodes": list(self.output.nodes)}
+        if self.dynamics != DynamicsSettings():
+            out["dynamics"] = _table_of(self.dynamics)
         return out
 
 
@@ -447,7 +462,8 @@ _DAMPING = {
     "mud_torsional": _nonneg("N m s/rad per m", 0.0),
 }
 _TOP_LEVEL = ("title", "material", "environment", "sections", "top", "bit", "damping",
-              "wellbore", "stabilizers", "output")
+              "wellbore", "stabilizers", "output", "dynamics")
+_DYNAMICS = {"lateral": _choice(*LATERAL_MODELS, default="full")}
 _WELLBORE = {"inclination_deg": _nonneg("deg", 0.0)}  # and <= 90, checked in _borehole
 _CONTACT = {  # defaults: a stiff steel-on-rock penalty, undamped, open-hole friction
     "stiffness": _F("num", 1e8, 0.0, True, MAX_CONTACT_STIFFNESS, unit="N/m"),
@@ -630,9 +646,10 @@ def _build(data: Any, source: str | None = None) -> tuple:
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
     wellbore, stabilizers = _borehole(data, sections, top["lateral"], bit["lateral"], source)
     output = _output(data, sum(s.elements for s in sections) + 1)
+    dynamics = DynamicsSettings(**_fields(_table(data, "dynamics", ""), _DYNAMICS, "dynamics"))
     return (title, base, environment, tuple(sections), Top(**top, controller=controller, feed=feed),
             Bit(**bit, friction=Friction(law, tuple(params.items())), rock=rock, rop_m_per_h=rop),
-            damping, wellbore, stabilizers, output)
+            damping, wellbore, stabilizers, output, dynamics)
 
 
 # ----------------------------------------------------------------------------- regenerative bit
@@ -929,7 +946,8 @@ def config_from_dict(data: Mapping[str, Any], source: str | None = None) -> Conf
         if source is None:
             raise
         raise ConfigError(f"{source}: {err}") from None
-    return Config(*parts, source=source)
+    *parts, dynamics = parts
+    return Config(*parts, source=source, dynamics=dynamics)
 
 
 def load_config(path: str | Path) -> Config:

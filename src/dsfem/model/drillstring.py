@@ -24,6 +24,7 @@ from dsfem.model.assembly import DOFS_PER_NODE, ELEMENT_DOFS, NODE_DOFS
 from dsfem.generated import PROP_NAMES
 from dsfem.errors import BucklingError, MemoryLimitError  # noqa: F401  (public here too)
 from dsfem.model.config import Config, ConfigError, InputError, load_config
+from dsfem.model.curved import CurvedReference
 
 FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
                  "theta_z": "lateral", "phi": "torsional"}
@@ -138,6 +139,11 @@ class Model:
         check_model_memory(config)
         check_element_lengths(config)
         self.mesh = build_mesh(config)
+        # a survey: the reference configuration follows the path (dsfem.model.curved)
+        self.curve = None
+        if config.wellbore.has_survey:
+            self.curve = CurvedReference(config, self.mesh)
+            self.mesh = self.curve.mesh(self.mesh, config.bit.applied_wob)
         fixed = boundary_fixed(config, self.n_nodes, lateral=self.lateral)
         self.fixed = fixed
         free_index, self.dofmap = _numbering(fixed, self.n_elements)
@@ -202,8 +208,12 @@ class Model:
 
     @cached_property
     def stiffness_band(self) -> np.ndarray:
-        """K = Ke + Kg (Kg is zero when gravity and WOB are off)."""
-        return self.band("stiffness_elastic") + self.band("stiffness_geometric")
+        """K = Ke + Kg (Kg is zero when gravity and WOB are off), plus in a curved well the
+        curved rod's membrane coupling (dsfem.model.curved)."""
+        k = self.band("stiffness_elastic") + self.band("stiffness_geometric")
+        if self.curve is not None:
+            k = k + self.curve.curvature_band(self)
+        return k
 
     @cached_property
     def damping_band(self) -> np.ndarray:

@@ -1,0 +1,81 @@
+"""The full lateral model in a curved well (docs/theory/well_dynamics_full.md): the reference
+configuration along the path, the start from the stiff string at rest, the wall law with static
+and kinetic friction and axial drag."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dsfem.dynamics.integrate import Dynamics, DynamicsOptions
+from dsfem.errors import ConfigError
+from dsfem.model.config import config_from_dict, load_config
+from dsfem.model.curved_statics import rest_state
+from dsfem.model.drillstring import Model
+
+CASE = Path(__file__).parent / "data" / "curved_offbottom.toml"
+
+
+@pytest.fixture(scope="module")
+def still():
+    """The case with nothing to drive it: a constant-speed table at 0 rpm."""
+    cfg = load_config(CASE).with_top(model="constant_speed", rpm=0.0, inertia=None, controller=None)
+    model = Model(cfg)
+    return model, rest_state(model)
+
+
+def test_reference_follows_the_path():
+    model = Model(load_config(CASE))
+    curve = model.curve
+    # the build's curvature, 3 deg per 30 m, in the plane of the build (e2 carried from north)
+    build = (curve.md[:-1] >= 1500.0) & (curve.md[1:] <= 2100.0)
+    kappa = np.hypot(*curve.curvature_start[build].T)
+    assert kappa == pytest.approx(np.radians(3.0) / 30.0, rel=1e-3)
+    assert np.all(curve.curvature_start[~build & (curve.md[1:] <= 1500.0)] == 0.0)
+    # the prestress hangs along the path: top tension = Σ buoyed weight × the section's TVD
+    w = model.mesh.load_intensity / curve.cos_inclination
+    tvd = curve.path.position(np.array([0.0, 2300.0, 2500.0]))[:, 2]
+    hanging = float(w[0]) * (tvd[1] - tvd[0]) + float(w[-1]) * (tvd[2] - tvd[1])
+    assert model.mesh.tension[0] == pytest.approx(hanging, rel=1e-9)
+    assert np.max(np.abs(model.static_residual())) < 1e-6 * model.mesh.tension[0]
+
+
+def test_rest_state_carries_the_stiff_strings_contact_forces(still):
+    _, rest = still
+    n_dyn, n_stiff = rest.normal_force, rest.stiff_normal_force
+    assert n_stiff.sum() > 1e5  # the string lies on the wall
+    assert n_dyn.sum() == pytest.approx(n_stiff.sum(), rel=2e-3)
+    # node by node: within 2 % of the largest (the node at the kick-off, where the chords' kink
+    # and the node frames' explicit curvature load share the first push differently, differs most)
+    assert rest.contact_force_difference < 0.02
+    # away from the two changes of curvature (1500 m, 2100 m: two elements either side) within
+    # 0.2 % (the chord's kink T·2 sin(κl/2) against the arc's P κ l)
+    md = rest.stiff.md
+    inside = (np.abs(md - 1500.0) > 45.0) & (np.abs(md - 2100.0) > 45.0) & (n_stiff > 0.0)
+    assert np.max(np.abs(n_dyn - n_stiff)[inside] / n_stiff[inside]) < 2e-3
+    assert rest.contact_force_difference > 0.0
+    # the same nodes touch
+    assert np.array_equal(n_dyn > 0.0, n_stiff > 0.0)
+
+
+def test_at_rest_stays_at_rest(still):
+    model, rest = still
+    dyn = Dynamics(model, DynamicsOptions())
+    resp = dyn.run(np.linspace(0.0, 0.5, 6), e0=rest.x.copy(), method="generalized_alpha",
+                   rtol=1e-5, atol=1e-7)
+    assert resp.status == 0
+    assert np.max(np.abs(resp.e - rest.x[None, :])) < 1e-10   # m, rad
+    assert np.max(np.abs(resp.ed)) < 1e-9                      # m/s, rad/s
+    # the carried stiff-string state itself was off by discretisation only (Newton settles it)
+    assert rest.iterations > 0
+
+
+def test_lateral_key():
+    data = load_config(CASE).to_dict()
+    data["dynamics"] = {"lateral": "full"}
+    assert config_from_dict(data).dynamics.lateral == "full"
+    data["dynamics"] = {"lateral": "sideways"}
+    with pytest.raises(ConfigError, match=r'dynamics.lateral = "sideways": must be one of'):
+        config_from_dict(data)
