@@ -954,6 +954,15 @@ def table(res: dict) -> str:
         L.append(f"   ratio rgd / paper (best) {ro['ratio_best']:.2f}, (median) {ro['ratio_median']:.2f}"
                  f"   aim <= 1.5: {_yes(ro['met_1.5x'])}")
         L.append("")
+    if "fullwell" in res:
+        fw = res["fullwell"]
+        L.append(f"11. the full lateral model in a curved well, {fw['duration_s']:.0f} s from standstill "
+                 f"({fw['dof']} DOF, {fw['integrator']})")
+        L.append(f"   {fw['t_reached_s']:.1f} s simulated in {fw['wall_s']:.1f} s: "
+                 f"{fw['real_time_factor']:.2f}x real time   aim >= 5x: {_yes(fw['met_5x'])}")
+        L.append(f"   per simulated second: {fw['steps_per_s']:.0f} steps, "
+                 f"{fw['newton_per_s']:.0f} Newton iterations, {fw['rejected_per_s']:.1f} rejected")
+        L.append("")
     L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
     return "\n".join(L)
 
@@ -1136,6 +1145,36 @@ def bench_rock(repeats: int, duration: float) -> dict:
     return out
 
 
+# ------------------------------------------------------------------------------ 11. fullwell
+FULLWELL_CASE = ROOT / "tests" / "data" / "curved_offbottom.toml"
+
+
+def bench_fullwell(duration: float) -> dict:
+    """The full lateral model in a curved well (tests/data/curved_offbottom.toml: 2500 m,
+    vertical to 1500 m, build 3°/30 m to 60°, hold; μs 0.3, μk 0.2; PI top drive; off bottom),
+    `duration` s from standstill, default integrator: wall time against simulated time, steps
+    and Newton iterations per simulated second (after a 1 s warm-up run: the numba cache)."""
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.model.drillstring import load
+
+    model = load(FULLWELL_CASE)
+    simulate(model, duration=1.0, window_s=0.5, start="standstill")
+    t0 = time.perf_counter()
+    res = simulate(model, duration=duration, window_s=min(20.0, duration / 2), start="standstill")
+    wall = time.perf_counter() - t0
+    st = res.response.stats
+    reached = float(st["t_reached"])
+    out = {"duration_s": duration, "t_reached_s": reached, "wall_s": wall, "dof": model.n_dof,
+           "real_time_factor": reached / wall, "integrator": st["integrator"],
+           "steps_per_s": st["steps"] / reached, "newton_per_s": st["newton_iterations"] / reached,
+           "rejected_per_s": st["rejected"] / reached, "status": res.response.message,
+           "met_5x": reached / wall >= 5.0,
+           "surface_torque_mean_nm": res.summary().get("surface_torque_mean_nm")}
+    log(f"fullwell bench: {reached:.1f} s in {wall:.1f} s ({reached / wall:.2f}x real time), "
+        f"{out['steps_per_s']:.0f} steps/s, {out['newton_per_s']:.0f} Newton/s")
+    return out
+
+
 # ------------------------------------------------------------------------------------ main
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -1145,7 +1184,7 @@ def main(argv=None) -> int:
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
     ap.add_argument("--only", nargs="+",
                     choices=("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells", "rock"),
+                             "reduced", "borehole", "wells", "rock", "fullwell"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -1154,7 +1193,7 @@ def main(argv=None) -> int:
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
     only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells", "rock"))
+                             "reduced", "borehole", "wells", "rock", "fullwell"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -1183,6 +1222,8 @@ def main(argv=None) -> int:
         res["wells"] = bench_wells(repeats)
     if "rock" in only:
         res["rock"] = bench_rock(repeats, 10.0 if args.quick else T_STICKSLIP)
+    if "fullwell" in only:
+        res["fullwell"] = bench_fullwell(10.0 if args.quick else 60.0)
     res["machine"]["loadavg_end"] = list(os.getloadavg())
     res["total_wall_s"] = time.perf_counter() - start
     text = table(res)

@@ -96,19 +96,20 @@ def linear_matrix_names(specs: list[KernelSpec]) -> tuple[str, ...]:
 
 
 def contact_kernel_specs() -> list[KernelSpec]:
-    """Node-to-wall contact kernels (derive/contact.py): props = CONTACT_PROPS, e = (v, w, φ) of
-    the node, ed = their rates."""
+    """Node-to-wall contact kernels (derive/contact.py): props = CONTACT_PROPS, e = (v, w, φ, u)
+    of the node, ed = their rates."""
     law = C.contact_law()
     mod = "contact_kernels"
     args = (("props", C.CONTACT_PROPS), ("e", tuple(C.q)), ("ed", tuple(C.qd)))
     return [
         KernelSpec("contact_force", mod,
-                   "Generalised wall-contact force on (v, w, φ): penalty normal force with damping, "
-                   "regularised Coulomb friction and its torque.",
+                   "Generalised wall-contact force on (v, w, φ, u): penalty normal force with "
+                   "damping, regularised static/kinetic friction against the whole sliding "
+                   "velocity, its torque and its axial drag.",
                    law["force"], ("props", "e", "ed"), arguments=args, expand=False),
-        KernelSpec("contact_stiffness", mod, "Tangent ∂Q/∂(v, w, φ) of the contact force.",
+        KernelSpec("contact_stiffness", mod, "Tangent ∂Q/∂(v, w, φ, u) of the contact force.",
                    law["stiffness"], ("props", "e", "ed"), arguments=args, expand=False),
-        KernelSpec("contact_damping", mod, "Tangent ∂Q/∂(v̇, ẇ, φ̇) of the contact force.",
+        KernelSpec("contact_damping", mod, "Tangent ∂Q/∂(v̇, ẇ, φ̇, u̇) of the contact force.",
                    law["damping"], ("props", "e", "ed"), arguments=args, expand=False),
         KernelSpec("contact_energy", mod, "Elastic energy of the penalty normal force, ∫N_el dδ.",
                    sp.Matrix([[law["energy"]]]), ("props", "e"), arguments=args, expand=False),

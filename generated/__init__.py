@@ -1,5 +1,5 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
-# inputs sha256: cae2a7e59d59eef2245a4c66f8176c941383aa8ba954b5a97e50bd1b175b0954
+# inputs sha256: da4d1a077ea4f0e2976e4cb752c7329929ed0d68cf425ea7dbe1bb4a0757a963
 """Generated numba element kernels (see manifest.json and derive/)."""
 
 from .element_kernels import mass_translational, mass_rotary, mass_torsional, gyroscopic, stiffness_elastic, stiffness_geometric, damping_viscous, axial_load_unit, prestress_force, lateral_load_unit  # noqa: F401

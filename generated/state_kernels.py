@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: cae2a7e59d59eef2245a4c66f8176c941383aa8ba954b5a97e50bd1b175b0954
+# inputs sha256: da4d1a077ea4f0e2976e4cb752c7329929ed0d68cf425ea7dbe1bb4a0757a963
 # sympy 1.14.0; 2604 operations in 6 kernels
 """State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.
 

@@ -29,7 +29,7 @@ def _state(model, hole, seed=1):
     e = rng.normal(scale=1e-4, size=model.n_dof)
     ed = rng.normal(scale=0.05, size=model.n_dof)
     for node in np.nonzero(hole.active)[0][::2]:
-        dv, dw, _ = hole.node_dofs[node]
+        dv, dw = hole.node_dofs[node, :2]
         if dv < 0 or dw < 0:
             continue
         angle = rng.uniform(0, 2 * np.pi)
@@ -106,7 +106,7 @@ def test_imbalance_force_turns_with_the_string(well):
     assert imb.sum() == pytest.approx(0.4)
     zero = np.zeros(model.n_dof)
     node = int(np.argmax(imb))
-    dv, dw, _ = hole.node_dofs[node]
+    dv, dw = hole.node_dofs[node, :2]
     f0 = np.zeros(model.n_dof)
     add_imbalance_forces(imb, hole.node_dofs, model.omega, 0.0, zero, zero, f0)
     f1 = np.zeros(model.n_dof)
@@ -210,7 +210,7 @@ def _whirling_collar(friction: float):
     assert resp.ok, resp.message
     hole = Borehole(model)
     node = int(np.nonzero(collar)[0][1])
-    dv, dw, dphi = hole.node_dofs[node]
+    dv, dw, dphi = hole.node_dofs[node, :3]
     last = resp.t >= 10.0
     z = resp.e[last, dv] + 1j * resp.e[last, dw]
     zd = resp.ed[last, dv] + 1j * resp.ed[last, dw]

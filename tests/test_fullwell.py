@@ -79,3 +79,34 @@ def test_lateral_key():
     data["dynamics"] = {"lateral": "sideways"}
     with pytest.raises(ConfigError, match=r'dynamics.lateral = "sideways": must be one of'):
         config_from_dict(data)
+
+
+def test_cli_simulates_the_curved_well(tmp_path, capsys):
+    from dsfem.cli import main
+
+    out = tmp_path / "out"
+    assert main(["simulate", str(CASE), "--lateral", "full", "--duration", "0.4", "--window", "0.2",
+                 "--start", "standstill", "--out", str(out), "--json"]) == 0
+    import json
+
+    summary = json.loads((out / "summary.json").read_text())
+    assert np.isfinite(summary["surface_torque_peak_nm"])
+
+
+def test_cli_refuses_what_the_full_model_cannot_run(tmp_path, capsys):
+    from dsfem.cli import main
+
+    text = CASE.read_text()
+    # hole intervals without a survey: no path to follow
+    no_survey = tmp_path / "n.toml"
+    no_survey.write_text(text.replace("stations = [[0, 0, 0], [1500, 0, 0], [2100, 60, 0], [2500, 60, 0]]", ""))
+    out = tmp_path / "out"
+    assert main(["simulate", str(no_survey), "--duration", "1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "needs both the survey" in err[0] and not out.exists()
+    assert main(["simulate", str(CASE), "--no-lateral", "--duration", "1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--no-lateral: not in a curved well" in err[0] and not out.exists()
+    # the other finite-element commands still model a straight hole
+    assert main(["modes", str(CASE)]) == 2
+    assert "has a survey" in capsys.readouterr().err

@@ -371,7 +371,7 @@ def check_standstill(model, modes=None) -> None:
     if not model.has_top_drive:
         raise InputError('start = "standstill": needs a top drive that can start the string '
                          '(top.model = "drive"; a constant-speed table turns at top.rpm from t = 0)')
-    if not cfg.has_wall:
+    if not (cfg.has_wall or cfg.wellbore.intervals):
         raise InputError('start = "standstill": needs a wall that holds the string at rest '
                          '(sections[].hole_diameter or [wellbore.intervals])')
     if modes is not None:
@@ -423,7 +423,7 @@ def node_series(hole, resp: Response, force, nodes) -> dict[str, np.ndarray]:
     """The monitored nodes' orbits and wall forces (wall_forces) at the output times."""
     out = {}
     for node in nodes:
-        dv, dw, _ = hole.node_dofs[node - 1]
+        dv, dw = hole.node_dofs[node - 1, :2]
         out[f"v_node{node}_m"] = resp.e[:, dv] if dv >= 0 else np.zeros(resp.t.size)
         out[f"w_node{node}_m"] = resp.e[:, dw] if dw >= 0 else np.zeros(resp.t.size)
         out[f"contact_force_node{node}_n"] = force[:, node - 1]

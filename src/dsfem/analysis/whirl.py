@@ -176,7 +176,7 @@ def lateral_summary(model, hole, t, e, forces, window_s: float) -> dict:
     nodes = {}
     for node in monitored_nodes(model, hole):
         k = node - 1
-        dv, dw, _ = hole.node_dofs[k]
+        dv, dw = hole.node_dofs[k, :2]
         v = ew[:, dv] if dv >= 0 else np.zeros(tw.size)
         w = ew[:, dw] if dw >= 0 else np.zeros(tw.size)
         clearance = float(hole.clearance[k]) if hole.active[k] else None

@@ -127,6 +127,11 @@ class Borehole:
         props[:, _P["stiffness"]] = c.stiffness
         props[:, _P["damping"]] = c.damping
         props[:, _P["friction"]] = friction
+        props[:, _P["static_friction"]] = static_friction
+        props[:, _P["static_speed"]] = c.static_speed
+        # the reference's own axial speed: the regenerative bit's string advances at its rate
+        # of penetration with the top fed at it (dsfem.dynamics.rock_bit), u rides on it
+        props[:, _P["axial_speed"]] = (cfg.bit.rop or 0.0) if getattr(cfg.bit, "rock", None) is not None else 0.0
         props[:, _P["regularisation_speed"]] = c.regularisation_speed
         props[:, _P["clearance"]] = np.where(self.active, clearance, 1.0)
         props[:, _P["outer_radius"]] = radius
@@ -214,7 +219,7 @@ def _assemble_lateral_load(props, intensity, dofmap, n):
 
 
 @njit(cache=True)
-def gather3(x, dofs, out):
+def gather_node(x, dofs, out):
     for a in range(_NODE_LOCAL):
         out[a] = x[dofs[a]] if dofs[a] >= 0 else 0.0
 
@@ -225,10 +230,10 @@ def touching(node_props, node_dofs, active, node, x, xd, loc, loc_d):
     and rates (the kernels' e, ė) gathered from x, ẋ."""
     if not active[node]:
         return False
-    gather3(x, node_dofs[node], loc)
+    gather_node(x, node_dofs[node], loc)
     if not in_contact(node_props[node], loc):
         return False
-    gather3(xd, node_dofs[node], loc_d)
+    gather_node(xd, node_dofs[node], loc_d)
     return True
 
 
@@ -241,9 +246,9 @@ def in_contact(props, loc):
 @njit(cache=True)
 def add_contact_forces(node_props, node_dofs, active, e, ed, f):
     """f += Q(e, ė) over the nodes with a wall; returns how many nodes touch."""
-    loc = np.empty(3)
-    loc_d = np.empty(3)
-    q = np.empty(3)
+    loc = np.empty(_NODE_LOCAL)
+    loc_d = np.empty(_NODE_LOCAL)
+    q = np.empty(_NODE_LOCAL)
     count = 0
     for node in range(node_props.shape[0]):
         if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
@@ -251,7 +256,7 @@ def add_contact_forces(node_props, node_dofs, active, e, ed, f):
         count += 1
         contact_force(node_props[node], loc, loc_d, q)
         dofs = node_dofs[node]
-        for a in range(3):
+        for a in range(_NODE_LOCAL):
             if dofs[a] >= 0:
                 f[dofs[a]] += q[a]
     return count
@@ -260,21 +265,21 @@ def add_contact_forces(node_props, node_dofs, active, e, ed, f):
 @njit(cache=True)
 def add_contact_tangent(node_props, node_dofs, active, e, ed, ck, cg, S, p):
     """S −= ck ∂Q/∂e + cg ∂Q/∂ė (band S[p + i − j, j], half-bandwidth p)."""
-    loc = np.empty(3)
-    loc_d = np.empty(3)
-    k = np.empty((3, 3))
-    c = np.empty((3, 3))
+    loc = np.empty(_NODE_LOCAL)
+    loc_d = np.empty(_NODE_LOCAL)
+    k = np.empty((_NODE_LOCAL, _NODE_LOCAL))
+    c = np.empty((_NODE_LOCAL, _NODE_LOCAL))
     for node in range(node_props.shape[0]):
         if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
             continue
         dofs = node_dofs[node]
         contact_stiffness(node_props[node], loc, loc_d, k)
         contact_damping(node_props[node], loc, loc_d, c)
-        for a in range(3):
+        for a in range(_NODE_LOCAL):
             i = dofs[a]
             if i < 0:
                 continue
-            for b in range(3):
+            for b in range(_NODE_LOCAL):
                 j = dofs[b]
                 if j >= 0 and abs(i - j) <= p:
                     S[p + i - j, j] -= ck * k[a, b] + cg * c[a, b]
@@ -288,7 +293,7 @@ def _contact_energy(node_props, node_dofs, active, x):
     for node in range(node_props.shape[0]):
         if not active[node]:
             continue
-        gather3(x, node_dofs[node], e)
+        gather_node(x, node_dofs[node], e)
         if in_contact(node_props[node], e):
             contact_energy(node_props[node], e, out)
             total += out[0]

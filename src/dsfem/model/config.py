@@ -196,8 +196,9 @@ class Contact:
 
     stiffness: float        # N/m per contact node (penalty)
     damping: float          # N s/m, radial, only while in contact
-    friction: float         # wall Coulomb coefficient μ
+    friction: float         # wall Coulomb coefficient μ (the kinetic one where an interval gives both)
     regularisation_speed: float  # m/s, sliding speed over which friction reaches μ N (tanh)
+    static_speed: float = 0.1    # m/s, sliding speed below which the static coefficient holds
 
 
 @dataclass(frozen=True)
@@ -470,6 +471,7 @@ _CONTACT = {  # defaults: a stiff steel-on-rock penalty, undamped, open-hole fri
     "damping": _nonneg("N s/m", 0.0),
     "friction": _nonneg("", 0.3),
     "regularisation_speed": _pos("m/s", 0.01),
+    "static_speed": _pos("m/s", 0.1),
 }
 _STABILIZER = {"distance_from_bit": _nonneg("m"), "diameter": _pos("m")}
 
