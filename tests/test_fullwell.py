@@ -110,3 +110,58 @@ def test_cli_refuses_what_the_full_model_cannot_run(tmp_path, capsys):
     # the other finite-element commands still model a straight hole
     assert main(["modes", str(CASE)]) == 2
     assert "has a survey" in capsys.readouterr().err
+
+
+def sliding_case():
+    """The case with μs = μk = 0.2, turning from the stiff string's rest state at 60 rpm: steady
+    and fully sliding."""
+    data = load_config(CASE).to_dict()
+    data["wellbore"]["intervals"][0]["static_friction"] = 0.2
+    return config_from_dict(data)
+
+
+@pytest.mark.slow
+def test_steady_rotating_torque_is_the_stiff_and_soft_strings():
+    """Rotating steadily and sliding everywhere, the full model's mean surface torque is the
+    stiff string's rotating torque Σ μk N r, with each contact climbed up the wall to the
+    friction angle (tan ψ = μk: the normal force of a lying node drops to W/√(1 + μk²)), plus the
+    mud's drag c L Ω, within 1 %; and the soft string's so corrected within 2 % (the soft string
+    has no bending stiffness: its normal force is |T κ − w⊥| per length, where the stiff
+    string's concentrates at the kick-off and the end of the build). Over a 12 s window (about
+    four torsional periods: the start's torsional ringing is hardly damped);
+    docs/theory/well_dynamics_full.md gives the numbers."""
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.analysis.torque_drag import torque_drag
+    from dsfem.model.stiff_string import stiff_string
+
+    cfg = sliding_case()
+    result = simulate(Model(cfg), duration=24.0, window_s=12.0, start="rest")
+    assert result.response.ok
+    summary = result.summary()
+    assert summary["stick_fraction"] == 0.0
+    mud = cfg.damping.mud_torsional * cfg.total_length * cfg.top.omega
+    climbed = 1.0 / np.sqrt(1.0 + 0.2**2)
+    stiff = stiff_string(cfg, "rotating_off_bottom").surface_torque
+    soft = torque_drag(cfg).operations["rotating_off_bottom"]["surface_torque_nm"]
+    assert summary["surface_torque_mean_nm"] == pytest.approx(climbed * stiff + mud, rel=0.01)
+    assert summary["surface_torque_mean_nm"] == pytest.approx(climbed * soft + mud, rel=0.02)
+
+
+def test_held_and_full_agree_on_the_steady_rotating_torque():
+    """The held-lateral model (lateral DOFs at the static state, wall friction on u and φ with
+    its normal forces) and the full one agree on the steady rotating surface torque within 5 %.
+    Runs once the held model exists (dynamics.lateral = "held")."""
+    from dsfem.model.config import LATERAL_MODELS
+
+    if "held" not in LATERAL_MODELS:
+        pytest.skip('the held-lateral model (dynamics.lateral = "held") is not in this build')
+    from dsfem.analysis.stickslip import simulate
+
+    torques = {}
+    for lateral in ("full", "held"):
+        data = sliding_case().to_dict()
+        data["dynamics"] = {"lateral": lateral}
+        result = simulate(Model(config_from_dict(data)), duration=24.0, window_s=12.0, start="rest")
+        assert result.response.ok
+        torques[lateral] = result.summary()["surface_torque_mean_nm"]
+    assert torques["held"] == pytest.approx(torques["full"], rel=0.05)
