@@ -165,3 +165,33 @@ def test_held_and_full_agree_on_the_steady_rotating_torque():
         assert result.response.ok
         torques[lateral] = result.summary()["surface_torque_mean_nm"]
     assert torques["held"] == pytest.approx(torques["full"], rel=0.05)
+
+
+@pytest.mark.slow
+def test_breakaway_from_standstill_reaches_the_static_torque():
+    """From standstill (the top drive ramping to 60 rpm over 5 s) the string stays stuck while
+    the top winds it up, and the surface torque's first peak reaches μs Σ N r of the rest state:
+    at least the largest the regularised law holds, max over |s| of μ(|s|) tanh(|s|/v_reg) (0.967
+    μs for v_s = 10 v_reg), and above μs Σ N r itself by no more than the torque that accelerates
+    the string once it lets go."""
+    from dsfem.analysis.stickslip import simulate
+
+    model = Model(load_config(CASE))
+    cfg = model.config
+    rest = rest_state(model)
+    mu_k, mu_s = 0.2, 0.3
+    c = cfg.wellbore.contact
+    s = np.linspace(0.0, 10.0 * c.static_speed, 20001)
+    held = np.max((mu_k + (mu_s - mu_k) * np.exp(-(s / c.static_speed) ** 2))
+                  * np.tanh(s / c.regularisation_speed)) / mu_s
+    from dsfem.model.borehole import Borehole
+
+    radius = Borehole(model, omega=0.0).contact_radius
+    static_torque = mu_s * float(np.sum(rest.normal_force * radius))
+    result = simulate(model, duration=10.0, window_s=2.0, start="standstill")
+    assert result.response.ok
+    series = result.series
+    early = series["t_s"] <= 6.0
+    assert np.all(np.abs(series["bit_speed_rad_s"][early]) < 0.05 * cfg.top.omega)
+    peak = result.summary()["surface_torque_peak_nm"]
+    assert held * static_torque <= peak <= 1.1 * static_torque
