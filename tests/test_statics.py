@@ -89,7 +89,9 @@ def test_config_round_trip_with_a_borehole():
     ({"wellbore": {"contact": {"regularisation_speed": 0}}},
      "wellbore.contact.regularisation_speed = 0: must be a number > 0"),
     ({"wellbore": {"contact": {"mu": 0.3}}}, "wellbore.contact.mu: unknown key (allowed: damping, friction, "
-                                             "regularisation_speed, stiffness)"),
+                                             "regularisation_speed, static_speed, stiffness)"),
+    ({"wellbore": {"contact": {"static_speed": 0}}},
+     "wellbore.contact.static_speed = 0: must be a number > 0"),
     ({"stabilizers": [{"distance_from_bit": 5, "diameter": 0.32}]},
      "stabilizers[0].diameter = 0.32: must be > the section's outer_diameter (0.2286 m) and < its hole_diameter"),
     ({"stabilizers": [{"distance_from_bit": 5}]}, "stabilizers[0].diameter: required"),
