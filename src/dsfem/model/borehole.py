@@ -8,7 +8,10 @@ of an inclined hole, and the assembly of the generated contact kernels (docs/the
 Frame: the hole is a straight cylinder around the undeformed string axis; the low side of an
 inclined hole is +v (Y). A node touches the wall when its radial position √(v² + w²) exceeds its
 clearance r_c = (hole − OD)/2 (at a node shared by two sections, the smaller one), or at a
-stabilizer r_c = (hole − blade diameter)/2 with contact radius the blade radius.
+stabilizer r_c = (hole − blade diameter)/2 with contact radius the blade radius. In a curved well
+(a model with a curved reference, dsfem.model.curved) the hole's axis is the well path, (v, w)
+are in each node's frame along it, and the clearance, contact radius (the tool joints' where a
+section has them) and the kinetic and static friction are the interval's at the node.
 
 **Decision (stabilizers):** a stabilizer acts at the mesh node nearest to it (snapped, not
 inserted, so the mesh, and with it every result without a hole, stays as it was); the snap
