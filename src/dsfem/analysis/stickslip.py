@@ -37,6 +37,7 @@ from dsfem.io.window import last_window
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.statics import static_state
+from dsfem.model.curved_statics import rest_state
 from dsfem.analysis.whirl import lateral_summary, monitored_nodes, wall_forces
 from dsfem.model.options import check_start, check_times
 
@@ -319,7 +320,11 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
             c0 = None
     hole = dyn.hole  # (a reduced model refuses a borehole)
     if hole is not None:
-        if model.config.wellbore.inclination_deg > 0 and hole.has_wall:
+        if model.curve is not None:
+            # a curved well: the stiff string at rest, settled in the full model (node frames)
+            lying = rest_state(model).x
+            e0 = lying if e0 is None else e0 + lying
+        elif model.config.wellbore.inclination_deg > 0 and hole.has_wall:
             # start lying on the low side of the hole (the static state at rest), not falling
             lying = static_state(model, buckling=False).x
             e0 = lying if e0 is None else e0 + lying
@@ -392,7 +397,7 @@ def check_standstill(model, modes=None) -> None:
     if not model.has_top_drive:
         raise InputError('start = "standstill": needs a top drive that can start the string '
                          '(top.model = "drive"; a constant-speed table turns at top.rpm from t = 0)')
-    if not cfg.has_wall:
+    if not (cfg.has_wall or cfg.wellbore.intervals):
         raise InputError('start = "standstill": needs a wall that holds the string at rest '
                          '(sections[].hole_diameter or [wellbore.intervals])')
     if modes is not None:
@@ -444,7 +449,7 @@ def node_series(hole, resp: Response, force, nodes) -> dict[str, np.ndarray]:
     """The monitored nodes' orbits and wall forces (wall_forces) at the output times."""
     out = {}
     for node in nodes:
-        dv, dw, _ = hole.node_dofs[node - 1]
+        dv, dw = hole.node_dofs[node - 1, :2]
         out[f"v_node{node}_m"] = resp.e[:, dv] if dv >= 0 else np.zeros(resp.t.size)
         out[f"w_node{node}_m"] = resp.e[:, dw] if dw >= 0 else np.zeros(resp.t.size)
         out[f"contact_force_node{node}_n"] = force[:, node - 1]
