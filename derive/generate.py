@@ -27,13 +27,15 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 import contact as C  # noqa: E402
+import wall as W  # noqa: E402
 import kernels as K  # noqa: E402
 import symbolic as S  # noqa: E402
 
 ROOT = HERE.parent
 TEMPLATE = "kernels.py.j2"
 CONTACT_TEMPLATE = "contact_kernels.py.j2"
-GENERATOR_SOURCES = ("symbolic.py", "kernels.py", "generate.py", "contact.py")
+WALL_TEMPLATE = "wall_kernels.py.j2"
+GENERATOR_SOURCES = ("symbolic.py", "kernels.py", "generate.py", "contact.py", "wall.py")
 #: the generated module of the constant element matrices and their stack (LINEAR_MATRICES)
 LINEAR_MODULE = "element_kernels"
 MODULE_DOCS = {
@@ -41,6 +43,9 @@ MODULE_DOCS = {
     "state_kernels": "State-dependent element terms: inertia coupling and nonlinear axial-bending coupling.",
     "contact_kernels": ("Node-to-wall contact of the string in the borehole "
                         "(docs/theory/borehole.md, derive/contact.py)."),
+    "wall_kernels": ("Wall friction of the held-lateral model: static and kinetic coefficients "
+                     "on a node's axial and torsional DOFs (docs/theory/well_dynamics.md, "
+                     "derive/wall.py)."),
 }
 
 
@@ -167,10 +172,22 @@ def render_all() -> dict[str, str]:
         raise ValueError(f"constant matrices {strays} must live in {LINEAR_MODULE}, "
                          "with the others")
     contact = [print_kernel(s) for s in K.contact_kernel_specs()]
+    files = {}
+    wall = [print_kernel(s) for s in K.wall_kernel_specs()]
     digest = input_hash()
     env = _environment()
+    files["wall_kernels.py"] = env.get_template(WALL_TEMPLATE).render(
+        derivation="derive/wall.py, derive/kernels.py",
+        template=f"derive/templates/{WALL_TEMPLATE}",
+        input_hash=digest,
+        sympy_version=sp.__version__,
+        total_ops=sum(k["ops"] for k in wall),
+        kernels=wall,
+        module_doc=MODULE_DOCS["wall_kernels"],
+        prop_names=repr(W.WALL_PROP_NAMES),
+        dof_names=repr(W.WALL_DOF_NAMES),
+    )
     template = env.get_template(TEMPLATE)
-    files = {}
     files["contact_kernels.py"] = env.get_template(CONTACT_TEMPLATE).render(
         derivation="derive/contact.py, derive/kernels.py",
         template=f"derive/templates/{CONTACT_TEMPLATE}",
@@ -212,6 +229,11 @@ def render_all() -> dict[str, str]:
         "contact_kernels": [
             {k: p[k] for k in ("name", "module", "inputs", "shape", "ops")} for p in contact
         ],
+        "wall_prop_names": list(W.WALL_PROP_NAMES),
+        "wall_dof_names": list(W.WALL_DOF_NAMES),
+        "wall_kernels": [
+            {k: p[k] for k in ("name", "module", "inputs", "shape", "ops")} for p in wall
+        ],
     }
     files["manifest.json"] = json.dumps(manifest, indent=2, sort_keys=True) + "\n"
     names = ", ".join(p["name"] for p in printed)
@@ -227,6 +249,7 @@ def render_all() -> dict[str, str]:
         "linear_matrices  # noqa: F401\n"
         + f"\n# kernels: {names}\n"
         + "# contact kernels (node, not element): dsfem.generated.contact_kernels\n"
+        + "# wall friction kernels (node, held lateral): dsfem.generated.wall_kernels\n"
     )
     return files
 

@@ -13,6 +13,7 @@ import sympy as sp
 
 import contact as C
 import symbolic as S
+import wall as W
 
 
 @dataclass(frozen=True)
@@ -114,4 +115,21 @@ def contact_kernel_specs() -> list[KernelSpec]:
                    sp.Matrix([[law["energy"]]]), ("props", "e"), arguments=args, expand=False),
         KernelSpec("contact_normal_force", mod, "Normal force N ≥ 0 (the side force of this node).",
                    sp.Matrix([[law["normal_force"]]]), ("props", "e", "ed"), arguments=args, expand=False),
+    ]
+
+
+def wall_kernel_specs() -> list[KernelSpec]:
+    """The held-lateral model's wall friction kernels (derive/wall.py): props = WALL_PROPS, ed =
+    (u̇, φ̇) of the node."""
+    law = W.wall_friction_law()
+    mod = "wall_kernels"
+    args = (("props", W.WALL_PROPS), ("ed", tuple(W.qd)))
+    return [
+        KernelSpec("wall_friction_force", mod,
+                   "Wall friction on (u, φ) of a node held on the wall: static and kinetic "
+                   "coefficients against the whole sliding velocity, regularised stick.",
+                   law["force"], ("props", "ed"), arguments=args, expand=False),
+        KernelSpec("wall_friction_damping", mod,
+                   "Tangent ∂Q/∂(u̇, φ̇) of the wall friction (2 x 2, row-major).",
+                   law["damping"], ("props", "ed"), arguments=args, expand=False),
     ]

@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/symbolic.py, derive/kernels.py
 # template:   derive/templates/kernels.py.j2
-# inputs sha256: cae2a7e59d59eef2245a4c66f8176c941383aa8ba954b5a97e50bd1b175b0954
+# inputs sha256: 81052321ade614a03f6decd40322eb8d264068a2e6b299ad0e12ae30fcc831a1
 # sympy 1.14.0; 124 operations in 10 kernels
 """Constant element matrices and load vectors of the rotating 3D drill-string element.
 

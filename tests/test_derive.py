@@ -227,6 +227,9 @@ def test_generated_headers(rendered):
         if name == "contact_kernels.py":  # node kernels: their own derivation and template
             assert "# derivation: derive/contact.py, derive/kernels.py" in head
             assert "# template:   derive/templates/contact_kernels.py.j2" in head
+        elif name == "wall_kernels.py":  # the held model's wall friction: its own too
+            assert "# derivation: derive/wall.py, derive/kernels.py" in head
+            assert "# template:   derive/templates/wall_kernels.py.j2" in head
         elif name != "__init__.py":
             assert "# derivation: derive/symbolic.py, derive/kernels.py" in head
             assert "# template:   derive/templates/kernels.py.j2" in head
