@@ -366,7 +366,7 @@ def check_standstill(model, modes=None) -> None:
     if not model.has_top_drive:
         raise InputError('start = "standstill": needs a top drive that can start the string '
                          '(top.model = "drive"; a constant-speed table turns at top.rpm from t = 0)')
-    if not cfg.has_wall:
+    if not (cfg.has_wall or (getattr(model, "held", False) and cfg.has_hole)):
         raise InputError('start = "standstill": needs a wall that holds the string at rest '
                          '(sections[].hole_diameter or [wellbore.intervals])')
     if modes is not None:

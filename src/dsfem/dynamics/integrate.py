@@ -34,6 +34,7 @@ from dsfem.dynamics.rhs import rhs as compiled_rhs
 from dsfem.dynamics.schemes import exponential as exponential_scheme
 from dsfem.dynamics import rock_bit
 from dsfem.dynamics.rock_pack import rock_workspace_width
+from dsfem.laws.wall import held_wall
 from dsfem.dynamics.system import (
     needs_borehole,
     D_MOTOR,
@@ -244,7 +245,8 @@ class Dynamics:
         every DOF and project the whole force: the reference the first is tested against).
         """
         cfg = model.config
-        if not cfg.has_wall:
+        held = getattr(model, "held", False)
+        if not (cfg.has_wall or held):
             # past buckling a string in empty space has no valid state; inside a hole the wall
             # holds it (docs/theory/borehole.md)
             model.check_buckling()
@@ -257,6 +259,9 @@ class Dynamics:
         if options.ramp_s > 0.0 and not model.has_top_drive:
             raise InputError("ramp_s: a ramped set speed needs a top drive (top.model = \"drive\")")
         self.options = options
+        if modes is not None and held:
+            raise InputError('modes: the reduced models carry no wall; the held-lateral model '
+                             '(dynamics.lateral = "held") needs the full model (modes = None)')
         if modes is not None and needs_borehole(cfg):
             raise InputError("modes: the reduced models carry no wall contact, inclined-hole "
                              "gravity or mass imbalance; use the full model (modes = None)")
@@ -296,8 +301,10 @@ class Dynamics:
         #: the borehole the run sees (wall, inclined-hole gravity, imbalance), at its table
         #: speed; None without one
         self.hole = borehole(model, self.omega)
+        #: the held-lateral model's wall (dsfem.laws.wall.HeldWall), None otherwise
+        self.wall = held_wall(model, self.omega) if held else None
         self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs,
-                                self.hole)
+                                self.hole, self.wall)
         self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0,
                             self.sys.ab_proj.shape[0],
                             rock_workspace_width(self.sys.law_params) if self.rock else 0)

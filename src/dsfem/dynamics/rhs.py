@@ -61,6 +61,7 @@ from dsfem.laws.bit import torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_imbalance_forces
 from dsfem.dynamics.rock_bit import rock_bit_forces
 from dsfem.model.borehole import add_contact_forces
+from dsfem.laws.wall import add_wall_forces
 from dsfem.dynamics.system import (
     AB_A,
     AB_E,
@@ -100,6 +101,7 @@ from dsfem.dynamics.system import (
     F_ROCK,
     F_TOP,
     F_TOP2,
+    F_WALL,
     M_MASS,
     M_RATE,
     M_STIFF,
@@ -280,6 +282,8 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
         add_contact_forces(sys.contact_props, sys.contact_dofs, sys.contact_active, e, ed, f)
     if iflags[F_IMBALANCE] != 0:
         add_imbalance_forces(sys.imbalance, sys.contact_dofs, omega, t, e, ed, f)
+    if iflags[F_WALL] != 0:  # the held model's wall friction (dsfem.laws.wall)
+        add_wall_forces(sys.wall_props, sys.wall_dofs, ed, f)
     if iflags[F_ROCK] != 0 and iflags[F_BIT] != 0:  # the regenerative bit (dynamics.rock_bit)
         rock_bit_forces(t, e, ed, sys, f, ws, diag)
         return

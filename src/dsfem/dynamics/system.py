@@ -40,6 +40,7 @@ from dsfem.model.subsystems import string_torque_coefficient
 from dsfem.laws.bit import LAW_KARNOPP, pack_law
 from dsfem.model.borehole import Borehole, nodal_imbalance
 from dsfem.generated.contact_kernels import PROP_NAMES as CONTACT_PROP_NAMES
+from dsfem.generated.wall_kernels import PROP_NAMES as WALL_PROP_NAMES
 from dsfem.dynamics.layout import Layout
 from dsfem.dynamics.rock_pack import RB_Z_AXIAL, pack_rock_system, rock_workspace_width
 
@@ -74,10 +75,12 @@ IFLAGS = Layout("iflags", "F_", [
                     "W_LAW_COMMITTED (0: no law carries a history)"),
     ("F_ROCK", "1: the bit law is the regenerative one (dsfem.dynamics.rock_bit: law_params is "
                "its packed array, the rock profile is in the workspace block at WS_ROCK)"),
+    ("F_WALL", "1: the held-lateral model's wall friction acts on the axial and torsional DOFs "
+               "of the contact nodes (dsfem.laws.wall: sys.wall_props, sys.wall_dofs)"),
 ])
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
  F_DAMPED, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT, F_IMBALANCE, F_AT_ROWS,
- F_NORM_N, F_LAW_STATE, F_ROCK) = IFLAGS
+ F_NORM_N, F_LAW_STATE, F_ROCK, F_WALL) = IFLAGS
 IFLAGS.check(globals())
 N_IFLAGS = IFLAGS.size
 REDUCED_LOCAL, REDUCED_FULL_PROJECTION = 1, 2
@@ -209,6 +212,9 @@ class System(NamedTuple):
     ab_proj: np.ndarray  # (nf, 2k): L1ᵀ on them, [Re; Im]
     ab_local: np.ndarray  # (elements, 12) int64: each coordinate's field index, nf if none
     ab_gauss: np.ndarray  # (5, AB_POINTS): Gauss points on [0, 1], weights, shape factors
+    # the held-lateral model's wall (dsfem.laws.wall.HeldWall); (0, ...) without
+    wall_props: np.ndarray  # (contact nodes, wall PROP_NAMES) normal force, μs, μk, r, ...
+    wall_dofs: np.ndarray  # (contact nodes, 2) free DOF of each node's u, φ (−1 if held)
 
 
 # ------------------------------------------------------------------------- workspace rows
@@ -365,12 +371,14 @@ def borehole(model, omega: float) -> Borehole | None:
 
 
 def build_system(model, options, omega: float, gains=None, basis=None,
-                 reduced_rhs: str = "local", hole: Borehole | None = None) -> System:
+                 reduced_rhs: str = "local", hole: Borehole | None = None,
+                 wall=None) -> System:
     """The compiled system of `model` with the physics of `options` (a DynamicsOptions) at table
     speed omega (rad/s); gains: the top drive's ControllerGains (dsfem.laws.control.tune) when
     the model has one; basis: the ReducedBasis of a reduced model (None: full model), whose
     right-hand side is reduced_rhs ("local" or "full_projection", see REDUCED_RHS); hole: the
-    run's borehole(model, omega) (None: none)."""
+    run's borehole(model, omega) (None: none); wall: the held model's HeldWall
+    (dsfem.laws.wall.held_wall; None: none)."""
     cfg = model.config
     n, p = model.n_dof, model.half_bandwidth
     mats = np.zeros((N_MATS, 2 * p + 1, n))
@@ -467,11 +475,18 @@ def build_system(model, options, omega: float, gains=None, basis=None,
             vecs[V_STATIC] += hole.lateral_load
             if basis is not None:
                 L1[n] = basis.left[:n].T @ (vecs[V_STATIC] + vecs[V_EXT])
+    wall_props = np.zeros((0, len(WALL_PROP_NAMES)))
+    wall_dofs = np.zeros((0, 2), dtype=np.int64)
+    if wall is not None and wall.props.shape[0] > 0:
+        wall_props = np.ascontiguousarray(wall.props)
+        wall_dofs = np.ascontiguousarray(wall.dofs, dtype=np.int64)
+        iflags[F_WALL] = 1
     return System(props=model.mesh.props, dofmap=model.dofmap, mats=mats, chol=chol, vecs=vecs,
                   iflags=iflags, fpar=fpar, law_params=law_params, lam=lam, R=R, L1=L1,
                   c_dense=c_dense, contact_props=contact_props, contact_dofs=contact_dofs,
                   contact_active=contact_active, imbalance=imbalance,
-                  ab_fields=ab_fields, ab_proj=ab_proj, ab_local=ab_local, ab_gauss=ab_gauss)
+                  ab_fields=ab_fields, ab_proj=ab_proj, ab_local=ab_local, ab_gauss=ab_gauss,
+                  wall_props=wall_props, wall_dofs=wall_dofs)
 
 
 def axial_torsional_bandwidth(bands, at: np.ndarray) -> int:
@@ -562,12 +577,15 @@ def axial_torsional_restriction(sys: System) -> Restriction | None:
             iflags[flag] = index[f[flag]]
     vecs = sys.vecs[:, at].copy()
     c_dense = sys.c_dense[np.ix_(at, at)].copy() if f[F_DENSE_C] != 0 else sys.c_dense
+    # the held wall acts on axial and torsional DOFs only: renumbered (held stays −1)
+    wall_dofs = np.where(sys.wall_dofs >= 0, index[np.maximum(sys.wall_dofs, 0)], -1)
     restricted = sys._replace(props=sys.props[:0], dofmap=sys.dofmap[:0], mats=mats, chol=chol,
                               vecs=vecs, iflags=iflags, c_dense=c_dense,
                               contact_props=sys.contact_props[:0],
                               contact_dofs=sys.contact_dofs[:0],
                               contact_active=sys.contact_active[:0],
-                              imbalance=sys.imbalance[:0])
+                              imbalance=sys.imbalance[:0],
+                              wall_dofs=np.ascontiguousarray(wall_dofs, dtype=np.int64))
     law_width = rock_workspace_width(sys.law_params) if f[F_ROCK] != 0 else 0
     return Restriction(restricted, at, workspace(nc, pc, law_width=law_width))
 

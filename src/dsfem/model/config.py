@@ -246,6 +246,32 @@ class Output:
     nodes: tuple[int, ...] | None = None
 
 
+#: [dynamics] lateral: how the dynamics treat the lateral DOFs (docs/guide/well_dynamics.md)
+LATERAL_MODES = {
+    "full": "every lateral DOF free, contact at the nodes (the borehole model)",
+    "held": "the lateral DOFs held at the string's static state in the hole; the wall's static "
+            "and kinetic friction acts on the axial and torsional DOFs with that state's normal "
+            "forces",
+    "none": "the lateral DOFs held at zero (a vertical string; as --no-lateral)",
+}
+
+
+@dataclass(frozen=True)
+class DynamicsConfig:
+    """[dynamics]: the lateral fidelity and the held model's wall friction law
+    (docs/theory/well_dynamics.md)."""
+
+    lateral: str = "full"
+    #: m/s: sliding speed over which the wall's friction coefficient falls from the static
+    #: to the kinetic one, μ(v) = μk + (μs − μk) exp(−(v/v_s)²)
+    wall_stribeck_speed: float = 0.01
+    #: m/s: the stick's regularisation, F = μ(v) N v/√(v² + v_reg²)
+    wall_regularisation_speed: float = 1e-4
+    #: m/s: the string's axial speed along the hole imposed on top of its vibration (tripping in
+    #: or the rate of penetration: positive down), which the wall's axial friction opposes
+    trip_speed: float = 0.0
+
+
 @dataclass(frozen=True)
 class Config:
     title: str
@@ -259,7 +285,15 @@ class Config:
     wellbore: Wellbore = dataclasses.field(default_factory=Wellbore)
     stabilizers: tuple[Stabilizer, ...] = ()
     output: Output = Output()
+    dynamics: DynamicsConfig = DynamicsConfig()
     source: str | None = None   # file the config came from, if any
+
+    @property
+    def has_hole(self) -> bool:
+        """True if the string has a wall to lie on: every section's hole_diameter, or the hole
+        by depth of [[wellbore.intervals]]."""
+        return bool(self.wellbore.intervals) or (
+            bool(self.sections) and all(s.hole_diameter is not None for s in self.sections))
 
     @property
     def has_wall(self) -> bool:
@@ -331,6 +365,8 @@ class Config:
             out["stabilizers"] = [_table_of(s) for s in self.stabilizers]
         if self.output.nodes is not None:
             out["output"] = {"nodes": list(self.output.nodes)}
+        if self.dynamics != DynamicsConfig():
+            out["dynamics"] = _table_of(self.dynamics)
         return out
 
 
@@ -447,7 +483,13 @@ _DAMPING = {
     "mud_torsional": _nonneg("N m s/rad per m", 0.0),
 }
 _TOP_LEVEL = ("title", "material", "environment", "sections", "top", "bit", "damping",
-              "wellbore", "stabilizers", "output")
+              "wellbore", "stabilizers", "output", "dynamics")
+_DYNAMICS = {
+    "lateral": _choice(*LATERAL_MODES, default="full"),
+    "wall_stribeck_speed": _pos("m/s", DynamicsConfig.wall_stribeck_speed),
+    "wall_regularisation_speed": _pos("m/s", DynamicsConfig.wall_regularisation_speed),
+    "trip_speed": _F("num", 0.0, -100.0, True, 100.0, unit="m/s"),
+}
 _WELLBORE = {"inclination_deg": _nonneg("deg", 0.0)}  # and <= 90, checked in _borehole
 _CONTACT = {  # defaults: a stiff steel-on-rock penalty, undamped, open-hole friction
     "stiffness": _F("num", 1e8, 0.0, True, MAX_CONTACT_STIFFNESS, unit="N/m"),
@@ -630,9 +672,20 @@ def _build(data: Any, source: str | None = None) -> tuple:
     damping = Damping(**_fields(_table(data, "damping", ""), _DAMPING, "damping"))
     wellbore, stabilizers = _borehole(data, sections, top["lateral"], bit["lateral"], source)
     output = _output(data, sum(s.elements for s in sections) + 1)
+    dynamics = DynamicsConfig(**_fields(_table(data, "dynamics", ""), _DYNAMICS, "dynamics"))
+    if dynamics.lateral == "held":
+        check_held(wellbore, sections, "dynamics.lateral = \"held\"")
     return (title, base, environment, tuple(sections), Top(**top, controller=controller, feed=feed),
             Bit(**bit, friction=Friction(law, tuple(params.items())), rock=rock, rop_m_per_h=rop),
-            damping, wellbore, stabilizers, output)
+            damping, wellbore, stabilizers, output, dynamics)
+
+
+def check_held(wellbore: Wellbore, sections, what: str) -> None:
+    """Refuse (one line) the held-lateral model of a string without a wall to hold it: it needs
+    [[wellbore.intervals]] or every section's hole_diameter."""
+    if not (wellbore.intervals or all(s.hole_diameter is not None for s in sections)):
+        raise ConfigError(f"{what}: needs a wall (give [[wellbore.intervals]] with the hole's "
+                          "diameter and friction by depth, or every section's hole_diameter)")
 
 
 # ----------------------------------------------------------------------------- regenerative bit

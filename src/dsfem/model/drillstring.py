@@ -24,6 +24,7 @@ from dsfem.model.assembly import DOFS_PER_NODE, ELEMENT_DOFS, NODE_DOFS
 from dsfem.generated import PROP_NAMES
 from dsfem.errors import BucklingError, MemoryLimitError  # noqa: F401  (public here too)
 from dsfem.model.config import Config, ConfigError, InputError, load_config
+from dsfem.model.well import path_of
 
 FAMILY_OF_DOF = {"u": "axial", "v": "lateral", "w": "lateral", "theta_y": "lateral",
                  "theta_z": "lateral", "phi": "torsional"}
@@ -134,7 +135,10 @@ class Model:
             raise TypeError(f"config: expected a dsfem Config (dsfem.load_config), got "
                             f"{type(config).__name__}")
         self.config = config
-        self.lateral = bool(lateral)
+        # [dynamics] lateral = "held": the lateral DOFs are held at the static state in the hole
+        # (dsfem.laws.wall), the held wall's friction acts on the axial and torsional DOFs
+        self.held = config.dynamics.lateral == "held"
+        self.lateral = bool(lateral) and not self.held
         check_model_memory(config)
         check_element_lengths(config)
         self.mesh = build_mesh(config)
@@ -484,6 +488,10 @@ def build_mesh(config: Config) -> Mesh:
     lengths = np.array(lengths)
     load = np.array(load)
     node_x = np.concatenate([[0.0], np.cumsum(lengths)])
+    if config.wellbore.stations:  # along a surveyed path: w cos I, each element's mean cos I
+        path = path_of(config)
+        tvd = path.position(np.minimum(node_x, path.total_depth))[:, 2]
+        load = load * (np.diff(tvd) / lengths)
     # tension from the bit up: P(L) = −W0, dP/dx = −w
     below = np.concatenate([np.cumsum((load * lengths)[::-1])[::-1], [0.0]])
     tension = below - config.bit.applied_wob

@@ -82,6 +82,7 @@ from dsfem.model.assembly import (
 from dsfem.laws.bit import karnopp_holds, torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_imbalance_tangent
 from dsfem.model.borehole import add_contact_tangent
+from dsfem.laws.wall import add_wall_tangent
 from dsfem.dynamics.rhs import _mass_solve, physical_forces
 from dsfem.dynamics.rock_bit import add_rock_tangent
 from dsfem.dynamics.layout import Layout
@@ -115,6 +116,7 @@ from dsfem.dynamics.system import (
     F_ROCK,
     F_TOP,
     F_TOP2,
+    F_WALL,
     M_MASS,
     M_RATE,
     M_STIFF,
@@ -368,6 +370,8 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
                             cg, S, p)
     if iflags[F_IMBALANCE] != 0:
         add_imbalance_tangent(sys.imbalance, sys.contact_dofs, omega, t, e, ed, ck, cg, S, p)
+    if iflags[F_WALL] != 0:  # the held model's wall friction: its rate tangent (derive/wall.py)
+        add_wall_tangent(sys.wall_props, sys.wall_dofs, ed, cg, S, p)
     top = iflags[F_TOP]
     if top >= 0:
         kp = fpar[P_KP]
