@@ -207,25 +207,56 @@ LARGE_MODEL_DOF = 100_000
 BUILD_SECONDS_PER_DOF = 5.2e-6
 
 
+def add_lateral_argument(parser: argparse.ArgumentParser) -> None:
+    """--lateral full|held|none (default: the config's [dynamics] lateral, else full)."""
+    from dsfem.model.config import LATERAL_MODES
+
+    parser.add_argument("--lateral", choices=tuple(LATERAL_MODES), default=None,
+                        help="the lateral DOFs: " + "; ".join(f"{k}: {v}" for k, v in
+                                                             LATERAL_MODES.items())
+                        + ' (default: the config\'s [dynamics] lateral, else "full")')
+
+
+def with_lateral(config, lateral: str | None, option: str = "--lateral"):
+    """The config with [dynamics] lateral = ``lateral`` (None: unchanged); a held model without
+    a wall is refused in one line naming the option."""
+    import dataclasses
+
+    from dsfem.errors import ConfigError
+    from dsfem.model.config import check_held
+
+    if lateral is None or lateral == config.dynamics.lateral:
+        return config
+    if lateral == "held":
+        try:
+            check_held(config.wellbore, config.sections, f"{option} held")
+        except ConfigError as err:
+            raise CLIError(str(err)) from None
+    return dataclasses.replace(config, dynamics=dataclasses.replace(config.dynamics,
+                                                                    lateral=lateral))
+
+
 def load_model(path: str, *, outputs: int | None = None, what: str = "", instead: str = "",
-               per_dof: float = 0.0):
+               per_dof: float = 0.0, lateral: str | None = None):
     """Validated Model from a config file; unreadable/invalid files raise ConfigError. Before
     the model is built (seconds to minutes for a large mesh) its memory is estimated from the
     config and refused in one line if it cannot fit: the model with ``per_dof`` bytes per DOF
     of work, and a time history of ``outputs`` rows of every state (``what`` names the run,
-    ``instead`` what to do). A real well (survey or hole intervals) is refused: the
-    finite-element commands model a straight hole, and only ``dsfem well`` and
-    ``dsfem torque-drag`` follow the path."""
+    ``instead`` what to do). ``lateral``: a --lateral option (None: the config's [dynamics]
+    lateral). A real well (survey or hole intervals) is refused unless the lateral DOFs are
+    held at the string's static state in the hole (lateral "held", which follows the path): the
+    full lateral model of the finite-element commands models a straight hole."""
     from dsfem.model.config import load_config
     from dsfem.model.drillstring import (Model, check_history_memory, check_model_memory,
                                          estimated_dof)
 
-    config = load_config(path)
+    config = with_lateral(load_config(path), lateral)
     wb = config.wellbore
-    if wb.stations or wb.intervals:
-        raise CLIError(f"{path}: has a survey or [[wellbore.intervals]]: `dsfem well` and "
-                       "`dsfem torque-drag` use them; this command models a straight hole "
-                       "(wellbore.inclination_deg, the sections' hole_diameter)")
+    if (wb.stations or wb.intervals) and config.dynamics.lateral != "held":
+        raise CLIError(f"{path}: has a survey or [[wellbore.intervals]]: `dsfem well`, "
+                       "`dsfem torque-drag` and the held-lateral dynamics (--lateral held) use "
+                       "them; the full lateral model is a straight hole's "
+                       "(wellbore.inclination_deg, the sections' hole_diameter): use --lateral held")
     if outputs is not None:
         check_history_memory(outputs, 2 * estimated_dof(config), what, instead)
     check_model_memory(config, per_dof, instead=instead or "use fewer elements")
@@ -481,7 +512,19 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-lateral", action="store_true",
                         help="hold the lateral DOFs (full model only): exact for stick-slip, whose "
                              "lateral motion is identically zero, and about 2x faster")
+    add_lateral_argument(parser)
     add_integrator_argument(parser)
+
+
+def _lateral_option(args) -> str | None:
+    """--lateral, with --no-lateral as "none" (both given: refused unless they agree)."""
+    lateral = getattr(args, "lateral", None)
+    if getattr(args, "no_lateral", False):
+        if lateral not in (None, "none"):
+            raise CLIError(f"--no-lateral: not with --lateral {lateral} (--no-lateral is "
+                           "--lateral none)")
+        return "none"
+    return lateral
 
 
 def _simulate(model, out: Path | None, *, duration: float, window: float, modes, start: str,
@@ -559,13 +602,16 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.no_lateral and modes is not None:
         raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
                        "torsional and axial modes already)")
+    lateral = _lateral_option(args)
     model = load_model(args.config, outputs=int(round(duration / DT_OUT)) + 1,
                        what=f"simulate --duration {args.duration}",
                        instead="simulate a shorter --duration (the metrics need only the last "
-                               "--window), or use fewer elements")
+                               "--window), or use fewer elements", lateral=lateral)
+    if modes is not None and model.held:
+        raise CLIError("--lateral held: only with --model full (the reduced models carry no wall)")
     if modes is not None:
         _check_reducible(model, "--model reduced", "use --model full")
-    if args.no_lateral:
+    if args.no_lateral or model.config.dynamics.lateral == "none":
         from dsfem.model.drillstring import Model
 
         model = Model(model.config, lateral=False)
@@ -1091,6 +1137,9 @@ def _converge_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default=None, metavar="DIR", help="write convergence.json here")
     parser.add_argument("--no-lateral", action="store_true",
                         help="hold the lateral DOFs (exact for stick-slip, about 2x faster)")
+    add_lateral_argument(parser)
+    add_start_argument(parser, "; ".join(f"{k}: {v}" for k, v in START_MODES.items())
+                       + " (default rest)")
     add_integrator_argument(parser)
 
 
@@ -1108,12 +1157,14 @@ def run_converge(args: argparse.Namespace) -> int:
     duration, window = parse_times(args.duration, args.window, dt_out=DT_OUT)
     tighten = parse_number(args.tighten, "--tighten", minimum=1.0)
     out = None if args.out is None else check_output_dir(args.out)
-    model = load_model(args.config)
+    lateral = _lateral_option(args)
+    model = load_model(args.config, lateral=lateral)
+    held_off = lateral == "none" or model.config.dynamics.lateral == "none"
     from dsfem.analysis.converge import check_levels, converge
     from dsfem.io.results import terminal_progress, tenths_progress
 
     try:
-        check_levels(model.config, levels, duration, DT_OUT, lateral=not args.no_lateral)
+        check_levels(model.config, levels, duration, DT_OUT, lateral=not held_off)
     except InputError as err:
         raise CLIError(f"--levels {levels}: {str(err).partition(': ')[2] or err}") from None
 
@@ -1133,7 +1184,8 @@ def run_converge(args: argparse.Namespace) -> int:
 
     result = converge(model.config, levels=levels, duration=duration, window=window,
                       method=integrator_method(args), tighten=tighten,
-                      lateral=not args.no_lateral, progress=progress, before_level=before,
+                      lateral=not held_off, progress=progress, before_level=before,
+                      start=args.start,
                       level_progress=level_progress, stop_early=not args.all_levels,
                       on_interrupt="stop")
     if out is not None and result.levels:

@@ -59,6 +59,11 @@ MAX_LEVELS = 10
 #: cost of a level over the one before when only one is known: twice the DOF, and at least
 #: twice the steps (explicit schemes: the highest element mode rises; implicit: the tolerance)
 FIRST_GROWTH = 4.0
+#: the surface torque's metrics of a level (simulate's surface_torque_*_nm over the window),
+#: relative change; judged with METRICS where the row has them (a top drive turns the string)
+TORQUE_METRICS = ("surface_torque_mean_nm", "surface_torque_min_nm", "surface_torque_max_nm")
+TORQUE_COLUMNS = {k: ("N m", f"the string torque at the top over the window: its {k.split('_')[2]}")
+                  for k in TORQUE_METRICS}
 #: string-wide lateral metrics of a level in a borehole (row["lateral"]), relative change
 LATERAL_METRICS = ("contact_fraction", "impacts_per_s", "max_contact_force_n")
 
@@ -164,7 +169,9 @@ class ConvergenceResult(Result):
     def columns(self) -> dict[str, tuple[str, str]]:
         """{key: (unit, meaning)} of one level row (with ``lateral`` in a borehole)."""
         walled = any("lateral" in r for r in self.levels)
-        return {**LEVEL_COLUMNS, **(LATERAL_COLUMN if walled else {})}
+        driven = any(TORQUE_METRICS[0] in r for r in self.levels)
+        return {**LEVEL_COLUMNS, **(LATERAL_COLUMN if walled else {}),
+                **(TORQUE_COLUMNS if driven else {})}
 
     def to_dict(self) -> dict:
         """JSON-ready: NaN and infinite numbers become None."""
@@ -207,6 +214,10 @@ class ConvergenceResult(Result):
                 f"{r['period_s']:>9.4f} {r['tob_mean_nm']:>9.1f} {r['dominant_frequency_hz']:>9.4f} "
                 f"{r['wall_time_s']:>7.2f}" + ("" if r["status"] == "ok" else f"  {r['status']}"))
         lines += _lateral_table(self.levels)
+        if self.levels and self.levels[0].get(TORQUE_METRICS[0]) is not None:
+            lines.append("surface torque over the window, N m (mean, min, max):")
+            lines += [f"{r['level']:>5} " + " ".join(f"{r[k]:>10.1f}" for k in TORQUE_METRICS)
+                      for r in self.levels if r.get(TORQUE_METRICS[0]) is not None]
         if self.changes:
             lines.append("change between the last two levels: " + ", ".join(
                 f"{k} {v * 100:.3g} %" if k != "stick_fraction" else f"{k} {v:.3g}"
@@ -334,8 +345,10 @@ def _verdict(rows: list[dict]) -> tuple[str, str, dict]:
     if len(rows) < 2:
         return "not converged", "one level cannot show convergence: use --levels 2 or more", {}
     a, b = rows[-2], rows[-1]
-    changes = {k: change(k, a[k], b[k]) for k in METRICS}
-    moved = [k for k in METRICS if changes[k] >= THRESHOLD]
+    judged = METRICS + tuple(k for k in TORQUE_METRICS if a.get(k) is not None
+                             and b.get(k) is not None)
+    changes = {k: change(k, a[k], b[k]) for k in judged}
+    moved = [k for k in judged if changes[k] >= THRESHOLD]
     reasons = []
     if failed:
         reasons.append("the integration stopped at level " + ", ".join(
@@ -404,7 +417,7 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
              method: str = "implicit", rtol: float | None = None, atol: float | None = None,
              tighten: float = 10.0, lateral: bool = True, progress=None,
              before_level=None, level_progress=None, stop_early: bool = True,
-             on_interrupt: str = "raise") -> ConvergenceResult:
+             on_interrupt: str = "raise", start: str = "rest") -> ConvergenceResult:
     """Run the stick-slip case at 2**i times the elements, i = 0 .. levels-1, the tolerance
     divided by tighten**i (from rtol, atol, default the method's), and judge convergence.
 
@@ -415,7 +428,10 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
     stop_early: stop after a level at which a metric moved by STOP_FACTOR x THRESHOLD or more
     (verdict "not converged", the reason names the metrics and the levels left out).
     on_interrupt: Ctrl-C raises KeyboardInterrupt ("raise"), or ("stop") returns the finished
-    levels with status "interrupted"."""
+    levels with status "interrupted". start: simulate's start ("rest", "steady", "standstill").
+    With a top drive each row also has the surface torque's TORQUE_METRICS, which the verdict
+    judges as METRICS; a config with [dynamics] lateral = "held" runs the held-lateral model at
+    every level."""
     if not isinstance(levels, (int, np.integer)) or isinstance(levels, bool):
         raise InputError(f"levels = {levels!r}: must be an integer between 1 and {MAX_LEVELS}")
     if on_interrupt not in ("raise", "stop"):
@@ -441,7 +457,7 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
         start = time.perf_counter()
         try:
             res = simulate(model, duration=duration, window_s=window, method=method, rtol=rt,
-                           atol=at, on_interrupt="stop",
+                           atol=at, on_interrupt="stop", start=start,
                            progress=None if level_progress is None else level_progress(i + 1))
         except KeyboardInterrupt:  # before anything worth keeping of this level
             res = None
@@ -464,6 +480,9 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
                                                            s["bit_speed_rad_s"][keep]),
                "wall_time_s": wall, "steps": res.response.stats.get("steps"),
                "status": "ok" if res.response.ok else res.response.message}
+        if model.has_top_drive:
+            summary = res.summary()
+            row.update({k: summary.get(k) for k in TORQUE_METRICS})
         lateral_row = level_lateral(model, res, window)
         if lateral_row is not None:  # a wall-less config's rows stay as they were
             row["lateral"] = lateral_row

@@ -88,6 +88,9 @@ class StickSlipResult(Result):
     # off bottom or from standstill: {"md_m": (nodes,), "speed_rad_s": (nt, nodes) absolute
     # angular speed of each node} for the figure of where the string sticks (sticking_map)
     sticking: dict | None = field(default=None, repr=False)
+    # the held-lateral model's wall ([dynamics] lateral = "held"): {"contact_nodes",
+    # "breakaway_torque_nm" μs Σ N r, "sliding_torque_nm" μk Σ N r of the static state}
+    held_wall: dict | None = None
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
@@ -131,6 +134,9 @@ class StickSlipResult(Result):
             motor = self.series["motor_torque_nm"]
             done = np.isfinite(motor)
             out["motor_torque_max_nm"] = json_number(np.abs(motor[done]).max()) if done.any() else None
+        if self.held_wall is not None:
+            out["lateral_model"] = "held"
+            out["held_wall"] = json_ready(self.held_wall)
         if self.lateral is not None:
             lat = self.lateral
             out.update({
@@ -338,10 +344,18 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     sticking = None
     if start == "standstill" or not model.config.bit.on_bottom:
         sticking = sticking_map(model, dyn, resp)
+    held = None
+    if dyn.wall is not None:
+        held = {"contact_nodes": int(dyn.wall.props.shape[0]),
+                "breakaway_torque_nm": dyn.wall.breakaway_torque,
+                "sliding_torque_nm": dyn.wall.sliding_torque,
+                "stribeck_speed_m_s": model.config.dynamics.wall_stribeck_speed,
+                "regularisation_speed_m_s": model.config.dynamics.wall_regularisation_speed,
+                "trip_speed_m_s": model.config.dynamics.trip_speed}
     return StickSlipResult(series=series, metrics=metrics, response=resp,
                            model_kind="full" if modes is None else "reduced", gains=dyn.gains,
                            start=start, lateral=lateral, on_bottom=model.config.bit.on_bottom,
-                           sticking=sticking)
+                           sticking=sticking, held_wall=held)
 
 
 def sticking_map(model, dyn: Dynamics, resp: Response) -> dict:

@@ -138,7 +138,7 @@ class Model:
         # [dynamics] lateral = "held": the lateral DOFs are held at the static state in the hole
         # (dsfem.laws.wall), the held wall's friction acts on the axial and torsional DOFs
         self.held = config.dynamics.lateral == "held"
-        self.lateral = bool(lateral) and not self.held
+        self.lateral = bool(lateral) and config.dynamics.lateral == "full"
         check_model_memory(config)
         check_element_lengths(config)
         self.mesh = build_mesh(config)

@@ -516,7 +516,14 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     smooth = iflags[F_KARNOPP] == 0 and iflags[F_CONTACT] == 0 and nc == 0 and not rock
     mask = sys.vecs[V_BENDING]
     refresh = True
-    karnopp = iflags[F_KARNOPP] != 0 or rock  # a fresh Newton matrix every step
+    # a fresh Newton matrix every step: the Karnopp and regenerative bits, and the held wall,
+    # whose friction tangent changes by orders of magnitude across its stick
+    karnopp = iflags[F_KARNOPP] != 0 or rock or iflags[F_WALL] != 0
+    # the held wall: a Newton matrix at every iterate (full Newton). Its friction's slope falls
+    # from μs N / v_reg stuck to ~μk N / v sliding within an iteration's change of speed, so the
+    # modified iteration (one matrix per step) contracts slowly (4.3 iterations per step on the
+    # off-bottom start-up, against FULL-NEWTON below); its band is narrow (no bending DOFs)
+    full_newton = iflags[F_WALL] != 0
     loc, loc_ed, loc_a, unit, buf, buf2 = element_scratch()
     t = t_out[0]
     t_end = t_out[-1]
@@ -592,7 +599,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                 band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
             if ws[W_SCALARS, WS_MC_ACTIVE] != 0.0:
                 band_matvec_add(mc, accn, -1.0, r)
-            if it == 0 and refresh:
+            if (it == 0 and refresh) or full_newton:
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
                               loc_ed, loc_a, unit, buf2, mc, ws[W_SCALARS, WS_MC_ACTIVE] != 0.0)
