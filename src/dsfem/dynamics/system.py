@@ -477,6 +477,13 @@ def build_system(model, options, omega: float, gains=None, basis=None,
                 L1[n] = basis.left[:n].T @ (vecs[V_STATIC] + vecs[V_EXT])
     wall_props = np.zeros((0, len(WALL_PROP_NAMES)))
     wall_dofs = np.zeros((0, 2), dtype=np.int64)
+    if wall is not None:
+        # the held model's mud drag acts on the absolute speed Ω + φ̇, not on φ̇ alone: the
+        # constant −Ω c_t l/2 on each node of every element (the row sums of the viscous band
+        # times the rigid rotation), so that a string at standstill (φ̇ = −Ω) feels none
+        vecs[V_EXT] += mud_drag_at_speed(model, omega)
+        if basis is not None:
+            L1[n] = basis.left[:n].T @ (vecs[V_STATIC] + vecs[V_EXT])
     if wall is not None and wall.props.shape[0] > 0:
         wall_props = np.ascontiguousarray(wall.props)
         wall_dofs = np.ascontiguousarray(wall.dofs, dtype=np.int64)
@@ -487,6 +494,22 @@ def build_system(model, options, omega: float, gains=None, basis=None,
                   contact_active=contact_active, imbalance=imbalance,
                   ab_fields=ab_fields, ab_proj=ab_proj, ab_local=ab_local, ab_gauss=ab_gauss,
                   wall_props=wall_props, wall_dofs=wall_dofs)
+
+
+def mud_drag_at_speed(model, omega: float) -> np.ndarray:
+    """The torsional mud drag of the string turning rigidly at omega (rad/s) on the free DOFs
+    (N m): −Ω c_t l/2 on both torsional DOFs of each element (c_t = damping.mud_torsional)."""
+    names = ELEMENT_PROP_NAMES
+    props = model.mesh.props
+    half = 0.5 * props[:, names.index("c_torsional")] * props[:, names.index("l")]
+    out = np.zeros(model.n_dof)
+    phi1, phi2 = DOF_NAMES.index("phi1"), DOF_NAMES.index("phi2")
+    for el in range(props.shape[0]):
+        for a in (phi1, phi2):
+            d = model.dofmap[el, a]
+            if d >= 0:
+                out[d] -= omega * half[el]
+    return out
 
 
 def axial_torsional_bandwidth(bands, at: np.ndarray) -> int:
