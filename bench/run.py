@@ -954,6 +954,8 @@ def table(res: dict) -> str:
         L.append(f"   ratio rgd / paper (best) {ro['ratio_best']:.2f}, (median) {ro['ratio_median']:.2f}"
                  f"   aim <= 1.5: {_yes(ro['met_1.5x'])}")
         L.append("")
+    if "offbottom" in res:
+        L += table_offbottom(res)
     L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
     return "\n".join(L)
 
@@ -1136,6 +1138,58 @@ def bench_rock(repeats: int, duration: float) -> dict:
     return out
 
 
+# ------------------------------------------------------------------------------ 11. off bottom
+OFFBOTTOM_CASE = ROOT / "examples" / "offbottom_well.toml"
+
+
+def bench_offbottom(repeats: int, duration: float) -> dict:
+    """`duration` s of examples/offbottom_well.toml from standstill with the held-lateral model
+    (the default integrator and tolerances): wall time of the integration against real time,
+    steps, rejected steps and Newton iterations per simulated second, and the surface-torque
+    and stick metrics; repeats in this one process, the best and the median."""
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.model.drillstring import load
+
+    model = load(OFFBOTTOM_CASE)
+    simulate(model, duration=1.0, window_s=0.5, start="standstill")  # warm-up: numba cache load
+    walls, integration = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        res = simulate(model, duration=duration, window_s=min(20.0, duration / 2),
+                       start="standstill")
+        walls.append(time.perf_counter() - t0)
+        integration.append(res.response.wall_time_s)
+    st = res.response.stats
+    s = res.summary()
+    out = {"duration_s": duration, "dof": model.n_dof, "integrator": st["integrator"],
+           "wall_s": summary(walls), "integration_s": summary(integration),
+           "real_time_factor_best": duration / min(integration),
+           "real_time_factor_median": duration / statistics.median(integration),
+           "steps_per_s": st["steps"] / duration, "rejected_per_s": st["rejected"] / duration,
+           "newton_per_s": st["newton_iterations"] / duration,
+           "met_100x": duration / min(integration) >= 100.0,
+           "metrics": {k: s.get(k) for k in ("surface_torque_mean_nm", "surface_torque_min_nm",
+                                             "surface_torque_max_nm", "surface_torque_peak_nm",
+                                             "stick_fraction", "period_s")},
+           "held_wall": s.get("held_wall")}
+    log(f"offbottom bench: {min(integration):.2f} s integration for {duration:g} s "
+        f"({out['real_time_factor_best']:.1f}x real time)")
+    return out
+
+
+def table_offbottom(res: dict) -> list[str]:
+    """The off-bottom section's lines of the bench table."""
+    ob = res["offbottom"]
+    return [f"11. off bottom from standstill, {ob['duration_s']:.0f} s of offbottom_well "
+            f"(held lateral, {ob['dof']} DOF, {ob['integrator']})",
+            f"   integration {_t(ob['integration_s'])}, whole simulate {_t(ob['wall_s'])}",
+            f"   real-time factor (best) {ob['real_time_factor_best']:.1f}x, (median) "
+            f"{ob['real_time_factor_median']:.1f}x   aim >= 100x: {_yes(ob['met_100x'])}",
+            f"   per simulated second: {ob['steps_per_s']:.0f} steps, {ob['rejected_per_s']:.0f} "
+            f"rejected, {ob['newton_per_s']:.0f} Newton iterations",
+            ""]
+
+
 # ------------------------------------------------------------------------------------ main
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -1145,7 +1199,7 @@ def main(argv=None) -> int:
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
     ap.add_argument("--only", nargs="+",
                     choices=("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells", "rock"),
+                             "reduced", "borehole", "wells", "rock", "offbottom"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -1154,7 +1208,7 @@ def main(argv=None) -> int:
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
     only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells", "rock"))
+                             "reduced", "borehole", "wells", "rock", "offbottom"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -1183,6 +1237,8 @@ def main(argv=None) -> int:
         res["wells"] = bench_wells(repeats)
     if "rock" in only:
         res["rock"] = bench_rock(repeats, 10.0 if args.quick else T_STICKSLIP)
+    if "offbottom" in only:
+        res["offbottom"] = bench_offbottom(repeats, 10.0 if args.quick else T_STICKSLIP)
     res["machine"]["loadavg_end"] = list(os.getloadavg())
     res["total_wall_s"] = time.perf_counter() - start
     text = table(res)

@@ -454,7 +454,7 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
             before_level({"level": i + 1, "levels": levels, "factor": factor,
                           "elements": elements, "dof": model.n_dof, "rtol": rt,
                           "predicted_s": predicted_wall_time(walls)})
-        start = time.perf_counter()
+        began = time.perf_counter()
         try:
             res = simulate(model, duration=duration, window_s=window, method=method, rtol=rt,
                            atol=at, on_interrupt="stop", start=start,
@@ -466,7 +466,7 @@ def converge(config, levels: int = 4, duration: float = 60.0, window: float = 20
                 raise KeyboardInterrupt
             status = "interrupted"
             break
-        wall = time.perf_counter() - start
+        wall = time.perf_counter() - began
         walls.append(wall)
         m = res.metrics
         s = res.series
