@@ -73,6 +73,13 @@ run: $(STAMP)
 	$(VENV)/bin/dsfem torque-drag examples/j_well.toml --out results/j_well
 	# the same well with the stiff string at rest in the curved hole, and where it buckles
 	$(VENV)/bin/dsfem torque-drag examples/j_well.toml --model stiff --out results/j_well_stiff
+	# off bottom along a real well, the held-lateral model (docs/guide/well_dynamics.md): from
+	# standstill at the example's 10 rpm (stick-slip on the wall friction alone) and at 120 rpm (sliding)
+	$(VENV)/bin/dsfem simulate examples/offbottom_well.toml --start standstill --duration 90 --window 60 \
+	  --out results/offbottom/stick_slip_10rpm
+	sed 's/^rpm = 10 /rpm = 120 /' examples/offbottom_well.toml > results/offbottom/offbottom_120rpm.toml
+	$(VENV)/bin/dsfem simulate results/offbottom/offbottom_120rpm.toml --start standstill --duration 60 \
+	  --window 20 --out results/offbottom/sliding_120rpm
 	$(VENV)/bin/dsfem report results
 
 bench: $(STAMP)

@@ -208,3 +208,58 @@ def test_cli_lateral_held_needs_a_wall(capsys):
     assert main(["simulate", str(EXAMPLES / "stiff_pi.toml"), "--duration", "1",
                  "--lateral", "held"]) == 2
     assert "--lateral held: needs a wall" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_offbottom_example_sticks_and_slips_about_the_sliding_torque():
+    """examples/offbottom_well.toml from standstill, 90 s: the string sticks and slips on its
+    wall friction alone; the surface torque swings about the sliding torque μk Σ N r + c_t L Ω
+    (its mean within 2 %), never above the static state's μs Σ N r in the window, and the
+    period is longer than the fundamental torsional period (the stick adds the build-up time).
+    The Aarsnes–Shor swing 2(1 − μk/μs) τ̄ and period (build-up + fundamental) do not hold
+    for this string within 20 % (docs/theory/well_dynamics.md says where and why): they are
+    not asserted."""
+    model = Model(load_config(EXAMPLES / "offbottom_well.toml"))
+    res = simulate(model, duration=90.0, window_s=60.0, start="standstill")
+    s = res.summary()
+    cfg = model.config
+    wall = s["held_wall"]
+    sliding = wall["sliding_torque_nm"] + cfg.damping.mud_torsional * cfg.total_length * cfg.top.omega
+    assert s["surface_torque_mean_nm"] == pytest.approx(sliding, rel=0.02)
+    assert s["stick_fraction"] > 0.3 and s["stick_slip"]
+    assert s["surface_torque_max_nm"] < wall["breakaway_torque_nm"]
+    t, bit = res.series["t_s"], res.series["bit_speed_rad_s"]
+    window = t > t[-1] - 60.0
+    onsets = t[1:][window[1:] & (bit[1:] > 0.1) & (bit[:-1] <= 0.1)]
+    assert np.mean(np.diff(onsets)) > torsional_period_top_held(model)
+
+
+def torsional_period_top_held(model) -> float:
+    """The lowest torsional period (s) of the model with its top held and the bit free."""
+    from scipy.linalg import eigh
+
+    from dsfem.model.assembly import band_to_dense
+
+    tor = np.flatnonzero(model.dof_family == "torsional")
+    top = model.top_torsion_dof
+    keep = tor[tor != top]
+    k = band_to_dense(model.stiffness_band)[np.ix_(keep, keep)]
+    m = band_to_dense(model.mass_band)[np.ix_(keep, keep)]
+    return float(2 * np.pi / np.sqrt(eigh(k, m, eigvals_only=True)[0]))
+
+
+def test_report_page_shows_the_held_model(tmp_path):
+    """A held-model run written to a folder is declared to the report page in a section of
+    its own, which quotes its surface torque and the static state's break-away torque."""
+    from dsfem.io.report import build_report
+
+    cfg, path = small_config(tmp_path)
+    out = tmp_path / "results" / "offbottom"
+    assert main(["simulate", str(path), "--start", "standstill", "--duration", "3",
+                 "--window", "1", "--out", str(out)]) == 0
+    html = build_report(tmp_path / "results")
+    assert "Along a real well: the held-lateral model" in html
+    assert "break-away μs Σ N r (static state)" in html
+    summary = json.loads((out / "summary.json").read_text())
+    assert f"{summary['held_wall']['breakaway_torque_nm'] * 1e-3:.2f}" in html
+    assert "sticking.png" in html

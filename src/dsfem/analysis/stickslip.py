@@ -181,7 +181,19 @@ class StickSlipResult(Result):
 
     def report_spec(self) -> ReportSpec:
         """The stick-slip section (REPORT_ROWS, Figs 12-16), or with a top drive the control
-        section (CONTROL_REPORT_ROWS, the top drive's figure)."""
+        section (CONTROL_REPORT_ROWS, the top drive's figure); the held-lateral model along a
+        real well its own section (WELL_REPORT_ROWS, where it sticks)."""
+        if self.held_wall is not None:
+            return ReportSpec("well_dynamics", "Along a real well: the held-lateral model",
+                              intro="The string's axial and torsional motion along the well, its "
+                                    "lateral DOFs held at the static state in the hole; the wall's "
+                                    "static and kinetic friction at the nodes that state presses "
+                                    "on the wall (docs/theory/well_dynamics.md).",
+                              rows=WELL_REPORT_ROWS,
+                              figures=(("sticking.png", "Where along the string it sticks (depth "
+                                        "against time, dark where stuck), the surface torque and "
+                                        "the speeds."),
+                                       ("top_drive.png", "Top drive: speeds and torques.")))
         if self.gains is not None:
             return ReportSpec("control", "Top-drive control and stability maps",
                               rows=CONTROL_REPORT_ROWS,
@@ -251,6 +263,24 @@ DEFAULT_TOLERANCES = {"generalized_alpha": (1e-5, 1e-7), "dopri5": (1e-7, 1e-9),
 #: the exponential integrator's tolerances bound the local error of its order-2 companion while
 #: it advances with order 3 (dsfem.dynamics.schemes.exponential): at 1e-2 its metrics are within
 #: 2e-5 of DOPRI5's at 1e-10 on the damped example (docs/theory/damping.md)
+
+
+#: the held-lateral model's report rows (StickSlipResult.report_spec)
+WELL_REPORT_ROWS = (
+    Row("set speed", "table_speed_rad_s", ".1f", 30.0 / math.pi, " rpm"),
+    Row("start", "start", None),
+    Row("surface torque, mean", "surface_torque_mean_nm", ".2f", 1e-3, " kN·m"),
+    Row("surface torque, min", "surface_torque_min_nm", ".2f", 1e-3, " kN·m"),
+    Row("surface torque, max", "surface_torque_max_nm", ".2f", 1e-3, " kN·m"),
+    Row("surface torque, peak (whole run)", "surface_torque_peak_nm", ".2f", 1e-3, " kN·m"),
+    Row("break-away μs Σ N r (static state)", "held_wall.breakaway_torque_nm", ".2f", 1e-3, " kN·m"),
+    Row("sliding μk Σ N r (static state)", "held_wall.sliding_torque_nm", ".2f", 1e-3, " kN·m"),
+    Row("stick fraction (bit)", "stick_fraction", ".3f"),
+    Row("bit speed, min", "bit_speed_min_rad_s", ".2f", 1.0, " rad/s"),
+    Row("bit speed, max", "bit_speed_max_rad_s", ".2f", 1.0, " rad/s"),
+    Row("hook load, mean", "hook_load_mean_n", ".1f", 1e-3, " kN"),
+    Row("regime", "regime", None),
+)
 
 
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = DT_OUT,
