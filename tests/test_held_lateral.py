@@ -263,3 +263,24 @@ def test_report_page_shows_the_held_model(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert f"{summary['held_wall']['breakaway_torque_nm'] * 1e-3:.2f}" in html
     assert "sticking.png" in html
+
+
+def test_axial_wall_drag_of_a_string_running_in_enters_the_hook_load(tmp_path):
+    """Running in at 0.2 m/s while turning at 120 rpm: each contact's friction lies along its
+    whole sliding velocity, so the wall carries Σ μk N v_a / √(v_a² + (r Ω)²) of the string's
+    weight up the hole, which the hook load loses (within 1 %); the torque loses the share the
+    axial speed takes, Σ μk N r · r Ω / √(v_a² + (r Ω)²)."""
+    text = SMALL.replace('[dynamics]\nlateral = "held"', '[dynamics]\nlateral = "held"\ntrip_speed = 0.2')
+    cfg, _ = small_config(tmp_path, text)
+    model = Model(cfg)
+    res = simulate(model, duration=30.0, window_s=10.0, start="rest")
+    s = res.summary()
+    wall = held_wall(model, cfg.top.omega)
+    n, mu, r = wall.normal_force, wall.props[:, 2], wall.props[:, 3]
+    va, vt = 0.2, r * cfg.top.omega
+    speed = np.sqrt(va ** 2 + vt ** 2)
+    drag = float(np.sum(mu * n * va / speed))
+    torque = float(np.sum(mu * n * r * vt / speed))
+    mud = cfg.damping.mud_torsional * cfg.total_length * cfg.top.omega
+    assert model.hook_load - s["hook_load_mean_n"] == pytest.approx(drag, rel=0.01)
+    assert s["surface_torque_mean_nm"] == pytest.approx(torque + mud, rel=0.01)
