@@ -34,6 +34,7 @@ from dsfem.generated.wall_kernels import (
     wall_friction_damping,
     wall_friction_force,
 )
+from dsfem.model.stiff_string import StiffSetup, stiff_string
 from dsfem.model.well import interval_index
 
 #: the props columns (dsfem.generated.wall_kernels.PROP_NAMES)
@@ -73,8 +74,6 @@ def held_wall(model, omega: float) -> HeldWall:
     """The held model's wall at table speed omega (rad/s): the stiff string at rest in the hole
     (rotating off bottom, or drilling at W0 with the bit on bottom) gives each node's normal
     force; nodes it does not press on are left out."""
-    from dsfem.model.stiff_string import StiffSetup, stiff_string
-
     cfg = model.config
     if not cfg.has_hole:
         raise InputError('dynamics.lateral = "held": needs a wall (give [[wellbore.intervals]] '
