@@ -253,10 +253,10 @@ def load_model(path: str, *, outputs: int | None = None, what: str = "", instead
     config = with_lateral(load_config(path), lateral)
     wb = config.wellbore
     if (wb.stations or wb.intervals) and config.dynamics.lateral != "held":
-        raise CLIError(f"{path}: has a survey or [[wellbore.intervals]]: `dsfem well`, "
-                       "`dsfem torque-drag` and the held-lateral dynamics (--lateral held) use "
-                       "them; the full lateral model is a straight hole's "
-                       "(wellbore.inclination_deg, the sections' hole_diameter): use --lateral held")
+        raise CLIError(f"{path}: has a survey or [[wellbore.intervals]]: `dsfem well` and "
+                       "`dsfem torque-drag` use them, and `simulate` and `converge` with "
+                       "--lateral held; this command's lateral model is a straight hole "
+                       "(wellbore.inclination_deg, the sections' hole_diameter)")
     if outputs is not None:
         check_history_memory(outputs, 2 * estimated_dof(config), what, instead)
     check_model_memory(config, per_dof, instead=instead or "use fewer elements")
