@@ -1,7 +1,7 @@
 # GENERATED FILE - DO NOT EDIT. Regenerate with `make derive`.
 # derivation: derive/contact.py, derive/kernels.py
 # template:   derive/templates/contact_kernels.py.j2
-# inputs sha256: da4d1a077ea4f0e2976e4cb752c7329929ed0d68cf425ea7dbe1bb4a0757a963
+# inputs sha256: a32638cbe081374dc7a2cda0acf9f50361ac8e74125bcadaf55b1fc1ca6a6db9
 # sympy 1.14.0; 685 operations in 5 kernels
 """Node-to-wall contact of the string in the borehole (docs/theory/borehole.md, derive/contact.py).
 

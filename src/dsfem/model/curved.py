@@ -92,17 +92,6 @@ class CurvedReference:
         self.lengths = lengths
         self.element_section = mesh.element_section
 
-    def mesh(self, mesh, wob: float):
-        """The mesh with the prestress of the string hanging along the path: the buoyed weight
-        along the hole w cos I per element, the tension P from the bit up (P(L) = −W0)."""
-        load = mesh.load_intensity * self.cos_inclination
-        below = np.concatenate([np.cumsum((load * self.lengths)[::-1])[::-1], [0.0]])
-        tension = below - wob
-        props = mesh.props.copy()
-        props[:, _P1] = tension[:-1]
-        props[:, _P2] = tension[1:]
-        return replace(mesh, props=props, load_intensity=load, tension=tension)
-
     def lateral_load(self, model, weight_per_length: np.ndarray) -> np.ndarray:
         """Free-DOF load (N) on each node's (v, w): its buoyed weight across the hole (w the
         whole buoyed weight per length of each element, lumped at the nodes as the stiff string
