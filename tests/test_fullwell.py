@@ -106,7 +106,8 @@ def test_cli_refuses_what_the_full_model_cannot_run(tmp_path, capsys):
     assert len(err) == 1 and "needs both the survey" in err[0] and not out.exists()
     assert main(["simulate", str(CASE), "--no-lateral", "--duration", "1", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "--no-lateral: not in a curved well" in err[0] and not out.exists()
+    # --no-lateral is lateral "none": the string held at zero, a straight hole's model
+    assert len(err) == 1 and "has a survey or [[wellbore.intervals]]" in err[0] and not out.exists()
     # the other finite-element commands still model a straight hole
     assert main(["modes", str(CASE)]) == 2
     assert "has a survey" in capsys.readouterr().err

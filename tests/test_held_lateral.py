@@ -192,7 +192,7 @@ def test_cli_simulate_lateral_held(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--lateral", "full"], "has a survey or [[wellbore.intervals]]"),
+    (["--lateral", "none"], "has a survey or [[wellbore.intervals]]"),
     (["--no-lateral"], "has a survey or [[wellbore.intervals]]"),
     (["--lateral", "held", "--no-lateral"], "--no-lateral: not with --lateral held"),
     (["--lateral", "held", "--model", "reduced"], "--lateral held: only with --model full"),
