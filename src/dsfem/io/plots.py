@@ -889,3 +889,83 @@ def plot_rock_envelopes(data: RockEnvelopeData, ax=None):
     ax.set_title(f"Regenerative bit: envelopes (free: no sticking, no bounce, SSI < {data.ssi_max:g})")
     ax.legend(fontsize=8)
     return fig
+
+
+class HeldSeverityData(NamedTuple):
+    """What plot_held_severity draws: per swept ``rpm`` (rev/min) the bit speed's ``ssi`` and
+    ``stick_fraction``, the surface torque's ``torque_mean`` and ``torque_swing`` (N m, NaN where
+    a point failed), ``status``, the ``controller``, the ``stick_free_rpm`` (or None) and the
+    ``ssi_max`` of the criterion."""
+
+    rpm: np.ndarray
+    ssi: np.ndarray
+    stick_fraction: np.ndarray
+    torque_mean: np.ndarray
+    torque_swing: np.ndarray
+    status: np.ndarray
+    controller: str
+    stick_free_rpm: float | None
+    ssi_max: float
+
+
+def _mark_stick_free(ax, data: HeldSeverityData) -> None:
+    if data.stick_free_rpm is not None:
+        ax.axvline(data.stick_free_rpm, color="tab:green", ls="--", lw=1.5,
+                   label=f"stick-free from {data.stick_free_rpm:.0f} rpm")
+    bad = np.asarray(data.status) == "error"
+    if bad.any():
+        for x in np.asarray(data.rpm)[bad]:
+            ax.axvline(x, color="tab:red", ls=":", lw=1.0)
+        ax.plot([], [], color="tab:red", ls=":", label="simulation failed")
+
+
+def plot_held_severity(data: HeldSeverityData, ax=None):
+    """Against rpm: the bit speed's SSI and stick fraction (left) and the surface torque's mean
+    and swing max − min over the metrics window (right, kN·m), the stick-free rpm dashed. With
+    ``ax`` only the left panel is drawn into it."""
+    def severity(a):
+        a.plot(data.rpm, data.ssi, "-o", color="tab:blue", label="SSI")
+        a.plot(data.rpm, data.stick_fraction, "-s", color="tab:orange", label="stick fraction")
+        a.axhline(data.ssi_max, color="tab:blue", ls=":", lw=1.0, label=f"SSI criterion {data.ssi_max:g}")
+        _mark_stick_free(a, data)
+        a.set_xlabel("top-drive set speed (rpm)")
+        a.set_ylabel("bit speed: SSI, stick fraction (-)")
+        a.set_ylim(bottom=0)
+        a.legend(fontsize=8)
+
+    if ax is not None:
+        severity(ax)
+        return ax.figure
+    fig, (a0, a1) = _pyplot().subplots(1, 2, figsize=(12.0, 4.8), layout="constrained")
+    severity(a0)
+    a1.plot(data.rpm, np.asarray(data.torque_mean) * 1e-3, "-o", color="k", label="mean")
+    a1.plot(data.rpm, np.asarray(data.torque_swing) * 1e-3, "-s", color="tab:purple",
+            label="swing (max − min)")
+    _mark_stick_free(a1, data)
+    a1.set_xlabel("top-drive set speed (rpm)")
+    a1.set_ylabel("surface torque over the window (kN·m)")
+    a1.set_ylim(bottom=0)
+    a1.legend(fontsize=8)
+    ctl = data.controller.replace("_", " ")
+    a0.set_title(f"Start-up stick-slip of the bit, {ctl}")
+    a1.set_title(f"Surface torque, {ctl}")
+    return fig
+
+
+def plot_held_recommendation(curves: Mapping[str, HeldSeverityData], ax=None):
+    """Per controller the stick fraction against rpm, its stick-free rpm marked with a star."""
+    fig, ax = figure_and_axes(ax)
+    colors = ["tab:gray", "tab:blue", "tab:green", "tab:purple", "tab:orange"]
+    for k, (name, d) in enumerate(curves.items()):
+        c = colors[k % len(colors)]
+        ax.plot(d.rpm, d.stick_fraction, "-o", color=c, label=name.replace("_", " "))
+        if d.stick_free_rpm is not None:
+            ax.plot(d.stick_free_rpm, 0.0, "*", color=c, mec="k", ms=18 - 4 * k, zorder=3 + k,
+                    clip_on=False)
+    ax.plot([], [], "*", color="w", mec="k", ms=12, label="stick-free rpm")
+    ax.set_xlabel("top-drive set speed (rpm)")
+    ax.set_ylabel("stick fraction of the bit in the window (-)")
+    ax.set_ylim(bottom=-0.02)
+    ax.set_title("Off bottom from standstill: where start-up stick-slip stops")
+    ax.legend(fontsize=8)
+    return fig
