@@ -819,7 +819,11 @@ def _sweep_common_arguments(parser: argparse.ArgumentParser, wob: str | None, rp
                         help="simulated time per point, s (default 60)")
     parser.add_argument("--window", default="20", metavar="S",
                         help="metrics over the last S seconds of each point (default 20)")
-    add_start_argument(parser, "start of each simulation (see simulate; default rest)")
+    parser.add_argument("--start", choices=tuple(START_MODES), default=None,
+                        help="start of each simulation (see simulate; default rest, and "
+                             "standstill for the rpm sweep of an off-bottom string in a curved "
+                             "well with the held-lateral model: the field's start-up)")
+    add_lateral_argument(parser)
     parser.add_argument("--ssi-max", default="0.5", metavar="X",
                         help="SSI below which a point without sticking counts as free of stick-slip (default 0.5)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
@@ -955,14 +959,107 @@ def _sweep_arguments(parser: argparse.ArgumentParser) -> None:
                         help="output folder; a sweep started again on it resumes")
 
 
-def _sweep_settings(args):
+def _sweep_settings(args, default_start: str = "rest"):
     from dsfem.analysis.severity import SweepSettings
 
     duration, window = parse_times(args.duration, args.window, dt_out=SweepSettings.dt_out_s,
                                    window_within_duration=True)
     ssi_max = parse_number(args.ssi_max, "--ssi-max", positive=True)
     check_count(args.workers, "--workers")
-    return SweepSettings(duration_s=duration, window_s=window, start=args.start), ssi_max
+    return SweepSettings(duration_s=duration, window_s=window,
+                         start=args.start or default_start), ssi_max
+
+
+# --- sweep and recommend of an off-bottom string in a curved well (the held-lateral model:
+# dsfem.analysis.held_severity) ---
+
+
+def _held_rpm(args, config) -> np.ndarray:
+    """The held model's sweep: --rpm alone, the bit off bottom; one-line errors naming the
+    option (--wob with an off-bottom bit, an on-bottom bit)."""
+    from dsfem.analysis.held_severity import check_rpm
+
+    _refuse_rock_options(args)
+    if config.bit.on_bottom:
+        raise CLIError(f"{args.config}: with the held-lateral model (a curved well) sweep and "
+                       "recommend map an off-bottom string over --rpm (bit.on_bottom = false); "
+                       "on bottom they do not run yet")
+    if args.wob is not None:
+        raise CLIError(f"--wob {args.wob}: the bit is off bottom (bit.on_bottom = false), there "
+                       "is no weight on bit to sweep; sweep --rpm alone")
+    rpm = parse_range(args.rpm, "--rpm", minimum=-math.inf)
+    try:
+        return check_rpm(rpm)
+    except RangeError as err:
+        raise CLIError(f"--rpm {args.rpm}: {str(err).partition(': ')[2]}") from None
+
+
+def _print_held_map(res) -> None:
+    s = res.summary()
+    free = s["stick_free_rpm"]
+    print(f"{res.controller}, off bottom, held-lateral model, from {s['settings']['start']}: "
+          f"{s['points']} points ({res.computed} computed, {res.skipped} already done, "
+          f"{res.failed} failed) in {res.wall_time_s:.1f} s")
+    print(f"stick-slip at {s['stick_slip_points']}, free of stick-slip at {s['free_points']}; "
+          + (f"stick-free from {free:.0f} rpm" if free is not None
+             else f"still sticking at {s['rpm_max']:.0f} rpm (no stick-free rpm in the range)"))
+
+
+def _run_held_sweep(args: argparse.Namespace, config) -> int:
+    from dsfem.analysis.held_severity import DEFAULT_START, held_sweep
+
+    rpm = _held_rpm(args, config)
+    settings, ssi_max = _sweep_settings(args, DEFAULT_START)
+    out = check_output_dir(args.out)
+    config = load_model(args.config, lateral=args.lateral).config
+    controller = args.controller or _controller_of(config)
+    try:
+        res = held_sweep(config, rpm, controller, out, settings, scheduler=args.scheduler,
+                         n_workers=args.workers, progress=sweep_progress(f"sweep ({controller})"),
+                         retry_failed=args.retry_failed, ssi_max=ssi_max, notice=_notice)
+    except KeyboardInterrupt:
+        print(f"dsfem: interrupted; finished points are kept in {out}/points/, "
+              "run the same command again to resume", file=sys.stderr)
+        return 130
+    _print_held_map(res)
+    for name in ("severity.csv", "rpm_map.png", "summary.json"):
+        print(out / name)
+    return 1 if res.failed else 0
+
+
+def _run_held_recommend(args: argparse.Namespace, config, progress) -> int:
+    from dsfem.analysis.held_severity import DEFAULT_START, held_recommend
+
+    rpm = _held_rpm(args, config)
+    settings, ssi_max = _sweep_settings(args, DEFAULT_START)
+    out = check_output_dir(args.out)
+    config = load_model(args.config, lateral=args.lateral).config
+    controllers = _controller_list(args.controllers or _controller_of(config))
+    try:
+        rec = held_recommend(config, controllers, rpm, out, settings, ssi_max=ssi_max,
+                             scheduler=args.scheduler, n_workers=args.workers, progress=progress,
+                             notice=_notice)
+    except KeyboardInterrupt:
+        print(f"dsfem: interrupted; finished points are kept in {out}/, run again to resume",
+              file=sys.stderr)
+        return 130
+    d = rec.to_dict()
+    print(f"criterion: {d['criterion']['free']}; stick-free rpm: {d['criterion']['stick_free_rpm']}")
+    for name, c in d["controllers"].items():
+        r = c["stick_free_rpm"]
+        if r is None:
+            best = f"still sticking at {c['rpm_max']:.0f} rpm: no stick-free rpm in the range"
+        elif c["free_below_range"]:
+            best = f"free at every rpm from {r:.0f} (the lowest swept): stick-free rpm at or below it"
+        else:
+            best = (f"stick-free rpm {r:.0f} (sticks at {c['highest_sticking_rpm']:.0f} rpm, the "
+                    "next lower swept speed)")
+        print(f"{name:16s} free at {c['free_points']}/{c['points']} points; {best}")
+    print(f"best: {d['best_controller']}")
+    print(out / "recommendation.json")
+    print(out / "stick_free.png")
+    return 0
+# --- end of the held model's sweep and recommend ---------------------------------------------
 
 
 def _notice(text: str) -> None:
@@ -977,12 +1074,16 @@ def sweep_progress(label: str):
     return count_progress(label, "points")
 
 
-@command("sweep", "stick-slip severity over WOB x rpm: one simulation per point on Dask, resumable",
+@command("sweep", "stick-slip severity over WOB x rpm (an off-bottom string in a curved well with "
+         "--lateral held: over --rpm alone, each point a start from standstill): one simulation "
+         "per point on Dask, resumable",
          _sweep_arguments)
 def run_sweep_command(args: argparse.Namespace) -> int:
     from dsfem.model.config import load_config
 
-    config = load_config(args.config)
+    config = with_lateral(load_config(args.config), args.lateral)
+    if config.dynamics.lateral == "held":  # a curved well: an off-bottom string over rpm
+        return _run_held_sweep(args, config)
     if config.bit.rock is not None:  # the regenerative bit: over ROP or WOB x rpm
         return _run_rock_sweep(args, config)
     _refuse_rock_options(args)
@@ -991,7 +1092,7 @@ def run_sweep_command(args: argparse.Namespace) -> int:
     wob, rpm = _grid(args)
     settings, ssi_max = _sweep_settings(args)
     out = check_output_dir(args.out)
-    model = load_model(args.config)
+    model = load_model(args.config, lateral=args.lateral)
     controller = args.controller or _controller_of(model.config)
     from dsfem.analysis.severity import severity_sweep
 
@@ -1018,28 +1119,40 @@ def run_sweep_command(args: argparse.Namespace) -> int:
     return 1 if res.failed else 0
 
 
+#: the controllers `dsfem recommend` compares unless --controllers names others
+DEFAULT_CONTROLLERS = "stiff,soft,torque_feedback"
+
+
+def _controller_list(text: str) -> list[str]:
+    """--controllers as a list, each checked; one-line errors naming the option."""
+    controllers = [c.strip() for c in text.split(",") if c.strip()]
+    for c in controllers:
+        if c not in ALL_CONTROLLERS:
+            raise CLIError(f"--controllers {text}: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
+    if not controllers:
+        raise CLIError(f"--controllers {text!r}: name at least one controller")
+    return controllers
+
+
 def _recommend_arguments(parser: argparse.ArgumentParser) -> None:
     _sweep_common_arguments(parser, "50e3:200e3:4", "60:180:4")
-    parser.add_argument("--controllers", default="stiff,soft,torque_feedback", metavar="LIST",
-                        help="comma-separated controllers to compare (default stiff,soft,torque_feedback; "
-                             "also constant_speed)")
+    parser.add_argument("--controllers", default=None, metavar="LIST",
+                        help="comma-separated controllers to compare (default "
+                             f"{DEFAULT_CONTROLLERS}; also constant_speed; an off-bottom string "
+                             "in a curved well: the config's controller)")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="output folder (one resumable sweep per controller inside)")
 
 
-@command("recommend", "stick-slip envelope per controller and a recommended operating point",
+@command("recommend", "stick-slip envelope per controller and a recommended operating point (an "
+         "off-bottom string in a curved well with --lateral held: the rpm above which start-up "
+         "stick-slip stops)",
          _recommend_arguments)
 def run_recommend(args: argparse.Namespace) -> int:
     from dsfem.analysis.severity import recommend
 
     from dsfem.model.config import load_config
 
-    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
-    for c in controllers:
-        if c not in ALL_CONTROLLERS:
-            raise CLIError(f"--controllers {args.controllers}: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
-    if not controllers:
-        raise CLIError(f"--controllers {args.controllers!r}: name at least one controller")
     reporters: dict = {}
 
     def progress(controller, *state):
@@ -1047,7 +1160,10 @@ def run_recommend(args: argparse.Namespace) -> int:
             reporters[controller] = sweep_progress(f"sweep ({controller})")
         reporters[controller](*state)
 
-    config = load_config(args.config)
+    config = with_lateral(load_config(args.config), args.lateral)
+    if config.dynamics.lateral == "held":  # a curved well: the stick-free rpm off bottom
+        return _run_held_recommend(args, config, progress)
+    controllers = _controller_list(args.controllers or DEFAULT_CONTROLLERS)
     if config.bit.rock is not None:  # the regenerative bit: over ROP or WOB x rpm
         return _run_rock_recommend(args, config, controllers, progress)
     _refuse_rock_options(args)
@@ -1055,7 +1171,7 @@ def run_recommend(args: argparse.Namespace) -> int:
     wob, rpm = _grid(args)
     settings, ssi_max = _sweep_settings(args)
     out = check_output_dir(args.out)
-    model = load_model(args.config)
+    model = load_model(args.config, lateral=args.lateral)
 
     try:
         rec = recommend(model.config, controllers, wob, rpm, out, settings, ssi_max=ssi_max,
