@@ -84,6 +84,11 @@ run: $(STAMP)
 	sed 's/^rpm = 10 /rpm = 120 /' examples/offbottom_well.toml > results/offbottom/offbottom_120rpm.toml
 	$(VENV)/bin/dsfem simulate results/offbottom/offbottom_120rpm.toml --start standstill --duration 60 \
 	  --window 20 --out results/offbottom/sliding_120rpm
+	# its rpm sweep with the held model: one start-up from standstill per set speed, 60 s each,
+	# the metrics over the last 20 s; the map (rpm_sweep/stiff/rpm_map.png) and the stick-free
+	# rpm (rpm_sweep/stick_free.png) on the report page; about 20 s on the 2-core machine
+	$(VENV)/bin/dsfem recommend examples/offbottom_well.toml --rpm 10:130:5 --duration 60 --window 20 \
+	  --out results/offbottom/rpm_sweep
 	$(VENV)/bin/dsfem report results
 
 bench: $(STAMP)

@@ -93,8 +93,8 @@ def test_recommendation_on_synthetic_maps(tmp_path):
     }, ssi_max=0.5)
     d = rec.to_dict()
     c = d["controllers"]
-    assert (c["stiff"]["stick_free_rpm"], c["stiff"]["highest_sticking_rpm"]) == (70.0, 40.0)
-    assert (c["soft"]["stick_free_rpm"], c["soft"]["highest_sticking_rpm"]) == (40.0, 10.0)
+    assert (c["stiff"]["stick_free_rpm"], c["stiff"]["highest_not_free_rpm"]) == (70.0, 40.0)
+    assert (c["soft"]["stick_free_rpm"], c["soft"]["highest_not_free_rpm"]) == (40.0, 10.0)
     assert c["torque_feedback"]["stick_free_rpm"] is None
     assert c["constant_speed"]["stick_free_rpm"] == 70.0  # the failed 40 rpm point is not free
     assert d["best_controller"] == "soft"
@@ -102,7 +102,7 @@ def test_recommendation_on_synthetic_maps(tmp_path):
     all_free = hs.HeldRecommendation(maps={"stiff": _synthetic_map("stiff", rpm, [0.0] * 4)},
                                      ssi_max=0.5).to_dict()["controllers"]["stiff"]
     assert all_free["stick_free_rpm"] == 10.0 and all_free["free_below_range"]
-    assert all_free["highest_sticking_rpm"] is None
+    assert all_free["highest_not_free_rpm"] is None
     rec.write(tmp_path)
     assert json.loads((tmp_path / "recommendation.json").read_text())["best_controller"] == "soft"
     assert (tmp_path / "stick_free.png").stat().st_size > 0

@@ -1052,8 +1052,8 @@ def _run_held_recommend(args: argparse.Namespace, config, progress) -> int:
         elif c["free_below_range"]:
             best = f"free at every rpm from {r:.0f} (the lowest swept): stick-free rpm at or below it"
         else:
-            best = (f"stick-free rpm {r:.0f} (sticks at {c['highest_sticking_rpm']:.0f} rpm, the "
-                    "next lower swept speed)")
+            best = (f"stick-free rpm {r:.0f} (not free at {c['highest_not_free_rpm']:.0f} rpm, "
+                    "the next lower swept speed)")
         print(f"{name:16s} free at {c['free_points']}/{c['points']} points; {best}")
     print(f"best: {d['best_controller']}")
     print(out / "recommendation.json")

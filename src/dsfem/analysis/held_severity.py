@@ -364,7 +364,7 @@ class HeldRecommendation(Result):
             r = m.stick_free_rpm()
             below = None if r is None or r == m.rpm[0] else float(m.rpm[m.rpm < r][-1])
             out["controllers"][name] = {
-                "stick_free_rpm": r, "highest_sticking_rpm": below,
+                "stick_free_rpm": r, "highest_not_free_rpm": below,
                 "free_below_range": bool(r is not None and r == m.rpm[0]),
                 "free_points": int(m.free.sum()), "points": int(m.rpm.size),
                 "failed": m.failed, "rpm_min": float(m.rpm[0]), "rpm_max": float(m.rpm[-1])}
@@ -395,8 +395,8 @@ class HeldRecommendation(Result):
                 Row(f"{name}: free points", f"controllers.{name}.free_points", "d"),
                 Row(f"{name}: stick-free rpm", f"controllers.{name}.stick_free_rpm", ".0f", 1.0,
                     " rpm"),
-                Row(f"{name}: highest sticking rpm",
-                    f"controllers.{name}.highest_sticking_rpm", ".0f", 1.0, " rpm"))),
+                Row(f"{name}: highest rpm not free",
+                    f"controllers.{name}.highest_not_free_rpm", ".0f", 1.0, " rpm"))),
             figures=(("stick_free.png", "Stick fraction against rpm per controller, with the "
                                         "stick-free rpm marked."),))
 
