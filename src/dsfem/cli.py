@@ -809,7 +809,9 @@ def _sweep_common_arguments(parser: argparse.ArgumentParser, wob: str | None, rp
     # the command (_sweep_wob), so that a rate-fed [bit.rock] config can refuse it
     parser.add_argument("--wob", metavar="A:B:N", default=None, help="weights on bit W0, N"
                         + (" (required, except with a [bit.rock] bit fed at a rate: --rop)"
-                           if wob is None else f" (default {wob})"))
+                           if wob is None else f" (default {wob})")
+                        + "; not with an off-bottom bit in a curved well (--lateral held): "
+                          "--rpm alone")
     parser.set_defaults(wob_default=wob)
     _rock_sweep_arguments(parser)
     kw = {"required": True} if rpm is None else {"default": rpm}
