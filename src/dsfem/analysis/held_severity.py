@@ -170,7 +170,8 @@ def stick_free_rpm(rpm, free) -> float | None:
     return float(rpm[k])
 
 
-def _grid(values, records, key):
+def _column(records, key):
+    """(n,) the metric ``key`` of each record, NaN where a point failed or has none."""
     out = np.full(len(records), np.nan)
     for i, rec in enumerate(records):
         if rec["status"] == "ok":
@@ -294,11 +295,11 @@ def _map_of(controller, rpm, outcome, settings, ssi_max) -> HeldSeverityMap:
     free = np.array([rec["status"] == "ok" and is_free(rec["metrics"], ssi_max)
                      for rec in records], dtype=bool)
     return HeldSeverityMap(
-        controller=controller, rpm=rpm, records=records, ssi=_grid(rpm, records, "ssi"),
-        stick_fraction=_grid(rpm, records, "stick_fraction"),
-        torque_mean=_grid(rpm, records, "surface_torque_mean_nm"),
-        torque_swing=_grid(rpm, records, "surface_torque_swing_nm"),
-        torque_peak=_grid(rpm, records, "surface_torque_peak_nm"), free=free, status=status,
+        controller=controller, rpm=rpm, records=records, ssi=_column(records, "ssi"),
+        stick_fraction=_column(records, "stick_fraction"),
+        torque_mean=_column(records, "surface_torque_mean_nm"),
+        torque_swing=_column(records, "surface_torque_swing_nm"),
+        torque_peak=_column(records, "surface_torque_peak_nm"), free=free, status=status,
         computed=outcome.computed, skipped=outcome.skipped, wall_time_s=outcome.wall_time_s,
         settings=settings, ssi_max=ssi_max)
 
