@@ -27,43 +27,18 @@ the hole. Left out: the curvature's coupling of twist and bending (κ φ′ term
 
 from __future__ import annotations
 
-from dataclasses import replace
 from functools import cached_property
 
 import numpy as np
 from dsfem.errors import InputError
 from dsfem.generated import PROP_NAMES
 from dsfem.model.assembly import DOFS_PER_NODE, NODE_DOFS
-from dsfem.model.well import interval_index, path_of
+from dsfem.model.well import interval_index, path_of, transport_frames
 
 _L, _E, _A = PROP_NAMES.index("l"), PROP_NAMES.index("E"), PROP_NAMES.index("A")
 _P1, _P2 = PROP_NAMES.index("P1"), PROP_NAMES.index("P2")
 _U, _V, _W = NODE_DOFS.index("u"), NODE_DOFS.index("v"), NODE_DOFS.index("w")
 _TY, _TZ, _PHI = NODE_DOFS.index("theta_y"), NODE_DOFS.index("theta_z"), NODE_DOFS.index("phi")
-
-
-def transport_frames(tangents: np.ndarray) -> np.ndarray:
-    """Frames (n, 3, 3), rows (t, e2, e3), of unit tangents (n, 3) (north, east, down): e2 and
-    e3 carried from one tangent to the next by the smallest rotation (parallel transport)."""
-    n = len(tangents)
-    frames = np.zeros((n, 3, 3))
-    t0 = tangents[0]
-    ref = np.array([1.0, 0.0, 0.0]) if abs(t0[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    e2 = ref - (ref @ t0) * t0
-    e2 /= np.linalg.norm(e2)
-    frames[0] = [t0, e2, np.cross(t0, e2)]
-    for i in range(1, n):
-        a, b = tangents[i - 1], tangents[i]
-        axis = np.cross(a, b)
-        s, c = np.linalg.norm(axis), float(a @ b)
-        e2 = frames[i - 1, 1]
-        if s > 1e-14:  # Rodrigues' rotation taking a to b, applied to e2
-            k = axis / s
-            e2 = e2 * c + np.cross(k, e2) * s + k * (k @ e2) * (1.0 - c)
-        e2 = e2 - (e2 @ b) * b
-        e2 /= np.linalg.norm(e2)
-        frames[i] = [b, e2, np.cross(b, e2)]
-    return frames
 
 
 class CurvedReference:

@@ -34,7 +34,7 @@ from dsfem.errors import InputError, StiffStringError  # noqa: F401
 from dsfem.generated.element_kernels import PROP_NAMES, stiffness_elastic, stiffness_geometric
 from dsfem.model.borehole import buoyed_weight_per_length
 from dsfem.model.drillstring import build_mesh, first_unstable
-from dsfem.model.well import WellPath, interval_index, path_of
+from dsfem.model.well import WellPath, interval_index, path_of, transport_frames
 
 #: operation -> (axial friction sign a: +1 pulling out, −1 running in, 0 rotating; rotating)
 OPERATIONS = {"pick_up": (1.0, False), "slack_off": (-1.0, False),
@@ -48,30 +48,6 @@ MAX_OUTER = 200
 #: the bit's held directions: a spring this many times the largest diagonal of K
 BIT_HOLD = 1e2
 MAX_NEWTON = 60
-
-
-def _transport(directions: np.ndarray) -> np.ndarray:
-    """Frames (n, 3, 3), rows (e1, e2, e3), of chords with unit directions (n, 3): e1 the
-    chord, e2 and e3 carried along by the smallest rotation between successive chords."""
-    n = len(directions)
-    frames = np.zeros((n, 3, 3))
-    d0 = directions[0]
-    ref = np.array([1.0, 0.0, 0.0]) if abs(d0[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    e2 = ref - (ref @ d0) * d0
-    e2 /= np.linalg.norm(e2)
-    frames[0] = [d0, e2, np.cross(d0, e2)]
-    for i in range(1, n):
-        a, b = directions[i - 1], directions[i]
-        axis = np.cross(a, b)
-        s, c = np.linalg.norm(axis), float(a @ b)
-        e2 = frames[i - 1, 1]
-        if s > 1e-14:  # Rodrigues' rotation taking a to b, applied to e2
-            k = axis / s
-            e2 = e2 * c + np.cross(k, e2) * s + k * (k @ e2) * (1.0 - c)
-        e2 = e2 - (e2 @ b) * b
-        e2 /= np.linalg.norm(e2)
-        frames[i] = [b, e2, np.cross(b, e2)]
-    return frames
 
 
 def _element_rotation(frames: np.ndarray) -> np.ndarray:
@@ -129,7 +105,7 @@ class StiffSetup:
         self.x = self.path.position(s)
         chords = np.diff(self.x, axis=0)
         self.length = np.linalg.norm(chords, axis=1)
-        self.frames = _transport(chords / self.length[:, None])
+        self.frames = transport_frames(chords / self.length[:, None])
         self.T = _element_rotation(self.frames)
         self.props = mesh.props.copy()
         self.props[:, PROP_NAMES.index("l")] = self.length
