@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dsfem.analysis.severity import SweepSettings, config_digest, warm_up
+from dsfem.analysis.severity import SweepSettings, config_digest, controller_list, warm_up
 from dsfem.analysis.stickslip import simulate
 from dsfem.distributed import engine
 from dsfem.errors import InputError, RangeError
@@ -411,12 +411,7 @@ def held_recommend(config, controllers, rpm, out_dir, settings: SweepSettings | 
                    progress=None, notice=None) -> HeldRecommendation:
     """Sweep each controller (resumable, out_dir/<controller>/) over ``rpm`` and give the
     stick-free rpm of each."""
-    controllers = list(dict.fromkeys(controllers))
-    if not controllers:
-        raise InputError("controllers: name at least one of " + ", ".join(ALL_CONTROLLERS))
-    for c in controllers:
-        if c not in ALL_CONTROLLERS:
-            raise InputError(f"controllers: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
+    controllers = controller_list(controllers)
     out = Path(out_dir)
     maps = {}
     for c in controllers:

@@ -45,7 +45,8 @@ import numpy as np
 
 from dsfem.analysis import delay_stability as ds
 from dsfem.analysis.severity import (METRIC_COLUMNS, SEVERITY_COLUMNS, SweepSettings,
-                                     bottom_up_envelope, config_digest, point_task, warm_up)
+                                     bottom_up_envelope, config_digest, controller_list,
+                                     point_task, warm_up)
 from dsfem.distributed import engine
 from dsfem.errors import InputError, RangeError
 from dsfem.io.plots import (RockEnvelopeData, RockSeverityData, plot_law_comparison,
@@ -556,12 +557,7 @@ def rock_recommend(config, controllers, values, rpm, out_dir,
                    notice=None) -> RockRecommendation:
     """Sweep each controller (resumable, out_dir/<controller>/) over the [bit.rock] config's
     axis (rock_axis) x rpm, then envelopes and best points."""
-    controllers = list(dict.fromkeys(controllers))
-    if not controllers:
-        raise InputError("controllers: name at least one of " + ", ".join(ALL_CONTROLLERS))
-    for c in controllers:
-        if c not in ALL_CONTROLLERS:
-            raise InputError(f"controllers: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
+    controllers = controller_list(controllers)
     out = Path(out_dir)
     maps, best = {}, {}
     for c in controllers:

@@ -499,17 +499,24 @@ RECOMMENDATION_COLUMNS = {
 }
 
 
-def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | None = None, *,
-              ssi_max: float = 0.5, scheduler: str | None = None, n_workers: int = 2,
-              progress=None, notice=None) -> Recommendation:
-    """Sweep each controller (resumable, out_dir/<controller>/), then envelopes and best points."""
-    _refuse_regenerative(config, "recommend")
+def controller_list(controllers) -> list[str]:
+    """The controllers to sweep, each once in the order given; an empty list or an unknown name
+    is refused in one line."""
     controllers = list(dict.fromkeys(controllers))
     if not controllers:
         raise InputError("controllers: name at least one of " + ", ".join(ALL_CONTROLLERS))
     for c in controllers:
         if c not in ALL_CONTROLLERS:
             raise InputError(f"controllers: {c!r} is not one of {', '.join(ALL_CONTROLLERS)}")
+    return controllers
+
+
+def recommend(config, controllers, wob, rpm, out_dir, settings: SweepSettings | None = None, *,
+              ssi_max: float = 0.5, scheduler: str | None = None, n_workers: int = 2,
+              progress=None, notice=None) -> Recommendation:
+    """Sweep each controller (resumable, out_dir/<controller>/), then envelopes and best points."""
+    _refuse_regenerative(config, "recommend")
+    controllers = controller_list(controllers)
     out = Path(out_dir)
     maps, best = {}, {}
     for c in controllers:
