@@ -39,6 +39,7 @@ from dsfem.dynamics.system import (
     needs_borehole,
     D_MOTOR,
     F_LAW,
+    F_STATE_KERNELS,
     F_TOP,
     N_DIAGNOSTICS,
     N_CONTROL,
@@ -242,6 +243,12 @@ class Dynamics:
     #: run): each step of a contact run iterates from ë_n to the Newton tolerance, the reference it
     #: is tested and benchmarked against (docs/theory/integrators.md, "A string on the wall")
     contact_newton: bool = True
+    #: the full model's element state terms (the inertia coupling and the axial-bending force)
+    #: in one fused element loop, the axial-bending force by exact Gauss quadrature; True (on the
+    #: class, before building): the generated closed-form kernel and a scatter per term, the
+    #: reference it is tested and benchmarked against (docs/theory/integrators.md, "A string on
+    #: the wall")
+    state_kernels: bool = False
 
     def __init__(self, model, options: DynamicsOptions | None = None, modes: int | None = None,
                  families=None, static_correction: bool = True, load_patterns=None,
@@ -310,6 +317,7 @@ class Dynamics:
         self.hole = borehole(model, self.omega)
         self.sys = build_system(model, options, self.omega, self.gains, self.basis, reduced_rhs,
                                 self.hole)
+        self.sys.iflags[F_STATE_KERNELS] = int(self.state_kernels)
         self.ws = workspace(n, p, self.basis.k if self.basis is not None else 0,
                             self.sys.ab_proj.shape[0],
                             rock_workspace_width(self.sys.law_params) if self.rock else 0)

@@ -50,6 +50,7 @@ from numba import njit
 from dsfem.model.assembly import (
     ELEMENT_DOFS,
     add_state_terms,
+    add_state_terms_fused,
     any_bending,
     band_cholesky,
     band_cholesky_solve,
@@ -98,6 +99,7 @@ from dsfem.dynamics.system import (
     F_RED_TORSION,
     F_REDUCED,
     F_ROCK,
+    F_STATE_KERNELS,
     F_TOP,
     F_TOP2,
     M_MASS,
@@ -266,11 +268,17 @@ def physical_forces(t, e, ed, cs, sys, f, ws, diag):
     ws[W_SCALARS, WS_MC_ACTIVE] = 0.0
     # both vanish without bending: one scan of the bending DOFs instead of the element loop
     if (iflags[F_INERTIA] != 0 or iflags[F_AXIAL_BENDING] != 0) and bending:
-        if add_state_terms(sys.props, sys.dofmap, p, e, ed, iflags[F_INERTIA] != 0,
-                           iflags[F_AXIAL_BENDING] != 0, mc, f, ws[W_LOC_E, :ELEMENT_DOFS],
-                           ws[W_LOC_ED, :ELEMENT_DOFS],
-                           ws[W_LOC_MAT:W_LOC_MAT + ELEMENT_DOFS, :ELEMENT_DOFS],
-                           ws[W_LOC_VEC, :ELEMENT_DOFS]):
+        loc_e, loc_ed = ws[W_LOC_E, :ELEMENT_DOFS], ws[W_LOC_ED, :ELEMENT_DOFS]
+        buf_m = ws[W_LOC_MAT:W_LOC_MAT + ELEMENT_DOFS, :ELEMENT_DOFS]
+        buf_v = ws[W_LOC_VEC, :ELEMENT_DOFS]
+        inertia, ab = iflags[F_INERTIA] != 0, iflags[F_AXIAL_BENDING] != 0
+        if iflags[F_STATE_KERNELS] != 0:  # the reference: closed-form kernels, two scatters
+            added = add_state_terms(sys.props, sys.dofmap, p, e, ed, inertia, ab, mc, f, loc_e,
+                                    loc_ed, buf_m, buf_v)
+        else:
+            added = add_state_terms_fused(sys.props, sys.dofmap, p, e, ed, inertia, ab, mc, f,
+                                          loc_e, loc_ed, buf_m, buf_v)
+        if added:
             ws[W_SCALARS, WS_MC_ACTIVE] = 1.0
     if iflags[F_TOP] >= 0:
         f[iflags[F_TOP]] += top_drive(t, e, ed, cs, iflags, fpar, diag)

@@ -74,10 +74,14 @@ IFLAGS = Layout("iflags", "F_", [
                     "W_LAW_COMMITTED (0: no law carries a history)"),
     ("F_ROCK", "1: the bit law is the regenerative one (dsfem.dynamics.rock_bit: law_params is "
                "its packed array, the rock profile is in the workspace block at WS_ROCK)"),
+    ("F_STATE_KERNELS", "1: the full model's element state terms through the generated "
+                        "closed-form axial-bending kernel and a scatter per term "
+                        "(assembly.add_state_terms, the reference); 0: one fused loop with the "
+                        "axial-bending force by quadrature (assembly.add_state_terms_fused)"),
 ])
 (F_INERTIA, F_AXIAL_BENDING, F_BIT, F_LAW, F_BIT_U, F_BIT_PHI, F_REDUCED, F_DENSE_C, F_KARNOPP,
  F_DAMPED, F_TOP, F_TOP2, F_RED_LATERAL, F_RED_TORSION, F_CONTACT, F_IMBALANCE, F_AT_ROWS,
- F_NORM_N, F_LAW_STATE, F_ROCK) = IFLAGS
+ F_NORM_N, F_LAW_STATE, F_ROCK, F_STATE_KERNELS) = IFLAGS
 IFLAGS.check(globals())
 N_IFLAGS = IFLAGS.size
 REDUCED_LOCAL, REDUCED_FULL_PROJECTION = 1, 2

@@ -17,6 +17,7 @@ from numba import njit
 from dsfem.generated import (
     DOF_NAMES,
     LINEAR_MATRICES,
+    PROP_NAMES,
     axial_bending_energy,
     axial_bending_force,
     axial_load_unit,
@@ -205,6 +206,109 @@ def add_state_terms(props, dofmap, p, e, ed, inertia_coupling, axial_bending, ma
             for a in range(ELEMENT_DOFS):
                 buf_v[a] = -buf_v[a]
             _scatter_vector(buf_v, dofs, force)
+    return added
+
+
+#: Gauss-Legendre points per element of the axial-bending force by quadrature: U_nl's integrand
+#: ½EA ũ′s + ⅛EA s², s = v′² + w′², is of degree 8 in x on an element (v′, w′ quadratic, ũ′
+#: constant), which 5 points integrate exactly (docs/theory/energies.md)
+AB_GAUSS_POINTS = 5
+
+
+def _ab_gauss_table(points: int) -> np.ndarray:
+    """(5, points): the Gauss points ξ on [0, 1], their weights on [0, 1] and the factors of the
+    Hermite shape derivatives, v′ = (6ξ² − 6ξ)/l (v1 − v2) + (1 − 4ξ + 3ξ²) θz1 + (3ξ² − 2ξ) θz2
+    (w′ alike with −θy, θy = −w′), the shapes of derive/symbolic.py."""
+    x, w = np.polynomial.legendre.leggauss(points)
+    xi = 0.5 * (x + 1.0)
+    return np.array([xi, 0.5 * w, 6.0 * xi * xi - 6.0 * xi, 1.0 - 4.0 * xi + 3.0 * xi * xi,
+                     3.0 * xi * xi - 2.0 * xi])
+
+
+_AB_GAUSS = _ab_gauss_table(AB_GAUSS_POINTS)
+_L_L, _L_A, _L_E = (PROP_NAMES.index(name) for name in ("l", "A", "E"))
+(_U1, _V1, _W1, _TY1, _TZ1, _U2, _V2, _W2, _TY2, _TZ2) = (
+    DOF_NAMES.index(name) for name in ("u1", "v1", "w1", "theta_y1", "theta_z1",
+                                       "u2", "v2", "w2", "theta_y2", "theta_z2"))
+
+
+@njit(cache=True)
+def axial_bending_force_quadrature(pr, loc, out):
+    """out −= ∂U_nl/∂e (N, N·m), the axial-bending internal force of one element, by Gauss
+    quadrature of U_nl = ∫ EA [½ ũ′ s + ⅛ s²] dx (s = v′² + w′², ũ′ = (u2 − u1)/l) at
+    AB_GAUSS_POINTS points, exact for this polynomial: the generated axial_bending_force to
+    round-off in ~130 operations instead of its 1033 (tests/test_forcecost.py). loc: the
+    element's 12 local coordinates (DOF_NAMES); pr: its properties (PROP_NAMES). Only the u, v,
+    w, θy, θz entries of out change."""
+    gauss = _AB_GAUSS
+    l = pr[_L_L]
+    il = 1.0 / l
+    lea = l * pr[_L_A] * pr[_L_E]
+    v1, v2, w1, w2 = loc[_V1], loc[_V2], loc[_W1], loc[_W2]
+    ty1, ty2, tz1, tz2 = loc[_TY1], loc[_TY2], loc[_TZ1], loc[_TZ2]
+    up = (loc[_U2] - loc[_U1]) * il
+    dv = v1 - v2
+    dw = w1 - w2
+    gv = gtz1 = gtz2 = gw = gty1 = gty2 = gam = 0.0
+    for q in range(AB_GAUSS_POINTS):
+        d1 = gauss[2, q] * il
+        d2 = gauss[3, q]
+        d4 = gauss[4, q]
+        vp = d1 * dv + d2 * tz1 + d4 * tz2
+        wp = d1 * dw - d2 * ty1 - d4 * ty2
+        s = vp * vp + wp * wp
+        c = lea * gauss[1, q]
+        a = c * (up + 0.5 * s)
+        av = a * vp
+        aw = a * wp
+        gv += av * d1
+        gtz1 += av * d2
+        gtz2 += av * d4
+        gw += aw * d1
+        gty1 -= aw * d2
+        gty2 -= aw * d4
+        gam += c * s
+    gu = 0.5 * gam * il  # ∂/∂u2 = −∂/∂u1 of Σ c ½ ũ′ s
+    out[_U1] += gu
+    out[_U2] -= gu
+    out[_V1] -= gv
+    out[_V2] += gv
+    out[_W1] -= gw
+    out[_W2] += gw
+    out[_TY1] -= gty1
+    out[_TY2] -= gty2
+    out[_TZ1] -= gtz1
+    out[_TZ2] -= gtz2
+
+
+@njit(cache=True)
+def add_state_terms_fused(props, dofmap, p, e, ed, inertia_coupling, axial_bending, mass_ab,
+                          force, loc_e, loc_ed, buf_m, buf_v):
+    """add_state_terms in one element loop and one scatter of the element force: mass_ab +=
+    Σ −2Me(e) (band), force += coupling force(e, ė) − axial-bending force(e), the axial-bending
+    force by quadrature (axial_bending_force_quadrature), the coupling terms by the generated
+    kernels. The same skip rule (elements without bending add nothing, exactly) and the same
+    answer to round-off; add_state_terms is the reference it is tested against. Returns True if
+    any mass-coupling entry was added."""
+    added = False
+    for el in range(props.shape[0]):
+        dofs = dofmap[el]
+        gather(e, dofs, loc_e)
+        gather(ed, dofs, loc_ed)
+        if not (has_bending(loc_e) or has_bending(loc_ed)):
+            continue
+        pr = props[el]
+        if inertia_coupling:
+            added = True
+            mass_coupling(pr, loc_e, buf_m)
+            _scatter_pattern(buf_m, dofs, p, mass_ab, _MC_PATTERN)
+            coupling_force(pr, loc_e, loc_ed, buf_v)
+        else:
+            for a in range(ELEMENT_DOFS):
+                buf_v[a] = 0.0
+        if axial_bending:
+            axial_bending_force_quadrature(pr, loc_e, buf_v)
+        _scatter_vector(buf_v, dofs, force)
     return added
 
 
