@@ -964,7 +964,10 @@ def table(res: dict) -> str:
                      f"({x['real_time_factor_old']:.2f}x real time), new {_t(x['new_s'])} "
                      f"({x['real_time_factor_new']:.2f}x real time); old / new {x['speedup_best']:.2f} "
                      f"(best), {x['speedup_median']:.2f} (median)")
-            for label in ("old", "new"):
+            L.append(f"     closed-form state kernels with the wall Newton {_t(x['kernels_s'])} "
+                     f"({x['real_time_factor_kernels']:.2f}x real time); kernels / fused "
+                     f"{x['speedup_fused_best']:.2f} (best)")
+            for label in ("old", "kernels", "new"):
                 c = x["counts"][label]
                 L.append(f"     {label}: per simulated second {c['steps_per_s']:.0f} steps, "
                          f"{c['rejected_per_s']:.0f} rejected, {c['newton_iterations_per_s']:.0f} "
@@ -1162,7 +1165,11 @@ def bench_whirlspeed(duration_bha: float, duration_inclined: float, repeats: int
     examples/inclined_well.toml (lying on the wall of a 30° hole), each with generalized-α's
     Newton on the wall (the default) and with the old iteration (Dynamics.contact_newton =
     False: every step from ë_n to the Newton tolerance, the step changed on any decrease), the
-    two interleaved in this process; the counts per simulated second say where the cost goes."""
+    interleaved in this process; the counts per simulated second say where the cost goes. Three
+    variants: "old" (the old iteration, the element state terms by the closed-form kernels:
+    Dynamics.state_kernels = True), "kernels" (the wall Newton, the closed-form kernels) and
+    "new" (the wall Newton, the fused state-term loop with the axial-bending force by
+    quadrature, the default)."""
     from dsfem.analysis.converge import refined
     from dsfem.analysis.stickslip import simulate
     from dsfem.dynamics.integrate import Dynamics
@@ -1176,11 +1183,12 @@ def bench_whirlspeed(duration_bha: float, duration_inclined: float, repeats: int
     try:
         for name, (model, duration) in cases.items():
             simulate(model, 0.05, window_s=0.02)  # warm-up (compilation)
-            runs = {"old": [], "new": []}
+            runs = {"old": [], "kernels": [], "new": []}
             counts = {}
             for _ in range(repeats):
-                for label in ("old", "new"):
-                    Dynamics.contact_newton = label == "new"
+                for label in ("old", "kernels", "new"):
+                    Dynamics.contact_newton = label != "old"
+                    Dynamics.state_kernels = label != "new"
                     res = simulate(model, duration, window_s=duration / 2)
                     runs[label].append(res.response.wall_time_s)
                     st = res.response.stats
@@ -1194,14 +1202,19 @@ def bench_whirlspeed(duration_bha: float, duration_inclined: float, repeats: int
                         "contact_fraction": s.get("contact_fraction")}
                     log(f"whirlspeed {name} {label}: {res.response.wall_time_s:.2f} s")
             old, new = summary(runs["old"]), summary(runs["new"])
+            kern = summary(runs["kernels"])
             out[name] = {"dof": model.n_dof, "duration_s": duration, "old_s": old, "new_s": new,
+                         "kernels_s": kern,
                          "real_time_factor_old": duration / old["best"],
+                         "real_time_factor_kernels": duration / kern["best"],
                          "real_time_factor_new": duration / new["best"],
                          "speedup_best": ratio(old["best"], new["best"]),
                          "speedup_median": ratio(old["median"], new["median"]),
+                         "speedup_fused_best": ratio(kern["best"], new["best"]),
                          "counts": counts}
     finally:
         Dynamics.contact_newton = True
+        Dynamics.state_kernels = False
     out["met_5x_bha_x8"] = out["bha_whirl_x8"]["real_time_factor_new"] >= 5.0
     out["met_1x_inclined"] = out["inclined_well"]["real_time_factor_new"] >= 1.0
     return out
