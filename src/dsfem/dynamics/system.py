@@ -29,7 +29,9 @@ from numba import njit
 from dsfem.errors import InputError
 from dsfem.generated import DOF_NAMES, PROP_NAMES as ELEMENT_PROP_NAMES
 from dsfem.model.assembly import (
+    AB_GAUSS_POINTS,
     ELEMENT_DOFS,
+    ab_gauss_table,
     band_cholesky,
     band_cholesky_solve,
     band_to_dense,
@@ -294,10 +296,10 @@ def workspace_bands(sys, ws):
             ws[modal + 2])
 
 
-#: Gauss-Legendre points per element of the reduced axial-bending quadrature: U_nl's integrand
-#: ½EA ũ′s + ⅛EA s², s = v′² + w′², is of degree 8 in x (v′, w′ quadratic, ũ′ constant on an
-#: element), which 5 points integrate exactly
-AB_POINTS = 5
+#: Gauss-Legendre points per element of the reduced axial-bending quadrature, the full model's
+#: (assembly.AB_GAUSS_POINTS): U_nl's integrand ½EA ũ′s + ⅛EA s², s = v′² + w′², is of degree 8
+#: in x (v′, w′ quadratic, ũ′ constant on an element), which 5 points integrate exactly
+AB_POINTS = AB_GAUSS_POINTS
 #: the element props (PROP_NAMES) and local coordinates (DOF_NAMES) the quadrature reads
 AB_L, AB_A, AB_E = (ELEMENT_PROP_NAMES.index(name) for name in ("l", "A", "E"))
 (AB_U1, AB_V1, AB_W1, AB_TY1, AB_TZ1, AB_U2, AB_V2, AB_W2, AB_TY2, AB_TZ2) = (
@@ -342,12 +344,9 @@ def axial_bending_quadrature(model, basis):
         for a in coords:
             if row[a] >= 0:
                 local[el, a] = index[row[a]]
-    x, w = np.polynomial.legendre.leggauss(AB_POINTS)
-    xi = 0.5 * (x + 1.0)
-    # with d/dx of the Hermite shapes: v′ = (6ξ² − 6ξ)/l (v1 − v2) + (1 − 4ξ + 3ξ²) θz1
-    # + (3ξ² − 2ξ) θz2 (w′ alike with −θy)
-    gauss = np.array([xi, 0.5 * w, 6.0 * xi * xi - 6.0 * xi, 1.0 - 4.0 * xi + 3.0 * xi * xi,
-                      3.0 * xi * xi - 2.0 * xi])
+    # the full model's table (assembly.axial_bending_force_quadrature): with d/dx of the Hermite
+    # shapes, v′ = (6ξ² − 6ξ)/l (v1 − v2) + (1 − 4ξ + 3ξ²) θz1 + (3ξ² − 2ξ) θz2 (w′ with −θy)
+    gauss = ab_gauss_table(AB_POINTS)
     return (np.ascontiguousarray(to_field[keep].T), np.ascontiguousarray(to_modes[keep]), local,
             gauss)
 

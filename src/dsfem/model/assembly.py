@@ -215,7 +215,7 @@ def add_state_terms(props, dofmap, p, e, ed, inertia_coupling, axial_bending, ma
 AB_GAUSS_POINTS = 5
 
 
-def _ab_gauss_table(points: int) -> np.ndarray:
+def ab_gauss_table(points: int) -> np.ndarray:
     """(5, points): the Gauss points ξ on [0, 1], their weights on [0, 1] and the factors of the
     Hermite shape derivatives, v′ = (6ξ² − 6ξ)/l (v1 − v2) + (1 − 4ξ + 3ξ²) θz1 + (3ξ² − 2ξ) θz2
     (w′ alike with −θy, θy = −w′), the shapes of derive/symbolic.py."""
@@ -225,7 +225,7 @@ def _ab_gauss_table(points: int) -> np.ndarray:
                      3.0 * xi * xi - 2.0 * xi])
 
 
-_AB_GAUSS = _ab_gauss_table(AB_GAUSS_POINTS)
+_AB_GAUSS = ab_gauss_table(AB_GAUSS_POINTS)
 _L_L, _L_A, _L_E = (PROP_NAMES.index(name) for name in ("l", "A", "E"))
 (_U1, _V1, _W1, _TY1, _TZ1, _U2, _V2, _W2, _TY2, _TZ2) = (
     DOF_NAMES.index(name) for name in ("u1", "v1", "w1", "theta_y1", "theta_z1",
