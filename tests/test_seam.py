@@ -38,7 +38,7 @@ def test_each_layout_is_declared_once_with_its_length_derived(layout):
 
 
 def test_derived_lengths():
-    assert system.N_IFLAGS == len(system.IFLAGS) == system.F_ROCK + 1
+    assert system.N_IFLAGS == len(system.IFLAGS) == system.F_STATE_KERNELS + 1
     assert system.STATS_STATE == system.STATS.size
     assert system.N_DIAG == system.D_RATES + system.N_CONTROL
     assert generalized_alpha.aux_size(5) == generalized_alpha.AUX.size + 2 * 5
