@@ -17,8 +17,8 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-# Regenerate generated/ from derive/. The numba cache of runtime modules that inline the kernels
-# does not see changes in generated/, so it is cleared too.
+# Regenerate generated/ from derive/ (a changed kernel gets a new numba cache folder by itself,
+# docs/guide/developing.md; the old one is cleared too).
 derive: $(STAMP)
 	$(PY) derive/generate.py
 	$(MAKE) clean-cache
@@ -77,12 +77,22 @@ run: $(STAMP)
 	$(VENV)/bin/dsfem torque-drag examples/j_well.toml --out results/j_well
 	# the same well with the stiff string at rest in the curved hole, and where it buckles
 	$(VENV)/bin/dsfem torque-drag examples/j_well.toml --model stiff --out results/j_well_stiff
+	# off bottom along a real well, the held-lateral model (docs/guide/well_dynamics.md): from
+	# standstill at the example's 10 rpm (stick-slip on the wall friction alone) and at 120 rpm (sliding)
+	$(VENV)/bin/dsfem simulate examples/offbottom_well.toml --start standstill --duration 90 --window 60 \
+	  --out results/offbottom/stick_slip_10rpm
+	sed 's/^rpm = 10 /rpm = 120 /' examples/offbottom_well.toml > results/offbottom/offbottom_120rpm.toml
+	$(VENV)/bin/dsfem simulate results/offbottom/offbottom_120rpm.toml --start standstill --duration 60 \
+	  --window 20 --out results/offbottom/sliding_120rpm
 	$(VENV)/bin/dsfem report results
 
 bench: $(STAMP)
 	$(PY) bench/run.py
 
+# numba's cache: .numba_cache/<hash of the compiled sources> in a checkout (docs/guide/developing.md),
+# and the files an older checkout left beside the sources
 clean-cache:
+	rm -rf .numba_cache
 	find src generated -name '*.nbi' -delete -o -name '*.nbc' -delete
 
 clean: clean-cache

@@ -975,7 +975,17 @@ def table(res: dict) -> str:
                          f"SSI {c['ssi']:.5f}, peak side force {c['max_contact_force_n']:.1f} N")
         L.append(f"   aim >= 5x real time (8x whirl case): {_yes(ws['met_5x_bha_x8'])}; inclined well "
                  f">= 1x: {_yes(ws['met_1x_inclined'])}")
+    if "fullwell" in res:
+        fw = res["fullwell"]
+        L.append(f"12. the full lateral model in a curved well, {fw['duration_s']:.0f} s from standstill "
+                 f"({fw['dof']} DOF, {fw['integrator']})")
+        L.append(f"   {fw['t_reached_s']:.1f} s simulated in {fw['wall_s']:.1f} s: "
+                 f"{fw['real_time_factor']:.2f}x real time   aim >= 5x: {_yes(fw['met_5x'])}")
+        L.append(f"   per simulated second: {fw['steps_per_s']:.0f} steps, "
+                 f"{fw['newton_per_s']:.0f} Newton iterations, {fw['rejected_per_s']:.1f} rejected")
         L.append("")
+    if "offbottom" in res:
+        L += table_offbottom(res)
     L.append(f"total bench wall: {res['total_wall_s']:.0f} s")
     return "\n".join(L)
 
@@ -1220,6 +1230,88 @@ def bench_whirlspeed(duration_bha: float, duration_inclined: float, repeats: int
     return out
 
 
+# ------------------------------------------------------------------------------ 12. fullwell
+FULLWELL_CASE = ROOT / "tests" / "data" / "curved_offbottom.toml"
+
+
+def bench_fullwell(duration: float) -> dict:
+    """The full lateral model in a curved well (tests/data/curved_offbottom.toml: 2500 m,
+    vertical to 1500 m, build 3°/30 m to 60°, hold; μs 0.3, μk 0.2; PI top drive; off bottom),
+    `duration` s from standstill, default integrator: wall time against simulated time, steps
+    and Newton iterations per simulated second (after a 1 s warm-up run: the numba cache)."""
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.model.drillstring import load
+
+    model = load(FULLWELL_CASE)
+    simulate(model, duration=1.0, window_s=0.5, start="standstill")
+    t0 = time.perf_counter()
+    res = simulate(model, duration=duration, window_s=min(20.0, duration / 2), start="standstill")
+    wall = time.perf_counter() - t0
+    st = res.response.stats
+    reached = float(st["t_reached"])
+    out = {"duration_s": duration, "t_reached_s": reached, "wall_s": wall, "dof": model.n_dof,
+           "real_time_factor": reached / wall, "integrator": st["integrator"],
+           "steps_per_s": st["steps"] / reached, "newton_per_s": st["newton_iterations"] / reached,
+           "rejected_per_s": st["rejected"] / reached, "status": res.response.message,
+           "met_5x": reached / wall >= 5.0,
+           "surface_torque_mean_nm": res.summary().get("surface_torque_mean_nm")}
+    log(f"fullwell bench: {reached:.1f} s in {wall:.1f} s ({reached / wall:.2f}x real time), "
+        f"{out['steps_per_s']:.0f} steps/s, {out['newton_per_s']:.0f} Newton/s")
+    return out
+
+
+# ------------------------------------------------------------------------------ 13. off bottom
+OFFBOTTOM_CASE = ROOT / "examples" / "offbottom_well.toml"
+
+
+def bench_offbottom(repeats: int, duration: float) -> dict:
+    """`duration` s of examples/offbottom_well.toml from standstill with the held-lateral model
+    (the default integrator and tolerances): wall time of the integration against real time,
+    steps, rejected steps and Newton iterations per simulated second, and the surface-torque
+    and stick metrics; repeats in this one process, the best and the median."""
+    from dsfem.analysis.stickslip import simulate
+    from dsfem.model.drillstring import load
+
+    model = load(OFFBOTTOM_CASE)
+    simulate(model, duration=1.0, window_s=0.5, start="standstill")  # warm-up: numba cache load
+    walls, integration = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        res = simulate(model, duration=duration, window_s=min(20.0, duration / 2),
+                       start="standstill")
+        walls.append(time.perf_counter() - t0)
+        integration.append(res.response.wall_time_s)
+    st = res.response.stats
+    s = res.summary()
+    out = {"duration_s": duration, "dof": model.n_dof, "integrator": st["integrator"],
+           "wall_s": summary(walls), "integration_s": summary(integration),
+           "real_time_factor_best": duration / min(integration),
+           "real_time_factor_median": duration / statistics.median(integration),
+           "steps_per_s": st["steps"] / duration, "rejected_per_s": st["rejected"] / duration,
+           "newton_per_s": st["newton_iterations"] / duration,
+           "met_100x": duration / min(integration) >= 100.0,
+           "metrics": {k: s.get(k) for k in ("surface_torque_mean_nm", "surface_torque_min_nm",
+                                             "surface_torque_max_nm", "surface_torque_peak_nm",
+                                             "stick_fraction", "period_s")},
+           "held_wall": s.get("held_wall")}
+    log(f"offbottom bench: {min(integration):.2f} s integration for {duration:g} s "
+        f"({out['real_time_factor_best']:.1f}x real time)")
+    return out
+
+
+def table_offbottom(res: dict) -> list[str]:
+    """The off-bottom section's lines of the bench table."""
+    ob = res["offbottom"]
+    return [f"13. off bottom from standstill, {ob['duration_s']:.0f} s of offbottom_well "
+            f"(held lateral, {ob['dof']} DOF, {ob['integrator']})",
+            f"   integration {_t(ob['integration_s'])}, whole simulate {_t(ob['wall_s'])}",
+            f"   real-time factor (best) {ob['real_time_factor_best']:.1f}x, (median) "
+            f"{ob['real_time_factor_median']:.1f}x   aim >= 100x: {_yes(ob['met_100x'])}",
+            f"   per simulated second: {ob['steps_per_s']:.0f} steps, {ob['rejected_per_s']:.0f} "
+            f"rejected, {ob['newton_per_s']:.0f} Newton iterations",
+            ""]
+
+
 # ------------------------------------------------------------------------------------ main
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -1229,7 +1321,7 @@ def main(argv=None) -> int:
                     help="simulated seconds for the plain stick-slip baseline (default 5)")
     ap.add_argument("--only", nargs="+",
                     choices=("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells", "rock", "whirlspeed"),
+                             "reduced", "borehole", "wells", "rock", "whirlspeed", "fullwell", "offbottom"),
                     help="run only these sections")
     ap.add_argument("--blas-threads", default="1",
                     help="threads for OpenBLAS/MKL/OpenMP, set before NumPy loads; 'default' leaves them")
@@ -1238,7 +1330,7 @@ def main(argv=None) -> int:
     repeats = args.repeats or (2 if args.quick else 3)
     span = args.baseline_span or (2.0 if args.quick else 5.0)
     only = set(args.only or ("derive", "modes", "transients", "stickslip", "sweep", "implicit",
-                             "reduced", "borehole", "wells", "rock", "whirlspeed"))
+                             "reduced", "borehole", "wells", "rock", "whirlspeed", "fullwell", "offbottom"))
     start = time.perf_counter()
     res = {"machine": machine(), "settings": {"repeats": repeats, "quick": args.quick}}
     log(f"machine: {res['machine']['cpu_model']}, {res['machine']['cores']} cores, "
@@ -1270,6 +1362,10 @@ def main(argv=None) -> int:
     if "whirlspeed" in only:
         res["whirlspeed"] = bench_whirlspeed(2.0 if args.quick else 10.0, 2.0 if args.quick else 10.0,
                                              1 if args.quick else 2)
+    if "fullwell" in only:
+        res["fullwell"] = bench_fullwell(2.0 if args.quick else 10.0)
+    if "offbottom" in only:
+        res["offbottom"] = bench_offbottom(min(repeats, 2), 10.0 if args.quick else T_STICKSLIP)
     res["machine"]["loadavg_end"] = list(os.getloadavg())
     res["total_wall_s"] = time.perf_counter() - start
     text = table(res)

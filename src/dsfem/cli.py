@@ -42,7 +42,7 @@ import numpy as np
 
 from dsfem import __version__
 from dsfem.errors import CLIError, InputError, Interrupted  # noqa: F401  (CLIError: public here)
-from dsfem.model.config import MAX_RPM
+from dsfem.model.config import LATERAL_MODELS, MAX_RPM
 from dsfem.model.options import (ALL_CONTROLLERS, FRICTION_LAWS, START_MODES, TRANSIENT_CASES,
                                  RangeError, check_grid, check_times)
 
@@ -207,24 +207,63 @@ LARGE_MODEL_DOF = 100_000
 BUILD_SECONDS_PER_DOF = 5.2e-6
 
 
+def add_lateral_argument(parser: argparse.ArgumentParser) -> None:
+    """--lateral full|held|none (default: the config's [dynamics] lateral, else full)."""
+    from dsfem.model.config import LATERAL_MODES
+
+    parser.add_argument("--lateral", choices=tuple(LATERAL_MODES), default=None,
+                        help="the lateral DOFs: " + "; ".join(f"{k}: {v}" for k, v in
+                                                             LATERAL_MODES.items())
+                        + ' (default: the config\'s [dynamics] lateral, else "full")')
+
+
+def with_lateral(config, lateral: str | None, option: str = "--lateral"):
+    """The config with [dynamics] lateral = ``lateral`` (None: unchanged); a held model without
+    a wall is refused in one line naming the option."""
+    import dataclasses
+
+    from dsfem.errors import ConfigError
+    from dsfem.model.config import check_held
+
+    if lateral is None or lateral == config.dynamics.lateral:
+        return config
+    if lateral == "held":
+        try:
+            check_held(config.wellbore, config.sections, f"{option} held")
+        except ConfigError as err:
+            raise CLIError(str(err)) from None
+    return dataclasses.replace(config, dynamics=dataclasses.replace(config.dynamics,
+                                                                    lateral=lateral))
+
+
 def load_model(path: str, *, outputs: int | None = None, what: str = "", instead: str = "",
-               per_dof: float = 0.0):
+               per_dof: float = 0.0, lateral: str | None = None, full_in_well: bool = False):
     """Validated Model from a config file; unreadable/invalid files raise ConfigError. Before
     the model is built (seconds to minutes for a large mesh) its memory is estimated from the
     config and refused in one line if it cannot fit: the model with ``per_dof`` bytes per DOF
     of work, and a time history of ``outputs`` rows of every state (``what`` names the run,
-    ``instead`` what to do). A real well (survey or hole intervals) is refused: the
-    finite-element commands model a straight hole, and only ``dsfem well`` and
-    ``dsfem torque-drag`` follow the path."""
+    ``instead`` what to do). ``lateral``: a --lateral option (None: the config's [dynamics]
+    lateral). A real well (survey or hole intervals) is refused unless the lateral model can
+    follow the path: "held" (the lateral DOFs held at the string's static state in the hole), or
+    "full" where the command passes ``full_in_well`` (the full lateral model along the path,
+    dsfem.model.curved: `dsfem simulate`); ``dsfem well`` and ``dsfem torque-drag`` follow the
+    path too."""
     from dsfem.model.config import load_config
     from dsfem.model.drillstring import (Model, check_history_memory, check_model_memory,
                                          estimated_dof)
 
-    config = load_config(path)
+    config = with_lateral(load_config(path), lateral)
     wb = config.wellbore
-    if wb.stations or wb.intervals:
+    real_well = bool(wb.stations or wb.intervals)
+    if real_well and config.dynamics.lateral == "full" and full_in_well:
+        if not (wb.stations and wb.intervals):
+            raise CLIError(f"{path}: the full lateral model in a real well needs both the survey "
+                           "(wellbore.stations or survey) and the hole ([[wellbore.intervals]])")
+    elif real_well and config.dynamics.lateral != "held":
         raise CLIError(f"{path}: has a survey or [[wellbore.intervals]]: `dsfem well` and "
-                       "`dsfem torque-drag` use them; this command models a straight hole "
+                       "`dsfem torque-drag` use them, `simulate` and `converge` with "
+                       "--lateral held, and `simulate` with --lateral full; this command's "
+                       "lateral model is a straight hole "
                        "(wellbore.inclination_deg, the sections' hole_diameter)")
     if outputs is not None:
         check_history_memory(outputs, 2 * estimated_dof(config), what, instead)
@@ -436,11 +475,13 @@ def run_transient_command(args: argparse.Namespace) -> int:
                      "the transient compares reduced models against the full one, so it "
                      "needs a config without them (use simulate for the full model)")
     from dsfem.analysis.transient import run_transient
+    from dsfem.io.results import run_progress
 
+    _say_large(model, "transient", duration)
     result = run_transient(model, args.case, modes=modes, duration=duration, amplitude=amplitude,
                            method=integrator_method(args),
                            static_correction=not args.no_static_correction, tolerance=tolerance,
-                           on_interrupt="stop")
+                           on_interrupt="stop", progress=run_progress("dsfem transient (full)"))
     stopped = result.summary()["solver_status"] == "interrupted"
     make_output_dir(out)
     paths = result.write(out, figures=not stopped)
@@ -481,7 +522,19 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-lateral", action="store_true",
                         help="hold the lateral DOFs (full model only): exact for stick-slip, whose "
                              "lateral motion is identically zero, and about 2x faster")
+    add_lateral_argument(parser)
     add_integrator_argument(parser)
+
+
+def _lateral_option(args) -> str | None:
+    """--lateral, with --no-lateral as "none" (both given: refused unless they agree)."""
+    lateral = getattr(args, "lateral", None)
+    if getattr(args, "no_lateral", False):
+        if lateral not in (None, "none"):
+            raise CLIError(f"--no-lateral: not with --lateral {lateral} (--no-lateral is "
+                           "--lateral none)")
+        return "none"
+    return lateral
 
 
 def _simulate(model, out: Path | None, *, duration: float, window: float, modes, start: str,
@@ -489,7 +542,8 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
     """Run (and with ``out`` write) one stick-slip simulation; ``modes``: None (full model), a
     count, or "auto" (select_modes on a check run). Ctrl-C: writes the computed part, prints
     the message and raises Interrupted."""
-    from dsfem.analysis.stickslip import select_modes, simulate, terminal_progress
+    from dsfem.analysis.stickslip import select_modes, simulate
+    from dsfem.io.results import run_progress
 
     selection = None
     if modes == "auto":
@@ -501,8 +555,9 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
         except ValueError as exc:
             raise CLIError(str(exc)) from None
         modes = selection["modes"]
+    _say_large(model, "simulate", duration)
     result = simulate(model, duration=duration, modes=modes, window_s=window,
-                      progress=terminal_progress(
+                      progress=run_progress(
                           f"stick-slip ({'full' if modes is None else 'reduced'})"),
                       start=start, on_interrupt="stop", method=method,
                       static_correction=static_correction)
@@ -520,6 +575,16 @@ def _simulate(model, out: Path | None, *, duration: float, window: float, modes,
 def _result_files(paths):
     """The files a result wrote, without the folder's manifest (bookkeeping, not a result)."""
     return [p for p in paths if Path(p).name != "manifest.json"]
+
+
+def _say_large(model, command: str, duration: float) -> None:
+    """Before a large model's run: what comes, so that minutes of set-up are not silent (its
+    run time is predicted from the rate of the integration's first second, run_progress)."""
+    n = model.n_dof
+    if n > LARGE_MODEL_DOF:
+        print(f"dsfem {command}: {n} DOF over {duration:g} s: the static state, then the "
+              "integration, whose time is predicted a second after it starts",
+              file=sys.stderr, flush=True)
 
 
 def _check_reducible(model, option: str, instead: str) -> None:
@@ -559,13 +624,20 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.no_lateral and modes is not None:
         raise CLIError("--no-lateral: only with --model full (the reduced model keeps "
                        "torsional and axial modes already)")
+    lateral = _lateral_option(args)
     model = load_model(args.config, outputs=int(round(duration / DT_OUT)) + 1,
                        what=f"simulate --duration {args.duration}",
                        instead="simulate a shorter --duration (the metrics need only the last "
-                               "--window), or use fewer elements")
+                               "--window), or use fewer elements", lateral=lateral,
+                       full_in_well=True)
+    if model.curve is not None and args.no_lateral:
+        raise CLIError("--no-lateral: not in a curved well (the string lies on the wall); use "
+                       "--lateral full")
+    if modes is not None and model.held:
+        raise CLIError("--lateral held: only with --model full (the reduced models carry no wall)")
     if modes is not None:
         _check_reducible(model, "--model reduced", "use --model full")
-    if args.no_lateral:
+    if args.no_lateral or model.config.dynamics.lateral == "none":
         from dsfem.model.drillstring import Model
 
         model = Model(model.config, lateral=False)
@@ -1228,6 +1300,9 @@ def _converge_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default=None, metavar="DIR", help="write convergence.json here")
     parser.add_argument("--no-lateral", action="store_true",
                         help="hold the lateral DOFs (exact for stick-slip, about 2x faster)")
+    add_lateral_argument(parser)
+    add_start_argument(parser, "; ".join(f"{k}: {v}" for k, v in START_MODES.items())
+                       + " (default rest)")
     add_integrator_argument(parser)
 
 
@@ -1245,12 +1320,14 @@ def run_converge(args: argparse.Namespace) -> int:
     duration, window = parse_times(args.duration, args.window, dt_out=DT_OUT)
     tighten = parse_number(args.tighten, "--tighten", minimum=1.0)
     out = None if args.out is None else check_output_dir(args.out)
-    model = load_model(args.config)
+    lateral = _lateral_option(args)
+    model = load_model(args.config, lateral=lateral)
+    held_off = lateral == "none" or model.config.dynamics.lateral == "none"
     from dsfem.analysis.converge import check_levels, converge
-    from dsfem.io.results import terminal_progress, tenths_progress
+    from dsfem.io.results import run_progress
 
     try:
-        check_levels(model.config, levels, duration, DT_OUT, lateral=not args.no_lateral)
+        check_levels(model.config, levels, duration, DT_OUT, lateral=not held_off)
     except InputError as err:
         raise CLIError(f"--levels {levels}: {str(err).partition(': ')[2] or err}") from None
 
@@ -1265,12 +1342,12 @@ def run_converge(args: argparse.Namespace) -> int:
               f"{row['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
 
     def level_progress(level):
-        label = f"level {level}"
-        return terminal_progress(label) or tenths_progress(f"dsfem converge: {label}")
+        return run_progress(f"dsfem converge: level {level}")
 
     result = converge(model.config, levels=levels, duration=duration, window=window,
                       method=integrator_method(args), tighten=tighten,
-                      lateral=not args.no_lateral, progress=progress, before_level=before,
+                      lateral=not held_off, progress=progress, before_level=before,
+                      start=args.start,
                       level_progress=level_progress, stop_early=not args.all_levels,
                       on_interrupt="stop")
     if out is not None and result.levels:

@@ -37,6 +37,7 @@ from dsfem.io.window import last_window
 from dsfem.io.results import terminal_progress  # noqa: F401  (was defined here; kept importable)
 from dsfem.model.drillstring import Model, check_history_memory
 from dsfem.model.statics import static_state
+from dsfem.model.curved_statics import rest_state
 from dsfem.analysis.whirl import lateral_summary, monitored_nodes, wall_forces
 from dsfem.model.options import check_start, check_times
 
@@ -93,6 +94,9 @@ class StickSlipResult(Result):
     # off bottom or from standstill: {"md_m": (nodes,), "speed_rad_s": (nt, nodes) absolute
     # angular speed of each node} for the figure of where the string sticks (sticking_map)
     sticking: dict | None = field(default=None, repr=False)
+    # the held-lateral model's wall ([dynamics] lateral = "held"): {"contact_nodes",
+    # "breakaway_torque_nm" μs Σ N r, "sliding_torque_nm" μk Σ N r of the static state}
+    held_wall: dict | None = None
 
     @property
     def columns(self) -> dict[str, tuple[str, str]]:
@@ -137,6 +141,9 @@ class StickSlipResult(Result):
             motor = self.series["motor_torque_nm"]
             done = np.isfinite(motor)
             out["motor_torque_max_nm"] = json_number(np.abs(motor[done]).max()) if done.any() else None
+        if self.held_wall is not None:
+            out["lateral_model"] = "held"
+            out["held_wall"] = json_ready(self.held_wall)
         if self.lateral is not None:
             lat = self.lateral
             out.update({
@@ -181,7 +188,19 @@ class StickSlipResult(Result):
 
     def report_spec(self) -> ReportSpec:
         """The stick-slip section (REPORT_ROWS, Figs 12-16), or with a top drive the control
-        section (CONTROL_REPORT_ROWS, the top drive's figure)."""
+        section (CONTROL_REPORT_ROWS, the top drive's figure); the held-lateral model along a
+        real well its own section (WELL_REPORT_ROWS, where it sticks)."""
+        if self.held_wall is not None:
+            return ReportSpec("well_dynamics", "Along a real well: the held-lateral model",
+                              intro="The string's axial and torsional motion along the well, its "
+                                    "lateral DOFs held at the static state in the hole; the wall's "
+                                    "static and kinetic friction at the nodes that state presses "
+                                    "on the wall (docs/theory/well_dynamics.md).",
+                              rows=WELL_REPORT_ROWS,
+                              figures=(("sticking.png", "Where along the string it sticks (depth "
+                                        "against time, dark where stuck), the surface torque and "
+                                        "the speeds."),
+                                       ("top_drive.png", "Top drive: speeds and torques.")))
         if self.gains is not None:
             return ReportSpec("control", "Top-drive control and stability maps",
                               rows=CONTROL_REPORT_ROWS,
@@ -253,6 +272,24 @@ DEFAULT_TOLERANCES = {"generalized_alpha": (1e-5, 1e-7), "dopri5": (1e-7, 1e-9),
 #: 2e-5 of DOPRI5's at 1e-10 on the damped example (docs/theory/damping.md)
 
 
+#: the held-lateral model's report rows (StickSlipResult.report_spec)
+WELL_REPORT_ROWS = (
+    Row("set speed", "table_speed_rad_s", ".1f", 30.0 / math.pi, " rpm"),
+    Row("start", "start", None),
+    Row("surface torque, mean", "surface_torque_mean_nm", ".2f", 1e-3, " kN·m"),
+    Row("surface torque, min", "surface_torque_min_nm", ".2f", 1e-3, " kN·m"),
+    Row("surface torque, max", "surface_torque_max_nm", ".2f", 1e-3, " kN·m"),
+    Row("surface torque, peak (whole run)", "surface_torque_peak_nm", ".2f", 1e-3, " kN·m"),
+    Row("break-away μs Σ N r (static state)", "held_wall.breakaway_torque_nm", ".2f", 1e-3, " kN·m"),
+    Row("sliding μk Σ N r (static state)", "held_wall.sliding_torque_nm", ".2f", 1e-3, " kN·m"),
+    Row("stick fraction (bit)", "stick_fraction", ".3f"),
+    Row("bit speed, min", "bit_speed_min_rad_s", ".2f", 1.0, " rad/s"),
+    Row("bit speed, max", "bit_speed_max_rad_s", ".2f", 1.0, " rad/s"),
+    Row("hook load, mean", "hook_load_mean_n", ".1f", 1e-3, " kN"),
+    Row("regime", "regime", None),
+)
+
+
 def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: float = DT_OUT,
              window_s: float = 20.0, rtol: float | None = None, atol: float | None = None,
              options: DynamicsOptions | None = None, progress=None, method: str = "implicit",
@@ -319,7 +356,11 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
             c0 = None
     hole = dyn.hole  # (a reduced model refuses a borehole)
     if hole is not None:
-        if model.config.wellbore.inclination_deg > 0 and hole.has_wall:
+        if model.curve is not None:
+            # a curved well: the stiff string at rest, settled in the full model (node frames)
+            lying = rest_state(model).x
+            e0 = lying if e0 is None else e0 + lying
+        elif model.config.wellbore.inclination_deg > 0 and hole.has_wall:
             # start lying on the low side of the hole (the static state at rest), not falling
             lying = static_state(model, buckling=False).x
             e0 = lying if e0 is None else e0 + lying
@@ -346,10 +387,18 @@ def simulate(model, duration: float = 60.0, modes: int | None = None, dt_out: fl
     sticking = None
     if start == "standstill" or not model.config.bit.on_bottom:
         sticking = sticking_map(model, dyn, resp)
+    held = None
+    if dyn.wall is not None:
+        held = {"contact_nodes": int(dyn.wall.props.shape[0]),
+                "breakaway_torque_nm": dyn.wall.breakaway_torque,
+                "sliding_torque_nm": dyn.wall.sliding_torque,
+                "stribeck_speed_m_s": model.config.dynamics.wall_stribeck_speed,
+                "regularisation_speed_m_s": model.config.dynamics.wall_regularisation_speed,
+                "trip_speed_m_s": model.config.dynamics.trip_speed}
     return StickSlipResult(series=series, metrics=metrics, response=resp,
                            model_kind="full" if modes is None else "reduced", gains=dyn.gains,
                            start=start, lateral=lateral, on_bottom=model.config.bit.on_bottom,
-                           sticking=sticking)
+                           sticking=sticking, held_wall=held)
 
 
 def rock_metrics(model, dyn: Dynamics, series: dict, window_s: float) -> dict:
@@ -392,7 +441,7 @@ def check_standstill(model, modes=None) -> None:
     if not model.has_top_drive:
         raise InputError('start = "standstill": needs a top drive that can start the string '
                          '(top.model = "drive"; a constant-speed table turns at top.rpm from t = 0)')
-    if not cfg.has_wall:
+    if not (cfg.has_wall or cfg.wellbore.intervals or (getattr(model, "held", False) and cfg.has_hole)):
         raise InputError('start = "standstill": needs a wall that holds the string at rest '
                          '(sections[].hole_diameter or [wellbore.intervals])')
     if modes is not None:
@@ -444,7 +493,7 @@ def node_series(hole, resp: Response, force, nodes) -> dict[str, np.ndarray]:
     """The monitored nodes' orbits and wall forces (wall_forces) at the output times."""
     out = {}
     for node in nodes:
-        dv, dw, _ = hole.node_dofs[node - 1]
+        dv, dw = hole.node_dofs[node - 1, :2]
         out[f"v_node{node}_m"] = resp.e[:, dv] if dv >= 0 else np.zeros(resp.t.size)
         out[f"w_node{node}_m"] = resp.e[:, dw] if dw >= 0 else np.zeros(resp.t.size)
         out[f"contact_force_node{node}_n"] = force[:, node - 1]

@@ -48,9 +48,10 @@ from dsfem import __version__
 from dsfem.errors import NoResultsError
 from dsfem.io import plots
 
-__all__ = ["Result", "ReportSpec", "Row", "MANIFEST", "read_manifest", "record_files",
+__all__ = ["Result", "ReportSpec", "Row", "Part", "Paragraph", "Table", "MANIFEST", "read_manifest", "record_files",
            "json_default", "json_number", "json_ready", "dumps", "write_json",
-           "write_csv", "output_dir", "terminal_progress", "tenths_progress", "count_progress"]
+           "write_csv", "output_dir", "terminal_progress", "tenths_progress", "count_progress",
+           "run_progress"]
 
 
 # ----------------------------------------------------------------------------- JSON
@@ -185,6 +186,76 @@ def tenths_progress(label: str):
     return report
 
 
+#: a run predicted to take longer than this (wall s) says so as soon as its rate is known
+LONG_RUN_S = 30.0
+#: off a terminal, a long run prints a line at least this often (wall s)
+PROGRESS_EVERY_S = 30.0
+
+
+def _duration_text(seconds: float) -> str:
+    """``42 s``, ``12 min``, ``3.4 h``: a wall time as a person reads it."""
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def run_progress(label: str, *, long_run_s: float | None = None,
+                 every_s: float | None = None):
+    """``progress(t_reached, t_end)`` for a time integration, for the CLI: the bar of
+    terminal_progress on an interactive terminal; off one, for a long run (predicted longer
+    than LONG_RUN_S, or running for PROGRESS_EVERY_S already) a line per tenth of the simulated
+    time and at least every PROGRESS_EVERY_S wall seconds, each with the time left at the rate
+    so far, and nothing for a short one. In both, once the rate is known (a wall second after the first call, which comes
+    after the first chunk of steps, a fraction of a second), a run predicted to take longer than LONG_RUN_S says so on a line of its own:
+    ``label: about 12 min in all at 0.083 simulated s per wall s (t = 1.2 s of 600 s after
+    14 s)``."""
+    long_run_s = LONG_RUN_S if long_run_s is None else long_run_s
+    every_s = PROGRESS_EVERY_S if every_s is None else every_s
+    bar = terminal_progress(label)
+    start = time.perf_counter()
+    state = {"predicted": False, "long": False, "tenth": 0, "last": start, "first": None}
+
+    def report(t_reached: float, t_end: float) -> None:
+        now = time.perf_counter()
+        wall = now - start
+        frac = min(1.0, t_reached / t_end) if t_end > 0 else 1.0
+        if state["first"] is None:  # the rate is measured from here: set-up is not integration
+            state["first"] = (t_reached, now)
+        t0, w0 = state["first"]
+        rate = (t_reached - t0) / (now - w0) if now - w0 > 0 else 0.0
+        left = (t_end - t_reached) / rate if rate > 0 else math.inf
+        if wall >= every_s:  # a run that has taken this long is a long one, whatever comes
+            state["long"] = True
+        if not state["predicted"] and frac < 1.0 and rate > 0 and now - w0 >= 1.0:
+            state["predicted"] = True
+            if wall + left > long_run_s:
+                state["long"] = True
+                if bar is not None:
+                    sys.stderr.write("\n")
+                sys.stderr.write(f"{label}: about {_duration_text(wall + left)} in all at "
+                                 f"{rate:.3g} simulated s per wall s (t = {t_reached:.3g} s of "
+                                 f"{t_end:.3g} s after {wall:.1f} s)\n")
+                sys.stderr.flush()
+        if bar is not None:
+            bar(t_reached, t_end)
+            return
+        if not state["long"]:  # a short run off a terminal stays silent, as a log should
+            return
+        tenth = int(10 * frac)
+        if tenth > state["tenth"] or (now - state["last"] >= every_s and frac < 1.0):
+            state["tenth"] = max(tenth, state["tenth"])
+            state["last"] = now
+            rest = "" if frac >= 1.0 or not math.isfinite(left) else \
+                f", about {_duration_text(left)} to go"
+            sys.stderr.write(f"{label}: {100 * frac:.0f} % (t = {t_reached:.3g} s of "
+                             f"{t_end:.3g} s, {wall:.1f} s wall{rest})\n")
+            sys.stderr.flush()
+
+    return report
+
+
 def count_progress(label: str, unit: str = "points"):
     """``progress(done, total, record=None)`` for work counted in items (a sweep's points): the
     bar on an interactive terminal, otherwise a line per tenth of the items."""
@@ -233,13 +304,74 @@ class Row:
 
 
 @dataclass(frozen=True)
+class Part:
+    """A piece of a declared sentence or table cell: a quote of ``key`` in the summary file
+    (``fmt`` None: as text; else a number times ``scale``, then ``unit``), or, without a key,
+    the ``text`` itself (``fixed``: the page's own wording, e.g. a threshold with digits).
+    ``unless``: left out when the value at that key is true. A table's cells may name the row
+    as ``{item}`` in their key."""
+
+    text: str = ""
+    key: str = ""
+    fmt: str | None = ".4g"
+    scale: float = 1.0
+    unit: str = ""
+    fixed: bool = False
+    unless: str = ""
+
+
+@dataclass(frozen=True)
+class Paragraph:
+    """A declared sentence of Parts; ``when``: shown only if the value at that key is a
+    non-empty table (dict) or true."""
+
+    parts: tuple[Part, ...]
+    when: str = ""
+
+
+@dataclass(frozen=True)
+class Table:
+    """A declared table: one row per key of the dict at ``each`` in the summary (the first cell
+    is the key, "_" read as a space), then one cell per Part of ``cells``; ``header`` names the
+    columns."""
+
+    header: tuple[str, ...]
+    each: str
+    cells: tuple[Part, ...]
+
+
+def _part_dict(p: Part) -> dict:
+    return asdict(p)
+
+
+def _block_dict(b) -> dict:
+    if isinstance(b, Table):
+        return {"table": {"header": list(b.header), "each": b.each,
+                          "cells": [_part_dict(c) for c in b.cells]}}
+    return {"paragraph": {"parts": [_part_dict(p) for p in b.parts], "when": b.when}}
+
+
+def _block_from(d: Mapping):
+    if "table" in d:
+        t = d["table"]
+        return Table(tuple(str(h) for h in t["header"]), str(t["each"]),
+                     tuple(Part(**c) for c in t["cells"]))
+    p = d["paragraph"]
+    return Paragraph(tuple(Part(**x) for x in p["parts"]), str(p.get("when", "")))
+
+
+@dataclass(frozen=True)
 class ReportSpec:
     """How the report page shows a result: ``section`` (the id results of one kind share, e.g.
-    "stickslip"), ``title``, ``summary`` (the JSON file, in the result's folder, the numbers
-    are quoted from), ``intro`` (a sentence above them), ``rows`` (Row: the numbers quoted),
-    ``figures`` ((file, caption) embedded in order) and ``details`` (figures folded away).
-    The page draws a section of its own for a section id it has no layout for, from this
-    declaration alone."""
+    "stickslip"), ``title``, ``summary`` (the file, in the result's folder, the numbers are
+    quoted from: JSON, or a stability map's CSV, quoted by its counts "points" and
+    "unstable_points"), ``intro`` (a sentence above them; ``intro_parts``: one with quotes or
+    fixed wording), ``rows`` (Row: the numbers quoted, one column per folder), ``heading``
+    (a key quoted as each result's subheading; ``folder_heading``: the folder's name instead),
+    ``blocks`` (Paragraph and Table, in order, under each result's heading), ``figures``
+    ((file, caption) embedded in order; "{folder}" in a caption is the folder's name) and
+    ``details`` (figures folded away). The page draws a section of its own for a section id
+    it has no layout for, from this declaration alone."""
 
     section: str
     title: str
@@ -248,12 +380,24 @@ class ReportSpec:
     rows: tuple[Row, ...] = ()
     figures: tuple[tuple[str, str], ...] = ()
     details: tuple[tuple[str, str], ...] = ()
+    intro_parts: tuple[Part, ...] = ()
+    heading: str = ""
+    folder_heading: bool = False
+    blocks: tuple = ()
 
     def to_dict(self) -> dict:
-        d = asdict(self)
+        d = {f: getattr(self, f) for f in ("section", "title", "summary", "intro")}
         d["rows"] = [asdict(r) for r in self.rows]
         d["figures"] = [list(f) for f in self.figures]
         d["details"] = [list(f) for f in self.details]
+        if self.intro_parts:
+            d["intro_parts"] = [_part_dict(p) for p in self.intro_parts]
+        if self.heading:
+            d["heading"] = self.heading
+        if self.folder_heading:
+            d["folder_heading"] = True
+        if self.blocks:
+            d["blocks"] = [_block_dict(b) for b in self.blocks]
         return d
 
     @classmethod
@@ -262,7 +406,11 @@ class ReportSpec:
                    summary=str(d.get("summary", "summary.json")), intro=str(d.get("intro", "")),
                    rows=tuple(Row(**r) for r in d.get("rows", ())),
                    figures=tuple((str(a), str(b)) for a, b in d.get("figures", ())),
-                   details=tuple((str(a), str(b)) for a, b in d.get("details", ())))
+                   details=tuple((str(a), str(b)) for a, b in d.get("details", ())),
+                   intro_parts=tuple(Part(**p) for p in d.get("intro_parts", ())),
+                   heading=str(d.get("heading", "")),
+                   folder_heading=bool(d.get("folder_heading", False)),
+                   blocks=tuple(_block_from(b) for b in d.get("blocks", ())))
 
 
 def read_manifest(folder) -> dict | None:

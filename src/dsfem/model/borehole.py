@@ -8,7 +8,10 @@ of an inclined hole, and the assembly of the generated contact kernels (docs/the
 Frame: the hole is a straight cylinder around the undeformed string axis; the low side of an
 inclined hole is +v (Y). A node touches the wall when its radial position √(v² + w²) exceeds its
 clearance r_c = (hole − OD)/2 (at a node shared by two sections, the smaller one), or at a
-stabilizer r_c = (hole − blade diameter)/2 with contact radius the blade radius.
+stabilizer r_c = (hole − blade diameter)/2 with contact radius the blade radius. In a curved well
+(a model with a curved reference, dsfem.model.curved) the hole's axis is the well path, (v, w)
+are in each node's frame along it, and the clearance, contact radius (the tool joints' where a
+section has them) and the kinetic and static friction are the interval's at the node.
 
 **Decision (stabilizers):** a stabilizer acts at the mesh node nearest to it (snapped, not
 inserted, so the mesh, and with it every result without a hole, stays as it was); the snap
@@ -86,6 +89,13 @@ class Borehole:
         n = model.n_nodes
         clearance = np.full(n, np.inf)
         radius = np.zeros(n)
+        friction = np.full(n, cfg.wellbore.contact.friction)
+        static_friction = friction.copy()
+        curve = getattr(model, "curve", None)
+        if curve is not None:  # a curved well: the hole by depth (dsfem.model.curved)
+            wall = curve.hole
+            clearance, radius = wall["clearance"].copy(), wall["radius"].copy()
+            friction, static_friction = wall["friction"], wall["static_friction"]
         for el, k in enumerate(model.mesh.element_section):
             s = cfg.sections[int(k)]
             if s.hole_diameter is None:
@@ -119,7 +129,12 @@ class Borehole:
         props = np.zeros((n, len(CONTACT_PROP_NAMES)))
         props[:, _P["stiffness"]] = c.stiffness
         props[:, _P["damping"]] = c.damping
-        props[:, _P["friction"]] = c.friction
+        props[:, _P["friction"]] = friction
+        props[:, _P["static_friction"]] = static_friction
+        props[:, _P["static_speed"]] = c.static_speed
+        # the reference's own axial speed: the regenerative bit's string advances at its rate
+        # of penetration with the top fed at it (dsfem.dynamics.rock_bit), u rides on it
+        props[:, _P["axial_speed"]] = (cfg.bit.rop or 0.0) if getattr(cfg.bit, "rock", None) is not None else 0.0
         props[:, _P["regularisation_speed"]] = c.regularisation_speed
         props[:, _P["clearance"]] = np.where(self.active, clearance, 1.0)
         props[:, _P["outer_radius"]] = radius
@@ -143,11 +158,22 @@ class Borehole:
         out[1:] += 0.5 * lengths
         return out
 
+    @property
+    def has_lateral_load(self) -> bool:
+        """True if gravity (or, in a curved well, the tension's push) loads the string across
+        the hole: an inclined straight hole or a survey."""
+        cfg = self.model.config
+        return cfg.wellbore.inclination_deg > 0 or getattr(self.model, "curve", None) is not None
+
     @cached_property
     def lateral_load(self) -> np.ndarray:
-        """Consistent load (free DOFs) of w sin α per unit length towards the low side (+v)."""
+        """Consistent load (free DOFs) of w sin α per unit length towards the low side (+v); in
+        a curved well the weight across the hole and the tension × curvature push at each node
+        in its own frame (dsfem.model.curved.CurvedReference.lateral_load)."""
         model = self.model
         cfg = model.config
+        if getattr(model, "curve", None) is not None:
+            return model.curve.lateral_load(model, buoyed_weight_per_length(cfg)[model.mesh.element_section])
         share = cfg.wellbore.lateral_gravity_share
         w = buoyed_weight_per_length(cfg)[model.mesh.element_section] * share
         return _assemble_lateral_load(model.mesh.props, w, model.dofmap, model.n_dof)
@@ -196,7 +222,7 @@ def _assemble_lateral_load(props, intensity, dofmap, n):
 
 
 @njit(cache=True)
-def gather3(x, dofs, out):
+def gather_node(x, dofs, out):
     for a in range(_NODE_LOCAL):
         out[a] = x[dofs[a]] if dofs[a] >= 0 else 0.0
 
@@ -207,10 +233,10 @@ def touching(node_props, node_dofs, active, node, x, xd, loc, loc_d):
     and rates (the kernels' e, ė) gathered from x, ẋ."""
     if not active[node]:
         return False
-    gather3(x, node_dofs[node], loc)
+    gather_node(x, node_dofs[node], loc)
     if not in_contact(node_props[node], loc):
         return False
-    gather3(xd, node_dofs[node], loc_d)
+    gather_node(xd, node_dofs[node], loc_d)
     return True
 
 
@@ -223,9 +249,9 @@ def in_contact(props, loc):
 @njit(cache=True)
 def add_contact_forces(node_props, node_dofs, active, e, ed, f):
     """f += Q(e, ė) over the nodes with a wall; returns how many nodes touch."""
-    loc = np.empty(3)
-    loc_d = np.empty(3)
-    q = np.empty(3)
+    loc = np.empty(_NODE_LOCAL)
+    loc_d = np.empty(_NODE_LOCAL)
+    q = np.empty(_NODE_LOCAL)
     count = 0
     for node in range(node_props.shape[0]):
         if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
@@ -233,7 +259,7 @@ def add_contact_forces(node_props, node_dofs, active, e, ed, f):
         count += 1
         contact_force(node_props[node], loc, loc_d, q)
         dofs = node_dofs[node]
-        for a in range(3):
+        for a in range(_NODE_LOCAL):
             if dofs[a] >= 0:
                 f[dofs[a]] += q[a]
     return count
@@ -242,21 +268,21 @@ def add_contact_forces(node_props, node_dofs, active, e, ed, f):
 @njit(cache=True)
 def add_contact_tangent(node_props, node_dofs, active, e, ed, ck, cg, S, p):
     """S −= ck ∂Q/∂e + cg ∂Q/∂ė (band S[p + i − j, j], half-bandwidth p)."""
-    loc = np.empty(3)
-    loc_d = np.empty(3)
-    k = np.empty((3, 3))
-    c = np.empty((3, 3))
+    loc = np.empty(_NODE_LOCAL)
+    loc_d = np.empty(_NODE_LOCAL)
+    k = np.empty((_NODE_LOCAL, _NODE_LOCAL))
+    c = np.empty((_NODE_LOCAL, _NODE_LOCAL))
     for node in range(node_props.shape[0]):
         if not touching(node_props, node_dofs, active, node, e, ed, loc, loc_d):
             continue
         dofs = node_dofs[node]
         contact_stiffness(node_props[node], loc, loc_d, k)
         contact_damping(node_props[node], loc, loc_d, c)
-        for a in range(3):
+        for a in range(_NODE_LOCAL):
             i = dofs[a]
             if i < 0:
                 continue
-            for b in range(3):
+            for b in range(_NODE_LOCAL):
                 j = dofs[b]
                 if j >= 0 and abs(i - j) <= p:
                     S[p + i - j, j] -= ck * k[a, b] + cg * c[a, b]
@@ -270,7 +296,7 @@ def _contact_energy(node_props, node_dofs, active, x):
     for node in range(node_props.shape[0]):
         if not active[node]:
             continue
-        gather3(x, node_dofs[node], e)
+        gather_node(x, node_dofs[node], e)
         if in_contact(node_props[node], e):
             contact_energy(node_props[node], e, out)
             total += out[0]

@@ -91,6 +91,7 @@ from dsfem.model.assembly import (
 from dsfem.laws.bit import karnopp_holds, torque_on_bit, weight_on_bit
 from dsfem.dynamics.contact import add_imbalance_tangent
 from dsfem.model.borehole import add_contact_tangent
+from dsfem.laws.wall import add_wall_tangent
 from dsfem.dynamics.rhs import _mass_solve, physical_forces
 from dsfem.dynamics.rock_bit import add_rock_tangent
 from dsfem.dynamics.layout import Layout
@@ -124,6 +125,7 @@ from dsfem.dynamics.system import (
     F_ROCK,
     F_TOP,
     F_TOP2,
+    F_WALL,
     M_MASS,
     M_RATE,
     M_STIFF,
@@ -381,6 +383,8 @@ def newton_matrix(t, e, ed, acc, sys, cg, ck, S, loc, buf, hold, motor, loc_ed, 
                             cg, S, p)
     if iflags[F_IMBALANCE] != 0:
         add_imbalance_tangent(sys.imbalance, sys.contact_dofs, omega, t, e, ed, ck, cg, S, p)
+    if iflags[F_WALL] != 0:  # the held model's wall friction: its rate tangent (derive/wall.py)
+        add_wall_tangent(sys.wall_props, sys.wall_dofs, ed, cg, S, p)
     top = iflags[F_TOP]
     if top >= 0:
         kp = fpar[P_KP]
@@ -535,7 +539,14 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
     wall = smooth and iflags[F_CONTACT] != 0
     mask = sys.vecs[V_BENDING]
     refresh = True
-    karnopp = iflags[F_KARNOPP] != 0 or rock  # a fresh Newton matrix every step
+    # a fresh Newton matrix every step: the Karnopp and regenerative bits, and the held wall,
+    # whose friction tangent changes by orders of magnitude across its stick
+    karnopp = iflags[F_KARNOPP] != 0 or rock or iflags[F_WALL] != 0
+    # the held wall: a Newton matrix at every iterate (full Newton). Its friction's slope falls
+    # from μs N / v_reg stuck to ~μk N / v sliding within an iteration's change of speed, so the
+    # modified iteration (one matrix per step) contracts slowly (4.3 iterations per step on the
+    # off-bottom start-up, against FULL-NEWTON below); its band is narrow (no bending DOFs)
+    full_newton = iflags[F_WALL] != 0
     loc, loc_ed, loc_a, unit, buf, buf2 = element_scratch()
     t = t_out[0]
     t_end = t_out[-1]
@@ -615,7 +626,7 @@ def generalized_alpha(sys, y0, t_out, rtol, atol, h0, max_step, max_steps, ws, r
                     band_matvec_add_rows(mats[M_MASS], accn, -1.0, r, at_rows)
                 if mc_on:
                     band_matvec_add(mc, accn, -1.0, r)
-            if it == 0 and refresh:
+            if (it == 0 and refresh) or full_newton:
                 newton_matrix(t_new, en, edn, accn, sys, cg, ck, S, loc, buf, diag[D_HOLD],
                               diag[D_MOTOR],
                               loc_ed, loc_a, unit, buf2, mc, ws[W_SCALARS, WS_MC_ACTIVE] != 0.0)
