@@ -526,6 +526,14 @@ def _simulate_arguments(parser: argparse.ArgumentParser) -> None:
     add_integrator_argument(parser)
 
 
+def _sweep_interrupted(where: str) -> int:
+    """Ctrl-C in a sweep or a recommendation: say where the finished points are kept (the
+    engine's records, which the same command resumes from) and return the exit code 130."""
+    print(f"dsfem: interrupted; finished points are kept in {where}, run the same command again "
+          "to resume", file=sys.stderr)
+    return EXIT_INTERRUPTED
+
+
 def _lateral_option(args) -> str | None:
     """--lateral, with --no-lateral as "none" (both given: refused unless they agree)."""
     lateral = getattr(args, "lateral", None)
@@ -889,9 +897,7 @@ def _run_rock_sweep(args: argparse.Namespace, config) -> int:
                          retry_failed=args.retry_failed, ssi_max=ssi_max, notice=_notice,
                          compare_progress=sweep_progress(f"sweep ({controller}, {args.compare_law} law)"))
     except KeyboardInterrupt:
-        print(f"dsfem: interrupted; finished points are kept in {out}/points/ (and "
-              "compare_*/points/), run the same command again to resume", file=sys.stderr)
-        return 130
+        return _sweep_interrupted(f"{out}/points/ (and compare_*/points/)")
     s = res.summary()
     print(f"{controller}, regenerative bit over {res.axis} x rpm: {s['points']} points "
           f"({res.computed} computed, {res.skipped} already done, {res.failed} failed) in "
@@ -932,9 +938,7 @@ def _run_rock_recommend(args: argparse.Namespace, config, controllers, progress)
                              scheduler=args.scheduler, n_workers=args.workers, progress=progress,
                              notice=_notice)
     except KeyboardInterrupt:
-        print(f"dsfem: interrupted; finished points are kept in {out}/, run again to resume",
-              file=sys.stderr)
-        return 130
+        return _sweep_interrupted(f"{out}/")
     d = rec.to_dict()
     axis, unit = d["axis"], d["axis_unit"]
     print(f"criterion: {d['criterion']['free']}; recommended: {d['criterion']['recommended']}")
@@ -1020,9 +1024,7 @@ def _run_held_sweep(args: argparse.Namespace, config) -> int:
                          n_workers=args.workers, progress=sweep_progress(f"sweep ({controller})"),
                          retry_failed=args.retry_failed, ssi_max=ssi_max, notice=_notice)
     except KeyboardInterrupt:
-        print(f"dsfem: interrupted; finished points are kept in {out}/points/, "
-              "run the same command again to resume", file=sys.stderr)
-        return 130
+        return _sweep_interrupted(f"{out}/points/")
     _print_held_map(res)
     for name in ("severity.csv", "rpm_map.png", "summary.json"):
         print(out / name)
@@ -1042,9 +1044,7 @@ def _run_held_recommend(args: argparse.Namespace, config, progress) -> int:
                              scheduler=args.scheduler, n_workers=args.workers, progress=progress,
                              notice=_notice)
     except KeyboardInterrupt:
-        print(f"dsfem: interrupted; finished points are kept in {out}/, run again to resume",
-              file=sys.stderr)
-        return 130
+        return _sweep_interrupted(f"{out}/")
     d = rec.to_dict()
     print(f"criterion: {d['criterion']['free']}; stick-free rpm: {d['criterion']['stick_free_rpm']}")
     for name, c in d["controllers"].items():
@@ -1104,9 +1104,7 @@ def run_sweep_command(args: argparse.Namespace) -> int:
                              progress=sweep_progress(f"sweep ({controller})"),
                              retry_failed=args.retry_failed, ssi_max=ssi_max, notice=_notice)
     except KeyboardInterrupt:
-        print(f"dsfem: interrupted; finished points are kept in {out}/points/, "
-              "run the same command again to resume", file=sys.stderr)
-        return 130
+        return _sweep_interrupted(f"{out}/points/")
     n = res.ssi.size
     print(f"{controller}: {n} points ({res.computed} computed, {res.skipped} already done, "
           f"{res.failed} failed) in {res.wall_time_s:.1f} s")
@@ -1180,9 +1178,7 @@ def run_recommend(args: argparse.Namespace) -> int:
                         scheduler=args.scheduler, n_workers=args.workers, progress=progress,
                         notice=_notice)
     except KeyboardInterrupt:
-        print(f"dsfem: interrupted; finished points are kept in {out}/, run again to resume",
-              file=sys.stderr)
-        return 130
+        return _sweep_interrupted(f"{out}/")
     d = rec.to_dict()
     print(f"criterion: {d['criterion']['free_of_stick_slip']}; ROP proxy {d['criterion']['rop_proxy']}")
     for name, c in d["controllers"].items():
